@@ -1,0 +1,25 @@
+#pragma once
+// One file per subcommand (app/cmd_<name>.cpp). Each adds its subcommand to the CLI; its callback
+// stores the process exit code in `exit_code` (see softik::ExitCode).
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "core/status.hpp"
+
+namespace softik::app {
+
+void add_ik_command(CLI::App& app, int& exit_code);        // cmd_ik.cpp
+void add_check_command(CLI::App& app, int& exit_code);     // cmd_check.cpp
+void add_simulate_command(CLI::App& app, int& exit_code);  // cmd_simulate.cpp
+void add_render_command(CLI::App& app, int& exit_code);    // cmd_render.cpp
+void add_run_command(CLI::App& app, int& exit_code);       // cmd_run.cpp
+void add_nightly_command(CLI::App& app, int& exit_code);   // cmd_nightly.cpp
+void add_diff_command(CLI::App& app, int& exit_code);      // cmd_diff.cpp
+
+// Prints "softik: error: <message>" to stderr and returns the error's exit code.
+inline int report_error(const Error& e) {
+  std::cerr << "softik: error: " << e.message << "\n";
+  return static_cast<int>(e.exit_code());
+}
+
+}  // namespace softik::app

@@ -1,0 +1,52 @@
+#pragma once
+// Inverse kinematics along a trajectory (MATH.md section 7).
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/model.hpp"
+#include "core/trajectory.hpp"
+
+namespace softik::core {
+
+enum class IkSolverKind { Sqp, Dls, Analytic };
+enum class SecondaryTask { None, TipAngle, TipDirection };
+
+struct IkOptions {
+  IkSolverKind solver = IkSolverKind::Sqp;
+  double tolerance_mm = 1e-9;  // a point converges when |p_d - FK(q)| <= tolerance_mm
+  int max_iterations = 200;
+  SecondaryTask secondary = SecondaryTask::None;
+  double secondary_angle_rad = 30.0 * 3.14159265358979323846 / 180.0;  // tip_angle (2D)
+  Eigen::Vector3d secondary_direction = Eigen::Vector3d::UnitZ();      // tip_direction (3D), unit
+  // Further solver knobs are added here by the IK owner.
+};
+
+// One solved trajectory point.
+struct IkPoint {
+  double t_s = 0.0;
+  Eigen::Vector3d target_mm = Eigen::Vector3d::Zero();
+  Eigen::Vector3d tip_mm = Eigen::Vector3d::Zero();
+  double error_mm = 0.0;
+  bool converged = false;
+  int iterations = 0;
+  double solve_us = 0.0;
+  Configuration q;                // (dL, theta, phi) per segment
+  bool secondary_met = true;      // false when the redundancy could not satisfy the secondary task
+  double secondary_error = 0.0;   // rad (tip angle / direction error)
+};
+
+struct IkTrack {
+  IkSolverKind solver = IkSolverKind::Sqp;
+  std::vector<IkPoint> points;
+};
+
+// Solves every trajectory point, warm-started from the previous solution (the first from
+// `initial`, or the straight rest posture when it is empty). Never throws for unreachable
+// targets: they come back as the closest reachable posture with converged = false.
+IkTrack solve_track(const RobotModel& model, const IkOptions& options, const Trajectory& path,
+                    const Configuration& initial = Configuration());
+
+const char* to_string(IkSolverKind kind);
+
+}  // namespace softik::core
