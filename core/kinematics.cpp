@@ -8,6 +8,4 @@ Eigen::Vector3d tip_position(const RobotModel&, const Configuration&) { return E
 Eigen::Matrix3d tip_rotation(const RobotModel&, const Configuration&) { return Eigen::Matrix3d::Identity(); }
 std::vector<Eigen::Vector3d> link_nodes(const RobotModel&, const Configuration&) { return {}; }
 std::vector<Eigen::Vector3d> backbone_points(const RobotModel&, const Configuration&, int) { return {}; }
-Eigen::VectorXd to_dynamics_state(const RobotModel&, const Configuration& q) { return q; }
-Configuration from_dynamics_state(const RobotModel&, const Eigen::VectorXd& s) { return s; }
 }  // namespace softik::core

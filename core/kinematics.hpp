@@ -32,7 +32,7 @@ std::vector<Eigen::Vector3d> link_nodes(const RobotModel& model, const Configura
 std::vector<Eigen::Vector3d> backbone_points(const RobotModel& model, const Configuration& q,
                                              int samples_per_segment);
 
-// Conversions to and from the dynamics state (MATH.md section 8), SI units:
+// Conversions to and from the dynamics state (MATH.md section 8), SI units (core/state_conversion.cpp):
 // 3D: per segment [eps, kx, ky] with eps = (l - L)/L, kx = cos(phi) theta / l, ky = sin(phi) theta / l
 // (l in metres); planar: per segment [eps, k], k = theta / l. l is the arc length.
 Eigen::VectorXd to_dynamics_state(const RobotModel& model, const Configuration& q);
