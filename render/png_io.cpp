@@ -1,0 +1,103 @@
+#include "render/png_io.hpp"
+
+#include <zlib.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <unistd.h>
+
+// stb_image_write with zlib as its deflate (STBIW_ZLIB_COMPRESS) ---------------------------------
+namespace {
+unsigned char* softik_zlib_compress(unsigned char* data, int data_len, int* out_len, int /*quality*/) {
+  uLongf bound = compressBound(static_cast<uLong>(data_len));
+  auto* out = static_cast<unsigned char*>(std::malloc(bound));
+  if (!out) return nullptr;
+  if (compress2(out, &bound, data, static_cast<uLong>(data_len), 1) != Z_OK) {
+    std::free(out);
+    return nullptr;
+  }
+  *out_len = static_cast<int>(bound);
+  return out;
+}
+}  // namespace
+
+#define STBIW_ZLIB_COMPRESS softik_zlib_compress
+#define STB_IMAGE_WRITE_STATIC
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#pragma GCC diagnostic ignored "-Wunused-function"
+#include <stb/stb_image_write.h>
+#pragma GCC diagnostic pop
+
+#define STB_IMAGE_STATIC
+#define STB_IMAGE_IMPLEMENTATION
+#define STBI_ONLY_PNG
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-function"
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#include <stb/stb_image.h>
+#pragma GCC diagnostic pop
+
+namespace softik::render {
+namespace {
+// One fixed filter (1 = "sub") for every row: no per-row filter search. The globals are set once,
+// before any thread writes, and never changed.
+struct StbSetup {
+  StbSetup() { stbi_write_force_png_filter = 1; }
+} const kStbSetup;
+
+void append_bytes(void* context, void* data, int size) {
+  auto* out = static_cast<std::vector<std::uint8_t>*>(context);
+  const auto* bytes = static_cast<const std::uint8_t*>(data);
+  out->insert(out->end(), bytes, bytes + size);
+}
+}  // namespace
+
+std::vector<std::uint8_t> encode_png(const std::uint8_t* rgba, int width, int height) {
+  std::vector<std::uint8_t> out;
+  out.reserve(static_cast<std::size_t>(width) * height);
+  stbi_write_png_to_func(append_bytes, &out, width, height, 4, rgba, width * 4);
+  return out;
+}
+
+Status write_png(const std::filesystem::path& file, const std::uint8_t* rgba, int width,
+                 int height) {
+  const std::vector<std::uint8_t> bytes = encode_png(rgba, width, height);
+  if (bytes.empty()) return runtime_error(file.string() + ": PNG encoding failed");
+  const std::filesystem::path tmp = file.string() + ".tmp-" + std::to_string(::getpid()) + "-" +
+                                    std::to_string(reinterpret_cast<std::uintptr_t>(&bytes));
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return runtime_error(file.string() + ": cannot write");
+    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    if (!out) return runtime_error(file.string() + ": write failed");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) return runtime_error(file.string() + ": cannot rename into place: " + ec.message());
+  return Status::success();
+}
+
+Result<Image> read_png(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return invalid_input(file.string() + ": cannot open");
+  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (bytes.size() < 8 || std::memcmp(bytes.data(), kSignature, 8) != 0)
+    return invalid_input(file.string() + ": not a PNG file");
+  int w = 0, h = 0, channels = 0;
+  unsigned char* pixels = stbi_load_from_memory(bytes.data(), static_cast<int>(bytes.size()), &w,
+                                                &h, &channels, 4);
+  if (!pixels)
+    return invalid_input(file.string() + ": corrupt PNG (" + stbi_failure_reason() + ")");
+  Image image;
+  image.width = w;
+  image.height = h;
+  image.rgba.assign(pixels, pixels + static_cast<std::size_t>(w) * h * 4);
+  stbi_image_free(pixels);
+  return image;
+}
+
+}  // namespace softik::render
