@@ -1,0 +1,150 @@
+#include "report/ik_writer.hpp"
+
+#include <nlopt.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <charconv>
+#include <nlohmann/json.hpp>
+
+#include "core/kinematics.hpp"
+#include "softik/version.hpp"
+
+namespace softik::report {
+namespace {
+
+// Shortest decimal text that parses back to exactly v.
+void append_number(std::string& out, double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+void append_int(std::string& out, long long v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+const char* solver_name(core::IkSolverKind k) {
+  switch (k) {
+    case core::IkSolverKind::Dls: return "dls";
+    case core::IkSolverKind::Analytic: return "analytic";
+    default: return "sqp";
+  }
+}
+
+}  // namespace
+
+IkSummary summarize_ik(const core::IkTrack& track) {
+  IkSummary s;
+  s.points = static_cast<int>(track.points.size());
+  if (track.points.empty()) return s;
+  std::vector<double> times;
+  times.reserve(track.points.size());
+  double err_sum = 0.0, time_sum = 0.0;
+  for (const core::IkPoint& p : track.points) {
+    s.converged += p.converged ? 1 : 0;
+    s.secondary_met += p.secondary_met ? 1 : 0;
+    err_sum += p.error_mm;
+    s.max_error_mm = std::max(s.max_error_mm, p.error_mm);
+    time_sum += p.solve_us;
+    times.push_back(p.solve_us);
+  }
+  s.mean_error_mm = err_sum / s.points;
+  s.mean_solve_us = time_sum / s.points;
+  std::sort(times.begin(), times.end());
+  const std::size_t n = times.size();
+  s.median_solve_us = n % 2 ? times[n / 2] : 0.5 * (times[n / 2 - 1] + times[n / 2]);
+  return s;
+}
+
+std::vector<std::string> ik_csv_columns(int segments) {
+  std::vector<std::string> c = {"index", "t",        "x_d",       "y_d",        "z_d", "x",
+                                "y",     "z",        "error_mm",  "converged",  "iterations",
+                                "solve_us"};
+  for (int k = 1; k <= segments; ++k) {
+    const std::string p = "s" + std::to_string(k) + "_";
+    for (const char* name : {"dL", "theta", "phi", "length", "chord_length"}) c.push_back(p + name);
+  }
+  c.push_back("secondary_met");
+  c.push_back("secondary_error");
+  return c;
+}
+
+std::string ik_csv(const core::RobotModel& model, const core::IkTrack& track) {
+  std::string out;
+  const int segments = model.segment_count();
+  // Header
+  const auto columns = ik_csv_columns(segments);
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    if (i) out += ',';
+    out += columns[i];
+  }
+  out += '\n';
+  out.reserve(out.size() * (track.points.size() + 1) * 4);
+  // One row per point
+  for (std::size_t i = 0; i < track.points.size(); ++i) {
+    const core::IkPoint& p = track.points[i];
+    const double z_d = model.planar() ? 0.0 : p.target_mm.z();
+    const double z = model.planar() ? 0.0 : p.tip_mm.z();
+    append_int(out, static_cast<long long>(i));
+    for (double v : {p.t_s, p.target_mm.x(), p.target_mm.y(), z_d, p.tip_mm.x(), p.tip_mm.y(), z,
+                     p.error_mm}) {
+      out += ',';
+      append_number(out, v);
+    }
+    out += p.converged ? ",1," : ",0,";
+    append_int(out, p.iterations);
+    out += ',';
+    append_number(out, p.solve_us);
+    for (int k = 0; k < segments; ++k) {
+      const bool has_q = p.q.size() >= core::kVarsPerSegment * (k + 1);
+      const double dL = has_q ? p.q[core::kVarsPerSegment * k] : 0.0;
+      const double theta = has_q ? p.q[core::kVarsPerSegment * k + 1] : 0.0;
+      const double phi = has_q && !model.planar() ? p.q[core::kVarsPerSegment * k + 2] : 0.0;
+      const double length = has_q ? core::arc_length_mm(model, p.q, k) : 0.0;
+      const double chord = has_q ? core::chord_length_mm(model, p.q, k) : 0.0;
+      for (double v : {dL, theta, phi, length, chord}) {
+        out += ',';
+        append_number(out, v);
+      }
+    }
+    out += p.secondary_met ? ",1," : ",0,";
+    append_number(out, p.secondary_error);
+    out += '\n';
+  }
+  return out;
+}
+
+std::string ik_json(const core::RobotModel& model, const core::IkTrack& track,
+                    const IkRunInfo& info) {
+  const IkSummary s = summarize_ik(track);
+  int nlopt_major = 0, nlopt_minor = 0, nlopt_bugfix = 0;
+  nlopt_version(&nlopt_major, &nlopt_minor, &nlopt_bugfix);
+  nlohmann::ordered_json j;
+  j["scene"] = {{"name", info.scene_name}, {"title", info.scene_title}};
+  j["robot"] = {{"dimension", model.dimension},
+                {"segments", model.segment_count()},
+                {"links", model.links},
+                {"convention", model.convention == core::Convention::Paper ? "paper" : "pcc"},
+                {"compensate_drift", model.compensate_drift}};
+  j["solver"] = solver_name(track.solver);
+  j["points"] = s.points;
+  j["converged"] = s.converged;
+  j["mean_error_mm"] = s.mean_error_mm;
+  j["max_error_mm"] = s.max_error_mm;
+  j["mean_solve_us"] = s.mean_solve_us;
+  j["median_solve_us"] = s.median_solve_us;
+  j["secondary"] = {{"kind", info.secondary}, {"met", s.secondary_met}};
+  j["versions"] = {
+      {"softik", softik::kVersion},
+      {"git_revision", softik::kGitRevision},
+      {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
+                    "." + std::to_string(EIGEN_MINOR_VERSION)},
+      {"nlopt", std::to_string(nlopt_major) + "." + std::to_string(nlopt_minor) + "." +
+                    std::to_string(nlopt_bugfix)}};
+  return j.dump(2) + "\n";
+}
+
+}  // namespace softik::report
