@@ -1,14 +1,37 @@
 #pragma once
-// What a scene's [checks] table says: pass/fail thresholds of a run. Fields are added by the
-// report owner.
+// What a scene's [checks] table says: pass/fail thresholds of a run, and what its [published]
+// table says: the paper's numbers for the same case, shown beside ours in the report (never used
+// for pass/fail). evaluate_checks() (report/metrics.hpp) compares a run's metrics to the thresholds.
 #include <optional>
+#include <string>
 
 namespace softik::report {
 
+// The paper's published numbers for a scene ([published] table). All optional.
+struct Published {
+  std::string source;                           // e.g. "Keyvanara et al. 2023, Fig. 4"
+  std::optional<double> mean_ik_error_mm;       // mean |p_d - FK(q)| over the path, mm
+  std::optional<double> mean_ik_error_pct;      // the same as % of the workspace (paper's wording)
+  std::optional<double> ms_per_point;           // IK time per point, ms
+  std::optional<double> max_tracking_error_pct; // closed-loop tracking error bound, %
+  bool any() const {
+    return mean_ik_error_mm || mean_ik_error_pct || ms_per_point || max_tracking_error_pct;
+  }
+};
+
+// Pass/fail thresholds. An absent threshold is not checked. A threshold on a quantity the run did
+// not measure (e.g. tracking without [dynamics]) fails with "not measured".
 struct Checks {
-  std::optional<double> max_ik_error_mm;
-  std::optional<double> min_converged_pct;
-  std::optional<double> max_tracking_error_pct;
+  std::optional<double> max_ik_error_mm;         // every point's IK error <= this, mm
+  std::optional<double> min_converged_pct;       // converged points >= this, % of points
+  std::optional<double> max_tracking_error_pct;  // max closed-loop tip error <= this, % (of the
+                                                 // robot's total rest length)
+  std::optional<double> mean_ik_error_mm;        // mean IK error <= this, mm
+  std::optional<double> max_tracking_error_mm;   // max closed-loop tip error <= this, mm
+  std::optional<double> min_secondary_met_pct;   // points meeting the secondary task >= this, %
+  std::optional<double> max_saturation_pct;      // pressure samples at the limit <= this, %
+  std::optional<double> max_ms_per_point;        // mean IK time per point <= this, ms
+  Published published;                           // [published], report only
 };
 
 }  // namespace softik::report

@@ -1,0 +1,408 @@
+// The run report: metrics tables, inline SVG plots, media, links, the resolved scene.
+// Sections: [helpers] [plots] [tables] [render] [write]
+#include "report/html_report.hpp"
+
+#include <kainjow/mustache.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <numeric>
+#include <sstream>
+#include <system_error>
+
+#include "assets/assets.hpp"
+#include "report/svg_plot.hpp"
+
+namespace softik::report {
+namespace fs = std::filesystem;
+using kainjow::mustache::data;
+using kainjow::mustache::mustache;
+
+// [helpers] ---------------------------------------------------------------------------------
+
+namespace {
+
+data list() { return data(data::type::list); }
+
+data row(std::initializer_list<std::pair<const char*, std::string>> cells) {
+  data d;
+  for (const auto& [k, v] : cells) d.set(k, v);
+  return d;
+}
+
+std::string fmt(double v) { return format_number(v); }
+
+std::vector<double> ik_times(const core::IkTrack& ik) {
+  std::vector<double> t;
+  for (const auto& p : ik.points) t.push_back(p.t_s);
+  return t;
+}
+
+// Writes `text` to `file` (whole file); Runtime error naming the file on failure.
+Status write_text(const fs::path& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  if (!out) return runtime_error(file.string() + ": cannot write");
+  out << text;
+  if (!out) return runtime_error(file.string() + ": write failed");
+  return Status::success();
+}
+
+// [plots] -----------------------------------------------------------------------------------
+
+struct Figure {
+  std::string id, caption, svg;
+};
+
+// theta, phi, length per segment against time.
+void add_parameter_plots(const RunReportInput& in, std::vector<Figure>& out) {
+  const core::IkTrack& ik = *in.ik;
+  if (ik.points.empty()) return;
+  const std::vector<double> t = ik_times(ik);
+  const int segments = static_cast<int>(ik.points.front().q.size() / core::kVarsPerSegment);
+  const char* names[] = {"length", "theta", "phi"};
+  for (int var : {1, 2, 0}) {
+    if (var == 2 && in.dimension == 2) continue;  // planar: phi = 0
+    PlotSpec spec;
+    spec.x_label = "t (s)";
+    if (var == 0) {
+      spec.title = "Segment arc length L + dL";
+      spec.y_label = "length (mm)";
+    } else {
+      spec.title = std::string("Bending ") + (var == 1 ? "angle theta" : "plane angle phi");
+      spec.y_label = std::string(names[var]) + " (deg)";
+    }
+    for (int s = 0; s < segments; ++s) {
+      PlotSeries series;
+      series.label = "segment " + std::to_string(s + 1);
+      series.color = series_color(static_cast<std::size_t>(s));
+      series.x = t;
+      const double rest = s < static_cast<int>(in.segment_lengths_mm.size()) ? in.segment_lengths_mm[s] : 0.0;
+      for (const auto& p : ik.points) {
+        const int i = s * core::kVarsPerSegment + var;
+        const double v = i < p.q.size() ? p.q[i] : NAN;
+        series.y.push_back(var == 0 ? rest + v : v * 180.0 / std::numbers::pi);
+      }
+      spec.series.push_back(std::move(series));
+    }
+    out.push_back({std::string("plot-") + names[var], spec.title, svg_plot(spec)});
+  }
+}
+
+// IK error and closed-loop tracking error against time.
+void add_error_plots(const RunReportInput& in, std::vector<Figure>& out) {
+  if (in.ik && !in.ik->points.empty()) {
+    PlotSpec spec;
+    spec.title = "IK tip error |p_d - FK(q)|";
+    spec.x_label = "t (s)";
+    spec.y_label = "error (mm, log)";
+    spec.log_y = true;
+    PlotSeries s{"IK error", ik_times(*in.ik), {}, series_color(0), false};
+    for (const auto& p : in.ik->points) s.y.push_back(p.error_mm);
+    spec.series.push_back(std::move(s));
+    out.push_back({"plot-ik-error", spec.title, svg_plot(spec)});
+  }
+  if (in.sim && in.sim->size() > 0) {
+    PlotSpec spec;
+    spec.title = "Closed-loop tracking error |tip - target|";
+    spec.x_label = "t (s)";
+    spec.y_label = "error (mm)";
+    PlotSeries s{"tracking error", in.sim->t_s, {}, series_color(1), false};
+    const std::size_t n = std::min({in.sim->t_s.size(), in.sim->tip_mm.size(), in.sim->target_mm.size()});
+    s.x.resize(n);
+    for (std::size_t i = 0; i < n; ++i) s.y.push_back((in.sim->tip_mm[i] - in.sim->target_mm[i]).norm());
+    spec.series.push_back(std::move(s));
+    out.push_back({"plot-tracking-error", spec.title, svg_plot(spec)});
+  }
+}
+
+// Bellow pressures against time.
+void add_pressure_plot(const RunReportInput& in, std::vector<Figure>& out) {
+  if (!in.sim || !in.metrics.pressure.present) return;
+  PlotSpec spec;
+  spec.title = "Bellow pressures";
+  spec.x_label = "t (s)";
+  spec.y_label = "pressure (kPa)";
+  const int bellows = in.metrics.pressure.bellows;
+  const std::size_t n = std::min(in.sim->t_s.size(), in.sim->u_pa.size());
+  for (int b = 0; b < bellows; ++b) {
+    PlotSeries s;
+    s.label = "bellow " + std::to_string(b + 1);
+    s.color = series_color(static_cast<std::size_t>(b));
+    for (std::size_t i = 0; i < n; ++i) {
+      s.x.push_back(in.sim->t_s[i]);
+      s.y.push_back(b < in.sim->u_pa[i].size() ? in.sim->u_pa[i][b] * 1e-3 : NAN);
+    }
+    spec.series.push_back(std::move(s));
+  }
+  out.push_back({"plot-pressures", spec.title, svg_plot(spec)});
+}
+
+// Desired vs IK vs tracked tip paths, projected on X-Y (and X-Z in 3D).
+void add_path_plots(const RunReportInput& in, std::vector<Figure>& out) {
+  const int planes = in.dimension == 2 ? 1 : 2;
+  for (int plane = 0; plane < planes; ++plane) {
+    const int ax = 0, ay = plane == 0 ? 1 : 2;
+    const char* axis_names = "xyz";
+    PlotSpec spec;
+    spec.title = std::string("Tip path, ") + (plane == 0 ? "X-Y" : "X-Z") + " plane";
+    spec.x_label = std::string(1, axis_names[ax]) + " (mm)";
+    spec.y_label = std::string(1, axis_names[ay]) + " (mm)";
+    spec.equal_aspect = true;
+    spec.height = 360;
+    auto project = [&](const std::vector<Eigen::Vector3d>& pts, PlotSeries& s) {
+      for (const auto& p : pts) {
+        s.x.push_back(p[ax]);
+        s.y.push_back(p[ay]);
+      }
+    };
+    if (in.trajectory && in.trajectory->size() > 0) {
+      PlotSeries s{"desired", {}, {}, "#555555", true};
+      project(in.trajectory->p_mm, s);
+      spec.series.push_back(std::move(s));
+    }
+    if (in.ik && !in.ik->points.empty()) {
+      PlotSeries s{"IK", {}, {}, series_color(0), false};
+      for (const auto& p : in.ik->points) {
+        s.x.push_back(p.tip_mm[ax]);
+        s.y.push_back(p.tip_mm[ay]);
+      }
+      spec.series.push_back(std::move(s));
+    }
+    if (in.sim && in.sim->size() > 0) {
+      PlotSeries s{"tracked", {}, {}, series_color(1), false};
+      project(in.sim->tip_mm, s);
+      spec.series.push_back(std::move(s));
+    }
+    if (spec.series.empty()) return;
+    out.push_back({std::string("plot-path-") + (plane == 0 ? "xy" : "xz"), spec.title, svg_plot(spec)});
+  }
+}
+
+// [tables] ----------------------------------------------------------------------------------
+
+data metrics_rows(const RunMetrics& m) {
+  data ik = list();
+  ik.push_back(row({{"k", "points"}, {"v", std::to_string(m.ik.points)}}));
+  ik.push_back(row({{"k", "converged"}, {"v", std::to_string(m.ik.converged) + " (" + fmt(m.ik.converged_pct) + " %)"}}));
+  ik.push_back(row({{"k", "mean error"}, {"v", fmt(m.ik.mean_error_mm) + " mm"}}));
+  ik.push_back(row({{"k", "max error"}, {"v", fmt(m.ik.max_error_mm) + " mm"}}));
+  ik.push_back(row({{"k", "RMS error"}, {"v", fmt(m.ik.rms_error_mm) + " mm"}}));
+  ik.push_back(row({{"k", "time per point (mean / max)"}, {"v", fmt(m.ik.mean_solve_ms) + " / " + fmt(m.ik.max_solve_ms) + " ms"}}));
+  ik.push_back(row({{"k", "total solve time"}, {"v", fmt(m.ik.total_solve_s) + " s"}}));
+  ik.push_back(row({{"k", "mean iterations"}, {"v", fmt(m.ik.mean_iterations)}}));
+  ik.push_back(row({{"k", "solver"}, {"v", m.ik.solver}}));
+  if (m.ik.has_secondary) {
+    ik.push_back(row({{"k", "secondary task met"}, {"v", std::to_string(m.ik.secondary_met) + " (" + fmt(m.ik.secondary_met_pct) + " %)"}}));
+    ik.push_back(row({{"k", "max secondary error"}, {"v", fmt(m.ik.max_secondary_error_deg) + " deg"}}));
+  } else {
+    ik.push_back(row({{"k", "secondary task"}, {"v", "none"}}));
+  }
+  return ik;
+}
+
+data tracking_rows(const RunMetrics& m) {
+  data t = list();
+  const auto& tr = m.tracking;
+  t.push_back(row({{"k", "control steps"}, {"v", std::to_string(tr.steps)}}));
+  t.push_back(row({{"k", "simulated time"}, {"v", fmt(tr.duration_s) + " s"}}));
+  t.push_back(row({{"k", "RMS error"}, {"v", fmt(tr.rms_error_mm) + " mm (" + fmt(tr.rms_error_pct) + " %)"}}));
+  t.push_back(row({{"k", "max error"}, {"v", fmt(tr.max_error_mm) + " mm (" + fmt(tr.max_error_pct) + " %)"}}));
+  t.push_back(row({{"k", "final error"}, {"v", fmt(tr.final_error_mm) + " mm"}}));
+  t.push_back(row({{"k", "% refer to"}, {"v", "total rest length " + fmt(tr.reference_mm) + " mm"}}));
+  t.push_back(row({{"k", "numerical warnings"}, {"v", std::to_string(tr.warnings)}}));
+  if (tr.failed) t.push_back(row({{"k", "failure"}, {"v", tr.failure}}));
+  return t;
+}
+
+data pressure_rows(const RunMetrics& m) {
+  data t = list();
+  const auto& p = m.pressure;
+  t.push_back(row({{"k", "bellows"}, {"v", std::to_string(p.bellows)}}));
+  t.push_back(row({{"k", "range"}, {"v", fmt(p.min_kpa) + " … " + fmt(p.max_kpa) + " kPa"}}));
+  t.push_back(row({{"k", "limit"}, {"v", "± " + fmt(p.limit_kpa) + " kPa"}}));
+  t.push_back(row({{"k", "saturated samples"}, {"v", fmt(p.saturated_pct) + " %"}}));
+  return t;
+}
+
+// Ours beside the paper's, for every published number.
+data published_rows(const Published& pub, const RunMetrics& m) {
+  data t = list();
+  auto add = [&](const char* what, const std::optional<double>& paper, std::optional<double> ours,
+                 const char* unit) {
+    if (!paper) return;
+    t.push_back(row({{"k", what}, {"paper", fmt(*paper) + " " + unit}, {"ours", ours ? fmt(*ours) + " " + unit : "not measured"}}));
+  };
+  add("mean IK error", pub.mean_ik_error_mm, m.ik.mean_error_mm, "mm");
+  std::optional<double> ours_pct;
+  if (m.robot_length_mm > 0) ours_pct = 100.0 * m.ik.mean_error_mm / m.robot_length_mm;
+  add("mean IK error (% of robot length)", pub.mean_ik_error_pct, ours_pct, "%");
+  add("IK time per point", pub.ms_per_point, m.ik.mean_solve_ms, "ms");
+  add("max tracking error", pub.max_tracking_error_pct,
+      m.tracking.present ? std::optional<double>(m.tracking.max_error_pct) : std::nullopt, "%");
+  return t;
+}
+
+}  // namespace
+
+double total_length_mm(const std::vector<double>& lengths) {
+  return std::accumulate(lengths.begin(), lengths.end(), 0.0);
+}
+
+bool is_safe_relative_path(const std::string& path) {
+  if (path.empty() || path.front() == '/' || path.back() == '/') return false;
+  for (char c : path)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-' || c == '/'))
+      return false;
+  std::stringstream parts(path);
+  std::string part;
+  while (std::getline(parts, part, '/'))
+    if (part.empty() || part == "." || part == "..") return false;
+  return true;
+}
+
+std::string report_stylesheet() {
+  const auto css = assets::find("assets/report.css");
+  return css ? std::string(*css) : std::string();
+}
+
+RunSummary make_run_summary(const RunReportInput& in) {
+  RunSummary s;
+  s.scene = in.name;
+  s.title = in.title;
+  s.source = in.source;
+  s.date_utc = in.date_utc;
+  s.version = in.version;
+  s.revision = in.revision;
+  s.passed = in.verdict.passed;
+  s.metrics = in.metrics;
+  s.checks = in.verdict;
+  s.published = in.checks.published;
+  if (in.render.done && is_safe_relative_path(in.render.poster)) s.poster = in.render.poster;
+  return s;
+}
+
+// [render] ----------------------------------------------------------------------------------
+
+Result<std::string> render_run_report(const RunReportInput& in, const std::vector<std::string>& data_files) {
+  const auto tmpl_text = assets::find("assets/templates/run.mustache");
+  if (!tmpl_text) return runtime_error("report template assets/templates/run.mustache is not embedded");
+  mustache tmpl{std::string(*tmpl_text)};
+  if (!tmpl.is_valid()) return runtime_error("run.mustache: " + tmpl.error_message());
+
+  data d;
+  // Header
+  d.set("title", in.title.empty() ? in.name : in.title);
+  d.set("name", in.name);
+  d.set("description", in.description);
+  d.set("has_description", !in.description.empty());
+  d.set("source", in.source);
+  d.set("date", in.date_utc);
+  d.set("version", in.version);
+  d.set("revision", in.revision);
+  d.set("renderer", in.render.done ? in.render.renderer : std::string("not rendered"));
+  d.set("passed", in.verdict.passed);
+  d.set("badge", in.verdict.passed ? "PASS" : "FAIL");
+  // Checks
+  data checks = list();
+  for (const auto& o : in.verdict.outcomes)
+    checks.push_back(row({{"label", o.label}, {"key", o.key},
+                          {"rule", o.comparison + " " + fmt(o.threshold) + " " + o.unit},
+                          {"value", o.value ? fmt(*o.value) + " " + o.unit : "not measured"},
+                          {"result", o.passed ? "pass" : "fail"}}));
+  d.set("checks", checks);
+  d.set("has_checks", !in.verdict.outcomes.empty());
+  data notes = list();
+  for (const auto& n : in.verdict.notes) notes.push_back(row({{"text", n}}));
+  d.set("notes", notes);
+  // Published numbers
+  data pub = published_rows(in.checks.published, in.metrics);
+  d.set("has_published", in.checks.published.any());
+  d.set("published_source", in.checks.published.source);
+  d.set("published", pub);
+  // Media (only files that are safe relative paths)
+  const bool video = in.render.done && is_safe_relative_path(in.render.video);
+  d.set("has_video", video);
+  d.set("video", in.render.video);
+  d.set("poster", is_safe_relative_path(in.render.poster) ? in.render.poster : std::string());
+  d.set("has_poster", in.render.done && is_safe_relative_path(in.render.poster));
+  d.set("video_info", std::to_string(in.render.width) + "×" + std::to_string(in.render.height) + ", " +
+                          std::to_string(in.render.fps) + " fps, " + std::to_string(in.render.frames) +
+                          " frames, " + std::to_string(in.render.msaa) + "× MSAA");
+  data keys = list();
+  for (const auto& k : in.render.key_frames)
+    if (is_safe_relative_path(k)) keys.push_back(row({{"src", k}, {"alt", "key frame " + fs::path(k).stem().string()}}));
+  d.set("key_frames", keys);
+  d.set("has_key_frames", !keys.list_value().empty());
+  data rplots = list();
+  for (const auto& p : in.render.plots)
+    if (is_safe_relative_path(p)) rplots.push_back(row({{"src", p}, {"alt", fs::path(p).stem().string()}}));
+  d.set("render_plots", rplots);
+  d.set("has_render_plots", !rplots.list_value().empty());
+  // Plots
+  std::vector<Figure> figures;
+  add_path_plots(in, figures);
+  if (in.ik) add_parameter_plots(in, figures);
+  add_error_plots(in, figures);
+  add_pressure_plot(in, figures);
+  data figs = list();
+  for (const auto& f : figures) figs.push_back(row({{"id", f.id}, {"caption", f.caption}, {"svg", f.svg}}));
+  d.set("figures", figs);
+  // Metrics tables
+  d.set("ik_rows", metrics_rows(in.metrics));
+  d.set("has_tracking", in.metrics.tracking.present);
+  d.set("tracking_rows", tracking_rows(in.metrics));
+  d.set("has_pressure", in.metrics.pressure.present);
+  d.set("pressure_rows", pressure_rows(in.metrics));
+  data warnings = list();
+  if (in.sim)
+    for (const auto& w : in.sim->warnings) warnings.push_back(row({{"text", w}}));
+  d.set("warnings", warnings);
+  data stages = list();
+  for (const auto& [name, sec] : in.metrics.stage_seconds)
+    stages.push_back(row({{"stage", name}, {"seconds", fmt(sec)}}));
+  d.set("stages", stages);
+  d.set("total_seconds", fmt(in.metrics.total_seconds));
+  // Files and scene
+  data files = list();
+  for (const auto& f : data_files)
+    if (is_safe_relative_path(f)) files.push_back(row({{"href", f}}));
+  d.set("files", files);
+  d.set("resolved_toml", in.resolved_toml);
+
+  std::string html = tmpl.render(d);
+  if (!tmpl.is_valid()) return runtime_error("run.mustache: " + tmpl.error_message());
+  return html;
+}
+
+// [write] -----------------------------------------------------------------------------------
+
+Status write_run_report(const RunReportInput& in_arg, const fs::path& dir) {
+  RunReportInput in = in_arg;
+  std::error_code ec;
+  // Media the renderer listed but that is not inside dir is dropped rather than linked
+  auto exists = [&](const std::string& rel) {
+    return is_safe_relative_path(rel) && fs::is_regular_file(dir / rel, ec);
+  };
+  if (!exists(in.render.video)) in.render.done = false;
+  if (!exists(in.render.poster)) in.render.poster.clear();
+  std::erase_if(in.render.key_frames, [&](const std::string& k) { return !exists(k); });
+  std::erase_if(in.render.plots, [&](const std::string& k) { return !exists(k); });
+  // Data files to link: every CSV / JSON in the folder, and the summary written below
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string ext = e.path().extension().string();
+    const std::string name = e.path().filename().string();
+    if (e.is_regular_file() && (ext == ".csv" || ext == ".json") && name != "summary.json") files.push_back(name);
+  }
+  std::sort(files.begin(), files.end());
+  files.push_back("summary.json");
+  if (auto s = write_text(dir / "summary.json", run_summary_json(make_run_summary(in))); !s.ok()) return s;
+  if (auto s = write_text(dir / "report.css", report_stylesheet()); !s.ok()) return s;
+  auto html = render_run_report(in, files);
+  if (!html.ok()) return html.error();
+  return write_text(dir / "index.html", html.value());
+}
+
+}  // namespace softik::report

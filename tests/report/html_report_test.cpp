@@ -1,0 +1,204 @@
+// The run report: escaping, links that exist, metrics shown, inline SVG.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "report/html_report.hpp"
+#include "report/svg_plot.hpp"
+
+namespace softik::report {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::path(SOFTIK_TEST_TMP) / "h-report" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string read(const fs::path& f) {
+  std::ifstream in(f);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Every href="..." and src="..." / poster="..." value of a page.
+std::vector<std::string> references(const std::string& html) {
+  std::vector<std::string> out;
+  const std::regex attr(R"re((?:href|src|poster)="([^"]*)")re");
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), attr); it != std::sregex_iterator(); ++it)
+    out.push_back((*it)[1]);
+  return out;
+}
+
+struct Synthetic {
+  core::Trajectory path;
+  core::IkTrack ik;
+  core::SimLog sim;
+  RunReportInput in;
+};
+
+// A small 1-segment run: circle of radius 10 mm, IK error 1e-6 mm, tracking offset 0.5 mm.
+void make_synthetic(Synthetic& s, bool with_sim) {
+  for (int i = 0; i < 20; ++i) {
+    const double t = i * 0.1, a = t * 3.0;
+    const Eigen::Vector3d p(10 * std::cos(a), 10 * std::sin(a), 60.0);
+    s.path.t_s.push_back(t);
+    s.path.p_mm.push_back(p);
+    core::IkPoint pt;
+    pt.t_s = t;
+    pt.target_mm = p;
+    pt.tip_mm = p + Eigen::Vector3d(1e-6, 0, 0);
+    pt.error_mm = 1e-6;
+    pt.converged = true;
+    pt.solve_us = 150.0;
+    pt.q = Eigen::Vector3d(1.0, 0.3, a);
+    s.ik.points.push_back(pt);
+    if (with_sim) {
+      s.sim.t_s.push_back(t);
+      s.sim.target_mm.push_back(p);
+      s.sim.tip_mm.push_back(p + Eigen::Vector3d(0, 0.5, 0));
+      Eigen::VectorXd u(3);
+      u << 10e3 * i, -5e3, 100e3;
+      s.sim.u_pa.push_back(u);
+    }
+  }
+  RunReportInput& in = s.in;
+  in.name = "synthetic";
+  in.title = "Synthetic run";
+  in.description = "A hand-made run";
+  in.source = "synthetic.toml";
+  in.resolved_toml = "name = \"synthetic\"\n";
+  in.segment_lengths_mm = {64.4};
+  in.trajectory = &s.path;
+  in.ik = &s.ik;
+  in.sim = with_sim ? &s.sim : nullptr;
+  in.metrics.ik = ik_metrics(s.ik, false);
+  if (with_sim) {
+    in.metrics.tracking = tracking_metrics(s.sim, 64.4);
+    in.metrics.pressure = pressure_metrics(s.sim);
+  }
+  in.metrics.stage_seconds = {{"ik", 0.01}, {"render", 0.2}};
+  in.metrics.total_seconds = 0.21;
+  in.checks.max_ik_error_mm = 1e-3;
+  in.checks.published.mean_ik_error_mm = 8.41e-6;
+  in.checks.published.source = "Keyvanara et al. 2023, Fig. 4";
+  in.verdict = evaluate_checks(in.checks, in.metrics);
+  in.date_utc = "2026-12-13T00:00:00Z";
+  in.version = "0.1.0";
+  in.revision = "abc";
+}
+
+TEST(HtmlReport, SceneStringsAreEscapedNotMarkup) {
+  Synthetic s;
+  make_synthetic(s, false);
+  s.in.title = "<script>alert(1)</script>";
+  s.in.description = "a & b <img src=x onerror=alert(2)>";
+  s.in.resolved_toml = "title = \"</pre><script>alert(3)</script>\"";
+  auto html = render_run_report(s.in, {});
+  ASSERT_TRUE(html.ok()) << html.error().message;
+  const std::string& h = html.value();
+  EXPECT_EQ(h.find("<script>alert"), std::string::npos);
+  EXPECT_EQ(h.find("<img src=x"), std::string::npos);
+  EXPECT_NE(h.find("&lt;script&gt;alert(1)&lt;/script&gt;"), std::string::npos);
+  EXPECT_NE(h.find("a &amp; b &lt;img"), std::string::npos);
+}
+
+TEST(HtmlReport, EveryReferencedFileExistsAndUnsafePathsAreDropped) {
+  Synthetic s;
+  make_synthetic(s, true);
+  const fs::path dir = fresh_dir("links");
+  for (const char* f : {"ik.csv", "ik.json", "sim.csv", "video.mp4", "poster.png"}) std::ofstream(dir / f) << "x";
+  fs::create_directories(dir / "keyframes");
+  std::ofstream(dir / "keyframes/frame_00001.png") << "x";
+  s.in.render.done = true;
+  s.in.render.video = "video.mp4";
+  s.in.render.poster = "poster.png";
+  s.in.render.key_frames = {"keyframes/frame_00001.png", "../outside.png", "/etc/passwd", "missing.png"};
+  ASSERT_TRUE(write_run_report(s.in, dir).ok());
+  const std::string html = read(dir / "index.html");
+  const auto refs = references(html);
+  std::set<std::string> unique(refs.begin(), refs.end());
+  for (const char* expected : {"ik.csv", "ik.json", "sim.csv", "summary.json", "video.mp4", "poster.png",
+                               "report.css", "keyframes/frame_00001.png"})
+    EXPECT_TRUE(unique.count(expected)) << expected;
+  for (const auto& r : unique) {
+    EXPECT_TRUE(is_safe_relative_path(r)) << r;
+    EXPECT_TRUE(fs::is_regular_file(dir / r)) << r;
+  }
+  EXPECT_EQ(html.find("outside.png"), std::string::npos);
+  EXPECT_EQ(html.find("/etc/passwd"), std::string::npos);
+}
+
+TEST(HtmlReport, FailBadgeAndMetricsShown) {
+  Synthetic s;
+  make_synthetic(s, true);
+  s.in.checks.max_tracking_error_pct = 0.1;  // 0.5 / 64.4 = 0.78 %: fails
+  s.in.verdict = evaluate_checks(s.in.checks, s.in.metrics);
+  ASSERT_FALSE(s.in.verdict.passed);
+  auto html = render_run_report(s.in, {});
+  ASSERT_TRUE(html.ok());
+  const std::string& h = html.value();
+  EXPECT_NE(h.find("class=\"badge fail\" id=\"badge\">FAIL"), std::string::npos);
+  EXPECT_NE(h.find(format_number(0.5 / 64.4 * 100.0) + " %"), std::string::npos);  // max tracking %
+  EXPECT_NE(h.find("8.41e-06 mm"), std::string::npos);                              // published
+  EXPECT_NE(h.find("1e-06 mm"), std::string::npos);                                 // ours
+  EXPECT_NE(h.find("id=\"plot-pressures\""), std::string::npos);
+  EXPECT_NE(h.find("id=\"plot-theta\""), std::string::npos);
+  EXPECT_NE(h.find("id=\"plot-path-xz\""), std::string::npos);
+}
+
+TEST(SafePath, RejectsEscapesAndOddCharacters) {
+  EXPECT_TRUE(is_safe_relative_path("plots/theta.png"));
+  EXPECT_FALSE(is_safe_relative_path("../x.png"));
+  EXPECT_FALSE(is_safe_relative_path("a/../../x"));
+  EXPECT_FALSE(is_safe_relative_path("/abs.png"));
+  EXPECT_FALSE(is_safe_relative_path("a//b"));
+  EXPECT_FALSE(is_safe_relative_path("x\" onload=\"y"));
+  EXPECT_FALSE(is_safe_relative_path(""));
+}
+
+TEST(SvgPlot, OnePathPerSeriesAndEscapedLabels) {
+  PlotSpec spec;
+  spec.title = "a < b";
+  spec.x_label = "t & s";
+  spec.series.push_back({"one", {0, 1, 2}, {0, 1, 4}, "#000", false});
+  spec.series.push_back({"<two>", {0, 1, 2}, {1, 1, 1}, "#111", true});
+  const std::string svg = svg_plot(spec);
+  EXPECT_EQ(svg.rfind("<svg", 0), 0u);
+  std::size_t paths = 0;
+  for (std::size_t p = svg.find("<path class=\"series\""); p != std::string::npos; p = svg.find("<path class=\"series\"", p + 1)) ++paths;
+  EXPECT_EQ(paths, 2u);
+  EXPECT_NE(svg.find("a &lt; b"), std::string::npos);
+  EXPECT_NE(svg.find("&lt;two&gt;"), std::string::npos);
+  EXPECT_EQ(svg.find("<two>"), std::string::npos);
+}
+
+TEST(SvgPlot, LongSeriesAreThinnedToTheLimitKeepingEnds) {
+  PlotSpec spec;
+  PlotSeries s;
+  for (int i = 0; i < 10000; ++i) {
+    s.x.push_back(i);
+    s.y.push_back(std::sin(i * 1e-3));
+  }
+  spec.series.push_back(s);
+  spec.max_points = 500;
+  const std::string svg = svg_plot(spec);
+  const auto d0 = svg.find(" d=\"");
+  const auto d1 = svg.find('"', d0 + 4);
+  const std::string d = svg.substr(d0 + 4, d1 - d0 - 4);
+  const auto commands = std::count(d.begin(), d.end(), 'L') + std::count(d.begin(), d.end(), 'M');
+  EXPECT_LE(commands, 501);
+  EXPECT_GE(commands, 400);
+  // The last point (x = 9999) sits at the right edge of the plot area (640 - 12)
+  EXPECT_NE(d.find("628.00"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace softik::report
