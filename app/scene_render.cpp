@@ -1,10 +1,59 @@
-// Scene tables owned by the render stage (placeholder: defaults only until its issue lands).
+// [render] table: frame size, rate, MSAA, cameras, what is drawn, video quality
+// (scenes/README.md "## [render]" is the schema).
 #include "app/scene_sections.hpp"
 
 namespace softik::app {
 
-void load_render_section(TomlSection& /*root*/, Scene& /*scene*/) {}
+void load_render_section(TomlSection& root, Scene& scene) {
+  TomlSection r = root.section("render");
+  render::RenderSettings& s = scene.render;
+  s.width = static_cast<int>(r.integer("width", s.width, 16, 7680));
+  if (s.width % 2 != 0)
+    r.fail("width", "is " + std::to_string(s.width) + ", odd", "an even number (yuv420p H.264 needs even sizes)");
+  s.height = static_cast<int>(r.integer("height", s.height, 16, 4320));
+  if (s.height % 2 != 0)
+    r.fail("height", "is " + std::to_string(s.height) + ", odd", "an even number (yuv420p H.264 needs even sizes)");
+  s.fps = static_cast<int>(r.integer("fps", s.fps, 1, 240));
+  s.msaa = static_cast<int>(r.integer("msaa", s.msaa, 1, 8));
+  if (s.msaa != 1 && s.msaa != 2 && s.msaa != 4 && s.msaa != 8)
+    r.fail("msaa", "is " + std::to_string(s.msaa), "1, 2, 4 or 8 samples per pixel");
+  s.camera = r.choice("camera", s.camera, {"auto", "iso", "top", "front", "side", "plane"});
+  s.second_camera = r.choice("second_camera", s.second_camera.empty() ? "none" : s.second_camera,
+                             {"none", "iso", "top", "front", "side", "plane"});
+  if (s.second_camera == "none") s.second_camera.clear();
+  s.png_frames = r.boolean("png_frames", s.png_frames);
+  s.backbone = r.boolean("backbone", s.backbone);
+  s.ghost = r.boolean("ghost", s.ghost);
+  s.plots = r.boolean("plots", s.plots);
+  s.trail = r.boolean("trail", s.trail);
+  s.key_frames = static_cast<int>(r.integer("key_frames", s.key_frames, 0, 32));
+  s.plot_width = static_cast<int>(r.integer("plot_width", s.plot_width, 64, 4096));
+  s.plot_height = static_cast<int>(r.integer("plot_height", s.plot_height, 64, 4096));
+  s.crf = static_cast<int>(r.integer("crf", s.crf, 0, 51));
+  s.preset = r.choice("preset", s.preset,
+                      {"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow"});
+}
 
-void write_render_section(const Scene& /*scene*/, toml::table& /*root*/) {}
+void write_render_section(const Scene& scene, toml::table& root) {
+  const render::RenderSettings& s = scene.render;
+  toml::table t;
+  t.insert("width", s.width);
+  t.insert("height", s.height);
+  t.insert("fps", s.fps);
+  t.insert("msaa", s.msaa);
+  t.insert("camera", s.camera);
+  t.insert("second_camera", s.second_camera.empty() ? std::string("none") : s.second_camera);
+  t.insert("png_frames", s.png_frames);
+  t.insert("backbone", s.backbone);
+  t.insert("ghost", s.ghost);
+  t.insert("plots", s.plots);
+  t.insert("trail", s.trail);
+  t.insert("key_frames", s.key_frames);
+  t.insert("plot_width", s.plot_width);
+  t.insert("plot_height", s.plot_height);
+  t.insert("crf", s.crf);
+  t.insert("preset", s.preset);
+  root.insert("render", std::move(t));
+}
 
 }  // namespace softik::app

@@ -1,0 +1,542 @@
+// GL pass: instanced shaded cylinders and spheres, screen-space polylines, ImGui text and plots.
+//
+// [SECTION] meshes (unit cylinder, unit sphere)
+// [SECTION] shaders
+// [SECTION] framebuffers (MSAA colour + depth, resolve target)
+// [SECTION] per-frame drawing
+#include "render/frame_renderer.hpp"
+
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/glcorearb.h>
+#include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numbers>
+
+#include "assets/assets.hpp"
+#include "render/gl_context.hpp"
+#include "render/plot_panel.hpp"
+
+namespace softik::render {
+
+namespace {
+
+// [SECTION] meshes ------------------------------------------------------------------------------
+struct MeshVertex {
+  float p[3];
+  float n[3];
+};
+
+// Unit cylinder along +z from z=0 to z=1, radius 1, with caps.
+std::vector<MeshVertex> cylinder_mesh(int sides) {
+  std::vector<MeshVertex> v;
+  for (int i = 0; i < sides; ++i) {
+    const float a0 = 2 * std::numbers::pi_v<float> * i / sides, a1 = 2 * std::numbers::pi_v<float> * (i + 1) / sides;
+    const float c0 = std::cos(a0), s0 = std::sin(a0), c1 = std::cos(a1), s1 = std::sin(a1);
+    const MeshVertex q[4] = {{{c0, s0, 0}, {c0, s0, 0}}, {{c1, s1, 0}, {c1, s1, 0}},
+                             {{c1, s1, 1}, {c1, s1, 0}}, {{c0, s0, 1}, {c0, s0, 0}}};
+    for (int k : {0, 1, 2, 0, 2, 3}) v.push_back(q[k]);
+    v.push_back({{0, 0, 1}, {0, 0, 1}});
+    v.push_back({{c0, s0, 1}, {0, 0, 1}});
+    v.push_back({{c1, s1, 1}, {0, 0, 1}});
+    v.push_back({{0, 0, 0}, {0, 0, -1}});
+    v.push_back({{c1, s1, 0}, {0, 0, -1}});
+    v.push_back({{c0, s0, 0}, {0, 0, -1}});
+  }
+  return v;
+}
+
+// Unit sphere (latitude-longitude).
+std::vector<MeshVertex> sphere_mesh(int slices, int stacks) {
+  std::vector<MeshVertex> v;
+  auto at = [&](int i, int j) {
+    const float th = std::numbers::pi_v<float> * j / stacks, ph = 2 * std::numbers::pi_v<float> * i / slices;
+    const float x = std::sin(th) * std::cos(ph), y = std::sin(th) * std::sin(ph), z = std::cos(th);
+    return MeshVertex{{x, y, z}, {x, y, z}};
+  };
+  for (int j = 0; j < stacks; ++j)
+    for (int i = 0; i < slices; ++i) {
+      const MeshVertex a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
+      if (j > 0) { v.push_back(a); v.push_back(d); v.push_back(b); }
+      if (j < stacks - 1) { v.push_back(b); v.push_back(d); v.push_back(c); }
+    }
+  return v;
+}
+
+// Per-instance data: rotation columns, scale, offset, colour.
+struct Instance {
+  float ax[3], ay[3], az[3], scale[3], offset[3], color[4];
+};
+
+Instance make_instance(const Eigen::Matrix3f& r, const Eigen::Vector3f& s, const Eigen::Vector3f& o, const Color& c) {
+  Instance in{};
+  for (int i = 0; i < 3; ++i) {
+    in.ax[i] = r(i, 0);
+    in.ay[i] = r(i, 1);
+    in.az[i] = r(i, 2);
+    in.scale[i] = s[i];
+    in.offset[i] = o[i];
+  }
+  in.color[0] = c.r; in.color[1] = c.g; in.color[2] = c.b; in.color[3] = c.a;
+  return in;
+}
+
+// A rotation whose z column is `axis` (unit).
+Eigen::Matrix3f frame_from_axis(const Eigen::Vector3f& axis) {
+  const Eigen::Vector3f helper = std::abs(axis.z()) < 0.9f ? Eigen::Vector3f::UnitZ() : Eigen::Vector3f::UnitX();
+  const Eigen::Vector3f x = helper.cross(axis).normalized();
+  const Eigen::Vector3f y = axis.cross(x);
+  Eigen::Matrix3f r;
+  r.col(0) = x;
+  r.col(1) = y;
+  r.col(2) = axis;
+  return r;
+}
+
+// [SECTION] shaders -------------------------------------------------------------------------------
+const char* kMeshVs = R"(#version 330 core
+layout(location=0) in vec3 p; layout(location=1) in vec3 n;
+layout(location=2) in vec3 ax; layout(location=3) in vec3 ay; layout(location=4) in vec3 az;
+layout(location=5) in vec3 sc; layout(location=6) in vec3 off; layout(location=7) in vec4 col;
+uniform mat4 vp;
+out vec3 wn; out vec3 wp; out vec4 c;
+void main() {
+  mat3 r = mat3(ax, ay, az);
+  wp = r * (sc * p) + off;
+  wn = normalize(r * (n / sc));
+  c = col;
+  gl_Position = vp * vec4(wp, 1.0);
+})";
+const char* kMeshFs = R"(#version 330 core
+in vec3 wn; in vec3 wp; in vec4 c;
+uniform vec3 eye; uniform vec3 key;
+out vec4 o;
+void main() {
+  vec3 n = normalize(wn);
+  vec3 v = normalize(eye - wp);
+  if (dot(n, v) < 0.0) n = -n;
+  float d1 = max(dot(n, key), 0.0);
+  float d2 = max(dot(n, v), 0.0);
+  vec3 h = normalize(key + v);
+  float sp = pow(max(dot(n, h), 0.0), 40.0);
+  vec3 rgb = c.rgb * (0.28 + 0.45 * d1 + 0.35 * d2) + vec3(0.22 * sp);
+  o = vec4(min(rgb, vec3(1.0)), c.a);
+})";
+const char* kLineVs = R"(#version 330 core
+layout(location=0) in vec3 p; layout(location=1) in vec4 col;
+out vec4 c;
+void main() { c = col; gl_Position = vec4(p, 1.0); })";
+const char* kLineFs = R"(#version 330 core
+in vec4 c; out vec4 o; void main() { o = c; })";
+
+GLuint compile(GLenum type, const char* src, std::string& log) {
+  const GLuint s = glCreateShader(type);
+  glShaderSource(s, 1, &src, nullptr);
+  glCompileShader(s);
+  GLint ok = 0;
+  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char buf[1024];
+    glGetShaderInfoLog(s, sizeof buf, nullptr, buf);
+    log += buf;
+  }
+  return s;
+}
+
+GLuint link_program(const char* vs, const char* fs, std::string& log) {
+  const GLuint p = glCreateProgram();
+  const GLuint a = compile(GL_VERTEX_SHADER, vs, log), b = compile(GL_FRAGMENT_SHADER, fs, log);
+  glAttachShader(p, a);
+  glAttachShader(p, b);
+  glLinkProgram(p);
+  glDeleteShader(a);
+  glDeleteShader(b);
+  GLint ok = 0;
+  glGetProgramiv(p, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char buf[1024];
+    glGetProgramInfoLog(p, sizeof buf, nullptr, buf);
+    log += buf;
+  }
+  return p;
+}
+
+struct LineVertex {
+  float p[3];
+  float c[4];
+};
+
+}  // namespace
+
+struct FrameRenderer::Impl {
+  std::unique_ptr<GlContext> gl;
+  int msaa = 4;
+  ImGuiContext* imgui = nullptr;
+  PanelFonts fonts;
+  ImFont* big = nullptr;
+  float big_px = 20;
+  GLuint mesh_prog = 0, line_prog = 0;
+  GLint u_vp = -1, u_eye = -1, u_key = -1;
+  GLuint vao_cyl = 0, vao_sph = 0, vao_line = 0;
+  GLuint vbo_cyl = 0, vbo_sph = 0, vbo_inst = 0, vbo_line = 0;
+  GLsizei cyl_count = 0, sph_count = 0;
+  // Framebuffers for the current size.
+  int fb_w = 0, fb_h = 0;
+  GLuint fbo_ms = 0, rb_color_ms = 0, rb_depth = 0, fbo_res = 0, rb_res = 0;
+  std::vector<std::uint8_t> readback;
+  std::string font_data;  // ImGui keeps pointers into it
+
+  ~Impl() {
+    if (!gl) return;
+    (void)gl->make_current();
+    if (imgui) {
+      ImGui::SetCurrentContext(imgui);
+      ImGui_ImplOpenGL3_Shutdown();
+      ImGui::DestroyContext(imgui);
+    }
+    release_framebuffers();
+    GLuint bufs[] = {vbo_cyl, vbo_sph, vbo_inst, vbo_line};
+    glDeleteBuffers(4, bufs);
+    GLuint vaos[] = {vao_cyl, vao_sph, vao_line};
+    glDeleteVertexArrays(3, vaos);
+    glDeleteProgram(mesh_prog);
+    glDeleteProgram(line_prog);
+  }
+
+  void release_framebuffers() {
+    if (fbo_ms) glDeleteFramebuffers(1, &fbo_ms);
+    if (fbo_res) glDeleteFramebuffers(1, &fbo_res);
+    GLuint rbs[] = {rb_color_ms, rb_depth, rb_res};
+    glDeleteRenderbuffers(3, rbs);
+    fbo_ms = fbo_res = rb_color_ms = rb_depth = rb_res = 0;
+    fb_w = fb_h = 0;
+  }
+
+  // [SECTION] framebuffers ---------------------------------------------------------------------------
+  Status ensure_framebuffers(int w, int h) {
+    if (w == fb_w && h == fb_h) return Status::success();
+    release_framebuffers();
+    if (w > gl->max_size() || h > gl->max_size())
+      return invalid_input("frame " + std::to_string(w) + "x" + std::to_string(h) + " exceeds the GL maximum " +
+                           std::to_string(gl->max_size()));
+    glGenRenderbuffers(1, &rb_color_ms);
+    glBindRenderbuffer(GL_RENDERBUFFER, rb_color_ms);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, msaa > 1 ? msaa : 0, GL_RGBA8, w, h);
+    glGenRenderbuffers(1, &rb_depth);
+    glBindRenderbuffer(GL_RENDERBUFFER, rb_depth);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, msaa > 1 ? msaa : 0, GL_DEPTH_COMPONENT24, w, h);
+    glGenFramebuffers(1, &fbo_ms);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo_ms);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb_color_ms);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, rb_depth);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      return runtime_error("multisample framebuffer incomplete (" + std::to_string(w) + "x" + std::to_string(h) + ")");
+    glGenRenderbuffers(1, &rb_res);
+    glBindRenderbuffer(GL_RENDERBUFFER, rb_res);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+    glGenFramebuffers(1, &fbo_res);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo_res);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb_res);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      return runtime_error("resolve framebuffer incomplete");
+    fb_w = w;
+    fb_h = h;
+    return check_gl_errors("framebuffer setup");
+  }
+
+  // [SECTION] per-frame drawing ------------------------------------------------------------------------
+  void draw_meshes(const std::vector<Instance>& inst, GLuint vao, GLsizei count) {
+    if (inst.empty()) return;
+    glBindVertexArray(vao);
+    glBindBuffer(GL_ARRAY_BUFFER, vbo_inst);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(inst.size() * sizeof(Instance)), inst.data(), GL_STREAM_DRAW);
+    glDrawArraysInstanced(GL_TRIANGLES, 0, count, static_cast<GLsizei>(inst.size()));
+  }
+
+  // Robot meshes of one view; translucent ones (alpha < 1) after the opaque ones, far to near.
+  void draw_view_meshes(const View& v, bool translucent) {
+    std::vector<std::pair<float, Instance>> cyl, sph;
+    const Eigen::Matrix4d vm = v.camera.view();
+    auto depth = [&](const Eigen::Vector3f& p) {
+      return static_cast<float>((vm * p.cast<double>().homogeneous()).z());
+    };
+    for (const auto& c : v.scene.cylinders) {
+      if ((c.color.a < 1.0f) != translucent) continue;
+      Eigen::Vector3f d = c.b - c.a;
+      const float len = d.norm();
+      if (len <= 1e-6f) continue;
+      cyl.emplace_back(depth(0.5f * (c.a + c.b)),
+                       make_instance(frame_from_axis(d / len), Eigen::Vector3f(c.radius, c.radius, len), c.a, c.color));
+    }
+    for (const auto& s : v.scene.spheres) {
+      if ((s.color.a < 1.0f) != translucent) continue;
+      sph.emplace_back(depth(s.center), make_instance(Eigen::Matrix3f::Identity(), Eigen::Vector3f::Constant(s.radius),
+                                                      s.center, s.color));
+    }
+    auto flat = [&](std::vector<std::pair<float, Instance>>& xs) {
+      if (translucent)
+        std::stable_sort(xs.begin(), xs.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      std::vector<Instance> out;
+      out.reserve(xs.size());
+      for (auto& x : xs) out.push_back(x.second);
+      return out;
+    };
+    draw_meshes(flat(cyl), vao_cyl, cyl_count);
+    draw_meshes(flat(sph), vao_sph, sph_count);
+  }
+
+  // Polylines as screen-space quads in NDC (pixel widths, optional dashes), depth tested.
+  void draw_view_lines(const View& v) {
+    std::vector<LineVertex> verts;
+    const Eigen::Matrix4f vp = v.camera.view_projection().cast<float>();
+    const float W = static_cast<float>(v.width), H = static_cast<float>(v.height);
+    for (const auto& line : v.scene.lines) {
+      float phase = 0;
+      for (std::size_t i = 1; i < line.points.size(); ++i) {
+        const Eigen::Vector4f c0 = vp * line.points[i - 1].homogeneous();
+        const Eigen::Vector4f c1 = vp * line.points[i].homogeneous();
+        if (c0.w() <= 1e-6f || c1.w() <= 1e-6f) continue;
+        const Eigen::Vector3f n0 = c0.head<3>() / c0.w(), n1 = c1.head<3>() / c1.w();
+        // Pixel-space direction and the half-width offset in NDC.
+        const Eigen::Vector2f s0(n0.x() * W * 0.5f, n0.y() * H * 0.5f), s1(n1.x() * W * 0.5f, n1.y() * H * 0.5f);
+        const Eigen::Vector2f d = s1 - s0;
+        const float len = d.norm();
+        if (len < 1e-4f) continue;
+        const Eigen::Vector2f u = d / len;
+        const Eigen::Vector2f off(-u.y() * line.width_px * 0.5f / (W * 0.5f), u.x() * line.width_px * 0.5f / (H * 0.5f));
+        // Pieces of this segment that are "on" (whole segment when solid).
+        float a = 0;
+        while (a < len) {
+          float b = len;
+          bool on = true;
+          if (line.dash_px > 0) {
+            const float m = std::fmod(phase, 2 * line.dash_px);
+            on = m < line.dash_px;
+            b = std::min(len, a + (on ? line.dash_px - m : 2 * line.dash_px - m));
+          }
+          if (on) {
+            const Eigen::Vector3f pa = n0 + (n1 - n0) * (a / len), pb = n0 + (n1 - n0) * (b / len);
+            const float bias = 2e-5f;
+            const Eigen::Vector3f q[4] = {
+                {pa.x() + off.x(), pa.y() + off.y(), pa.z() - bias}, {pa.x() - off.x(), pa.y() - off.y(), pa.z() - bias},
+                {pb.x() - off.x(), pb.y() - off.y(), pb.z() - bias}, {pb.x() + off.x(), pb.y() + off.y(), pb.z() - bias}};
+            for (int k : {0, 1, 2, 0, 2, 3})
+              verts.push_back({{q[k].x(), q[k].y(), q[k].z()}, {line.color.r, line.color.g, line.color.b, line.color.a}});
+          }
+          phase += b - a;
+          a = b;
+        }
+      }
+    }
+    if (verts.empty()) return;
+    glUseProgram(line_prog);
+    glBindVertexArray(vao_line);
+    glBindBuffer(GL_ARRAY_BUFFER, vbo_line);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(verts.size() * sizeof(LineVertex)), verts.data(), GL_STREAM_DRAW);
+    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(verts.size()));
+  }
+
+  void draw_overlay(const FrameDrawList& f) {
+    ImGui::SetCurrentContext(imgui);
+    ImGuiIO& io = ImGui::GetIO();
+    io.DisplaySize = ImVec2(static_cast<float>(f.width), static_cast<float>(f.height));
+    io.DeltaTime = 1.0f / 30.0f;
+    ImGui_ImplOpenGL3_NewFrame();
+    ImGui::NewFrame();
+    ImDrawList* dl = ImGui::GetBackgroundDrawList();
+    auto col = [](const Color& c) {
+      auto b = [](float v) { return static_cast<int>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+      return IM_COL32(b(c.r), b(c.g), b(c.b), b(c.a));
+    };
+    const float tp = fonts.text_px;
+    // Labels of every view, clipped to the view.
+    for (const auto& v : f.views) {
+      dl->PushClipRect(ImVec2(v.x, v.y), ImVec2(v.x + v.width, v.y + v.height), true);
+      for (const auto& l : v.scene.labels) {
+        const Eigen::Vector3d p = v.camera.project(l.anchor.cast<double>());
+        if (p.z() > 1.0 || p.z() < -1.0) continue;
+        const ImVec2 sz = fonts.text->CalcTextSizeA(tp, 1e9f, 0, l.text.c_str());
+        dl->AddText(fonts.text, tp, ImVec2(std::round(v.x + p.x() + l.dx_px - sz.x * 0.5f),
+                                           std::round(v.y + p.y() + l.dy_px - sz.y * 0.5f)), col(l.color), l.text.c_str());
+      }
+      if (!v.caption.empty())
+        dl->AddText(fonts.text, tp, ImVec2(v.x + tp * 0.6f, v.y + tp * 0.4f), IM_COL32(110, 110, 110, 255), v.caption.c_str());
+      dl->PopClipRect();
+      if (v.x > 0) dl->AddLine(ImVec2(v.x + 0.5f, v.y), ImVec2(v.x + 0.5f, v.y + v.height), IM_COL32(210, 210, 210, 255), 1.0f);
+    }
+    // Title strip.
+    if (!f.title.empty() || !f.subtitle.empty()) {
+      dl->AddText(big, big_px, ImVec2(std::round(big_px * 0.6f), std::round(big_px * 0.35f)), IM_COL32(25, 25, 25, 255), f.title.c_str());
+      const ImVec2 sz = fonts.text->CalcTextSizeA(fonts.title_px, 1e9f, 0, f.subtitle.c_str());
+      dl->AddText(fonts.title, fonts.title_px, ImVec2(std::round(f.width - sz.x - big_px * 0.6f), std::round(big_px * 0.5f)),
+                  IM_COL32(60, 60, 60, 255), f.subtitle.c_str());
+    }
+    for (const auto& p : f.panels) draw_plot_panel(dl, p, fonts);
+    ImGui::Render();
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+  }
+};
+
+FrameRenderer::FrameRenderer() : impl_(std::make_unique<Impl>()) {}
+FrameRenderer::~FrameRenderer() = default;
+const std::string& FrameRenderer::description() const { return impl_->gl->description(); }
+int FrameRenderer::msaa() const { return impl_->msaa; }
+
+Result<std::unique_ptr<FrameRenderer>> FrameRenderer::create(int msaa, int text_height) {
+  std::unique_ptr<FrameRenderer> r(new FrameRenderer());
+  Impl& m = *r->impl_;
+  auto gl = GlContext::create();
+  if (!gl.ok()) return gl.error();
+  m.gl = std::move(gl).value();
+  if (msaa > 1 && msaa > m.gl->max_samples())
+    return invalid_input("msaa " + std::to_string(msaa) + " exceeds the driver's maximum of " +
+                         std::to_string(m.gl->max_samples()) + " samples");
+  m.msaa = msaa;
+
+  // Shaders.
+  std::string log;
+  m.mesh_prog = link_program(kMeshVs, kMeshFs, log);
+  m.line_prog = link_program(kLineVs, kLineFs, log);
+  if (!log.empty()) return runtime_error("shader compilation failed: " + log);
+  m.u_vp = glGetUniformLocation(m.mesh_prog, "vp");
+  m.u_eye = glGetUniformLocation(m.mesh_prog, "eye");
+  m.u_key = glGetUniformLocation(m.mesh_prog, "key");
+
+  // Meshes with instance attributes 2..7.
+  glGenBuffers(1, &m.vbo_inst);
+  auto make_mesh = [&](const std::vector<MeshVertex>& verts, GLuint& vao, GLuint& vbo, GLsizei& count) {
+    glGenVertexArrays(1, &vao);
+    glBindVertexArray(vao);
+    glGenBuffers(1, &vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, vbo);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(verts.size() * sizeof(MeshVertex)), verts.data(), GL_STATIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(MeshVertex), reinterpret_cast<void*>(0));
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(MeshVertex), reinterpret_cast<void*>(12));
+    glBindBuffer(GL_ARRAY_BUFFER, m.vbo_inst);
+    for (int a = 0; a < 6; ++a) {
+      glEnableVertexAttribArray(2 + a);
+      glVertexAttribPointer(2 + a, a == 5 ? 4 : 3, GL_FLOAT, GL_FALSE, sizeof(Instance),
+                            reinterpret_cast<void*>(static_cast<std::uintptr_t>(a * 12)));
+      glVertexAttribDivisor(2 + a, 1);
+    }
+    count = static_cast<GLsizei>(verts.size());
+  };
+  make_mesh(cylinder_mesh(20), m.vao_cyl, m.vbo_cyl, m.cyl_count);
+  make_mesh(sphere_mesh(20, 12), m.vao_sph, m.vbo_sph, m.sph_count);
+  glGenVertexArrays(1, &m.vao_line);
+  glBindVertexArray(m.vao_line);
+  glGenBuffers(1, &m.vbo_line);
+  glBindBuffer(GL_ARRAY_BUFFER, m.vbo_line);
+  glEnableVertexAttribArray(0);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(LineVertex), reinterpret_cast<void*>(0));
+  glEnableVertexAttribArray(1);
+  glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(LineVertex), reinterpret_cast<void*>(12));
+  glBindVertexArray(0);
+
+  // ImGui with the embedded font at sizes derived from the frame height.
+  const auto font = softik::assets::find("assets/DejaVuSans.ttf");
+  if (!font) return runtime_error("embedded font assets/DejaVuSans.ttf is missing");
+  m.font_data.assign(font->data(), font->size());
+  IMGUI_CHECKVERSION();
+  m.imgui = ImGui::CreateContext();
+  ImGui::SetCurrentContext(m.imgui);
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;
+  io.LogFilename = nullptr;
+  ImFontConfig cfg;
+  cfg.FontDataOwnedByAtlas = false;
+  cfg.OversampleH = 2;
+  const float base = std::clamp(text_height / 52.0f, 11.0f, 40.0f);
+  m.fonts.text_px = std::round(base);
+  m.fonts.title_px = std::round(base * 1.15f);
+  m.big_px = std::round(base * 1.5f);
+  auto add = [&](float px) {
+    return io.Fonts->AddFontFromMemoryTTF(m.font_data.data(), static_cast<int>(m.font_data.size()), px, &cfg);
+  };
+  m.fonts.text = add(m.fonts.text_px);
+  m.fonts.title = add(m.fonts.title_px);
+  m.big = add(m.big_px);
+  if (!m.fonts.text || !m.fonts.title || !m.big) return runtime_error("cannot load the embedded font");
+  if (!ImGui_ImplOpenGL3_Init("#version 330 core")) return runtime_error("ImGui OpenGL3 backend failed to initialise");
+  if (Status s = check_gl_errors("renderer setup"); !s.ok()) return s.error();
+  return r;
+}
+
+Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
+  Impl& m = *impl_;
+  if (f.width <= 0 || f.height <= 0) return invalid_input("empty frame size");
+  if (Status s = m.ensure_framebuffers(f.width, f.height); !s.ok()) return s;
+
+  // Clear the whole frame.
+  glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_ms);
+  glViewport(0, 0, f.width, f.height);
+  glDisable(GL_SCISSOR_TEST);
+  glClearColor(f.background.r, f.background.g, f.background.b, 1.0f);
+  glClearDepth(1.0);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+
+  // Each 3D view: opaque meshes, lines, translucent meshes (ghost).
+  glEnable(GL_SCISSOR_TEST);
+  for (const auto& v : f.views) {
+    glViewport(v.x, f.height - v.y - v.height, v.width, v.height);
+    glScissor(v.x, f.height - v.y - v.height, v.width, v.height);
+    glClear(GL_DEPTH_BUFFER_BIT);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LEQUAL);
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+    glDisable(GL_CULL_FACE);
+    glUseProgram(m.mesh_prog);
+    const Eigen::Matrix4f vp = v.camera.view_projection().cast<float>();
+    glUniformMatrix4fv(m.u_vp, 1, GL_FALSE, vp.data());
+    const Eigen::Vector3f eye = v.camera.eye.cast<float>();
+    glUniform3f(m.u_eye, eye.x(), eye.y(), eye.z());
+    // Key light from the upper left of the camera.
+    const Eigen::Vector3d fwd = (v.camera.target - v.camera.eye).normalized();
+    const Eigen::Vector3d right = fwd.cross(v.camera.up).normalized(), up = right.cross(fwd);
+    const Eigen::Vector3f key = (-fwd - 0.6 * right + 0.9 * up).normalized().cast<float>();
+    glUniform3f(m.u_key, key.x(), key.y(), key.z());
+    m.draw_view_meshes(v, false);
+    glEnable(GL_BLEND);
+    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    m.draw_view_lines(v);
+    glUseProgram(m.mesh_prog);
+    glDepthMask(GL_FALSE);
+    m.draw_view_meshes(v, true);
+    glDepthMask(GL_TRUE);
+  }
+  glDisable(GL_SCISSOR_TEST);
+  glDisable(GL_DEPTH_TEST);
+  glViewport(0, 0, f.width, f.height);
+
+  // Text and plots over everything.
+  m.draw_overlay(f);
+
+  // Resolve MSAA and read back (GL rows are bottom-up: flip while copying).
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo_ms);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.fbo_res);
+  glBlitFramebuffer(0, 0, f.width, f.height, 0, 0, f.width, f.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo_res);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  const std::size_t row = static_cast<std::size_t>(f.width) * 4;
+  m.readback.resize(row * f.height);
+  glReadPixels(0, 0, f.width, f.height, GL_RGBA, GL_UNSIGNED_BYTE, m.readback.data());
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  if (Status s = check_gl_errors("frame drawing"); !s.ok()) return s;
+  out.width = f.width;
+  out.height = f.height;
+  out.rgba.resize(row * f.height);
+  for (int y = 0; y < f.height; ++y)
+    std::memcpy(out.rgba.data() + row * y, m.readback.data() + row * (f.height - 1 - y), row);
+  // Opaque output (blending may leave alpha < 255 where translucent geometry was drawn).
+  for (std::size_t i = 3; i < out.rgba.size(); i += 4) out.rgba[i] = 255;
+  return Status::success();
+}
+
+}  // namespace softik::render

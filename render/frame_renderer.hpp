@@ -1,0 +1,34 @@
+#pragma once
+// The GL pass (MuJoCo's mjr_): rasterises a FrameDrawList into RGBA pixels with MSAA, off-screen.
+// Owns the GL context, meshes, shaders and the ImGui context used for text and plots. One
+// FrameRenderer per thread; it must be used on the thread that created it.
+#include <memory>
+#include <string>
+
+#include "core/status.hpp"
+#include "render/draw_list.hpp"
+#include "render/png_io.hpp"
+
+namespace softik::render {
+
+class FrameRenderer {
+ public:
+  // Creates the GL context and resources. `text_height` (frame height in pixels) sizes the fonts.
+  // Runtime error when no GL context can be created, InvalidInput when msaa exceeds the driver's.
+  static Result<std::unique_ptr<FrameRenderer>> create(int msaa, int text_height);
+  ~FrameRenderer();
+
+  // Draws `frame` (any size up to the driver's maximum) and reads it back into `out`
+  // (RGBA8, rows top to bottom, 4 * width * height bytes). Checks glGetError once.
+  Status render(const FrameDrawList& frame, Image& out);
+
+  const std::string& description() const;  // GL_RENDERER, GL_VERSION
+  int msaa() const;
+
+ private:
+  FrameRenderer();
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace softik::render

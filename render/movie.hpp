@@ -1,0 +1,44 @@
+#pragma once
+// The whole render of a run: frames drawn on the calling thread (which owns the GL context),
+// converted and encoded to MP4 on a second thread, PNGs (poster, key frames, optional every
+// frame, still plots) written on a third. Bounded queues between them; every thread is joined on
+// every exit path.
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/status.hpp"
+#include "render/animation.hpp"
+#include "render/render_settings.hpp"
+
+namespace softik::render {
+
+struct MovieOutputs {
+  std::string renderer;  // GL_RENDERER, GL_VERSION
+  int frames = 0;
+  int width = 0, height = 0, fps = 0, msaa = 0;
+  std::string video;                    // "video.mp4" (relative to the output folder)
+  std::string poster;                   // "poster.png"
+  std::vector<std::string> plots;       // "plots/theta.png", ...
+  std::vector<std::string> key_frames;  // "keyframes/frame_00010.png", ...
+  std::vector<std::string> frame_files; // "frames/frame_00000.png", ... (with png_frames)
+};
+
+// Called on the render thread after each frame (done frames, total frames).
+using ProgressFn = std::function<void(int done, int total)>;
+
+// Renders `animation` with `settings` into `dir` (which must exist): video.mp4, poster.png,
+// keyframes/, plots/ and, with settings.png_frames, frames/. Runtime error (exit 3) when no GL
+// context can be created, libx264 is missing or a file cannot be written; InvalidInput for
+// settings that fail validate().
+Result<MovieOutputs> render_movie(const Animation& animation, const RenderSettings& settings,
+                                  const std::filesystem::path& dir, const ProgressFn& progress = {});
+
+// Frame indices of the key frames: `count` frames spread evenly over [0, frames), first and last
+// included (fewer when there are fewer frames).
+std::vector<int> key_frame_indices(int frames, int count);
+// The poster's frame index (three quarters through, so the trail shows most of the path).
+int poster_frame_index(int frames);
+
+}  // namespace softik::render

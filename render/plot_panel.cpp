@@ -1,0 +1,144 @@
+// Time-series plots drawn with ImGui draw lists (antialiased lines, embedded font).
+#include "render/plot_panel.hpp"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace softik::render {
+
+namespace {
+
+ImU32 to_u32(const Color& c) {
+  auto b = [](float v) { return static_cast<int>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+  return IM_COL32(b(c.r), b(c.g), b(c.b), b(c.a));
+}
+
+std::string tick_text(double v, double step) {
+  char buf[32];
+  const int decimals = step >= 1 ? 0 : std::min(6, static_cast<int>(std::ceil(-std::log10(step) - 1e-9)));
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, std::abs(v) < step * 1e-6 ? 0.0 : v);
+  return buf;
+}
+
+// A dashed polyline: dashes of `dash` px and gaps of the same length.
+void dashed_polyline(ImDrawList* dl, const std::vector<ImVec2>& pts, ImU32 col, float thick, float dash) {
+  float phase = 0;
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    ImVec2 a = pts[i - 1];
+    const ImVec2 b = pts[i];
+    float len = std::hypot(b.x - a.x, b.y - a.y);
+    const float ux = len > 0 ? (b.x - a.x) / len : 0, uy = len > 0 ? (b.y - a.y) / len : 0;
+    while (len > 0) {
+      const bool on = std::fmod(phase, 2 * dash) < dash;
+      const float left = dash - std::fmod(phase, dash);
+      const float step = std::min(left, len);
+      const ImVec2 e{a.x + ux * step, a.y + uy * step};
+      if (on) dl->AddLine(a, e, col, thick);
+      a = e;
+      len -= step;
+      phase += step;
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<double> nice_ticks(double lo, double hi, int target) {
+  std::vector<double> out;
+  if (!(hi > lo) || target < 1) return out;
+  const double raw = (hi - lo) / target;
+  const double p = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = 10 * p;
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * p >= raw) { step = m * p; break; }
+  for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + step * 1e-9; v += step) out.push_back(v);
+  return out;
+}
+
+void draw_plot_panel(ImDrawList* dl, const PlotPanel& panel, const PanelFonts& fonts) {
+  const int n = static_cast<int>(panel.plots.size());
+  if (n == 0) return;
+  const float tp = fonts.text_px, hp = fonts.title_px;
+  const ImU32 ink = IM_COL32(40, 40, 40, 255), faint = IM_COL32(225, 225, 222, 255),
+              frame_col = IM_COL32(150, 150, 150, 255), cursor = IM_COL32(220, 30, 30, 200);
+  const float cell_h = static_cast<float>(panel.height) / n;
+  const double t0 = panel.t0_s, t1 = panel.t1_s;
+  const std::vector<double> tticks = nice_ticks(t0, t1, 6);
+
+  for (int i = 0; i < n; ++i) {
+    const Plot& plot = panel.plots[i];
+    const float cx = static_cast<float>(panel.x), cy = panel.y + i * cell_h;
+    const float cw = static_cast<float>(panel.width);
+    // Plot area inside the cell: room for the title above, y ticks left, t ticks below.
+    const ImVec2 lo{cx + tp * 4.2f, cy + hp * 1.6f};
+    const ImVec2 hi{cx + cw - tp * 1.0f, cy + cell_h - tp * 1.7f};
+    if (hi.x - lo.x < 10 || hi.y - lo.y < 10) continue;
+
+    // Value range over all series (padded; flat series get +-1).
+    double vmin = 1e300, vmax = -1e300;
+    for (const auto& s : plot.series)
+      for (float v : s.value)
+        if (std::isfinite(v)) { vmin = std::min<double>(vmin, v); vmax = std::max<double>(vmax, v); }
+    if (vmin > vmax) { vmin = 0; vmax = 1; }
+    if (vmax - vmin < 1e-9 * std::max(1.0, std::abs(vmax))) { vmin -= 1; vmax += 1; }
+    const double pad = 0.06 * (vmax - vmin);
+    vmin -= pad;
+    vmax += pad;
+    auto X = [&](double t) { return static_cast<float>(lo.x + (t - t0) / (t1 - t0) * (hi.x - lo.x)); };
+    auto Y = [&](double v) { return static_cast<float>(hi.y - (v - vmin) / (vmax - vmin) * (hi.y - lo.y)); };
+
+    // Title with unit, grid, ticks.
+    const std::string title = plot.title + " [" + plot.unit + "]";
+    dl->AddText(fonts.title, hp, ImVec2(lo.x, cy + hp * 0.25f), ink, title.c_str());
+    const std::vector<double> vticks = nice_ticks(vmin, vmax, 4);
+    const double vstep = vticks.size() > 1 ? vticks[1] - vticks[0] : 1;
+    for (double v : vticks) {
+      dl->AddLine(ImVec2(lo.x, Y(v)), ImVec2(hi.x, Y(v)), faint, 1.0f);
+      const std::string s = tick_text(v, vstep);
+      const ImVec2 sz = fonts.text->CalcTextSizeA(tp, 1e9f, 0, s.c_str());
+      dl->AddText(fonts.text, tp, ImVec2(lo.x - sz.x - tp * 0.4f, Y(v) - sz.y * 0.5f), ink, s.c_str());
+    }
+    const double tstep = tticks.size() > 1 ? tticks[1] - tticks[0] : 1;
+    for (double t : tticks) {
+      dl->AddLine(ImVec2(X(t), lo.y), ImVec2(X(t), hi.y), faint, 1.0f);
+      const std::string s = tick_text(t, tstep) + (t == tticks.back() ? " s" : "");
+      const ImVec2 sz = fonts.text->CalcTextSizeA(tp, 1e9f, 0, s.c_str());
+      dl->AddText(fonts.text, tp, ImVec2(X(t) - sz.x * 0.5f, hi.y + tp * 0.25f), ink, s.c_str());
+    }
+    dl->AddRect(lo, hi, frame_col, 0, 0, 1.0f);
+
+    // Series, clipped to the plot area.
+    dl->PushClipRect(lo, hi, true);
+    for (const auto& s : plot.series) {
+      std::vector<ImVec2> pts;
+      pts.reserve(s.t_s.size());
+      for (std::size_t k = 0; k < s.t_s.size() && k < s.value.size(); ++k)
+        if (std::isfinite(s.value[k])) pts.emplace_back(X(s.t_s[k]), Y(s.value[k]));
+      if (pts.size() < 2) continue;
+      if (s.dashed) dashed_polyline(dl, pts, to_u32(s.color), 1.6f, 5.0f);
+      else dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), to_u32(s.color), ImDrawFlags_None, 1.6f);
+    }
+    if (std::isfinite(panel.cursor_s))
+      dl->AddLine(ImVec2(X(panel.cursor_s), lo.y), ImVec2(X(panel.cursor_s), hi.y), cursor, 1.5f);
+    dl->PopClipRect();
+
+    // Legend, right-aligned on the title line.
+    float lx = hi.x;
+    for (auto it = plot.series.rbegin(); it != plot.series.rend(); ++it) {
+      const ImVec2 sz = fonts.text->CalcTextSizeA(tp, 1e9f, 0, it->label.c_str());
+      lx -= sz.x;
+      const float ly = cy + hp * 0.3f;
+      dl->AddText(fonts.text, tp, ImVec2(lx, ly), ink, it->label.c_str());
+      lx -= tp * 1.8f;
+      const float my = ly + sz.y * 0.55f;
+      if (it->dashed) dashed_polyline(dl, {ImVec2(lx, my), ImVec2(lx + tp * 1.4f, my)}, to_u32(it->color), 2.0f, 3.0f);
+      else dl->AddLine(ImVec2(lx, my), ImVec2(lx + tp * 1.4f, my), to_u32(it->color), 2.5f);
+      lx -= tp * 0.8f;
+    }
+  }
+}
+
+}  // namespace softik::render

@@ -1,0 +1,139 @@
+// The GL pass: pixels where the geometry is, background elsewhere, determinism.
+#include "render/frame_renderer.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "render/animation.hpp"
+#include "render/png_io.hpp"
+#include "test_scene.hpp"
+
+namespace softik::render {
+namespace {
+
+using testing::small_settings;
+using testing::test_input;
+using testing::test_nodes;
+
+std::array<int, 3> pixel(const Image& img, int x, int y) {
+  const std::size_t i = 4 * (static_cast<std::size_t>(y) * img.width + x);
+  return {img.rgba[i], img.rgba[i + 1], img.rgba[i + 2]};
+}
+
+// Shading scales a colour; its direction in RGB space stays close to the material's.
+bool has_hue_of(const std::array<int, 3>& p, const Color& c) {
+  const double pn = std::sqrt(double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2]);
+  const double cn = std::sqrt(c.r * c.r + c.g * c.g + c.b * c.b) * 255.0;
+  if (pn < 20) return false;
+  const double cosine = (p[0] * c.r + p[1] * c.g + p[2] * c.b) * 255.0 / (pn * cn);
+  return cosine > 0.985;
+}
+
+// Whether some pixel within `r` of (x, y) has the colour's hue.
+bool hue_near(const Image& img, double x, double y, const Color& c, int r = 2) {
+  for (int dy = -r; dy <= r; ++dy)
+    for (int dx = -r; dx <= r; ++dx) {
+      const int px = static_cast<int>(std::floor(x)) + dx, py = static_cast<int>(std::floor(y)) + dy;
+      if (px < 0 || py < 0 || px >= img.width || py >= img.height) continue;
+      if (has_hue_of(pixel(img, px, py), c)) return true;
+    }
+  return false;
+}
+
+class FrameRendererTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    auto r = FrameRenderer::create(4, 180);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    renderer_ = std::move(r).value().release();
+  }
+  static void TearDownTestSuite() { delete renderer_; }
+  static FrameRenderer* renderer_;
+};
+FrameRenderer* FrameRendererTest::renderer_ = nullptr;
+
+TEST_F(FrameRendererTest, EmptyFrameIsTheBackgroundColourEverywhere) {
+  FrameDrawList f;
+  f.width = 64;
+  f.height = 32;
+  f.background = Color::rgb(10, 200, 30);
+  Image img;
+  ASSERT_TRUE(renderer_->render(f, img).ok());
+  ASSERT_EQ(img.width, 64);
+  ASSERT_EQ(img.height, 32);
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 64; ++x) ASSERT_EQ(pixel(img, x, y), (std::array<int, 3>{10, 200, 30})) << x << "," << y;
+}
+
+TEST_F(FrameRendererTest, SphereCoversItsProjectedCentreAndNotTheCorners) {
+  // One red sphere of radius 10 mm at the origin, seen from the front: its centre pixel is red,
+  // a point 2 radii away is background.
+  Bounds b;
+  b.extend({-30, -30, -30});
+  b.extend({30, 30, 30});
+  View v;
+  v.width = 200;
+  v.height = 100;
+  v.camera = make_camera("front", b, 200, 100).value();
+  v.scene.spheres.push_back({Eigen::Vector3f::Zero(), 10.0f, Color::rgb(230, 20, 20)});
+  FrameDrawList f;
+  f.width = 200;
+  f.height = 100;
+  f.views.push_back(v);
+  Image img;
+  ASSERT_TRUE(renderer_->render(f, img).ok());
+  const Eigen::Vector3d c = v.camera.project(Eigen::Vector3d::Zero());
+  EXPECT_TRUE(hue_near(img, c.x(), c.y(), Color::rgb(230, 20, 20), 0));
+  const double r_px = 10.0 * v.camera.pixels_per_mm();
+  EXPECT_EQ(pixel(img, static_cast<int>(c.x() + 2 * r_px), static_cast<int>(c.y())), (std::array<int, 3>{250, 250, 248}));
+  EXPECT_EQ(pixel(img, 1, 99), (std::array<int, 3>{250, 250, 248}));
+}
+
+TEST_F(FrameRendererTest, EverySegmentsLinksAppearWhereTheirNodesProject) {
+  const RenderSettings s = small_settings();
+  const Animation anim(test_input(), s);
+  for (int frame : {0, 5}) {
+    Image img;
+    ASSERT_TRUE(renderer_->render(anim.frame(frame), img).ok());
+    const View& view = anim.views().front();
+    const auto nodes = test_nodes(anim.posture(frame));
+    ASSERT_EQ(nodes.size(), 9u);
+    // Midpoints of links 2..4 of segment 1 and 1..3 of segment 2 (away from joints and the tip).
+    for (int k = 0; k < 2; ++k)
+      for (int j = 1; j < 3; ++j) {
+        const Eigen::Vector3d mid = 0.5 * (nodes[4 * k + j] + nodes[4 * k + j + 1]);
+        const Eigen::Vector3d p = view.camera.project(mid);
+        EXPECT_TRUE(hue_near(img, view.x + p.x(), view.y + p.y(), segment_color(k)))
+            << "frame " << frame << " segment " << k << " link " << j << " at " << p.transpose();
+      }
+  }
+}
+
+TEST_F(FrameRendererTest, ViewCornersAreBackground) {
+  const Animation anim(test_input(), small_settings());
+  Image img;
+  ASSERT_TRUE(renderer_->render(anim.frame(3), img).ok());
+  const View& v = anim.views().front();
+  // The top-right corner of the 3D view (away from the caption at top-left) shows nothing.
+  EXPECT_EQ(pixel(img, v.x + v.width - 3, v.y + 3), (std::array<int, 3>{250, 250, 248}));
+}
+
+TEST_F(FrameRendererTest, SameFrameTwiceGivesByteIdenticalPng) {
+  const Animation anim(test_input(), small_settings());
+  Image a, b;
+  ASSERT_TRUE(renderer_->render(anim.frame(4), a).ok());
+  ASSERT_TRUE(renderer_->render(anim.frame(7), b).ok());  // something else in between
+  ASSERT_TRUE(renderer_->render(anim.frame(4), b).ok());
+  EXPECT_EQ(encode_png(a.rgba.data(), a.width, a.height), encode_png(b.rgba.data(), b.width, b.height));
+}
+
+TEST(FrameRenderer, MsaaAboveTheDriversMaximumIsRejected) {
+  auto r = FrameRenderer::create(64, 180);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().kind, ErrorKind::InvalidInput);
+  EXPECT_NE(r.error().message.find("msaa 64"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace softik::render

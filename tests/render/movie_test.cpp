@@ -1,0 +1,92 @@
+// The whole render: files, sizes, frame counts, determinism across runs.
+#include "render/movie.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <iterator>
+
+#include "render/png_io.hpp"
+#include "test_scene.hpp"
+
+namespace softik::render {
+namespace {
+
+std::string bytes(const std::filesystem::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(Movie, KeyFramesSpreadEvenlyIncludingFirstAndLast) {
+  EXPECT_EQ(key_frame_indices(11, 3), (std::vector<int>{0, 5, 10}));
+  EXPECT_EQ(key_frame_indices(2, 4), (std::vector<int>{0, 1}));
+  EXPECT_EQ(key_frame_indices(5, 0), (std::vector<int>{}));
+  EXPECT_EQ(poster_frame_index(101), 75);
+}
+
+TEST(Movie, WritesVideoPosterKeyFramesPlotsAndEveryFrame) {
+  const auto dir = testing::scratch("movie_all");
+  RenderSettings s = testing::small_settings();
+  s.png_frames = true;
+  const Animation anim(testing::test_input(1.0), s);
+  ASSERT_EQ(anim.frame_count(), 11);  // 0, 0.1, ..., 1.0 s at 10 fps
+  int last_done = 0;
+  auto out = render_movie(anim, s, dir, [&](int done, int total) {
+    EXPECT_EQ(total, 11);
+    last_done = done;
+  });
+  ASSERT_TRUE(out.ok()) << out.error().message;
+  EXPECT_EQ(last_done, 11);
+  const MovieOutputs& m = out.value();
+  EXPECT_EQ(m.frames, 11);
+  EXPECT_TRUE(std::filesystem::file_size(dir / m.video) > 0);
+  auto poster = read_png(dir / m.poster);
+  ASSERT_TRUE(poster.ok());
+  EXPECT_EQ(poster.value().width, 320);
+  EXPECT_EQ(poster.value().height, 180);
+  ASSERT_EQ(m.key_frames, (std::vector<std::string>{"keyframes/frame_00000.png", "keyframes/frame_00010.png"}));
+  for (const auto& k : m.key_frames) EXPECT_TRUE(std::filesystem::exists(dir / k)) << k;
+  ASSERT_EQ(m.frame_files.size(), 11u);
+  EXPECT_TRUE(std::filesystem::exists(dir / "frames/frame_00000.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "frames/frame_00010.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "frames/frame_00011.png"));
+  // The key frame is the same picture as the frame of that index.
+  EXPECT_EQ(bytes(dir / "keyframes/frame_00010.png"), bytes(dir / "frames/frame_00010.png"));
+  // One still plot per parameter (3D without simulation: theta, phi, length, tip error).
+  EXPECT_EQ(m.plots, (std::vector<std::string>{"plots/theta.png", "plots/phi.png", "plots/length.png",
+                                               "plots/tip_error.png"}));
+  auto plot = read_png(dir / "plots/theta.png");
+  ASSERT_TRUE(plot.ok());
+  EXPECT_EQ(plot.value().width, s.plot_width);
+  EXPECT_EQ(plot.value().height, s.plot_height);
+}
+
+TEST(Movie, RenderingTheSameSceneTwiceGivesByteIdenticalPngs) {
+  RenderSettings s = testing::small_settings();
+  s.png_frames = true;
+  const Animation anim(testing::test_input(0.5), s);
+  const auto a = testing::scratch("movie_det_a"), b = testing::scratch("movie_det_b");
+  ASSERT_TRUE(render_movie(anim, s, a).ok());
+  ASSERT_TRUE(render_movie(Animation(testing::test_input(0.5), s), s, b).ok());
+  for (int i = 0; i < anim.frame_count(); ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frames/frame_%05d.png", i);
+    EXPECT_EQ(bytes(a / name), bytes(b / name)) << name;
+  }
+  EXPECT_EQ(bytes(a / "poster.png"), bytes(b / "poster.png"));
+  EXPECT_EQ(bytes(a / "plots/theta.png"), bytes(b / "plots/theta.png"));
+}
+
+TEST(Movie, InvalidSettingsAreRejectedBeforeAnyFileIsWritten) {
+  const auto dir = testing::scratch("movie_bad");
+  RenderSettings s = testing::small_settings();
+  s.width = 321;
+  const Animation anim(testing::test_input(0.3), testing::small_settings());
+  auto out = render_movie(anim, s, dir);
+  ASSERT_FALSE(out.ok());
+  EXPECT_EQ(out.error().kind, ErrorKind::InvalidInput);
+  EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
+
+}  // namespace
+}  // namespace softik::render
