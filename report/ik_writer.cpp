@@ -5,6 +5,8 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <charconv>
+#include <sstream>
+#include <string_view>
 #include <nlohmann/json.hpp>
 
 #include "core/kinematics.hpp"
@@ -64,8 +66,11 @@ std::vector<std::string> ik_csv_columns(int segments) {
                                 "y",     "z",        "error_mm",  "converged",  "iterations",
                                 "solve_us"};
   for (int k = 1; k <= segments; ++k) {
-    const std::string p = "s" + std::to_string(k) + "_";
-    for (const char* name : {"dL", "theta", "phi", "length", "chord_length"}) c.push_back(p + name);
+    for (std::string_view name : {"dL", "theta", "phi", "length", "chord_length"}) {
+      std::ostringstream col;  // (not "s" + std::to_string(k): a GCC 12 -Wrestrict false positive)
+      col << 's' << k << '_' << name;
+      c.push_back(col.str());
+    }
   }
   c.push_back("secondary_met");
   c.push_back("secondary_error");
