@@ -350,8 +350,6 @@ std::string summary_table(const DiffReport& r, const std::string& link_prefix, b
     if (e.verdict == Verdict::SizeMismatch)
       h << td(size_text(e.expected_width, e.expected_height) + " vs " +
               size_text(e.actual_width, e.actual_height));
-    else if (e.verdict == Verdict::Missing)
-      h << td(size_text(e.expected_width, e.expected_height));
     else
       h << td(stats ? size_text(e.stats.width, e.stats.height) : "");
     if (stats) {

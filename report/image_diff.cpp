@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <vector>
 
 namespace softik::report {
 namespace {
@@ -51,6 +52,25 @@ inline void draw_gray(const std::uint8_t* src, double alpha, std::uint8_t* out) 
   out[3] = 255;
 }
 
+// draw_gray with the last source colour remembered (rendered frames have long runs of one colour).
+struct GrayPainter {
+  double alpha;
+  std::uint32_t last_src = 0;
+  std::uint8_t last_gray = 0;
+  bool valid = false;
+  void operator()(const std::uint8_t* src, std::uint8_t* out) {
+    std::uint32_t key;
+    std::memcpy(&key, src, 4);
+    if (!valid || key != last_src) {
+      std::uint8_t tmp[4];
+      draw_gray(src, alpha, tmp);
+      last_src = key, last_gray = tmp[0], valid = true;
+    }
+    out[0] = out[1] = out[2] = last_gray;
+    out[3] = 255;
+  }
+};
+
 inline void draw(std::uint8_t* out, std::uint8_t r, std::uint8_t g, std::uint8_t b) {
   out[0] = r, out[1] = g, out[2] = b, out[3] = 255;
 }
@@ -82,11 +102,26 @@ double color_delta(const std::uint8_t* a, const std::uint8_t* b, bool y_only) {
   return y1 > y2 ? -delta : delta;
 }
 
-bool is_antialiased(const std::uint8_t* img, int x1, int y1, int width, int height,
-                    const std::uint8_t* other) {
+namespace {
+
+// Luma of one pixel as color_delta sees it (blended over white when translucent).
+inline double pixel_luma(const std::uint8_t* p) {
+  double r = p[0], g = p[1], b = p[2];
+  if (p[3] < 255) {
+    const double a = p[3] / 255.0;
+    r = blend(r, a), g = blend(g, a), b = blend(b, a);
+  }
+  return rgb2y(r, g, b);
+}
+
+// pixelmatch's antialiased(); luma_delta(k, m) gives Y(pixel k) - Y(pixel m) of `img` (pixel
+// indices), either computed on the fly or looked up in a luma plane: the same doubles either way.
+template <class LumaDelta>
+bool antialiased_impl(const std::uint8_t* img, int x1, int y1, int width, int height,
+                      const std::uint8_t* other, LumaDelta luma_delta) {
   const int x0 = std::max(x1 - 1, 0), y0 = std::max(y1 - 1, 0);
   const int x2 = std::min(x1 + 1, width - 1), y2 = std::min(y1 + 1, height - 1);
-  const std::uint8_t* p = img + (static_cast<std::size_t>(y1) * width + x1) * 4;
+  const std::size_t center = static_cast<std::size_t>(y1) * width + x1;
   int zeroes = (x1 == x0 || x1 == x2 || y1 == y0 || y1 == y2) ? 1 : 0;
   double min = 0.0, max = 0.0;
   int min_x = 0, min_y = 0, max_x = 0, max_y = 0;
@@ -95,8 +130,7 @@ bool is_antialiased(const std::uint8_t* img, int x1, int y1, int width, int heig
   for (int x = x0; x <= x2; ++x) {
     for (int y = y0; y <= y2; ++y) {
       if (x == x1 && y == y1) continue;
-      const double delta =
-          color_delta(p, img + (static_cast<std::size_t>(y) * width + x) * 4, true);
+      const double delta = luma_delta(center, static_cast<std::size_t>(y) * width + x);
       if (delta == 0.0) {
         // More than 2 equal neighbours: inside a flat region, not an edge.
         if (++zeroes > 2) return false;
@@ -115,6 +149,15 @@ bool is_antialiased(const std::uint8_t* img, int x1, int y1, int width, int heig
           has_many_siblings(other, min_x, min_y, width, height)) ||
          (has_many_siblings(img, max_x, max_y, width, height) &&
           has_many_siblings(other, max_x, max_y, width, height));
+}
+
+}  // namespace
+
+bool is_antialiased(const std::uint8_t* img, int x1, int y1, int width, int height,
+                    const std::uint8_t* other) {
+  return antialiased_impl(img, x1, y1, width, height, other, [img](std::size_t k, std::size_t m) {
+    return color_delta(img + 4 * k, img + 4 * m, true);
+  });
 }
 
 ImageDiffStats diff_images(const render::Image& expected, const render::Image& actual,
@@ -140,18 +183,41 @@ ImageDiffStats diff_images(const render::Image& expected, const render::Image& a
     out = diff_image->rgba.data();
   }
 
+  GrayPainter gray{options.alpha};
+
   // Fast path: identical bytes.
   if (bytes == 0 || std::memcmp(a, b, bytes) == 0) {
     s.identical = true;
     s.psnr_db = std::numeric_limits<double>::infinity();
     if (out)
-      for (std::size_t k = 0; k < bytes; k += 4) draw_gray(a + k, options.alpha, out + k);
+      for (std::size_t k = 0; k < bytes; k += 4) gray(a + k, out + k);
     return s;
   }
 
   const double max_delta = 35215.0 * options.threshold * options.threshold;
   std::uint64_t sum_sq = 0;
   int max_channel = 0;
+
+  // Anti-aliasing tests look at 8 neighbours' luma each; once they are frequent (more than 1 in
+  // 64 pixels so far), precompute both luma planes once instead of recomputing the neighbours.
+  std::vector<double> luma_a, luma_b;
+  std::int64_t aa_tests = 0;
+  auto antialiased_either = [&](int x, int y) {
+    if (luma_a.empty() && ++aa_tests > std::max<std::int64_t>(4096, s.pixels / 64)) {
+      luma_a.resize(static_cast<std::size_t>(s.pixels));
+      luma_b.resize(static_cast<std::size_t>(s.pixels));
+      for (std::size_t i = 0; i < luma_a.size(); ++i) {
+        luma_a[i] = pixel_luma(a + 4 * i);
+        luma_b[i] = pixel_luma(b + 4 * i);
+      }
+    }
+    if (luma_a.empty())
+      return is_antialiased(a, x, y, w, h, b) || is_antialiased(b, x, y, w, h, a);
+    const double* la = luma_a.data();
+    const double* lb = luma_b.data();
+    return antialiased_impl(a, x, y, w, h, b, [la](std::size_t k, std::size_t m) { return la[k] - la[m]; }) ||
+           antialiased_impl(b, x, y, w, h, a, [lb](std::size_t k, std::size_t m) { return lb[k] - lb[m]; });
+  };
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       const std::size_t k = (static_cast<std::size_t>(y) * w + x) * 4;
@@ -159,7 +225,7 @@ ImageDiffStats diff_images(const render::Image& expected, const render::Image& a
       const std::uint8_t* pb = b + k;
       // Equal pixels: only the faded background.
       if (same_pixel(pa, pb)) {
-        if (out) draw_gray(pa, options.alpha, out + k);
+        if (out) gray(pa, out + k);
         continue;
       }
       // Byte statistics (max delta, RMSE) over the four channels.
@@ -171,8 +237,7 @@ ImageDiffStats diff_images(const render::Image& expected, const render::Image& a
       // Perceptual distance over the threshold: anti-aliasing (yellow) or a difference (red).
       const double delta = color_delta(pa, pb, false);
       if (std::abs(delta) > max_delta) {
-        if (!options.include_aa &&
-            (is_antialiased(a, x, y, w, h, b) || is_antialiased(b, x, y, w, h, a))) {
+        if (!options.include_aa && antialiased_either(x, y)) {
           ++s.aa_pixels;
           if (out) draw(out + k, 255, 255, 0);
         } else {
@@ -186,7 +251,7 @@ ImageDiffStats diff_images(const render::Image& expected, const render::Image& a
           }
         }
       } else if (out) {
-        draw_gray(pa, options.alpha, out + k);
+        gray(pa, out + k);
       }
     }
   }
