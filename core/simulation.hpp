@@ -4,8 +4,12 @@
 #include <string>
 #include <vector>
 
+#include "core/actuator.hpp"
+#include "core/controller.hpp"
+#include "core/dynamics.hpp"
 #include "core/ik_solver.hpp"
 #include "core/model.hpp"
+#include "core/status.hpp"
 
 namespace softik::core {
 
@@ -13,6 +17,13 @@ namespace softik::core {
 // published values (MATH.md section 8). Fields are added by the dynamics owner.
 struct SimulationConfig {
   double rate_hz = 1000.0;  // control / integration rate
+  int substeps = 1;         // integrator steps per control step (the control is held)
+  double hold_s = 0.0;      // simulated time after the track's end, holding its last posture
+  bool start_at_reference = false;  // start at q_d(0) at rest; false: straight, unstretched (paper)
+  DynamicsParams dynamics;
+  ControllerParams controller;
+  ActuatorParams actuator;  // the loader picks Direct for planar robots unless the scene says
+  IntegratorOptions integrator;
 };
 
 // One row per control step.
@@ -26,6 +37,36 @@ struct SimLog {
   bool failed = false;                     // NaN / divergence / step failure ended the run early
   std::string failure;                     // message when failed
   std::size_t size() const { return t_s.size(); }
+
+  // Added by the dynamics stage.
+  std::vector<double> energy_j;            // T + V_g + U_e at each row (J)
+  std::vector<double> energy_balance_j;    // E - E_0 - (input work - dissipation) (J)
+  int bellows = 0;                         // u columns (0: fully actuated)
+  long saturation_count = 0;               // pressure entries clamped to the regulator range
+  long saturated_steps = 0;                // control steps with at least one clamped pressure
+  long newton_iterations = 0;
+  long full_jacobian_steps = 0;            // steps that needed the slow-convergence fallback
+  double wall_s = 0.0;                     // wall time of the simulation loop
+  double max_length_mm = 0.0;              // sum of L + dL_max (the % base of the errors)
+  std::string mode;                        // "model", "pd", "replay"
 };
+
+// Tracking figures of a log (mm, s). Errors are |tip - target|.
+struct SimSummary {
+  double rms_error_mm = 0.0, max_error_mm = 0.0;
+  double rms_error_pct = 0.0, max_error_pct = 0.0;  // of max_length_mm
+  double settling_time_s = -1.0;  // first t after which the error stays <= settle_percent; -1 never
+  double energy_drift = 0.0;      // max |energy balance| / max(E range, 1e-12 J)
+  double simulated_s = 0.0;
+  double real_time_factor = 0.0;  // simulated_s / wall_s
+};
+
+// Simulates the robot following the IK track (times t_s, postures q) under cfg.controller from
+// t = first IK time to the last + hold_s, one row per control step (rate_hz). InvalidInput for an
+// empty track; numerical trouble (NaN, divergence, Newton failure) is not an Error: the log ends
+// early with failed = true and keeps every row computed so far.
+Result<SimLog> simulate(const RobotModel& model, const SimulationConfig& cfg, const IkTrack& track);
+
+SimSummary summarize(const SimLog& log, const SimulationConfig& cfg);
 
 }  // namespace softik::core

@@ -1,0 +1,51 @@
+#pragma once
+// Tracking controllers for the PCC model (MATH.md section 9) and the time reference they follow.
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/dynamics.hpp"
+
+namespace softik::core {
+
+enum class ControllerMode {
+  Model,   // tau = M(q)[qdd_d + kv (qd_d - qd) + kp (q_d - q)] + K(q_d) + G(q_d)  (paper, stable signs)
+  Pd,      // tau = kv (qd_d - qd) + kp (q_d - q) + K(q_d) + G(q_d)  (the 3D experiment: no M)
+  Replay,  // open loop: replays the inputs a closed-loop Model run on the nominal robot computed
+};
+
+struct ControllerParams {
+  ControllerMode mode = ControllerMode::Model;
+  double kp = 1000.0;  // 1/s^2 (Model) or generalized stiffness (Pd); paper 4-segment: 1000
+  double kv = 5.0;     // 1/s (Model) or generalized damping (Pd); paper 4-segment: 5
+  // Feed the reference's rates (central differences of the IK track) forward; the paper sets
+  // qd_d = qdd_d = 0 ("slow paths").
+  bool reference_rates = false;
+  // Settling: the first time after which the tip error stays below this share of the robot's
+  // maximum length (%).
+  double settle_percent = 2.5;
+};
+
+// A reference q_d(t) interpolated linearly between the IK track's samples (dynamics state, SI).
+class Reference {
+ public:
+  Reference(std::vector<double> t_s, std::vector<Eigen::VectorXd> q);
+  // q_d, qd_d and qdd_d at time t (clamped to the track's span). Rates are central differences of
+  // the samples (piecewise linear in t), zero outside the span.
+  void at(double t, Eigen::VectorXd& q, Eigen::VectorXd& qd, Eigen::VectorXd& qdd) const;
+  double start() const { return t_.front(); }
+  double end() const { return t_.back(); }
+
+ private:
+  std::vector<double> t_;
+  std::vector<Eigen::VectorXd> q_, qd_;
+  mutable std::size_t hint_ = 0;
+};
+
+// The control law at state (q, qd) with reference (qr, qdr, qddr); `terms_q` holds M(q) and
+// `terms_r` holds K(q_d), G(q_d). Writes tau (size dof).
+void control_law(const ControllerParams& c, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                 const Eigen::VectorXd& qr, const Eigen::VectorXd& qdr, const Eigen::VectorXd& qddr,
+                 const Eigen::MatrixXd& M_q, const Eigen::VectorXd& K_r, const Eigen::VectorXd& G_r,
+                 Eigen::VectorXd& tau);
+
+}  // namespace softik::core

@@ -1,0 +1,51 @@
+#pragma once
+// Fixed-step implicit midpoint rule for M(q) qdd + C(q, qd) qd + G + K + R qd = tau with tau held
+// constant over the step (zero-order hold of the controller), applied to the canonical
+// (Hamiltonian) form with momentum p = M(q) qd, so that it is symplectic:
+//   qm = q0 + h/2 vm,  pm = M(qm) vm,
+//   2 (pm - p0) / h = dT/dq(qm, vm) - G(qm) - K(qm) - R vm + tau,   dT/dq = C(qm, vm)^T vm,
+//   q1 = q0 + h vm,  p1 = 2 pm - p0,  qd1 = M(q1)^-1 p1.
+// (dT/dq = C^T qd holds because Mdot = C + C^T for the skew-consistent C.) Second order,
+// A-stable, symmetric, symplectic: no secular energy drift on the conservative system.
+// Solved by Newton with the approximate Jacobian W = 2/h M + R + h/2 dK/dq (refreshed to a full
+// finite-difference Jacobian when convergence is slow). Deterministic.
+#include <Eigen/Core>
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
+#include "core/dynamics.hpp"
+
+namespace softik::core {
+
+struct StepResult {
+  bool ok = true;
+  int iterations = 0;
+  bool full_jacobian = false;  // the slow-convergence fallback was used
+  double work = 0.0;           // h tau . vm (J): energy put in by the input
+  double dissipated = 0.0;     // h vm^T R vm (J)
+};
+
+class ImplicitMidpoint {
+ public:
+  ImplicitMidpoint(const PccDynamics& dynamics, IntegratorOptions options = {});
+  // Advances (q, qd) by h (s) in place. On failure (no convergence, non-finite values) the
+  // state is left unchanged and ok = false.
+  StepResult step(double h, const Eigen::VectorXd& tau, Eigen::VectorXd& q, Eigen::VectorXd& qd);
+
+ private:
+  void residual(double h, const Eigen::VectorXd& tau, const Eigen::VectorXd& q0,
+                const Eigen::VectorXd& v0, const Eigen::VectorXd& vm, Eigen::VectorXd& r);
+  const PccDynamics& dyn_;
+  IntegratorOptions opt_;
+  // Momentum at the end of the last step (reused when the caller passes that state back).
+  Eigen::VectorXd q_last_, v_last_, p_last_, p0_;
+  bool have_last_ = false;
+  DynamicsTerms end_terms_;
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+  DynamicsTerms terms_;
+  Eigen::VectorXd vm_, qm_, r_, dv_, rp_, guess_;
+  Eigen::MatrixXd W_, dK_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+};
+
+}  // namespace softik::core

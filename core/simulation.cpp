@@ -1,0 +1,268 @@
+// Closed-loop (and open-loop replay) simulation of the PCC model tracking the IK postures.
+#include "core/simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "core/integrator.hpp"
+#include "core/kinematics.hpp"
+
+namespace softik::core {
+
+namespace {
+
+// Linear interpolation of the IK targets in time (mm).
+class TargetPath {
+ public:
+  explicit TargetPath(const IkTrack& track) {
+    for (const auto& p : track.points) {
+      t_.push_back(p.t_s);
+      p_.push_back(p.target_mm);
+    }
+  }
+  Eigen::Vector3d at(double t) {
+    if (t <= t_.front()) return p_.front();
+    if (t >= t_.back()) return p_.back();
+    while (i_ + 2 < t_.size() && t_[i_ + 1] <= t) ++i_;
+    const double dt = t_[i_ + 1] - t_[i_];
+    const double w = dt > 0 ? (t - t_[i_]) / dt : 0.0;
+    return (1 - w) * p_[i_] + w * p_[i_ + 1];
+  }
+
+ private:
+  std::vector<double> t_;
+  std::vector<Eigen::Vector3d> p_;
+  std::size_t i_ = 0;
+};
+
+// Inputs recorded by (or replayed into) a run: per control step, the commanded pressures (Pa)
+// for bellows or the commanded tau for direct actuation, before the regulator delay.
+using InputSeries = std::vector<Eigen::VectorXd>;
+
+SimLog run(const RobotModel& model, const SimulationConfig& cfg, const IkTrack& track,
+           const InputSeries* replay, InputSeries* record) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  SimLog log;
+  PccDynamics dyn(model, cfg.dynamics);
+  const int n = dyn.dof();
+  const bool bellows = cfg.actuator.kind == ActuationKind::Bellows;
+  const bool planar = model.planar();
+
+  // Reference in dynamics coordinates.
+  std::vector<double> ts;
+  std::vector<Eigen::VectorXd> qs;
+  for (const auto& p : track.points) {
+    ts.push_back(p.t_s);
+    qs.push_back(to_dynamics_state(model, p.q));
+  }
+  Reference ref(ts, qs);
+  TargetPath targets(track);
+
+  Eigen::MatrixXd H, Hpinv;
+  if (bellows) {
+    H = input_map(cfg.actuator, model.segment_count(), planar);
+    Hpinv = pressure_pseudo_inverse(H);
+    log.bellows = static_cast<int>(H.cols());
+  }
+  const int inputs = bellows ? static_cast<int>(H.cols()) : n;
+  const double h = 1.0 / cfg.rate_hz;
+  const double t0 = ref.start();
+  const double t_end = ref.end() + cfg.hold_s;
+  const long steps = std::max(0L, static_cast<long>(std::llround((t_end - t0) * cfg.rate_hz)));
+  const int delay_steps = static_cast<int>(std::llround(cfg.actuator.delay_s * cfg.rate_hz));
+  DelayLine delay(delay_steps, Eigen::VectorXd::Zero(inputs));
+
+  for (const auto& s : model.segments) log.max_length_mm += s.length_mm + s.extension_max_mm;
+  log.mode = replay ? "replay"
+                    : (cfg.controller.mode == ControllerMode::Pd ? "pd" : "model");
+
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(n), qd = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd qr(n), qdr(n), qddr(n), tau_cmd(n), tau(n), cmd(inputs), zero = Eigen::VectorXd::Zero(n);
+  if (cfg.start_at_reference) {
+    ref.at(t0, qr, qdr, qddr);
+    q = qr;
+  }
+  DynamicsTerms tq, tr;
+  ImplicitMidpoint integ(dyn, cfg.integrator);
+  const bool check_fk = model.compensate_drift && model.convention == Convention::Pcc;
+  double worst_fk = 0.0;
+  double e0 = 0.0, balance = 0.0;
+  const std::size_t reserve = static_cast<std::size_t>(steps + 1);
+  log.t_s.reserve(reserve);
+  log.tip_mm.reserve(reserve);
+  log.target_mm.reserve(reserve);
+  log.q.reserve(reserve);
+  log.qd.reserve(reserve);
+  log.q_d.reserve(reserve);
+  log.u_pa.reserve(reserve);
+  if (record) record->reserve(reserve);
+
+  for (long k = 0; k <= steps; ++k) {
+    const double t = t0 + static_cast<double>(k) * h;
+    ref.at(t, qr, qdr, qddr);
+    dyn.evaluate(q, qd, false, tq);
+    // Controller (or replayed command), then the regulator.
+    if (replay) {
+      const std::size_t i = std::min<std::size_t>(static_cast<std::size_t>(k), replay->size() - 1);
+      cmd = (*replay)[i];
+    } else {
+      dyn.evaluate(qr, zero, false, tr);
+      control_law(cfg.controller, q, qd, qr, qdr, qddr, tq.M, tr.K, tr.G, tau_cmd);
+      if (bellows) {
+        cmd.noalias() = Hpinv * tau_cmd;
+        const int c = saturate_pressures(cfg.actuator, cmd);
+        log.saturation_count += c;
+        if (c > 0) ++log.saturated_steps;
+      } else {
+        cmd = tau_cmd;
+      }
+    }
+    if (record) record->push_back(cmd);
+    const Eigen::VectorXd& applied = delay.push(cmd);
+    if (bellows) {
+      tau.noalias() = H * applied;
+    } else {
+      tau = applied;
+    }
+    // Log the row: state at t and the input held over [t, t + h).
+    const Configuration cq = from_dynamics_state(model, q);
+    const Eigen::Vector3d tip = tip_position(model, cq);
+    if (check_fk) worst_fk = std::max(worst_fk, (tip - 1e3 * dyn.tip_position_m(q)).norm());
+    log.t_s.push_back(t);
+    log.tip_mm.push_back(tip);
+    log.target_mm.push_back(targets.at(t));
+    log.q.push_back(q);
+    log.qd.push_back(qd);
+    log.q_d.push_back(qr);
+    log.u_pa.push_back(bellows ? applied : Eigen::VectorXd());
+    const double e = tq.kinetic + tq.gravity_energy + tq.elastic_energy;
+    if (k == 0) e0 = e;
+    log.energy_j.push_back(e);
+    log.energy_balance_j.push_back(e - e0 - balance);
+    if (k == steps) break;
+    // Advance.
+    const double hs = h / cfg.substeps;
+    for (int s = 0; s < cfg.substeps; ++s) {
+      const StepResult r = integ.step(hs, tau, q, qd);
+      log.newton_iterations += r.iterations;
+      if (r.full_jacobian) ++log.full_jacobian_steps;
+      if (!r.ok) {
+        std::ostringstream os;
+        os << "integrator step failed at t = " << t << " s (Newton did not converge after "
+           << r.iterations << " iterations or produced non-finite values)";
+        log.failed = true;
+        log.failure = os.str();
+        break;
+      }
+      balance += r.work - r.dissipated;
+    }
+    if (log.failed) break;
+    // Divergence: the state left the model's range (strain beyond -90 % .. +1000 %, or a segment
+    // bent by more than 20 turns).
+    bool diverged = !q.allFinite() || !qd.allFinite();
+    for (int s = 0; s < model.segment_count() && !diverged; ++s) {
+      const int vps = dyn.vars_per_segment();
+      const double eps = q[s * vps];
+      const double kappa = q.segment(s * vps + 1, vps - 1).norm();
+      if (eps < -0.9 || eps > 10.0 || kappa * dyn.rest_length_m(s) * (1 + eps) > 40 * M_PI) diverged = true;
+    }
+    if (diverged) {
+      std::ostringstream os;
+      os << "simulation diverged at t = " << (t + h) << " s (state non-finite or outside the model's range)";
+      log.failed = true;
+      log.failure = os.str();
+      break;
+    }
+  }
+  if (check_fk && worst_fk > 1e-6) {
+    std::ostringstream os;
+    os << "tip of the kinematic model differs from the dynamic backbone by up to " << worst_fk << " mm";
+    log.warnings.push_back(os.str());
+  }
+  if (log.saturated_steps > 0) {
+    std::ostringstream os;
+    os << "pressures saturated in " << log.saturated_steps << " of " << log.size() << " steps";
+    log.warnings.push_back(os.str());
+  }
+  if (log.full_jacobian_steps > 0) {
+    std::ostringstream os;
+    os << log.full_jacobian_steps << " steps needed the full Newton Jacobian (slow convergence)";
+    log.warnings.push_back(os.str());
+  }
+  log.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return log;
+}
+
+}  // namespace
+
+Result<SimLog> simulate(const RobotModel& model, const SimulationConfig& cfg, const IkTrack& track) {
+  if (track.points.empty()) return invalid_input("simulation: the IK track is empty");
+  if (!(cfg.rate_hz > 0) || cfg.substeps < 1)
+    return invalid_input("simulation: rate_hz must be > 0 and substeps >= 1");
+  for (const auto& p : track.points) {
+    if (p.q.size() != kVarsPerSegment * model.segment_count())
+      return invalid_input("simulation: IK posture size does not match the robot");
+  }
+  if (cfg.controller.mode != ControllerMode::Replay) return run(model, cfg, track, nullptr, nullptr);
+  // Open-loop replay (paper Experiment 1): record the inputs of a closed loop on the nominal
+  // robot (no regulator delay, no payload), then apply them without feedback to the scene's robot.
+  SimulationConfig nominal = cfg;
+  nominal.controller.mode = ControllerMode::Model;
+  nominal.actuator.delay_s = 0.0;
+  nominal.dynamics.payload_kg = 0.0;
+  InputSeries inputs;
+  SimLog closed = run(model, nominal, track, nullptr, &inputs);
+  if (inputs.empty()) return closed;
+  SimLog open = run(model, cfg, track, &inputs, nullptr);
+  open.saturation_count = closed.saturation_count;
+  open.saturated_steps = closed.saturated_steps;
+  if (closed.failed) {
+    open.warnings.push_back("the recorded closed-loop run failed: " + closed.failure);
+  }
+  open.wall_s += closed.wall_s;
+  return open;
+}
+
+SimSummary summarize(const SimLog& log, const SimulationConfig& cfg) {
+  SimSummary s;
+  const std::size_t n = log.size();
+  if (n == 0) return s;
+  double sum2 = 0.0;
+  std::vector<double> err(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    err[i] = (log.tip_mm[i] - log.target_mm[i]).norm();
+    sum2 += err[i] * err[i];
+    s.max_error_mm = std::max(s.max_error_mm, err[i]);
+  }
+  s.rms_error_mm = std::sqrt(sum2 / static_cast<double>(n));
+  const double base = log.max_length_mm > 0 ? log.max_length_mm : 1.0;
+  s.rms_error_pct = 100.0 * s.rms_error_mm / base;
+  s.max_error_pct = 100.0 * s.max_error_mm / base;
+  const double tol = cfg.controller.settle_percent / 100.0 * base;
+  std::size_t last_bad = n;  // index of the last row above tolerance
+  for (std::size_t i = n; i-- > 0;) {
+    if (err[i] > tol) {
+      last_bad = i;
+      break;
+    }
+  }
+  if (last_bad == n) {
+    s.settling_time_s = log.t_s.front();
+  } else if (last_bad + 1 < n) {
+    s.settling_time_s = log.t_s[last_bad + 1];
+  }
+  double emin = 1e300, emax = -1e300, worst = 0.0;
+  for (std::size_t i = 0; i < log.energy_j.size(); ++i) {
+    emin = std::min(emin, log.energy_j[i]);
+    emax = std::max(emax, log.energy_j[i]);
+    worst = std::max(worst, std::abs(log.energy_balance_j[i]));
+  }
+  s.energy_drift = log.energy_j.empty() ? 0.0 : worst / std::max(emax - emin, 1e-12);
+  s.simulated_s = log.t_s.back() - log.t_s.front();
+  s.real_time_factor = log.wall_s > 0 ? s.simulated_s / log.wall_s : 0.0;
+  return s;
+}
+
+}  // namespace softik::core

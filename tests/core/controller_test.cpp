@@ -1,0 +1,79 @@
+// Reference interpolation, the control law's feedforward, delay line, closed-loop convergence.
+#include "core/controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include "core/actuator.hpp"
+#include "core/integrator.hpp"
+
+namespace softik::core {
+namespace {
+
+TEST(Reference, InterpolatesLinearlyAndClampsOutsideItsSpan) {
+  std::vector<double> t = {0.0, 1.0, 3.0};
+  std::vector<Eigen::VectorXd> q = {Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 2), Eigen::Vector2d(3, 2)};
+  Reference ref(t, q);
+  Eigen::VectorXd a, b, c;
+  ref.at(0.5, a, b, c);
+  EXPECT_DOUBLE_EQ(a[0], 0.5);
+  EXPECT_DOUBLE_EQ(a[1], 1.0);
+  ref.at(2.0, a, b, c);
+  EXPECT_DOUBLE_EQ(a[0], 2.0);
+  // Rates: central differences at the samples, interpolated: at t=1 (3-0)/3 = 1 and (2-0)/3.
+  ref.at(1.0, a, b, c);
+  EXPECT_DOUBLE_EQ(b[0], 1.0);
+  EXPECT_NEAR(b[1], 2.0 / 3.0, 1e-15);
+  ref.at(5.0, a, b, c);
+  EXPECT_DOUBLE_EQ(a[0], 3.0);
+  EXPECT_EQ(b.norm(), 0.0);
+  ref.at(-1.0, a, b, c);
+  EXPECT_EQ(a.norm(), 0.0);
+}
+
+TEST(ControlLaw, AtTheReferenceAtRestItIsTheStaticFeedforward) {
+  ControllerParams c;
+  Eigen::VectorXd q = Eigen::Vector3d(0.02, 3, -1), z = Eigen::VectorXd::Zero(3), tau;
+  Eigen::MatrixXd M = Eigen::Matrix3d::Identity();
+  Eigen::VectorXd K = Eigen::Vector3d(1, 2, 3), G = Eigen::Vector3d(-1, 0.5, 0);
+  control_law(c, q, z, q, z, z, M, K, G, tau);
+  EXPECT_EQ((tau - (K + G)).norm(), 0.0);
+  // Stable signs: a positive error gives a positive push (kp (q_d - q)), motion is damped.
+  Eigen::VectorXd q2 = q;
+  q2[1] -= 0.1;
+  control_law(c, q2, z, q, z, z, M, K, G, tau);
+  EXPECT_NEAR(tau[1] - (K + G)[1], c.kp * 0.1, 1e-9);
+  control_law(c, q, Eigen::Vector3d(0, 1, 0), q, z, z, M, K, G, tau);
+  EXPECT_NEAR(tau[1] - (K + G)[1], -c.kv, 1e-12);
+}
+
+TEST(DelayLine, DelaysByTheGivenNumberOfSteps) {
+  DelayLine d(3, Eigen::VectorXd::Zero(1));
+  for (int k = 1; k <= 10; ++k) {
+    const double out = d.push(Eigen::VectorXd::Constant(1, k))[0];
+    EXPECT_EQ(out, k > 3 ? k - 3 : 0) << k;
+  }
+  DelayLine none(0, Eigen::VectorXd::Zero(1));
+  EXPECT_EQ(none.push(Eigen::VectorXd::Constant(1, 7))[0], 7);
+}
+
+TEST(ClosedLoop, ModelBasedPdConvergesToAConstantReference) {
+  RobotModel m;
+  m.segments.assign(1, SegmentSpec{});
+  PccDynamics dyn(m, DynamicsParams{});
+  ImplicitMidpoint integ(dyn);
+  ControllerParams c;
+  const Eigen::VectorXd qr = Eigen::Vector3d(0.03, 10.0, -6.0), z = Eigen::VectorXd::Zero(3);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(3), qd = z, tau;
+  DynamicsTerms tq, tr;
+  dyn.evaluate(qr, z, false, tr);
+  // The slowest closed-loop pole is the strain's: s^2 + (kv + R/M) s + kp, about -2.4 1/s.
+  for (int k = 0; k < 4000; ++k) {
+    dyn.evaluate(q, qd, false, tq);
+    control_law(c, q, qd, qr, z, z, tq.M, tr.K, tr.G, tau);
+    ASSERT_TRUE(integ.step(2e-3, tau, q, qd).ok);
+  }
+  EXPECT_LT((q - qr).norm(), 1e-6 * qr.norm());
+}
+
+}  // namespace
+}  // namespace softik::core

@@ -1,0 +1,69 @@
+// (dL, theta, phi) <-> dynamics state (eps, kx, ky), and agreement of the kinematic FK with the
+// dynamic model's own backbone.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/dynamics.hpp"
+#include "core/kinematics.hpp"
+
+namespace softik::core {
+namespace {
+
+RobotModel robot(int segments, bool planar, bool compensate = true) {
+  RobotModel m;
+  m.dimension = planar ? 2 : 3;
+  m.compensate_drift = compensate;
+  m.segments.assign(segments, SegmentSpec{});
+  if (planar)
+    for (auto& s : m.segments) s.bending_min_rad = -s.bending_max_rad;
+  return m;
+}
+
+TEST(StateConversion, MatchesTheDefinitionsByHand) {
+  const RobotModel m = robot(1, false);
+  Configuration q(3);
+  q << 3.0, 1.0, 0.5;  // dL mm, theta, phi
+  const Eigen::VectorXd s = to_dynamics_state(m, q);
+  const double l = 0.0674;  // compensated: arc length L + dL
+  EXPECT_NEAR(s[0], 3.0 / 64.4, 1e-15);
+  EXPECT_NEAR(s[1], std::cos(0.5) / l, 1e-12);
+  EXPECT_NEAR(s[2], std::sin(0.5) / l, 1e-12);
+  // Without compensation L + dL is the chord sum; the arc is longer by c(theta, n).
+  const RobotModel raw = robot(1, false, false);
+  const double c = (1.0 / 6) / (2 * std::sin(1.0 / 12));
+  const Eigen::VectorXd r = to_dynamics_state(raw, q);
+  EXPECT_NEAR(r[0], (67.4 * c - 64.4) / 64.4, 1e-12);
+  EXPECT_NEAR(std::hypot(r[1], r[2]), 1.0 / (0.0674 * c), 1e-9);
+}
+
+TEST(StateConversion, RoundTripsBothWays) {
+  for (bool planar : {false, true}) {
+    for (bool comp : {true, false}) {
+      const RobotModel m = robot(3, planar, comp);
+      Configuration q(9);
+      q << 2.0, 0.8, planar ? 0.0 : 1.1, -4.0, planar ? -0.6 : 0.3, planar ? 0.0 : -2.0, 0.5,
+          planar ? 0.2 : 0.0, 0.0;
+      const Configuration back = from_dynamics_state(m, to_dynamics_state(m, q));
+      for (int j = 0; j < 9; ++j) EXPECT_NEAR(back[j], q[j], 1e-11) << j << " planar " << planar;
+    }
+  }
+}
+
+TEST(StateConversion, KinematicTipEqualsTheDynamicBackboneTip) {
+  // Compensated PCC kinematics and the dynamics' arc chain describe the same robot.
+  for (bool planar : {false, true}) {
+    const RobotModel m = robot(4, planar);
+    PccDynamics dyn(m, DynamicsParams{});
+    Eigen::VectorXd s(dyn.dof());
+    for (int j = 0; j < dyn.dof(); ++j)
+      s[j] = (j % dyn.vars_per_segment() == 0) ? 0.01 * (j + 1) : 3.0 * std::sin(1.7 * j + 0.3);
+    const Eigen::Vector3d fk = tip_position(m, from_dynamics_state(m, s));
+    const Eigen::Vector3d dk = 1e3 * dyn.tip_position_m(s);
+    EXPECT_LT((fk - dk).norm(), 1e-9) << "planar " << planar << " fk " << fk.transpose()
+                                      << " dyn " << dk.transpose();
+  }
+}
+
+}  // namespace
+}  // namespace softik::core
