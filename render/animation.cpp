@@ -122,6 +122,9 @@ Animation::Animation(AnimationInput input, const RenderSettings& settings)
     v.caption = cams[i];
     // Framing includes the ground grid drawn under the workspace.
     Bounds framed = bounds_;
+    const GridSpec g = grid_spec();
+    framed.extend({g.x0, g.y0, g.z});
+    framed.extend({g.x1, g.y1, g.z});
     auto cam = make_camera(cams[i], framed, v.width, v.height);
     v.camera = cam.ok() ? cam.value() : make_camera("iso", framed, v.width, v.height).value();
     const bool planar_view = planar || cams[i] == "plane";
@@ -195,13 +198,22 @@ std::vector<Eigen::Vector3d> Animation::nodes_of(const core::Configuration& q) c
 }
 
 // Grid on the ground (3D) or behind the plane (2D), axes with mm labels, the desired path.
-void Animation::add_static(SceneDrawList& scene, bool planar_view) const {
+Animation::GridSpec Animation::grid_spec() const {
   const Bounds& b = bounds_;
+  GridSpec g;
   const double extent = std::max(b.hi.x() - b.lo.x(), b.hi.y() - b.lo.y());
-  const double step = nice_step(std::max(extent, 20.0) / 8.0);
-  const double x0 = std::floor(b.lo.x() / step) * step, x1 = std::ceil(b.hi.x() / step) * step;
-  const double y0 = std::floor(b.lo.y() / step) * step, y1 = std::ceil(b.hi.y() / step) * step;
-  const double zg = in_.robot.planar() ? -0.5 : std::min(0.0, b.lo.z());
+  g.step = nice_step(std::max(extent, 20.0) / 8.0);
+  g.x0 = std::floor(b.lo.x() / g.step) * g.step;
+  g.x1 = std::ceil(b.hi.x() / g.step) * g.step;
+  g.y0 = std::floor(b.lo.y() / g.step) * g.step;
+  g.y1 = std::ceil(b.hi.y() / g.step) * g.step;
+  g.z = in_.robot.planar() ? -0.5 : std::min(0.0, b.lo.z());
+  return g;
+}
+
+void Animation::add_static(SceneDrawList& scene, bool planar_view) const {
+  const GridSpec g = grid_spec();
+  const double step = g.step, x0 = g.x0, x1 = g.x1, y0 = g.y0, y1 = g.y1, zg = g.z;
   const Color grid = Color::rgb(200, 200, 196), axis_label = Color::rgb(70, 70, 70);
   for (double x = x0; x <= x1 + 1e-9; x += step)
     scene.lines.push_back({{Eigen::Vector3f(x, y0, zg), Eigen::Vector3f(x, y1, zg)}, grid, 1.0f, 0});

@@ -71,6 +71,11 @@ class Animation {
  private:
   void add_robot(SceneDrawList& scene, const core::Configuration& q, float alpha) const;
   void add_static(SceneDrawList& scene, bool planar_view) const;
+  // The ground grid (mm): lines every `step` over [x0, x1] x [y0, y1] at height z.
+  struct GridSpec {
+    double step = 10, x0 = 0, x1 = 0, y0 = 0, y1 = 0, z = 0;
+  };
+  GridSpec grid_spec() const;
 
   AnimationInput in_;
   RenderSettings settings_;

@@ -118,11 +118,15 @@ int poster_frame_index(int frames) { return frames <= 1 ? 0 : (3 * (frames - 1))
 Result<MovieOutputs> render_movie(const Animation& anim, const RenderSettings& s,
                                   const std::filesystem::path& dir, const ProgressFn& progress) {
   if (Status v = validate(s); !v.ok()) return v.error();
-
   // GL first: without a context there is nothing to encode (never a black video).
   auto renderer = FrameRenderer::create(s.msaa, s.height);
   if (!renderer.ok()) return renderer.error();
-  FrameRenderer& gl = *renderer.value();
+  return render_movie(*renderer.value(), anim, s, dir, progress, true);
+}
+
+Result<MovieOutputs> render_movie(FrameRenderer& gl, const Animation& anim, const RenderSettings& s,
+                                  const std::filesystem::path& dir, const ProgressFn& progress, bool stills) {
+  if (Status v = validate(s); !v.ok()) return v.error();
 
   MovieOutputs out;
   out.renderer = gl.description();
@@ -130,7 +134,7 @@ Result<MovieOutputs> render_movie(const Animation& anim, const RenderSettings& s
   out.width = s.width;
   out.height = s.height;
   out.fps = s.fps;
-  out.msaa = s.msaa;
+  out.msaa = gl.msaa();
   out.video = "video.mp4";
   out.poster = "poster.png";
 
@@ -219,7 +223,7 @@ Result<MovieOutputs> render_movie(const Animation& anim, const RenderSettings& s
   }
 
   // Still plots at report size (not part of the video).
-  if (!draw_error && !error.get()) {
+  if (stills && !draw_error && !error.get()) {
     for (auto& [stem, frame] : anim.still_plots()) {
       auto img = std::make_shared<Image>();
       if (Status st = gl.render(frame, *img); !st.ok()) {

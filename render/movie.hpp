@@ -35,6 +35,13 @@ using ProgressFn = std::function<void(int done, int total)>;
 Result<MovieOutputs> render_movie(const Animation& animation, const RenderSettings& settings,
                                   const std::filesystem::path& dir, const ProgressFn& progress = {});
 
+class FrameRenderer;
+// The same with a renderer made earlier (created with settings.msaa; reused by benchmarks).
+// With stills = false, no plots/ are rendered.
+Result<MovieOutputs> render_movie(FrameRenderer& renderer, const Animation& animation,
+                                  const RenderSettings& settings, const std::filesystem::path& dir,
+                                  const ProgressFn& progress = {}, bool stills = true);
+
 // Frame indices of the key frames: `count` frames spread evenly over [0, frames), first and last
 // included (fewer when there are fewer frames).
 std::vector<int> key_frame_indices(int frames, int count);

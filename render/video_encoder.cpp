@@ -71,6 +71,8 @@ Result<std::unique_ptr<VideoEncoder>> VideoEncoder::open(const std::filesystem::
     return invalid_input("video size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
                          " must be even and positive for yuv420p H.264");
   if (o.fps <= 0) return invalid_input("video fps must be positive");
+  // libav reports through av_log; keep only errors (results come back as Status).
+  av_log_set_level(AV_LOG_ERROR);
   std::unique_ptr<VideoEncoder> enc(new VideoEncoder());
   Impl& m = *enc->impl_;
   m.file = path.string();
