@@ -1,10 +1,13 @@
 #pragma once
 // Inverse kinematics along a trajectory (MATH.md section 7).
 #include <Eigen/Core>
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "core/model.hpp"
+#include "core/status.hpp"
 #include "core/trajectory.hpp"
 
 namespace softik::core {
@@ -19,7 +22,10 @@ struct IkOptions {
   SecondaryTask secondary = SecondaryTask::None;
   double secondary_angle_rad = 30.0 * 3.14159265358979323846 / 180.0;  // tip_angle (2D)
   Eigen::Vector3d secondary_direction = Eigen::Vector3d::UnitZ();      // tip_direction (3D), unit
-  // Further solver knobs are added here by the IK owner.
+  // The secondary task counts as met when its error is at most this (rad).
+  double secondary_tolerance_rad = 1e-9;
+  // Called with (points done, total) at most ~100 times per track, last with done == total.
+  std::function<void(std::size_t done, std::size_t total)> on_progress;
 };
 
 // One solved trajectory point.
@@ -48,5 +54,16 @@ IkTrack solve_track(const RobotModel& model, const IkOptions& options, const Tra
                     const Configuration& initial = Configuration());
 
 const char* to_string(IkSolverKind kind);
+
+// Checks that the options fit the robot: analytic needs exactly one segment; tip_angle needs a
+// planar robot, tip_direction a spatial one; tolerances > 0. InvalidInput naming the ik key.
+Status validate_ik(const RobotModel& model, const IkOptions& options);
+
+// Closed-form IK of one segment (MATH.md section 4) for a tip target in mm (planar: X-Y). phi is
+// chosen within pi of phi_near (unwrapped, continuous along a path); on the base axis phi =
+// phi_near. Returns false (q still filled, possibly out of bounds) when dL or theta violate the
+// segment's bounds or the target is not on any arc (e.g. behind the base).
+bool closed_form_ik(const RobotModel& model, const Eigen::Vector3d& target_mm, double phi_near,
+                    Configuration* q);
 
 }  // namespace softik::core
