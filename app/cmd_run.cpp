@@ -19,13 +19,14 @@ struct RunOptions {
   bool no_render = false;
 };
 
-// Runs `stage` and records its wall time under `name`.
+// Runs `stage` and records its wall time under `name`, unless the stage recorded its own.
 template <class F>
 Status timed(RunArtifacts& run, const char* name, F&& stage) {
+  const std::size_t recorded = run.stage_seconds.size();
   const auto t0 = std::chrono::steady_clock::now();
   Status s = stage();
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  run.stage_seconds.emplace_back(name, sec);
+  if (run.stage_seconds.size() == recorded) run.stage_seconds.emplace_back(name, sec);
   return s;
 }
 
