@@ -457,8 +457,8 @@ class SqpStages {
     // Bounds; phi within 2 pi of the start (never a stall at +-pi)
     for (int k = 0; k < L.m; ++k) {
       const bool phi = L.is_phi[static_cast<std::size_t>(k)];
-      lo_[static_cast<std::size_t>(k)] = phi ? x[k] - 2 * kPi : L.lo[k];
-      hi_[static_cast<std::size_t>(k)] = phi ? x[k] + 2 * kPi : L.hi[k];
+      lo_[static_cast<std::size_t>(k)] = phi ? -HUGE_VAL : L.lo[k];
+      hi_[static_cast<std::size_t>(k)] = phi ? HUGE_VAL : L.hi[k];
     }
     nlopt_set_lower_bounds(opt, lo_.data());
     nlopt_set_upper_bounds(opt, hi_.data());
@@ -571,6 +571,9 @@ IkTrack solve_track(const RobotModel& model, const IkOptions& options, const Tra
   Eigen::VectorXd x(L.m);
   L.to_x(q0, &x);
   L.clamp(&x);
+  // The two previous solutions (for the first-order predictor of the warm start)
+  Eigen::VectorXd x_last = x, x_last2 = x;
+  int solved_in_a_row = 0;
 
   const std::size_t total = path.size();
   const std::size_t report_every = std::max<std::size_t>(1, (total + 99) / 100);
@@ -585,6 +588,12 @@ IkTrack solve_track(const RobotModel& model, const IkOptions& options, const Tra
     w.target = pt.target_mm;
     w.invalidate();
     int iterations = 0;
+    // Warm start: the previous solution, extrapolated along the path when the two previous
+    // points converged (x_k ~ 2 x_{k-1} - x_{k-2}: the targets move smoothly)
+    if (options.extrapolate_warm_start && solved_in_a_row >= 2) {
+      x = 2.0 * x_last - x_last2;
+      L.clamp(&x);
+    }
 
     bool closed_form_done = false;
     if (options.solver == IkSolverKind::Analytic) {
@@ -633,6 +642,9 @@ IkTrack solve_track(const RobotModel& model, const IkOptions& options, const Tra
 
     // Bookkeeping (reported q canonical: theta >= 0 where the bounds say so)
     w.evaluate(x.data());
+    solved_in_a_row = w.pos_error <= options.tolerance_mm ? solved_in_a_row + 1 : 0;
+    x_last2.swap(x_last);
+    x_last = x;
     pt.q = Configuration(kVarsPerSegment * model.segment_count());
     pt.q.setZero();
     L.to_q(x.data(), &pt.q);

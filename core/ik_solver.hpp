@@ -22,6 +22,9 @@ struct IkOptions {
   SecondaryTask secondary = SecondaryTask::None;
   double secondary_angle_rad = 30.0 * 3.14159265358979323846 / 180.0;  // tip_angle (2D)
   Eigen::Vector3d secondary_direction = Eigen::Vector3d::UnitZ();      // tip_direction (3D), unit
+  // Warm start from the previous solution extrapolated to first order (2 x_{k-1} - x_{k-2}) when
+  // the two previous points converged; false: the previous solution itself (the paper's choice).
+  bool extrapolate_warm_start = true;
   // The secondary task counts as met when its error is at most this (rad).
   double secondary_tolerance_rad = 1e-9;
   // Called with (points done, total) at most ~100 times per track, last with done == total.
