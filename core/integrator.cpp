@@ -97,6 +97,7 @@ StepResult ImplicitMidpoint::step(double h, const Eigen::VectorXd& tau, Eigen::V
       llt_.compute(end_terms_.M);
       const Eigen::VectorXd v1 = llt_.solve(p1);
       if (!v1.allFinite()) break;
+      end_terms_.kinetic = 0.5 * v1.dot(p1);
       guess_ = vm_ - qd;
       res.work = h * tau.dot(vm_);
       res.dissipated = h * vm_.dot(dyn_.damping_diagonal().cwiseProduct(vm_));

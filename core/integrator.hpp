@@ -32,6 +32,12 @@ class ImplicitMidpoint {
   // state is left unchanged and ok = false.
   StepResult step(double h, const Eigen::VectorXd& tau, Eigen::VectorXd& q, Eigen::VectorXd& qd);
 
+  // M, G, K and the energies at the state the last successful step returned, when (q, qd) is
+  // that state (saves the caller an evaluation); nullptr otherwise. C is not filled.
+  const DynamicsTerms* terms_at(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
+    return (have_last_ && q == q_last_ && qd == v_last_) ? &end_terms_ : nullptr;
+  }
+
  private:
   void residual(double h, const Eigen::VectorXd& tau, const Eigen::VectorXd& q0,
                 const Eigen::VectorXd& v0, const Eigen::VectorXd& vm, Eigen::VectorXd& r);

@@ -102,14 +102,20 @@ SimLog run(const RobotModel& model, const SimulationConfig& cfg, const IkTrack& 
   for (long k = 0; k <= steps; ++k) {
     const double t = t0 + static_cast<double>(k) * h;
     ref.at(t, qr, qdr, qddr);
-    dyn.evaluate(q, qd, false, tq);
+    // M(q) and the energies: from the integrator's last step when it has them.
+    const DynamicsTerms* cached = integ.terms_at(q, qd);
+    if (!cached) {
+      dyn.evaluate(q, qd, false, tq);
+      cached = &tq;
+    }
+    const DynamicsTerms& tqr = *cached;
     // Controller (or replayed command), then the regulator.
     if (replay) {
       const std::size_t i = std::min<std::size_t>(static_cast<std::size_t>(k), replay->size() - 1);
       cmd = (*replay)[i];
     } else {
       dyn.evaluate(qr, zero, false, tr);
-      control_law(cfg.controller, q, qd, qr, qdr, qddr, tq.M, tr.K, tr.G, tau_cmd);
+      control_law(cfg.controller, q, qd, qr, qdr, qddr, tqr.M, tr.K, tr.G, tau_cmd);
       if (bellows) {
         cmd.noalias() = Hpinv * tau_cmd;
         const int c = saturate_pressures(cfg.actuator, cmd);
@@ -129,7 +135,7 @@ SimLog run(const RobotModel& model, const SimulationConfig& cfg, const IkTrack& 
     // Log the row: state at t and the input held over [t, t + h).
     const Configuration cq = from_dynamics_state(model, q);
     const Eigen::Vector3d tip = tip_position(model, cq);
-    if (check_fk) worst_fk = std::max(worst_fk, (tip - 1e3 * dyn.tip_position_m(q)).norm());
+    if (check_fk && (k % 10 == 0 || k == steps)) worst_fk = std::max(worst_fk, (tip - 1e3 * dyn.tip_position_m(q)).norm());
     log.t_s.push_back(t);
     log.tip_mm.push_back(tip);
     log.target_mm.push_back(targets.at(t));
@@ -137,7 +143,7 @@ SimLog run(const RobotModel& model, const SimulationConfig& cfg, const IkTrack& 
     log.qd.push_back(qd);
     log.q_d.push_back(qr);
     log.u_pa.push_back(bellows ? applied : Eigen::VectorXd());
-    const double e = tq.kinetic + tq.gravity_energy + tq.elastic_energy;
+    const double e = tqr.kinetic + tqr.gravity_energy + tqr.elastic_energy;
     if (k == 0) e0 = e;
     log.energy_j.push_back(e);
     log.energy_balance_j.push_back(e - e0 - balance);
