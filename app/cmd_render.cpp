@@ -1,13 +1,14 @@
-// softik render [SCENE] [-o DIR] [--size WxH] [--fps N] [--png] [--camera NAME]: IK (and the
+// softik render [SCENE] [-o DIR] [--size WxH] [--fps N] [--png] [--camera NAME] [--golden DIR]: IK (and the
 // simulation when the scene has dynamics), then video.mp4, poster.png, plots/, keyframes/ and
 // optionally frames/ in DIR, next to ik.* (and sim.*).
 #include <iostream>
 #include <memory>
-#include <regex>
+#include <algorithm>
 
 #include "app/commands.hpp"
 #include "app/output_dir.hpp"
 #include "app/pipeline.hpp"
+#include "app/render_options.hpp"
 #include "app/scene_loader.hpp"
 
 namespace softik::app {
@@ -16,37 +17,18 @@ namespace {
 struct RenderArgs {
   std::string scene;
   std::string output;
-  std::string size;    // "1280x720"
-  int fps = 0;         // 0: the scene's
-  bool png = false;
-  std::string camera;  // "": the scene's
-  std::string second_camera;
+  RenderOverrides render;
+  GoldenOptions golden;
 };
 
-// "WxH" -> settings; InvalidInput for anything else (validate() checks ranges and parity).
-Status apply_size(const std::string& text, render::RenderSettings& s) {
-  static const std::regex re(R"(^\s*(\d{1,6})\s*[xX]\s*(\d{1,6})\s*$)");
-  std::smatch m;
-  if (!std::regex_match(text, m, re))
-    return invalid_input("--size \"" + text + "\": expected WIDTHxHEIGHT, e.g. 1280x720");
-  s.width = std::stoi(m[1]);
-  s.height = std::stoi(m[2]);
-  return Status::success();
-}
-
 int run_render(const RenderArgs& args) {
-  // Bad input (scene, size, camera) is rejected before the output folder is touched.
+  // Bad input (scene, size, fps, camera, golden folder) is rejected before any folder is touched.
   Result<Scene> loaded = load_scene_argument(args.scene);
   if (!loaded.ok()) return report_error(loaded.error());
   Scene scene = std::move(loaded).value();
   render::RenderSettings& rs = scene.render;
-  if (!args.size.empty())
-    if (Status s = apply_size(args.size, rs); !s.ok()) return report_error(s.error());
-  if (args.fps != 0) rs.fps = args.fps;
-  if (args.png) rs.png_frames = true;
-  if (!args.camera.empty()) rs.camera = args.camera;
-  if (!args.second_camera.empty()) rs.second_camera = args.second_camera == "none" ? "" : args.second_camera;
-  if (Status s = render::validate(rs); !s.ok()) return report_error(s.error());
+  if (Status s = apply_render_overrides(args.render, rs); !s.ok()) return report_error(s.error());
+  if (Status s = check_golden_options(args.golden); !s.ok()) return report_error(s.error());
 
   // Stages.
   RunArtifacts run;
@@ -61,6 +43,8 @@ int run_render(const RenderArgs& args) {
   if (scene.has_dynamics)
     if (Status s = write_sim_outputs(scene, run, dir.value().path()); !s.ok()) return report_error(s.error());
   if (Status s = stage_render(scene, run, dir.value().path()); !s.ok()) return report_error(s.error());
+  Result<int> golden = run_golden(args.golden, rs, run, dir.value().path(), target);
+  if (!golden.ok()) return report_error(golden.error());
   if (Status s = dir.value().commit(); !s.ok()) return report_error(s.error());
 
   // Summary on stderr, the folder on stdout (scripts read it).
@@ -68,7 +52,7 @@ int run_render(const RenderArgs& args) {
   std::cerr << "softik render: " << r.frames << " frames " << r.width << "x" << r.height << " @ " << r.fps
             << " fps, " << r.msaa << "x MSAA in " << r.seconds << " s (" << r.renderer << ")\n";
   std::cout << dir.value().target().string() << "\n";
-  return static_cast<int>(ik_exit_code(run));
+  return std::max(static_cast<int>(ik_exit_code(run)), golden.value());
 }
 
 }  // namespace
@@ -79,11 +63,8 @@ void add_render_command(CLI::App& app, int& exit_code) {
       "render", "Solve (and simulate), then render DIR/video.mp4, poster.png, plots/*.png, keyframes/*.png");
   cmd->add_option("SCENE", args->scene, "Scene file (.toml), or \"default\" / nothing for the built-in scene");
   cmd->add_option("-o,--output", args->output, "Output folder (default: out/<scene name>)");
-  cmd->add_option("--size", args->size, "Frame size WIDTHxHEIGHT, even (default: the scene's [render], 1280x720)");
-  cmd->add_option("--fps", args->fps, "Frames per second (default: the scene's, 30)");
-  cmd->add_flag("--png", args->png, "Also write every frame as DIR/frames/frame_00000.png");
-  cmd->add_option("--camera", args->camera, "Camera preset: auto|iso|top|front|side|plane");
-  cmd->add_option("--second-camera", args->second_camera, "A second view side by side: none|iso|top|front|side|plane");
+  add_render_overrides(*cmd, args->render);
+  add_golden_options(*cmd, args->golden);
   cmd->callback([args, &exit_code] { exit_code = run_render(*args); });
 }
 

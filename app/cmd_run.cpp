@@ -1,4 +1,4 @@
-// softik run [SCENE] [-o DIR]: IK, simulation (when the scene has dynamics), rendering and the
+// softik run [SCENE] [-o DIR] [render options] [--golden DIR [--update-golden]]: IK, simulation (when the scene has dynamics), rendering and the
 // HTML report, written into one staged folder that replaces DIR only when complete.
 #include <chrono>
 #include <fstream>
@@ -7,6 +7,7 @@
 #include "app/commands.hpp"
 #include "app/output_dir.hpp"
 #include "app/pipeline.hpp"
+#include "app/render_options.hpp"
 #include "app/scene_loader.hpp"
 #include "report/metrics.hpp"
 
@@ -17,6 +18,8 @@ struct RunOptions {
   std::string scene = "default";
   std::string out;
   bool no_render = false;
+  RenderOverrides render;
+  GoldenOptions golden;
 };
 
 // Runs `stage` and records its wall time under `name`, unless the stage recorded its own.
@@ -35,6 +38,10 @@ int run_scene(const RunOptions& opt) {
   auto scene_r = load_scene_argument(opt.scene);
   if (!scene_r.ok()) return report_error(scene_r.error());
   Scene scene = std::move(scene_r).value();
+  if (auto s = apply_render_overrides(opt.render, scene.render); !s.ok()) return report_error(s.error());
+  if (opt.no_render && opt.golden.enabled())
+    return report_error(invalid_input("--golden needs the frames: it cannot be combined with --no-render"));
+  if (auto s = check_golden_options(opt.golden); !s.ok()) return report_error(s.error());
   const std::filesystem::path dir = opt.out.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(opt.out);
   auto staged_r = StagedDir::create(dir);
   if (!staged_r.ok()) return report_error(staged_r.error());
@@ -55,6 +62,8 @@ int run_scene(const RunOptions& opt) {
   if (!opt.no_render) {
     if (auto s = timed(run, "render", [&] { return stage_render(scene, run, work); }); !s.ok())
       return report_error(s.error());
+    Result<int> g = run_golden(opt.golden, scene.render, run, work, dir);
+    if (!g.ok()) return report_error(g.error());
   }
   if (auto s = stage_report(scene, run, work); !s.ok()) return report_error(s.error());
 
@@ -84,6 +93,8 @@ void add_run_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   cmd->add_option("-o,--out", opt->out, "output folder (default out/<scene name>)");
   cmd->add_flag("--no-render", opt->no_render, "skip the video and images (report with plots only)");
+  add_render_overrides(*cmd, opt->render);
+  add_golden_options(*cmd, opt->golden);
   cmd->callback([opt, &exit_code] { exit_code = run_scene(*opt); });
 }
 

@@ -29,11 +29,21 @@ struct RenderSummary {
   std::vector<std::string> key_frames; // "keyframes/frame_00010.png", ...
 };
 
+// The golden-frame comparison of a run (--golden DIR), for the report and the verdict.
+struct GoldenCheck {
+  bool compared = false;
+  bool passed = true;
+  int images = 0;          // golden images compared (missing and extra ones count as failing)
+  int failing = 0;         // images over the limits, missing or extra
+  std::string html;        // the report's visual-regression section (links into golden-diff/)
+};
+
 struct RunArtifacts {
   core::Trajectory trajectory;
   core::IkTrack ik;
   std::optional<core::SimLog> sim;
   RenderSummary render;
+  GoldenCheck golden;
   std::vector<std::pair<std::string, double>> stage_seconds;  // ("ik", 0.12), ...
 };
 

@@ -52,6 +52,20 @@ Status stage_report(const Scene& scene, const RunArtifacts& run, const std::file
   for (const auto& st : run.stage_seconds) m.total_seconds += st.second;
   m.robot_length_mm = length;
   in.verdict = report::evaluate_checks(scene.checks, m);
+  if (run.golden.compared) {
+    // --golden: one more check row, and the visual-regression section
+    report::CheckOutcome o;
+    o.key = "golden";
+    o.label = "golden frames over the diff limits";
+    o.comparison = "<=";
+    o.threshold = 0.0;
+    o.value = static_cast<double>(run.golden.failing);
+    o.unit = "of " + std::to_string(run.golden.images) + " frames";
+    o.passed = run.golden.passed;
+    in.verdict.passed = in.verdict.passed && o.passed;
+    in.verdict.outcomes.push_back(std::move(o));
+    in.visual_regression_html = run.golden.html;
+  }
   in.date_utc = utc_now_iso();
   in.version = kVersion;
   in.revision = kGitRevision;

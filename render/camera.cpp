@@ -105,7 +105,7 @@ Result<Camera> make_camera(const std::string& preset, const Bounds& box_in, int 
     const Eigen::Vector3d e = 0.5 * (box.hi - box.lo);
     const double half_w = std::abs(right.x()) * e.x() + std::abs(right.y()) * e.y() + std::abs(right.z()) * e.z();
     const double half_h = std::abs(up.x()) * e.x() + std::abs(up.y()) * e.y() + std::abs(up.z()) * e.z();
-    cam.ortho_half_h = std::max({half_h, half_w / aspect, 5.0}) * 1.12;
+    cam.ortho_half_h = std::max({half_h, half_w / aspect, 5.0}) * 1.22;  // room for tick labels
     cam.eye = cam.target + dir * (4 * radius);
     cam.near_mm = radius;
     cam.far_mm = 8 * radius;

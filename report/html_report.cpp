@@ -319,6 +319,8 @@ Result<std::string> render_run_report(const RunReportInput& in, const std::vecto
   // Published numbers
   data pub = published_rows(in.checks.published, in.metrics);
   d.set("has_published", in.checks.published.any());
+  d.set("visual_regression", in.visual_regression_html);
+  d.set("has_visual_regression", !in.visual_regression_html.empty());
   d.set("published_source", in.checks.published.source);
   d.set("published", pub);
   // Media (only files that are safe relative paths)

@@ -36,6 +36,8 @@ struct RunReportInput {
   const core::IkTrack* ik = nullptr;
   const core::SimLog* sim = nullptr;
   RenderInfo render;
+  std::string visual_regression_html;        // a golden-frame comparison's section ("" = none);
+                                             // made by report::visual_regression_html, inserted raw
   RunMetrics metrics;
   CheckReport verdict;
   std::string date_utc;                      // ISO 8601, shown in the header

@@ -1,0 +1,106 @@
+// End to end through the built binary: `softik render` writes a browser-playable MP4 (checked
+// with ffprobe), PNG frames that are byte-identical across runs, and rejects bad sizes and
+// cameras with exit code 2 before any output folder exists.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace softik::app {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path test_dir(const std::string& name) {
+  const fs::path dir = fs::path(SOFTIK_TEST_TMP) / "app-render" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string read(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+// Runs a shell command in `cwd`, capturing stdout, stderr and the exit code.
+CliRun shell(const std::string& command, const fs::path& cwd) {
+  const fs::path out = cwd / ".stdout", err = cwd / ".stderr";
+  const std::string cmd = "cd '" + cwd.string() + "' && " + command + " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = read(out);
+  r.err = read(err);
+  fs::remove(out);
+  fs::remove(err);
+  return r;
+}
+
+CliRun softik(const std::string& args, const fs::path& cwd) {
+  return shell("'" + std::string(SOFTIK_BINARY) + "' " + args, cwd);
+}
+
+TEST(CliRender, BadSizesAndCamerasExitWith2AndCreateNoFolder) {
+  const fs::path dir = test_dir("bad");
+  for (const std::string args : {"--size 321x180", "--size 320x181", "--size 0x0", "--size 100000x100000",
+                                 "--size big", "--camera fisheye", "--fps 0"}) {
+    const CliRun r = softik("render " + args + " -o out", dir);
+    EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find("softik: error:"), std::string::npos) << args << "\n" << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out")) << args;
+  }
+  const CliRun odd = softik("render --size 321x180 -o out", dir);
+  EXPECT_NE(odd.err.find("321x180"), std::string::npos) << odd.err;
+  EXPECT_NE(odd.err.find("even"), std::string::npos) << odd.err;
+}
+
+TEST(CliRender, DefaultSceneGivesPlayableMp4PosterPlotsAndOnePngPerFrame) {
+  const fs::path dir = test_dir("default");
+  // The built-in scene lasts 10 s: at 2 fps that is frames 0..20.
+  const CliRun r = softik("render --size 320x180 --fps 2 --png -o out", dir);
+  ASSERT_TRUE(r.code == 0 || r.code == 1) << r.err;
+  EXPECT_EQ(r.out, "out\n");  // the folder, for scripts
+  for (const char* f : {"video.mp4", "poster.png", "ik.csv", "ik.json", "plots/theta.png", "plots/tip_error.png",
+                        "frames/frame_00000.png", "frames/frame_00020.png"})
+    EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+  EXPECT_FALSE(fs::exists(dir / "out/frames/frame_00021.png"));
+  EXPECT_NE(r.err.find("21 frames 320x180 @ 2 fps, 4x MSAA"), std::string::npos) << r.err;
+  if (std::system("ffprobe -version > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffprobe not installed";
+  const CliRun p = shell("ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+                         "stream=codec_name,pix_fmt,width,height,nb_read_frames,color_space -of "
+                         "default=noprint_wrappers=1 out/video.mp4", dir);
+  ASSERT_EQ(p.code, 0) << p.err;
+  for (const char* want : {"codec_name=h264", "pix_fmt=yuv420p", "width=320", "height=180", "nb_read_frames=21",
+                           "color_space=bt709"})
+    EXPECT_NE(p.out.find(want), std::string::npos) << want << "\n" << p.out;
+}
+
+TEST(CliRender, SameSceneTwiceGivesByteIdenticalPngs) {
+  const fs::path dir = test_dir("twice");
+  const std::string args = "render --size 160x90 --fps 1 --png --camera top -o ";
+  ASSERT_LE(softik(args + "a", dir).code, 1);
+  ASSERT_LE(softik(args + "b", dir).code, 1);
+  int compared = 0;
+  for (const auto& e : fs::directory_iterator(dir / "a/frames")) {
+    const fs::path other = dir / "b/frames" / e.path().filename();
+    ASSERT_TRUE(fs::exists(other)) << other;
+    EXPECT_EQ(read(e.path()), read(other)) << e.path().filename();
+    ++compared;
+  }
+  EXPECT_EQ(compared, 11);
+  EXPECT_EQ(read(dir / "a/poster.png"), read(dir / "b/poster.png"));
+}
+
+}  // namespace
+}  // namespace softik::app
