@@ -327,10 +327,15 @@ std::string td(const std::string& text, bool left = false) {
   return std::string(left ? "<td class=\"l\">" : "<td>") + html_escape(text) + "</td>";
 }
 
-std::string img(const std::string& src, const std::string& alt, const char* cls = "px") {
+// An <img>; `width` > 0 sets its displayed width in CSS pixels.
+std::string img(const std::string& src, const std::string& alt, const char* cls = "px", int width = 0) {
   return "<img class=\"" + std::string(cls) + "\" src=\"" + html_escape(url_path(src)) +
-         "\" alt=\"" + html_escape(alt) + "\">";
+         "\" alt=\"" + html_escape(alt) + "\"" +
+         (width > 0 ? " width=\"" + std::to_string(width) + "\"" : std::string()) + ">";
 }
+
+// Small frames (golden 320x180) are shown enlarged, pixelated, so single pixels can be seen.
+int display_width(int w) { return w <= 0 ? 0 : (w < 480 ? 2 * w : w); }
 
 std::string summary_table(const DiffReport& r, const std::string& link_prefix, bool anchors) {
   std::ostringstream h;
@@ -410,20 +415,21 @@ std::string image_section(const ImageEntry& e, std::size_t index) {
             std::to_string(s.bbox_y0) + ".." + std::to_string(s.bbox_y1))
       << "</tr></table>\n";
   }
+  const int we = display_width(e.expected_width), wa = display_width(e.actual_width);
   h << "<div class=\"trio\">";
   if (!e.expected_copy.empty())
-    h << "<figure>" << img(e.expected_copy, "expected " + e.name) << "<figcaption>expected</figcaption></figure>";
+    h << "<figure>" << img(e.expected_copy, "expected " + e.name, "px", we) << "<figcaption>expected</figcaption></figure>";
   if (!e.actual_copy.empty())
-    h << "<figure>" << img(e.actual_copy, "actual " + e.name) << "<figcaption>actual</figcaption></figure>";
+    h << "<figure>" << img(e.actual_copy, "actual " + e.name, "px", wa) << "<figcaption>actual</figcaption></figure>";
   if (!e.diff_png.empty())
-    h << "<figure>" << img(e.diff_png, "diff " + e.name)
+    h << "<figure>" << img(e.diff_png, "diff " + e.name, "px", we)
       << "<figcaption>diff: red = different, yellow = anti-aliasing</figcaption></figure>";
   h << "</div>\n";
   if (e.verdict == Verdict::Fail && !e.expected_copy.empty() && !e.actual_copy.empty()) {
     h << "<p class=\"note\">Swipe: expected on the left of the handle, actual on the right.</p>"
          "<div class=\"swipewrap\"><div class=\"swipe\">"
-      << img(e.expected_copy, "expected " + e.name, "under")
-      << img(e.actual_copy, "actual " + e.name, "over")
+      << img(e.expected_copy, "expected " + e.name, "under", we)
+      << img(e.actual_copy, "actual " + e.name, "over", we)
       << "<input type=\"range\" min=\"0\" max=\"100\" value=\"50\" aria-label=\"swipe\" "
          "oninput=\"this.previousElementSibling.style.clipPath='inset(0 0 0 '+this.value+'%)'\">"
          "</div></div>\n";
@@ -462,7 +468,7 @@ std::string diff_report_html(const DiffReport& r) {
 std::string visual_regression_html(const DiffReport& r, const std::string& link_prefix) {
   std::ostringstream h;
   const int bad = static_cast<int>(r.images.size()) - r.count(Verdict::Pass);
-  h << "<section class=\"visual-regression\"><h2>Visual regression</h2>\n<p>Golden frames <code>"
+  h << "<section class=\"visual-regression\" id=\"visual-regression\"><h2>Visual regression</h2>\n<p>Golden frames <code>"
     << html_escape(r.expected_path) << "</code>: <span class=\""
     << (r.passed() ? "pass\">pass" : "fail\">FAIL") << "</span>, " << r.images.size()
     << " frames, " << bad << " failing (an image passes with " << html_escape(limits_text(r.limits))

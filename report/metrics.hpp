@@ -44,6 +44,8 @@ struct TrackingMetrics {
   double reference_mm = 0.0;        // what % refers to: the robot's total rest length, mm
   double rms_error_pct = 0.0;       // 100 * rms_error_mm / reference_mm
   double max_error_pct = 0.0;
+  double tail_max_error_mm = 0.0;   // max error over the second half of the log (after the
+  double tail_max_error_pct = 0.0;  // start transient: the paper starts from rest)
   int warnings = 0;
   bool failed = false;              // the simulation ended early (NaN, divergence)
   std::string failure;
