@@ -207,6 +207,7 @@ report::NightlyRun collect_run(const SceneJob& job, const fs::path& out, int wai
       r.report = "runs/" + job.name + "/index.html";
       if (!s.poster.empty() && report::is_safe_relative_path(s.poster)) r.poster = "runs/" + job.name + "/" + s.poster;
       r.metrics = report::key_metrics(s);
+      r.paper = report::published_comparison(s);
       return r;
     }
     r.status = "error";

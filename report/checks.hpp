@@ -14,8 +14,10 @@ struct Published {
   std::optional<double> mean_ik_error_pct;      // the same as % of the workspace (paper's wording)
   std::optional<double> ms_per_point;           // IK time per point, ms
   std::optional<double> max_tracking_error_pct; // closed-loop tracking error bound, %
+  std::optional<double> max_tracking_error_mm;  // tracking error bound, mm (the experiments)
   bool any() const {
-    return mean_ik_error_mm || mean_ik_error_pct || ms_per_point || max_tracking_error_pct;
+    return mean_ik_error_mm || mean_ik_error_pct || ms_per_point || max_tracking_error_pct ||
+           max_tracking_error_mm;
   }
 };
 
@@ -25,7 +27,9 @@ struct Checks {
   std::optional<double> max_ik_error_mm;         // every point's IK error <= this, mm
   std::optional<double> min_converged_pct;       // converged points >= this, % of points
   std::optional<double> max_tracking_error_pct;  // max closed-loop tip error <= this, % (of the
-                                                 // robot's total rest length)
+                                                 // robot's maximum length)
+  std::optional<double> max_steady_tracking_error_pct;  // the same over the second half of the run
+                                                        // (after the start transient), %
   std::optional<double> mean_ik_error_mm;        // mean IK error <= this, mm
   std::optional<double> max_tracking_error_mm;   // max closed-loop tip error <= this, mm
   std::optional<double> min_secondary_met_pct;   // points meeting the secondary task >= this, %

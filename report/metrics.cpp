@@ -73,6 +73,19 @@ TrackingMetrics tracking_metrics(const core::SimLog& log, double reference_mm) {
     m.max_error_mm = std::max(m.max_error_mm, std::isfinite(e) ? e : HUGE_VAL);
   }
   m.rms_error_mm = std::sqrt(sum_sq / static_cast<double>(n));
+  // Steady state: the second half of the run by time (at least the last sample)
+  const double t_half = log.t_s.size() >= n ? 0.5 * (log.t_s.front() + log.t_s[n - 1]) : 0.0;
+  double steady_sq = 0.0;
+  std::size_t steady_n = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (log.t_s.size() >= n && log.t_s[i] < t_half && i + 1 < n) continue;
+    const double e = (log.tip_mm[i] - log.target_mm[i]).norm();
+    m.steady_max_error_mm = std::max(m.steady_max_error_mm, std::isfinite(e) ? e : HUGE_VAL);
+    steady_sq += e * e;
+    ++steady_n;
+  }
+  m.steady_rms_error_mm = std::sqrt(steady_sq / static_cast<double>(std::max<std::size_t>(1, steady_n)));
+  m.steady_max_error_pct = pct(m.steady_max_error_mm, reference_mm);
   m.final_error_mm = (log.tip_mm[n - 1] - log.target_mm[n - 1]).norm();
   if (!log.t_s.empty()) m.duration_s = log.t_s.back() - log.t_s.front();
   m.rms_error_pct = pct(m.rms_error_mm, reference_mm);
@@ -131,6 +144,8 @@ CheckReport evaluate_checks(const Checks& c, const RunMetrics& m) {
       when(ik, m.ik.converged_pct), "%");
   add("max_tracking_error_pct", "max tracking error", c.max_tracking_error_pct, true,
       when(sim, m.tracking.max_error_pct), "%");
+  add("max_steady_tracking_error_pct", "max tracking error, second half", c.max_steady_tracking_error_pct,
+      true, when(sim, m.tracking.steady_max_error_pct), "%");
   add("mean_ik_error_mm", "mean IK error", c.mean_ik_error_mm, true, when(ik, m.ik.mean_error_mm), "mm");
   add("max_tracking_error_mm", "max tracking error", c.max_tracking_error_mm, true,
       when(sim, m.tracking.max_error_mm), "mm");
@@ -186,6 +201,9 @@ std::string run_summary_json(const RunSummary& s) {
                    {"reference_mm", m.tracking.reference_mm},
                    {"rms_error_pct", m.tracking.rms_error_pct},
                    {"max_error_pct", m.tracking.max_error_pct},
+                   {"steady_max_error_mm", m.tracking.steady_max_error_mm},
+                   {"steady_max_error_pct", m.tracking.steady_max_error_pct},
+                   {"steady_rms_error_mm", m.tracking.steady_rms_error_mm},
                    {"warnings", m.tracking.warnings},
                    {"failed", m.tracking.failed},
                    {"failure", m.tracking.failure}};
@@ -210,7 +228,8 @@ std::string run_summary_json(const RunSummary& s) {
                     {"mean_ik_error_mm", opt(s.published.mean_ik_error_mm)},
                     {"mean_ik_error_pct", opt(s.published.mean_ik_error_pct)},
                     {"ms_per_point", opt(s.published.ms_per_point)},
-                    {"max_tracking_error_pct", opt(s.published.max_tracking_error_pct)}};
+                    {"max_tracking_error_pct", opt(s.published.max_tracking_error_pct)},
+                    {"max_tracking_error_mm", opt(s.published.max_tracking_error_mm)}};
   // Non-finite numbers have no JSON form: dump() writes them as null
   return j.dump(2) + "\n";
 }
@@ -257,6 +276,9 @@ Result<RunSummary> parse_run_summary(std::string_view text) {
     m.tracking.reference_mm = num(tr, "reference_mm");
     m.tracking.rms_error_pct = num(tr, "rms_error_pct");
     m.tracking.max_error_pct = num(tr, "max_error_pct");
+    m.tracking.steady_max_error_mm = tr.contains("steady_max_error_mm") ? num(tr, "steady_max_error_mm") : 0.0;
+    m.tracking.steady_max_error_pct = tr.contains("steady_max_error_pct") ? num(tr, "steady_max_error_pct") : 0.0;
+    m.tracking.steady_rms_error_mm = tr.contains("steady_rms_error_mm") ? num(tr, "steady_rms_error_mm") : 0.0;
     m.tracking.warnings = tr.value("warnings", 0);
     m.tracking.failed = tr.value("failed", false);
     m.tracking.failure = tr.value("failure", "");
@@ -292,6 +314,7 @@ Result<RunSummary> parse_run_summary(std::string_view text) {
       s.published.mean_ik_error_pct = opt_from(p, "mean_ik_error_pct");
       s.published.ms_per_point = opt_from(p, "ms_per_point");
       s.published.max_tracking_error_pct = opt_from(p, "max_tracking_error_pct");
+      if (p.contains("max_tracking_error_mm")) s.published.max_tracking_error_mm = opt_from(p, "max_tracking_error_mm");
     }
     return s;
   } catch (const std::exception& e) {

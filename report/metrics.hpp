@@ -41,11 +41,13 @@ struct TrackingMetrics {
   double rms_error_mm = 0.0;        // RMS over steps of |tip - target|
   double max_error_mm = 0.0;
   double final_error_mm = 0.0;
-  double reference_mm = 0.0;        // what % refers to: the robot's total rest length, mm
+  double reference_mm = 0.0;        // what % refers to: the robot's maximum length (every segment
+                                    // at its upper extension bound), mm, as sim.json
   double rms_error_pct = 0.0;       // 100 * rms_error_mm / reference_mm
   double max_error_pct = 0.0;
-  double tail_max_error_mm = 0.0;   // max error over the second half of the log (after the
-  double tail_max_error_pct = 0.0;  // start transient: the paper starts from rest)
+  double steady_max_error_mm = 0.0;   // max error over the second half of the run (after the
+  double steady_max_error_pct = 0.0;  // start transient: the paper's runs start from rest)
+  double steady_rms_error_mm = 0.0;
   int warnings = 0;
   bool failed = false;              // the simulation ended early (NaN, divergence)
   std::string failure;

@@ -36,7 +36,7 @@ const std::vector<KeyMetric>& key_metric_names() {
       {"ik_max_error_mm", "IK max error (mm)", false, 1.25, 1e-9},
       {"converged_pct", "converged (%)", true, 1.0, 0.5},
       {"ms_per_point", "IK time per point (ms)", false, 1.5, 0.05},
-      {"tracking_max_error_pct", "max tracking error (%)", false, 1.25, 0.01},
+      {"tracking_steady_max_error_pct", "max tracking error, 2nd half (%)", false, 1.25, 0.01},
       {"total_seconds", "run time (s)", false, 1.5, 0.5},
   };
   return k;
@@ -54,9 +54,29 @@ std::map<std::string, double> key_metrics(const RunSummary& s) {
     put("converged_pct", x.ik.converged_pct);
     put("ms_per_point", x.ik.mean_solve_ms);
   }
-  if (x.tracking.present) put("tracking_max_error_pct", x.tracking.max_error_pct);
+  if (x.tracking.present) put("tracking_steady_max_error_pct", x.tracking.steady_max_error_pct);
   put("total_seconds", x.total_seconds);
   return m;
+}
+
+std::vector<std::string> published_comparison(const RunSummary& s) {
+  std::vector<std::string> out;
+  const Published& p = s.published;
+  const RunMetrics& m = s.metrics;
+  auto add = [&](const char* what, const std::optional<double>& paper, bool measured, double ours,
+                 const char* unit) {
+    if (!paper) return;
+    out.push_back(std::string(what) + ": paper " + format_number(*paper) + " " + unit + ", ours " +
+                  (measured ? format_number(ours) + " " + unit : std::string("not measured")));
+  };
+  const bool ik = m.ik.points > 0, tr = m.tracking.present;
+  add("mean IK error", p.mean_ik_error_mm, ik, m.ik.mean_error_mm, "mm");
+  add("mean IK error", p.mean_ik_error_pct, ik && m.robot_length_mm > 0,
+      100.0 * m.ik.mean_error_mm / std::max(m.robot_length_mm, 1e-300), "%");
+  add("IK time per point", p.ms_per_point, ik, m.ik.mean_solve_ms, "ms");
+  add("max tracking error (2nd half)", p.max_tracking_error_pct, tr, m.tracking.steady_max_error_pct, "%");
+  add("max tracking error (2nd half)", p.max_tracking_error_mm, tr, m.tracking.steady_max_error_mm, "mm");
+  return out;
 }
 
 bool is_regression(const KeyMetric& m, const std::vector<double>& previous, double current) {
@@ -119,7 +139,8 @@ std::string nightly_json(const NightlyResult& r) {
     for (const auto& [k, v] : x.metrics) m[k] = v;
     runs.push_back({{"scene", x.scene}, {"source", x.source}, {"title", x.title}, {"status", x.status},
                     {"exit_code", x.exit_code}, {"message", x.message}, {"report", x.report},
-                    {"poster", x.poster}, {"log", x.log}, {"seconds", x.seconds}, {"metrics", m}});
+                    {"poster", x.poster}, {"log", x.log}, {"seconds", x.seconds}, {"metrics", m},
+                    {"paper", x.paper}});
   }
   j["runs"] = runs;
   return j.dump(2) + "\n";
@@ -146,6 +167,8 @@ Result<NightlyResult> parse_nightly_json(std::string_view text) {
       run.poster = x.value("poster", "");
       run.log = x.value("log", "");
       run.seconds = x.value("seconds", 0.0);
+      if (x.contains("paper"))
+        for (const auto& line : x.at("paper")) run.paper.push_back(line.get<std::string>());
       for (const auto& [k, v] : x.at("metrics").items())
         if (v.is_number()) run.metrics[k] = v.get<double>();
       r.runs.push_back(std::move(run));
@@ -196,6 +219,13 @@ Result<std::string> render_nightly_index(const NightlyResult& r, const std::vect
     row.set("has_log", is_safe_relative_path(run.log));
     row.set("log", run.log);
     row.set("seconds", format_number(run.seconds));
+    data paper(data::type::list);
+    for (const auto& line : run.paper) {
+      data l;
+      l.set("text", line);
+      paper.push_back(l);
+    }
+    row.set("paper", paper);
     const auto trends = scene_trends(run.scene, run.metrics, history, r.night);
     data mcells(data::type::list);
     bool any_regressed = false;

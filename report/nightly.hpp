@@ -14,6 +14,9 @@
 namespace softik::report {
 
 // One scene's run in a nightly.
+// The scene's [published] numbers beside this run's, one line per published quantity.
+std::vector<std::string> published_comparison(const RunSummary& s);
+
 struct NightlyRun {
   std::string scene;        // output name (runs/<scene>)
   std::string source;       // scene file as given
@@ -26,6 +29,7 @@ struct NightlyRun {
   std::string log;          // "logs/<scene>.log"
   double seconds = 0.0;     // wall time of the child
   std::map<std::string, double> metrics;  // key metrics (key_metric_names())
+  std::vector<std::string> paper;   // "mean IK error: paper 8.41e-06 mm, ours 2.74e-13 mm", ...
 };
 
 struct NightlyResult {

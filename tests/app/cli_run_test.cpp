@@ -276,3 +276,46 @@ TEST(CliRunBrowser, ReportPlaysVideoWithoutConsoleErrorsAndValidates) {
 }
 
 }  // namespace
+
+// --update-golden writes the key frames and provenance; --golden against them passes, and a
+// planted change in one golden frame fails the run (exit 1) with a visual-regression section, a
+// "golden" check row and the diff page; a missing golden folder is exit 2 before anything runs.
+TEST(CliRunGolden, UpdateThenCompareThenCatchAPlantedChange) {
+  const fs::path dir = scratch("run-golden");
+  const fs::path scene = write_scene(dir, "s.toml", tiny_scene("golden", "Golden", 12));
+  const fs::path golden = dir / "golden";
+  const std::string base = std::string(SOFTIK_BINARY) + " run " + q(scene) + " --golden " + q(golden);
+
+  Cmd r = sh(base + " --update-golden -o " + q(dir / "a") + " 2>" + q(dir / "err-a.txt"));
+  ASSERT_EQ(r.code, 0) << read(dir / "err-a.txt");
+  ASSERT_TRUE(fs::exists(golden / "provenance.json"));
+  int frames = 0;
+  for (const auto& e : fs::directory_iterator(golden)) frames += e.path().extension() == ".png";
+  EXPECT_EQ(frames, 4);  // the key frames (render.key_frames defaults to 4)
+
+  r = sh(base + " -o " + q(dir / "b") + " 2>" + q(dir / "err-b.txt"));
+  ASSERT_EQ(r.code, 0) << read(dir / "err-b.txt");
+  std::string html = read(dir / "b/index.html");
+  EXPECT_NE(html.find("id=\"visual-regression\""), std::string::npos);
+  EXPECT_NE(html.find("<code>golden</code>"), std::string::npos);
+
+  // Plant a 6x6 black square into the first golden frame
+  fs::path first;
+  for (const auto& e : fs::directory_iterator(golden))
+    if (e.path().extension() == ".png" && (first.empty() || e.path() < first)) first = e.path();
+  ASSERT_EQ(std::system(("convert " + q(first) + " -fill black -draw 'rectangle 20,20 25,25' " + q(first)).c_str()), 0);
+  r = sh(base + " -o " + q(dir / "c") + " 2>" + q(dir / "err-c.txt"));
+  EXPECT_EQ(r.code, 1) << read(dir / "err-c.txt");
+  html = read(dir / "c/index.html");
+  EXPECT_NE(html.find("id=\"badge\">FAIL"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "c/golden-diff/index.html"));
+  EXPECT_NE(read(dir / "err-c.txt").find("golden diff page: " + (dir / "c/golden-diff/index.html").string()),
+            std::string::npos);
+
+  // No such golden folder: exit 2, nothing written
+  r = sh(std::string(SOFTIK_BINARY) + " run " + q(scene) + " --golden " + q(dir / "nope") + " -o " +
+         q(dir / "d") + " 2>" + q(dir / "err-d.txt"));
+  EXPECT_EQ(r.code, 2);
+  EXPECT_FALSE(fs::exists(dir / "d"));
+  EXPECT_NE(read(dir / "err-d.txt").find("--golden"), std::string::npos);
+}

@@ -64,6 +64,24 @@ TEST(Metrics, TrackingErrorIsTipTargetDistanceInMmAndPercentOfLength) {
   EXPECT_EQ(m.warnings, 1);
 }
 
+// The steady-state figures cover the second half of the run by time: a start transient of
+// 40 mm over t < 5 s does not count, the 2 mm and 1 mm errors after it do.
+TEST(Metrics, SteadyTrackingErrorIgnoresTheFirstHalfOfTheRun) {
+  core::SimLog log;
+  for (int i = 0; i <= 10; ++i) {
+    log.t_s.push_back(i);
+    log.target_mm.push_back(Eigen::Vector3d::Zero());
+    const double e = i < 5 ? 40.0 : (i % 2 ? 2.0 : 1.0);
+    log.tip_mm.push_back(Eigen::Vector3d(0, e, 0));
+  }
+  const TrackingMetrics m = tracking_metrics(log, 80.0);
+  EXPECT_DOUBLE_EQ(m.max_error_mm, 40.0);
+  EXPECT_DOUBLE_EQ(m.steady_max_error_mm, 2.0);
+  EXPECT_NEAR(m.steady_max_error_pct, 2.5, 1e-12);
+  // t = 5..10: errors 2,1,2,1,2,1 (i = 5 odd -> 2)
+  EXPECT_NEAR(m.steady_rms_error_mm, std::sqrt((3 * 4.0 + 3 * 1.0) / 6.0), 1e-12);
+}
+
 TEST(Metrics, PressureSaturationCountsSamplesAtTheLimit) {
   core::SimLog log;
   Eigen::VectorXd u(3);

@@ -132,3 +132,22 @@ TEST(NightlyIndex, ShowsFailedRunEscapedTitleAndRegressedCell) {
 
 }  // namespace
 }  // namespace softik::report
+
+namespace softik::report {
+namespace {
+
+// Each published number gives one line with the paper's value and ours; unmeasured ones say so.
+TEST(Published, ComparisonLinesPairThePapersNumbersWithOurs) {
+  RunSummary s;
+  s.published.mean_ik_error_mm = 8.41e-6;
+  s.published.max_tracking_error_pct = 2.5;
+  s.metrics.ik.points = 10;
+  s.metrics.ik.mean_error_mm = 3e-13;
+  const auto lines = published_comparison(s);
+  ASSERT_EQ(lines.size(), 2u);
+  EXPECT_EQ(lines[0], "mean IK error: paper " + format_number(8.41e-6) + " mm, ours " + format_number(3e-13) + " mm");
+  EXPECT_EQ(lines[1], "max tracking error (2nd half): paper " + format_number(2.5) + " %, ours not measured");
+}
+
+}  // namespace
+}  // namespace softik::report
