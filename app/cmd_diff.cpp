@@ -54,7 +54,7 @@ void add_diff_command(CLI::App& app, int& exit_code) {
       "limits or missing/extra/size-mismatched images, 2 invalid input.");
   cmd->add_option("EXPECTED", args->expected, "expected PNG file or folder of PNGs")->required();
   cmd->add_option("ACTUAL", args->actual, "actual PNG file or folder of PNGs")->required();
-  cmd->add_option("-o,--out", args->out_dir,
+  cmd->add_option("-o,--out,--output", args->out_dir,
                   "folder for index.html, diff.json, <name>.diff.png and copies of failing PNGs "
                   "(replaced atomically)")
       ->capture_default_str();

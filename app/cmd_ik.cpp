@@ -47,7 +47,7 @@ void add_ik_command(CLI::App& app, int& exit_code) {
       "ik", "Solve inverse kinematics along the scene's trajectory; write DIR/ik.csv and DIR/ik.json");
   cmd->add_option("SCENE", args->scene,
                   "Scene file (.toml), or \"default\" / nothing for the built-in scene");
-  cmd->add_option("-o,--output", args->output, "Output folder (default: out/<scene name>)");
+  cmd->add_option("-o,--out,--output", args->output, "Output folder (default: out/<scene name>)");
   cmd->callback([args, &exit_code] { exit_code = run_ik(*args); });
 }
 

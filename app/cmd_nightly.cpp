@@ -380,7 +380,7 @@ void add_nightly_command(CLI::App& app, int& exit_code) {
       "nightly", "run many scenes in parallel and write a nightly index with trends "
                  "(exit 0 all pass, 1 any failed, 2 invalid input)");
   cmd->add_option("paths", opt->paths, "scene files and folders (searched for *.toml); with --merge: OUT SHARD_DIRS...");
-  cmd->add_option("-o,--out", opt->out, "nightly folder (runs/, logs/, index.html, history.jsonl)");
+  cmd->add_option("-o,--out,--output", opt->out, "nightly folder (runs/, logs/, index.html, history.jsonl)");
   cmd->add_option("-j,--jobs", opt->jobs, "scenes run at once (default: number of cores)")->check(CLI::Range(1, 256));
   cmd->add_option("--shard", opt->shard, "run only slice K of N of the sorted scene list (index % N == K-1)");
   cmd->add_option("--night", opt->night, "night id in the history (default: the UTC start time)");

@@ -91,7 +91,7 @@ void add_run_command(CLI::App& app, int& exit_code) {
              "1 a check failed, 2 invalid input, 3 runtime failure)");
   cmd->add_option("scene", opt->scene, "scene file, or 'default' for the built-in scene")
       ->capture_default_str();
-  cmd->add_option("-o,--out", opt->out, "output folder (default out/<scene name>)");
+  cmd->add_option("-o,--out,--output", opt->out, "output folder (default out/<scene name>)");
   cmd->add_flag("--no-render", opt->no_render, "skip the video and images (report with plots only)");
   add_render_overrides(*cmd, opt->render);
   add_golden_options(*cmd, opt->golden);

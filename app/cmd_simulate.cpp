@@ -59,7 +59,7 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
       "DIR/ik.csv, ik.json, sim.csv, sim.json");
   cmd->add_option("SCENE", args->scene,
                   "Scene file (.toml), or \"default\" / nothing for the built-in scene");
-  cmd->add_option("-o,--output", args->output, "Output folder (default: out/<scene name>)");
+  cmd->add_option("-o,--out,--output", args->output, "Output folder (default: out/<scene name>)");
   cmd->callback([args, &exit_code] { exit_code = run_simulate(*args); });
 }
 
