@@ -15,47 +15,19 @@
 #include <vector>
 
 #include "app/scene_loader.hpp"
+#include "cli_support.hpp"
 #include "core/kinematics.hpp"
 
 namespace softik::app {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path test_dir(const std::string& name) {
-  const fs::path dir = fs::path(SOFTIK_TEST_TMP) / "app-ik" / "cli" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+using test::CliRun;
+using test::softik;
 
-std::string read(const fs::path& file) {
-  std::ifstream in(file);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
-void write(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
-
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-// Runs `softik <args>` in `cwd`, capturing stdout, stderr and the exit code.
-CliRun softik(const std::string& args, const fs::path& cwd) {
-  const fs::path out = cwd / ".stdout", err = cwd / ".stderr";
-  const std::string cmd = "cd '" + cwd.string() + "' && '" + std::string(SOFTIK_BINARY) + "' " +
-                          args + " >'" + out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read(out);
-  r.err = read(err);
-  fs::remove(out);
-  fs::remove(err);
-  return r;
-}
+fs::path test_dir(const std::string& name) { return test::scratch_dir("app-ik/cli", name); }
+std::string read(const fs::path& file) { return test::read_file(file); }
+void write(const fs::path& file, const std::string& text) { test::write_file(file, text); }
 
 std::vector<std::string> split(const std::string& line, char sep) {
   std::vector<std::string> cells;

@@ -10,46 +10,18 @@
 #include <sstream>
 #include <string>
 
+#include "cli_support.hpp"
+
 namespace softik::app {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path test_dir(const std::string& name) {
-  const fs::path dir = fs::path(SOFTIK_TEST_TMP) / "app-render" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+using test::CliRun;
+using test::shell;
+using test::softik;
 
-std::string read(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-// Runs a shell command in `cwd`, capturing stdout, stderr and the exit code.
-CliRun shell(const std::string& command, const fs::path& cwd) {
-  const fs::path out = cwd / ".stdout", err = cwd / ".stderr";
-  const std::string cmd = "cd '" + cwd.string() + "' && " + command + " >'" + out.string() + "' 2>'" + err.string() + "'";
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read(out);
-  r.err = read(err);
-  fs::remove(out);
-  fs::remove(err);
-  return r;
-}
-
-CliRun softik(const std::string& args, const fs::path& cwd) {
-  return shell("'" + std::string(SOFTIK_BINARY) + "' " + args, cwd);
-}
+fs::path test_dir(const std::string& name) { return test::scratch_dir("app-render", name); }
+std::string read(const fs::path& file) { return test::read_file(file); }
 
 TEST(CliRender, BadSizesAndCamerasExitWith2AndCreateNoFolder) {
   const fs::path dir = test_dir("bad");

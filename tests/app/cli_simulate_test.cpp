@@ -8,29 +8,15 @@
 #include <sstream>
 #include <string>
 
+#include "cli_support.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
 
-fs::path tmp_dir(const std::string& name) {
-  const fs::path d = fs::path(SOFTIK_TEST_TMP) / "h-dyn" / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-int run(const std::string& args) {
-  const std::string cmd = std::string(SOFTIK_BINARY) + " " + args + " > /dev/null 2>&1";
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+fs::path tmp_dir(const std::string& name) { return softik::test::scratch_dir("h-dyn", name); }
+std::string read(const fs::path& p) { return softik::test::read_file(p); }
+int run(const std::string& args) { return softik::test::softik(args, fs::current_path()).code; }
 
 std::string scene(const std::string& dynamics) {
   return R"toml(name = "sim-cli"
