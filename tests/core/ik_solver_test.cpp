@@ -310,9 +310,12 @@ TEST(IkSolver, PathCirclingTheBaseAxisDoesNotStall) {
   const Trajectory path = sample_trajectory(spec).value();
   for (IkSolverKind solver : {IkSolverKind::Sqp, IkSolverKind::Dls, IkSolverKind::Analytic}) {
     const IkTrack track = solve_track(m, options_for(solver), path);
+    // On a circle about the base axis phi is the polar angle: it advances by one point spacing
+    // per point (6 pi / (n - 1)); a stall or a seam jump shows as a step far from that.
+    const double spacing = 6 * kPi / static_cast<double>(track.points.size() - 1);
     for (std::size_t k = 0; k < track.points.size(); ++k) {
       EXPECT_TRUE(track.points[k].converged) << to_string(solver) << " point " << k;
-      if (k > 0) EXPECT_LT(std::abs(track.points[k].q[2] - track.points[k - 1].q[2]), 0.2);
+      if (k > 0) EXPECT_LT(std::abs(track.points[k].q[2] - track.points[k - 1].q[2]), 1.5 * spacing);
     }
     // phi unwrapped: three turns
     EXPECT_NEAR(track.points.back().q[2] - track.points.front().q[2], 6 * kPi, 1e-6) << to_string(solver);
