@@ -5,6 +5,8 @@
 #include <GL/osmesa.h>
 #include <GL/glcorearb.h>
 
+#include <malloc.h>
+
 #include <cstdlib>
 #include <mutex>
 #include <vector>
@@ -22,7 +24,16 @@ struct GlContext::Impl {
 Result<std::unique_ptr<GlContext>> GlContext::create() {
   // Pin llvmpipe's thread count once per process, before the first context reads it.
   static std::once_flag pin_threads;
-  std::call_once(pin_threads, [] { setenv("LP_NUM_THREADS", "2", /*overwrite=*/0); });
+  std::call_once(pin_threads, [] {
+    setenv("LP_NUM_THREADS", "2", /*overwrite=*/0);
+    // llvmpipe allocates and frees megabytes per frame (binned scene data, vertex shader
+    // outputs). With glibc's defaults the freed top of the heap is returned to the kernel after
+    // every frame and faulted back in (zeroed) by the next one: 13-18% of a heavy frame was
+    // exc_page_fault from JIT code. Keep freed memory (and serve blocks up to 32 MB, frame
+    // images included, from the heap) instead.
+    mallopt(M_TRIM_THRESHOLD, 512 << 20);
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  });
 
   // A core-profile context: 4.5 first, then 3.3.
   std::unique_ptr<GlContext> out(new GlContext());
