@@ -44,6 +44,36 @@ void dashed_polyline(ImDrawList* dl, const std::vector<ImVec2>& pts, ImU32 col, 
   }
 }
 
+// Thins a polyline whose x grows monotonically to at most two points per pixel column: the
+// lowest and highest point of each column, in their original order. At plot resolution the drawn
+// line covers (within a fraction of a pixel) the same pixels; thousands of samples become ~2 per
+// column. Columns where x runs backwards are kept whole.
+void decimate_columns(std::vector<ImVec2>& pts) {
+  if (pts.size() < 8) return;
+  std::vector<ImVec2> out;
+  out.reserve(pts.size());
+  std::size_t i = 0;
+  while (i < pts.size()) {
+    const float col = std::floor(pts[i].x);
+    std::size_t j = i, lo = i, hi = i;
+    bool monotone = true;
+    for (; j < pts.size() && std::floor(pts[j].x) == col; ++j) {
+      if (pts[j].y < pts[lo].y) lo = j;
+      if (pts[j].y > pts[hi].y) hi = j;
+      if (j > i && pts[j].x < pts[j - 1].x) monotone = false;
+    }
+    if (j == i) ++j;  // non-finite x: keep the point as it is
+    if (!monotone || j - i <= 2) {
+      out.insert(out.end(), pts.begin() + static_cast<std::ptrdiff_t>(i), pts.begin() + static_cast<std::ptrdiff_t>(j));
+    } else {
+      out.push_back(pts[std::min(lo, hi)]);
+      if (lo != hi) out.push_back(pts[std::max(lo, hi)]);
+    }
+    i = j;
+  }
+  pts.swap(out);
+}
+
 }  // namespace
 
 std::vector<double> nice_ticks(double lo, double hi, int target) {
@@ -118,6 +148,7 @@ void draw_plot_panel(ImDrawList* dl, const PlotPanel& panel, const PanelFonts& f
       for (std::size_t k = 0; k < s.t_s.size() && k < s.value.size(); ++k)
         if (std::isfinite(s.value[k])) pts.emplace_back(X(s.t_s[k]), Y(s.value[k]));
       if (pts.size() < 2) continue;
+      decimate_columns(pts);
       if (s.dashed) dashed_polyline(dl, pts, to_u32(s.color), 1.6f, 5.0f);
       else dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), to_u32(s.color), ImDrawFlags_None, 1.6f);
     }
