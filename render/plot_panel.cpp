@@ -74,6 +74,49 @@ void decimate_columns(std::vector<ImVec2>& pts) {
   pts.swap(out);
 }
 
+// Drops points that lie within `tol` pixels of the chord of their neighbours (Ramer-Douglas-
+// Peucker): a smooth curve of ~2 points per column needs only a few dozen; the drawn line moves
+// by at most `tol` px (below what antialiasing at plot resolution shows).
+void simplify(std::vector<ImVec2>& pts, float tol) {
+  const std::size_t n = pts.size();
+  if (n < 3) return;
+  std::vector<char> keep(n, 0);
+  keep[0] = keep[n - 1] = 1;
+  std::vector<std::pair<std::size_t, std::size_t>> stack{{0, n - 1}};
+  const float tol2 = tol * tol;
+  while (!stack.empty()) {
+    const auto [a, b] = stack.back();
+    stack.pop_back();
+    if (b <= a + 1) continue;
+    const float dx = pts[b].x - pts[a].x, dy = pts[b].y - pts[a].y;
+    const float len2 = dx * dx + dy * dy;
+    float worst = -1;
+    std::size_t at = a;
+    for (std::size_t k = a + 1; k < b; ++k) {
+      const float px = pts[k].x - pts[a].x, py = pts[k].y - pts[a].y;
+      float d2;
+      if (len2 <= 0) {
+        d2 = px * px + py * py;
+      } else {
+        // Distance to the segment (not the infinite line), so spikes and turns are kept.
+        const float u = std::clamp((px * dx + py * dy) / len2, 0.0f, 1.0f);
+        const float ex = px - u * dx, ey = py - u * dy;
+        d2 = ex * ex + ey * ey;
+      }
+      if (d2 > worst) { worst = d2; at = k; }
+    }
+    if (worst > tol2) {
+      keep[at] = 1;
+      stack.push_back({a, at});
+      stack.push_back({at, b});
+    }
+  }
+  std::size_t w = 0;
+  for (std::size_t k = 0; k < n; ++k)
+    if (keep[k]) pts[w++] = pts[k];
+  pts.resize(w);
+}
+
 }  // namespace
 
 std::vector<double> nice_ticks(double lo, double hi, int target) {
@@ -149,6 +192,7 @@ void draw_plot_panel(ImDrawList* dl, const PlotPanel& panel, const PanelFonts& f
         if (std::isfinite(s.value[k])) pts.emplace_back(X(s.t_s[k]), Y(s.value[k]));
       if (pts.size() < 2) continue;
       decimate_columns(pts);
+      simplify(pts, 0.1f);
       if (s.dashed) dashed_polyline(dl, pts, to_u32(s.color), 1.6f, 5.0f);
       else dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), to_u32(s.color), ImDrawFlags_None, 1.6f);
     }

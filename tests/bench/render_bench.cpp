@@ -118,4 +118,37 @@ BENCHMARK(BM_RenderPipeline)
     ->UseRealTime()
     ->Iterations(2);
 
+// The GL part alone (draw, resolve, readback into one reused image), no encoding.
+void BM_DrawReadback(benchmark::State& state) {
+  softik::render::RenderSettings s;
+  s.width = static_cast<int>(state.range(0));
+  s.height = static_cast<int>(state.range(1));
+  s.msaa = static_cast<int>(state.range(2));
+  s.fps = 30;
+  const softik::render::Animation anim(bench_input(), s);
+  auto renderer = softik::render::FrameRenderer::create(s.msaa, s.height);
+  if (!renderer.ok()) {
+    state.SkipWithError(renderer.error().message.c_str());
+    return;
+  }
+  softik::render::Image img;
+  int frames = 0;
+  for (auto _ : state) {
+    for (int i = 0; i < anim.frame_count(); ++i) {
+      if (softik::Status st = renderer.value()->render(anim.frame(i), img); !st.ok()) {
+        state.SkipWithError(st.error().message.c_str());
+        return;
+      }
+    }
+    frames += anim.frame_count();
+  }
+  state.counters["fps"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_DrawReadback)
+    ->Args({1280, 720, 4})
+    ->Args({1920, 1080, 4})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
+
 }  // namespace
