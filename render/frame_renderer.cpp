@@ -184,8 +184,9 @@ struct FrameRenderer::Impl {
   GLuint vao_cyl = 0, vao_sph = 0, vao_line = 0;
   GLuint vbo_cyl = 0, vbo_sph = 0, vbo_inst = 0, vbo_line = 0;
   GLsizei cyl_count = 0, sph_count = 0;
-  // Framebuffers for the current size.
-  int fb_w = 0, fb_h = 0;
+  // Framebuffers for the current size: the multisampled pair covers only the 3D views' bounding
+  // box (ms_w x ms_h); the single-sample target (fb_w x fb_h) is the whole frame.
+  int fb_w = 0, fb_h = 0, ms_w = 0, ms_h = 0;
   GLuint fbo_ms = 0, rb_color_ms = 0, rb_depth = 0, fbo_res = 0, rb_res = 0;
   std::vector<std::uint8_t> readback;
   std::string font_data;  // ImGui keeps pointers into it
@@ -213,22 +214,24 @@ struct FrameRenderer::Impl {
     GLuint rbs[] = {rb_color_ms, rb_depth, rb_res};
     glDeleteRenderbuffers(3, rbs);
     fbo_ms = fbo_res = rb_color_ms = rb_depth = rb_res = 0;
-    fb_w = fb_h = 0;
+    fb_w = fb_h = ms_w = ms_h = 0;
   }
 
   // [SECTION] framebuffers ---------------------------------------------------------------------------
-  Status ensure_framebuffers(int w, int h) {
-    if (w == fb_w && h == fb_h) return Status::success();
+  Status ensure_framebuffers(int w, int h, int mw, int mh) {
+    if (w == fb_w && h == fb_h && mw == ms_w && mh == ms_h) return Status::success();
     release_framebuffers();
     if (w > gl->max_size() || h > gl->max_size())
       return invalid_input("frame " + std::to_string(w) + "x" + std::to_string(h) + " exceeds the GL maximum " +
                            std::to_string(gl->max_size()));
+    mw = std::max(mw, 1);
+    mh = std::max(mh, 1);
     glGenRenderbuffers(1, &rb_color_ms);
     glBindRenderbuffer(GL_RENDERBUFFER, rb_color_ms);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, msaa > 1 ? msaa : 0, GL_RGBA8, w, h);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, msaa > 1 ? msaa : 0, GL_RGBA8, mw, mh);
     glGenRenderbuffers(1, &rb_depth);
     glBindRenderbuffer(GL_RENDERBUFFER, rb_depth);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, msaa > 1 ? msaa : 0, GL_DEPTH_COMPONENT24, w, h);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, msaa > 1 ? msaa : 0, GL_DEPTH_COMPONENT24, mw, mh);
     glGenFramebuffers(1, &fbo_ms);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo_ms);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb_color_ms);
@@ -245,6 +248,8 @@ struct FrameRenderer::Impl {
       return runtime_error("resolve framebuffer incomplete");
     fb_w = w;
     fb_h = h;
+    ms_w = mw;
+    ms_h = mh;
     return check_gl_errors("framebuffer setup");
   }
 
@@ -471,57 +476,90 @@ Result<std::unique_ptr<FrameRenderer>> FrameRenderer::create(int msaa, int text_
 Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
   Impl& m = *impl_;
   if (f.width <= 0 || f.height <= 0) return invalid_input("empty frame size");
-  if (Status s = m.ensure_framebuffers(f.width, f.height); !s.ok()) return s;
+  // Bounding box of the 3D views (top-left origin, clipped to the frame). Only the views need
+  // multisampling: text and plots are ImGui geometry with their own antialiasing, so they are
+  // drawn after the resolve into the single-sample frame, and the multisampled buffers (clear,
+  // per-sample depth and colour, resolve) cover just this box.
+  int bx0 = f.width, by0 = f.height, bx1 = 0, by1 = 0;
+  for (const auto& v : f.views) {
+    const int x0 = std::max(v.x, 0), y0 = std::max(v.y, 0);
+    const int x1 = std::min(v.x + v.width, f.width), y1 = std::min(v.y + v.height, f.height);
+    if (x1 <= x0 || y1 <= y0) continue;
+    bx0 = std::min(bx0, x0);
+    by0 = std::min(by0, y0);
+    bx1 = std::max(bx1, x1);
+    by1 = std::max(by1, y1);
+  }
+  const bool any_view = bx1 > bx0 && by1 > by0;
+  const int bw = any_view ? bx1 - bx0 : 0, bh = any_view ? by1 - by0 : 0;
+  const int gx0 = bx0, gy0 = f.height - by1;  // the box's lower-left corner in GL coordinates
+  if (Status s = m.ensure_framebuffers(f.width, f.height, bw, bh); !s.ok()) return s;
 
-  // Clear the whole frame.
-  glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_ms);
-  glViewport(0, 0, f.width, f.height);
   glDisable(GL_SCISSOR_TEST);
   glClearColor(f.background.r, f.background.g, f.background.b, 1.0f);
   glClearDepth(1.0);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  if (any_view) {
+    // Clear the views' box once (colour and depth; views do not overlap, so no per-view depth
+    // clear: a scissored clear is a full-screen quad on llvmpipe).
+    glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_ms);
+    glViewport(0, 0, bw, bh);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
-  // Each 3D view: opaque meshes, lines, translucent meshes (ghost).
-  glEnable(GL_SCISSOR_TEST);
-  for (const auto& v : f.views) {
-    glViewport(v.x, f.height - v.y - v.height, v.width, v.height);
-    glScissor(v.x, f.height - v.y - v.height, v.width, v.height);
-    glClear(GL_DEPTH_BUFFER_BIT);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LEQUAL);
-    glDepthMask(GL_TRUE);
-    glDisable(GL_BLEND);
-    glDisable(GL_CULL_FACE);
-    glUseProgram(m.mesh_prog);
-    const Eigen::Matrix4f vp = v.camera.view_projection().cast<float>();
-    glUniformMatrix4fv(m.u_vp, 1, GL_FALSE, vp.data());
-    const Eigen::Vector3f eye = v.camera.eye.cast<float>();
-    glUniform3f(m.u_eye, eye.x(), eye.y(), eye.z());
-    // Key light from the upper left of the camera.
-    const Eigen::Vector3d fwd = (v.camera.target - v.camera.eye).normalized();
-    const Eigen::Vector3d right = fwd.cross(v.camera.up).normalized(), up = right.cross(fwd);
-    const Eigen::Vector3f key = (-fwd - 0.6 * right + 0.9 * up).normalized().cast<float>();
-    glUniform3f(m.u_key, key.x(), key.y(), key.z());
-    m.draw_view_meshes(v, false);
-    glEnable(GL_BLEND);
-    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    m.draw_view_lines(v);
-    glUseProgram(m.mesh_prog);
-    glDepthMask(GL_FALSE);
-    m.draw_view_meshes(v, true);
-    glDepthMask(GL_TRUE);
+    // Each 3D view: opaque meshes, lines, translucent meshes (ghost).
+    glEnable(GL_SCISSOR_TEST);
+    for (std::size_t i = 0; i < f.views.size(); ++i) {
+      const View& v = f.views[i];
+      const int vx = v.x - gx0, vy = f.height - v.y - v.height - gy0;
+      glViewport(vx, vy, v.width, v.height);
+      glScissor(vx, vy, v.width, v.height);
+      bool overlaps = false;
+      for (std::size_t j = 0; j < i; ++j) {
+        const View& u = f.views[j];
+        overlaps = overlaps || (v.x < u.x + u.width && u.x < v.x + v.width && v.y < u.y + u.height && u.y < v.y + v.height);
+      }
+      if (overlaps) glClear(GL_DEPTH_BUFFER_BIT);
+      glEnable(GL_DEPTH_TEST);
+      glDepthFunc(GL_LEQUAL);
+      glDepthMask(GL_TRUE);
+      glDisable(GL_BLEND);
+      glDisable(GL_CULL_FACE);
+      glUseProgram(m.mesh_prog);
+      const Eigen::Matrix4f vp = v.camera.view_projection().cast<float>();
+      glUniformMatrix4fv(m.u_vp, 1, GL_FALSE, vp.data());
+      const Eigen::Vector3f eye = v.camera.eye.cast<float>();
+      glUniform3f(m.u_eye, eye.x(), eye.y(), eye.z());
+      // Key light from the upper left of the camera.
+      const Eigen::Vector3d fwd = (v.camera.target - v.camera.eye).normalized();
+      const Eigen::Vector3d right = fwd.cross(v.camera.up).normalized(), up = right.cross(fwd);
+      const Eigen::Vector3f key = (-fwd - 0.6 * right + 0.9 * up).normalized().cast<float>();
+      glUniform3f(m.u_key, key.x(), key.y(), key.z());
+      m.draw_view_meshes(v, false);
+      glEnable(GL_BLEND);
+      glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+      m.draw_view_lines(v);
+      glUseProgram(m.mesh_prog);
+      glDepthMask(GL_FALSE);
+      m.draw_view_meshes(v, true);
+      glDepthMask(GL_TRUE);
+    }
+    glDisable(GL_SCISSOR_TEST);
+    glDisable(GL_DEPTH_TEST);
   }
-  glDisable(GL_SCISSOR_TEST);
-  glDisable(GL_DEPTH_TEST);
-  glViewport(0, 0, f.width, f.height);
 
-  // Text and plots over everything.
+  // The single-sample frame: background, the resolved views' box, then text and plots on top.
+  glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_res);
+  glViewport(0, 0, f.width, f.height);
+  glClear(GL_COLOR_BUFFER_BIT);
+  if (any_view) {
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo_ms);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.fbo_res);
+    glBlitFramebuffer(0, 0, bw, bh, gx0, gy0, gx0 + bw, gy0 + bh, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_res);
+  }
+  glDisable(GL_BLEND);
   m.draw_overlay(f);
 
-  // Resolve MSAA and read back (GL rows are bottom-up: flip while copying).
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo_ms);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.fbo_res);
-  glBlitFramebuffer(0, 0, f.width, f.height, 0, 0, f.width, f.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  // Read back (GL rows are bottom-up: flip while copying).
   glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo_res);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   const std::size_t row = static_cast<std::size_t>(f.width) * 4;
