@@ -570,10 +570,20 @@ Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
   out.width = f.width;
   out.height = f.height;
   out.rgba.resize(row * f.height);
-  for (int y = 0; y < f.height; ++y)
-    std::memcpy(out.rgba.data() + row * y, m.readback.data() + row * (f.height - 1 - y), row);
-  // Opaque output (blending may leave alpha < 255 where translucent geometry was drawn).
-  for (std::size_t i = 3; i < out.rgba.size(); i += 4) out.rgba[i] = 255;
+  // Flip and make opaque in one pass (blending may leave alpha < 255 where translucent geometry
+  // was drawn): RGBA8 as little-endian 32-bit words, alpha in the top byte.
+  static_assert(sizeof(std::uint32_t) == 4);
+  const std::size_t words = static_cast<std::size_t>(f.width);
+  for (int y = 0; y < f.height; ++y) {
+    const std::uint8_t* src = m.readback.data() + row * (f.height - 1 - y);
+    std::uint8_t* dst = out.rgba.data() + row * y;
+    for (std::size_t i = 0; i < words; ++i) {
+      std::uint32_t px;
+      std::memcpy(&px, src + 4 * i, 4);
+      px |= 0xff000000u;
+      std::memcpy(dst + 4 * i, &px, 4);
+    }
+  }
   return Status::success();
 }
 

@@ -6,7 +6,6 @@ extern "C" {
 #include <libavformat/avformat.h>
 #include <libavutil/imgutils.h>
 #include <libavutil/opt.h>
-#include <libswscale/swscale.h>
 }
 
 namespace softik::render {
@@ -21,7 +20,6 @@ namespace {
 struct CodecCtxDel { void operator()(AVCodecContext* c) const { avcodec_free_context(&c); } };
 struct FrameDel { void operator()(AVFrame* f) const { av_frame_free(&f); } };
 struct PacketDel { void operator()(AVPacket* p) const { av_packet_free(&p); } };
-struct SwsDel { void operator()(SwsContext* s) const { sws_freeContext(s); } };
 struct FormatDel {
   void operator()(AVFormatContext* f) const {
     if (f->pb && !(f->oformat->flags & AVFMT_NOFILE)) avio_closep(&f->pb);
@@ -29,6 +27,48 @@ struct FormatDel {
   }
 };
 Error av_fail(const std::string& what, int code) { return runtime_error(what + ": " + av_error_text(code)); }
+
+// RGBA8 (full range) -> YUV420P, BT.709 limited range (Y 16..235, Cb/Cr 16..240), chroma the mean
+// of each 2x2 block. Fixed point with 16 fractional bits; one pass over two rows at a time (what
+// swscale did here, at a fraction of its cost). Width and height are even.
+constexpr int q16(double v) { return static_cast<int>(v * 65536.0 + (v < 0 ? -0.5 : 0.5)); }
+struct Bt709 {
+  static constexpr double kr = 0.2126, kb = 0.0722, kg = 1.0 - kr - kb;
+  static constexpr double ys = 219.0 / 255.0, cs = 224.0 / 255.0;
+  static constexpr auto q = q16;
+  static constexpr int yr = q(ys * kr), yg = q(ys * kg), yb = q(ys * kb);
+  static constexpr int ur = q(-cs * kr / (2 * (1 - kb))), ug = q(-cs * kg / (2 * (1 - kb))), ub = q(cs * 0.5);
+  static constexpr int vr = q(cs * 0.5), vg = q(-cs * kg / (2 * (1 - kr))), vb = q(-cs * kb / (2 * (1 - kr)));
+};
+
+inline std::uint8_t luma(const std::uint8_t* p) {
+  using C = Bt709;
+  return static_cast<std::uint8_t>(((16 << 16) + C::yr * p[0] + C::yg * p[1] + C::yb * p[2] + (1 << 15)) >> 16);
+}
+
+void rgba_to_yuv420p(const std::uint8_t* rgba, int stride, int w, int h, AVFrame* f) {
+  using C = Bt709;
+  for (int y = 0; y < h; y += 2) {
+    const std::uint8_t* r0 = rgba + static_cast<std::ptrdiff_t>(y) * stride;
+    const std::uint8_t* r1 = r0 + stride;
+    std::uint8_t* y0 = f->data[0] + static_cast<std::ptrdiff_t>(y) * f->linesize[0];
+    std::uint8_t* y1 = y0 + f->linesize[0];
+    std::uint8_t* u = f->data[1] + static_cast<std::ptrdiff_t>(y / 2) * f->linesize[1];
+    std::uint8_t* v = f->data[2] + static_cast<std::ptrdiff_t>(y / 2) * f->linesize[2];
+    for (int x = 0; x < w; x += 2) {
+      const std::uint8_t* a = r0 + 4 * x;
+      const std::uint8_t* b = r1 + 4 * x;
+      y0[x] = luma(a);
+      y0[x + 1] = luma(a + 4);
+      y1[x] = luma(b);
+      y1[x + 1] = luma(b + 4);
+      const int R = a[0] + a[4] + b[0] + b[4], G = a[1] + a[5] + b[1] + b[5], B = a[2] + a[6] + b[2] + b[6];
+      // Sums of four: 2 more fractional bits.
+      u[x / 2] = static_cast<std::uint8_t>(((128 << 18) + C::ur * R + C::ug * G + C::ub * B + (1 << 17)) >> 18);
+      v[x / 2] = static_cast<std::uint8_t>(((128 << 18) + C::vr * R + C::vg * G + C::vb * B + (1 << 17)) >> 18);
+    }
+  }
+}
 }  // namespace
 
 struct VideoEncoder::Impl {
@@ -36,7 +76,6 @@ struct VideoEncoder::Impl {
   std::unique_ptr<AVCodecContext, CodecCtxDel> codec;
   std::unique_ptr<AVFrame, FrameDel> frame;
   std::unique_ptr<AVPacket, PacketDel> packet;
-  std::unique_ptr<SwsContext, SwsDel> sws;
   AVStream* stream = nullptr;
   int width = 0, height = 0, count = 0;
   bool header_written = false, finished = false;
@@ -118,7 +157,7 @@ Result<std::unique_ptr<VideoEncoder>> VideoEncoder::open(const std::filesystem::
   m.stream->time_base = c->time_base;
   m.stream->avg_frame_rate = c->framerate;
 
-  // Frame buffers and the RGBA -> YUV420 (BT.709) converter.
+  // Frame buffers (RGBA -> YUV420 BT.709 is rgba_to_yuv420p).
   m.frame.reset(av_frame_alloc());
   m.packet.reset(av_packet_alloc());
   if (!m.frame || !m.packet) return runtime_error("out of memory allocating video frames");
@@ -127,11 +166,6 @@ Result<std::unique_ptr<VideoEncoder>> VideoEncoder::open(const std::filesystem::
   m.frame->height = o.height;
   rc = av_frame_get_buffer(m.frame.get(), 0);
   if (rc < 0) return av_fail("allocating a video frame", rc);
-  m.sws.reset(sws_getContext(o.width, o.height, AV_PIX_FMT_RGBA, o.width, o.height, AV_PIX_FMT_YUV420P,
-                             SWS_BILINEAR, nullptr, nullptr, nullptr));
-  if (!m.sws) return runtime_error("cannot create the RGBA -> YUV420P converter");
-  const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
-  sws_setColorspaceDetails(m.sws.get(), bt709, /*srcRange=*/1, bt709, /*dstRange=*/0, 0, 1 << 16, 1 << 16);
 
   // File and header (+faststart moves the index to the front at the trailer).
   rc = avio_open(&m.fmt->pb, m.file.c_str(), AVIO_FLAG_WRITE);
@@ -150,9 +184,7 @@ Status VideoEncoder::add_frame(const std::uint8_t* rgba, int stride) {
   if (m.finished) return runtime_error("add_frame after finish");
   int rc = av_frame_make_writable(m.frame.get());
   if (rc < 0) return av_fail("video frame not writable", rc);
-  const std::uint8_t* src[1] = {rgba};
-  const int src_stride[1] = {stride > 0 ? stride : 4 * m.width};
-  sws_scale(m.sws.get(), src, src_stride, 0, m.height, m.frame->data, m.frame->linesize);
+  rgba_to_yuv420p(rgba, stride > 0 ? stride : 4 * m.width, m.width, m.height, m.frame.get());
   m.frame->pts = m.count++;
   return m.send(m.frame.get());
 }
