@@ -165,6 +165,59 @@ GLuint link_program(const char* vs, const char* fs, std::string& log) {
   return p;
 }
 
+// Pixels a view's geometry can touch, conservatively, as [x0, x1) x [y0, y1) in the view's own
+// GL window coordinates (origin bottom-left); the whole view when anything is behind the eye.
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool empty() const { return x1 <= x0 || y1 <= y0; }
+};
+
+PixelRect geometry_rect(const View& v) {
+  const Eigen::Matrix4f vp = v.camera.view_projection().cast<float>();
+  const PixelRect whole{0, 0, v.width, v.height};
+  float lo_x = 1e30f, lo_y = 1e30f, hi_x = -1e30f, hi_y = -1e30f;
+  bool behind = false;
+  auto add = [&](const Eigen::Vector3f& p, float margin_px) {
+    const Eigen::Vector4f c = vp * p.homogeneous();
+    if (c.w() <= 1e-6f) {
+      behind = true;
+      return;
+    }
+    const float x = (c.x() / c.w() + 1) * 0.5f * v.width, y = (c.y() / c.w() + 1) * 0.5f * v.height;
+    lo_x = std::min(lo_x, x - margin_px);
+    hi_x = std::max(hi_x, x + margin_px);
+    lo_y = std::min(lo_y, y - margin_px);
+    hi_y = std::max(hi_y, y + margin_px);
+  };
+  // Corners of the axis-aligned box of radius r around p (contains the sphere / cylinder end).
+  auto add_ball = [&](const Eigen::Vector3f& p, float r) {
+    for (int k = 0; k < 8; ++k)
+      add(p + Eigen::Vector3f(k & 1 ? r : -r, k & 2 ? r : -r, k & 4 ? r : -r), 2.0f);
+  };
+  for (const auto& c : v.scene.cylinders) {
+    add_ball(c.a, c.radius);
+    add_ball(c.b, c.radius);
+  }
+  for (const auto& sp : v.scene.spheres) add_ball(sp.center, sp.radius);
+  for (const auto& line : v.scene.lines)
+    for (std::size_t i = 1; i < line.points.size(); ++i) {
+      // Segments with an end behind the eye are not drawn (draw_view_lines skips them).
+      const Eigen::Vector4f c0 = vp * line.points[i - 1].homogeneous(), c1 = vp * line.points[i].homogeneous();
+      if (c0.w() <= 1e-6f || c1.w() <= 1e-6f) continue;
+      add(line.points[i - 1], line.width_px * 0.5f + 2.0f);
+      add(line.points[i], line.width_px * 0.5f + 2.0f);
+    }
+  if (behind) return whole;
+  if (lo_x > hi_x) return {};
+  PixelRect r{static_cast<int>(std::floor(lo_x)), static_cast<int>(std::floor(lo_y)),
+              static_cast<int>(std::ceil(hi_x)) + 1, static_cast<int>(std::ceil(hi_y)) + 1};
+  r.x0 = std::clamp(r.x0, 0, v.width);
+  r.x1 = std::clamp(r.x1, 0, v.width);
+  r.y0 = std::clamp(r.y0, 0, v.height);
+  r.y1 = std::clamp(r.y1, 0, v.height);
+  return r;
+}
+
 struct LineVertex {
   float p[3];
   float c[4];
@@ -498,6 +551,7 @@ Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
   glDisable(GL_SCISSOR_TEST);
   glClearColor(f.background.r, f.background.g, f.background.b, 1.0f);
   glClearDepth(1.0);
+  PixelRect drawn;  // in the box's coordinates: where the views' geometry may be
   if (any_view) {
     // Clear the views' box once (colour and depth; views do not overlap, so no per-view depth
     // clear: a scissored clear is a full-screen quad on llvmpipe).
@@ -510,6 +564,14 @@ Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
     for (std::size_t i = 0; i < f.views.size(); ++i) {
       const View& v = f.views[i];
       const int vx = v.x - gx0, vy = f.height - v.y - v.height - gy0;
+      // What the resolve has to cover (the rest of the box is background in every sample).
+      if (PixelRect g = geometry_rect(v); !g.empty()) {
+        g = {std::max(vx + g.x0, 0), std::max(vy + g.y0, 0), std::min(vx + g.x1, bw), std::min(vy + g.y1, bh)};
+        if (!g.empty()) {
+          if (drawn.empty()) drawn = g;
+          drawn = {std::min(drawn.x0, g.x0), std::min(drawn.y0, g.y0), std::max(drawn.x1, g.x1), std::max(drawn.y1, g.y1)};
+        }
+      }
       glViewport(vx, vy, v.width, v.height);
       glScissor(vx, vy, v.width, v.height);
       bool overlaps = false;
@@ -550,10 +612,13 @@ Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
   glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_res);
   glViewport(0, 0, f.width, f.height);
   glClear(GL_COLOR_BUFFER_BIT);
-  if (any_view) {
+  if (!drawn.empty()) {
+    // Resolve only where geometry may be (the resolve is a per-sample shader pass on llvmpipe);
+    // elsewhere the box holds the background colour in every sample, as the clear just wrote.
     glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo_ms);
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.fbo_res);
-    glBlitFramebuffer(0, 0, bw, bh, gx0, gy0, gx0 + bw, gy0 + bh, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBlitFramebuffer(drawn.x0, drawn.y0, drawn.x1, drawn.y1, gx0 + drawn.x0, gy0 + drawn.y0, gx0 + drawn.x1,
+                      gy0 + drawn.y1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_res);
   }
   glDisable(GL_BLEND);
