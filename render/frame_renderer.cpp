@@ -165,6 +165,59 @@ GLuint link_program(const char* vs, const char* fs, std::string& log) {
   return p;
 }
 
+// Pixels a view's geometry can touch, conservatively, as [x0, x1) x [y0, y1) in the view's own
+// GL window coordinates (origin bottom-left); the whole view when anything is behind the eye.
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool empty() const { return x1 <= x0 || y1 <= y0; }
+};
+
+PixelRect geometry_rect(const View& v) {
+  const Eigen::Matrix4f vp = v.camera.view_projection().cast<float>();
+  const PixelRect whole{0, 0, v.width, v.height};
+  float lo_x = 1e30f, lo_y = 1e30f, hi_x = -1e30f, hi_y = -1e30f;
+  bool behind = false;
+  auto add = [&](const Eigen::Vector3f& p, float margin_px) {
+    const Eigen::Vector4f c = vp * p.homogeneous();
+    if (c.w() <= 1e-6f) {
+      behind = true;
+      return;
+    }
+    const float x = (c.x() / c.w() + 1) * 0.5f * v.width, y = (c.y() / c.w() + 1) * 0.5f * v.height;
+    lo_x = std::min(lo_x, x - margin_px);
+    hi_x = std::max(hi_x, x + margin_px);
+    lo_y = std::min(lo_y, y - margin_px);
+    hi_y = std::max(hi_y, y + margin_px);
+  };
+  // Corners of the axis-aligned box of radius r around p (contains the sphere / cylinder end).
+  auto add_ball = [&](const Eigen::Vector3f& p, float r) {
+    for (int k = 0; k < 8; ++k)
+      add(p + Eigen::Vector3f(k & 1 ? r : -r, k & 2 ? r : -r, k & 4 ? r : -r), 2.0f);
+  };
+  for (const auto& c : v.scene.cylinders) {
+    add_ball(c.a, c.radius);
+    add_ball(c.b, c.radius);
+  }
+  for (const auto& sp : v.scene.spheres) add_ball(sp.center, sp.radius);
+  for (const auto& line : v.scene.lines)
+    for (std::size_t i = 1; i < line.points.size(); ++i) {
+      // Segments with an end behind the eye are not drawn (draw_view_lines skips them).
+      const Eigen::Vector4f c0 = vp * line.points[i - 1].homogeneous(), c1 = vp * line.points[i].homogeneous();
+      if (c0.w() <= 1e-6f || c1.w() <= 1e-6f) continue;
+      add(line.points[i - 1], line.width_px * 0.5f + 2.0f);
+      add(line.points[i], line.width_px * 0.5f + 2.0f);
+    }
+  if (behind) return whole;
+  if (lo_x > hi_x) return {};
+  PixelRect r{static_cast<int>(std::floor(lo_x)), static_cast<int>(std::floor(lo_y)),
+              static_cast<int>(std::ceil(hi_x)) + 1, static_cast<int>(std::ceil(hi_y)) + 1};
+  r.x0 = std::clamp(r.x0, 0, v.width);
+  r.x1 = std::clamp(r.x1, 0, v.width);
+  r.y0 = std::clamp(r.y0, 0, v.height);
+  r.y1 = std::clamp(r.y1, 0, v.height);
+  return r;
+}
+
 struct LineVertex {
   float p[3];
   float c[4];
@@ -184,8 +237,9 @@ struct FrameRenderer::Impl {
   GLuint vao_cyl = 0, vao_sph = 0, vao_line = 0;
   GLuint vbo_cyl = 0, vbo_sph = 0, vbo_inst = 0, vbo_line = 0;
   GLsizei cyl_count = 0, sph_count = 0;
-  // Framebuffers for the current size.
-  int fb_w = 0, fb_h = 0;
+  // Framebuffers for the current size: the multisampled pair covers only the 3D views' bounding
+  // box (ms_w x ms_h); the single-sample target (fb_w x fb_h) is the whole frame.
+  int fb_w = 0, fb_h = 0, ms_w = 0, ms_h = 0;
   GLuint fbo_ms = 0, rb_color_ms = 0, rb_depth = 0, fbo_res = 0, rb_res = 0;
   std::vector<std::uint8_t> readback;
   std::string font_data;  // ImGui keeps pointers into it
@@ -213,22 +267,24 @@ struct FrameRenderer::Impl {
     GLuint rbs[] = {rb_color_ms, rb_depth, rb_res};
     glDeleteRenderbuffers(3, rbs);
     fbo_ms = fbo_res = rb_color_ms = rb_depth = rb_res = 0;
-    fb_w = fb_h = 0;
+    fb_w = fb_h = ms_w = ms_h = 0;
   }
 
   // [SECTION] framebuffers ---------------------------------------------------------------------------
-  Status ensure_framebuffers(int w, int h) {
-    if (w == fb_w && h == fb_h) return Status::success();
+  Status ensure_framebuffers(int w, int h, int mw, int mh) {
+    if (w == fb_w && h == fb_h && mw == ms_w && mh == ms_h) return Status::success();
     release_framebuffers();
     if (w > gl->max_size() || h > gl->max_size())
       return invalid_input("frame " + std::to_string(w) + "x" + std::to_string(h) + " exceeds the GL maximum " +
                            std::to_string(gl->max_size()));
+    mw = std::max(mw, 1);
+    mh = std::max(mh, 1);
     glGenRenderbuffers(1, &rb_color_ms);
     glBindRenderbuffer(GL_RENDERBUFFER, rb_color_ms);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, msaa > 1 ? msaa : 0, GL_RGBA8, w, h);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, msaa > 1 ? msaa : 0, GL_RGBA8, mw, mh);
     glGenRenderbuffers(1, &rb_depth);
     glBindRenderbuffer(GL_RENDERBUFFER, rb_depth);
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, msaa > 1 ? msaa : 0, GL_DEPTH_COMPONENT24, w, h);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, msaa > 1 ? msaa : 0, GL_DEPTH_COMPONENT24, mw, mh);
     glGenFramebuffers(1, &fbo_ms);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo_ms);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb_color_ms);
@@ -245,6 +301,8 @@ struct FrameRenderer::Impl {
       return runtime_error("resolve framebuffer incomplete");
     fb_w = w;
     fb_h = h;
+    ms_w = mw;
+    ms_h = mh;
     return check_gl_errors("framebuffer setup");
   }
 
@@ -471,57 +529,102 @@ Result<std::unique_ptr<FrameRenderer>> FrameRenderer::create(int msaa, int text_
 Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
   Impl& m = *impl_;
   if (f.width <= 0 || f.height <= 0) return invalid_input("empty frame size");
-  if (Status s = m.ensure_framebuffers(f.width, f.height); !s.ok()) return s;
+  // Bounding box of the 3D views (top-left origin, clipped to the frame). Only the views need
+  // multisampling: text and plots are ImGui geometry with their own antialiasing, so they are
+  // drawn after the resolve into the single-sample frame, and the multisampled buffers (clear,
+  // per-sample depth and colour, resolve) cover just this box.
+  int bx0 = f.width, by0 = f.height, bx1 = 0, by1 = 0;
+  for (const auto& v : f.views) {
+    const int x0 = std::max(v.x, 0), y0 = std::max(v.y, 0);
+    const int x1 = std::min(v.x + v.width, f.width), y1 = std::min(v.y + v.height, f.height);
+    if (x1 <= x0 || y1 <= y0) continue;
+    bx0 = std::min(bx0, x0);
+    by0 = std::min(by0, y0);
+    bx1 = std::max(bx1, x1);
+    by1 = std::max(by1, y1);
+  }
+  const bool any_view = bx1 > bx0 && by1 > by0;
+  const int bw = any_view ? bx1 - bx0 : 0, bh = any_view ? by1 - by0 : 0;
+  const int gx0 = bx0, gy0 = f.height - by1;  // the box's lower-left corner in GL coordinates
+  if (Status s = m.ensure_framebuffers(f.width, f.height, bw, bh); !s.ok()) return s;
 
-  // Clear the whole frame.
-  glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_ms);
-  glViewport(0, 0, f.width, f.height);
   glDisable(GL_SCISSOR_TEST);
   glClearColor(f.background.r, f.background.g, f.background.b, 1.0f);
   glClearDepth(1.0);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  PixelRect drawn;  // in the box's coordinates: where the views' geometry may be
+  if (any_view) {
+    // Clear the views' box once (colour and depth; views do not overlap, so no per-view depth
+    // clear: a scissored clear is a full-screen quad on llvmpipe).
+    glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_ms);
+    glViewport(0, 0, bw, bh);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
-  // Each 3D view: opaque meshes, lines, translucent meshes (ghost).
-  glEnable(GL_SCISSOR_TEST);
-  for (const auto& v : f.views) {
-    glViewport(v.x, f.height - v.y - v.height, v.width, v.height);
-    glScissor(v.x, f.height - v.y - v.height, v.width, v.height);
-    glClear(GL_DEPTH_BUFFER_BIT);
-    glEnable(GL_DEPTH_TEST);
-    glDepthFunc(GL_LEQUAL);
-    glDepthMask(GL_TRUE);
-    glDisable(GL_BLEND);
-    glDisable(GL_CULL_FACE);
-    glUseProgram(m.mesh_prog);
-    const Eigen::Matrix4f vp = v.camera.view_projection().cast<float>();
-    glUniformMatrix4fv(m.u_vp, 1, GL_FALSE, vp.data());
-    const Eigen::Vector3f eye = v.camera.eye.cast<float>();
-    glUniform3f(m.u_eye, eye.x(), eye.y(), eye.z());
-    // Key light from the upper left of the camera.
-    const Eigen::Vector3d fwd = (v.camera.target - v.camera.eye).normalized();
-    const Eigen::Vector3d right = fwd.cross(v.camera.up).normalized(), up = right.cross(fwd);
-    const Eigen::Vector3f key = (-fwd - 0.6 * right + 0.9 * up).normalized().cast<float>();
-    glUniform3f(m.u_key, key.x(), key.y(), key.z());
-    m.draw_view_meshes(v, false);
-    glEnable(GL_BLEND);
-    glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    m.draw_view_lines(v);
-    glUseProgram(m.mesh_prog);
-    glDepthMask(GL_FALSE);
-    m.draw_view_meshes(v, true);
-    glDepthMask(GL_TRUE);
+    // Each 3D view: opaque meshes, lines, translucent meshes (ghost).
+    glEnable(GL_SCISSOR_TEST);
+    for (std::size_t i = 0; i < f.views.size(); ++i) {
+      const View& v = f.views[i];
+      const int vx = v.x - gx0, vy = f.height - v.y - v.height - gy0;
+      // What the resolve has to cover (the rest of the box is background in every sample).
+      if (PixelRect g = geometry_rect(v); !g.empty()) {
+        g = {std::max(vx + g.x0, 0), std::max(vy + g.y0, 0), std::min(vx + g.x1, bw), std::min(vy + g.y1, bh)};
+        if (!g.empty()) {
+          if (drawn.empty()) drawn = g;
+          drawn = {std::min(drawn.x0, g.x0), std::min(drawn.y0, g.y0), std::max(drawn.x1, g.x1), std::max(drawn.y1, g.y1)};
+        }
+      }
+      glViewport(vx, vy, v.width, v.height);
+      glScissor(vx, vy, v.width, v.height);
+      bool overlaps = false;
+      for (std::size_t j = 0; j < i; ++j) {
+        const View& u = f.views[j];
+        overlaps = overlaps || (v.x < u.x + u.width && u.x < v.x + v.width && v.y < u.y + u.height && u.y < v.y + v.height);
+      }
+      if (overlaps) glClear(GL_DEPTH_BUFFER_BIT);
+      glEnable(GL_DEPTH_TEST);
+      glDepthFunc(GL_LEQUAL);
+      glDepthMask(GL_TRUE);
+      glDisable(GL_BLEND);
+      glDisable(GL_CULL_FACE);
+      glUseProgram(m.mesh_prog);
+      const Eigen::Matrix4f vp = v.camera.view_projection().cast<float>();
+      glUniformMatrix4fv(m.u_vp, 1, GL_FALSE, vp.data());
+      const Eigen::Vector3f eye = v.camera.eye.cast<float>();
+      glUniform3f(m.u_eye, eye.x(), eye.y(), eye.z());
+      // Key light from the upper left of the camera.
+      const Eigen::Vector3d fwd = (v.camera.target - v.camera.eye).normalized();
+      const Eigen::Vector3d right = fwd.cross(v.camera.up).normalized(), up = right.cross(fwd);
+      const Eigen::Vector3f key = (-fwd - 0.6 * right + 0.9 * up).normalized().cast<float>();
+      glUniform3f(m.u_key, key.x(), key.y(), key.z());
+      m.draw_view_meshes(v, false);
+      glEnable(GL_BLEND);
+      glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+      m.draw_view_lines(v);
+      glUseProgram(m.mesh_prog);
+      glDepthMask(GL_FALSE);
+      m.draw_view_meshes(v, true);
+      glDepthMask(GL_TRUE);
+    }
+    glDisable(GL_SCISSOR_TEST);
+    glDisable(GL_DEPTH_TEST);
   }
-  glDisable(GL_SCISSOR_TEST);
-  glDisable(GL_DEPTH_TEST);
-  glViewport(0, 0, f.width, f.height);
 
-  // Text and plots over everything.
+  // The single-sample frame: background, the resolved views' box, then text and plots on top.
+  glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_res);
+  glViewport(0, 0, f.width, f.height);
+  glClear(GL_COLOR_BUFFER_BIT);
+  if (!drawn.empty()) {
+    // Resolve only where geometry may be (the resolve is a per-sample shader pass on llvmpipe);
+    // elsewhere the box holds the background colour in every sample, as the clear just wrote.
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo_ms);
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.fbo_res);
+    glBlitFramebuffer(drawn.x0, drawn.y0, drawn.x1, drawn.y1, gx0 + drawn.x0, gy0 + drawn.y0, gx0 + drawn.x1,
+                      gy0 + drawn.y1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_res);
+  }
+  glDisable(GL_BLEND);
   m.draw_overlay(f);
 
-  // Resolve MSAA and read back (GL rows are bottom-up: flip while copying).
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo_ms);
-  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.fbo_res);
-  glBlitFramebuffer(0, 0, f.width, f.height, 0, 0, f.width, f.height, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  // Read back (GL rows are bottom-up: flip while copying).
   glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo_res);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   const std::size_t row = static_cast<std::size_t>(f.width) * 4;
@@ -532,10 +635,20 @@ Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
   out.width = f.width;
   out.height = f.height;
   out.rgba.resize(row * f.height);
-  for (int y = 0; y < f.height; ++y)
-    std::memcpy(out.rgba.data() + row * y, m.readback.data() + row * (f.height - 1 - y), row);
-  // Opaque output (blending may leave alpha < 255 where translucent geometry was drawn).
-  for (std::size_t i = 3; i < out.rgba.size(); i += 4) out.rgba[i] = 255;
+  // Flip and make opaque in one pass (blending may leave alpha < 255 where translucent geometry
+  // was drawn): RGBA8 as little-endian 32-bit words, alpha in the top byte.
+  static_assert(sizeof(std::uint32_t) == 4);
+  const std::size_t words = static_cast<std::size_t>(f.width);
+  for (int y = 0; y < f.height; ++y) {
+    const std::uint8_t* src = m.readback.data() + row * (f.height - 1 - y);
+    std::uint8_t* dst = out.rgba.data() + row * y;
+    for (std::size_t i = 0; i < words; ++i) {
+      std::uint32_t px;
+      std::memcpy(&px, src + 4 * i, 4);
+      px |= 0xff000000u;
+      std::memcpy(dst + 4 * i, &px, 4);
+    }
+  }
   return Status::success();
 }
 
