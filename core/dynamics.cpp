@@ -118,23 +118,22 @@ void arc_point(double sigma, double l0, const T& eps, const T& kx, const T& ky, 
   }
 }
 
-// ln cosh(y), overflow-free.
-double log_cosh(double y) {
-  const double a = std::abs(y);
-  return a + std::log1p(std::exp(-2.0 * a)) - std::numbers::ln2;
-}
-
-// int_0^x (c0 + c1 (tanh^2(c2 s) - 1)) s ds and the integrand's stiffness at x.
+// int_0^x (c0 + c1 (tanh^2(c2 s) - 1)) s ds and the integrand's stiffness at x. tanh and
+// ln cosh (overflow-free) share one expm1.
 void stiffness_integral(double x, const std::array<double, 3>& c, double& energy, double& k) {
   const double y = c[2] * x;
-  const double th = std::tanh(y);
+  const double ay = std::abs(y);
+  const double em = std::expm1(-2.0 * ay);  // e^(-2|y|) - 1
+  const double tha = -em / (2.0 + em);       // tanh |y|
+  const double th = (y < 0.0) ? -tha : tha;
   k = c[0] + c[1] * (th * th - 1.0);
   // B(x) = x tanh(c x)/c - ln cosh(c x)/c^2 = x^2/2 - c^2 x^4/4 + ...
   double b;
-  if (std::abs(y) < 1e-4) {
+  if (ay < 1e-4) {
     b = x * x * (0.5 - 0.25 * y * y);
   } else {
-    b = x * th / c[2] - log_cosh(y) / (c[2] * c[2]);
+    const double log_cosh = ay + std::log1p(1.0 + em) - std::numbers::ln2;
+    b = x * th / c[2] - log_cosh / (c[2] * c[2]);
   }
   energy = 0.5 * c[0] * x * x - c[1] * b;
 }
@@ -147,24 +146,48 @@ struct Work {
 
 }  // namespace
 
+namespace {
+
+// Series coefficients of E_k (k = 1, 2, 3) and of its first and second derivatives, computed once
+// at compile time exactly as the series loop computed them (same operations, same rounding).
+struct ArcSeries {
+  double f[3][13], fp[3][13], fpp[3][13];
+};
+
+constexpr ArcSeries make_arc_series() {
+  ArcSeries s{};
+  for (int k = 1; k <= 3; ++k) {
+    double inv_fact = 1.0;
+    for (int i = 2; i <= k; ++i) inv_fact /= i;
+    for (int j = 0; j <= 12; ++j) {
+      s.f[k - 1][j] = ((j % 2 == 0) ? 1.0 : -1.0) * inv_fact;
+      inv_fact /= static_cast<double>((2 * j + k + 1) * (2 * j + k + 2));
+    }
+    for (int j = 0; j <= 12; ++j) {
+      s.fp[k - 1][j] = j * s.f[k - 1][j];
+      s.fpp[k - 1][j] = j * (j - 1) * s.f[k - 1][j];
+    }
+  }
+  return s;
+}
+
+constexpr ArcSeries kArcSeries = make_arc_series();
+
+}  // namespace
+
 void arc_functions(double u, std::array<std::array<double, 3>, 3>& e) {
   if (u < 1.0) {
     // Series E_k = sum_j (-1)^j u^j / (2j + k)!, terms to j = 12 (error < 1e-26), and its
-    // term-wise derivatives (no division by u).
-    for (int k = 1; k <= 3; ++k) {
-      double coeffs[13];
-      double inv_fact = 1.0;
-      for (int i = 2; i <= k; ++i) inv_fact /= i;
-      for (int j = 0; j <= 12; ++j) {
-        coeffs[j] = ((j % 2 == 0) ? 1.0 : -1.0) * inv_fact;
-        inv_fact /= static_cast<double>((2 * j + k + 1) * (2 * j + k + 2));
-      }
-      // Horner for f, f', f''.
-      double f = coeffs[12], fp = 12 * coeffs[12], fpp = 12 * 11 * coeffs[12];
-      for (int j = 11; j >= 0; --j) f = f * u + coeffs[j];
-      for (int j = 11; j >= 1; --j) fp = fp * u + j * coeffs[j];
-      for (int j = 11; j >= 2; --j) fpp = fpp * u + j * (j - 1) * coeffs[j];
-      e[k - 1] = {f, fp, fpp};
+    // term-wise derivatives (no division by u); Horner on the precomputed coefficients.
+    for (int k = 0; k < 3; ++k) {
+      const double* c = kArcSeries.f[k];
+      const double* cp = kArcSeries.fp[k];
+      const double* cpp = kArcSeries.fpp[k];
+      double f = c[12], fp = cp[12], fpp = cpp[12];
+      for (int j = 11; j >= 0; --j) f = f * u + c[j];
+      for (int j = 11; j >= 1; --j) fp = fp * u + cp[j];
+      for (int j = 11; j >= 2; --j) fpp = fpp * u + cpp[j];
+      e[k] = {f, fp, fpp};
     }
     return;
   }
@@ -286,7 +309,9 @@ void sweep(int segments, int vps, const std::vector<double>& l0, const std::vect
     const T kx = seed(off + 1);
     const T ky = (vps == 3) ? seed(off + 2) : T{};
     // Points: quadrature nodes, then the tip (sigma = 1) which is the next base.
-    for (int g = 0; g <= nq; ++g) {
+    // The last segment's tip is only needed for a payload.
+    const int last = (s == segments - 1 && payload <= 0.0) ? nq - 1 : nq;
+    for (int g = 0; g <= last; ++g) {
       const double sigma = (g < nq) ? nodes[g] : 1.0;
       arc_point(sigma, l0[s], eps, kx, ky, ap);
       const V3<T> r = mul(Rb, ap.p);
@@ -321,19 +346,26 @@ void sweep(int segments, int vps, const std::vector<double>& l0, const std::vect
 
 }  // namespace
 
-void PccDynamics::evaluate(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, bool with_coriolis,
-                           DynamicsTerms& out) const {
+void PccDynamics::evaluate_parts(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                 unsigned parts, DynamicsTerms& out) const {
   SOFTIK_CHECK_SIZE(q.size(), n_);
   const int n = n_;
+  const bool want_m = (parts & kMass) != 0;
+  const bool want_c = (parts & kCoriolisMatrix) != 0;
+  const bool want_f = (parts & kCoriolisForce) != 0;
+  const bool rates = want_c || want_f;
+  if (rates) SOFTIK_CHECK_SIZE(qd.size(), n_);
   if (out.M.rows() != n) {
     out.M.resize(n, n);
     out.C.resize(n, n);
+    out.Cqd.resize(n);
     out.G.resize(n);
     out.K.resize(n);
   }
-  out.M.setZero();
+  if (want_m) out.M.setZero();
   out.G.setZero();
-  if (with_coriolis) out.C.setZero();
+  if (want_c) out.C.setZero();
+  if (want_f) out.Cqd.setZero();
   double vg = 0.0;
   const double c_rot = 0.25 * params_.radius_m * params_.radius_m;
   const Eigen::Vector3d& g = gravity_local_;
@@ -359,16 +391,38 @@ void PccDynamics::evaluate(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, 
       tw[j] = tv[0] * cj[3] + tv[1] * cj[4] + tv[2] * cj[5];
       out.G[j] -= dm * (g[0] * cj[0] + g[1] * cj[1] + g[2] * cj[2]);
     }
-    for (int j = 0; j < ncols; ++j) {
-      const auto& cj = cols[j];
-      for (int k = 0; k <= j; ++k) {
-        const auto& ck = cols[k];
-        const double vv = cj[0] * ck[0] + cj[1] * ck[1] + cj[2] * ck[2];
-        const double ww = cj[3] * ck[3] + cj[4] * ck[4] + cj[5] * ck[5];
-        out.M(j, k) += dm * (vv + rot * (ww + tw[j] * tw[k]));
+    if (want_m) {
+      for (int j = 0; j < ncols; ++j) {
+        const auto& cj = cols[j];
+        for (int k = 0; k <= j; ++k) {
+          const auto& ck = cols[k];
+          const double vv = cj[0] * ck[0] + cj[1] * ck[1] + cj[2] * ck[2];
+          const double ww = cj[3] * ck[3] + cj[4] * ck[4] + cj[5] * ck[5];
+          out.M(j, k) += dm * (vv + rot * (ww + tw[j] * tw[k]));
+        }
       }
     }
-    if (with_coriolis) {
+    if (want_f) {
+      // C^T qd: with C(j, k) = dm [Jv_j . dJv_k + (I Jw_j) . dJw_k - (w x Jw_j) . (I Jw_k)],
+      // sum_j qd_j C(j, k) = dm [v . dJv_k + (I w) . dJw_k] (the last term sums to w x w = 0).
+      double v[3] = {0, 0, 0}, om[3] = {0, 0, 0};
+      for (int j = 0; j < ncols; ++j) {
+        const auto& cj = cols[j];
+        for (int r = 0; r < 3; ++r) {
+          v[r] += cj[r] * qd[j];
+          om[r] += cj[3 + r] * qd[j];
+        }
+      }
+      const double tom = tv[0] * om[0] + tv[1] * om[1] + tv[2] * om[2];
+      const double L[3] = {rot * (om[0] + tv[0] * tom), rot * (om[1] + tv[1] * tom),
+                           rot * (om[2] + tv[2] * tom)};
+      for (int k = 0; k < ncols; ++k) {
+        double acc = 0.0;
+        for (int r = 0; r < 3; ++r) acc += v[r] * der(jv[k][r]) + L[r] * der(jw[k][r]);
+        out.Cqd[k] += dm * acc;
+      }
+    }
+    if (want_c) {
       // omega = Jw qd (values).
       double om[3] = {0, 0, 0};
       for (int j = 0; j < ncols; ++j)
@@ -400,7 +454,7 @@ void PccDynamics::evaluate(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, 
     }
   };
 
-  if (with_coriolis) {
+  if (rates) {
     thread_local Work<Dual> w;
     sweep<Dual>(segments_, vps_, l0_, mass_, nodes_, weights_, params_.payload_kg, q, &qd, w,
                 accumulate);
@@ -409,71 +463,84 @@ void PccDynamics::evaluate(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, 
     sweep<double>(segments_, vps_, l0_, mass_, nodes_, weights_, params_.payload_kg, q, nullptr, w,
                   accumulate);
   }
-  for (int j = 0; j < n; ++j)
-    for (int k = j + 1; k < n; ++k) out.M(j, k) = out.M(k, j);
+  if (want_m) {
+    for (int j = 0; j < n; ++j)
+      for (int k = j + 1; k < n; ++k) out.M(j, k) = out.M(k, j);
+  }
   out.gravity_energy = vg;
   elastic(q, out.K, &out.elastic_energy);
-  out.kinetic = (qd.size() == n) ? 0.5 * qd.dot(out.M * qd) : 0.0;
+  if (want_m) out.kinetic = (qd.size() == n) ? 0.5 * qd.dot(out.M * qd) : 0.0;
+}
+
+void PccDynamics::elastic_segment(int s, double eps, double kx, double ky, double* K,
+                                  double& energy) const {
+  const double c = params_.asymmetry;
+  const int m = params_.asymmetry_lobes;
+  const double l0 = l0_[s];
+  // Elongation: x = l0 eps (m), K_eps = l0 x k_e(x).
+  double ue, ke;
+  const double x = l0 * eps;
+  stiffness_integral(x, params_.elongation, ue, ke);
+  K[0] = l0 * x * ke;
+  // Bending: beta = l0 |kappa|, U = A(beta, phi) I(beta).
+  const double r = std::sqrt(kx * kx + ky * ky);
+  const double beta = l0 * r;
+  double ib, kb;
+  stiffness_integral(beta, params_.bending, ib, kb);
+  double sin_m = 0.0, cos_m = 0.0, cphi = 1.0, sphi = 0.0;
+  if (r > 0.0) {
+    cphi = kx / r;
+    sphi = ky / r;
+    // sin(m phi), cos(m phi) from (cos phi + i sin phi)^m: no atan2, sin or cos.
+    double cr = 1.0, ci = 0.0;
+    for (int i = 0; i < (m < 0 ? -m : m); ++i) {
+      const double nr = cr * cphi - ci * sphi;
+      ci = cr * sphi + ci * cphi;
+      cr = nr;
+    }
+    cos_m = cr;
+    sin_m = (m < 0) ? -ci : ci;
+  }
+  const double A = 1.0 + c * beta * (1.0 + sin_m);
+  double dAx = 0.0, dAy = 0.0;
+  if (r > 0.0) {
+    dAx = c * l0 * ((1.0 + sin_m) * cphi - m * cos_m * sphi);
+    dAy = c * l0 * ((1.0 + sin_m) * sphi + m * cos_m * cphi);
+  }
+  K[1] = A * l0 * l0 * kb * kx + ib * dAx;
+  if (vps_ == 3) K[2] = A * l0 * l0 * kb * ky + ib * dAy;
+  energy = ue + A * ib;
 }
 
 void PccDynamics::elastic(const Eigen::VectorXd& q, Eigen::VectorXd& K, double* energy) const {
   SOFTIK_CHECK_SIZE(q.size(), n_);
   if (K.size() != n_) K.resize(n_);
   double u_total = 0.0;
-  const double c = params_.asymmetry;
-  const double m = params_.asymmetry_lobes;
   for (int s = 0; s < segments_; ++s) {
     const int off = s * vps_;
-    const double l0 = l0_[s];
-    // Elongation: x = l0 eps (m), K_eps = l0 x k_e(x).
-    double ue, ke;
-    const double x = l0 * q[off];
-    stiffness_integral(x, params_.elongation, ue, ke);
-    K[off] = l0 * x * ke;
-    // Bending: beta = l0 |kappa|, U = A(beta, phi) I(beta).
-    const double kx = q[off + 1];
-    const double ky = (vps_ == 3) ? q[off + 2] : 0.0;
-    const double r = std::hypot(kx, ky);
-    const double beta = l0 * r;
-    double ib, kb;
-    stiffness_integral(beta, params_.bending, ib, kb);
-    double sin_m = 0.0, cos_m = 0.0, cphi = 1.0, sphi = 0.0;
-    if (r > 0.0) {
-      cphi = kx / r;
-      sphi = ky / r;
-      const double phi = std::atan2(ky, kx);
-      sin_m = std::sin(m * phi);
-      cos_m = std::cos(m * phi);
-    }
-    const double A = 1.0 + c * beta * (1.0 + sin_m);
-    double dAx = 0.0, dAy = 0.0;
-    if (r > 0.0) {
-      dAx = c * l0 * ((1.0 + sin_m) * cphi - m * cos_m * sphi);
-      dAy = c * l0 * ((1.0 + sin_m) * sphi + m * cos_m * cphi);
-    }
-    K[off + 1] = A * l0 * l0 * kb * kx + ib * dAx;
-    if (vps_ == 3) K[off + 2] = A * l0 * l0 * kb * ky + ib * dAy;
-    u_total += ue + A * ib;
+    double u;
+    elastic_segment(s, q[off], q[off + 1], (vps_ == 3) ? q[off + 2] : 0.0, K.data() + off, u);
+    u_total += u;
   }
   if (energy) *energy = u_total;
 }
 
 void PccDynamics::elastic_jacobian(const Eigen::VectorXd& q, Eigen::MatrixXd& dK) const {
   dK.setZero(n_, n_);
-  Eigen::VectorXd qp = q, kp(n_), km(n_);
+  double u;
   for (int s = 0; s < segments_; ++s) {
+    const int off = s * vps_;
+    double x[3] = {q[off], q[off + 1], (vps_ == 3) ? q[off + 2] : 0.0};
     for (int c = 0; c < vps_; ++c) {
-      const int j = s * vps_ + c;
+      const int j = off + c;
       const double h = 1e-6 * (1.0 + std::abs(q[j]));
-      qp[j] = q[j] + h;
-      elastic(qp, kp);
-      qp[j] = q[j] - h;
-      elastic(qp, km);
-      qp[j] = q[j];
-      for (int r = 0; r < vps_; ++r) {
-        const int i = s * vps_ + r;
-        dK(i, j) = (kp[i] - km[i]) / (2.0 * h);
-      }
+      double kp[3] = {0, 0, 0}, km[3] = {0, 0, 0};
+      x[c] = q[j] + h;
+      elastic_segment(s, x[0], x[1], x[2], kp, u);
+      x[c] = q[j] - h;
+      elastic_segment(s, x[0], x[1], x[2], km, u);
+      x[c] = q[j];
+      for (int r = 0; r < vps_; ++r) dK(off + r, j) = (kp[r] - km[r]) / (2.0 * h);
     }
   }
 }

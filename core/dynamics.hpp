@@ -56,6 +56,7 @@ struct IntegratorOptions {
 struct DynamicsTerms {
   Eigen::MatrixXd M;   // inertia (n x n), symmetric positive definite
   Eigen::MatrixXd C;   // Coriolis matrix (n x n); only filled when asked for
+  Eigen::VectorXd Cqd; // Coriolis force C(q, qd)^T qd = dT/dq (n); only filled when asked for
   Eigen::VectorXd G;   // gravity generalized force dV_g/dq (n)
   Eigen::VectorXd K;   // elastic force dU_e/dq (n)
   double kinetic = 0.0;           // 1/2 qd^T M qd (J)
@@ -77,11 +78,20 @@ class PccDynamics {
   // M, G, K and the energies at q; C (and the kinetic energy) at (q, qd) when with_coriolis.
   // `out` is resized once and reused: no allocation after the first call.
   void evaluate(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, bool with_coriolis,
-                DynamicsTerms& out) const;
+                DynamicsTerms& out) const {
+    evaluate_parts(q, qd, kMass | (with_coriolis ? kCoriolisMatrix : 0u), out);
+  }
+
+  // Parts of DynamicsTerms that evaluate_parts fills besides G, K, gravity_energy and
+  // elastic_energy (always): M (and the kinetic energy when qd has size n), C, and the Coriolis
+  // force C^T qd (cheaper than C: O(n) per quadrature point instead of O(n^2)).
+  static constexpr unsigned kMass = 1u, kCoriolisMatrix = 2u, kCoriolisForce = 4u;
+  void evaluate_parts(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, unsigned parts,
+                      DynamicsTerms& out) const;
 
   // Elastic force K(q) = dU_e/dq (closed form, per segment) and its energy U_e (J).
   void elastic(const Eigen::VectorXd& q, Eigen::VectorXd& K, double* energy = nullptr) const;
-  // Hessian of U_e (block diagonal), by central differences of K.
+  // Hessian of U_e (block diagonal), by central differences of K (segment by segment).
   void elastic_jacobian(const Eigen::VectorXd& q, Eigen::MatrixXd& dK) const;
   // Damping force R qd.
   Eigen::VectorXd damping_force(const Eigen::VectorXd& qd) const { return damping_.cwiseProduct(qd); }
@@ -99,6 +109,8 @@ class PccDynamics {
   Eigen::Matrix3d base_;                 // local base frame -> world
   Eigen::Vector3d gravity_local_;        // gravity in the base frame
   Eigen::VectorXd damping_;
+  // Segment s's elastic force (vps entries) and energy at (eps, kx, ky).
+  void elastic_segment(int s, double eps, double kx, double ky, double* K, double& energy) const;
 };
 
 // Gauss-Legendre nodes and weights on [0, 1] (count 1..8).

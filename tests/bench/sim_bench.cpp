@@ -45,7 +45,7 @@ void run(benchmark::State& state, int segments, bool planar, double rate_hz) {
   const double T = 2.0;
   const IkTrack tr = make_track(m, T, 200);
   double simulated = 0, wall = 0;
-  long steps = 0;
+  long steps = 0, newton = 0;
   for (auto _ : state) {
     Result<SimLog> r = simulate(m, cfg, tr);
     if (!r.ok() || r.value().failed) {
@@ -55,10 +55,12 @@ void run(benchmark::State& state, int segments, bool planar, double rate_hz) {
     simulated += T;
     wall += r.value().wall_s;
     steps += static_cast<long>(r.value().size());
+    newton += r.value().newton_iterations;
     benchmark::DoNotOptimize(r.value().q.back());
   }
   state.counters["real_time_factor"] = simulated / wall;
   state.counters["us_per_step"] = 1e6 * wall / static_cast<double>(steps);
+  state.counters["newton_per_step"] = static_cast<double>(newton) / static_cast<double>(steps);
 }
 
 void BM_OneSegment3dBellows1kHz(benchmark::State& s) { run(s, 1, false, 1000.0); }
