@@ -48,7 +48,9 @@ struct DynamicsParams {
 // Newton settings of the implicit integrator (core/integrator.hpp), kept here so that
 // core/simulation.hpp need not include Eigen's solvers.
 struct IntegratorOptions {
-  double tolerance = 1e-10;  // Newton stops when |dv_j| <= tolerance (1 + |vm_j|) for all j
+  // Newton stops when the estimated error of vm_j is <= tolerance (1 + |vm_j|) for all j
+  // (core/integrator.hpp).
+  double tolerance = 1e-10;
   int max_iterations = 25;   // per step; more means a step failure
 };
 

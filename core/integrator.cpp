@@ -1,6 +1,7 @@
 // Implicit midpoint with Newton iterations (see integrator.hpp).
 #include "core/integrator.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace softik::core {
@@ -14,6 +15,7 @@ ImplicitMidpoint::ImplicitMidpoint(const PccDynamics& dynamics, IntegratorOption
   dv_.setZero(n);
   rp_.setZero(n);
   guess_.setZero(n);
+  vp_.setZero(n);
   W_.setZero(n, n);
   dK_.setZero(n, n);
   lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(n);
@@ -24,12 +26,40 @@ void ImplicitMidpoint::residual(double h, const Eigen::VectorXd& tau, const Eige
                                 Eigen::VectorXd& r) {
   (void)v0;
   qm_ = q0 + 0.5 * h * vm;
-  dyn_.evaluate(qm_, vm, true, terms_);
+  // dT/dq = C^T vm is all the residual needs of C.
+  dyn_.evaluate_parts(qm_, vm, PccDynamics::kMass | PccDynamics::kCoriolisForce, terms_);
   r.noalias() = terms_.M * vm;
   r -= p0_;
   r *= 2.0 / h;
-  r.noalias() -= terms_.C.transpose() * vm;
+  r -= terms_.Cqd;
   r += terms_.G + terms_.K + dyn_.damping_diagonal().cwiseProduct(vm) - tau;
+}
+
+void ImplicitMidpoint::build_jacobian(double h, const Eigen::VectorXd& tau,
+                                      const Eigen::VectorXd& q0, const Eigen::VectorXd& v0,
+                                      bool full) {
+  const int n = dyn_.dof();
+  if (full) {
+    // Full finite-difference Jacobian of the residual.
+    vp_ = vm_;
+    for (int j = 0; j < n; ++j) {
+      const double e = 1e-7 * (1.0 + std::abs(vm_[j]));
+      vp_[j] = vm_[j] + e;
+      residual(h, tau, q0, v0, vp_, rp_);
+      W_.col(j) = (rp_ - r_) / e;
+      vp_[j] = vm_[j];
+    }
+    residual(h, tau, q0, v0, vm_, r_);
+  } else {
+    dyn_.elastic_jacobian(qm_, dK_);
+    W_ = terms_.M * (2.0 / h);
+    W_ += (0.5 * h) * dK_;
+    W_.diagonal() += dyn_.damping_diagonal();
+  }
+  lu_.compute(W_);
+  w_valid_ = true;
+  w_full_ = full;
+  w_h_ = h;
 }
 
 StepResult ImplicitMidpoint::step(double h, const Eigen::VectorXd& tau, Eigen::VectorXd& q,
@@ -37,80 +67,97 @@ StepResult ImplicitMidpoint::step(double h, const Eigen::VectorXd& tau, Eigen::V
   StepResult res;
   const int n = dyn_.dof();
   // Momentum at the start: the last step's, when the state is the one it returned.
-  if (have_last_ && q == q_last_ && qd == v_last_) {
+  const bool continued = have_last_ && q == q_last_ && qd == v_last_;
+  if (continued) {
     p0_ = p_last_;
   } else {
     dyn_.evaluate(q, qd, false, end_terms_);
     p0_.noalias() = end_terms_.M * qd;
   }
-  // Predictor: the previous step's change of velocity.
-  vm_ = qd + guess_;
-  bool have_w = false;
-  bool full = false;
+  if (w_valid_ && w_h_ != h) w_valid_ = false;
+  // Predictor: linear extrapolation of the velocity change vm - qd over the last two steps.
+  if (continued && guess2_.size() == n) {
+    vm_ = qd + 2.0 * guess_ - guess2_;
+  } else {
+    vm_ = qd + guess_;
+  }
+  // Jacobian stages: 0 = W kept from an earlier step, 1 = approximate W built in this step,
+  // 2 = full Jacobian built in this step. An approximate W is cheap and is rebuilt every step;
+  // a full one is kept while it contracts fast.
+  int stage = 0;
+  int build = 0;  // 0: none, 1: approximate, 2: full, at the next residual
+  if (!w_valid_ || !w_full_) build = 1;
+  if (direct_full_ > 0) {
+    build = 2;
+    --direct_full_;
+  }
+  double theta = (build == 0) ? theta_ : -1.0;  // contraction rate, -1 unknown
+  double last_dv = -1.0;
+  int since_build = 0;
   for (int it = 0; it < opt_.max_iterations; ++it) {
     residual(h, tau, q, qd, vm_, r_);
     res.iterations = it + 1;
-    if (!r_.allFinite()) {
-      res.ok = false;
-      return res;
-    }
-    if (!have_w || (it == 8 && !full)) {
-      if (it == 8) {
-        // Slow convergence: full finite-difference Jacobian of the residual.
-        full = true;
-        res.full_jacobian = true;
-        Eigen::VectorXd vp = vm_;
-        for (int j = 0; j < n; ++j) {
-          const double e = 1e-7 * (1.0 + std::abs(vm_[j]));
-          vp[j] = vm_[j] + e;
-          residual(h, tau, q, qd, vp, rp_);
-          W_.col(j) = (rp_ - r_) / e;
-          vp[j] = vm_[j];
-        }
-        residual(h, tau, q, qd, vm_, r_);
-      } else {
-        dyn_.elastic_jacobian(qm_, dK_);
-        W_ = terms_.M * (2.0 / h);
-        W_ += (0.5 * h) * dK_;
-        W_.diagonal() += dyn_.damping_diagonal();
-      }
-      lu_.compute(W_);
-      have_w = true;
+    if (!r_.allFinite()) break;
+    if (build != 0) {
+      build_jacobian(h, tau, q, qd, build == 2);
+      if (build == 2) res.full_jacobian = true;
+      stage = build;
+      build = 0;
+      theta = last_dv = -1.0;
+      since_build = 0;
     }
     dv_.noalias() = lu_.solve(r_);
+    const double dv_norm = dv_.lpNorm<Eigen::Infinity>();
+    if (last_dv > 0.0) theta = dv_norm / last_dv;
+    last_dv = dv_norm;
+    ++since_build;
     vm_ -= dv_;
-    bool converged = true;
-    for (int j = 0; j < n; ++j) {
-      if (!(std::abs(dv_[j]) <= opt_.tolerance * (1.0 + std::abs(vm_[j])))) {
-        converged = false;
-        break;
-      }
-    }
     if (!vm_.allFinite()) break;
+    // Stop when the error left in vm, estimated as theta/(1 - theta) |dv| for the linearly
+    // converging iteration (Hairer & Wanner IV.8), is within the tolerance; while the rate is
+    // unknown (first update with a new W) when |dv| itself is.
+    double eta = 1.0;
+    if (theta >= 0.0) eta = std::max(theta, 0.01) / (1.0 - std::min(theta, 0.5));
+    bool converged = theta < 0.5;
+    for (int j = 0; j < n && converged; ++j) {
+      if (!(eta * std::abs(dv_[j]) <= opt_.tolerance * (1.0 + std::abs(vm_[j])))) converged = false;
+    }
     if (converged) {
       // p1 = 2 M(qm) vm - p0 (terms_ holds the last residual's M(qm)), qd1 = M(q1)^-1 p1.
       Eigen::VectorXd& p1 = p_last_;
       p1.noalias() = terms_.M * vm_;
       p1 = 2.0 * p1 - p0_;
-      const Eigen::VectorXd q1 = q + h * vm_;
-      dyn_.evaluate(q1, vm_, false, end_terms_);
+      q1_ = q + h * vm_;
+      dyn_.evaluate(q1_, vm_, false, end_terms_);
       llt_.compute(end_terms_.M);
-      const Eigen::VectorXd v1 = llt_.solve(p1);
-      if (!v1.allFinite()) break;
-      end_terms_.kinetic = 0.5 * v1.dot(p1);
+      v1_ = llt_.solve(p1);
+      if (!v1_.allFinite()) break;
+      end_terms_.kinetic = 0.5 * v1_.dot(p1);
+      guess2_ = guess_;
       guess_ = vm_ - qd;
+      theta_ = theta;
       res.work = h * tau.dot(vm_);
       res.dissipated = h * vm_.dot(dyn_.damping_diagonal().cwiseProduct(vm_));
-      q = q1;
-      qd = v1;
+      q = q1_;
+      qd = v1_;
       q_last_ = q;
       v_last_ = qd;
       have_last_ = true;
       return res;
     }
+    // Slow contraction (or many iterations on one W): rebuild it at the next iterate, first the
+    // approximate one, then the full finite-difference Jacobian.
+    const bool slow = (since_build >= 2 && theta > 0.25) || since_build >= 6;
+    if (slow && stage < 2) {
+      build = stage + 1;
+      // Neither the kept nor the approximate W did: the next steps build the full one at once.
+      if (stage == 1) direct_full_ = 8;
+    }
   }
+  guess2_.resize(0);
   guess_.setZero();
   have_last_ = false;
+  w_valid_ = false;
   res.ok = false;
   return res;
 }

@@ -7,8 +7,15 @@
 //   q1 = q0 + h vm,  p1 = 2 pm - p0,  qd1 = M(q1)^-1 p1.
 // (dT/dq = C^T qd holds because Mdot = C + C^T for the skew-consistent C.) Second order,
 // A-stable, symmetric, symplectic: no secular energy drift on the conservative system.
-// Solved by Newton with the approximate Jacobian W = 2/h M + R + h/2 dK/dq (refreshed to a full
-// finite-difference Jacobian when convergence is slow). Deterministic.
+// Solved by a simplified Newton iteration from a predictor (the velocity change of the last two
+// steps, extrapolated). Its matrix is the approximate Jacobian W = 2/h M + R + h/2 dK/dq, built at
+// the first iterate of every step (cheap); when the iteration contracts slowly it is replaced by
+// the full finite-difference Jacobian of the residual, which is then kept for the next steps while
+// it contracts fast (and built at once for the next 8 steps when even the approximate W of the
+// same step was slow). The iteration stops when the error left in vm, estimated from the
+// observed contraction rate theta as max(theta, 0.01)/(1 - theta) |dv| (Hairer & Wanner IV.8),
+// is within tolerance (1 + |vm_j|) for every j; until theta is known, when |dv_j| is.
+// Deterministic.
 #include <Eigen/Core>
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
@@ -20,7 +27,7 @@ namespace softik::core {
 struct StepResult {
   bool ok = true;
   int iterations = 0;
-  bool full_jacobian = false;  // the slow-convergence fallback was used
+  bool full_jacobian = false;  // the full Jacobian was built in this step (slow convergence)
   double work = 0.0;           // h tau . vm (J): energy put in by the input
   double dissipated = 0.0;     // h vm^T R vm (J)
 };
@@ -49,9 +56,18 @@ class ImplicitMidpoint {
   DynamicsTerms end_terms_;
   Eigen::LLT<Eigen::MatrixXd> llt_;
   DynamicsTerms terms_;
-  Eigen::VectorXd vm_, qm_, r_, dv_, rp_, guess_;
+  // Builds W at vm_ (terms_ holds the residual there): the approximate one, or the full
+  // finite-difference Jacobian of the residual (then r_ is recomputed at vm_).
+  void build_jacobian(double h, const Eigen::VectorXd& tau, const Eigen::VectorXd& q0,
+                      const Eigen::VectorXd& v0, bool full);
+  Eigen::VectorXd vm_, qm_, r_, dv_, rp_, guess_, guess2_, vp_, q1_, v1_;
   Eigen::MatrixXd W_, dK_;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+  bool w_valid_ = false;  // lu_ holds a factorised W (from this or an earlier step)
+  bool w_full_ = false;   // ... and it is the full finite-difference Jacobian
+  double w_h_ = 0.0;      // the step size W was built for
+  int direct_full_ = 0;   // steps that build the full Jacobian at their first iterate
+  double theta_ = -1.0;   // contraction rate the kept W showed last (-1 unknown)
 };
 
 }  // namespace softik::core
