@@ -78,7 +78,8 @@ struct ArcPoint {
 };
 
 template <class T>
-void arc_point(double sigma, double l0, const T& eps, const T& kx, const T& ky, ArcPoint<T>& out) {
+void arc_point(double sigma, double l0, const T& eps, const T& kx, const T& ky, ArcPoint<T>& out,
+               bool full_rotation) {
   const double dadeps = sigma * l0;
   const T a = dadeps * (1.0 + eps);
   const T a2 = a * a;
@@ -102,7 +103,8 @@ void arc_point(double sigma, double l0, const T& eps, const T& kx, const T& ky, 
   // Rotation R = I + E1 [v] + E2 [v]^2, v = a (-ky, kx, 0).
   const V3<T> v = {-(a * ky), a * kx, T{}};
   // Columns R e_c = e_c + E1 v x e_c + E2 (v v_c - u e_c).
-  for (int c = 0; c < 3; ++c) {
+  // (Only the tangent column c = 2 unless the full rotation is asked for.)
+  for (int c = full_rotation ? 0 : 2; c < 3; ++c) {
     V3<T> ec = {T{}, T{}, T{}};
     ec[c] = T{} + 1.0;
     const V3<T> vx = cross(v, ec);
@@ -183,10 +185,12 @@ void arc_functions(double u, std::array<std::array<double, 3>, 3>& e) {
       const double* c = kArcSeries.f[k];
       const double* cp = kArcSeries.fp[k];
       const double* cpp = kArcSeries.fpp[k];
-      double f = c[12], fp = cp[12], fpp = cpp[12];
-      for (int j = 11; j >= 0; --j) f = f * u + c[j];
-      for (int j = 11; j >= 1; --j) fp = fp * u + cp[j];
-      for (int j = 11; j >= 2; --j) fpp = fpp * u + cpp[j];
+      // For u < 1/4 terms to j = 8 do (remainders below 4e-20).
+      const int top = (u < 0.25) ? 8 : 12;
+      double f = c[top], fp = cp[top], fpp = cpp[top];
+      for (int j = top - 1; j >= 0; --j) f = f * u + c[j];
+      for (int j = top - 1; j >= 1; --j) fp = fp * u + cp[j];
+      for (int j = top - 1; j >= 2; --j) fpp = fpp * u + cpp[j];
       e[k] = {f, fp, fpp};
     }
     return;
@@ -313,21 +317,33 @@ void sweep(int segments, int vps, const std::vector<double>& l0, const std::vect
     const int last = (s == segments - 1 && payload <= 0.0) ? nq - 1 : nq;
     for (int g = 0; g <= last; ++g) {
       const double sigma = (g < nq) ? nodes[g] : 1.0;
-      arc_point(sigma, l0[s], eps, kx, ky, ap);
-      const V3<T> r = mul(Rb, ap.p);
-      V3<T> p = {pb[0] + r[0], pb[1] + r[1], pb[2] + r[2]};
-      for (int j = 0; j < off; ++j) {
-        const V3<T> wr = cross(w.jbw[j], r);
-        w.jv[j] = {w.jbv[j][0] + wr[0], w.jbv[j][1] + wr[1], w.jbv[j][2] + wr[2]};
-        w.jw[j] = w.jbw[j];
-      }
-      for (int c = 0; c < vps; ++c) {
-        w.jv[off + c] = mul(Rb, ap.jp[c]);
-        w.jw[off + c] = mul(Rb, ap.jw[c]);
-      }
-      // Tangent (world) = Rb * R_loc e_z.
+      const bool tip = g == nq;
+      arc_point(sigma, l0[s], eps, kx, ky, ap, tip);
+      // Tangent (local) = R_loc e_z.
       const V3<T> tz = {ap.R[0][2], ap.R[1][2], ap.R[2][2]};
-      const V3<T> t = mul(Rb, tz);
+      V3<T> p, t;
+      if (s == 0) {
+        // The base frame is the identity at rest: nothing to rotate or add.
+        p = ap.p;
+        t = tz;
+        for (int c = 0; c < vps; ++c) {
+          w.jv[c] = ap.jp[c];
+          w.jw[c] = ap.jw[c];
+        }
+      } else {
+        const V3<T> r = mul(Rb, ap.p);
+        p = {pb[0] + r[0], pb[1] + r[1], pb[2] + r[2]};
+        for (int j = 0; j < off; ++j) {
+          const V3<T> wr = cross(w.jbw[j], r);
+          w.jv[j] = {w.jbv[j][0] + wr[0], w.jbv[j][1] + wr[1], w.jbv[j][2] + wr[2]};
+          w.jw[j] = w.jbw[j];
+        }
+        for (int c = 0; c < vps; ++c) {
+          w.jv[off + c] = mul(Rb, ap.jp[c]);
+          w.jw[off + c] = mul(Rb, ap.jw[c]);
+        }
+        t = mul(Rb, tz);
+      }
       if (g < nq) {
         visit(mass[s] * weights[g], p, t, w.jv, w.jw, ncols, false);
       } else {
@@ -338,7 +354,7 @@ void sweep(int segments, int vps, const std::vector<double>& l0, const std::vect
           w.jbw[j] = w.jw[j];
         }
         pb = p;
-        Rb = mul(Rb, ap.R);
+        Rb = (s == 0) ? ap.R : mul(Rb, ap.R);
       }
     }
   }
@@ -525,7 +541,8 @@ void PccDynamics::elastic(const Eigen::VectorXd& q, Eigen::VectorXd& K, double* 
   if (energy) *energy = u_total;
 }
 
-void PccDynamics::elastic_jacobian(const Eigen::VectorXd& q, Eigen::MatrixXd& dK) const {
+void PccDynamics::elastic_jacobian(const Eigen::VectorXd& q, Eigen::MatrixXd& dK,
+                                   const Eigen::VectorXd* K_at_q) const {
   dK.setZero(n_, n_);
   double u;
   for (int s = 0; s < segments_; ++s) {
@@ -533,8 +550,17 @@ void PccDynamics::elastic_jacobian(const Eigen::VectorXd& q, Eigen::MatrixXd& dK
     double x[3] = {q[off], q[off + 1], (vps_ == 3) ? q[off + 2] : 0.0};
     for (int c = 0; c < vps_; ++c) {
       const int j = off + c;
-      const double h = 1e-6 * (1.0 + std::abs(q[j]));
       double kp[3] = {0, 0, 0}, km[3] = {0, 0, 0};
+      if (K_at_q) {
+        // Forward differences from the given K(q).
+        const double h = 1e-7 * (1.0 + std::abs(q[j]));
+        x[c] = q[j] + h;
+        elastic_segment(s, x[0], x[1], x[2], kp, u);
+        x[c] = q[j];
+        for (int r = 0; r < vps_; ++r) dK(off + r, j) = (kp[r] - (*K_at_q)[off + r]) / h;
+        continue;
+      }
+      const double h = 1e-6 * (1.0 + std::abs(q[j]));
       x[c] = q[j] + h;
       elastic_segment(s, x[0], x[1], x[2], kp, u);
       x[c] = q[j] - h;

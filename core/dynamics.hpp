@@ -93,8 +93,10 @@ class PccDynamics {
 
   // Elastic force K(q) = dU_e/dq (closed form, per segment) and its energy U_e (J).
   void elastic(const Eigen::VectorXd& q, Eigen::VectorXd& K, double* energy = nullptr) const;
-  // Hessian of U_e (block diagonal), by central differences of K (segment by segment).
-  void elastic_jacobian(const Eigen::VectorXd& q, Eigen::MatrixXd& dK) const;
+  // Hessian of U_e (block diagonal), by central differences of K (segment by segment), or by
+  // forward differences when K(q) is given (half the work, for Newton matrices).
+  void elastic_jacobian(const Eigen::VectorXd& q, Eigen::MatrixXd& dK,
+                        const Eigen::VectorXd* K_at_q = nullptr) const;
   // Damping force R qd.
   Eigen::VectorXd damping_force(const Eigen::VectorXd& qd) const { return damping_.cwiseProduct(qd); }
   const Eigen::VectorXd& damping_diagonal() const { return damping_; }

@@ -51,7 +51,7 @@ void ImplicitMidpoint::build_jacobian(double h, const Eigen::VectorXd& tau,
     }
     residual(h, tau, q0, v0, vm_, r_);
   } else {
-    dyn_.elastic_jacobian(qm_, dK_);
+    dyn_.elastic_jacobian(qm_, dK_, &terms_.K);  // terms_ holds the residual at vm_
     W_ = terms_.M * (2.0 / h);
     W_ += (0.5 * h) * dK_;
     W_.diagonal() += dyn_.damping_diagonal();
