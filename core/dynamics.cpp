@@ -369,12 +369,15 @@ void PccDynamics::evaluate_parts(const Eigen::VectorXd& q, const Eigen::VectorXd
   const bool want_m = (parts & kMass) != 0;
   const bool want_c = (parts & kCoriolisMatrix) != 0;
   const bool want_f = (parts & kCoriolisForce) != 0;
+  const bool want_p = (parts & kMomentum) != 0;
   const bool rates = want_c || want_f;
+  if (want_p) SOFTIK_CHECK_SIZE(qd.size(), n_);
   if (rates) SOFTIK_CHECK_SIZE(qd.size(), n_);
   if (out.M.rows() != n) {
     out.M.resize(n, n);
     out.C.resize(n, n);
     out.Cqd.resize(n);
+    out.Mqd.resize(n);
     out.G.resize(n);
     out.K.resize(n);
   }
@@ -382,6 +385,7 @@ void PccDynamics::evaluate_parts(const Eigen::VectorXd& q, const Eigen::VectorXd
   out.G.setZero();
   if (want_c) out.C.setZero();
   if (want_f) out.Cqd.setZero();
+  if (want_p) out.Mqd.setZero();
   double vg = 0.0;
   const double c_rot = 0.25 * params_.radius_m * params_.radius_m;
   const Eigen::Vector3d& g = gravity_local_;
@@ -418,9 +422,8 @@ void PccDynamics::evaluate_parts(const Eigen::VectorXd& q, const Eigen::VectorXd
         }
       }
     }
-    if (want_f) {
-      // C^T qd: with C(j, k) = dm [Jv_j . dJv_k + (I Jw_j) . dJw_k - (w x Jw_j) . (I Jw_k)],
-      // sum_j qd_j C(j, k) = dm [v . dJv_k + (I w) . dJw_k] (the last term sums to w x w = 0).
+    if (want_f || want_p) {
+      // Velocities v = Jv qd, w = Jw qd of the slice.
       double v[3] = {0, 0, 0}, om[3] = {0, 0, 0};
       for (int j = 0; j < ncols; ++j) {
         const auto& cj = cols[j];
@@ -430,12 +433,25 @@ void PccDynamics::evaluate_parts(const Eigen::VectorXd& q, const Eigen::VectorXd
         }
       }
       const double tom = tv[0] * om[0] + tv[1] * om[1] + tv[2] * om[2];
-      const double L[3] = {rot * (om[0] + tv[0] * tom), rot * (om[1] + tv[1] * tom),
-                           rot * (om[2] + tv[2] * tom)};
-      for (int k = 0; k < ncols; ++k) {
-        double acc = 0.0;
-        for (int r = 0; r < 3; ++r) acc += v[r] * der(jv[k][r]) + L[r] * der(jw[k][r]);
-        out.Cqd[k] += dm * acc;
+      if (want_p) {
+        // (M qd)_j = dm [Jv_j . v + rot (Jw_j . w + tw_j (t . w))].
+        for (int j = 0; j < ncols; ++j) {
+          const auto& cj = cols[j];
+          const double vv = cj[0] * v[0] + cj[1] * v[1] + cj[2] * v[2];
+          const double ww = cj[3] * om[0] + cj[4] * om[1] + cj[5] * om[2];
+          out.Mqd[j] += dm * (vv + rot * (ww + tw[j] * tom));
+        }
+      }
+      if (want_f) {
+        // C^T qd: with C(j, k) = dm [Jv_j . dJv_k + (I Jw_j) . dJw_k - (w x Jw_j) . (I Jw_k)],
+        // sum_j qd_j C(j, k) = dm [v . dJv_k + (I w) . dJw_k] (the last term sums to w x w = 0).
+        const double L[3] = {rot * (om[0] + tv[0] * tom), rot * (om[1] + tv[1] * tom),
+                             rot * (om[2] + tv[2] * tom)};
+        for (int k = 0; k < ncols; ++k) {
+          double acc = 0.0;
+          for (int r = 0; r < 3; ++r) acc += v[r] * der(jv[k][r]) + L[r] * der(jw[k][r]);
+          out.Cqd[k] += dm * acc;
+        }
       }
     }
     if (want_c) {

@@ -59,6 +59,7 @@ struct DynamicsTerms {
   Eigen::MatrixXd M;   // inertia (n x n), symmetric positive definite
   Eigen::MatrixXd C;   // Coriolis matrix (n x n); only filled when asked for
   Eigen::VectorXd Cqd; // Coriolis force C(q, qd)^T qd = dT/dq (n); only filled when asked for
+  Eigen::VectorXd Mqd; // momentum M(q) qd (n); only filled when asked for
   Eigen::VectorXd G;   // gravity generalized force dV_g/dq (n)
   Eigen::VectorXd K;   // elastic force dU_e/dq (n)
   double kinetic = 0.0;           // 1/2 qd^T M qd (J)
@@ -87,7 +88,8 @@ class PccDynamics {
   // Parts of DynamicsTerms that evaluate_parts fills besides G, K, gravity_energy and
   // elastic_energy (always): M (and the kinetic energy when qd has size n), C, and the Coriolis
   // force C^T qd (cheaper than C: O(n) per quadrature point instead of O(n^2)).
-  static constexpr unsigned kMass = 1u, kCoriolisMatrix = 2u, kCoriolisForce = 4u;
+  // kMomentum: M qd without M (also O(n) per point).
+  static constexpr unsigned kMass = 1u, kCoriolisMatrix = 2u, kCoriolisForce = 4u, kMomentum = 8u;
   void evaluate_parts(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, unsigned parts,
                       DynamicsTerms& out) const;
 

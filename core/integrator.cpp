@@ -23,12 +23,15 @@ ImplicitMidpoint::ImplicitMidpoint(const PccDynamics& dynamics, IntegratorOption
 
 void ImplicitMidpoint::residual(double h, const Eigen::VectorXd& tau, const Eigen::VectorXd& q0,
                                 const Eigen::VectorXd& v0, const Eigen::VectorXd& vm,
-                                Eigen::VectorXd& r) {
+                                Eigen::VectorXd& r, bool with_mass) {
   (void)v0;
   qm_ = q0 + 0.5 * h * vm;
-  // dT/dq = C^T vm is all the residual needs of C.
-  dyn_.evaluate_parts(qm_, vm, PccDynamics::kMass | PccDynamics::kCoriolisForce, terms_);
-  r.noalias() = terms_.M * vm;
+  // M(qm) vm and dT/dq = C^T vm are all the residual needs of M and C (M itself only for W).
+  dyn_.evaluate_parts(qm_, vm,
+                      PccDynamics::kMomentum | PccDynamics::kCoriolisForce |
+                          (with_mass ? PccDynamics::kMass : 0u),
+                      terms_);
+  r = terms_.Mqd;
   r -= p0_;
   r *= 2.0 / h;
   r -= terms_.Cqd;
@@ -40,18 +43,20 @@ void ImplicitMidpoint::build_jacobian(double h, const Eigen::VectorXd& tau,
                                       bool full) {
   const int n = dyn_.dof();
   if (full) {
-    // Full finite-difference Jacobian of the residual.
+    // Full finite-difference Jacobian of the residual; terms_'s momentum at vm_ is kept.
+    mv_ = terms_.Mqd;
     vp_ = vm_;
     for (int j = 0; j < n; ++j) {
       const double e = 1e-7 * (1.0 + std::abs(vm_[j]));
       vp_[j] = vm_[j] + e;
-      residual(h, tau, q0, v0, vp_, rp_);
+      residual(h, tau, q0, v0, vp_, rp_, false);
       W_.col(j) = (rp_ - r_) / e;
       vp_[j] = vm_[j];
     }
-    residual(h, tau, q0, v0, vm_, r_);
+    terms_.Mqd = mv_;
   } else {
-    dyn_.elastic_jacobian(qm_, dK_, &terms_.K);  // terms_ holds the residual at vm_
+    // terms_ holds the residual at vm_, with M.
+    dyn_.elastic_jacobian(qm_, dK_, &terms_.K);
     W_ = terms_.M * (2.0 / h);
     W_ += (0.5 * h) * dK_;
     W_.diagonal() += dyn_.damping_diagonal();
@@ -95,7 +100,7 @@ StepResult ImplicitMidpoint::step(double h, const Eigen::VectorXd& tau, Eigen::V
   double last_dv = -1.0;
   int since_build = 0;
   for (int it = 0; it < opt_.max_iterations; ++it) {
-    residual(h, tau, q, qd, vm_, r_);
+    residual(h, tau, q, qd, vm_, r_, build == 1);
     res.iterations = it + 1;
     if (!r_.allFinite()) break;
     if (build != 0) {
@@ -123,12 +128,13 @@ StepResult ImplicitMidpoint::step(double h, const Eigen::VectorXd& tau, Eigen::V
       if (!(eta * std::abs(dv_[j]) <= opt_.tolerance * (1.0 + std::abs(vm_[j])))) converged = false;
     }
     if (converged) {
-      // p1 = 2 M(qm) vm - p0 (terms_ holds the last residual's M(qm)), qd1 = M(q1)^-1 p1.
-      Eigen::VectorXd& p1 = p_last_;
-      p1.noalias() = terms_.M * vm_;
-      p1 = 2.0 * p1 - p0_;
+      // p1 = 2 M(qm) vm - p0 with terms_'s M(qm) vm taken before the last update dv (as
+      // M(qm) (vm + dv), M(qm) dv ~ M(q1) dv), qd1 = M(q1)^-1 p1.
       q1_ = q + h * vm_;
       dyn_.evaluate(q1_, vm_, false, end_terms_);
+      Eigen::VectorXd& p1 = p_last_;
+      p1.noalias() = end_terms_.M * dv_;
+      p1 = 2.0 * (terms_.Mqd - p1) - p0_;
       llt_.compute(end_terms_.M);
       v1_ = llt_.solve(p1);
       if (!v1_.allFinite()) break;

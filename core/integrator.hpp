@@ -47,7 +47,8 @@ class ImplicitMidpoint {
 
  private:
   void residual(double h, const Eigen::VectorXd& tau, const Eigen::VectorXd& q0,
-                const Eigen::VectorXd& v0, const Eigen::VectorXd& vm, Eigen::VectorXd& r);
+                const Eigen::VectorXd& v0, const Eigen::VectorXd& vm, Eigen::VectorXd& r,
+                bool with_mass);
   const PccDynamics& dyn_;
   IntegratorOptions opt_;
   // Momentum at the end of the last step (reused when the caller passes that state back).
@@ -57,10 +58,10 @@ class ImplicitMidpoint {
   Eigen::LLT<Eigen::MatrixXd> llt_;
   DynamicsTerms terms_;
   // Builds W at vm_ (terms_ holds the residual there): the approximate one, or the full
-  // finite-difference Jacobian of the residual (then r_ is recomputed at vm_).
+  // finite-difference Jacobian of the residual (r_ and terms_.Mqd stay those at vm_).
   void build_jacobian(double h, const Eigen::VectorXd& tau, const Eigen::VectorXd& q0,
                       const Eigen::VectorXd& v0, bool full);
-  Eigen::VectorXd vm_, qm_, r_, dv_, rp_, guess_, guess2_, vp_, q1_, v1_;
+  Eigen::VectorXd vm_, qm_, r_, dv_, rp_, guess_, guess2_, vp_, q1_, v1_, mv_;
   Eigen::MatrixXd W_, dK_;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
   bool w_valid_ = false;  // lu_ holds a factorised W (from this or an earlier step)
