@@ -129,6 +129,34 @@ TEST(PccDynamics, MdotMinusTwoCIsSkewSymmetric) {
   }
 }
 
+TEST(PccDynamics, PartialEvaluationsMatchTheFullTerms) {
+  // evaluate_parts' O(n) momentum M qd and Coriolis force C^T qd (what the integrator uses) are
+  // the full M and C applied to qd, with a payload too; G, K and the energies do not depend on
+  // the parts asked for.
+  for (bool planar : {false, true}) {
+    DynamicsParams p;
+    p.payload_kg = 0.01;
+    PccDynamics dyn(robot(3, planar), p);
+    const int n = dyn.dof();
+    const Eigen::VectorXd q = random_state(n, dyn.vars_per_segment(), 17);
+    const Eigen::VectorXd qd = random_state(n, dyn.vars_per_segment(), 18, 50.0);
+    DynamicsTerms full, part, forces;
+    dyn.evaluate(q, qd, true, full);
+    dyn.evaluate_parts(q, qd, PccDynamics::kMomentum | PccDynamics::kCoriolisForce, part);
+    dyn.evaluate_parts(q, qd, 0u, forces);
+    const Eigen::VectorXd mqd = full.M * qd, cqd = full.C.transpose() * qd;
+    EXPECT_LT((part.Mqd - mqd).norm(), 1e-13 * mqd.norm()) << "planar " << planar;
+    EXPECT_LT((part.Cqd - cqd).norm(), 1e-12 * cqd.norm()) << "planar " << planar;
+    EXPECT_GT(cqd.norm(), 0.0);
+    for (const DynamicsTerms* t : {&part, &forces}) {
+      EXPECT_LE((t->G - full.G).norm(), 1e-14 * full.G.norm());  // planar: G = 0 (gravity along -z)
+      EXPECT_EQ(t->K, full.K);
+      EXPECT_NEAR(t->gravity_energy, full.gravity_energy, 1e-15 * std::abs(full.gravity_energy));
+      EXPECT_EQ(t->elastic_energy, full.elastic_energy);
+    }
+  }
+}
+
 TEST(PccDynamics, CoriolisForceMatchesLagrangianDerivative) {
   // C qd = Mdot qd - 1/2 d/dq (qd^T M qd), both by finite differences of M.
   PccDynamics dyn(robot(2, false), DynamicsParams{});
