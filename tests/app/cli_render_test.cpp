@@ -76,3 +76,21 @@ TEST(CliRender, SameSceneTwiceGivesByteIdenticalPngs) {
 
 }  // namespace
 }  // namespace softik::app
+
+namespace softik::app {
+namespace {
+
+// Without a usable GL 3.3 context (Mesa told to offer only 2.1) the render stops with exit code 3
+// and a message naming OSMesa, and no output folder appears (never a black video).
+TEST(CliRender, NoGlContextIsExitThreeWithoutAnOutputFolder) {
+  const fs::path dir = test::scratch_dir("app-render", "no-gl");
+  const test::CliRun r = test::shell("MESA_GL_VERSION_OVERRIDE=2.1 '" + std::string(SOFTIK_BINARY) +
+                                         "' render --size 160x90 --fps 1 -o out",
+                                     dir);
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("OpenGL 3.3 core context with OSMesa"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+}  // namespace
+}  // namespace softik::app
