@@ -67,6 +67,14 @@ Result<GoldenOutcome> update_golden(const GoldenOptions& o, const fs::path& fram
 
 }  // namespace
 
+Status check_golden_options(const GoldenOptions& o) {
+  if (!o.enabled() || o.update) return Status::success();
+  std::error_code ec;
+  if (!fs::is_directory(o.dir, ec))
+    return invalid_input("--golden " + o.dir + ": no such folder (create it with --update-golden)");
+  return Status::success();
+}
+
 Result<GoldenOutcome> apply_golden(const GoldenOptions& o, const fs::path& frames_dir,
                                    const RenderSummary& render, const fs::path& diff_dir,
                                    const fs::path& shown_diff_dir) {
@@ -74,9 +82,8 @@ Result<GoldenOutcome> apply_golden(const GoldenOptions& o, const fs::path& frame
   if (o.update) return update_golden(o, frames_dir, render);
 
   // Compare golden (expected) with this run's frames (actual).
+  if (Status s = check_golden_options(o); !s.ok()) return s.error();
   std::error_code ec;
-  if (!fs::is_directory(o.dir, ec))
-    return invalid_input("--golden " + o.dir + ": no such folder (create it with --update-golden)");
   fs::create_directories(diff_dir, ec);
   if (ec) return runtime_error(diff_dir.string() + ": cannot create: " + ec.message());
   report::DiffOptions options;

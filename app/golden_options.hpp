@@ -34,6 +34,10 @@ struct GoldenOptions {
 // --golden-max-diff-ratio to `cmd`; --update-golden requires --golden.
 void add_golden_options(CLI::App& cmd, GoldenOptions& options);
 
+// Checks the options before any work is done: InvalidInput when a comparison's golden folder does
+// not exist (apply_golden checks the same).
+Status check_golden_options(const GoldenOptions& options);
+
 struct GoldenOutcome {
   enum class Mode { Off, Compared, Updated } mode = Mode::Off;
   report::DiffReport report;      // when Compared

@@ -38,14 +38,6 @@ fs::path golden_frames_dir(const render::RenderSettings& s, const fs::path& work
   return work / (s.png_frames ? "frames" : "keyframes");
 }
 
-Status check_golden_options(const GoldenOptions& g) {
-  if (!g.enabled() || g.update) return Status::success();
-  std::error_code ec;
-  if (!fs::is_directory(g.dir, ec))
-    return invalid_input("--golden " + g.dir + ": no such folder (create it with --update-golden)");
-  return Status::success();
-}
-
 Result<int> run_golden(const GoldenOptions& g, const render::RenderSettings& s, RunArtifacts& run,
                        const fs::path& work, const fs::path& target) {
   if (!g.enabled()) return 0;

@@ -31,9 +31,6 @@ Status apply_render_overrides(const RenderOverrides& o, render::RenderSettings& 
 // key frames (keyframes/).
 std::filesystem::path golden_frames_dir(const render::RenderSettings& s, const std::filesystem::path& work);
 
-// Checks the golden options before any work is done (InvalidInput: no such golden folder).
-Status check_golden_options(const GoldenOptions& g);
-
 // Runs the comparison (or the update) after the render stage wrote into `work` (a staging folder
 // that becomes `target`), prints its console lines to stderr and records the outcome in
 // run.golden. Returns the exit code it implies (0, or 1 when a frame is over the limits).

@@ -46,9 +46,7 @@ Status stage_report(const Scene& scene, const RunArtifacts& run, const std::file
   m.ik = report::ik_metrics(run.ik, scene.ik.secondary != core::SecondaryTask::None);
   if (run.sim) {
     // Tracking % refer to the robot's maximum length, as sim.json's
-    double max_length = 0.0;
-    for (const auto& s : scene.robot.segments) max_length += s.length_mm + s.extension_max_mm;
-    m.tracking = report::tracking_metrics(*run.sim, max_length);
+    m.tracking = report::tracking_metrics(*run.sim, run.sim->max_length_mm);
     m.pressure = report::pressure_metrics(*run.sim);
   }
   m.stage_seconds = run.stage_seconds;

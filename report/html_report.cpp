@@ -231,21 +231,10 @@ data pressure_rows(const RunMetrics& m) {
 // Ours beside the paper's, for every published number.
 data published_rows(const Published& pub, const RunMetrics& m) {
   data t = list();
-  auto add = [&](const char* what, const std::optional<double>& paper, std::optional<double> ours,
-                 const char* unit) {
-    if (!paper) return;
-    t.push_back(row({{"k", what}, {"paper", fmt(*paper) + " " + unit}, {"ours", ours ? fmt(*ours) + " " + unit : "not measured"}}));
-  };
-  add("mean IK error", pub.mean_ik_error_mm, m.ik.mean_error_mm, "mm");
-  std::optional<double> ours_pct;
-  if (m.robot_length_mm > 0) ours_pct = 100.0 * m.ik.mean_error_mm / m.robot_length_mm;
-  add("mean IK error (% of robot length)", pub.mean_ik_error_pct, ours_pct, "%");
-  add("IK time per point", pub.ms_per_point, m.ik.mean_solve_ms, "ms");
-  // The paper's bound is met after its start transient: compare with the second half of the run.
-  add("max tracking error (ours: second half of the run)", pub.max_tracking_error_pct,
-      m.tracking.present ? std::optional<double>(m.tracking.steady_max_error_pct) : std::nullopt, "%");
-  add("max tracking error (ours: second half of the run)", pub.max_tracking_error_mm,
-      m.tracking.present ? std::optional<double>(m.tracking.steady_max_error_mm) : std::nullopt, "mm");
+  for (const PublishedComparison& c : compare_with_published(pub, m))
+    t.push_back(row({{"k", c.quantity},
+                     {"paper", fmt(c.paper) + " " + c.unit},
+                     {"ours", c.ours ? fmt(*c.ours) + " " + c.unit : "not measured"}}));
   return t;
 }
 

@@ -118,6 +118,22 @@ PressureMetrics pressure_metrics(const core::SimLog& log, double limit_kpa) {
   return m;
 }
 
+std::vector<PublishedComparison> compare_with_published(const Published& p, const RunMetrics& m) {
+  std::vector<PublishedComparison> out;
+  auto add = [&](const char* what, const std::optional<double>& paper, bool measured, double ours,
+                 const char* unit) {
+    if (paper) out.push_back({what, *paper, measured ? std::optional<double>(ours) : std::nullopt, unit});
+  };
+  const bool ik = m.ik.points > 0, tr = m.tracking.present;
+  add("mean IK error", p.mean_ik_error_mm, ik, m.ik.mean_error_mm, "mm");
+  add("mean IK error (% of robot length)", p.mean_ik_error_pct, ik && m.robot_length_mm > 0,
+      100.0 * m.ik.mean_error_mm / std::max(m.robot_length_mm, 1e-300), "%");
+  add("IK time per point", p.ms_per_point, ik, m.ik.mean_solve_ms, "ms");
+  add("max tracking error (2nd half)", p.max_tracking_error_pct, tr, m.tracking.steady_max_error_pct, "%");
+  add("max tracking error (2nd half)", p.max_tracking_error_mm, tr, m.tracking.steady_max_error_mm, "mm");
+  return out;
+}
+
 CheckReport evaluate_checks(const Checks& c, const RunMetrics& m) {
   CheckReport r;
   const bool sim = m.tracking.present;

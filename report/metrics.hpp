@@ -94,6 +94,16 @@ struct CheckReport {
   std::vector<std::string> notes;     // e.g. "simulation failed: ..."
 };
 
+// One of the scene's [published] numbers beside this run's value of the same quantity (nullopt:
+// the run did not measure it). Tracking is compared over the second half of the run.
+struct PublishedComparison {
+  std::string quantity;  // "mean IK error", "max tracking error (2nd half)", ...
+  double paper = 0.0;
+  std::optional<double> ours;
+  std::string unit;      // "mm", "%", "ms"
+};
+std::vector<PublishedComparison> compare_with_published(const Published& published, const RunMetrics& metrics);
+
 // Compares metrics to thresholds. A failed simulation fails the run even without checks.
 CheckReport evaluate_checks(const Checks& checks, const RunMetrics& metrics);
 

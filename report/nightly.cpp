@@ -61,21 +61,9 @@ std::map<std::string, double> key_metrics(const RunSummary& s) {
 
 std::vector<std::string> published_comparison(const RunSummary& s) {
   std::vector<std::string> out;
-  const Published& p = s.published;
-  const RunMetrics& m = s.metrics;
-  auto add = [&](const char* what, const std::optional<double>& paper, bool measured, double ours,
-                 const char* unit) {
-    if (!paper) return;
-    out.push_back(std::string(what) + ": paper " + format_number(*paper) + " " + unit + ", ours " +
-                  (measured ? format_number(ours) + " " + unit : std::string("not measured")));
-  };
-  const bool ik = m.ik.points > 0, tr = m.tracking.present;
-  add("mean IK error", p.mean_ik_error_mm, ik, m.ik.mean_error_mm, "mm");
-  add("mean IK error", p.mean_ik_error_pct, ik && m.robot_length_mm > 0,
-      100.0 * m.ik.mean_error_mm / std::max(m.robot_length_mm, 1e-300), "%");
-  add("IK time per point", p.ms_per_point, ik, m.ik.mean_solve_ms, "ms");
-  add("max tracking error (2nd half)", p.max_tracking_error_pct, tr, m.tracking.steady_max_error_pct, "%");
-  add("max tracking error (2nd half)", p.max_tracking_error_mm, tr, m.tracking.steady_max_error_mm, "mm");
+  for (const PublishedComparison& c : compare_with_published(s.published, s.metrics))
+    out.push_back(c.quantity + ": paper " + format_number(c.paper) + " " + c.unit + ", ours " +
+                  (c.ours ? format_number(*c.ours) + " " + c.unit : std::string("not measured")));
   return out;
 }
 
