@@ -63,6 +63,11 @@ void load_dynamics_sections(TomlSection& root, Scene& scene) {
   k.kp = ctl.number("kp", k.kp, Range::non_negative());
   k.kv = ctl.number("kv", k.kv, Range::non_negative());
   k.reference_rates = ctl.boolean("reference_rates", k.reference_rates);
+  const std::string ff = ctl.choice("feedforward", "static", {"static", "full"});
+  k.feedforward = ff == "full" ? core::Feedforward::Full : core::Feedforward::Static;
+  if (k.feedforward == core::Feedforward::Full && !k.reference_rates)
+    ctl.fail("feedforward", "\"full\" feeds the reference's rates forward, but reference_rates is false",
+             "reference_rates = true, or feedforward = \"static\"");
   k.settle_percent = ctl.number("settle_percent", k.settle_percent, Range::positive());
 
   TomlSection act = root.section("actuator");
@@ -112,6 +117,7 @@ void write_dynamics_sections(const Scene& scene, toml::table& root) {
   t.insert("kp", k.kp);
   t.insert("kv", k.kv);
   t.insert("reference_rates", k.reference_rates);
+  t.insert("feedforward", k.feedforward == core::Feedforward::Full ? "full" : "static");
   t.insert("settle_percent", k.settle_percent);
   root.insert("controller", std::move(t));
 

@@ -45,10 +45,24 @@ void Reference::at(double t, Eigen::VectorXd& q, Eigen::VectorXd& qd, Eigen::Vec
   if (dt > 0.0) qdd = (qd_[i + 1] - qd_[i]) / dt;
 }
 
+void reference_feedforward(const ControllerParams& c, const PccDynamics& dyn,
+                           const Eigen::VectorXd& qr, const Eigen::VectorXd& qdr,
+                           DynamicsTerms& scratch, Eigen::VectorXd& ff) {
+  if (c.feedforward == Feedforward::Full) {
+    // C(q_d, qd_d) as a matrix (the EOM's C qd, not the C^T qd the integrator uses).
+    dyn.evaluate_parts(qr, qdr, PccDynamics::kCoriolisMatrix, scratch);
+    ff.noalias() = scratch.C * qdr;
+    ff += dyn.damping_diagonal().cwiseProduct(qdr);
+    ff += scratch.K + scratch.G;
+  } else {
+    dyn.evaluate_parts(qr, qdr, 0u, scratch);  // K(q_d), G(q_d) only
+    ff = scratch.K + scratch.G;
+  }
+}
+
 void control_law(const ControllerParams& c, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                  const Eigen::VectorXd& qr, const Eigen::VectorXd& qdr, const Eigen::VectorXd& qddr,
-                 const Eigen::MatrixXd& M_q, const Eigen::VectorXd& K_r, const Eigen::VectorXd& G_r,
-                 Eigen::VectorXd& tau) {
+                 const Eigen::MatrixXd& M_q, const Eigen::VectorXd& ff_r, Eigen::VectorXd& tau) {
   const bool rates = c.reference_rates;
   if (c.mode == ControllerMode::Model) {
     Eigen::VectorXd a = c.kp * (qr - q) - c.kv * qd;
@@ -57,8 +71,9 @@ void control_law(const ControllerParams& c, const Eigen::VectorXd& q, const Eige
   } else {
     tau = c.kp * (qr - q) - c.kv * qd;
     if (rates) tau += c.kv * qdr;
+    if (c.feedforward == Feedforward::Full) tau.noalias() += M_q * qddr;
   }
-  tau += K_r + G_r;
+  tau += ff_r;
 }
 
 }  // namespace softik::core

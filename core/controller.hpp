@@ -13,6 +13,17 @@ enum class ControllerMode {
   Replay,  // open loop: replays the inputs a closed-loop Model run on the nominal robot computed
 };
 
+// What the law feeds forward from the reference besides its PD terms.
+enum class Feedforward {
+  Static,  // K(q_d) + G(q_d): the paper's law (its experiments assume slow paths)
+  // The reference motion's whole inverse dynamics: K(q_d) + G(q_d) + C(q_d, qd_d) qd_d + R qd_d,
+  // and M(q) qdd_d (already part of the Model law; added in Pd mode). Removes the lag the
+  // static form shows on fast paths (damping and Coriolis forces of the motion are not fed
+  // forward there, so the PD terms must build up an error to supply them). Needs
+  // reference_rates.
+  Full,
+};
+
 struct ControllerParams {
   ControllerMode mode = ControllerMode::Model;
   double kp = 1000.0;  // 1/s^2 (Model) or generalized stiffness (Pd); paper 4-segment: 1000
@@ -20,6 +31,7 @@ struct ControllerParams {
   // Feed the reference's rates (central differences of the IK track) forward; the paper sets
   // qd_d = qdd_d = 0 ("slow paths").
   bool reference_rates = false;
+  Feedforward feedforward = Feedforward::Static;
   // Settling: the first time after which the tip error stays below this share of the robot's
   // maximum length (%).
   double settle_percent = 2.5;
@@ -41,11 +53,16 @@ class Reference {
   mutable std::size_t hint_ = 0;
 };
 
-// The control law at state (q, qd) with reference (qr, qdr, qddr); `terms_q` holds M(q) and
-// `terms_r` holds K(q_d), G(q_d). Writes tau (size dof).
+// The feedforward taken from the reference alone (see Feedforward): K(q_d) + G(q_d), plus
+// C(q_d, qd_d) qd_d + R qd_d when c.feedforward is Full. `scratch` is reused between calls.
+void reference_feedforward(const ControllerParams& c, const PccDynamics& dyn,
+                           const Eigen::VectorXd& qr, const Eigen::VectorXd& qdr,
+                           DynamicsTerms& scratch, Eigen::VectorXd& ff);
+
+// The control law at state (q, qd) with reference (qr, qdr, qddr); M_q is M(q) and ff_r the
+// reference's feedforward (reference_feedforward). Writes tau (size dof).
 void control_law(const ControllerParams& c, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                  const Eigen::VectorXd& qr, const Eigen::VectorXd& qdr, const Eigen::VectorXd& qddr,
-                 const Eigen::MatrixXd& M_q, const Eigen::VectorXd& K_r, const Eigen::VectorXd& G_r,
-                 Eigen::VectorXd& tau);
+                 const Eigen::MatrixXd& M_q, const Eigen::VectorXd& ff_r, Eigen::VectorXd& tau);
 
 }  // namespace softik::core

@@ -79,7 +79,7 @@ SimLog run(const RobotModel& model, const SimulationConfig& cfg, const IkTrack& 
                     : (cfg.controller.mode == ControllerMode::Pd ? "pd" : "model");
 
   Eigen::VectorXd q = Eigen::VectorXd::Zero(n), qd = Eigen::VectorXd::Zero(n);
-  Eigen::VectorXd qr(n), qdr(n), qddr(n), tau_cmd(n), tau(n), cmd(inputs), zero = Eigen::VectorXd::Zero(n);
+  Eigen::VectorXd qr(n), qdr(n), qddr(n), tau_cmd(n), tau(n), cmd(inputs), ff(n);
   if (cfg.start_at_reference) {
     ref.at(t0, qr, qdr, qddr);
     q = qr;
@@ -114,8 +114,8 @@ SimLog run(const RobotModel& model, const SimulationConfig& cfg, const IkTrack& 
       const std::size_t i = std::min<std::size_t>(static_cast<std::size_t>(k), replay->size() - 1);
       cmd = (*replay)[i];
     } else {
-      dyn.evaluate_parts(qr, zero, 0u, tr);  // K(q_d), G(q_d) only
-      control_law(cfg.controller, q, qd, qr, qdr, qddr, tqr.M, tr.K, tr.G, tau_cmd);
+      reference_feedforward(cfg.controller, dyn, qr, qdr, tr, ff);
+      control_law(cfg.controller, q, qd, qr, qdr, qddr, tqr.M, ff, tau_cmd);
       if (bellows) {
         cmd.noalias() = Hpinv * tau_cmd;
         const int c = saturate_pressures(cfg.actuator, cmd);
@@ -207,6 +207,8 @@ Result<SimLog> simulate(const RobotModel& model, const SimulationConfig& cfg, co
   if (track.points.empty()) return invalid_input("simulation: the IK track is empty");
   if (!(cfg.rate_hz > 0) || cfg.substeps < 1)
     return invalid_input("simulation: rate_hz must be > 0 and substeps >= 1");
+  if (cfg.controller.feedforward == Feedforward::Full && !cfg.controller.reference_rates)
+    return invalid_input("simulation: the full feedforward needs the reference's rates (reference_rates)");
   for (const auto& p : track.points) {
     if (p.q.size() != kVarsPerSegment * model.segment_count())
       return invalid_input("simulation: IK posture size does not match the robot");

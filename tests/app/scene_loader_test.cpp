@@ -137,6 +137,15 @@ TEST(SceneLoaderErrors, UnknownKeyIsNamedWithItsPlace) {
   EXPECT_TRUE(starts_with(m, "t.toml:6:10: robot.segments[0].colour: unknown key")) << m;
 }
 
+TEST(SceneLoader, FullFeedforwardReachesTheControllerAndNeedsTheReferenceRates) {
+  const Scene s = load_ok(kBase3d + "[controller]\nreference_rates = true\nfeedforward = \"full\"\n");
+  EXPECT_EQ(s.simulation.controller.feedforward, core::Feedforward::Full);
+  EXPECT_EQ(load_ok(kBase3d).simulation.controller.feedforward, core::Feedforward::Static);
+  const std::string m = load_error(kBase3d + "[controller]\nfeedforward = \"full\"\n");  // line 7
+  EXPECT_TRUE(starts_with(m, "t.toml:7:15: controller.feedforward: ")) << m;
+  EXPECT_NE(m.find("reference_rates"), std::string::npos) << m;
+}
+
 TEST(SceneLoaderErrors, UnknownTopLevelTableIsRejected) {
   const std::string m = load_error(kBase3d + "[robto]\nlinks = 3\n");
   EXPECT_TRUE(starts_with(m, "t.toml:6:1: robto: unknown key")) << m;

@@ -5,6 +5,8 @@
 
 #include "core/actuator.hpp"
 #include "core/integrator.hpp"
+#include "core/kinematics.hpp"
+#include "core/simulation.hpp"
 
 namespace softik::core {
 namespace {
@@ -35,14 +37,14 @@ TEST(ControlLaw, AtTheReferenceAtRestItIsTheStaticFeedforward) {
   Eigen::VectorXd q = Eigen::Vector3d(0.02, 3, -1), z = Eigen::VectorXd::Zero(3), tau;
   Eigen::MatrixXd M = Eigen::Matrix3d::Identity();
   Eigen::VectorXd K = Eigen::Vector3d(1, 2, 3), G = Eigen::Vector3d(-1, 0.5, 0);
-  control_law(c, q, z, q, z, z, M, K, G, tau);
+  control_law(c, q, z, q, z, z, M, K + G, tau);
   EXPECT_EQ((tau - (K + G)).norm(), 0.0);
   // Stable signs: a positive error gives a positive push (kp (q_d - q)), motion is damped.
   Eigen::VectorXd q2 = q;
   q2[1] -= 0.1;
-  control_law(c, q2, z, q, z, z, M, K, G, tau);
+  control_law(c, q2, z, q, z, z, M, K + G, tau);
   EXPECT_NEAR(tau[1] - (K + G)[1], c.kp * 0.1, 1e-9);
-  control_law(c, q, Eigen::Vector3d(0, 1, 0), q, z, z, M, K, G, tau);
+  control_law(c, q, Eigen::Vector3d(0, 1, 0), q, z, z, M, K + G, tau);
   EXPECT_NEAR(tau[1] - (K + G)[1], -c.kv, 1e-12);
 }
 
@@ -69,10 +71,55 @@ TEST(ClosedLoop, ModelBasedPdConvergesToAConstantReference) {
   // The slowest closed-loop pole is the strain's: s^2 + (kv + R/M) s + kp, about -2.4 1/s.
   for (int k = 0; k < 4000; ++k) {
     dyn.evaluate(q, qd, false, tq);
-    control_law(c, q, qd, qr, z, z, tq.M, tr.K, tr.G, tau);
+    control_law(c, q, qd, qr, z, z, tq.M, tr.K + tr.G, tau);
     ASSERT_TRUE(integ.step(2e-3, tau, q, qd).ok);
   }
   EXPECT_LT((q - qr).norm(), 1e-6 * qr.norm());
+}
+
+// One 3D segment circling its bending plane at 1 Hz under bellows, from rest at the reference: the
+// static feedforward leaves the PD terms to supply the motion's damping and Coriolis forces, so
+// the tip lags; feeding the reference's whole inverse dynamics forward makes the reference a
+// solution of the model, leaving only the reference's interpolation and the zero-order hold.
+TEST(ClosedLoop, FullFeedforwardRemovesTheLagOfAFastCircle) {
+  RobotModel m;
+  m.segments.assign(1, SegmentSpec{});
+  IkTrack track;
+  const int points = 501;
+  for (int i = 0; i < points; ++i) {
+    IkPoint p;
+    p.t_s = 2.0 * i / (points - 1);
+    p.q = Configuration(3);
+    p.q << 2.0, 0.6, 2.0 * M_PI * p.t_s;
+    p.target_mm = p.tip_mm = tip_position(m, p.q);
+    p.converged = true;
+    track.points.push_back(p);
+  }
+  SimulationConfig cfg;
+  cfg.rate_hz = 250;
+  cfg.start_at_reference = true;
+  cfg.controller.kp = 400;
+  cfg.controller.kv = 40;
+  cfg.controller.reference_rates = true;
+  auto steady_max = [&](Feedforward ff) {
+    cfg.controller.feedforward = ff;
+    Result<SimLog> r = simulate(m, cfg, track);
+    EXPECT_TRUE(r.ok() && !r.value().failed);
+    const SimLog& log = r.value();
+    EXPECT_EQ(log.saturated_steps, 0);
+    double worst = 0.0;
+    for (std::size_t i = log.size() / 2; i < log.size(); ++i)
+      worst = std::max(worst, (log.tip_mm[i] - log.target_mm[i]).norm());
+    return worst;
+  };
+  const double e_static = steady_max(Feedforward::Static);
+  const double e_full = steady_max(Feedforward::Full);
+  EXPECT_GT(e_static, 1.0);  // mm: the lag the paper's law shows
+  EXPECT_LT(e_full, 0.2);
+  EXPECT_LT(e_full, 0.1 * e_static);
+  // Without the reference's rates there is nothing to feed forward: refused, not ignored.
+  cfg.controller.reference_rates = false;
+  EXPECT_FALSE(simulate(m, cfg, track).ok());
 }
 
 }  // namespace
