@@ -19,9 +19,16 @@ void append_number(std::string& out, double v) {
 
 std::vector<std::string> sim_csv_columns(int dof, int bellows) {
   std::vector<std::string> c = {"t", "x", "y", "z", "x_d", "y_d", "z_d", "error_mm"};
+  // Appending to a named string, not "prefix" + to_string(j): GCC 12 warns (-Wrestrict, a false
+  // positive) on the inlined operator+(const char*, string&&).
+  auto name = [](const char* prefix, int j) {
+    std::string s = prefix;
+    s += std::to_string(j);
+    return s;
+  };
   for (const char* prefix : {"q", "qd", "q_d"})
-    for (int j = 1; j <= dof; ++j) c.push_back(prefix + std::to_string(j));
-  for (int b = 1; b <= bellows; ++b) c.push_back("u" + std::to_string(b));
+    for (int j = 1; j <= dof; ++j) c.push_back(name(prefix, j));
+  for (int b = 1; b <= bellows; ++b) c.push_back(name("u", b));
   return c;
 }
 
