@@ -30,6 +30,7 @@ void load_checks_section(TomlSection& root, Scene& scene) {
     read_optional(checks, "max_tracking_error_pct", c.max_tracking_error_pct, Range::non_negative());
     read_optional(checks, "max_tracking_error_mm", c.max_tracking_error_mm, Range::non_negative());
     read_optional(checks, "max_steady_tracking_error_pct", c.max_steady_tracking_error_pct, Range::non_negative());
+    read_optional(checks, "max_steady_path_error_mm", c.max_steady_path_error_mm, Range::non_negative());
     read_optional(checks, "min_secondary_met_pct", c.min_secondary_met_pct, Range::closed(0.0, 100.0));
     read_optional(checks, "max_saturation_pct", c.max_saturation_pct, Range::closed(0.0, 100.0));
     read_optional(checks, "max_ms_per_point", c.max_ms_per_point, Range::positive());
@@ -43,6 +44,7 @@ void load_checks_section(TomlSection& root, Scene& scene) {
     read_optional(pub, "ms_per_point", c.published.ms_per_point, Range::non_negative());
     read_optional(pub, "max_tracking_error_pct", c.published.max_tracking_error_pct, Range::non_negative());
     read_optional(pub, "max_tracking_error_mm", c.published.max_tracking_error_mm, Range::non_negative());
+    read_optional(pub, "max_path_error_mm", c.published.max_path_error_mm, Range::non_negative());
   }
 }
 
@@ -55,6 +57,7 @@ void write_checks_section(const Scene& scene, toml::table& root) {
   write_optional(checks, "max_tracking_error_pct", c.max_tracking_error_pct);
   write_optional(checks, "max_tracking_error_mm", c.max_tracking_error_mm);
   write_optional(checks, "max_steady_tracking_error_pct", c.max_steady_tracking_error_pct);
+  write_optional(checks, "max_steady_path_error_mm", c.max_steady_path_error_mm);
   write_optional(checks, "min_secondary_met_pct", c.min_secondary_met_pct);
   write_optional(checks, "max_saturation_pct", c.max_saturation_pct);
   write_optional(checks, "max_ms_per_point", c.max_ms_per_point);
@@ -67,6 +70,7 @@ void write_checks_section(const Scene& scene, toml::table& root) {
     write_optional(pub, "ms_per_point", c.published.ms_per_point);
     write_optional(pub, "max_tracking_error_pct", c.published.max_tracking_error_pct);
     write_optional(pub, "max_tracking_error_mm", c.published.max_tracking_error_mm);
+    write_optional(pub, "max_path_error_mm", c.published.max_path_error_mm);
     root.insert_or_assign("published", std::move(pub));
   }
 }

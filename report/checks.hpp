@@ -15,9 +15,10 @@ struct Published {
   std::optional<double> ms_per_point;           // IK time per point, ms
   std::optional<double> max_tracking_error_pct; // closed-loop tracking error bound, %
   std::optional<double> max_tracking_error_mm;  // tracking error bound, mm (the experiments)
+  std::optional<double> max_path_error_mm;      // bound on the distance between the paths, mm
   bool any() const {
     return mean_ik_error_mm || mean_ik_error_pct || ms_per_point || max_tracking_error_pct ||
-           max_tracking_error_mm;
+           max_tracking_error_mm || max_path_error_mm;
   }
 };
 
@@ -32,6 +33,8 @@ struct Checks {
                                                         // (after the start transient), %
   std::optional<double> mean_ik_error_mm;        // mean IK error <= this, mm
   std::optional<double> max_tracking_error_mm;   // max closed-loop tip error <= this, mm
+  std::optional<double> max_steady_path_error_mm;  // max distance from the tip to the desired path
+                                                   // over the second half of the run <= this, mm
   std::optional<double> min_secondary_met_pct;   // points meeting the secondary task >= this, %
   std::optional<double> max_saturation_pct;      // pressure samples at the limit <= this, %
   std::optional<double> max_ms_per_point;        // mean IK time per point <= this, ms

@@ -211,6 +211,9 @@ data tracking_rows(const RunMetrics& m) {
   t.push_back(row({{"k", "max error"}, {"v", fmt(tr.max_error_mm) + " mm (" + fmt(tr.max_error_pct) + " %)"}}));
   t.push_back(row({{"k", "max error, second half"}, {"v", fmt(tr.steady_max_error_mm) + " mm (" + fmt(tr.steady_max_error_pct) + " %)"}}));
   t.push_back(row({{"k", "RMS error, second half"}, {"v", fmt(tr.steady_rms_error_mm) + " mm"}}));
+  t.push_back(row({{"k", "max path error, second half"},
+                   {"v", fmt(tr.steady_max_path_error_mm) + " mm (RMS " + fmt(tr.steady_rms_path_error_mm) +
+                             " mm; distance to the desired path, lag along it not counted)"}}));
   t.push_back(row({{"k", "final error"}, {"v", fmt(tr.final_error_mm) + " mm"}}));
   t.push_back(row({{"k", "% refer to"}, {"v", "maximum length " + fmt(tr.reference_mm) + " mm"}}));
   t.push_back(row({{"k", "numerical warnings"}, {"v", std::to_string(tr.warnings)}}));

@@ -55,6 +55,42 @@ IkMetrics ik_metrics(const core::IkTrack& track, bool secondary) {
   return m;
 }
 
+PolylineDistance::PolylineDistance(const std::vector<Eigen::Vector3d>& points) : pts_(points) {
+  if (pts_.size() == 1) pts_.push_back(pts_.front());
+  const std::size_t segments = pts_.size() > 1 ? pts_.size() - 1 : 0;
+  for (std::size_t c = 0; c * kChunk < segments; ++c) {
+    Eigen::Vector3d lo = pts_[c * kChunk], hi = lo;
+    const std::size_t end = std::min(pts_.size() - 1, (c + 1) * kChunk);
+    for (std::size_t i = c * kChunk; i <= end; ++i) {
+      lo = lo.cwiseMin(pts_[i]);
+      hi = hi.cwiseMax(pts_[i]);
+    }
+    lo_.push_back(lo);
+    hi_.push_back(hi);
+  }
+}
+
+double PolylineDistance::segment(const Eigen::Vector3d& p, std::size_t i) const {
+  const Eigen::Vector3d a = pts_[i], ab = pts_[i + 1] - a;
+  const double l2 = ab.squaredNorm();
+  const double s = l2 > 0.0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+  return (a + s * ab - p).norm();
+}
+
+double PolylineDistance::operator()(const Eigen::Vector3d& p, std::size_t hint) const {
+  if (pts_.size() < 2) return HUGE_VAL;
+  const std::size_t segments = pts_.size() - 1;
+  double best = segment(p, std::min(hint, segments - 1));
+  for (std::size_t c = 0; c < lo_.size(); ++c) {
+    // Distance to the chunk's box: a lower bound for all of its segments.
+    const Eigen::Vector3d gap = (lo_[c] - p).cwiseMax(p - hi_[c]).cwiseMax(0.0);
+    if (gap.norm() >= best) continue;
+    const std::size_t end = std::min(segments, (c + 1) * kChunk);
+    for (std::size_t i = c * kChunk; i < end; ++i) best = std::min(best, segment(p, i));
+  }
+  return best;
+}
+
 TrackingMetrics tracking_metrics(const core::SimLog& log, double reference_mm) {
   TrackingMetrics m;
   m.present = true;
@@ -75,16 +111,23 @@ TrackingMetrics tracking_metrics(const core::SimLog& log, double reference_mm) {
   m.rms_error_mm = std::sqrt(sum_sq / static_cast<double>(n));
   // Steady state: the second half of the run by time (at least the last sample)
   const double t_half = log.t_s.size() >= n ? 0.5 * (log.t_s.front() + log.t_s[n - 1]) : 0.0;
-  double steady_sq = 0.0;
+  double steady_sq = 0.0, path_sq = 0.0;
   std::size_t steady_n = 0;
+  const PolylineDistance path_distance(
+      std::vector<Eigen::Vector3d>(log.target_mm.begin(), log.target_mm.begin() + static_cast<std::ptrdiff_t>(n)));
   for (std::size_t i = 0; i < n; ++i) {
     if (log.t_s.size() >= n && log.t_s[i] < t_half && i + 1 < n) continue;
     const double e = (log.tip_mm[i] - log.target_mm[i]).norm();
     m.steady_max_error_mm = std::max(m.steady_max_error_mm, std::isfinite(e) ? e : HUGE_VAL);
     steady_sq += e * e;
+    const double d = log.tip_mm[i].allFinite() ? path_distance(log.tip_mm[i], i) : HUGE_VAL;
+    m.steady_max_path_error_mm = std::max(m.steady_max_path_error_mm, d);
+    path_sq += d * d;
     ++steady_n;
   }
-  m.steady_rms_error_mm = std::sqrt(steady_sq / static_cast<double>(std::max<std::size_t>(1, steady_n)));
+  const double steady_count = static_cast<double>(std::max<std::size_t>(1, steady_n));
+  m.steady_rms_error_mm = std::sqrt(steady_sq / steady_count);
+  m.steady_rms_path_error_mm = std::sqrt(path_sq / steady_count);
   m.steady_max_error_pct = pct(m.steady_max_error_mm, reference_mm);
   m.final_error_mm = (log.tip_mm[n - 1] - log.target_mm[n - 1]).norm();
   if (!log.t_s.empty()) m.duration_s = log.t_s.back() - log.t_s.front();
@@ -131,6 +174,7 @@ std::vector<PublishedComparison> compare_with_published(const Published& p, cons
   add("IK time per point", p.ms_per_point, ik, m.ik.mean_solve_ms, "ms");
   add("max tracking error (2nd half)", p.max_tracking_error_pct, tr, m.tracking.steady_max_error_pct, "%");
   add("max tracking error (2nd half)", p.max_tracking_error_mm, tr, m.tracking.steady_max_error_mm, "mm");
+  add("max path error (2nd half)", p.max_path_error_mm, tr, m.tracking.steady_max_path_error_mm, "mm");
   return out;
 }
 
@@ -165,6 +209,8 @@ CheckReport evaluate_checks(const Checks& c, const RunMetrics& m) {
   add("mean_ik_error_mm", "mean IK error", c.mean_ik_error_mm, true, when(ik, m.ik.mean_error_mm), "mm");
   add("max_tracking_error_mm", "max tracking error", c.max_tracking_error_mm, true,
       when(sim, m.tracking.max_error_mm), "mm");
+  add("max_steady_path_error_mm", "max path error, second half", c.max_steady_path_error_mm, true,
+      when(sim, m.tracking.steady_max_path_error_mm), "mm");
   add("min_secondary_met_pct", "secondary task met", c.min_secondary_met_pct, false,
       when(ik && m.ik.has_secondary, m.ik.secondary_met_pct), "%");
   add("max_saturation_pct", "pressure saturation", c.max_saturation_pct, true,
@@ -220,6 +266,8 @@ std::string run_summary_json(const RunSummary& s) {
                    {"steady_max_error_mm", m.tracking.steady_max_error_mm},
                    {"steady_max_error_pct", m.tracking.steady_max_error_pct},
                    {"steady_rms_error_mm", m.tracking.steady_rms_error_mm},
+                   {"steady_max_path_error_mm", m.tracking.steady_max_path_error_mm},
+                   {"steady_rms_path_error_mm", m.tracking.steady_rms_path_error_mm},
                    {"warnings", m.tracking.warnings},
                    {"failed", m.tracking.failed},
                    {"failure", m.tracking.failure}};
@@ -245,7 +293,8 @@ std::string run_summary_json(const RunSummary& s) {
                     {"mean_ik_error_pct", opt(s.published.mean_ik_error_pct)},
                     {"ms_per_point", opt(s.published.ms_per_point)},
                     {"max_tracking_error_pct", opt(s.published.max_tracking_error_pct)},
-                    {"max_tracking_error_mm", opt(s.published.max_tracking_error_mm)}};
+                    {"max_tracking_error_mm", opt(s.published.max_tracking_error_mm)},
+                    {"max_path_error_mm", opt(s.published.max_path_error_mm)}};
   // Non-finite numbers have no JSON form: dump() writes them as null
   return j.dump(2) + "\n";
 }
@@ -295,6 +344,10 @@ Result<RunSummary> parse_run_summary(std::string_view text) {
     m.tracking.steady_max_error_mm = tr.contains("steady_max_error_mm") ? num(tr, "steady_max_error_mm") : 0.0;
     m.tracking.steady_max_error_pct = tr.contains("steady_max_error_pct") ? num(tr, "steady_max_error_pct") : 0.0;
     m.tracking.steady_rms_error_mm = tr.contains("steady_rms_error_mm") ? num(tr, "steady_rms_error_mm") : 0.0;
+    m.tracking.steady_max_path_error_mm =
+        tr.contains("steady_max_path_error_mm") ? num(tr, "steady_max_path_error_mm") : 0.0;
+    m.tracking.steady_rms_path_error_mm =
+        tr.contains("steady_rms_path_error_mm") ? num(tr, "steady_rms_path_error_mm") : 0.0;
     m.tracking.warnings = tr.value("warnings", 0);
     m.tracking.failed = tr.value("failed", false);
     m.tracking.failure = tr.value("failure", "");
@@ -331,6 +384,7 @@ Result<RunSummary> parse_run_summary(std::string_view text) {
       s.published.ms_per_point = opt_from(p, "ms_per_point");
       s.published.max_tracking_error_pct = opt_from(p, "max_tracking_error_pct");
       if (p.contains("max_tracking_error_mm")) s.published.max_tracking_error_mm = opt_from(p, "max_tracking_error_mm");
+      s.published.max_path_error_mm = opt_from(p, "max_path_error_mm");
     }
     return s;
   } catch (const std::exception& e) {

@@ -48,6 +48,12 @@ struct TrackingMetrics {
   double steady_max_error_mm = 0.0;   // max error over the second half of the run (after the
   double steady_max_error_pct = 0.0;  // start transient: the paper's runs start from rest)
   double steady_rms_error_mm = 0.0;
+  // Path error: the distance from the tip to the nearest point of the desired path (the polyline
+  // of the targets), wherever along the path it is, over the second half of the run. A lag along
+  // the path does not count: this is the error a top view of both paths shows (the paper's
+  // Experiment 1 figure), where the error above is the error at the same instant.
+  double steady_max_path_error_mm = 0.0;
+  double steady_rms_path_error_mm = 0.0;
   int warnings = 0;
   bool failed = false;              // the simulation ended early (NaN, divergence)
   std::string failure;
@@ -72,6 +78,22 @@ struct RunMetrics {
 
 // Summarises an IK track. `secondary` says whether the scene asked for a secondary task.
 IkMetrics ik_metrics(const core::IkTrack& track, bool secondary);
+// Distance from p to the polyline through `points` (the nearest point of any of its segments; a
+// single point is a degenerate segment). Chunks of segments are skipped by their bounding boxes.
+class PolylineDistance {
+ public:
+  explicit PolylineDistance(const std::vector<Eigen::Vector3d>& points);
+  // `hint`: a segment index likely to be near (its distance starts the search), e.g. the sample of
+  // the same instant; any value is correct.
+  double operator()(const Eigen::Vector3d& p, std::size_t hint = 0) const;
+
+ private:
+  static constexpr std::size_t kChunk = 32;
+  std::vector<Eigen::Vector3d> pts_;
+  std::vector<Eigen::Vector3d> lo_, hi_;  // bounding box of chunk c's points
+  double segment(const Eigen::Vector3d& p, std::size_t i) const;
+};
+
 // Summarises a closed-loop log; `reference_mm` (> 0) is the length tracking % refer to.
 TrackingMetrics tracking_metrics(const core::SimLog& log, double reference_mm);
 // Summarises a log's pressures (Pa in the log, kPa out) against `limit_kpa`.

@@ -1,6 +1,7 @@
 // Run metrics and checks against hand-computed values.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "report/metrics.hpp"
@@ -80,6 +81,50 @@ TEST(Metrics, SteadyTrackingErrorIgnoresTheFirstHalfOfTheRun) {
   EXPECT_NEAR(m.steady_max_error_pct, 2.5, 1e-12);
   // t = 5..10: errors 2,1,2,1,2,1 (i = 5 odd -> 2)
   EXPECT_NEAR(m.steady_rms_error_mm, std::sqrt((3 * 4.0 + 3 * 1.0) / 6.0), 1e-12);
+}
+
+// Distance to a polyline against closed forms: the nearest point of a segment's interior, of a
+// vertex, of a degenerate one-point path; the bounding-box pruning of 32-segment chunks must not
+// skip the nearest segment (a long zigzag, checked against brute force).
+TEST(Metrics, PolylineDistanceMatchesClosedForms) {
+  const PolylineDistance square({{0, 0, 0}, {10, 0, 0}, {10, 10, 0}, {0, 10, 0}});
+  EXPECT_DOUBLE_EQ(square({5, -3, 4}), 5.0);       // above the first edge's interior: (3, 4)
+  EXPECT_DOUBLE_EQ(square({13, 14, 0}), 5.0);      // past the corner (10, 10): (3, 4)
+  EXPECT_DOUBLE_EQ(square({5, 5, 0}, 2), 5.0);     // the centre, hint on the far edge
+  EXPECT_DOUBLE_EQ(PolylineDistance({{1, 2, 3}})({4, 6, 3}), 5.0);
+  std::vector<Eigen::Vector3d> zig;
+  for (int i = 0; i < 200; ++i) zig.push_back({double(i), (i % 2) ? 1.0 : 0.0, 0.01 * i * i});
+  const PolylineDistance d(zig);
+  for (int k = 0; k < 50; ++k) {
+    const Eigen::Vector3d p(4.1 * k - 3, 2.0 * std::sin(k), 0.3 * k * k - 40);
+    double brute = HUGE_VAL;
+    for (std::size_t i = 0; i + 1 < zig.size(); ++i) {
+      const Eigen::Vector3d ab = zig[i + 1] - zig[i];
+      const double s = std::clamp((p - zig[i]).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      brute = std::min(brute, (zig[i] + s * ab - p).norm());
+    }
+    EXPECT_NEAR(d(p, static_cast<std::size_t>(k)), brute, 1e-12) << k;
+  }
+}
+
+// A tip running 0.2 rad behind its target on the same 20 mm circle: the error at the same instant
+// is the chord 2 r sin(0.1), the path error only the sagitta of the target polyline's chords.
+TEST(Metrics, PathErrorDoesNotCountALagAlongThePath) {
+  core::SimLog log;
+  const double r = 20.0, lag = 0.2;
+  const int n = 2001;
+  for (int i = 0; i < n; ++i) {
+    const double a = 4.0 * M_PI * i / (n - 1);
+    log.t_s.push_back(0.001 * i);
+    log.target_mm.push_back({r * std::cos(a), r * std::sin(a), 60.0});
+    log.tip_mm.push_back({r * std::cos(a - lag), r * std::sin(a - lag), 60.0});
+  }
+  const TrackingMetrics m = tracking_metrics(log, 70.0);
+  EXPECT_NEAR(m.steady_max_error_mm, 2.0 * r * std::sin(lag / 2.0), 1e-9);
+  const double step = 4.0 * M_PI / (n - 1);
+  const double sagitta = r * (1.0 - std::cos(step / 2.0));
+  EXPECT_LE(m.steady_max_path_error_mm, sagitta + 1e-12);
+  EXPECT_LE(m.steady_rms_path_error_mm, m.steady_max_path_error_mm);
 }
 
 TEST(Metrics, PressureSaturationCountsSamplesAtTheLimit) {
