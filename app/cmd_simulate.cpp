@@ -9,6 +9,7 @@
 #include "app/output_dir.hpp"
 #include "app/pipeline.hpp"
 #include "app/scene_loader.hpp"
+#include "report/metrics.hpp"
 
 namespace softik::app {
 namespace {
@@ -40,9 +41,12 @@ int run_simulate(const SimulateArgs& args) {
     return report_error(s.error());
   if (Status s = dir.value().commit(); !s.ok()) return report_error(s.error());
   const core::SimSummary sum = core::summarize(*run.sim, scene.simulation);
+  const report::TrackingMetrics tm = report::tracking_metrics(*run.sim, run.sim->max_length_mm);
   std::cerr << "softik simulate: " << run.sim->size() << " steps, rms error " << sum.rms_error_mm
             << " mm (" << sum.rms_error_pct << " %), max " << sum.max_error_mm << " mm ("
-            << sum.max_error_pct << " %), " << sum.real_time_factor << "x real time\n";
+            << sum.max_error_pct << " %); second half: max " << tm.steady_max_error_mm
+            << " mm, path error max " << tm.steady_max_path_error_mm << " mm; "
+            << sum.real_time_factor << "x real time\n";
   for (const std::string& w : run.sim->warnings) std::cerr << "softik simulate: warning: " << w << "\n";
   std::cout << dir.value().target().string() << "\n";
   if (!sim.ok()) return report_error(sim.error());

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "report/metrics.hpp"
+
 namespace softik::report {
 
 namespace {
@@ -74,6 +76,14 @@ std::string sim_json(const core::SimLog& log, const core::SimulationConfig& cfg,
   j["max_error_mm"] = s.max_error_mm;
   j["rms_error_pct"] = s.rms_error_pct;
   j["max_error_pct"] = s.max_error_pct;
+  // After the start transient (runs start from rest): the second half of the run, at the same
+  // instant and as the distance to the desired path (report/metrics.hpp).
+  const TrackingMetrics tm = tracking_metrics(log, log.max_length_mm);
+  j["steady_max_error_mm"] = tm.steady_max_error_mm;
+  j["steady_rms_error_mm"] = tm.steady_rms_error_mm;
+  j["steady_max_error_pct"] = tm.steady_max_error_pct;
+  j["steady_max_path_error_mm"] = tm.steady_max_path_error_mm;
+  j["steady_rms_path_error_mm"] = tm.steady_rms_path_error_mm;
   j["settle_percent"] = cfg.controller.settle_percent;
   if (s.settling_time_s >= 0) {
     j["settling_time_s"] = s.settling_time_s;

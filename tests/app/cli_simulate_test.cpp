@@ -57,6 +57,10 @@ TEST(CliSimulate, WritesIkAndSimOutputsWithOneRowPerControlStep) {
   EXPECT_EQ(j["steps"], 101);
   EXPECT_GT(j["real_time_factor"].get<double>(), 0.0);
   EXPECT_LT(j["max_error_mm"].get<double>(), 10.0);
+  // The target of the same instant lies on the desired path: the path error can only be smaller.
+  EXPECT_LE(j["steady_max_path_error_mm"].get<double>(), j["steady_max_error_mm"].get<double>());
+  EXPECT_LE(j["steady_max_error_mm"].get<double>(), j["max_error_mm"].get<double>());
+  EXPECT_GE(j["steady_rms_path_error_mm"].get<double>(), 0.0);
 }
 
 TEST(CliSimulate, BadDynamicsKeyIsExitTwoAndWritesNothing) {
