@@ -3,6 +3,8 @@
 #include "core/dynamics.hpp"
 
 #include <cmath>
+#include <cstddef>
+#include <limits>
 #include <numbers>
 #include <type_traits>
 
@@ -57,78 +59,137 @@ inline M3<T> mul(const M3<T>& a, const M3<T>& b) {
   return r;
 }
 
-// E_k and E_k' lifted to the scalar type (E_k' needs E_k'' for its time derivative).
-inline void lift(const std::array<std::array<double, 3>, 3>& e, double, int k, double& f,
-                 double& fp) {
-  f = e[k][0];
-  fp = e[k][1];
+// The arc functions a sweep needs at u, lifted to the scalar type: E1, E2, E3 and E1', E2'
+// (values; with their time derivatives for Dual, which need E1'', E2'' and E3').
+template <class T>
+struct ArcE {
+  T E1, E2, E3, E1p, E2p;
+};
+
+inline void arc_series_values(double u, bool second, double e[3][3]);
+
+inline void arc_lift(double u, ArcE<double>& e) {
+  double v[3][3];
+  arc_series_values(u, false, v);
+  e = {v[0][0], v[1][0], v[2][0], v[0][1], v[1][1]};
 }
-inline void lift(const std::array<std::array<double, 3>, 3>& e, Dual u, int k, Dual& f, Dual& fp) {
-  f = {e[k][0], e[k][1] * u.d};
-  fp = {e[k][1], e[k][2] * u.d};
+inline void arc_lift(Dual u, ArcE<Dual>& e) {
+  double v[3][3];
+  arc_series_values(u.v, true, v);
+  e.E1 = {v[0][0], v[0][1] * u.d};
+  e.E2 = {v[1][0], v[1][1] * u.d};
+  e.E3 = {v[2][0], v[2][1] * u.d};
+  e.E1p = {v[0][1], v[0][2] * u.d};
+  e.E2p = {v[1][1], v[1][2] * u.d};
 }
 
-// One point of a segment's arc in the segment's base frame: position, rotation, and the
-// Jacobian columns (position and spatial angular velocity) for (eps, kx, ky).
+// One point of a segment's arc in the segment's base frame: position, tangent t = R e_z, the
+// Jacobian columns (position and spatial angular velocity) for (eps, kx, ky), and at the tip
+// the rotation. Closed forms of R = I + E1 [v]x + E2 [v]x^2 and of the left Jacobian
+// J_l x = x + E2 v x x + E3 (v (v.x) - u x) for v = a (-ky, kx, 0), u = |v|^2:
+//   R = [[1 - b kx^2, -b kx ky, s kx], [-b kx ky, 1 - b ky^2, s ky], [-s kx, -s ky, 1 - E2 u]],
+//   b = a^2 E2, s = a E1;  dv/deps = v / (1 + eps) so Jw_eps = dv/deps (J_l v = v);
+//   Jw_kx = J_l (0, a, 0) = (-f kx ky, a - f ky^2, -b ky), Jw_ky = J_l (-a, 0, 0) =
+//   (f kx^2 - a, f kx ky, b kx), f = a^3 E3.
+// The rotational parts (t, Jw) only when with_w, R only at the tip.
 template <class T>
 struct ArcPoint {
-  V3<T> p;
+  V3<T> p, t;
   M3<T> R;
   V3<T> jp[3], jw[3];
 };
 
 template <class T>
 void arc_point(double sigma, double l0, const T& eps, const T& kx, const T& ky, ArcPoint<T>& out,
-               bool full_rotation) {
+               bool with_w, bool tip) {
   const double dadeps = sigma * l0;
   const T a = dadeps * (1.0 + eps);
   const T a2 = a * a;
-  const T u = a2 * (kx * kx + ky * ky);
-  std::array<std::array<double, 3>, 3> e;
-  arc_functions(val(u), e);
-  T E1, E1p, E2, E2p, E3, E3p;
-  lift(e, u, 0, E1, E1p);
-  lift(e, u, 1, E2, E2p);
-  lift(e, u, 2, E3, E3p);
-  (void)E3p;
-  // Position and its partials.
-  out.p = {kx * a2 * E2, ky * a2 * E2, a * E1};
-  const T s2 = E2 + u * E2p;
-  out.jp[0] = {dadeps * (2.0 * a * kx * s2), dadeps * (2.0 * a * ky * s2),
-               dadeps * (E1 + 2.0 * u * E1p)};
-  const T a4 = a2 * a2;
-  const T cross_term = 2.0 * a4 * kx * ky * E2p;
-  out.jp[1] = {a2 * (E2 + 2.0 * a2 * kx * kx * E2p), cross_term, 2.0 * a2 * a * kx * E1p};
-  out.jp[2] = {cross_term, a2 * (E2 + 2.0 * a2 * ky * ky * E2p), 2.0 * a2 * a * ky * E1p};
-  // Rotation R = I + E1 [v] + E2 [v]^2, v = a (-ky, kx, 0).
-  const V3<T> v = {-(a * ky), a * kx, T{}};
-  // Columns R e_c = e_c + E1 v x e_c + E2 (v v_c - u e_c).
-  // (Only the tangent column c = 2 unless the full rotation is asked for.)
-  for (int c = full_rotation ? 0 : 2; c < 3; ++c) {
-    V3<T> ec = {T{}, T{}, T{}};
-    ec[c] = T{} + 1.0;
-    const V3<T> vx = cross(v, ec);
-    for (int r = 0; r < 3; ++r) out.R[r][c] = ec[r] + E1 * vx[r] + E2 * (v[r] * v[c] - u * ec[r]);
-  }
-  // Angular velocity columns: left Jacobian J_l(v) dv/dq, J_l x = x + E2 v x x + E3 (v (v.x) - u x).
-  const V3<T> dv[3] = {{-(dadeps * ky), dadeps * kx, T{}}, {T{}, a, T{}}, {-a, T{}, T{}}};
-  for (int c = 0; c < 3; ++c) {
-    const V3<T>& x = dv[c];
-    const V3<T> vx = cross(v, x);
-    const T vdx = dot(v, x);
-    for (int r = 0; r < 3; ++r) out.jw[c][r] = x[r] + E2 * vx[r] + E3 * (v[r] * vdx - u * x[r]);
-  }
+  const T kxx = kx * kx, kyy = ky * ky, kxy = kx * ky;
+  const T u = a2 * (kxx + kyy);
+  ArcE<T> e;
+  arc_lift(u, e);
+  const T b = a2 * e.E2;
+  const T a3 = a2 * a;
+  // Position and its partials: p = (kx b, ky b, a E1);
+  // dp/deps = dadeps (2 a kx s2, 2 a ky s2, E1 + 2 u E1'), s2 = E2 + u E2';
+  // dp/dkx = (b + d kx^2, d kx ky, g kx), dp/dky = (d kx ky, b + d ky^2, g ky), d = 2 a^4 E2',
+  // g = 2 a^3 E1'.
+  out.p = {kx * b, ky * b, a * e.E1};
+  const T c0 = (2.0 * dadeps) * a * (e.E2 + u * e.E2p);
+  out.jp[0] = {c0 * kx, c0 * ky, dadeps * (e.E1 + 2.0 * u * e.E1p)};
+  const T d = 2.0 * (a2 * a2) * e.E2p;
+  const T dxy = d * kxy;
+  const T gk = 2.0 * a3 * e.E1p;
+  out.jp[1] = {b + d * kxx, dxy, gk * kx};
+  out.jp[2] = {dxy, b + d * kyy, gk * ky};
+  if (!with_w && !tip) return;
+  const T s = a * e.E1;
+  const T cz = 1.0 - e.E2 * u;
+  out.t = {s * kx, s * ky, cz};
+  const T f = a3 * e.E3;
+  const T fxy = f * kxy;
+  out.jw[0] = {-(dadeps * ky), dadeps * kx, T{}};
+  out.jw[1] = {-fxy, a - f * kyy, -(b * ky)};
+  out.jw[2] = {f * kxx - a, fxy, b * kx};
+  if (!tip) return;
+  const T bxy = b * kxy;
+  out.R = {V3<T>{1.0 - b * kxx, -bxy, out.t[0]}, V3<T>{-bxy, 1.0 - b * kyy, out.t[1]},
+           V3<T>{-out.t[0], -out.t[1], cz}};
 }
 
-// int_0^x (c0 + c1 (tanh^2(c2 s) - 1)) s ds and the integrand's stiffness at x. tanh and
-// ln cosh (overflow-free) share one expm1.
-void stiffness_integral(double x, const std::array<double, 3>& c, double& energy, double& k) {
+// The same arc for planar robots (ky = 0): everything lies in the local x-z plane and turns
+// about y. p, t and the position columns are (x, z) pairs, Jw is the y component; R (tip) acts
+// on (x, z). Same operations as arc_point with ky = 0, so the two agree to rounding.
+template <class T>
+using V2 = std::array<T, 2>;
+
+template <class T>
+struct ArcPoint2 {
+  V2<T> p, t;
+  std::array<V2<T>, 2> R;  // R[r][c], rows/columns (x, z)
+  V2<T> jp[2];
+  T jw[2];
+};
+
+template <class T>
+void arc_point2(double sigma, double l0, const T& eps, const T& k, ArcPoint2<T>& out, bool tip) {
+  const double dadeps = sigma * l0;
+  const T a = dadeps * (1.0 + eps);
+  const T a2 = a * a;
+  const T kk = k * k;
+  const T u = a2 * kk;
+  ArcE<T> e;
+  arc_lift(u, e);
+  const T b = a2 * e.E2;
+  const T a3 = a2 * a;
+  out.p = {k * b, a * e.E1};
+  const T c0 = (2.0 * dadeps) * a * (e.E2 + u * e.E2p);
+  out.jp[0] = {c0 * k, dadeps * (e.E1 + 2.0 * u * e.E1p)};
+  const T d = 2.0 * (a2 * a2) * e.E2p;
+  const T gk = 2.0 * a3 * e.E1p;
+  out.jp[1] = {b + d * kk, gk * k};
+  const T s = a * e.E1;
+  const T cz = 1.0 - e.E2 * u;
+  out.t = {s * k, cz};
+  out.jw[0] = dadeps * k;
+  out.jw[1] = a;
+  if (tip) out.R = {V2<T>{1.0 - b * kk, out.t[0]}, V2<T>{-out.t[0], cz}};
+}
+
+// int_0^x (c0 + c1 (tanh^2(c2 s) - 1)) s ds (when energy is given), the integrand's stiffness
+// k(x) = c0 + c1 (tanh^2(c2 x) - 1) and, when dk is given, k'(x) = 2 c1 c2 tanh (1 - tanh^2).
+// tanh and ln cosh (overflow-free) share one expm1.
+void stiffness_integral(double x, const std::array<double, 3>& c, double* energy, double& k,
+                        double* dk = nullptr) {
   const double y = c[2] * x;
   const double ay = std::abs(y);
   const double em = std::expm1(-2.0 * ay);  // e^(-2|y|) - 1
   const double tha = -em / (2.0 + em);       // tanh |y|
   const double th = (y < 0.0) ? -tha : tha;
   k = c[0] + c[1] * (th * th - 1.0);
+  if (dk) *dk = 2.0 * c[1] * c[2] * th * (1.0 - th * th);
+  if (!energy) return;
   // B(x) = x tanh(c x)/c - ln cosh(c x)/c^2 = x^2/2 - c^2 x^4/4 + ...
   double b;
   if (ay < 1e-4) {
@@ -137,13 +198,20 @@ void stiffness_integral(double x, const std::array<double, 3>& c, double& energy
     const double log_cosh = ay + std::log1p(1.0 + em) - std::numbers::ln2;
     b = x * th / c[2] - log_cosh / (c[2] * c[2]);
   }
-  energy = 0.5 * c[0] * x * x - c[1] * b;
+  *energy = 0.5 * c[0] * x * x - c[1] * b;
 }
 
 template <class T>
 struct Work {
   std::vector<V3<T>> jbv, jbw;  // base frame Jacobian columns of the current segment
   std::vector<V3<T>> jv, jw;    // point Jacobian columns
+};
+
+// Planar robots: (x, z) position columns and the y angular column.
+template <class T>
+struct Work2 {
+  std::vector<V2<T>> jbv, jv;
+  std::vector<T> jbw, jw;
 };
 
 }  // namespace
@@ -174,6 +242,41 @@ constexpr ArcSeries make_arc_series() {
 }
 
 constexpr ArcSeries kArcSeries = make_arc_series();
+
+// Horner on coefficients c[0..Top] at u, fully unrolled (Top is a constant).
+template <int Top, int Low>
+inline double horner(const double* c, double u) {
+  double f = c[Top];
+  for (int j = Top - 1; j >= Low; --j) f = f * u + c[j];
+  return f;
+}
+
+template <int Top>
+inline void arc_series_fixed(double u, bool second, double e[3][3]) {
+  for (int k = 0; k < 3; ++k) {
+    e[k][0] = horner<Top, 0>(kArcSeries.f[k], u);
+    e[k][1] = horner<Top, 1>(kArcSeries.fp[k], u);
+  }
+  if (second) {
+    e[0][2] = horner<Top, 2>(kArcSeries.fpp[0], u);
+    e[1][2] = horner<Top, 2>(kArcSeries.fpp[1], u);
+  }
+}
+
+// E_k and E_k' (k = 1, 2, 3) and, when second, E1'' and E2'' (E3'' is never needed): the part of
+// arc_functions a sweep uses, same series and closed forms.
+inline void arc_series_values(double u, bool second, double e[3][3]) {
+  if (u < 0.25) {
+    arc_series_fixed<8>(u, second, e);
+  } else if (u < 1.0) {
+    arc_series_fixed<12>(u, second, e);
+  } else {
+    std::array<std::array<double, 3>, 3> full;
+    arc_functions(u, full);
+    for (int k = 0; k < 3; ++k)
+      for (int i = 0; i < 3; ++i) e[k][i] = full[k][i];
+  }
+}
 
 }  // namespace
 
@@ -278,22 +381,24 @@ PccDynamics::PccDynamics(const RobotModel& model, const DynamicsParams& params)
   }
 }
 
+
 namespace {
 
-// The shared kinematic sweep: calls visit(seg, weight_mass, point, Jv, Jw, ncols) for every
-// quadrature point and, with the payload, the tip. T = double (values) or Dual (with rates).
+// The shared kinematic sweep of 3D segments (planar robots with the Coriolis matrix too): calls
+// visit(weight_mass, point, tangent, Jv, Jw, ncols, point_mass) for every quadrature point and,
+// with the payload, the tip. T = double (values) or Dual (with rates along qd). The tangent and
+// Jw are only computed when with_w (rotational inertia); tips always have them (the next base).
 template <class T, class Visit>
 void sweep(int segments, int vps, const std::vector<double>& l0, const std::vector<double>& mass,
            const std::vector<double>& nodes, const std::vector<double>& weights, double payload,
-           const Eigen::VectorXd& q, const Eigen::VectorXd* qd, Work<T>& w, Visit&& visit) {
+           const Eigen::VectorXd& q, const Eigen::VectorXd* qd, bool with_w, Work<T>& w,
+           Visit&& visit) {
   const int n = segments * vps;
-  w.jbv.assign(n, V3<T>{});
-  w.jbw.assign(n, V3<T>{});
+  w.jbv.resize(n);
+  w.jbw.resize(n);
   w.jv.resize(n);
   w.jw.resize(n);
   M3<T> Rb;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) Rb[r][c] = T{} + (r == c ? 1.0 : 0.0);
   V3<T> pb = {T{}, T{}, T{}};
   ArcPoint<T> ap;
   auto seed = [&](int idx) {
@@ -318,31 +423,32 @@ void sweep(int segments, int vps, const std::vector<double>& l0, const std::vect
     for (int g = 0; g <= last; ++g) {
       const double sigma = (g < nq) ? nodes[g] : 1.0;
       const bool tip = g == nq;
-      arc_point(sigma, l0[s], eps, kx, ky, ap, tip);
-      // Tangent (local) = R_loc e_z.
-      const V3<T> tz = {ap.R[0][2], ap.R[1][2], ap.R[2][2]};
-      V3<T> p, t;
+      const bool rot = with_w || tip;
+      arc_point(sigma, l0[s], eps, kx, ky, ap, with_w, tip);
+      V3<T> p{}, t{};
       if (s == 0) {
         // The base frame is the identity at rest: nothing to rotate or add.
         p = ap.p;
-        t = tz;
+        t = ap.t;
         for (int c = 0; c < vps; ++c) {
           w.jv[c] = ap.jp[c];
-          w.jw[c] = ap.jw[c];
+          if (rot) w.jw[c] = ap.jw[c];
         }
       } else {
+        // p = pb + Rb p_loc; earlier columns Jv_j = Jvb_j + Jwb_j x (Rb p_loc), Jw_j = Jwb_j;
+        // own columns rotated into the robot's base frame.
         const V3<T> r = mul(Rb, ap.p);
         p = {pb[0] + r[0], pb[1] + r[1], pb[2] + r[2]};
         for (int j = 0; j < off; ++j) {
           const V3<T> wr = cross(w.jbw[j], r);
           w.jv[j] = {w.jbv[j][0] + wr[0], w.jbv[j][1] + wr[1], w.jbv[j][2] + wr[2]};
-          w.jw[j] = w.jbw[j];
+          if (rot) w.jw[j] = w.jbw[j];
         }
         for (int c = 0; c < vps; ++c) {
           w.jv[off + c] = mul(Rb, ap.jp[c]);
-          w.jw[off + c] = mul(Rb, ap.jw[c]);
+          if (rot) w.jw[off + c] = mul(Rb, ap.jw[c]);
         }
-        t = mul(Rb, tz);
+        if (rot) t = mul(Rb, ap.t);
       }
       if (g < nq) {
         visit(mass[s] * weights[g], p, t, w.jv, w.jw, ncols, false);
@@ -360,6 +466,87 @@ void sweep(int segments, int vps, const std::vector<double>& l0, const std::vect
   }
 }
 
+// The sweep of planar robots in their bending plane: 2D positions (x, z), rotations about y.
+// With ky = 0 the 3D sweep's y position, x/z angular components and the tangent's y vanish
+// exactly, so this is the same computation without them (Jv_j = Jvb_j + Jwb_j (rz, -rx)).
+// visit(weight_mass, point, tangent, Jv, Jw, ncols, point_mass).
+template <class T, class Visit>
+void sweep2(int segments, const std::vector<double>& l0, const std::vector<double>& mass,
+            const std::vector<double>& nodes, const std::vector<double>& weights, double payload,
+            const Eigen::VectorXd& q, const Eigen::VectorXd* qd, Work2<T>& w, Visit&& visit) {
+  const int n = segments * 2;
+  w.jbv.resize(n);
+  w.jbw.resize(n);
+  w.jv.resize(n);
+  w.jw.resize(n);
+  std::array<V2<T>, 2> Rb;
+  V2<T> pb = {T{}, T{}};
+  ArcPoint2<T> ap;
+  auto seed = [&](int idx) {
+    T x{};
+    if constexpr (std::is_same_v<T, Dual>) {
+      x = Dual{q[idx], qd ? (*qd)[idx] : 0.0};
+    } else {
+      x = q[idx];
+    }
+    return x;
+  };
+  auto rotate = [&](const V2<T>& x) -> V2<T> {
+    return {Rb[0][0] * x[0] + Rb[0][1] * x[1], Rb[1][0] * x[0] + Rb[1][1] * x[1]};
+  };
+  const int nq = static_cast<int>(nodes.size());
+  for (int s = 0; s < segments; ++s) {
+    const int off = s * 2;
+    const int ncols = off + 2;
+    const T eps = seed(off);
+    const T k = seed(off + 1);
+    const int last = (s == segments - 1 && payload <= 0.0) ? nq - 1 : nq;
+    for (int g = 0; g <= last; ++g) {
+      const double sigma = (g < nq) ? nodes[g] : 1.0;
+      const bool tip = g == nq;
+      arc_point2(sigma, l0[s], eps, k, ap, tip);
+      V2<T> p, t;
+      if (s == 0) {
+        p = ap.p;
+        t = ap.t;
+        for (int c = 0; c < 2; ++c) {
+          w.jv[c] = ap.jp[c];
+          w.jw[c] = ap.jw[c];
+        }
+      } else {
+        const V2<T> r = rotate(ap.p);
+        p = {pb[0] + r[0], pb[1] + r[1]};
+        for (int j = 0; j < off; ++j) {
+          w.jv[j] = {w.jbv[j][0] + w.jbw[j] * r[1], w.jbv[j][1] - w.jbw[j] * r[0]};
+          w.jw[j] = w.jbw[j];
+        }
+        for (int c = 0; c < 2; ++c) {
+          w.jv[off + c] = rotate(ap.jp[c]);
+          w.jw[off + c] = ap.jw[c];
+        }
+        t = rotate(ap.t);
+      }
+      if (g < nq) {
+        visit(mass[s] * weights[g], p, t, w.jv, w.jw, ncols, false);
+      } else {
+        if (s == segments - 1 && payload > 0.0) visit(payload, p, t, w.jv, w.jw, ncols, true);
+        for (int j = 0; j < ncols; ++j) {
+          w.jbv[j] = w.jv[j];
+          w.jbw[j] = w.jw[j];
+        }
+        pb = p;
+        if (s == 0) {
+          Rb = ap.R;
+        } else {
+          const auto R0 = Rb;
+          for (int r = 0; r < 2; ++r)
+            for (int c = 0; c < 2; ++c) Rb[r][c] = R0[r][0] * ap.R[0][c] + R0[r][1] * ap.R[1][c];
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 
 void PccDynamics::evaluate_parts(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
@@ -370,8 +557,11 @@ void PccDynamics::evaluate_parts(const Eigen::VectorXd& q, const Eigen::VectorXd
   const bool want_c = (parts & kCoriolisMatrix) != 0;
   const bool want_f = (parts & kCoriolisForce) != 0;
   const bool want_p = (parts & kMomentum) != 0;
-  const bool rates = want_c || want_f;
-  if (want_p) SOFTIK_CHECK_SIZE(qd.size(), n_);
+  const bool energies = (parts & kForcesOnly) == 0;
+  // Rates (the Dual sweep) for C, C^T qd and M qd: the slice velocity v = Jv qd is then the
+  // rate of its position.
+  const bool rates = want_c || want_f || want_p;
+  const bool with_w = want_m || rates;  // rotational inertia terms
   if (rates) SOFTIK_CHECK_SIZE(qd.size(), n_);
   if (out.M.rows() != n) {
     out.M.resize(n, n);
@@ -389,136 +579,196 @@ void PccDynamics::evaluate_parts(const Eigen::VectorXd& q, const Eigen::VectorXd
   double vg = 0.0;
   const double c_rot = 0.25 * params_.radius_m * params_.radius_m;
   const Eigen::Vector3d& g = gravity_local_;
-  // Column scratch (values).
-  thread_local std::vector<std::array<double, 6>> cols;  // Jv, Jw values
-  thread_local std::vector<std::array<double, 12>> dcol; // Jvdot, Jwdot, b, a
-  thread_local std::vector<double> tw;
-  cols.resize(n);
-  dcol.resize(n);
-  tw.resize(n);
+  double* M = out.M.data();  // column-major n x n: M(j, k) = M[j + n k]
+  double* G = out.G.data();
 
-  auto accumulate = [&](double dm, const auto& p, const auto& t, const auto& jv, const auto& jw,
-                        int ncols, bool point_mass) {
-    const double tv[3] = {val(t[0]), val(t[1]), val(t[2])};
-    vg -= dm * (g[0] * val(p[0]) + g[1] * val(p[1]) + g[2] * val(p[2]));
-    const double rot = point_mass ? 0.0 : c_rot;
-    for (int j = 0; j < ncols; ++j) {
-      auto& cj = cols[j];
-      for (int r = 0; r < 3; ++r) {
-        cj[r] = val(jv[j][r]);
-        cj[3 + r] = val(jw[j][r]);
-      }
-      tw[j] = tv[0] * cj[3] + tv[1] * cj[4] + tv[2] * cj[5];
-      out.G[j] -= dm * (g[0] * cj[0] + g[1] * cj[1] + g[2] * cj[2]);
-    }
-    if (want_m) {
-      for (int j = 0; j < ncols; ++j) {
-        const auto& cj = cols[j];
-        for (int k = 0; k <= j; ++k) {
-          const auto& ck = cols[k];
-          const double vv = cj[0] * ck[0] + cj[1] * ck[1] + cj[2] * ck[2];
-          const double ww = cj[3] * ck[3] + cj[4] * ck[4] + cj[5] * ck[5];
-          out.M(j, k) += dm * (vv + rot * (ww + tw[j] * tw[k]));
+  if (planar_ && !want_c) {
+    // Planar robots: the 2D sweep. Only the in-plane gravity (local x, z) acts.
+    const double gx = g[0], gz = g[2];
+    if (!with_w && gx == 0.0 && gz == 0.0) {
+      // G = 0 and V_g = 0 exactly (gravity normal to the plane): no sweep needed.
+    } else {
+      auto accumulate2 = [&](double dm, const auto& p, const auto& t, const auto& jv,
+                             const auto& jw, int ncols, bool point_mass) {
+        (void)t;  // the tangent is normal to the angular velocity: no t t^T term
+        vg -= dm * (gx * val(p[0]) + gz * val(p[1]));
+        for (int j = 0; j < ncols; ++j)
+          G[j] -= dm * (gx * val(jv[j][0]) + gz * val(jv[j][1]));
+        const double rot = point_mass ? 0.0 : c_rot;
+        if (want_m) {
+          for (int k = 0; k < ncols; ++k) {
+            const double xk = val(jv[k][0]), zk = val(jv[k][1]), wk = rot * val(jw[k]);
+            double* Mk = M + static_cast<std::ptrdiff_t>(n) * k;
+            for (int j = k; j < ncols; ++j)
+              Mk[j] += dm * (val(jv[j][0]) * xk + val(jv[j][1]) * zk + val(jw[j]) * wk);
+          }
         }
+        if constexpr (std::is_same_v<std::decay_t<decltype(p[0])>, Dual>) {
+          const double vx = p[0].d, vz = p[1].d;
+          double om = 0.0;
+          for (int j = 0; j < ncols; ++j) om += jw[j].v * qd[j];
+          const double L = rot * om;
+          for (int j = 0; j < ncols; ++j) {
+            if (want_p) out.Mqd[j] += dm * (jv[j][0].v * vx + jv[j][1].v * vz + jw[j].v * L);
+            if (want_f) out.Cqd[j] += dm * (vx * jv[j][0].d + vz * jv[j][1].d + L * jw[j].d);
+          }
+        }
+      };
+      if (rates) {
+        thread_local Work2<Dual> w;
+        sweep2<Dual>(segments_, l0_, mass_, nodes_, weights_, params_.payload_kg, q, &qd, w,
+                     accumulate2);
+      } else {
+        thread_local Work2<double> w;
+        sweep2<double>(segments_, l0_, mass_, nodes_, weights_, params_.payload_kg, q, nullptr, w,
+                       accumulate2);
       }
     }
-    if (want_f || want_p) {
-      // Velocities v = Jv qd, w = Jw qd of the slice.
-      double v[3] = {0, 0, 0}, om[3] = {0, 0, 0};
+  } else {
+    // Column scratch (values).
+    thread_local std::vector<std::array<double, 6>> cols;  // Jv, Jw values
+    thread_local std::vector<std::array<double, 12>> dcol; // Jvdot, Jwdot, b, a
+    thread_local std::vector<double> tw;
+    cols.resize(n);
+    dcol.resize(n);
+    tw.resize(n);
+
+    auto accumulate = [&](double dm, const auto& p, const auto& t, const auto& jv, const auto& jw,
+                          int ncols, bool point_mass) {
+      vg -= dm * (g[0] * val(p[0]) + g[1] * val(p[1]) + g[2] * val(p[2]));
+      if (!with_w) {
+        for (int j = 0; j < ncols; ++j)
+          G[j] -= dm * (g[0] * val(jv[j][0]) + g[1] * val(jv[j][1]) + g[2] * val(jv[j][2]));
+        return;
+      }
+      const double tv[3] = {val(t[0]), val(t[1]), val(t[2])};
+      const double rot = point_mass ? 0.0 : c_rot;
       for (int j = 0; j < ncols; ++j) {
-        const auto& cj = cols[j];
+        auto& cj = cols[j];
         for (int r = 0; r < 3; ++r) {
-          v[r] += cj[r] * qd[j];
-          om[r] += cj[3 + r] * qd[j];
+          cj[r] = val(jv[j][r]);
+          cj[3 + r] = val(jw[j][r]);
+        }
+        tw[j] = tv[0] * cj[3] + tv[1] * cj[4] + tv[2] * cj[5];
+        G[j] -= dm * (g[0] * cj[0] + g[1] * cj[1] + g[2] * cj[2]);
+      }
+      if (want_m) {
+        for (int k = 0; k < ncols; ++k) {
+          const auto& ck = cols[k];
+          const double twk = rot * tw[k];
+          double* Mk = M + static_cast<std::ptrdiff_t>(n) * k;
+          for (int j = k; j < ncols; ++j) {
+            const auto& cj = cols[j];
+            const double vv = cj[0] * ck[0] + cj[1] * ck[1] + cj[2] * ck[2];
+            const double ww = cj[3] * ck[3] + cj[4] * ck[4] + cj[5] * ck[5];
+            Mk[j] += dm * (vv + (rot * ww + tw[j] * twk));
+          }
         }
       }
-      const double tom = tv[0] * om[0] + tv[1] * om[1] + tv[2] * om[2];
-      if (want_p) {
-        // (M qd)_j = dm [Jv_j . v + rot (Jw_j . w + tw_j (t . w))].
-        for (int j = 0; j < ncols; ++j) {
-          const auto& cj = cols[j];
-          const double vv = cj[0] * v[0] + cj[1] * v[1] + cj[2] * v[2];
-          const double ww = cj[3] * om[0] + cj[4] * om[1] + cj[5] * om[2];
-          out.Mqd[j] += dm * (vv + rot * (ww + tw[j] * tom));
-        }
-      }
-      if (want_f) {
-        // C^T qd: with C(j, k) = dm [Jv_j . dJv_k + (I Jw_j) . dJw_k - (w x Jw_j) . (I Jw_k)],
-        // sum_j qd_j C(j, k) = dm [v . dJv_k + (I w) . dJw_k] (the last term sums to w x w = 0).
+      if constexpr (std::is_same_v<std::decay_t<decltype(p[0])>, Dual>) {
+        // Slice velocity v = Jv qd (the rate of p) and angular velocity w = Jw qd.
+        const double v[3] = {p[0].d, p[1].d, p[2].d};
+        double om[3] = {0, 0, 0};
+        for (int j = 0; j < ncols; ++j)
+          for (int r = 0; r < 3; ++r) om[r] += cols[j][3 + r] * qd[j];
+        const double tom = tv[0] * om[0] + tv[1] * om[1] + tv[2] * om[2];
+        // Angular momentum per unit mass L = I w = rot (w + t (t . w)).
         const double L[3] = {rot * (om[0] + tv[0] * tom), rot * (om[1] + tv[1] * tom),
                              rot * (om[2] + tv[2] * tom)};
-        for (int k = 0; k < ncols; ++k) {
-          double acc = 0.0;
-          for (int r = 0; r < 3; ++r) acc += v[r] * der(jv[k][r]) + L[r] * der(jw[k][r]);
-          out.Cqd[k] += dm * acc;
+        if (want_p) {
+          // (M qd)_j = dm [Jv_j . v + Jw_j . L].
+          for (int j = 0; j < ncols; ++j) {
+            const auto& cj = cols[j];
+            out.Mqd[j] += dm * (cj[0] * v[0] + cj[1] * v[1] + cj[2] * v[2] +
+                                (cj[3] * L[0] + cj[4] * L[1] + cj[5] * L[2]));
+          }
+        }
+        if (want_f) {
+          // C^T qd: with C(j, k) = dm [Jv_j . dJv_k + (I Jw_j) . dJw_k - (w x Jw_j) . (I Jw_k)],
+          // sum_j qd_j C(j, k) = dm [v . dJv_k + (I w) . dJw_k] (the last term sums to w x w = 0).
+          for (int k = 0; k < ncols; ++k) {
+            double acc = 0.0;
+            for (int r = 0; r < 3; ++r) acc += v[r] * jv[k][r].d + L[r] * jw[k][r].d;
+            out.Cqd[k] += dm * acc;
+          }
+        }
+        if (want_c) {
+          for (int j = 0; j < ncols; ++j) {
+            auto& dj = dcol[j];
+            const auto& cj = cols[j];
+            for (int r = 0; r < 3; ++r) {
+              dj[r] = jv[j][r].d;
+              dj[3 + r] = jw[j][r].d;
+              dj[6 + r] = rot * (cj[3 + r] + tv[r] * tw[j]);  // b = I Jw
+            }
+            // a = omega x Jw
+            dj[9] = om[1] * cj[5] - om[2] * cj[4];
+            dj[10] = om[2] * cj[3] - om[0] * cj[5];
+            dj[11] = om[0] * cj[4] - om[1] * cj[3];
+          }
+          for (int j = 0; j < ncols; ++j) {
+            const auto& cj = cols[j];
+            const auto& dj = dcol[j];
+            for (int k = 0; k < ncols; ++k) {
+              const auto& dk = dcol[k];
+              const double vv = cj[0] * dk[0] + cj[1] * dk[1] + cj[2] * dk[2];
+              const double bw = dj[6] * dk[3] + dj[7] * dk[4] + dj[8] * dk[5];
+              const double ab = dj[9] * dk[6] + dj[10] * dk[7] + dj[11] * dk[8];
+              out.C(j, k) += dm * (vv + bw - ab);
+            }
+          }
         }
       }
-    }
-    if (want_c) {
-      // omega = Jw qd (values).
-      double om[3] = {0, 0, 0};
-      for (int j = 0; j < ncols; ++j)
-        for (int r = 0; r < 3; ++r) om[r] += cols[j][3 + r] * qd[j];
-      for (int j = 0; j < ncols; ++j) {
-        auto& dj = dcol[j];
-        const auto& cj = cols[j];
-        for (int r = 0; r < 3; ++r) {
-          dj[r] = der(jv[j][r]);
-          dj[3 + r] = der(jw[j][r]);
-          dj[6 + r] = rot * (cj[3 + r] + tv[r] * tw[j]);  // b = I Jw
-        }
-        // a = omega x Jw
-        dj[9] = om[1] * cj[5] - om[2] * cj[4];
-        dj[10] = om[2] * cj[3] - om[0] * cj[5];
-        dj[11] = om[0] * cj[4] - om[1] * cj[3];
-      }
-      for (int j = 0; j < ncols; ++j) {
-        const auto& cj = cols[j];
-        const auto& dj = dcol[j];
-        for (int k = 0; k < ncols; ++k) {
-          const auto& dk = dcol[k];
-          const double vv = cj[0] * dk[0] + cj[1] * dk[1] + cj[2] * dk[2];
-          const double bw = dj[6] * dk[3] + dj[7] * dk[4] + dj[8] * dk[5];
-          const double ab = dj[9] * dk[6] + dj[10] * dk[7] + dj[11] * dk[8];
-          out.C(j, k) += dm * (vv + bw - ab);
-        }
-      }
-    }
-  };
+    };
 
-  if (rates) {
-    thread_local Work<Dual> w;
-    sweep<Dual>(segments_, vps_, l0_, mass_, nodes_, weights_, params_.payload_kg, q, &qd, w,
-                accumulate);
-  } else {
-    thread_local Work<double> w;
-    sweep<double>(segments_, vps_, l0_, mass_, nodes_, weights_, params_.payload_kg, q, nullptr, w,
-                  accumulate);
+    if (rates) {
+      thread_local Work<Dual> w;
+      sweep<Dual>(segments_, vps_, l0_, mass_, nodes_, weights_, params_.payload_kg, q, &qd,
+                  with_w, w, accumulate);
+    } else {
+      thread_local Work<double> w;
+      sweep<double>(segments_, vps_, l0_, mass_, nodes_, weights_, params_.payload_kg, q, nullptr,
+                    with_w, w, accumulate);
+    }
   }
   if (want_m) {
-    for (int j = 0; j < n; ++j)
-      for (int k = j + 1; k < n; ++k) out.M(j, k) = out.M(k, j);
+    for (int k = 0; k < n; ++k)
+      for (int j = k + 1; j < n; ++j) out.M(k, j) = out.M(j, k);
   }
-  out.gravity_energy = vg;
-  elastic(q, out.K, &out.elastic_energy);
-  if (want_m) out.kinetic = (qd.size() == n) ? 0.5 * qd.dot(out.M * qd) : 0.0;
+  out.gravity_energy = energies ? vg : std::numeric_limits<double>::quiet_NaN();
+  if (energies) {
+    elastic(q, out.K, &out.elastic_energy);
+  } else {
+    elastic(q, out.K);
+    out.elastic_energy = std::numeric_limits<double>::quiet_NaN();
+  }
+  if (want_m) {
+    // 1/2 qd^T M qd without a temporary.
+    double T = 0.0;
+    if (qd.size() == n)
+      for (int k = 0; k < n; ++k) T += qd[k] * out.M.col(k).dot(qd);
+    out.kinetic = 0.5 * T;
+  }
 }
 
 void PccDynamics::elastic_segment(int s, double eps, double kx, double ky, double* K,
-                                  double& energy) const {
+                                  double* energy, double* H) const {
+  // U = U_e(x) + A(beta, phi) I(beta), x = l0 eps, beta = l0 r, r = |kappa|,
+  // A = 1 + c beta (1 + sin(m phi)).
   const double c = params_.asymmetry;
   const int m = params_.asymmetry_lobes;
   const double l0 = l0_[s];
-  // Elongation: x = l0 eps (m), K_eps = l0 x k_e(x).
-  double ue, ke;
+  const int v = vps_;
+  // Elongation: K_eps = l0 x k_e(x), dK_eps/deps = l0^2 (k_e + x k_e').
+  double ue, ke, dke;
   const double x = l0 * eps;
-  stiffness_integral(x, params_.elongation, ue, ke);
+  stiffness_integral(x, params_.elongation, energy ? &ue : nullptr, ke, H ? &dke : nullptr);
   K[0] = l0 * x * ke;
   // Bending: beta = l0 |kappa|, U = A(beta, phi) I(beta).
   const double r = std::sqrt(kx * kx + ky * ky);
   const double beta = l0 * r;
-  double ib, kb;
-  stiffness_integral(beta, params_.bending, ib, kb);
+  double ib, kb, dkb;
+  stiffness_integral(beta, params_.bending, &ib, kb, H ? &dkb : nullptr);
   double sin_m = 0.0, cos_m = 0.0, cphi = 1.0, sphi = 0.0;
   if (r > 0.0) {
     cphi = kx / r;
@@ -534,14 +784,39 @@ void PccDynamics::elastic_segment(int s, double eps, double kx, double ky, doubl
     sin_m = (m < 0) ? -ci : ci;
   }
   const double A = 1.0 + c * beta * (1.0 + sin_m);
+  // grad A = c l0 [(1 + sin m phi) e_r + m cos(m phi) e_phi], e_r = (cphi, sphi),
+  // e_phi = (-sphi, cphi).
   double dAx = 0.0, dAy = 0.0;
   if (r > 0.0) {
     dAx = c * l0 * ((1.0 + sin_m) * cphi - m * cos_m * sphi);
     dAy = c * l0 * ((1.0 + sin_m) * sphi + m * cos_m * cphi);
   }
   K[1] = A * l0 * l0 * kb * kx + ib * dAx;
-  if (vps_ == 3) K[2] = A * l0 * l0 * kb * ky + ib * dAy;
-  energy = ue + A * ib;
+  if (v == 3) K[2] = A * l0 * l0 * kb * ky + ib * dAy;
+  if (energy) *energy = ue + A * ib;
+  if (!H) return;
+  // Hessian (row-major v x v), with K_b = l0^2 A k_b kappa + I grad A, grad I = l0^2 k_b kappa,
+  // grad k_b = l0 k_b' kappa / r:
+  //   dK_b/dkappa = l0^2 A k_b 1 + l0^2 k_b (kappa grad A^T + grad A kappa^T)
+  //                 + l0^3 A k_b' kappa kappa^T / r + I hess A,
+  //   hess A = c l0 (1 + (1 - m^2) sin(m phi)) e_phi e_phi^T / r.
+  // At r = 0 only the first term remains (the others vanish with r).
+  for (int i = 0; i < v * v; ++i) H[i] = 0.0;
+  H[0] = l0 * l0 * (ke + x * dke);
+  const double kap[2] = {kx, ky}, dA[2] = {dAx, dAy}, ephi[2] = {-sphi, cphi};
+  const double base = l0 * l0 * A * kb;
+  const double radial = (r > 0.0) ? l0 * l0 * l0 * A * dkb / r : 0.0;
+  const double hess_a = (r > 0.0) ? ib * c * l0 * (1.0 + (1.0 - m * m) * sin_m) / r : 0.0;
+  const int nb = v - 1;
+  for (int i = 0; i < nb; ++i) {
+    for (int j = 0; j < nb; ++j) {
+      double h = (i == j) ? base : 0.0;
+      h += l0 * l0 * kb * (kap[i] * dA[j] + dA[i] * kap[j]);
+      h += radial * kap[i] * kap[j];
+      h += hess_a * ephi[i] * ephi[j];
+      H[(1 + i) * v + 1 + j] = h;
+    }
+  }
 }
 
 void PccDynamics::elastic(const Eigen::VectorXd& q, Eigen::VectorXd& K, double* energy) const {
@@ -550,40 +825,23 @@ void PccDynamics::elastic(const Eigen::VectorXd& q, Eigen::VectorXd& K, double* 
   double u_total = 0.0;
   for (int s = 0; s < segments_; ++s) {
     const int off = s * vps_;
-    double u;
-    elastic_segment(s, q[off], q[off + 1], (vps_ == 3) ? q[off + 2] : 0.0, K.data() + off, u);
+    double u = 0.0;
+    elastic_segment(s, q[off], q[off + 1], (vps_ == 3) ? q[off + 2] : 0.0, K.data() + off,
+                    energy ? &u : nullptr, nullptr);
     u_total += u;
   }
   if (energy) *energy = u_total;
 }
 
-void PccDynamics::elastic_jacobian(const Eigen::VectorXd& q, Eigen::MatrixXd& dK,
-                                   const Eigen::VectorXd* K_at_q) const {
+void PccDynamics::elastic_jacobian(const Eigen::VectorXd& q, Eigen::MatrixXd& dK) const {
+  SOFTIK_CHECK_SIZE(q.size(), n_);
   dK.setZero(n_, n_);
-  double u;
+  double K[3], H[9];
   for (int s = 0; s < segments_; ++s) {
     const int off = s * vps_;
-    double x[3] = {q[off], q[off + 1], (vps_ == 3) ? q[off + 2] : 0.0};
-    for (int c = 0; c < vps_; ++c) {
-      const int j = off + c;
-      double kp[3] = {0, 0, 0}, km[3] = {0, 0, 0};
-      if (K_at_q) {
-        // Forward differences from the given K(q).
-        const double h = 1e-7 * (1.0 + std::abs(q[j]));
-        x[c] = q[j] + h;
-        elastic_segment(s, x[0], x[1], x[2], kp, u);
-        x[c] = q[j];
-        for (int r = 0; r < vps_; ++r) dK(off + r, j) = (kp[r] - (*K_at_q)[off + r]) / h;
-        continue;
-      }
-      const double h = 1e-6 * (1.0 + std::abs(q[j]));
-      x[c] = q[j] + h;
-      elastic_segment(s, x[0], x[1], x[2], kp, u);
-      x[c] = q[j] - h;
-      elastic_segment(s, x[0], x[1], x[2], km, u);
-      x[c] = q[j];
-      for (int r = 0; r < vps_; ++r) dK(off + r, j) = (kp[r] - km[r]) / (2.0 * h);
-    }
+    elastic_segment(s, q[off], q[off + 1], (vps_ == 3) ? q[off + 2] : 0.0, K, nullptr, H);
+    for (int r = 0; r < vps_; ++r)
+      for (int c = 0; c < vps_; ++c) dK(off + r, off + c) = H[r * vps_ + c];
   }
 }
 
@@ -593,7 +851,7 @@ Eigen::Vector3d PccDynamics::tip_position_m(const Eigen::VectorXd& q) const {
   Eigen::Vector3d tip = Eigen::Vector3d::Zero();
   // Reuse the sweep with a zero-mass payload visit at the tip only.
   std::vector<double> none_n, none_w;
-  sweep<double>(segments_, vps_, l0_, mass_, none_n, none_w, 1.0, q, nullptr, w,
+  sweep<double>(segments_, vps_, l0_, mass_, none_n, none_w, 1.0, q, nullptr, false, w,
                 [&](double, const auto& p, const auto&, const auto&, const auto&, int, bool) {
                   tip = Eigen::Vector3d(p[0], p[1], p[2]);
                 });

@@ -86,19 +86,20 @@ class PccDynamics {
   }
 
   // Parts of DynamicsTerms that evaluate_parts fills besides G, K, gravity_energy and
-  // elastic_energy (always): M (and the kinetic energy when qd has size n), C, and the Coriolis
-  // force C^T qd (cheaper than C: O(n) per quadrature point instead of O(n^2)).
-  // kMomentum: M qd without M (also O(n) per point).
-  static constexpr unsigned kMass = 1u, kCoriolisMatrix = 2u, kCoriolisForce = 4u, kMomentum = 8u;
+  // elastic_energy (always, unless kForcesOnly): M (and the kinetic energy when qd has size n),
+  // C, and the Coriolis force C^T qd (cheaper than C: O(n) per quadrature point instead of
+  // O(n^2)). kMomentum: M qd without M (also O(n) per point). kForcesOnly: skip the energies
+  // (the elastic one costs a log per segment; both are left NaN), for Newton residuals and
+  // the controller. Planar robots use a 2D sweep of their bending plane unless C is asked for.
+  static constexpr unsigned kMass = 1u, kCoriolisMatrix = 2u, kCoriolisForce = 4u, kMomentum = 8u,
+                            kForcesOnly = 16u;
   void evaluate_parts(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, unsigned parts,
                       DynamicsTerms& out) const;
 
   // Elastic force K(q) = dU_e/dq (closed form, per segment) and its energy U_e (J).
   void elastic(const Eigen::VectorXd& q, Eigen::VectorXd& K, double* energy = nullptr) const;
-  // Hessian of U_e (block diagonal), by central differences of K (segment by segment), or by
-  // forward differences when K(q) is given (half the work, for Newton matrices).
-  void elastic_jacobian(const Eigen::VectorXd& q, Eigen::MatrixXd& dK,
-                        const Eigen::VectorXd* K_at_q = nullptr) const;
+  // Hessian of U_e (block diagonal, closed form per segment; see elastic_segment).
+  void elastic_jacobian(const Eigen::VectorXd& q, Eigen::MatrixXd& dK) const;
   // Damping force R qd.
   Eigen::VectorXd damping_force(const Eigen::VectorXd& qd) const { return damping_.cwiseProduct(qd); }
   const Eigen::VectorXd& damping_diagonal() const { return damping_; }
@@ -115,8 +116,10 @@ class PccDynamics {
   Eigen::Matrix3d base_;                 // local base frame -> world
   Eigen::Vector3d gravity_local_;        // gravity in the base frame
   Eigen::VectorXd damping_;
-  // Segment s's elastic force (vps entries) and energy at (eps, kx, ky).
-  void elastic_segment(int s, double eps, double kx, double ky, double* K, double& energy) const;
+  // Segment s's elastic force (vps entries), and when asked for its energy and Hessian
+  // (vps x vps, row-major), at (eps, kx, ky).
+  void elastic_segment(int s, double eps, double kx, double ky, double* K, double* energy,
+                       double* H) const;
 };
 
 // Gauss-Legendre nodes and weights on [0, 1] (count 1..8).

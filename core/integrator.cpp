@@ -29,7 +29,7 @@ void ImplicitMidpoint::residual(double h, const Eigen::VectorXd& tau, const Eige
   // M(qm) vm and dT/dq = C^T vm are all the residual needs of M and C (M itself only for W).
   dyn_.evaluate_parts(qm_, vm,
                       PccDynamics::kMomentum | PccDynamics::kCoriolisForce |
-                          (with_mass ? PccDynamics::kMass : 0u),
+                          PccDynamics::kForcesOnly | (with_mass ? PccDynamics::kMass : 0u),
                       terms_);
   r = terms_.Mqd;
   r -= p0_;
@@ -56,7 +56,7 @@ void ImplicitMidpoint::build_jacobian(double h, const Eigen::VectorXd& tau,
     terms_.Mqd = mv_;
   } else {
     // terms_ holds the residual at vm_, with M.
-    dyn_.elastic_jacobian(qm_, dK_, &terms_.K);
+    dyn_.elastic_jacobian(qm_, dK_);
     W_ = terms_.M * (2.0 / h);
     W_ += (0.5 * h) * dK_;
     W_.diagonal() += dyn_.damping_diagonal();

@@ -114,7 +114,7 @@ SimLog run(const RobotModel& model, const SimulationConfig& cfg, const IkTrack& 
       const std::size_t i = std::min<std::size_t>(static_cast<std::size_t>(k), replay->size() - 1);
       cmd = (*replay)[i];
     } else {
-      dyn.evaluate_parts(qr, zero, 0u, tr);  // K(q_d), G(q_d) only
+      dyn.evaluate_parts(qr, zero, PccDynamics::kForcesOnly, tr);  // K(q_d), G(q_d) only
       control_law(cfg.controller, q, qd, qr, qdr, qddr, tqr.M, tr.K, tr.G, tau_cmd);
       if (bellows) {
         cmd.noalias() = Hpinv * tau_cmd;

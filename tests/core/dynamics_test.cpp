@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "core/actuator.hpp"
 #include "core/integrator.hpp"
@@ -144,6 +145,11 @@ TEST(PccDynamics, PartialEvaluationsMatchTheFullTerms) {
     dyn.evaluate(q, qd, true, full);
     dyn.evaluate_parts(q, qd, PccDynamics::kMomentum | PccDynamics::kCoriolisForce, part);
     dyn.evaluate_parts(q, qd, 0u, forces);
+    DynamicsTerms bare;
+    dyn.evaluate_parts(q, qd, PccDynamics::kForcesOnly, bare);
+    EXPECT_EQ(bare.K, full.K);
+    EXPECT_LE((bare.G - full.G).norm(), 1e-14 * full.G.norm());
+    EXPECT_TRUE(std::isnan(bare.elastic_energy) && std::isnan(bare.gravity_energy));
     const Eigen::VectorXd mqd = full.M * qd, cqd = full.C.transpose() * qd;
     EXPECT_LT((part.Mqd - mqd).norm(), 1e-13 * mqd.norm()) << "planar " << planar;
     EXPECT_LT((part.Cqd - cqd).norm(), 1e-12 * cqd.norm()) << "planar " << planar;
@@ -154,6 +160,91 @@ TEST(PccDynamics, PartialEvaluationsMatchTheFullTerms) {
       EXPECT_NEAR(t->gravity_energy, full.gravity_energy, 1e-15 * std::abs(full.gravity_energy));
       EXPECT_EQ(t->elastic_energy, full.elastic_energy);
     }
+  }
+}
+
+TEST(PccDynamics, PlanarSweepAgreesWithTheSpatialSweepAtZeroSideCurvature) {
+  // Planar robots evaluate M, G, K, M qd and C^T qd with a 2D sweep of the bending plane; it must
+  // agree with the 3D sweep (a spatial robot with ky = 0 and the planar robot's gravity in its
+  // local frame, and the planar robot's own 3D path, taken when C is asked for) to rounding.
+  DynamicsParams p;
+  p.payload_kg = 0.01;
+  p.gravity_mps2 = Eigen::Vector3d(1.0, -2.0, -9.81);  // world; in-plane parts act
+  const int segs = 3;
+  PccDynamics planar(robot(segs, true), p);
+  DynamicsParams p3 = p;
+  // Planar local frame: x = world Y, y = world Z, z = world X.
+  p3.gravity_mps2 = Eigen::Vector3d(p.gravity_mps2.y(), p.gravity_mps2.z(), p.gravity_mps2.x());
+  PccDynamics spatial(robot(segs, false), p3);
+  const Eigen::VectorXd q2 = random_state(2 * segs, 2, 31);
+  const Eigen::VectorXd qd2 = random_state(2 * segs, 2, 32, 50.0);
+  Eigen::VectorXd q3 = Eigen::VectorXd::Zero(3 * segs), qd3 = Eigen::VectorXd::Zero(3 * segs);
+  for (int s = 0; s < segs; ++s) {
+    q3.segment(3 * s, 2) = q2.segment(2 * s, 2);
+    qd3.segment(3 * s, 2) = qd2.segment(2 * s, 2);
+  }
+  const unsigned parts = PccDynamics::kMass | PccDynamics::kMomentum | PccDynamics::kCoriolisForce;
+  DynamicsTerms t2, t3, own3d;
+  planar.evaluate_parts(q2, qd2, parts, t2);
+  spatial.evaluate_parts(q3, qd3, parts, t3);
+  planar.evaluate(q2, qd2, true, own3d);  // the Coriolis matrix: 3D sweep with vps = 2
+  std::vector<int> idx;  // planar index i -> spatial index
+  for (int s = 0; s < segs; ++s) idx.insert(idx.end(), {3 * s, 3 * s + 1});
+  const int n = 2 * segs;
+  Eigen::MatrixXd M3(n, n);
+  Eigen::VectorXd G3(n), K3(n), Mqd3(n), Cqd3(n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) M3(i, j) = t3.M(idx[i], idx[j]);
+    G3[i] = t3.G[idx[i]];
+    K3[i] = t3.K[idx[i]];
+    Mqd3[i] = t3.Mqd[idx[i]];
+    Cqd3[i] = t3.Cqd[idx[i]];
+  }
+  const double tol = 1e-12;
+  EXPECT_LE((t2.M - M3).norm(), tol * M3.norm());
+  EXPECT_LE((t2.M - own3d.M).norm(), tol * M3.norm());
+  EXPECT_LE((t2.G - G3).norm(), tol * G3.norm());
+  EXPECT_GT(G3.norm(), 0.0);
+  EXPECT_LE((t2.K - K3).norm(), tol * K3.norm());
+  EXPECT_LE((t2.Mqd - Mqd3).norm(), tol * Mqd3.norm());
+  EXPECT_LE((t2.Cqd - Cqd3).norm(), tol * Cqd3.norm());
+  EXPECT_LE((t2.Cqd - own3d.C.transpose() * qd2).norm(), 1e-11 * Cqd3.norm());
+  EXPECT_NEAR(t2.gravity_energy, t3.gravity_energy, tol * std::abs(t3.gravity_energy));
+  EXPECT_NEAR(t2.elastic_energy, t3.elastic_energy, tol * std::abs(t3.elastic_energy));
+  EXPECT_NEAR(t2.kinetic, t3.kinetic, tol * t3.kinetic);
+  // In-plane motion has no side momentum (mirror symmetry y -> -y of the spatial robot); its
+  // side gravity force is the out-of-plane load the planar model leaves out.
+  for (int s = 0; s < segs; ++s) EXPECT_NEAR(t3.Mqd[3 * s + 2], 0.0, 1e-14 * Mqd3.norm());
+}
+
+TEST(PccDynamics, ElasticJacobianMatchesFiniteDifferencesOfTheElasticForce) {
+  // Closed-form Hessian of U_e (with the bending asymmetry) against central differences of K.
+  for (bool planar : {false, true}) {
+    PccDynamics dyn(robot(2, planar), DynamicsParams{});
+    const int n = dyn.dof();
+    for (unsigned seed : {41u, 42u, 43u}) {
+      Eigen::VectorXd q = random_state(n, dyn.vars_per_segment(), seed);
+      if (seed == 43) q.segment(1, dyn.vars_per_segment() - 1).setConstant(1e-3);  // near straight
+      Eigen::MatrixXd H, fd(n, n);
+      dyn.elastic_jacobian(q, H);
+      Eigen::VectorXd Kp, Km;
+      for (int j = 0; j < n; ++j) {
+        const double h = 1e-6 * (1 + std::abs(q[j]));
+        Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+        e[j] = h;
+        dyn.elastic(q + e, Kp);
+        dyn.elastic(q - e, Km);
+        fd.col(j) = (Kp - Km) / (2 * h);
+      }
+      EXPECT_LT((H - fd).norm(), 1e-6 * fd.norm()) << "planar " << planar << " seed " << seed;
+      EXPECT_LT((H - H.transpose()).norm(), 1e-14 * H.norm());
+    }
+    // Straight: isotropic bending stiffness l0^2 A k_b(0).
+    Eigen::MatrixXd H0;
+    dyn.elastic_jacobian(Eigen::VectorXd::Zero(n), H0);
+    const double l0 = 0.0644;
+    EXPECT_NEAR(H0(1, 1), l0 * l0 * (0.0131 - 0.0123), 1e-15);
+    EXPECT_NEAR(H0(0, 0), l0 * l0 * (223.4 - 174.0), 1e-12);
   }
 }
 
