@@ -251,15 +251,20 @@ inline double horner(const double* c, double u) {
   return f;
 }
 
+// E2, E3 and their derivatives by series; E1 = 1 - u E3 (sin x / x = 1 - (x - sin x)/x), so
+// E1' = -(E3 + u E3'), E1'' = -(2 E3' + u E3''): two fewer series, no cancellation (u E3 <= 1/6).
 template <int Top>
 inline void arc_series_fixed(double u, bool second, double e[3][3]) {
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 1; k < 3; ++k) {
     e[k][0] = horner<Top, 0>(kArcSeries.f[k], u);
     e[k][1] = horner<Top, 1>(kArcSeries.fp[k], u);
   }
+  e[0][0] = 1.0 - u * e[2][0];
+  e[0][1] = -(e[2][0] + u * e[2][1]);
   if (second) {
-    e[0][2] = horner<Top, 2>(kArcSeries.fpp[0], u);
     e[1][2] = horner<Top, 2>(kArcSeries.fpp[1], u);
+    const double e3pp = horner<Top, 2>(kArcSeries.fpp[2], u);
+    e[0][2] = -(2.0 * e[2][1] + u * e3pp);
   }
 }
 
@@ -585,15 +590,18 @@ void PccDynamics::evaluate_parts(const Eigen::VectorXd& q, const Eigen::VectorXd
   if (planar_ && !want_c) {
     // Planar robots: the 2D sweep. Only the in-plane gravity (local x, z) acts.
     const double gx = g[0], gz = g[2];
-    if (!with_w && gx == 0.0 && gz == 0.0) {
+    const bool in_plane_gravity = gx != 0.0 || gz != 0.0;  // else G = 0, V_g = 0 exactly
+    if (!with_w && !in_plane_gravity) {
       // G = 0 and V_g = 0 exactly (gravity normal to the plane): no sweep needed.
     } else {
       auto accumulate2 = [&](double dm, const auto& p, const auto& t, const auto& jv,
                              const auto& jw, int ncols, bool point_mass) {
         (void)t;  // the tangent is normal to the angular velocity: no t t^T term
-        vg -= dm * (gx * val(p[0]) + gz * val(p[1]));
-        for (int j = 0; j < ncols; ++j)
-          G[j] -= dm * (gx * val(jv[j][0]) + gz * val(jv[j][1]));
+        if (in_plane_gravity) {
+          vg -= dm * (gx * val(p[0]) + gz * val(p[1]));
+          for (int j = 0; j < ncols; ++j)
+            G[j] -= dm * (gx * val(jv[j][0]) + gz * val(jv[j][1]));
+        }
         const double rot = point_mass ? 0.0 : c_rot;
         if (want_m) {
           for (int k = 0; k < ncols; ++k) {
