@@ -6,6 +6,100 @@
 
 namespace softik::core {
 
+void SmallLu::compute(const Eigen::MatrixXd& a) {
+  const int n = static_cast<int>(a.rows());
+  lu_ = a;
+  piv_.resize(n);
+  double* m = lu_.data();  // column-major: m[i + n j] = (i, j)
+  for (int k = 0; k < n; ++k) {
+    double* ck = m + n * k;
+    int p = k;
+    for (int i = k + 1; i < n; ++i)
+      if (std::abs(ck[i]) > std::abs(ck[p])) p = i;
+    piv_[k] = p;
+    if (p != k)
+      for (int j = 0; j < n; ++j) std::swap(m[k + n * j], m[p + n * j]);
+    const double inv = 1.0 / ck[k];
+    for (int i = k + 1; i < n; ++i) ck[i] *= inv;
+    for (int j = k + 1; j < n; ++j) {
+      double* cj = m + n * j;
+      const double akj = cj[k];
+      for (int i = k + 1; i < n; ++i) cj[i] -= ck[i] * akj;
+    }
+  }
+}
+
+void SmallLu::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
+  const int n = static_cast<int>(lu_.rows());
+  const double* m = lu_.data();
+  x = b;
+  double* y = x.data();
+  for (int k = 0; k < n; ++k) std::swap(y[k], y[piv_[k]]);
+  for (int j = 0; j < n; ++j) {  // L y = P b (unit lower), column by column
+    const double* cj = m + n * j;
+    for (int i = j + 1; i < n; ++i) y[i] -= cj[i] * y[j];
+  }
+  for (int j = n - 1; j >= 0; --j) {  // U x = y
+    const double* cj = m + n * j;
+    y[j] /= cj[j];
+    for (int i = 0; i < j; ++i) y[i] -= cj[i] * y[j];
+  }
+}
+
+void SmallLlt::compute(const Eigen::MatrixXd& a) {
+  const int n = static_cast<int>(a.rows());
+  l_.resize(n, n);
+  double* l = l_.data();
+  const double* s = a.data();
+  // Column j of L from the lower triangle of a (column-major, l[i + n j]).
+  for (int j = 0; j < n; ++j) {
+    double* lj = l + n * j;
+    for (int i = j; i < n; ++i) lj[i] = s[i + n * j];
+    for (int k = 0; k < j; ++k) {
+      const double* lk = l + n * k;
+      const double ljk = lk[j];
+      for (int i = j; i < n; ++i) lj[i] -= lk[i] * ljk;
+    }
+    const double ljj = std::sqrt(lj[j]);  // NaN when a is not positive definite
+    lj[j] = ljj;
+    const double inv = 1.0 / ljj;
+    for (int i = j + 1; i < n; ++i) lj[i] *= inv;
+  }
+}
+
+void SmallLlt::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
+  const int n = static_cast<int>(l_.rows());
+  const double* l = l_.data();
+  x = b;
+  double* y = x.data();
+  for (int j = 0; j < n; ++j) {  // L y = b
+    const double* lj = l + n * j;
+    y[j] /= lj[j];
+    for (int i = j + 1; i < n; ++i) y[i] -= lj[i] * y[j];
+  }
+  for (int i = n - 1; i >= 0; --i) {  // L^T x = y
+    const double* li = l + n * i;
+    double t = y[i];
+    for (int k = i + 1; k < n; ++k) t -= li[k] * y[k];
+    y[i] = t / li[i];
+  }
+}
+
+namespace {
+
+// y = A x for small dense A (no dispatch to the blocked kernels).
+void mat_vec(const Eigen::MatrixXd& a, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+  const Eigen::Index n = a.rows();
+  y.setZero(n);
+  for (Eigen::Index k = 0; k < a.cols(); ++k) {
+    const double xk = x[k];
+    const double* col = a.data() + n * k;
+    for (Eigen::Index i = 0; i < n; ++i) y[i] += col[i] * xk;
+  }
+}
+
+}  // namespace
+
 ImplicitMidpoint::ImplicitMidpoint(const PccDynamics& dynamics, IntegratorOptions options)
     : dyn_(dynamics), opt_(options) {
   const int n = dyn_.dof();
@@ -18,18 +112,17 @@ ImplicitMidpoint::ImplicitMidpoint(const PccDynamics& dynamics, IntegratorOption
   vp_.setZero(n);
   W_.setZero(n, n);
   dK_.setZero(n, n);
-  lu_ = Eigen::PartialPivLU<Eigen::MatrixXd>(n);
 }
 
 void ImplicitMidpoint::residual(double h, const Eigen::VectorXd& tau, const Eigen::VectorXd& q0,
                                 const Eigen::VectorXd& v0, const Eigen::VectorXd& vm,
-                                Eigen::VectorXd& r, bool with_mass) {
+                                Eigen::VectorXd& r) {
   (void)v0;
   qm_ = q0 + 0.5 * h * vm;
-  // M(qm) vm and dT/dq = C^T vm are all the residual needs of M and C (M itself only for W).
+  // M(qm) vm and dT/dq = C^T vm are all the residual needs of M and C.
   dyn_.evaluate_parts(qm_, vm,
                       PccDynamics::kMomentum | PccDynamics::kCoriolisForce |
-                          PccDynamics::kForcesOnly | (with_mass ? PccDynamics::kMass : 0u),
+                          PccDynamics::kForcesOnly,
                       terms_);
   r = terms_.Mqd;
   r -= p0_;
@@ -49,15 +142,18 @@ void ImplicitMidpoint::build_jacobian(double h, const Eigen::VectorXd& tau,
     for (int j = 0; j < n; ++j) {
       const double e = 1e-7 * (1.0 + std::abs(vm_[j]));
       vp_[j] = vm_[j] + e;
-      residual(h, tau, q0, v0, vp_, rp_, false);
+      residual(h, tau, q0, v0, vp_, rp_);
       W_.col(j) = (rp_ - r_) / e;
       vp_[j] = vm_[j];
     }
     terms_.Mqd = mv_;
   } else {
-    // terms_ holds the residual at vm_, with M.
+    // W = 2/h M(q0) + R + h/2 dK/dq(qm): M at the step's start (end_terms_, from the last step
+    // or the start-up evaluation) instead of the midpoint, an O(h |vm| dM/dq) change of an
+    // approximate matrix that spares the first residual the O(n^2)-per-point M sum; measured:
+    // fewer iterations on the 4-segment planar case, +2 % on one segment.
     dyn_.elastic_jacobian(qm_, dK_);
-    W_ = terms_.M * (2.0 / h);
+    W_ = end_terms_.M * (2.0 / h);
     W_ += (0.5 * h) * dK_;
     W_.diagonal() += dyn_.damping_diagonal();
   }
@@ -77,7 +173,7 @@ StepResult ImplicitMidpoint::step(double h, const Eigen::VectorXd& tau, Eigen::V
     p0_ = p_last_;
   } else {
     dyn_.evaluate(q, qd, false, end_terms_);
-    p0_.noalias() = end_terms_.M * qd;
+    mat_vec(end_terms_.M, qd, p0_);
   }
   if (w_valid_ && w_h_ != h) w_valid_ = false;
   // Predictor: linear extrapolation of the velocity change vm - qd over the last two steps.
@@ -100,7 +196,7 @@ StepResult ImplicitMidpoint::step(double h, const Eigen::VectorXd& tau, Eigen::V
   double last_dv = -1.0;
   int since_build = 0;
   for (int it = 0; it < opt_.max_iterations; ++it) {
-    residual(h, tau, q, qd, vm_, r_, build == 1);
+    residual(h, tau, q, qd, vm_, r_);
     res.iterations = it + 1;
     if (!r_.allFinite()) break;
     if (build != 0) {
@@ -111,7 +207,7 @@ StepResult ImplicitMidpoint::step(double h, const Eigen::VectorXd& tau, Eigen::V
       theta = last_dv = -1.0;
       since_build = 0;
     }
-    dv_.noalias() = lu_.solve(r_);
+    lu_.solve(r_, dv_);
     const double dv_norm = dv_.lpNorm<Eigen::Infinity>();
     if (last_dv > 0.0) theta = dv_norm / last_dv;
     last_dv = dv_norm;
@@ -131,12 +227,13 @@ StepResult ImplicitMidpoint::step(double h, const Eigen::VectorXd& tau, Eigen::V
       // p1 = 2 M(qm) vm - p0 with terms_'s M(qm) vm taken before the last update dv (as
       // M(qm) (vm + dv), M(qm) dv ~ M(q1) dv), qd1 = M(q1)^-1 p1.
       q1_ = q + h * vm_;
-      dyn_.evaluate(q1_, vm_, false, end_terms_);
+      // M, G, K and the energies at q1 (the kinetic one follows from p1 below).
+      dyn_.evaluate_parts(q1_, none_, PccDynamics::kMass, end_terms_);
       Eigen::VectorXd& p1 = p_last_;
-      p1.noalias() = end_terms_.M * dv_;
+      mat_vec(end_terms_.M, dv_, p1);
       p1 = 2.0 * (terms_.Mqd - p1) - p0_;
       llt_.compute(end_terms_.M);
-      v1_ = llt_.solve(p1);
+      llt_.solve(p1, v1_);
       if (!v1_.allFinite()) break;
       end_terms_.kinetic = 0.5 * v1_.dot(p1);
       guess2_ = guess_;

@@ -8,7 +8,8 @@
 // (dT/dq = C^T qd holds because Mdot = C + C^T for the skew-consistent C.) Second order,
 // A-stable, symmetric, symplectic: no secular energy drift on the conservative system.
 // Solved by a simplified Newton iteration from a predictor (the velocity change of the last two
-// steps, extrapolated). Its matrix is the approximate Jacobian W = 2/h M + R + h/2 dK/dq, built at
+// steps, extrapolated). Its matrix is the approximate Jacobian W = 2/h M(q0) + R + h/2 dK/dq(qm)
+// (M at the step's start, which the last step computed anyway), built at
 // the first iterate of every step (cheap); when the iteration contracts slowly it is replaced by
 // the full finite-difference Jacobian of the residual, which is then kept for the next steps while
 // it contracts fast (and built at once for the next 8 steps when even the approximate W of the
@@ -17,8 +18,7 @@
 // is within tolerance (1 + |vm_j|) for every j; until theta is known, when |dv_j| is.
 // Deterministic.
 #include <Eigen/Core>
-#include <Eigen/Cholesky>
-#include <Eigen/LU>
+#include <vector>
 
 #include "core/dynamics.hpp"
 
@@ -30,6 +30,29 @@ struct StepResult {
   bool full_jacobian = false;  // the full Jacobian was built in this step (slow convergence)
   double work = 0.0;           // h tau . vm (J): energy put in by the input
   double dissipated = 0.0;     // h vm^T R vm (J)
+};
+
+// Dense LU with partial pivoting and Cholesky for the integrator's small matrices (n = dof, a few
+// to a few dozen): plain loops on preallocated storage, no blocking or dispatch (which dominate
+// Eigen's dynamic-size decompositions at this size). A singular or non-definite matrix gives
+// non-finite solutions, which the step treats as a failure.
+class SmallLu {
+ public:
+  void compute(const Eigen::MatrixXd& a);
+  void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const;
+
+ private:
+  Eigen::MatrixXd lu_;
+  std::vector<int> piv_;
+};
+
+class SmallLlt {
+ public:
+  void compute(const Eigen::MatrixXd& a);
+  void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const;
+
+ private:
+  Eigen::MatrixXd l_;
 };
 
 class ImplicitMidpoint {
@@ -47,23 +70,22 @@ class ImplicitMidpoint {
 
  private:
   void residual(double h, const Eigen::VectorXd& tau, const Eigen::VectorXd& q0,
-                const Eigen::VectorXd& v0, const Eigen::VectorXd& vm, Eigen::VectorXd& r,
-                bool with_mass);
+                const Eigen::VectorXd& v0, const Eigen::VectorXd& vm, Eigen::VectorXd& r);
   const PccDynamics& dyn_;
   IntegratorOptions opt_;
   // Momentum at the end of the last step (reused when the caller passes that state back).
   Eigen::VectorXd q_last_, v_last_, p_last_, p0_;
   bool have_last_ = false;
   DynamicsTerms end_terms_;
-  Eigen::LLT<Eigen::MatrixXd> llt_;
+  SmallLlt llt_;
   DynamicsTerms terms_;
   // Builds W at vm_ (terms_ holds the residual there): the approximate one, or the full
   // finite-difference Jacobian of the residual (r_ and terms_.Mqd stay those at vm_).
   void build_jacobian(double h, const Eigen::VectorXd& tau, const Eigen::VectorXd& q0,
                       const Eigen::VectorXd& v0, bool full);
-  Eigen::VectorXd vm_, qm_, r_, dv_, rp_, guess_, guess2_, vp_, q1_, v1_, mv_;
+  Eigen::VectorXd vm_, qm_, r_, dv_, rp_, guess_, guess2_, vp_, q1_, v1_, mv_, none_;
   Eigen::MatrixXd W_, dK_;
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
+  SmallLu lu_;
   bool w_valid_ = false;  // lu_ holds a factorised W (from this or an earlier step)
   bool w_full_ = false;   // ... and it is the full finite-difference Jacobian
   double w_h_ = 0.0;      // the step size W was built for
