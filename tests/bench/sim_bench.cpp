@@ -14,8 +14,9 @@ using namespace softik::core;
 using softik::Result;
 
 // A posture path for `segments` segments over T seconds (no IK solve: the benchmark times only
-// the simulation), targets from the FK.
-IkTrack make_track(const RobotModel& m, double T, int points) {
+// the simulation), targets from the FK: per segment dL = extension_mm sin(2 pi s),
+// theta = bend_rad sin(2 pi s + k), phi = 2 pi s (3D).
+IkTrack make_track(const RobotModel& m, double T, int points, double bend_rad, double extension_mm) {
   IkTrack tr;
   for (int i = 0; i < points; ++i) {
     IkPoint p;
@@ -23,8 +24,8 @@ IkTrack make_track(const RobotModel& m, double T, int points) {
     const double s = p.t_s / T;
     p.q = Configuration::Zero(3 * m.segment_count());
     for (int k = 0; k < m.segment_count(); ++k) {
-      p.q[3 * k] = 2.0 * std::sin(2 * M_PI * s);
-      p.q[3 * k + 1] = (m.planar() ? 0.4 : 0.5) * std::sin(2 * M_PI * s + k);
+      p.q[3 * k] = extension_mm * std::sin(2 * M_PI * s);
+      p.q[3 * k + 1] = bend_rad * std::sin(2 * M_PI * s + k);
       p.q[3 * k + 2] = m.planar() ? 0.0 : 2 * M_PI * s;
     }
     p.target_mm = tip_position(m, p.q);
@@ -42,9 +43,21 @@ void run(benchmark::State& state, int segments, bool planar, double rate_hz) {
   SimulationConfig cfg;
   cfg.rate_hz = rate_hz;
   cfg.actuator.kind = planar ? ActuationKind::Direct : ActuationKind::Bellows;
+  double bend = planar ? 0.4 : 0.5, extension = 2.0;
+  if (!planar && segments > 1) {
+    // A stack of 3D segments standing up: the lowest bellows carry the three segments above
+    // (about 0.04 J of the 0.07 J the three bellows give at 100 kPa in elongation, and the side
+    // load of the bent stack). At 0.5 rad per segment the pressures saturate from the start and
+    // the robot falls over (291 mm RMS error); 0.1 rad per segment, contracting first, started
+    // at rest on the reference (the phase offsets make q_d(0) bent) keeps every pressure within
+    // +-100 kPa and tracks to ~1.5 mm RMS.
+    bend = 0.1;
+    extension = -2.0;
+    cfg.start_at_reference = true;
+  }
   const double T = 2.0;
-  const IkTrack tr = make_track(m, T, 200);
-  double simulated = 0, wall = 0;
+  const IkTrack tr = make_track(m, T, 200, bend, extension);
+  double simulated = 0, wall = 0, rms = 0, saturated = 0;
   long steps = 0, newton = 0;
   for (auto _ : state) {
     Result<SimLog> r = simulate(m, cfg, tr);
@@ -57,10 +70,15 @@ void run(benchmark::State& state, int segments, bool planar, double rate_hz) {
     steps += static_cast<long>(r.value().size());
     newton += r.value().newton_iterations;
     benchmark::DoNotOptimize(r.value().q.back());
+    rms = summarize(r.value(), cfg).rms_error_mm;
+    saturated = static_cast<double>(r.value().saturated_steps) / static_cast<double>(r.value().size());
   }
   state.counters["real_time_factor"] = simulated / wall;
   state.counters["us_per_step"] = 1e6 * wall / static_cast<double>(steps);
   state.counters["newton_per_step"] = static_cast<double>(newton) / static_cast<double>(steps);
+  // How well the timed robot follows its path (a saturated, falling robot times the wrong thing).
+  state.counters["rms_error_mm"] = rms;
+  state.counters["saturated_share"] = saturated;
 }
 
 void BM_OneSegment3dBellows1kHz(benchmark::State& s) { run(s, 1, false, 1000.0); }
