@@ -393,7 +393,9 @@ namespace {
 // visit(weight_mass, point, tangent, Jv, Jw, ncols, point_mass) for every quadrature point and,
 // with the payload, the tip. T = double (values) or Dual (with rates along qd). The tangent and
 // Jw are only computed when with_w (rotational inertia); tips always have them (the next base).
-template <class T, class Visit>
+// kCols > 0: one segment of kCols variables, so that the column loops (here and in visit, which
+// gets ncols as a compile-time constant) have constant trip counts and unroll.
+template <class T, int kCols = 0, class Visit>
 void sweep(int segments, int vps, const std::vector<double>& l0, const std::vector<double>& mass,
            const std::vector<double>& nodes, const std::vector<double>& weights, double payload,
            const Eigen::VectorXd& q, const Eigen::VectorXd* qd, bool with_w, Work<T>& w,
@@ -416,6 +418,17 @@ void sweep(int segments, int vps, const std::vector<double>& l0, const std::vect
     return x;
   };
   const int nq = static_cast<int>(nodes.size());
+  if constexpr (kCols > 0) {
+    segments = 1;
+    vps = kCols;
+  }
+  auto cols_arg = [](int ncols) {
+    if constexpr (kCols > 0) {
+      return std::integral_constant<int, kCols>{};
+    } else {
+      return ncols;
+    }
+  };
   for (int s = 0; s < segments; ++s) {
     const int off = s * vps;
     const int ncols = off + vps;
@@ -456,9 +469,10 @@ void sweep(int segments, int vps, const std::vector<double>& l0, const std::vect
         if (rot) t = mul(Rb, ap.t);
       }
       if (g < nq) {
-        visit(mass[s] * weights[g], p, t, w.jv, w.jw, ncols, false);
+        visit(mass[s] * weights[g], p, t, w.jv, w.jw, cols_arg(ncols), false);
       } else {
-        if (s == segments - 1 && payload > 0.0) visit(payload, p, t, w.jv, w.jw, ncols, true);
+        if (s == segments - 1 && payload > 0.0)
+          visit(payload, p, t, w.jv, w.jw, cols_arg(ncols), true);
         // Advance the base.
         for (int j = 0; j < ncols; ++j) {
           w.jbv[j] = w.jv[j];
@@ -642,7 +656,7 @@ void PccDynamics::evaluate_parts(const Eigen::VectorXd& q, const Eigen::VectorXd
     tw.resize(n);
 
     auto accumulate = [&](double dm, const auto& p, const auto& t, const auto& jv, const auto& jw,
-                          int ncols, bool point_mass) {
+                          auto ncols, bool point_mass) {
       vg -= dm * (g[0] * val(p[0]) + g[1] * val(p[1]) + g[2] * val(p[2]));
       if (!with_w) {
         for (int j = 0; j < ncols; ++j)
@@ -729,14 +743,26 @@ void PccDynamics::evaluate_parts(const Eigen::VectorXd& q, const Eigen::VectorXd
       }
     };
 
+    // One 3D segment (the common single-bellow robot): the column count is a constant.
+    const bool one3 = segments_ == 1 && vps_ == 3;
     if (rates) {
       thread_local Work<Dual> w;
-      sweep<Dual>(segments_, vps_, l0_, mass_, nodes_, weights_, params_.payload_kg, q, &qd,
-                  with_w, w, accumulate);
+      if (one3) {
+        sweep<Dual, 3>(segments_, vps_, l0_, mass_, nodes_, weights_, params_.payload_kg, q, &qd,
+                       with_w, w, accumulate);
+      } else {
+        sweep<Dual>(segments_, vps_, l0_, mass_, nodes_, weights_, params_.payload_kg, q, &qd,
+                    with_w, w, accumulate);
+      }
     } else {
       thread_local Work<double> w;
-      sweep<double>(segments_, vps_, l0_, mass_, nodes_, weights_, params_.payload_kg, q, nullptr,
-                    with_w, w, accumulate);
+      if (one3) {
+        sweep<double, 3>(segments_, vps_, l0_, mass_, nodes_, weights_, params_.payload_kg, q,
+                         nullptr, with_w, w, accumulate);
+      } else {
+        sweep<double>(segments_, vps_, l0_, mass_, nodes_, weights_, params_.payload_kg, q,
+                      nullptr, with_w, w, accumulate);
+      }
     }
   }
   if (want_m) {

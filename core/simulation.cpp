@@ -37,6 +37,18 @@ class TargetPath {
   std::size_t i_ = 0;
 };
 
+// y = A x for the small input maps (plain loops: Eigen's dynamic-size product dispatch costs more
+// than the product at these sizes).
+void mat_vec(const Eigen::MatrixXd& a, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+  const Eigen::Index rows = a.rows();
+  y.setZero(rows);
+  for (Eigen::Index k = 0; k < a.cols(); ++k) {
+    const double xk = x[k];
+    const double* col = a.data() + rows * k;
+    for (Eigen::Index i = 0; i < rows; ++i) y[i] += col[i] * xk;
+  }
+}
+
 // Inputs recorded by (or replayed into) a run: per control step, the commanded pressures (Pa)
 // for bellows or the commanded tau for direct actuation, before the regulator delay.
 using InputSeries = std::vector<Eigen::VectorXd>;
@@ -117,7 +129,7 @@ SimLog run(const RobotModel& model, const SimulationConfig& cfg, const IkTrack& 
       dyn.evaluate_parts(qr, zero, PccDynamics::kForcesOnly, tr);  // K(q_d), G(q_d) only
       control_law(cfg.controller, q, qd, qr, qdr, qddr, tqr.M, tr.K, tr.G, tau_cmd);
       if (bellows) {
-        cmd.noalias() = Hpinv * tau_cmd;
+        mat_vec(Hpinv, tau_cmd, cmd);
         const int c = saturate_pressures(cfg.actuator, cmd);
         log.saturation_count += c;
         if (c > 0) ++log.saturated_steps;
@@ -128,7 +140,7 @@ SimLog run(const RobotModel& model, const SimulationConfig& cfg, const IkTrack& 
     if (record) record->push_back(cmd);
     const Eigen::VectorXd& applied = delay.push(cmd);
     if (bellows) {
-      tau.noalias() = H * applied;
+      mat_vec(H, applied, tau);
     } else {
       tau = applied;
     }
