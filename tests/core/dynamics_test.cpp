@@ -352,6 +352,37 @@ TEST(InputMap, HasFullRankWithTheErratumFixed) {
   EXPECT_EQ(Eigen::FullPivLU<Eigen::MatrixXd>(input_map(a, 4, false)).rank(), 12);
 }
 
+TEST(Integrator, SmallDecompositionsSolveLikeEigens) {
+  // The integrator's plain-loop LU (with row pivoting: a zero leading entry) and Cholesky.
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> d(-1.0, 1.0);
+  for (int n : {1, 3, 8, 12}) {
+    Eigen::MatrixXd A(n, n), B(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) A(i, j) = d(rng), B(i, j) = d(rng);
+    A(0, 0) = 0.0;
+    if (n == 1) A(0, 0) = 0.5;
+    const Eigen::MatrixXd S = B * B.transpose() + n * Eigen::MatrixXd::Identity(n, n);
+    Eigen::VectorXd b(n), x;
+    for (int i = 0; i < n; ++i) b[i] = d(rng);
+    SmallLu lu;
+    lu.compute(A);
+    lu.solve(b, x);
+    EXPECT_LT((A * x - b).norm(), 1e-12 * (1 + b.norm())) << n;
+    EXPECT_LT((x - A.partialPivLu().solve(b)).norm(), 1e-10 * x.norm()) << n;
+    SmallLlt llt;
+    llt.compute(S);
+    llt.solve(b, x);
+    EXPECT_LT((x - S.llt().solve(b)).norm(), 1e-13 * x.norm()) << n;
+  }
+  // Not positive definite: non-finite, which the step reports as a failure.
+  SmallLlt llt;
+  Eigen::VectorXd x;
+  llt.compute(-Eigen::MatrixXd::Identity(2, 2));
+  llt.solve(Eigen::VectorXd::Ones(2), x);
+  EXPECT_FALSE(x.allFinite());
+}
+
 TEST(Integrator, ConservesEnergyWithoutDampingInputAndGravity) {
   DynamicsParams p;
   p.gravity_mps2.setZero();
