@@ -443,9 +443,13 @@ void sweep(int segments, int vps, const std::vector<double>& l0, const std::vect
       const bool tip = g == nq;
       const bool rot = with_w || tip;
       arc_point(sigma, l0[s], eps, kx, ky, ap, with_w, tip);
+      if (s == 0 && g < nq) {
+        // The base frame is the identity at rest: the arc point is the point (no copies).
+        visit(mass[s] * weights[g], ap.p, ap.t, ap.jp, ap.jw, cols_arg(ncols), false);
+        continue;
+      }
       V3<T> p{}, t{};
       if (s == 0) {
-        // The base frame is the identity at rest: nothing to rotate or add.
         p = ap.p;
         t = ap.t;
         for (int c = 0; c < vps; ++c) {

@@ -6,17 +6,19 @@
 
 namespace softik::core {
 
-void SmallLu::compute(const Eigen::MatrixXd& a) {
-  const int n = static_cast<int>(a.rows());
-  lu_ = a;
-  piv_.resize(n);
-  double* m = lu_.data();  // column-major: m[i + n j] = (i, j)
+namespace {
+
+// The loops of SmallLu / SmallLlt on column-major storage (x[i + n j] = (i, j)), with the size
+// a template constant N when N > 0 (one 3D segment: N = 3), so that they unroll; N = 0: size n.
+template <int N>
+void lu_factor(double* m, int* piv, int n_dynamic) {
+  const int n = N > 0 ? N : n_dynamic;
   for (int k = 0; k < n; ++k) {
     double* ck = m + n * k;
     int p = k;
     for (int i = k + 1; i < n; ++i)
       if (std::abs(ck[i]) > std::abs(ck[p])) p = i;
-    piv_[k] = p;
+    piv[k] = p;
     if (p != k)
       for (int j = 0; j < n; ++j) std::swap(m[k + n * j], m[p + n * j]);
     const double inv = 1.0 / ck[k];
@@ -29,12 +31,10 @@ void SmallLu::compute(const Eigen::MatrixXd& a) {
   }
 }
 
-void SmallLu::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
-  const int n = static_cast<int>(lu_.rows());
-  const double* m = lu_.data();
-  x = b;
-  double* y = x.data();
-  for (int k = 0; k < n; ++k) std::swap(y[k], y[piv_[k]]);
+template <int N>
+void lu_solve(const double* m, const int* piv, double* y, int n_dynamic) {
+  const int n = N > 0 ? N : n_dynamic;
+  for (int k = 0; k < n; ++k) std::swap(y[k], y[piv[k]]);
   for (int j = 0; j < n; ++j) {  // L y = P b (unit lower), column by column
     const double* cj = m + n * j;
     for (int i = j + 1; i < n; ++i) y[i] -= cj[i] * y[j];
@@ -46,12 +46,10 @@ void SmallLu::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
   }
 }
 
-void SmallLlt::compute(const Eigen::MatrixXd& a) {
-  const int n = static_cast<int>(a.rows());
-  l_.resize(n, n);
-  double* l = l_.data();
-  const double* s = a.data();
-  // Column j of L from the lower triangle of a (column-major, l[i + n j]).
+// Column j of L from the lower triangle of a.
+template <int N>
+void llt_factor(const double* s, double* l, int n_dynamic) {
+  const int n = N > 0 ? N : n_dynamic;
   for (int j = 0; j < n; ++j) {
     double* lj = l + n * j;
     for (int i = j; i < n; ++i) lj[i] = s[i + n * j];
@@ -67,11 +65,9 @@ void SmallLlt::compute(const Eigen::MatrixXd& a) {
   }
 }
 
-void SmallLlt::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
-  const int n = static_cast<int>(l_.rows());
-  const double* l = l_.data();
-  x = b;
-  double* y = x.data();
+template <int N>
+void llt_solve(const double* l, double* y, int n_dynamic) {
+  const int n = N > 0 ? N : n_dynamic;
   for (int j = 0; j < n; ++j) {  // L y = b
     const double* lj = l + n * j;
     y[j] /= lj[j];
@@ -82,6 +78,49 @@ void SmallLlt::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
     double t = y[i];
     for (int k = i + 1; k < n; ++k) t -= li[k] * y[k];
     y[i] = t / li[i];
+  }
+}
+
+}  // namespace
+
+void SmallLu::compute(const Eigen::MatrixXd& a) {
+  const int n = static_cast<int>(a.rows());
+  lu_ = a;
+  piv_.resize(n);
+  if (n == 3) {
+    lu_factor<3>(lu_.data(), piv_.data(), n);
+  } else {
+    lu_factor<0>(lu_.data(), piv_.data(), n);
+  }
+}
+
+void SmallLu::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
+  const int n = static_cast<int>(lu_.rows());
+  x = b;
+  if (n == 3) {
+    lu_solve<3>(lu_.data(), piv_.data(), x.data(), n);
+  } else {
+    lu_solve<0>(lu_.data(), piv_.data(), x.data(), n);
+  }
+}
+
+void SmallLlt::compute(const Eigen::MatrixXd& a) {
+  const int n = static_cast<int>(a.rows());
+  l_.resize(n, n);
+  if (n == 3) {
+    llt_factor<3>(a.data(), l_.data(), n);
+  } else {
+    llt_factor<0>(a.data(), l_.data(), n);
+  }
+}
+
+void SmallLlt::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
+  const int n = static_cast<int>(l_.rows());
+  x = b;
+  if (n == 3) {
+    llt_solve<3>(l_.data(), x.data(), n);
+  } else {
+    llt_solve<0>(l_.data(), x.data(), n);
   }
 }
 
