@@ -50,12 +50,12 @@ void reference_feedforward(const ControllerParams& c, const PccDynamics& dyn,
                            DynamicsTerms& scratch, Eigen::VectorXd& ff) {
   if (c.feedforward == Feedforward::Full) {
     // C(q_d, qd_d) as a matrix (the EOM's C qd, not the C^T qd the integrator uses).
-    dyn.evaluate_parts(qr, qdr, PccDynamics::kCoriolisMatrix, scratch);
+    dyn.evaluate_parts(qr, qdr, PccDynamics::kCoriolisMatrix | PccDynamics::kForcesOnly, scratch);
     ff.noalias() = scratch.C * qdr;
     ff += dyn.damping_diagonal().cwiseProduct(qdr);
     ff += scratch.K + scratch.G;
   } else {
-    dyn.evaluate_parts(qr, qdr, 0u, scratch);  // K(q_d), G(q_d) only
+    dyn.evaluate_parts(qr, qdr, PccDynamics::kForcesOnly, scratch);  // K(q_d), G(q_d) only
     ff = scratch.K + scratch.G;
   }
 }
@@ -65,7 +65,8 @@ void control_law(const ControllerParams& c, const Eigen::VectorXd& q, const Eige
                  const Eigen::MatrixXd& M_q, const Eigen::VectorXd& ff_r, Eigen::VectorXd& tau) {
   const bool rates = c.reference_rates;
   if (c.mode == ControllerMode::Model) {
-    Eigen::VectorXd a = c.kp * (qr - q) - c.kv * qd;
+    thread_local Eigen::VectorXd a;  // reused: the law runs every control step
+    a = c.kp * (qr - q) - c.kv * qd;
     if (rates) a += c.kv * qdr + qddr;
     tau.noalias() = M_q * a;
   } else {
