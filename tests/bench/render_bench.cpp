@@ -3,10 +3,15 @@
 //   build/release/tests/bench/render_bench --benchmark_min_time=2
 // The scene is a three-segment robot (6 links each) swinging for 120 frames with a 1 kHz simulated
 // tip path, ghost, backbone and the plot panel; PNG writing is excluded (key_frames = 0).
+// The CPU column is the whole process (llvmpipe's and x264's threads included) and cpu_ms is its
+// CPU time per frame: on a machine shared with other work the wall-clock fps is noisy, the CPU
+// cost much less so (two cores: wall fps is at best 2000 / cpu_ms).
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <ctime>
 #include <filesystem>
 
 #include "core/kinematics.hpp"
@@ -82,6 +87,13 @@ softik::render::AnimationInput bench_input() {
   return in;
 }
 
+// CPU time of the whole process so far (all threads), ms.
+double process_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+
 void BM_RenderPipeline(benchmark::State& state) {
   softik::render::RenderSettings s;
   s.width = static_cast<int>(state.range(0));
@@ -98,6 +110,7 @@ void BM_RenderPipeline(benchmark::State& state) {
   const auto dir = std::filesystem::temp_directory_path() / "softik-render-bench";
   std::filesystem::create_directories(dir);
   int frames = 0;
+  const double cpu0 = process_cpu_ms();
   for (auto _ : state) {
     auto out = softik::render::render_movie(*renderer.value(), anim, s, dir, {}, /*stills=*/false);
     if (!out.ok()) {
@@ -108,6 +121,7 @@ void BM_RenderPipeline(benchmark::State& state) {
   }
   state.counters["fps"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
   state.counters["frames"] = anim.frame_count();
+  state.counters["cpu_ms"] = (process_cpu_ms() - cpu0) / std::max(frames, 1);
 }
 BENCHMARK(BM_RenderPipeline)
     ->Args({1280, 720, 4})
@@ -115,6 +129,7 @@ BENCHMARK(BM_RenderPipeline)
     ->Args({1920, 1080, 4})
     ->Args({1920, 1080, 1})
     ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
     ->UseRealTime()
     ->Iterations(2);
 
@@ -133,6 +148,7 @@ void BM_DrawReadback(benchmark::State& state) {
   }
   softik::render::Image img;
   int frames = 0;
+  const double cpu0 = process_cpu_ms();
   for (auto _ : state) {
     for (int i = 0; i < anim.frame_count(); ++i) {
       if (softik::Status st = renderer.value()->render(anim.frame(i), img); !st.ok()) {
@@ -143,11 +159,13 @@ void BM_DrawReadback(benchmark::State& state) {
     frames += anim.frame_count();
   }
   state.counters["fps"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
+  state.counters["cpu_ms"] = (process_cpu_ms() - cpu0) / std::max(frames, 1);
 }
 BENCHMARK(BM_DrawReadback)
     ->Args({1280, 720, 4})
     ->Args({1920, 1080, 4})
     ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
     ->UseRealTime()
     ->Iterations(1);
 
