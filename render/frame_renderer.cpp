@@ -584,7 +584,6 @@ Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
       glDepthFunc(GL_LEQUAL);
       glDepthMask(GL_TRUE);
       glDisable(GL_BLEND);
-      glDisable(GL_CULL_FACE);
       glUseProgram(m.mesh_prog);
       const Eigen::Matrix4f vp = v.camera.view_projection().cast<float>();
       glUniformMatrix4fv(m.u_vp, 1, GL_FALSE, vp.data());
@@ -595,13 +594,20 @@ Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
       const Eigen::Vector3d right = fwd.cross(v.camera.up).normalized(), up = right.cross(fwd);
       const Eigen::Vector3f key = (-fwd - 0.6 * right + 0.9 * up).normalized().cast<float>();
       glUniform3f(m.u_key, key.x(), key.y(), key.z());
+      // Opaque meshes are closed and wound counter-clockwise seen from outside (the instance
+      // frames are rotations, scales positive): their back faces are always hidden behind their
+      // front faces, so culling them changes no pixel and halves the multisampled triangles.
+      glEnable(GL_CULL_FACE);
+      glCullFace(GL_BACK);
+      glFrontFace(GL_CCW);
       m.draw_view_meshes(v, false);
+      glDisable(GL_CULL_FACE);
       glEnable(GL_BLEND);
       glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
       m.draw_view_lines(v);
       glUseProgram(m.mesh_prog);
       glDepthMask(GL_FALSE);
-      m.draw_view_meshes(v, true);
+      m.draw_view_meshes(v, true);  // both faces: the far side shows through the ghost
       glDepthMask(GL_TRUE);
     }
     glDisable(GL_SCISSOR_TEST);
