@@ -223,6 +223,52 @@ struct LineVertex {
   float c[4];
 };
 
+bool intersect(const PixelRect& a, const PixelRect& b) {
+  return !a.empty() && !b.empty() && a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
+}
+
+// Pixels a draw list's triangle can touch: its box clipped to its command's clip rectangle, with a
+// pixel of margin (top-left origin).
+PixelRect triangle_pixels(const ImDrawList* dl, const ImDrawCmd& cmd, unsigned first_index) {
+  float lo_x = 1e30f, lo_y = 1e30f, hi_x = -1e30f, hi_y = -1e30f;
+  for (unsigned k = first_index; k < first_index + 3; ++k) {
+    const ImVec2 p = dl->VtxBuffer[cmd.VtxOffset + dl->IdxBuffer[cmd.IdxOffset + k]].pos;
+    lo_x = std::min(lo_x, p.x);
+    lo_y = std::min(lo_y, p.y);
+    hi_x = std::max(hi_x, p.x);
+    hi_y = std::max(hi_y, p.y);
+  }
+  lo_x = std::max(lo_x, cmd.ClipRect.x);
+  lo_y = std::max(lo_y, cmd.ClipRect.y);
+  hi_x = std::min(hi_x, cmd.ClipRect.z);
+  hi_y = std::min(hi_y, cmd.ClipRect.w);
+  if (lo_x > hi_x || lo_y > hi_y) return {};
+  return {static_cast<int>(std::floor(lo_x)) - 1, static_cast<int>(std::floor(lo_y)) - 1,
+          static_cast<int>(std::ceil(hi_x)) + 1, static_cast<int>(std::ceil(hi_y)) + 1};
+}
+
+// Box of the pixels everything in the draw list can touch, clipped to [0, w) x [0, h).
+PixelRect touched_pixels(const ImDrawList* dl, int w, int h) {
+  PixelRect out;
+  for (const ImDrawCmd& cmd : dl->CmdBuffer)
+    for (unsigned k = 0; k + 3 <= cmd.ElemCount; k += 3) {
+      const PixelRect t = triangle_pixels(dl, cmd, k);
+      if (t.empty()) continue;
+      out = out.empty() ? t : PixelRect{std::min(out.x0, t.x0), std::min(out.y0, t.y0), std::max(out.x1, t.x1),
+                                        std::max(out.y1, t.y1)};
+    }
+  if (out.empty()) return {};
+  return {std::clamp(out.x0, 0, w), std::clamp(out.y0, 0, h), std::clamp(out.x1, 0, w), std::clamp(out.y1, 0, h)};
+}
+
+// Whether any triangle in the draw list can touch a pixel of r.
+bool touches(const ImDrawList* dl, const PixelRect& r) {
+  for (const ImDrawCmd& cmd : dl->CmdBuffer)
+    for (unsigned k = 0; k + 3 <= cmd.ElemCount; k += 3)
+      if (intersect(triangle_pixels(dl, cmd, k), r)) return true;
+  return false;
+}
+
 }  // namespace
 
 struct FrameRenderer::Impl {
@@ -241,6 +287,15 @@ struct FrameRenderer::Impl {
   // box (ms_w x ms_h); the single-sample target (fb_w x fb_h) is the whole frame.
   int fb_w = 0, fb_h = 0, ms_w = 0, ms_h = 0;
   GLuint fbo_ms = 0, rb_color_ms = 0, rb_depth = 0, fbo_res = 0, rb_res = 0;
+  // The first plot panel without its cursor, drawn over the background into a frame-sized buffer
+  // and copied into every frame while it stays the same: a movie's frames differ only in the
+  // cursor, and the panel's thousands of antialiased line triangles and glyphs cost about as much
+  // GL time as the multisampled views. `panel_rect` (top-left origin) bounds the panel's pixels.
+  GLuint fbo_panel = 0, rb_panel = 0;
+  bool panel_cache = true, panel_cached = false;
+  PlotPanel cached_panel;
+  Color cached_background;
+  PixelRect panel_rect;
   std::vector<std::uint8_t> readback;
   std::string font_data;  // ImGui keeps pointers into it
 
@@ -264,10 +319,12 @@ struct FrameRenderer::Impl {
   void release_framebuffers() {
     if (fbo_ms) glDeleteFramebuffers(1, &fbo_ms);
     if (fbo_res) glDeleteFramebuffers(1, &fbo_res);
-    GLuint rbs[] = {rb_color_ms, rb_depth, rb_res};
-    glDeleteRenderbuffers(3, rbs);
-    fbo_ms = fbo_res = rb_color_ms = rb_depth = rb_res = 0;
+    if (fbo_panel) glDeleteFramebuffers(1, &fbo_panel);
+    GLuint rbs[] = {rb_color_ms, rb_depth, rb_res, rb_panel};
+    glDeleteRenderbuffers(4, rbs);
+    fbo_ms = fbo_res = fbo_panel = rb_color_ms = rb_depth = rb_res = rb_panel = 0;
     fb_w = fb_h = ms_w = ms_h = 0;
+    panel_cached = false;
   }
 
   // [SECTION] framebuffers ---------------------------------------------------------------------------
@@ -299,6 +356,14 @@ struct FrameRenderer::Impl {
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb_res);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
       return runtime_error("resolve framebuffer incomplete");
+    glGenRenderbuffers(1, &rb_panel);
+    glBindRenderbuffer(GL_RENDERBUFFER, rb_panel);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+    glGenFramebuffers(1, &fbo_panel);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo_panel);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb_panel);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      return runtime_error("plot panel framebuffer incomplete");
     fb_w = w;
     fb_h = h;
     ms_w = mw;
@@ -398,14 +463,45 @@ struct FrameRenderer::Impl {
     glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(verts.size()));
   }
 
-  void draw_overlay(const FrameDrawList& f) {
+  ImDrawList* begin_imgui_frame(const FrameDrawList& f) {
     ImGui::SetCurrentContext(imgui);
     ImGuiIO& io = ImGui::GetIO();
     io.DisplaySize = ImVec2(static_cast<float>(f.width), static_cast<float>(f.height));
     io.DeltaTime = 1.0f / 30.0f;
     ImGui_ImplOpenGL3_NewFrame();
     ImGui::NewFrame();
-    ImDrawList* dl = ImGui::GetBackgroundDrawList();
+    return ImGui::GetBackgroundDrawList();
+  }
+
+  // Draws the static part of f's first panel into fbo_panel unless it is there already. The same
+  // display size and ImGui geometry as in the frame: the copy holds the very pixels drawing the
+  // panel over the background in the frame would give.
+  void update_panel_cache(const FrameDrawList& f) {
+    const PlotPanel& p = f.panels.front();
+    const Color& bg = f.background;
+    if (panel_cached && bg.r == cached_background.r && bg.g == cached_background.g && bg.b == cached_background.b &&
+        same_static_part(cached_panel, p))
+      return;
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo_panel);
+    glViewport(0, 0, f.width, f.height);
+    glClearColor(bg.r, bg.g, bg.b, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    ImDrawList* dl = begin_imgui_frame(f);
+    draw_plot_panel(dl, p, fonts, PanelPart::Static);
+    panel_rect = touched_pixels(dl, f.width, f.height);
+    ImGui::Render();
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo_res);
+    cached_panel = p;
+    cached_background = bg;
+    panel_cached = true;
+  }
+
+  // Text and plots over the resolved frame; `views_box` (top-left origin) is the multisampled box.
+  void draw_overlay(const FrameDrawList& f, const PixelRect& views_box) {
+    const bool cache = panel_cache && !f.panels.empty();
+    if (cache) update_panel_cache(f);
+    ImDrawList* dl = begin_imgui_frame(f);
     auto col = [](const Color& c) {
       auto b = [](float v) { return static_cast<int>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
       return IM_COL32(b(c.r), b(c.g), b(c.b), b(c.a));
@@ -433,8 +529,20 @@ struct FrameRenderer::Impl {
       dl->AddText(fonts.title, fonts.title_px, ImVec2(std::round(f.width - sz.x - big_px * 0.6f), std::round(big_px * 0.5f)),
                   IM_COL32(60, 60, 60, 255), f.subtitle.c_str());
     }
-    for (const auto& p : f.panels) draw_plot_panel(dl, p, fonts);
+    // The cached panel is drawn first, as a copy; that equals drawing it here when nothing drawn
+    // so far (views, labels, title) touches its pixels. Its cursor comes in the usual order.
+    const bool copy_panel = cache && !intersect(panel_rect, views_box) && !touches(dl, panel_rect);
+    for (std::size_t i = 0; i < f.panels.size(); ++i)
+      draw_plot_panel(dl, f.panels[i], fonts, i == 0 && copy_panel ? PanelPart::Cursor : PanelPart::All);
     ImGui::Render();
+    if (copy_panel && !panel_rect.empty()) {
+      const PixelRect& r = panel_rect;
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_panel);
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_res);
+      glBlitFramebuffer(r.x0, f.height - r.y1, r.x1, f.height - r.y0, r.x0, f.height - r.y1, r.x1, f.height - r.y0,
+                        GL_COLOR_BUFFER_BIT, GL_NEAREST);
+      glBindFramebuffer(GL_FRAMEBUFFER, fbo_res);
+    }
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   }
 };
@@ -443,6 +551,10 @@ FrameRenderer::FrameRenderer() : impl_(std::make_unique<Impl>()) {}
 FrameRenderer::~FrameRenderer() = default;
 const std::string& FrameRenderer::description() const { return impl_->gl->description(); }
 int FrameRenderer::msaa() const { return impl_->msaa; }
+void FrameRenderer::set_panel_cache(bool enabled) {
+  impl_->panel_cache = enabled;
+  impl_->panel_cached = false;
+}
 
 Result<std::unique_ptr<FrameRenderer>> FrameRenderer::create(int msaa, int text_height) {
   std::unique_ptr<FrameRenderer> r(new FrameRenderer());
@@ -628,7 +740,7 @@ Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
     glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_res);
   }
   glDisable(GL_BLEND);
-  m.draw_overlay(f);
+  m.draw_overlay(f, any_view ? PixelRect{bx0, by0, bx1, by1} : PixelRect{});
 
   // Read back (GL rows are bottom-up: flip while copying).
   glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo_res);

@@ -25,6 +25,10 @@ class FrameRenderer {
   const std::string& description() const;  // GL_RENDERER, GL_VERSION
   int msaa() const;
 
+  // Whether the plot panel's unchanging part is drawn once and copied into the following frames
+  // (the default; the pixels are the same either way, tests compare the two).
+  void set_panel_cache(bool enabled);
+
  private:
   FrameRenderer();
   struct Impl;

@@ -131,7 +131,21 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
   return out;
 }
 
-void draw_plot_panel(ImDrawList* dl, const PlotPanel& panel, const PanelFonts& fonts) {
+bool same_static_part(const PlotPanel& a, const PlotPanel& b) {
+  auto same_color = [](const Color& x, const Color& y) { return x.r == y.r && x.g == y.g && x.b == y.b && x.a == y.a; };
+  auto same_series = [&](const PlotSeries& x, const PlotSeries& y) {
+    return x.label == y.label && same_color(x.color, y.color) && x.dashed == y.dashed && x.t_s == y.t_s &&
+           x.value == y.value;
+  };
+  auto same_plot = [&](const Plot& x, const Plot& y) {
+    return x.title == y.title && x.unit == y.unit &&
+           std::equal(x.series.begin(), x.series.end(), y.series.begin(), y.series.end(), same_series);
+  };
+  return a.x == b.x && a.y == b.y && a.width == b.width && a.height == b.height && a.t0_s == b.t0_s &&
+         a.t1_s == b.t1_s && std::equal(a.plots.begin(), a.plots.end(), b.plots.begin(), b.plots.end(), same_plot);
+}
+
+void draw_plot_panel(ImDrawList* dl, const PlotPanel& panel, const PanelFonts& fonts, PanelPart part) {
   const int n = static_cast<int>(panel.plots.size());
   if (n == 0) return;
   const float tp = fonts.text_px, hp = fonts.title_px;
@@ -140,15 +154,20 @@ void draw_plot_panel(ImDrawList* dl, const PlotPanel& panel, const PanelFonts& f
   const float cell_h = static_cast<float>(panel.height) / n;
   const double t0 = panel.t0_s, t1 = panel.t1_s;
   const std::vector<double> tticks = nice_ticks(t0, t1, 6);
-
-  for (int i = 0; i < n; ++i) {
-    const Plot& plot = panel.plots[i];
+  // Plot area inside cell i: room for the title above, y ticks left, t ticks below.
+  auto area = [&](int i, ImVec2& lo, ImVec2& hi) {
     const float cx = static_cast<float>(panel.x), cy = panel.y + i * cell_h;
     const float cw = static_cast<float>(panel.width);
-    // Plot area inside the cell: room for the title above, y ticks left, t ticks below.
-    const ImVec2 lo{cx + tp * 4.2f, cy + hp * 1.6f};
-    const ImVec2 hi{cx + cw - tp * 1.0f, cy + cell_h - tp * 1.7f};
-    if (hi.x - lo.x < 10 || hi.y - lo.y < 10) continue;
+    lo = {cx + tp * 4.2f, cy + hp * 1.6f};
+    hi = {cx + cw - tp * 1.0f, cy + cell_h - tp * 1.7f};
+    return hi.x - lo.x >= 10 && hi.y - lo.y >= 10;
+  };
+
+  for (int i = 0; i < n && part != PanelPart::Cursor; ++i) {
+    const Plot& plot = panel.plots[i];
+    const float cy = panel.y + i * cell_h;
+    ImVec2 lo, hi;
+    if (!area(i, lo, hi)) continue;
 
     // Value range over all series (padded; flat series get +-1).
     double vmin = 1e300, vmax = -1e300;
@@ -196,8 +215,6 @@ void draw_plot_panel(ImDrawList* dl, const PlotPanel& panel, const PanelFonts& f
       if (s.dashed) dashed_polyline(dl, pts, to_u32(s.color), 1.6f, 5.0f);
       else dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), to_u32(s.color), ImDrawFlags_None, 1.6f);
     }
-    if (std::isfinite(panel.cursor_s))
-      dl->AddLine(ImVec2(X(panel.cursor_s), lo.y), ImVec2(X(panel.cursor_s), hi.y), cursor, 1.5f);
     dl->PopClipRect();
 
     // Legend, right-aligned on the title line.
@@ -213,6 +230,17 @@ void draw_plot_panel(ImDrawList* dl, const PlotPanel& panel, const PanelFonts& f
       else dl->AddLine(ImVec2(lx, my), ImVec2(lx + tp * 1.4f, my), to_u32(it->color), 2.5f);
       lx -= tp * 0.8f;
     }
+  }
+
+  // Cursors, last: each is clipped to its plot area, where nothing is drawn after the series.
+  if (part == PanelPart::Static || !std::isfinite(panel.cursor_s)) return;
+  for (int i = 0; i < n; ++i) {
+    ImVec2 lo, hi;
+    if (!area(i, lo, hi)) continue;
+    const float x = static_cast<float>(lo.x + (panel.cursor_s - t0) / (t1 - t0) * (hi.x - lo.x));
+    dl->PushClipRect(lo, hi, true);
+    dl->AddLine(ImVec2(x, lo.y), ImVec2(x, hi.y), cursor, 1.5f);
+    dl->PopClipRect();
   }
 }
 

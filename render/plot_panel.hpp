@@ -15,8 +15,16 @@ struct PanelFonts {
   float title_px = 15;
 };
 
+// What draw_plot_panel draws: all of it, all but the cursors (what every frame of a movie has in
+// common), or only the cursors. The cursors are drawn last and touch nothing else's pixels inside
+// their plot area, so Static then Cursor draws exactly what All does.
+enum class PanelPart { All, Static, Cursor };
+
 // Draws the panel into `dl` (frame pixel coordinates, origin top-left).
-void draw_plot_panel(ImDrawList* dl, const PlotPanel& panel, const PanelFonts& fonts);
+void draw_plot_panel(ImDrawList* dl, const PlotPanel& panel, const PanelFonts& fonts, PanelPart part = PanelPart::All);
+
+// Whether two panels draw the same PanelPart::Static (everything equal but cursor_s).
+bool same_static_part(const PlotPanel& a, const PlotPanel& b);
 
 // Nice tick values covering [lo, hi] with about `target` ticks (1-2-5 steps).
 std::vector<double> nice_ticks(double lo, double hi, int target);

@@ -128,6 +128,30 @@ TEST_F(FrameRendererTest, SameFrameTwiceGivesByteIdenticalPng) {
   EXPECT_EQ(encode_png(a.rgba.data(), a.width, a.height), encode_png(b.rgba.data(), b.width, b.height));
 }
 
+TEST_F(FrameRendererTest, CopiedPlotPanelGivesTheSamePixelsAsDrawingIt) {
+  // Big enough for the four plots of the panel to be drawn; the cursor moves from frame to frame.
+  RenderSettings s = small_settings();
+  s.width = 640;
+  s.height = 360;
+  const Animation anim(test_input(), s);
+  std::vector<Image> copied(4), drawn(4);
+  for (int i = 0; i < 4; ++i) ASSERT_TRUE(renderer_->render(anim.frame(3 * i), copied[i]).ok());
+  renderer_->set_panel_cache(false);
+  for (int i = 0; i < 4; ++i) ASSERT_TRUE(renderer_->render(anim.frame(3 * i), drawn[i]).ok());
+  renderer_->set_panel_cache(true);
+  for (int i = 0; i < 4; ++i) EXPECT_TRUE(copied[i].rgba == drawn[i].rgba) << "frame " << 3 * i;
+  // The panel is really there and the cursor really moves.
+  const FrameLayout lay = frame_layout(s);
+  int ink = 0, moved = 0;
+  for (int y = lay.title_h; y < s.height; ++y)
+    for (int x = lay.panel_x; x < s.width; ++x) {
+      ink += pixel(drawn[0], x, y)[0] < 128;
+      moved += pixel(drawn[0], x, y) != pixel(drawn[3], x, y);
+    }
+  EXPECT_GT(ink, 500);
+  EXPECT_GT(moved, 100);
+}
+
 TEST(FrameRenderer, MsaaAboveTheDriversMaximumIsRejected) {
   auto r = FrameRenderer::create(64, 180);
   ASSERT_FALSE(r.ok());
