@@ -15,7 +15,11 @@ struct VideoOptions {
   int fps = 30;
   int crf = 20;                     // x264 constant rate factor
   std::string preset = "veryfast";  // x264 preset
-  int threads = 0;                  // x264 threads (0: libav's choice)
+  // x264 threads (0: libav's choice, 1.5 per core plus a lookahead thread). 1 by default: the
+  // renderer keeps the cores busy (GL thread and llvmpipe's rasteriser threads) while the encoder
+  // thread, alone, needs a fraction of a frame's time; x264's frame threads only add copies, sync
+  // and memory (~5% of the pipeline's CPU at 720p).
+  int threads = 1;
 };
 
 class VideoEncoder {
