@@ -31,14 +31,33 @@ struct MeshVertex {
   float n[3];
 };
 
-// Unit cylinder along +z from z=0 to z=1, radius 1, with caps.
+// Meshes come in levels of detail: `sides` segments around (and sides / 2 stacks for spheres).
+// The polygon's vertices sit a little outside the unit circle, at 2 / (1 + cos(pi / sides)), so
+// that the outline straddles the circle: its largest deviation from the round shape is then
+// r (1 - cos(pi / sides)) / (1 + cos(pi / sides)), half that of an inscribed polygon.
+constexpr int kMeshLevels[] = {8, 10, 12, 16, 20, 24, 32, 48, 64};
+float straddle_scale(int sides) { return 2.0f / (1.0f + std::cos(std::numbers::pi_v<float> / sides)); }
+
+// The level whose outline deviates by at most `tol_px` from a circle of radius r_px pixels.
+int mesh_level(float r_px, float tol_px = 0.15f) {
+  const int n = static_cast<int>(std::size(kMeshLevels));
+  for (int i = 0; i < n; ++i) {
+    const float c = std::cos(std::numbers::pi_v<float> / kMeshLevels[i]);
+    if (r_px * (1 - c) / (1 + c) <= tol_px) return i;
+  }
+  return n - 1;
+}
+
+// Unit cylinder along +z from z=0 to z=1, radius 1 (straddled), with caps.
 std::vector<MeshVertex> cylinder_mesh(int sides) {
   std::vector<MeshVertex> v;
+  const float k = straddle_scale(sides);
   for (int i = 0; i < sides; ++i) {
     const float a0 = 2 * std::numbers::pi_v<float> * i / sides, a1 = 2 * std::numbers::pi_v<float> * (i + 1) / sides;
-    const float c0 = std::cos(a0), s0 = std::sin(a0), c1 = std::cos(a1), s1 = std::sin(a1);
-    const MeshVertex q[4] = {{{c0, s0, 0}, {c0, s0, 0}}, {{c1, s1, 0}, {c1, s1, 0}},
-                             {{c1, s1, 1}, {c1, s1, 0}}, {{c0, s0, 1}, {c0, s0, 0}}};
+    const float n0x = std::cos(a0), n0y = std::sin(a0), n1x = std::cos(a1), n1y = std::sin(a1);
+    const float c0 = k * n0x, s0 = k * n0y, c1 = k * n1x, s1 = k * n1y;
+    const MeshVertex q[4] = {{{c0, s0, 0}, {n0x, n0y, 0}}, {{c1, s1, 0}, {n1x, n1y, 0}},
+                             {{c1, s1, 1}, {n1x, n1y, 0}}, {{c0, s0, 1}, {n0x, n0y, 0}}};
     for (int k : {0, 1, 2, 0, 2, 3}) v.push_back(q[k]);
     v.push_back({{0, 0, 1}, {0, 0, 1}});
     v.push_back({{c0, s0, 1}, {0, 0, 1}});
@@ -50,13 +69,15 @@ std::vector<MeshVertex> cylinder_mesh(int sides) {
   return v;
 }
 
-// Unit sphere (latitude-longitude).
-std::vector<MeshVertex> sphere_mesh(int slices, int stacks) {
+// Unit sphere (latitude-longitude, straddled), as many stacks as half the slices (equal steps).
+std::vector<MeshVertex> sphere_mesh(int slices) {
   std::vector<MeshVertex> v;
+  const int stacks = slices / 2;
+  const float k = straddle_scale(slices);
   auto at = [&](int i, int j) {
     const float th = std::numbers::pi_v<float> * j / stacks, ph = 2 * std::numbers::pi_v<float> * i / slices;
     const float x = std::sin(th) * std::cos(ph), y = std::sin(th) * std::sin(ph), z = std::cos(th);
-    return MeshVertex{{x, y, z}, {x, y, z}};
+    return MeshVertex{{k * x, k * y, k * z}, {x, y, z}};
   };
   for (int j = 0; j < stacks; ++j)
     for (int i = 0; i < slices; ++i) {
@@ -280,9 +301,13 @@ struct FrameRenderer::Impl {
   float big_px = 20;
   GLuint mesh_prog = 0, line_prog = 0;
   GLint u_vp = -1, u_eye = -1, u_key = -1;
-  GLuint vao_cyl = 0, vao_sph = 0, vao_line = 0;
-  GLuint vbo_cyl = 0, vbo_sph = 0, vbo_inst = 0, vbo_line = 0;
-  GLsizei cyl_count = 0, sph_count = 0;
+  // One vertex array per level of detail (kMeshLevels) and shape.
+  struct Mesh {
+    GLuint vao = 0, vbo = 0;
+    GLsizei count = 0;
+  };
+  std::vector<Mesh> cylinders, spheres;
+  GLuint vao_line = 0, vbo_inst = 0, vbo_line = 0;
   // Framebuffers for the current size: the multisampled pair covers only the 3D views' bounding
   // box (ms_w x ms_h); the single-sample target (fb_w x fb_h) is the whole frame.
   int fb_w = 0, fb_h = 0, ms_w = 0, ms_h = 0;
@@ -308,10 +333,14 @@ struct FrameRenderer::Impl {
       ImGui::DestroyContext(imgui);
     }
     release_framebuffers();
-    GLuint bufs[] = {vbo_cyl, vbo_sph, vbo_inst, vbo_line};
-    glDeleteBuffers(4, bufs);
-    GLuint vaos[] = {vao_cyl, vao_sph, vao_line};
-    glDeleteVertexArrays(3, vaos);
+    for (auto* meshes : {&cylinders, &spheres})
+      for (Mesh& mesh : *meshes) {
+        glDeleteBuffers(1, &mesh.vbo);
+        glDeleteVertexArrays(1, &mesh.vao);
+      }
+    GLuint bufs[] = {vbo_inst, vbo_line};
+    glDeleteBuffers(2, bufs);
+    glDeleteVertexArrays(1, &vao_line);
     glDeleteProgram(mesh_prog);
     glDeleteProgram(line_prog);
   }
@@ -372,44 +401,70 @@ struct FrameRenderer::Impl {
   }
 
   // [SECTION] per-frame drawing ------------------------------------------------------------------------
-  void draw_meshes(const std::vector<Instance>& inst, GLuint vao, GLsizei count) {
-    if (inst.empty()) return;
-    glBindVertexArray(vao);
-    glBindBuffer(GL_ARRAY_BUFFER, vbo_inst);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(inst.size() * sizeof(Instance)), inst.data(), GL_STREAM_DRAW);
-    glDrawArraysInstanced(GL_TRIANGLES, 0, count, static_cast<GLsizei>(inst.size()));
+  // An instance with its view depth (for sorting) and level of detail.
+  struct Placed {
+    float depth;
+    int level;
+    Instance inst;
+  };
+
+  // Draws the instances in order, one instanced call per run of the same level (GL 3.3 has no
+  // base instance: each run's instances are uploaded for its call).
+  void draw_meshes(const std::vector<Placed>& xs, const std::vector<Mesh>& meshes) {
+    std::vector<Instance> inst;
+    for (std::size_t i = 0; i < xs.size();) {
+      inst.clear();
+      std::size_t j = i;
+      for (; j < xs.size() && xs[j].level == xs[i].level; ++j) inst.push_back(xs[j].inst);
+      const Mesh& mesh = meshes[xs[i].level];
+      glBindVertexArray(mesh.vao);
+      glBindBuffer(GL_ARRAY_BUFFER, vbo_inst);
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(inst.size() * sizeof(Instance)), inst.data(), GL_STREAM_DRAW);
+      glDrawArraysInstanced(GL_TRIANGLES, 0, mesh.count, static_cast<GLsizei>(inst.size()));
+      i = j;
+    }
   }
 
   // Robot meshes of one view; translucent ones (alpha < 1) after the opaque ones, far to near.
+  // Each instance gets the coarsest mesh whose outline stays within 0.15 px of the round shape
+  // at its projected size (robot links are a few pixels wide: 20 segments were ~4x too many).
   void draw_view_meshes(const View& v, bool translucent) {
-    std::vector<std::pair<float, Instance>> cyl, sph;
+    std::vector<Placed> cyl, sph;
     const Eigen::Matrix4d vm = v.camera.view();
+    const Camera& cam = v.camera;
+    const double focal_px = cam.orthographic ? 0.5 * cam.height / cam.ortho_half_h
+                                             : 0.5 * cam.height / std::tan(0.5 * cam.fov_y_deg * std::numbers::pi / 180.0);
     auto depth = [&](const Eigen::Vector3f& p) {
       return static_cast<float>((vm * p.cast<double>().homogeneous()).z());
+    };
+    // Pixels per mm at view depth z (negative in front of the camera).
+    auto px_per_mm = [&](float z) {
+      return static_cast<float>(cam.orthographic ? focal_px : focal_px / std::max(-static_cast<double>(z), 1e-3));
     };
     for (const auto& c : v.scene.cylinders) {
       if ((c.color.a < 1.0f) != translucent) continue;
       Eigen::Vector3f d = c.b - c.a;
       const float len = d.norm();
       if (len <= 1e-6f) continue;
-      cyl.emplace_back(depth(0.5f * (c.a + c.b)),
-                       make_instance(frame_from_axis(d / len), Eigen::Vector3f(c.radius, c.radius, len), c.a, c.color));
+      const float za = depth(c.a), zb = depth(c.b);
+      const int level = mesh_level(c.radius * std::max(px_per_mm(za), px_per_mm(zb)));
+      cyl.push_back({depth(0.5f * (c.a + c.b)), level,
+                     make_instance(frame_from_axis(d / len), Eigen::Vector3f(c.radius, c.radius, len), c.a, c.color)});
     }
     for (const auto& s : v.scene.spheres) {
       if ((s.color.a < 1.0f) != translucent) continue;
-      sph.emplace_back(depth(s.center), make_instance(Eigen::Matrix3f::Identity(), Eigen::Vector3f::Constant(s.radius),
-                                                      s.center, s.color));
+      const float z = depth(s.center);
+      sph.push_back({z, mesh_level(s.radius * px_per_mm(z)),
+                     make_instance(Eigen::Matrix3f::Identity(), Eigen::Vector3f::Constant(s.radius), s.center, s.color)});
     }
-    auto flat = [&](std::vector<std::pair<float, Instance>>& xs) {
+    for (auto* xs : {&cyl, &sph}) {
       if (translucent)
-        std::stable_sort(xs.begin(), xs.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-      std::vector<Instance> out;
-      out.reserve(xs.size());
-      for (auto& x : xs) out.push_back(x.second);
-      return out;
-    };
-    draw_meshes(flat(cyl), vao_cyl, cyl_count);
-    draw_meshes(flat(sph), vao_sph, sph_count);
+        std::stable_sort(xs->begin(), xs->end(), [](const Placed& a, const Placed& b) { return a.depth < b.depth; });
+      else  // any order: group the levels
+        std::stable_sort(xs->begin(), xs->end(), [](const Placed& a, const Placed& b) { return a.level < b.level; });
+    }
+    draw_meshes(cyl, cylinders);
+    draw_meshes(sph, spheres);
   }
 
   // Polylines as screen-space quads in NDC (pixel widths, optional dashes), depth tested.
@@ -578,11 +633,12 @@ Result<std::unique_ptr<FrameRenderer>> FrameRenderer::create(int msaa, int text_
 
   // Meshes with instance attributes 2..7.
   glGenBuffers(1, &m.vbo_inst);
-  auto make_mesh = [&](const std::vector<MeshVertex>& verts, GLuint& vao, GLuint& vbo, GLsizei& count) {
-    glGenVertexArrays(1, &vao);
-    glBindVertexArray(vao);
-    glGenBuffers(1, &vbo);
-    glBindBuffer(GL_ARRAY_BUFFER, vbo);
+  auto make_mesh = [&](const std::vector<MeshVertex>& verts) {
+    Impl::Mesh mesh;
+    glGenVertexArrays(1, &mesh.vao);
+    glBindVertexArray(mesh.vao);
+    glGenBuffers(1, &mesh.vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, mesh.vbo);
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(verts.size() * sizeof(MeshVertex)), verts.data(), GL_STATIC_DRAW);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(MeshVertex), reinterpret_cast<void*>(0));
@@ -595,10 +651,13 @@ Result<std::unique_ptr<FrameRenderer>> FrameRenderer::create(int msaa, int text_
                             reinterpret_cast<void*>(static_cast<std::uintptr_t>(a * 12)));
       glVertexAttribDivisor(2 + a, 1);
     }
-    count = static_cast<GLsizei>(verts.size());
+    mesh.count = static_cast<GLsizei>(verts.size());
+    return mesh;
   };
-  make_mesh(cylinder_mesh(20), m.vao_cyl, m.vbo_cyl, m.cyl_count);
-  make_mesh(sphere_mesh(20, 12), m.vao_sph, m.vbo_sph, m.sph_count);
+  for (int sides : kMeshLevels) {
+    m.cylinders.push_back(make_mesh(cylinder_mesh(sides)));
+    m.spheres.push_back(make_mesh(sphere_mesh(sides)));
+  }
   glGenVertexArrays(1, &m.vao_line);
   glBindVertexArray(m.vao_line);
   glGenBuffers(1, &m.vbo_line);
