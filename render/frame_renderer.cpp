@@ -244,6 +244,97 @@ struct LineVertex {
   float c[4];
 };
 
+// A polyline point in pixels from the view's centre (y up) with its NDC depth.
+struct ScreenPoint {
+  Eigen::Vector2f s;
+  float z;
+};
+
+ScreenPoint lerp(const ScreenPoint& a, const ScreenPoint& b, float t) {
+  return {a.s + (b.s - a.s) * t, a.z + (b.z - a.z) * t};
+}
+
+// Drops points within `tol` px of the chord between the last kept point and a later one, whose
+// depth also stays within `ztol` (NDC) of the chord's (so two lines along the same path keep
+// their depth order, see draw_view_lines), and coincident points. Greedy from the start, so the
+// thinned prefix of a trail that grows from frame to frame stays the same; chords span at most 64
+// points (bounded work). A 1 kHz path drawn at 720p has several points per pixel: most go.
+void thin_polyline(std::vector<ScreenPoint>& pts, float tol, float ztol) {
+  if (pts.size() < 3) return;
+  std::vector<ScreenPoint> out{pts.front()};
+  std::size_t anchor = 0;
+  auto fits = [&](std::size_t a, std::size_t b) {  // all points strictly between within tol of a-b
+    const Eigen::Vector2f d = pts[b].s - pts[a].s;
+    const float len2 = d.squaredNorm();
+    for (std::size_t k = a + 1; k < b; ++k) {
+      const Eigen::Vector2f e = pts[k].s - pts[a].s;
+      const float u = len2 > 0 ? std::clamp(e.dot(d) / len2, 0.0f, 1.0f) : 0.0f;
+      if ((e - u * d).squaredNorm() > tol * tol) return false;
+      if (std::abs(pts[k].z - (pts[a].z + u * (pts[b].z - pts[a].z))) > ztol) return false;
+    }
+    return true;
+  };
+  for (std::size_t j = anchor + 2; j < pts.size(); ++j) {
+    if (j - anchor <= 64 && fits(anchor, j)) continue;
+    anchor = j - 1;
+    if ((pts[anchor].s - out.back().s).squaredNorm() > 1e-8f) out.push_back(pts[anchor]);
+  }
+  if ((pts.back().s - out.back().s).squaredNorm() > 1e-8f || out.size() == 1) out.push_back(pts.back());
+  pts.swap(out);
+}
+
+// One stroke of half width hw (px) along pts as triangles: butt ends, miter joins (the quads of
+// neighbouring segments share their edge, so no gaps or overlaps), bevelled where the miter
+// would be longer than 2 hw (turns sharper than 120 degrees). `bias` is subtracted from depth.
+void emit_polyline(const std::vector<ScreenPoint>& pts, float hw, float W, float H, const float rgba[4], float bias,
+                   std::vector<LineVertex>& verts) {
+  auto put = [&](const Eigen::Vector2f& p, float z) {
+    verts.push_back({{p.x() / (W * 0.5f), p.y() / (H * 0.5f), z - bias}, {rgba[0], rgba[1], rgba[2], rgba[3]}});
+  };
+  // Segment normals (left of the direction); degenerate segments were thinned away.
+  std::vector<Eigen::Vector2f> normal;
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    const Eigen::Vector2f d = pts[i].s - pts[i - 1].s;
+    const float len = d.norm();
+    normal.push_back(len > 1e-6f ? Eigen::Vector2f(-d.y() / len, d.x() / len)
+                                 : (normal.empty() ? Eigen::Vector2f(0, 1) : normal.back()));
+  }
+  if (normal.empty()) return;
+  // Left and right corners where segment i starts (lo) and ends (hi).
+  Eigen::Vector2f start_off = normal.front() * hw;
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+    Eigen::Vector2f end_off = normal[i] * hw, next_off = end_off;
+    bool bevel = false;
+    if (i + 2 < pts.size()) {
+      const Eigen::Vector2f m = normal[i] + normal[i + 1];
+      const float mn = m.norm();
+      const float c = mn > 1e-6f ? (m / mn).dot(normal[i]) : 0.0f;  // cos of half the turn
+      if (c >= 0.5f) {
+        end_off = next_off = (m / mn) * (hw / c);
+      } else {
+        next_off = normal[i + 1] * hw;
+        bevel = true;
+      }
+    }
+    const ScreenPoint& a = pts[i];
+    const ScreenPoint& b = pts[i + 1];
+    put(a.s + start_off, a.z);
+    put(a.s - start_off, a.z);
+    put(b.s - end_off, b.z);
+    put(a.s + start_off, a.z);
+    put(b.s - end_off, b.z);
+    put(b.s + end_off, b.z);
+    if (bevel) {  // fill the outer wedge between the two segments' ends
+      const Eigen::Vector2f d0 = b.s - a.s, d1 = pts[i + 2].s - b.s;
+      const float side = d0.x() * d1.y() - d0.y() * d1.x() > 0 ? -1.0f : 1.0f;  // left turn: outer is right
+      put(b.s, b.z);
+      put(b.s + side * end_off, b.z);
+      put(b.s + side * next_off, b.z);
+    }
+    start_off = next_off;
+  }
+}
+
 bool intersect(const PixelRect& a, const PixelRect& b) {
   return !a.empty() && !b.empty() && a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
 }
@@ -467,47 +558,67 @@ struct FrameRenderer::Impl {
     draw_meshes(sph, spheres);
   }
 
-  // Polylines as screen-space quads in NDC (pixel widths, optional dashes), depth tested.
+  // Polylines as screen-space triangles in NDC (pixel widths, optional dashes), depth tested.
   void draw_view_lines(const View& v) {
     std::vector<LineVertex> verts;
     const Eigen::Matrix4f vp = v.camera.view_projection().cast<float>();
     const float W = static_cast<float>(v.width), H = static_cast<float>(v.height);
-    for (const auto& line : v.scene.lines) {
+    std::vector<ScreenPoint> run, piece;
+    for (std::size_t li = 0; li < v.scene.lines.size(); ++li) {
+      const Polyline& line = v.scene.lines[li];
+      const float hw = line.width_px * 0.5f;
+      // Lines win the depth test against the surface they lie on, and a later line wins over an
+      // earlier one along the same path (a trail over the desired path: thinned differently,
+      // their depths would otherwise fight and speckle): 16 more 24-bit depth steps per line.
+      const float bias = 2e-5f + 2e-6f * static_cast<float>(li);
+      const float rgba[4] = {line.color.r, line.color.g, line.color.b, line.color.a};
       float phase = 0;
-      for (std::size_t i = 1; i < line.points.size(); ++i) {
-        const Eigen::Vector4f c0 = vp * line.points[i - 1].homogeneous();
-        const Eigen::Vector4f c1 = vp * line.points[i].homogeneous();
-        if (c0.w() <= 1e-6f || c1.w() <= 1e-6f) continue;
-        const Eigen::Vector3f n0 = c0.head<3>() / c0.w(), n1 = c1.head<3>() / c1.w();
-        // Pixel-space direction and the half-width offset in NDC.
-        const Eigen::Vector2f s0(n0.x() * W * 0.5f, n0.y() * H * 0.5f), s1(n1.x() * W * 0.5f, n1.y() * H * 0.5f);
-        const Eigen::Vector2f d = s1 - s0;
-        const float len = d.norm();
-        if (len < 1e-4f) continue;
-        const Eigen::Vector2f u = d / len;
-        const Eigen::Vector2f off(-u.y() * line.width_px * 0.5f / (W * 0.5f), u.x() * line.width_px * 0.5f / (H * 0.5f));
-        // Pieces of this segment that are "on" (whole segment when solid).
-        float a = 0;
-        while (a < len) {
-          float b = len;
-          bool on = true;
-          if (line.dash_px > 0) {
-            const float m = std::fmod(phase, 2 * line.dash_px);
-            on = m < line.dash_px;
-            b = std::min(len, a + (on ? line.dash_px - m : 2 * line.dash_px - m));
+      // Runs of points in front of the eye (a segment with an end behind it is not drawn).
+      for (std::size_t i = 0; i < line.points.size();) {
+        run.clear();
+        for (; i < line.points.size(); ++i) {
+          const Eigen::Vector4f c = vp * line.points[i].homogeneous();
+          if (c.w() <= 1e-6f) {
+            ++i;
+            break;
           }
-          if (on) {
-            const Eigen::Vector3f pa = n0 + (n1 - n0) * (a / len), pb = n0 + (n1 - n0) * (b / len);
-            const float bias = 2e-5f;
-            const Eigen::Vector3f q[4] = {
-                {pa.x() + off.x(), pa.y() + off.y(), pa.z() - bias}, {pa.x() - off.x(), pa.y() - off.y(), pa.z() - bias},
-                {pb.x() - off.x(), pb.y() - off.y(), pb.z() - bias}, {pb.x() + off.x(), pb.y() + off.y(), pb.z() - bias}};
-            for (int k : {0, 1, 2, 0, 2, 3})
-              verts.push_back({{q[k].x(), q[k].y(), q[k].z()}, {line.color.r, line.color.g, line.color.b, line.color.a}});
-          }
-          phase += b - a;
-          a = b;
+          run.push_back({{c.x() / c.w() * W * 0.5f, c.y() / c.w() * H * 0.5f}, c.z() / c.w()});
         }
+        thin_polyline(run, 0.1f, 2.5e-7f);  // 0.1 px, 2 depth steps
+        if (run.size() < 2) continue;
+        if (line.dash_px <= 0) {
+          emit_polyline(run, hw, W, H, rgba, bias, verts);
+          continue;
+        }
+        // Dashes: pieces of the run that are "on", each drawn with its joins.
+        const float dash = line.dash_px;
+        piece.clear();
+        for (std::size_t k = 1; k < run.size(); ++k) {
+          const ScreenPoint& p0 = run[k - 1];
+          const ScreenPoint& p1 = run[k];
+          const float len = (p1.s - p0.s).norm();
+          float a = 0;
+          while (a < len) {
+            const float m = std::fmod(phase, 2 * dash);
+            const bool on = m < dash;
+            const float b = std::min(len, a + (on ? dash - m : 2 * dash - m));
+            if (on) {
+              if (piece.empty()) piece.push_back(lerp(p0, p1, a / len));
+              piece.push_back(lerp(p0, p1, b / len));
+              // A dash ends inside the segment; one reaching its end goes on into the next.
+              if (b < len || k + 1 == run.size()) {
+                emit_polyline(piece, hw, W, H, rgba, bias, verts);
+                piece.clear();
+              }
+            } else if (!piece.empty()) {
+              emit_polyline(piece, hw, W, H, rgba, bias, verts);
+              piece.clear();
+            }
+            phase += b - a;
+            a = b;
+          }
+        }
+        if (piece.size() >= 2) emit_polyline(piece, hw, W, H, rgba, bias, verts);
       }
     }
     if (verts.empty()) return;
