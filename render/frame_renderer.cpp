@@ -31,14 +31,33 @@ struct MeshVertex {
   float n[3];
 };
 
-// Unit cylinder along +z from z=0 to z=1, radius 1, with caps.
+// Meshes come in levels of detail: `sides` segments around (and sides / 2 stacks for spheres).
+// The polygon's vertices sit a little outside the unit circle, at 2 / (1 + cos(pi / sides)), so
+// that the outline straddles the circle: its largest deviation from the round shape is then
+// r (1 - cos(pi / sides)) / (1 + cos(pi / sides)), half that of an inscribed polygon.
+constexpr int kMeshLevels[] = {8, 10, 12, 16, 20, 24, 32, 48, 64};
+float straddle_scale(int sides) { return 2.0f / (1.0f + std::cos(std::numbers::pi_v<float> / sides)); }
+
+// The level whose outline deviates by at most `tol_px` from a circle of radius r_px pixels.
+int mesh_level(float r_px, float tol_px = 0.15f) {
+  const int n = static_cast<int>(std::size(kMeshLevels));
+  for (int i = 0; i < n; ++i) {
+    const float c = std::cos(std::numbers::pi_v<float> / kMeshLevels[i]);
+    if (r_px * (1 - c) / (1 + c) <= tol_px) return i;
+  }
+  return n - 1;
+}
+
+// Unit cylinder along +z from z=0 to z=1, radius 1 (straddled), with caps.
 std::vector<MeshVertex> cylinder_mesh(int sides) {
   std::vector<MeshVertex> v;
+  const float k = straddle_scale(sides);
   for (int i = 0; i < sides; ++i) {
     const float a0 = 2 * std::numbers::pi_v<float> * i / sides, a1 = 2 * std::numbers::pi_v<float> * (i + 1) / sides;
-    const float c0 = std::cos(a0), s0 = std::sin(a0), c1 = std::cos(a1), s1 = std::sin(a1);
-    const MeshVertex q[4] = {{{c0, s0, 0}, {c0, s0, 0}}, {{c1, s1, 0}, {c1, s1, 0}},
-                             {{c1, s1, 1}, {c1, s1, 0}}, {{c0, s0, 1}, {c0, s0, 0}}};
+    const float n0x = std::cos(a0), n0y = std::sin(a0), n1x = std::cos(a1), n1y = std::sin(a1);
+    const float c0 = k * n0x, s0 = k * n0y, c1 = k * n1x, s1 = k * n1y;
+    const MeshVertex q[4] = {{{c0, s0, 0}, {n0x, n0y, 0}}, {{c1, s1, 0}, {n1x, n1y, 0}},
+                             {{c1, s1, 1}, {n1x, n1y, 0}}, {{c0, s0, 1}, {n0x, n0y, 0}}};
     for (int k : {0, 1, 2, 0, 2, 3}) v.push_back(q[k]);
     v.push_back({{0, 0, 1}, {0, 0, 1}});
     v.push_back({{c0, s0, 1}, {0, 0, 1}});
@@ -50,13 +69,15 @@ std::vector<MeshVertex> cylinder_mesh(int sides) {
   return v;
 }
 
-// Unit sphere (latitude-longitude).
-std::vector<MeshVertex> sphere_mesh(int slices, int stacks) {
+// Unit sphere (latitude-longitude, straddled), as many stacks as half the slices (equal steps).
+std::vector<MeshVertex> sphere_mesh(int slices) {
   std::vector<MeshVertex> v;
+  const int stacks = slices / 2;
+  const float k = straddle_scale(slices);
   auto at = [&](int i, int j) {
     const float th = std::numbers::pi_v<float> * j / stacks, ph = 2 * std::numbers::pi_v<float> * i / slices;
     const float x = std::sin(th) * std::cos(ph), y = std::sin(th) * std::sin(ph), z = std::cos(th);
-    return MeshVertex{{x, y, z}, {x, y, z}};
+    return MeshVertex{{k * x, k * y, k * z}, {x, y, z}};
   };
   for (int j = 0; j < stacks; ++j)
     for (int i = 0; i < slices; ++i) {
@@ -223,6 +244,143 @@ struct LineVertex {
   float c[4];
 };
 
+// A polyline point in pixels from the view's centre (y up) with its NDC depth.
+struct ScreenPoint {
+  Eigen::Vector2f s;
+  float z;
+};
+
+ScreenPoint lerp(const ScreenPoint& a, const ScreenPoint& b, float t) {
+  return {a.s + (b.s - a.s) * t, a.z + (b.z - a.z) * t};
+}
+
+// Drops points within `tol` px of the chord between the last kept point and a later one, whose
+// depth also stays within `ztol` (NDC) of the chord's (so two lines along the same path keep
+// their depth order, see draw_view_lines), and coincident points. Greedy from the start, so the
+// thinned prefix of a trail that grows from frame to frame stays the same; chords span at most 64
+// points (bounded work). A 1 kHz path drawn at 720p has several points per pixel: most go.
+void thin_polyline(std::vector<ScreenPoint>& pts, float tol, float ztol) {
+  if (pts.size() < 3) return;
+  std::vector<ScreenPoint> out{pts.front()};
+  std::size_t anchor = 0;
+  auto fits = [&](std::size_t a, std::size_t b) {  // all points strictly between within tol of a-b
+    const Eigen::Vector2f d = pts[b].s - pts[a].s;
+    const float len2 = d.squaredNorm();
+    for (std::size_t k = a + 1; k < b; ++k) {
+      const Eigen::Vector2f e = pts[k].s - pts[a].s;
+      const float u = len2 > 0 ? std::clamp(e.dot(d) / len2, 0.0f, 1.0f) : 0.0f;
+      if ((e - u * d).squaredNorm() > tol * tol) return false;
+      if (std::abs(pts[k].z - (pts[a].z + u * (pts[b].z - pts[a].z))) > ztol) return false;
+    }
+    return true;
+  };
+  for (std::size_t j = anchor + 2; j < pts.size(); ++j) {
+    if (j - anchor <= 64 && fits(anchor, j)) continue;
+    anchor = j - 1;
+    if ((pts[anchor].s - out.back().s).squaredNorm() > 1e-8f) out.push_back(pts[anchor]);
+  }
+  if ((pts.back().s - out.back().s).squaredNorm() > 1e-8f || out.size() == 1) out.push_back(pts.back());
+  pts.swap(out);
+}
+
+// One stroke of half width hw (px) along pts as triangles: butt ends, miter joins (the quads of
+// neighbouring segments share their edge, so no gaps or overlaps), bevelled where the miter
+// would be longer than 2 hw (turns sharper than 120 degrees). `bias` is subtracted from depth.
+void emit_polyline(const std::vector<ScreenPoint>& pts, float hw, float W, float H, const float rgba[4], float bias,
+                   std::vector<LineVertex>& verts) {
+  auto put = [&](const Eigen::Vector2f& p, float z) {
+    verts.push_back({{p.x() / (W * 0.5f), p.y() / (H * 0.5f), z - bias}, {rgba[0], rgba[1], rgba[2], rgba[3]}});
+  };
+  // Segment normals (left of the direction); degenerate segments were thinned away.
+  std::vector<Eigen::Vector2f> normal;
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    const Eigen::Vector2f d = pts[i].s - pts[i - 1].s;
+    const float len = d.norm();
+    normal.push_back(len > 1e-6f ? Eigen::Vector2f(-d.y() / len, d.x() / len)
+                                 : (normal.empty() ? Eigen::Vector2f(0, 1) : normal.back()));
+  }
+  if (normal.empty()) return;
+  // Left and right corners where segment i starts (lo) and ends (hi).
+  Eigen::Vector2f start_off = normal.front() * hw;
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+    Eigen::Vector2f end_off = normal[i] * hw, next_off = end_off;
+    bool bevel = false;
+    if (i + 2 < pts.size()) {
+      const Eigen::Vector2f m = normal[i] + normal[i + 1];
+      const float mn = m.norm();
+      const float c = mn > 1e-6f ? (m / mn).dot(normal[i]) : 0.0f;  // cos of half the turn
+      if (c >= 0.5f) {
+        end_off = next_off = (m / mn) * (hw / c);
+      } else {
+        next_off = normal[i + 1] * hw;
+        bevel = true;
+      }
+    }
+    const ScreenPoint& a = pts[i];
+    const ScreenPoint& b = pts[i + 1];
+    put(a.s + start_off, a.z);
+    put(a.s - start_off, a.z);
+    put(b.s - end_off, b.z);
+    put(a.s + start_off, a.z);
+    put(b.s - end_off, b.z);
+    put(b.s + end_off, b.z);
+    if (bevel) {  // fill the outer wedge between the two segments' ends
+      const Eigen::Vector2f d0 = b.s - a.s, d1 = pts[i + 2].s - b.s;
+      const float side = d0.x() * d1.y() - d0.y() * d1.x() > 0 ? -1.0f : 1.0f;  // left turn: outer is right
+      put(b.s, b.z);
+      put(b.s + side * end_off, b.z);
+      put(b.s + side * next_off, b.z);
+    }
+    start_off = next_off;
+  }
+}
+
+bool intersect(const PixelRect& a, const PixelRect& b) {
+  return !a.empty() && !b.empty() && a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
+}
+
+// Pixels a draw list's triangle can touch: its box clipped to its command's clip rectangle, with a
+// pixel of margin (top-left origin).
+PixelRect triangle_pixels(const ImDrawList* dl, const ImDrawCmd& cmd, unsigned first_index) {
+  float lo_x = 1e30f, lo_y = 1e30f, hi_x = -1e30f, hi_y = -1e30f;
+  for (unsigned k = first_index; k < first_index + 3; ++k) {
+    const ImVec2 p = dl->VtxBuffer[cmd.VtxOffset + dl->IdxBuffer[cmd.IdxOffset + k]].pos;
+    lo_x = std::min(lo_x, p.x);
+    lo_y = std::min(lo_y, p.y);
+    hi_x = std::max(hi_x, p.x);
+    hi_y = std::max(hi_y, p.y);
+  }
+  lo_x = std::max(lo_x, cmd.ClipRect.x);
+  lo_y = std::max(lo_y, cmd.ClipRect.y);
+  hi_x = std::min(hi_x, cmd.ClipRect.z);
+  hi_y = std::min(hi_y, cmd.ClipRect.w);
+  if (lo_x > hi_x || lo_y > hi_y) return {};
+  return {static_cast<int>(std::floor(lo_x)) - 1, static_cast<int>(std::floor(lo_y)) - 1,
+          static_cast<int>(std::ceil(hi_x)) + 1, static_cast<int>(std::ceil(hi_y)) + 1};
+}
+
+// Box of the pixels everything in the draw list can touch, clipped to [0, w) x [0, h).
+PixelRect touched_pixels(const ImDrawList* dl, int w, int h) {
+  PixelRect out;
+  for (const ImDrawCmd& cmd : dl->CmdBuffer)
+    for (unsigned k = 0; k + 3 <= cmd.ElemCount; k += 3) {
+      const PixelRect t = triangle_pixels(dl, cmd, k);
+      if (t.empty()) continue;
+      out = out.empty() ? t : PixelRect{std::min(out.x0, t.x0), std::min(out.y0, t.y0), std::max(out.x1, t.x1),
+                                        std::max(out.y1, t.y1)};
+    }
+  if (out.empty()) return {};
+  return {std::clamp(out.x0, 0, w), std::clamp(out.y0, 0, h), std::clamp(out.x1, 0, w), std::clamp(out.y1, 0, h)};
+}
+
+// Whether any triangle in the draw list can touch a pixel of r.
+bool touches(const ImDrawList* dl, const PixelRect& r) {
+  for (const ImDrawCmd& cmd : dl->CmdBuffer)
+    for (unsigned k = 0; k + 3 <= cmd.ElemCount; k += 3)
+      if (intersect(triangle_pixels(dl, cmd, k), r)) return true;
+  return false;
+}
+
 }  // namespace
 
 struct FrameRenderer::Impl {
@@ -234,13 +392,26 @@ struct FrameRenderer::Impl {
   float big_px = 20;
   GLuint mesh_prog = 0, line_prog = 0;
   GLint u_vp = -1, u_eye = -1, u_key = -1;
-  GLuint vao_cyl = 0, vao_sph = 0, vao_line = 0;
-  GLuint vbo_cyl = 0, vbo_sph = 0, vbo_inst = 0, vbo_line = 0;
-  GLsizei cyl_count = 0, sph_count = 0;
+  // One vertex array per level of detail (kMeshLevels) and shape.
+  struct Mesh {
+    GLuint vao = 0, vbo = 0;
+    GLsizei count = 0;
+  };
+  std::vector<Mesh> cylinders, spheres;
+  GLuint vao_line = 0, vbo_inst = 0, vbo_line = 0;
   // Framebuffers for the current size: the multisampled pair covers only the 3D views' bounding
   // box (ms_w x ms_h); the single-sample target (fb_w x fb_h) is the whole frame.
   int fb_w = 0, fb_h = 0, ms_w = 0, ms_h = 0;
   GLuint fbo_ms = 0, rb_color_ms = 0, rb_depth = 0, fbo_res = 0, rb_res = 0;
+  // The first plot panel without its cursor, drawn over the background into a frame-sized buffer
+  // and copied into every frame while it stays the same: a movie's frames differ only in the
+  // cursor, and the panel's thousands of antialiased line triangles and glyphs cost about as much
+  // GL time as the multisampled views. `panel_rect` (top-left origin) bounds the panel's pixels.
+  GLuint fbo_panel = 0, rb_panel = 0;
+  bool panel_cache = true, panel_cached = false;
+  PlotPanel cached_panel;
+  Color cached_background;
+  PixelRect panel_rect;
   std::vector<std::uint8_t> readback;
   std::string font_data;  // ImGui keeps pointers into it
 
@@ -253,10 +424,14 @@ struct FrameRenderer::Impl {
       ImGui::DestroyContext(imgui);
     }
     release_framebuffers();
-    GLuint bufs[] = {vbo_cyl, vbo_sph, vbo_inst, vbo_line};
-    glDeleteBuffers(4, bufs);
-    GLuint vaos[] = {vao_cyl, vao_sph, vao_line};
-    glDeleteVertexArrays(3, vaos);
+    for (auto* meshes : {&cylinders, &spheres})
+      for (Mesh& mesh : *meshes) {
+        glDeleteBuffers(1, &mesh.vbo);
+        glDeleteVertexArrays(1, &mesh.vao);
+      }
+    GLuint bufs[] = {vbo_inst, vbo_line};
+    glDeleteBuffers(2, bufs);
+    glDeleteVertexArrays(1, &vao_line);
     glDeleteProgram(mesh_prog);
     glDeleteProgram(line_prog);
   }
@@ -264,10 +439,12 @@ struct FrameRenderer::Impl {
   void release_framebuffers() {
     if (fbo_ms) glDeleteFramebuffers(1, &fbo_ms);
     if (fbo_res) glDeleteFramebuffers(1, &fbo_res);
-    GLuint rbs[] = {rb_color_ms, rb_depth, rb_res};
-    glDeleteRenderbuffers(3, rbs);
-    fbo_ms = fbo_res = rb_color_ms = rb_depth = rb_res = 0;
+    if (fbo_panel) glDeleteFramebuffers(1, &fbo_panel);
+    GLuint rbs[] = {rb_color_ms, rb_depth, rb_res, rb_panel};
+    glDeleteRenderbuffers(4, rbs);
+    fbo_ms = fbo_res = fbo_panel = rb_color_ms = rb_depth = rb_res = rb_panel = 0;
     fb_w = fb_h = ms_w = ms_h = 0;
+    panel_cached = false;
   }
 
   // [SECTION] framebuffers ---------------------------------------------------------------------------
@@ -299,6 +476,14 @@ struct FrameRenderer::Impl {
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb_res);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
       return runtime_error("resolve framebuffer incomplete");
+    glGenRenderbuffers(1, &rb_panel);
+    glBindRenderbuffer(GL_RENDERBUFFER, rb_panel);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+    glGenFramebuffers(1, &fbo_panel);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo_panel);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb_panel);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      return runtime_error("plot panel framebuffer incomplete");
     fb_w = w;
     fb_h = h;
     ms_w = mw;
@@ -307,87 +492,133 @@ struct FrameRenderer::Impl {
   }
 
   // [SECTION] per-frame drawing ------------------------------------------------------------------------
-  void draw_meshes(const std::vector<Instance>& inst, GLuint vao, GLsizei count) {
-    if (inst.empty()) return;
-    glBindVertexArray(vao);
-    glBindBuffer(GL_ARRAY_BUFFER, vbo_inst);
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(inst.size() * sizeof(Instance)), inst.data(), GL_STREAM_DRAW);
-    glDrawArraysInstanced(GL_TRIANGLES, 0, count, static_cast<GLsizei>(inst.size()));
+  // An instance with its view depth (for sorting) and level of detail.
+  struct Placed {
+    float depth;
+    int level;
+    Instance inst;
+  };
+
+  // Draws the instances in order, one instanced call per run of the same level (GL 3.3 has no
+  // base instance: each run's instances are uploaded for its call).
+  void draw_meshes(const std::vector<Placed>& xs, const std::vector<Mesh>& meshes) {
+    std::vector<Instance> inst;
+    for (std::size_t i = 0; i < xs.size();) {
+      inst.clear();
+      std::size_t j = i;
+      for (; j < xs.size() && xs[j].level == xs[i].level; ++j) inst.push_back(xs[j].inst);
+      const Mesh& mesh = meshes[xs[i].level];
+      glBindVertexArray(mesh.vao);
+      glBindBuffer(GL_ARRAY_BUFFER, vbo_inst);
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(inst.size() * sizeof(Instance)), inst.data(), GL_STREAM_DRAW);
+      glDrawArraysInstanced(GL_TRIANGLES, 0, mesh.count, static_cast<GLsizei>(inst.size()));
+      i = j;
+    }
   }
 
   // Robot meshes of one view; translucent ones (alpha < 1) after the opaque ones, far to near.
+  // Each instance gets the coarsest mesh whose outline stays within 0.15 px of the round shape
+  // at its projected size (robot links are a few pixels wide: 20 segments were ~4x too many).
   void draw_view_meshes(const View& v, bool translucent) {
-    std::vector<std::pair<float, Instance>> cyl, sph;
+    std::vector<Placed> cyl, sph;
     const Eigen::Matrix4d vm = v.camera.view();
+    const Camera& cam = v.camera;
+    const double focal_px = cam.orthographic ? 0.5 * cam.height / cam.ortho_half_h
+                                             : 0.5 * cam.height / std::tan(0.5 * cam.fov_y_deg * std::numbers::pi / 180.0);
     auto depth = [&](const Eigen::Vector3f& p) {
       return static_cast<float>((vm * p.cast<double>().homogeneous()).z());
+    };
+    // Pixels per mm at view depth z (negative in front of the camera).
+    auto px_per_mm = [&](float z) {
+      return static_cast<float>(cam.orthographic ? focal_px : focal_px / std::max(-static_cast<double>(z), 1e-3));
     };
     for (const auto& c : v.scene.cylinders) {
       if ((c.color.a < 1.0f) != translucent) continue;
       Eigen::Vector3f d = c.b - c.a;
       const float len = d.norm();
       if (len <= 1e-6f) continue;
-      cyl.emplace_back(depth(0.5f * (c.a + c.b)),
-                       make_instance(frame_from_axis(d / len), Eigen::Vector3f(c.radius, c.radius, len), c.a, c.color));
+      const float za = depth(c.a), zb = depth(c.b);
+      const int level = mesh_level(c.radius * std::max(px_per_mm(za), px_per_mm(zb)));
+      cyl.push_back({depth(0.5f * (c.a + c.b)), level,
+                     make_instance(frame_from_axis(d / len), Eigen::Vector3f(c.radius, c.radius, len), c.a, c.color)});
     }
     for (const auto& s : v.scene.spheres) {
       if ((s.color.a < 1.0f) != translucent) continue;
-      sph.emplace_back(depth(s.center), make_instance(Eigen::Matrix3f::Identity(), Eigen::Vector3f::Constant(s.radius),
-                                                      s.center, s.color));
+      const float z = depth(s.center);
+      sph.push_back({z, mesh_level(s.radius * px_per_mm(z)),
+                     make_instance(Eigen::Matrix3f::Identity(), Eigen::Vector3f::Constant(s.radius), s.center, s.color)});
     }
-    auto flat = [&](std::vector<std::pair<float, Instance>>& xs) {
+    for (auto* xs : {&cyl, &sph}) {
       if (translucent)
-        std::stable_sort(xs.begin(), xs.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-      std::vector<Instance> out;
-      out.reserve(xs.size());
-      for (auto& x : xs) out.push_back(x.second);
-      return out;
-    };
-    draw_meshes(flat(cyl), vao_cyl, cyl_count);
-    draw_meshes(flat(sph), vao_sph, sph_count);
+        std::stable_sort(xs->begin(), xs->end(), [](const Placed& a, const Placed& b) { return a.depth < b.depth; });
+      else  // any order: group the levels
+        std::stable_sort(xs->begin(), xs->end(), [](const Placed& a, const Placed& b) { return a.level < b.level; });
+    }
+    draw_meshes(cyl, cylinders);
+    draw_meshes(sph, spheres);
   }
 
-  // Polylines as screen-space quads in NDC (pixel widths, optional dashes), depth tested.
+  // Polylines as screen-space triangles in NDC (pixel widths, optional dashes), depth tested.
   void draw_view_lines(const View& v) {
     std::vector<LineVertex> verts;
     const Eigen::Matrix4f vp = v.camera.view_projection().cast<float>();
     const float W = static_cast<float>(v.width), H = static_cast<float>(v.height);
-    for (const auto& line : v.scene.lines) {
+    std::vector<ScreenPoint> run, piece;
+    for (std::size_t li = 0; li < v.scene.lines.size(); ++li) {
+      const Polyline& line = v.scene.lines[li];
+      const float hw = line.width_px * 0.5f;
+      // Lines win the depth test against the surface they lie on, and a later line wins over an
+      // earlier one along the same path (a trail over the desired path: thinned differently,
+      // their depths would otherwise fight and speckle): 16 more 24-bit depth steps per line.
+      const float bias = 2e-5f + 2e-6f * static_cast<float>(li);
+      const float rgba[4] = {line.color.r, line.color.g, line.color.b, line.color.a};
       float phase = 0;
-      for (std::size_t i = 1; i < line.points.size(); ++i) {
-        const Eigen::Vector4f c0 = vp * line.points[i - 1].homogeneous();
-        const Eigen::Vector4f c1 = vp * line.points[i].homogeneous();
-        if (c0.w() <= 1e-6f || c1.w() <= 1e-6f) continue;
-        const Eigen::Vector3f n0 = c0.head<3>() / c0.w(), n1 = c1.head<3>() / c1.w();
-        // Pixel-space direction and the half-width offset in NDC.
-        const Eigen::Vector2f s0(n0.x() * W * 0.5f, n0.y() * H * 0.5f), s1(n1.x() * W * 0.5f, n1.y() * H * 0.5f);
-        const Eigen::Vector2f d = s1 - s0;
-        const float len = d.norm();
-        if (len < 1e-4f) continue;
-        const Eigen::Vector2f u = d / len;
-        const Eigen::Vector2f off(-u.y() * line.width_px * 0.5f / (W * 0.5f), u.x() * line.width_px * 0.5f / (H * 0.5f));
-        // Pieces of this segment that are "on" (whole segment when solid).
-        float a = 0;
-        while (a < len) {
-          float b = len;
-          bool on = true;
-          if (line.dash_px > 0) {
-            const float m = std::fmod(phase, 2 * line.dash_px);
-            on = m < line.dash_px;
-            b = std::min(len, a + (on ? line.dash_px - m : 2 * line.dash_px - m));
+      // Runs of points in front of the eye (a segment with an end behind it is not drawn).
+      for (std::size_t i = 0; i < line.points.size();) {
+        run.clear();
+        for (; i < line.points.size(); ++i) {
+          const Eigen::Vector4f c = vp * line.points[i].homogeneous();
+          if (c.w() <= 1e-6f) {
+            ++i;
+            break;
           }
-          if (on) {
-            const Eigen::Vector3f pa = n0 + (n1 - n0) * (a / len), pb = n0 + (n1 - n0) * (b / len);
-            const float bias = 2e-5f;
-            const Eigen::Vector3f q[4] = {
-                {pa.x() + off.x(), pa.y() + off.y(), pa.z() - bias}, {pa.x() - off.x(), pa.y() - off.y(), pa.z() - bias},
-                {pb.x() - off.x(), pb.y() - off.y(), pb.z() - bias}, {pb.x() + off.x(), pb.y() + off.y(), pb.z() - bias}};
-            for (int k : {0, 1, 2, 0, 2, 3})
-              verts.push_back({{q[k].x(), q[k].y(), q[k].z()}, {line.color.r, line.color.g, line.color.b, line.color.a}});
-          }
-          phase += b - a;
-          a = b;
+          run.push_back({{c.x() / c.w() * W * 0.5f, c.y() / c.w() * H * 0.5f}, c.z() / c.w()});
         }
+        thin_polyline(run, 0.1f, 2.5e-7f);  // 0.1 px, 2 depth steps
+        if (run.size() < 2) continue;
+        if (line.dash_px <= 0) {
+          emit_polyline(run, hw, W, H, rgba, bias, verts);
+          continue;
+        }
+        // Dashes: pieces of the run that are "on", each drawn with its joins.
+        const float dash = line.dash_px;
+        piece.clear();
+        for (std::size_t k = 1; k < run.size(); ++k) {
+          const ScreenPoint& p0 = run[k - 1];
+          const ScreenPoint& p1 = run[k];
+          const float len = (p1.s - p0.s).norm();
+          float a = 0;
+          while (a < len) {
+            const float m = std::fmod(phase, 2 * dash);
+            const bool on = m < dash;
+            const float b = std::min(len, a + (on ? dash - m : 2 * dash - m));
+            if (on) {
+              if (piece.empty()) piece.push_back(lerp(p0, p1, a / len));
+              piece.push_back(lerp(p0, p1, b / len));
+              // A dash ends inside the segment; one reaching its end goes on into the next.
+              if (b < len || k + 1 == run.size()) {
+                emit_polyline(piece, hw, W, H, rgba, bias, verts);
+                piece.clear();
+              }
+            } else if (!piece.empty()) {
+              emit_polyline(piece, hw, W, H, rgba, bias, verts);
+              piece.clear();
+            }
+            phase += b - a;
+            a = b;
+          }
+        }
+        if (piece.size() >= 2) emit_polyline(piece, hw, W, H, rgba, bias, verts);
       }
     }
     if (verts.empty()) return;
@@ -398,14 +629,45 @@ struct FrameRenderer::Impl {
     glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(verts.size()));
   }
 
-  void draw_overlay(const FrameDrawList& f) {
+  ImDrawList* begin_imgui_frame(const FrameDrawList& f) {
     ImGui::SetCurrentContext(imgui);
     ImGuiIO& io = ImGui::GetIO();
     io.DisplaySize = ImVec2(static_cast<float>(f.width), static_cast<float>(f.height));
     io.DeltaTime = 1.0f / 30.0f;
     ImGui_ImplOpenGL3_NewFrame();
     ImGui::NewFrame();
-    ImDrawList* dl = ImGui::GetBackgroundDrawList();
+    return ImGui::GetBackgroundDrawList();
+  }
+
+  // Draws the static part of f's first panel into fbo_panel unless it is there already. The same
+  // display size and ImGui geometry as in the frame: the copy holds the very pixels drawing the
+  // panel over the background in the frame would give.
+  void update_panel_cache(const FrameDrawList& f) {
+    const PlotPanel& p = f.panels.front();
+    const Color& bg = f.background;
+    if (panel_cached && bg.r == cached_background.r && bg.g == cached_background.g && bg.b == cached_background.b &&
+        same_static_part(cached_panel, p))
+      return;
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo_panel);
+    glViewport(0, 0, f.width, f.height);
+    glClearColor(bg.r, bg.g, bg.b, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT);
+    ImDrawList* dl = begin_imgui_frame(f);
+    draw_plot_panel(dl, p, fonts, PanelPart::Static);
+    panel_rect = touched_pixels(dl, f.width, f.height);
+    ImGui::Render();
+    ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo_res);
+    cached_panel = p;
+    cached_background = bg;
+    panel_cached = true;
+  }
+
+  // Text and plots over the resolved frame; `views_box` (top-left origin) is the multisampled box.
+  void draw_overlay(const FrameDrawList& f, const PixelRect& views_box) {
+    const bool cache = panel_cache && !f.panels.empty();
+    if (cache) update_panel_cache(f);
+    ImDrawList* dl = begin_imgui_frame(f);
     auto col = [](const Color& c) {
       auto b = [](float v) { return static_cast<int>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
       return IM_COL32(b(c.r), b(c.g), b(c.b), b(c.a));
@@ -433,8 +695,20 @@ struct FrameRenderer::Impl {
       dl->AddText(fonts.title, fonts.title_px, ImVec2(std::round(f.width - sz.x - big_px * 0.6f), std::round(big_px * 0.5f)),
                   IM_COL32(60, 60, 60, 255), f.subtitle.c_str());
     }
-    for (const auto& p : f.panels) draw_plot_panel(dl, p, fonts);
+    // The cached panel is drawn first, as a copy; that equals drawing it here when nothing drawn
+    // so far (views, labels, title) touches its pixels. Its cursor comes in the usual order.
+    const bool copy_panel = cache && !intersect(panel_rect, views_box) && !touches(dl, panel_rect);
+    for (std::size_t i = 0; i < f.panels.size(); ++i)
+      draw_plot_panel(dl, f.panels[i], fonts, i == 0 && copy_panel ? PanelPart::Cursor : PanelPart::All);
     ImGui::Render();
+    if (copy_panel && !panel_rect.empty()) {
+      const PixelRect& r = panel_rect;
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_panel);
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_res);
+      glBlitFramebuffer(r.x0, f.height - r.y1, r.x1, f.height - r.y0, r.x0, f.height - r.y1, r.x1, f.height - r.y0,
+                        GL_COLOR_BUFFER_BIT, GL_NEAREST);
+      glBindFramebuffer(GL_FRAMEBUFFER, fbo_res);
+    }
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   }
 };
@@ -443,6 +717,10 @@ FrameRenderer::FrameRenderer() : impl_(std::make_unique<Impl>()) {}
 FrameRenderer::~FrameRenderer() = default;
 const std::string& FrameRenderer::description() const { return impl_->gl->description(); }
 int FrameRenderer::msaa() const { return impl_->msaa; }
+void FrameRenderer::set_panel_cache(bool enabled) {
+  impl_->panel_cache = enabled;
+  impl_->panel_cached = false;
+}
 
 Result<std::unique_ptr<FrameRenderer>> FrameRenderer::create(int msaa, int text_height) {
   std::unique_ptr<FrameRenderer> r(new FrameRenderer());
@@ -466,11 +744,12 @@ Result<std::unique_ptr<FrameRenderer>> FrameRenderer::create(int msaa, int text_
 
   // Meshes with instance attributes 2..7.
   glGenBuffers(1, &m.vbo_inst);
-  auto make_mesh = [&](const std::vector<MeshVertex>& verts, GLuint& vao, GLuint& vbo, GLsizei& count) {
-    glGenVertexArrays(1, &vao);
-    glBindVertexArray(vao);
-    glGenBuffers(1, &vbo);
-    glBindBuffer(GL_ARRAY_BUFFER, vbo);
+  auto make_mesh = [&](const std::vector<MeshVertex>& verts) {
+    Impl::Mesh mesh;
+    glGenVertexArrays(1, &mesh.vao);
+    glBindVertexArray(mesh.vao);
+    glGenBuffers(1, &mesh.vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, mesh.vbo);
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(verts.size() * sizeof(MeshVertex)), verts.data(), GL_STATIC_DRAW);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(MeshVertex), reinterpret_cast<void*>(0));
@@ -483,10 +762,13 @@ Result<std::unique_ptr<FrameRenderer>> FrameRenderer::create(int msaa, int text_
                             reinterpret_cast<void*>(static_cast<std::uintptr_t>(a * 12)));
       glVertexAttribDivisor(2 + a, 1);
     }
-    count = static_cast<GLsizei>(verts.size());
+    mesh.count = static_cast<GLsizei>(verts.size());
+    return mesh;
   };
-  make_mesh(cylinder_mesh(20), m.vao_cyl, m.vbo_cyl, m.cyl_count);
-  make_mesh(sphere_mesh(20, 12), m.vao_sph, m.vbo_sph, m.sph_count);
+  for (int sides : kMeshLevels) {
+    m.cylinders.push_back(make_mesh(cylinder_mesh(sides)));
+    m.spheres.push_back(make_mesh(sphere_mesh(sides)));
+  }
   glGenVertexArrays(1, &m.vao_line);
   glBindVertexArray(m.vao_line);
   glGenBuffers(1, &m.vbo_line);
@@ -584,7 +866,6 @@ Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
       glDepthFunc(GL_LEQUAL);
       glDepthMask(GL_TRUE);
       glDisable(GL_BLEND);
-      glDisable(GL_CULL_FACE);
       glUseProgram(m.mesh_prog);
       const Eigen::Matrix4f vp = v.camera.view_projection().cast<float>();
       glUniformMatrix4fv(m.u_vp, 1, GL_FALSE, vp.data());
@@ -595,13 +876,20 @@ Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
       const Eigen::Vector3d right = fwd.cross(v.camera.up).normalized(), up = right.cross(fwd);
       const Eigen::Vector3f key = (-fwd - 0.6 * right + 0.9 * up).normalized().cast<float>();
       glUniform3f(m.u_key, key.x(), key.y(), key.z());
+      // Opaque meshes are closed and wound counter-clockwise seen from outside (the instance
+      // frames are rotations, scales positive): their back faces are always hidden behind their
+      // front faces, so culling them changes no pixel and halves the multisampled triangles.
+      glEnable(GL_CULL_FACE);
+      glCullFace(GL_BACK);
+      glFrontFace(GL_CCW);
       m.draw_view_meshes(v, false);
+      glDisable(GL_CULL_FACE);
       glEnable(GL_BLEND);
       glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
       m.draw_view_lines(v);
       glUseProgram(m.mesh_prog);
       glDepthMask(GL_FALSE);
-      m.draw_view_meshes(v, true);
+      m.draw_view_meshes(v, true);  // both faces: the far side shows through the ghost
       glDepthMask(GL_TRUE);
     }
     glDisable(GL_SCISSOR_TEST);
@@ -622,7 +910,7 @@ Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
     glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_res);
   }
   glDisable(GL_BLEND);
-  m.draw_overlay(f);
+  m.draw_overlay(f, any_view ? PixelRect{bx0, by0, bx1, by1} : PixelRect{});
 
   // Read back (GL rows are bottom-up: flip while copying).
   glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo_res);
