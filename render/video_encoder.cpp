@@ -119,8 +119,9 @@ Result<std::unique_ptr<VideoEncoder>> VideoEncoder::open(const std::filesystem::
   m.height = o.height;
 
   // The encoder: libx264 only (browsers need H.264; no silent fallback).
-  const AVCodec* codec = avcodec_find_encoder_by_name("libx264");
-  if (!codec) return runtime_error("libx264 encoder not available in this libavcodec build (install libavcodec with x264 support)");
+  const AVCodec* codec = avcodec_find_encoder_by_name(o.encoder.c_str());
+  if (!codec)
+    return runtime_error(o.encoder + " encoder not available in this libavcodec build (install libavcodec with x264 support: Debian's libavcodec59 has it)");
 
   // Container.
   AVFormatContext* fmt_raw = nullptr;

@@ -20,6 +20,9 @@ struct VideoOptions {
   // thread, alone, needs a fraction of a frame's time; x264's frame threads only add copies, sync
   // and memory (~5% of the pipeline's CPU at 720p).
   int threads = 1;
+  // The libavcodec encoder by name. Only H.264 makes browser-playable files, so this stays
+  // "libx264" in the product; tests name an absent encoder to exercise the missing-x264 path.
+  std::string encoder = "libx264";
 };
 
 class VideoEncoder {

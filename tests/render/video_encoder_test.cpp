@@ -141,6 +141,23 @@ TEST(VideoEncoder, OddSizeIsInvalidInput) {
   EXPECT_FALSE(std::filesystem::exists(dir / "odd.mp4"));
 }
 
+// No H.264 encoder: a runtime error (exit code 3) naming it, and no file, never a black or empty
+// video. (An absent encoder name stands in for a libavcodec built without x264.)
+TEST(VideoEncoder, MissingEncoderIsARuntimeErrorAndWritesNothing) {
+  const auto dir = testing::scratch("video_no_encoder");
+  VideoOptions o;
+  o.width = 160;
+  o.height = 90;
+  o.encoder = "softik-no-such-encoder";
+  auto enc = VideoEncoder::open(dir / "none.mp4", o);
+  ASSERT_FALSE(enc.ok());
+  EXPECT_EQ(enc.error().kind, ErrorKind::Runtime);
+  EXPECT_EQ(enc.error().exit_code(), ExitCode::RuntimeFailure);
+  EXPECT_NE(enc.error().message.find("softik-no-such-encoder encoder not available"), std::string::npos)
+      << enc.error().message;
+  EXPECT_FALSE(std::filesystem::exists(dir / "none.mp4"));
+}
+
 TEST(RenderSettings, OddZeroAndAbsurdSizesGetAClearError) {
   for (auto [w, h] : std::vector<std::pair<int, int>>{{321, 180}, {320, 181}, {0, 0}, {100000, 100000}, {-2, 180}}) {
     RenderSettings s;
