@@ -389,6 +389,17 @@ PccDynamics::PccDynamics(const RobotModel& model, const DynamicsParams& params)
 
 namespace {
 
+// Coordinate idx of q as the sweep's scalar: a value, or (Dual) the value with its rate qd[idx]
+// (0 without qd).
+template <class T>
+T seed_value(const Eigen::VectorXd& q, const Eigen::VectorXd* qd, int idx) {
+  if constexpr (std::is_same_v<T, Dual>) {
+    return Dual{q[idx], qd ? (*qd)[idx] : 0.0};
+  } else {
+    return q[idx];
+  }
+}
+
 // The shared kinematic sweep of 3D segments (planar robots with the Coriolis matrix too): calls
 // visit(weight_mass, point, tangent, Jv, Jw, ncols, point_mass) for every quadrature point and,
 // with the payload, the tip. T = double (values) or Dual (with rates along qd). The tangent and
@@ -408,15 +419,7 @@ void sweep(int segments, int vps, const std::vector<double>& l0, const std::vect
   M3<T> Rb;
   V3<T> pb = {T{}, T{}, T{}};
   ArcPoint<T> ap;
-  auto seed = [&](int idx) {
-    T x{};
-    if constexpr (std::is_same_v<T, Dual>) {
-      x = Dual{q[idx], qd ? (*qd)[idx] : 0.0};
-    } else {
-      x = q[idx];
-    }
-    return x;
-  };
+  auto seed = [&](int idx) { return seed_value<T>(q, qd, idx); };
   const int nq = static_cast<int>(nodes.size());
   if constexpr (kCols > 0) {
     segments = 1;
@@ -502,18 +505,10 @@ void sweep2(int segments, const std::vector<double>& l0, const std::vector<doubl
   w.jbw.resize(n);
   w.jv.resize(n);
   w.jw.resize(n);
-  std::array<V2<T>, 2> Rb;
+  std::array<V2<T>, 2> Rb{};  // set at the first segment's tip before any use
   V2<T> pb = {T{}, T{}};
-  ArcPoint2<T> ap;
-  auto seed = [&](int idx) {
-    T x{};
-    if constexpr (std::is_same_v<T, Dual>) {
-      x = Dual{q[idx], qd ? (*qd)[idx] : 0.0};
-    } else {
-      x = q[idx];
-    }
-    return x;
-  };
+  ArcPoint2<T> ap{};
+  auto seed = [&](int idx) { return seed_value<T>(q, qd, idx); };
   auto rotate = [&](const V2<T>& x) -> V2<T> {
     return {Rb[0][0] * x[0] + Rb[0][1] * x[1], Rb[1][0] * x[0] + Rb[1][1] * x[1]};
   };

@@ -468,22 +468,18 @@ struct FrameRenderer::Impl {
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, rb_depth);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
       return runtime_error("multisample framebuffer incomplete (" + std::to_string(w) + "x" + std::to_string(h) + ")");
-    glGenRenderbuffers(1, &rb_res);
-    glBindRenderbuffer(GL_RENDERBUFFER, rb_res);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
-    glGenFramebuffers(1, &fbo_res);
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo_res);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb_res);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-      return runtime_error("resolve framebuffer incomplete");
-    glGenRenderbuffers(1, &rb_panel);
-    glBindRenderbuffer(GL_RENDERBUFFER, rb_panel);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
-    glGenFramebuffers(1, &fbo_panel);
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo_panel);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb_panel);
-    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-      return runtime_error("plot panel framebuffer incomplete");
+    // Single-sample RGBA8 targets: the resolve (what is read back) and the cached plot panel.
+    auto color_target = [w, h](GLuint& rb, GLuint& fbo) {
+      glGenRenderbuffers(1, &rb);
+      glBindRenderbuffer(GL_RENDERBUFFER, rb);
+      glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+      glGenFramebuffers(1, &fbo);
+      glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb);
+      return glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+    };
+    if (!color_target(rb_res, fbo_res)) return runtime_error("resolve framebuffer incomplete");
+    if (!color_target(rb_panel, fbo_panel)) return runtime_error("plot panel framebuffer incomplete");
     fb_w = w;
     fb_h = h;
     ms_w = mw;
