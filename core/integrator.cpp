@@ -124,9 +124,6 @@ void SmallLlt::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
   }
 }
 
-namespace {
-
-// y = A x for small dense A (no dispatch to the blocked kernels).
 void mat_vec(const Eigen::MatrixXd& a, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
   const Eigen::Index n = a.rows();
   y.setZero(n);
@@ -136,8 +133,6 @@ void mat_vec(const Eigen::MatrixXd& a, const Eigen::VectorXd& x, Eigen::VectorXd
     for (Eigen::Index i = 0; i < n; ++i) y[i] += col[i] * xk;
   }
 }
-
-}  // namespace
 
 ImplicitMidpoint::ImplicitMidpoint(const PccDynamics& dynamics, IntegratorOptions options)
     : dyn_(dynamics), opt_(options) {

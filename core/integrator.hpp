@@ -55,6 +55,10 @@ class SmallLlt {
   Eigen::MatrixXd l_;
 };
 
+// y = A x for small dense A (n x m, any shape) by plain loops: Eigen's dynamic-size product
+// dispatch costs more than the product at these sizes (mass matrices, input maps).
+void mat_vec(const Eigen::MatrixXd& a, const Eigen::VectorXd& x, Eigen::VectorXd& y);
+
 class ImplicitMidpoint {
  public:
   ImplicitMidpoint(const PccDynamics& dynamics, IntegratorOptions options = {});

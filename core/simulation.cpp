@@ -37,18 +37,6 @@ class TargetPath {
   std::size_t i_ = 0;
 };
 
-// y = A x for the small input maps (plain loops: Eigen's dynamic-size product dispatch costs more
-// than the product at these sizes).
-void mat_vec(const Eigen::MatrixXd& a, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
-  const Eigen::Index rows = a.rows();
-  y.setZero(rows);
-  for (Eigen::Index k = 0; k < a.cols(); ++k) {
-    const double xk = x[k];
-    const double* col = a.data() + rows * k;
-    for (Eigen::Index i = 0; i < rows; ++i) y[i] += col[i] * xk;
-  }
-}
-
 // Inputs recorded by (or replayed into) a run: per control step, the commanded pressures (Pa)
 // for bellows or the commanded tau for direct actuation, before the regulator delay.
 using InputSeries = std::vector<Eigen::VectorXd>;
