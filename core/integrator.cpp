@@ -124,15 +124,6 @@ void SmallLlt::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
   }
 }
 
-void mat_vec(const Eigen::MatrixXd& a, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
-  const Eigen::Index n = a.rows();
-  y.setZero(n);
-  for (Eigen::Index k = 0; k < a.cols(); ++k) {
-    const double xk = x[k];
-    const double* col = a.data() + n * k;
-    for (Eigen::Index i = 0; i < n; ++i) y[i] += col[i] * xk;
-  }
-}
 
 ImplicitMidpoint::ImplicitMidpoint(const PccDynamics& dynamics, IntegratorOptions options)
     : dyn_(dynamics), opt_(options) {

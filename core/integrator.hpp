@@ -57,7 +57,15 @@ class SmallLlt {
 
 // y = A x for small dense A (n x m, any shape) by plain loops: Eigen's dynamic-size product
 // dispatch costs more than the product at these sizes (mass matrices, input maps).
-void mat_vec(const Eigen::MatrixXd& a, const Eigen::VectorXd& x, Eigen::VectorXd& y);
+inline void mat_vec(const Eigen::MatrixXd& a, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+  const Eigen::Index n = a.rows();
+  y.setZero(n);
+  for (Eigen::Index k = 0; k < a.cols(); ++k) {
+    const double xk = x[k];
+    const double* col = a.data() + n * k;
+    for (Eigen::Index i = 0; i < n; ++i) y[i] += col[i] * xk;
+  }
+}
 
 class ImplicitMidpoint {
  public:
