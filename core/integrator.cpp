@@ -124,7 +124,6 @@ void SmallLlt::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
   }
 }
 
-
 ImplicitMidpoint::ImplicitMidpoint(const PccDynamics& dynamics, IntegratorOptions options)
     : dyn_(dynamics), opt_(options) {
   const int n = dyn_.dof();

@@ -55,7 +55,7 @@ IkMetrics ik_metrics(const core::IkTrack& track, bool secondary) {
   return m;
 }
 
-PolylineDistance::PolylineDistance(const std::vector<Eigen::Vector3d>& points) : pts_(points) {
+PolylineDistance::PolylineDistance(std::vector<Eigen::Vector3d> points) : pts_(std::move(points)) {
   if (pts_.size() == 1) pts_.push_back(pts_.front());
   const std::size_t segments = pts_.size() > 1 ? pts_.size() - 1 : 0;
   for (std::size_t c = 0; c * kChunk < segments; ++c) {

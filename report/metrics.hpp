@@ -82,7 +82,7 @@ IkMetrics ik_metrics(const core::IkTrack& track, bool secondary);
 // single point is a degenerate segment). Chunks of segments are skipped by their bounding boxes.
 class PolylineDistance {
  public:
-  explicit PolylineDistance(const std::vector<Eigen::Vector3d>& points);
+  explicit PolylineDistance(std::vector<Eigen::Vector3d> points);
   // `hint`: a segment index likely to be near (its distance starts the search), e.g. the sample of
   // the same instant; any value is correct.
   double operator()(const Eigen::Vector3d& p, std::size_t hint = 0) const;
