@@ -2,6 +2,7 @@
 // form hyperelastic forces. See dynamics.hpp for the model and conventions.
 #include "core/dynamics.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -379,6 +380,26 @@ PccDynamics::PccDynamics(const RobotModel& model, const DynamicsParams& params)
     base_.setIdentity();
   }
   gravity_local_ = base_.transpose() * params.gravity_mps2;
+  if (segments_ == 1 && vps_ == 3) {
+    // The one-segment kernel's lanes: the quadrature points, the payload's tip, zero padding.
+    const double c_rot = 0.25 * params.radius_m * params.radius_m;
+    for (std::size_t g = 0; g < nodes_.size(); ++g) {
+      lane_sg_.push_back(nodes_[g] * l0_[0]);
+      lane_dm_.push_back(mass_[0] * weights_[g]);
+      lane_rot_.push_back(c_rot);
+    }
+    if (params.payload_kg > 0.0) {
+      lane_sg_.push_back(l0_[0]);
+      lane_dm_.push_back(params.payload_kg);
+      lane_rot_.push_back(0.0);
+    }
+    for (double x : lane_sg_) lane_sg_max_ = std::max(lane_sg_max_, x);
+    while (lane_sg_.size() % 4 != 0) {
+      lane_sg_.push_back(0.0);
+      lane_dm_.push_back(0.0);
+      lane_rot_.push_back(0.0);
+    }
+  }
   damping_.resize(n_);
   for (int i = 0; i < segments_; ++i) {
     damping_[i * vps_] = params.damping_elongation;
@@ -567,6 +588,252 @@ void sweep2(int segments, const std::vector<double>& l0, const std::vector<doubl
 
 }  // namespace
 
+namespace {
+
+// ---- one 3D segment, four points at a time ---------------------------------------------------
+// The single-segment robot (one bellow actuator) is the common case and its simulation's hot
+// loop. Its quadrature points (and the payload's tip) are independent given q, so they are
+// evaluated four at a time as the lanes of a GCC/Clang vector (two SSE2 operations each on
+// baseline x86-64, one where AVX is enabled), with arc_point's formulas and the sweep's
+// accumulation written out for one segment (base frame = identity) and their time derivatives
+// along qd by hand instead of Dual numbers. Each lane keeps its own sums, added in lane order at
+// the end: deterministic, and equal to the generic sweep to rounding
+// (PccDynamics.OneSegmentKernelMatchesTheGenericSweep).
+typedef double V4 __attribute__((vector_size(32)));
+#define SOFTIK_KERNEL __attribute__((always_inline)) inline
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__AVX2__)
+#define SOFTIK_HAVE_AVX2_DISPATCH 1
+#else
+#define SOFTIK_HAVE_AVX2_DISPATCH 0
+#endif
+
+// Everything here is internal and inlined, so GCC's note that passing a V4 by value has a
+// different ABI with and without AVX does not apply.
+// (Its templates are instantiated at the end of the file, hence no pop.)
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+SOFTIK_KERNEL void load4(const double* p, V4& v) { __builtin_memcpy(&v, p, sizeof v); }
+SOFTIK_KERNEL double lane_sum(const V4& v) { return ((v[0] + v[1]) + v[2]) + v[3]; }
+
+template <int Top, int Low>
+SOFTIK_KERNEL void horner4(const double* c, const V4& u, V4& f) {
+  f = V4{} + c[Top];
+  for (int j = Top - 1; j >= Low; --j) f = f * u + c[j];
+}
+
+// The arc functions of four lanes: E1, E2, E3, E1', E2', E3' and, when Second, E1'', E2''
+// (arc_series_fixed's series; Top = 0: lane by lane through arc_series_values, closed forms
+// for u >= 1).
+struct ArcE4 {
+  V4 E1, E2, E3, E1p, E2p, E3p, E1pp, E2pp;
+};
+
+template <int Top, bool Second>
+SOFTIK_KERNEL void arc_series4(const V4& u, ArcE4& e) {
+  if constexpr (Top > 0) {
+    horner4<Top, 0>(kArcSeries.f[1], u, e.E2);
+    horner4<Top, 1>(kArcSeries.fp[1], u, e.E2p);
+    horner4<Top, 0>(kArcSeries.f[2], u, e.E3);
+    horner4<Top, 1>(kArcSeries.fp[2], u, e.E3p);
+    e.E1 = 1.0 - u * e.E3;
+    e.E1p = -(e.E3 + u * e.E3p);
+    if constexpr (Second) {
+      V4 E3pp;
+      horner4<Top, 2>(kArcSeries.fpp[1], u, e.E2pp);
+      horner4<Top, 2>(kArcSeries.fpp[2], u, E3pp);
+      e.E1pp = -(2.0 * e.E3p + u * E3pp);
+    }
+  } else {
+    for (int l = 0; l < 4; ++l) {
+      std::array<std::array<double, 3>, 3> f;
+      if (u[l] < 1.0) {
+        double v[3][3] = {};
+        arc_series_values(u[l], Second, v);
+        for (int k = 0; k < 3; ++k)
+          for (int i = 0; i < 3; ++i) f[k][i] = v[k][i];
+      } else {
+        arc_functions(u[l], f);
+      }
+      e.E1[l] = f[0][0];
+      e.E2[l] = f[1][0];
+      e.E3[l] = f[2][0];
+      e.E1p[l] = f[0][1];
+      e.E2p[l] = f[1][1];
+      e.E3p[l] = f[2][1];
+      e.E1pp[l] = f[0][2];
+      e.E2pp[l] = f[1][2];
+    }
+  }
+}
+
+// Per-lane sums of one segment's points: V_g, G, M's lower triangle (00 10 20 11 21 22), M qd,
+// C^T qd.
+struct OneSums {
+  V4 vg, G[3], M[6], Mqd[3], Cqd[3];
+};
+
+SOFTIK_KERNEL V4 dot3(const V4* x, const V4* y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; }
+
+// One chunk of four lanes: arc positions sg = sigma l0, masses dm and rotational factors rot
+// (0 for the payload's point mass; dm = 0 pads). q = (eps, kx, ky) and qd its rate. Rates: M qd
+// and C^T qd (the Dual parts); WithW: the rotational terms; WantM: the mass matrix.
+template <int Top, bool Rates, bool WithW, bool WantM>
+SOFTIK_KERNEL void one_segment_chunk(const V4& sg, const V4& dm, const V4& rot, const double* q,
+                              const double* qd, const double* g, OneSums& S) {
+  const double eps = q[0], kx = q[1], ky = q[2];
+  const double kxx = kx * kx, kyy = ky * ky, kxy = kx * ky, k2 = kxx + kyy;
+  const V4 a = sg * (1.0 + eps);
+  const V4 a2 = a * a;
+  const V4 u = a2 * k2;
+  ArcE4 e;
+  arc_series4<Top, Rates>(u, e);
+  const V4 b = a2 * e.E2;
+  const V4 a3 = a2 * a;
+  const V4 a4 = a2 * a2;
+  // Position p = (kx b, ky b, a E1) and its columns (arc_point).
+  const V4 p[3] = {kx * b, ky * b, a * e.E1};
+  const V4 s2 = e.E2 + u * e.E2p;
+  const V4 c0 = (2.0 * sg) * a * s2;
+  const V4 e1s = e.E1 + 2.0 * u * e.E1p;
+  const V4 d = 2.0 * a4 * e.E2p;
+  const V4 dxy = d * kxy;
+  const V4 gk = 2.0 * a3 * e.E1p;
+  const V4 jv[3][3] = {{c0 * kx, c0 * ky, sg * e1s},
+                       {b + d * kxx, dxy, gk * kx},
+                       {dxy, b + d * kyy, gk * ky}};
+  S.vg -= dm * (g[0] * p[0] + g[1] * p[1] + g[2] * p[2]);
+  for (int j = 0; j < 3; ++j)
+    S.G[j] -= dm * (g[0] * jv[j][0] + g[1] * jv[j][1] + g[2] * jv[j][2]);
+  if constexpr (WithW) {
+    // Tangent and angular columns.
+    const V4 s = a * e.E1;
+    const V4 cz = 1.0 - e.E2 * u;
+    const V4 t[3] = {s * kx, s * ky, cz};
+    const V4 f = a3 * e.E3;
+    const V4 fxy = f * kxy;
+    const V4 jw[3][3] = {{-(sg * ky), sg * kx, V4{}},
+                         {-fxy, a - f * kyy, -(b * ky)},
+                         {f * kxx - a, fxy, b * kx}};
+    V4 tw[3];
+    for (int j = 0; j < 3; ++j) tw[j] = dot3(t, jw[j]);
+    if constexpr (WantM) {
+      int idx = 0;
+      for (int k = 0; k < 3; ++k) {
+        const V4 twk = rot * tw[k];
+        for (int j = k; j < 3; ++j, ++idx) {
+          const V4 vv = dot3(jv[j], jv[k]);
+          const V4 ww = dot3(jw[j], jw[k]);
+          S.M[idx] += dm * (vv + (rot * ww + tw[j] * twk));
+        }
+      }
+    }
+    if constexpr (Rates) {
+      // Time derivatives along qd of everything above (what the Dual sweep carries).
+      const double de = qd[0], dkx = qd[1], dky = qd[2];
+      const double dkxx = 2.0 * kx * dkx, dkyy = 2.0 * ky * dky, dkxy = dkx * ky + kx * dky;
+      const double dk2 = dkxx + dkyy;
+      const V4 da = sg * de;
+      const V4 da2 = 2.0 * a * da;
+      const V4 du = da2 * k2 + a2 * dk2;
+      const V4 dE1 = e.E1p * du, dE2 = e.E2p * du, dE3 = e.E3p * du;
+      const V4 dE1p = e.E1pp * du, dE2p = e.E2pp * du;
+      const V4 db = da2 * e.E2 + a2 * dE2;
+      const V4 da3 = da2 * a + a2 * da;
+      const V4 da4 = 2.0 * a2 * da2;
+      // v = dp/dt.
+      const V4 v[3] = {dkx * b + kx * db, dky * b + ky * db, da * e.E1 + a * dE1};
+      const V4 ds2 = dE2 + du * e.E2p + u * dE2p;
+      const V4 dc0 = (2.0 * sg) * (da * s2 + a * ds2);
+      const V4 de1s = dE1 + 2.0 * (du * e.E1p + u * dE1p);
+      const V4 dd = 2.0 * (da4 * e.E2p + a4 * dE2p);
+      const V4 ddxy = dd * kxy + d * dkxy;
+      const V4 dgk = 2.0 * (da3 * e.E1p + a3 * dE1p);
+      const V4 djv[3][3] = {{dc0 * kx + c0 * dkx, dc0 * ky + c0 * dky, sg * de1s},
+                            {db + dd * kxx + d * dkxx, ddxy, dgk * kx + gk * dkx},
+                            {ddxy, db + dd * kyy + d * dkyy, dgk * ky + gk * dky}};
+      const V4 df = da3 * e.E3 + a3 * dE3;
+      const V4 dfxy = df * kxy + f * dkxy;
+      const V4 djw[3][3] = {{-(sg * dky), sg * dkx, V4{}},
+                            {-dfxy, da - (df * kyy + f * dkyy), -(db * ky + b * dky)},
+                            {df * kxx + f * dkxx - da, dfxy, db * kx + b * dkx}};
+      // Angular velocity w = Jw qd, angular momentum per unit mass L = rot (w + t (t . w)).
+      V4 om[3];
+      for (int r = 0; r < 3; ++r) om[r] = jw[0][r] * de + jw[1][r] * dkx + jw[2][r] * dky;
+      const V4 tom = dot3(t, om);
+      const V4 L[3] = {rot * (om[0] + t[0] * tom), rot * (om[1] + t[1] * tom),
+                       rot * (om[2] + t[2] * tom)};
+      for (int j = 0; j < 3; ++j) {
+        S.Mqd[j] += dm * (dot3(jv[j], v) + dot3(jw[j], L));
+        S.Cqd[j] += dm * (dot3(v, djv[j]) + dot3(L, djw[j]));
+      }
+    }
+  }
+}
+
+// All lanes of a one-segment robot; Top picked from the largest u.
+template <int Top, bool Rates, bool WithW, bool WantM>
+SOFTIK_KERNEL void one_segment_lanes(const std::vector<double>& sg, const std::vector<double>& dm,
+                       const std::vector<double>& rot, const double* q, const double* qd,
+                       const double* g, OneSums& S) {
+  for (std::size_t c = 0; c < sg.size(); c += 4) {
+    V4 sg4, dm4, rot4;
+    load4(&sg[c], sg4);
+    load4(&dm[c], dm4);
+    load4(&rot[c], rot4);
+    one_segment_chunk<Top, Rates, WithW, WantM>(sg4, dm4, rot4, q, qd, g, S);
+  }
+}
+
+template <bool Rates, bool WithW, bool WantM>
+SOFTIK_KERNEL void one_segment_series(double u_max, const std::vector<double>& sg,
+                          const std::vector<double>& dm, const std::vector<double>& rot,
+                          const double* q, const double* qd, const double* g, OneSums& S) {
+  if (u_max < 0.25) {
+    one_segment_lanes<8, Rates, WithW, WantM>(sg, dm, rot, q, qd, g, S);
+  } else if (u_max < 1.0) {
+    one_segment_lanes<12, Rates, WithW, WantM>(sg, dm, rot, q, qd, g, S);
+  } else {
+    one_segment_lanes<0, Rates, WithW, WantM>(sg, dm, rot, q, qd, g, S);
+  }
+}
+
+// The kernel compiled twice: for the baseline (SSE2) and, picked at run time where the CPU has
+// it, for AVX2 (one instruction per V4 operation instead of two). AVX2 alone, without FMA, does
+// the same IEEE multiplications and additions in the same order: both give the same bits.
+template <bool Rates, bool WithW, bool WantM>
+void one_segment_baseline(double u_max, const std::vector<double>& sg,
+                          const std::vector<double>& dm, const std::vector<double>& rot,
+                          const double* q, const double* qd, const double* g, OneSums& S) {
+  one_segment_series<Rates, WithW, WantM>(u_max, sg, dm, rot, q, qd, g, S);
+}
+
+#if SOFTIK_HAVE_AVX2_DISPATCH
+template <bool Rates, bool WithW, bool WantM>
+__attribute__((target("avx2"))) void one_segment_avx2(double u_max, const std::vector<double>& sg,
+                                                      const std::vector<double>& dm,
+                                                      const std::vector<double>& rot,
+                                                      const double* q, const double* qd,
+                                                      const double* g, OneSums& S) {
+  one_segment_series<Rates, WithW, WantM>(u_max, sg, dm, rot, q, qd, g, S);
+}
+#endif
+
+template <bool Rates, bool WithW, bool WantM>
+void one_segment_dispatch(double u_max, const std::vector<double>& sg,
+                          const std::vector<double>& dm, const std::vector<double>& rot,
+                          const double* q, const double* qd, const double* g, OneSums& S) {
+#if SOFTIK_HAVE_AVX2_DISPATCH
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2) {
+    one_segment_avx2<Rates, WithW, WantM>(u_max, sg, dm, rot, q, qd, g, S);
+    return;
+  }
+#endif
+  one_segment_baseline<Rates, WithW, WantM>(u_max, sg, dm, rot, q, qd, g, S);
+}
+
+}  // namespace
+
 void PccDynamics::evaluate_parts(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                  unsigned parts, DynamicsTerms& out) const {
   SOFTIK_CHECK_SIZE(q.size(), n_);
@@ -589,18 +856,54 @@ void PccDynamics::evaluate_parts(const Eigen::VectorXd& q, const Eigen::VectorXd
     out.G.resize(n);
     out.K.resize(n);
   }
-  if (want_m) out.M.setZero();
-  out.G.setZero();
-  if (want_c) out.C.setZero();
-  if (want_f) out.Cqd.setZero();
-  if (want_p) out.Mqd.setZero();
+  const bool one_segment = !lane_sg_.empty() && !want_c;  // the kernel writes what it fills
+  if (!one_segment) {
+    if (want_m) out.M.setZero();
+    out.G.setZero();
+    if (want_c) out.C.setZero();
+    if (want_f) out.Cqd.setZero();
+    if (want_p) out.Mqd.setZero();
+  }
   double vg = 0.0;
   const double c_rot = 0.25 * params_.radius_m * params_.radius_m;
   const Eigen::Vector3d& g = gravity_local_;
   double* M = out.M.data();  // column-major n x n: M(j, k) = M[j + n k]
   double* G = out.G.data();
 
-  if (planar_ && !want_c) {
+  if (one_segment) {
+    // One 3D segment: four points at a time (one_segment_chunk).
+    const double qv[3] = {q[0], q[1], q[2]};
+    const double qdv[3] = {rates ? qd[0] : 0.0, rates ? qd[1] : 0.0, rates ? qd[2] : 0.0};
+    const double gv[3] = {g[0], g[1], g[2]};
+    const double reach = lane_sg_max_ * (1.0 + q[0]);
+    const double u_max = reach * reach * (q[1] * q[1] + q[2] * q[2]);
+    OneSums S;  // only the sums asked for are zeroed (and read)
+    S.vg = V4{};
+    for (int j = 0; j < 3; ++j) S.G[j] = V4{};
+    if (want_m)
+      for (int i = 0; i < 6; ++i) S.M[i] = V4{};
+    if (rates)
+      for (int j = 0; j < 3; ++j) S.Mqd[j] = S.Cqd[j] = V4{};
+    if (rates && want_m) {
+      one_segment_dispatch<true, true, true>(u_max, lane_sg_, lane_dm_, lane_rot_, qv, qdv, gv, S);
+    } else if (rates) {
+      one_segment_dispatch<true, true, false>(u_max, lane_sg_, lane_dm_, lane_rot_, qv, qdv, gv, S);
+    } else if (want_m) {
+      one_segment_dispatch<false, true, true>(u_max, lane_sg_, lane_dm_, lane_rot_, qv, qdv, gv, S);
+    } else {
+      one_segment_dispatch<false, false, false>(u_max, lane_sg_, lane_dm_, lane_rot_, qv, qdv, gv, S);
+    }
+    vg = lane_sum(S.vg);
+    for (int j = 0; j < 3; ++j) G[j] = lane_sum(S.G[j]);
+    if (want_m) {
+      const int lower[6][2] = {{0, 0}, {1, 0}, {2, 0}, {1, 1}, {2, 1}, {2, 2}};
+      for (int i = 0; i < 6; ++i) out.M(lower[i][0], lower[i][1]) = lane_sum(S.M[i]);
+    }
+    if (want_p)
+      for (int j = 0; j < 3; ++j) out.Mqd[j] = lane_sum(S.Mqd[j]);
+    if (want_f)
+      for (int j = 0; j < 3; ++j) out.Cqd[j] = lane_sum(S.Cqd[j]);
+  } else if (planar_ && !want_c) {
     // Planar robots: the 2D sweep. Only the in-plane gravity (local x, z) acts.
     const double gx = g[0], gz = g[2];
     const bool in_plane_gravity = gx != 0.0 || gz != 0.0;  // else G = 0, V_g = 0 exactly
@@ -769,10 +1072,11 @@ void PccDynamics::evaluate_parts(const Eigen::VectorXd& q, const Eigen::VectorXd
       for (int j = k + 1; j < n; ++j) out.M(k, j) = out.M(j, k);
   }
   out.gravity_energy = energies ? vg : std::numeric_limits<double>::quiet_NaN();
+  Eigen::MatrixXd* dK = (parts & kElasticHessian) ? &out.dK : nullptr;
   if (energies) {
-    elastic(q, out.K, &out.elastic_energy);
+    elastic(q, out.K, &out.elastic_energy, dK);
   } else {
-    elastic(q, out.K);
+    elastic(q, out.K, nullptr, dK);
     out.elastic_energy = std::numeric_limits<double>::quiet_NaN();
   }
   if (want_m) {
@@ -852,30 +1156,28 @@ void PccDynamics::elastic_segment(int s, double eps, double kx, double ky, doubl
   }
 }
 
-void PccDynamics::elastic(const Eigen::VectorXd& q, Eigen::VectorXd& K, double* energy) const {
+void PccDynamics::elastic(const Eigen::VectorXd& q, Eigen::VectorXd& K, double* energy,
+                          Eigen::MatrixXd* dK) const {
   SOFTIK_CHECK_SIZE(q.size(), n_);
   if (K.size() != n_) K.resize(n_);
-  double u_total = 0.0;
+  if (dK) dK->setZero(n_, n_);
+  double u_total = 0.0, H[9];
   for (int s = 0; s < segments_; ++s) {
     const int off = s * vps_;
     double u = 0.0;
     elastic_segment(s, q[off], q[off + 1], (vps_ == 3) ? q[off + 2] : 0.0, K.data() + off,
-                    energy ? &u : nullptr, nullptr);
+                    energy ? &u : nullptr, dK ? H : nullptr);
     u_total += u;
+    if (dK)
+      for (int r = 0; r < vps_; ++r)
+        for (int c = 0; c < vps_; ++c) (*dK)(off + r, off + c) = H[r * vps_ + c];
   }
   if (energy) *energy = u_total;
 }
 
 void PccDynamics::elastic_jacobian(const Eigen::VectorXd& q, Eigen::MatrixXd& dK) const {
-  SOFTIK_CHECK_SIZE(q.size(), n_);
-  dK.setZero(n_, n_);
-  double K[3], H[9];
-  for (int s = 0; s < segments_; ++s) {
-    const int off = s * vps_;
-    elastic_segment(s, q[off], q[off + 1], (vps_ == 3) ? q[off + 2] : 0.0, K, nullptr, H);
-    for (int r = 0; r < vps_; ++r)
-      for (int c = 0; c < vps_; ++c) dK(off + r, off + c) = H[r * vps_ + c];
-  }
+  thread_local Eigen::VectorXd K;
+  elastic(q, K, nullptr, &dK);
 }
 
 Eigen::Vector3d PccDynamics::tip_position_m(const Eigen::VectorXd& q) const {

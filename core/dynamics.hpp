@@ -62,6 +62,7 @@ struct DynamicsTerms {
   Eigen::VectorXd Mqd; // momentum M(q) qd (n); only filled when asked for
   Eigen::VectorXd G;   // gravity generalized force dV_g/dq (n)
   Eigen::VectorXd K;   // elastic force dU_e/dq (n)
+  Eigen::MatrixXd dK;  // its Jacobian, the Hessian of U_e (n x n); only filled when asked for
   double kinetic = 0.0;           // 1/2 qd^T M qd (J)
   double gravity_energy = 0.0;    // V_g (J), zero at the origin height
   double elastic_energy = 0.0;    // U_e (J), zero at rest
@@ -90,14 +91,17 @@ class PccDynamics {
   // C, and the Coriolis force C^T qd (cheaper than C: O(n) per quadrature point instead of
   // O(n^2)). kMomentum: M qd without M (also O(n) per point). kForcesOnly: skip the energies
   // (the elastic one costs a log per segment; both are left NaN), for Newton residuals and
-  // the controller. Planar robots use a 2D sweep of their bending plane unless C is asked for.
+  // the controller. kElasticHessian: dK = dK/dq too (elastic_jacobian, sharing K's work).
+  // Planar robots use a 2D sweep of their bending plane unless C is asked for.
   static constexpr unsigned kMass = 1u, kCoriolisMatrix = 2u, kCoriolisForce = 4u, kMomentum = 8u,
-                            kForcesOnly = 16u;
+                            kForcesOnly = 16u, kElasticHessian = 32u;
   void evaluate_parts(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, unsigned parts,
                       DynamicsTerms& out) const;
 
-  // Elastic force K(q) = dU_e/dq (closed form, per segment) and its energy U_e (J).
-  void elastic(const Eigen::VectorXd& q, Eigen::VectorXd& K, double* energy = nullptr) const;
+  // Elastic force K(q) = dU_e/dq (closed form, per segment), its energy U_e (J) and, when dK is
+  // given, its Jacobian (block diagonal).
+  void elastic(const Eigen::VectorXd& q, Eigen::VectorXd& K, double* energy = nullptr,
+               Eigen::MatrixXd* dK = nullptr) const;
   // Hessian of U_e (block diagonal, closed form per segment; see elastic_segment).
   void elastic_jacobian(const Eigen::VectorXd& q, Eigen::MatrixXd& dK) const;
   // Damping force R qd.
@@ -116,6 +120,10 @@ class PccDynamics {
   Eigen::Matrix3d base_;                 // local base frame -> world
   Eigen::Vector3d gravity_local_;        // gravity in the base frame
   Eigen::VectorXd damping_;
+  // One 3D segment: the lanes of the four-points-at-a-time kernel (arc position sigma l0, mass,
+  // rotational factor; padded to a multiple of 4) and the largest sigma l0. Empty otherwise.
+  std::vector<double> lane_sg_, lane_dm_, lane_rot_;
+  double lane_sg_max_ = 0.0;
   // Segment s's elastic force (vps entries), and when asked for its energy and Hessian
   // (vps x vps, row-major), at (eps, kx, ky).
   void elastic_segment(int s, double eps, double kx, double ky, double* K, double* energy,

@@ -135,18 +135,18 @@ ImplicitMidpoint::ImplicitMidpoint(const PccDynamics& dynamics, IntegratorOption
   guess_.setZero(n);
   vp_.setZero(n);
   W_.setZero(n, n);
-  dK_.setZero(n, n);
 }
 
 void ImplicitMidpoint::residual(double h, const Eigen::VectorXd& tau, const Eigen::VectorXd& q0,
                                 const Eigen::VectorXd& v0, const Eigen::VectorXd& vm,
-                                Eigen::VectorXd& r) {
+                                Eigen::VectorXd& r, bool with_hessian) {
   (void)v0;
   qm_ = q0 + 0.5 * h * vm;
   // M(qm) vm and dT/dq = C^T vm are all the residual needs of M and C.
   dyn_.evaluate_parts(qm_, vm,
                       PccDynamics::kMomentum | PccDynamics::kCoriolisForce |
-                          PccDynamics::kForcesOnly,
+                          PccDynamics::kForcesOnly |
+                          (with_hessian ? PccDynamics::kElasticHessian : 0u),
                       terms_);
   r = terms_.Mqd;
   r -= p0_;
@@ -166,7 +166,7 @@ void ImplicitMidpoint::build_jacobian(double h, const Eigen::VectorXd& tau,
     for (int j = 0; j < n; ++j) {
       const double e = 1e-7 * (1.0 + std::abs(vm_[j]));
       vp_[j] = vm_[j] + e;
-      residual(h, tau, q0, v0, vp_, rp_);
+      residual(h, tau, q0, v0, vp_, rp_, false);
       W_.col(j) = (rp_ - r_) / e;
       vp_[j] = vm_[j];
     }
@@ -176,9 +176,9 @@ void ImplicitMidpoint::build_jacobian(double h, const Eigen::VectorXd& tau,
     // or the start-up evaluation) instead of the midpoint, an O(h |vm| dM/dq) change of an
     // approximate matrix that spares the first residual the O(n^2)-per-point M sum; measured:
     // fewer iterations on the 4-segment planar case, +2 % on one segment.
-    dyn_.elastic_jacobian(qm_, dK_);
+    // dK/dq(qm) came with the residual at vm_ (kElasticHessian).
     W_ = end_terms_.M * (2.0 / h);
-    W_ += (0.5 * h) * dK_;
+    W_ += (0.5 * h) * terms_.dK;
     W_.diagonal() += dyn_.damping_diagonal();
   }
   lu_.compute(W_);
@@ -220,7 +220,7 @@ StepResult ImplicitMidpoint::step(double h, const Eigen::VectorXd& tau, Eigen::V
   double last_dv = -1.0;
   int since_build = 0;
   for (int it = 0; it < opt_.max_iterations; ++it) {
-    residual(h, tau, q, qd, vm_, r_);
+    residual(h, tau, q, qd, vm_, r_, build == 1);
     res.iterations = it + 1;
     if (!r_.allFinite()) break;
     if (build != 0) {

@@ -82,7 +82,8 @@ class ImplicitMidpoint {
 
  private:
   void residual(double h, const Eigen::VectorXd& tau, const Eigen::VectorXd& q0,
-                const Eigen::VectorXd& v0, const Eigen::VectorXd& vm, Eigen::VectorXd& r);
+                const Eigen::VectorXd& v0, const Eigen::VectorXd& vm, Eigen::VectorXd& r,
+                bool with_hessian);
   const PccDynamics& dyn_;
   IntegratorOptions opt_;
   // Momentum at the end of the last step (reused when the caller passes that state back).
@@ -96,7 +97,7 @@ class ImplicitMidpoint {
   void build_jacobian(double h, const Eigen::VectorXd& tau, const Eigen::VectorXd& q0,
                       const Eigen::VectorXd& v0, bool full);
   Eigen::VectorXd vm_, qm_, r_, dv_, rp_, guess_, guess2_, vp_, q1_, v1_, mv_, none_;
-  Eigen::MatrixXd W_, dK_;
+  Eigen::MatrixXd W_;
   SmallLu lu_;
   bool w_valid_ = false;  // lu_ holds a factorised W (from this or an earlier step)
   bool w_full_ = false;   // ... and it is the full finite-difference Jacobian

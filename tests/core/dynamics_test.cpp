@@ -217,6 +217,70 @@ TEST(PccDynamics, PlanarSweepAgreesWithTheSpatialSweepAtZeroSideCurvature) {
   for (int s = 0; s < segs; ++s) EXPECT_NEAR(t3.Mqd[3 * s + 2], 0.0, 1e-14 * Mqd3.norm());
 }
 
+TEST(PccDynamics, OneSegmentKernelMatchesTheGenericSweep) {
+  // One 3D segment is evaluated four quadrature points at a time (dynamics.cpp,
+  // one_segment_chunk); asking for the Coriolis matrix takes the generic sweep instead (Dual
+  // numbers through arc_point, point by point). Both must agree to rounding for every part, at
+  // small and large bending (the lanes' series of 9 and 13 terms, and the closed forms for
+  // u = (sigma theta)^2 >= 1), at zero curvature, under compression and with a payload.
+  const unsigned kinds[] = {PccDynamics::kMass | PccDynamics::kMomentum | PccDynamics::kCoriolisForce,
+                            PccDynamics::kMomentum | PccDynamics::kCoriolisForce |
+                                PccDynamics::kForcesOnly,
+                            PccDynamics::kMass, 0u, PccDynamics::kForcesOnly};
+  const unsigned full = PccDynamics::kMass | PccDynamics::kMomentum | PccDynamics::kCoriolisForce |
+                      PccDynamics::kCoriolisMatrix;
+  int lanes_closed_form = 0;
+  for (double payload : {0.0, 0.02}) {
+    for (int quadrature : {4, 3, 6}) {
+      DynamicsParams p;
+      p.payload_kg = payload;
+      p.quadrature_points = quadrature;
+      p.gravity_mps2 = Eigen::Vector3d(0.5, -1.0, -9.81);
+      PccDynamics dyn(robot(1, false), p);
+      // (eps, kx, ky) in 1/m: theta = l kappa from 0 to ~2.6 rad (l ~ 64 mm).
+      const std::vector<Eigen::Vector3d> states = {
+          {0.0, 0.0, 0.0},   {0.02, 3.0, -1.0},  {-0.05, -6.0, 4.0}, {0.08, 10.0, 12.0},
+          {0.01, -25.0, 30.0}, {-0.2, 0.0, 9.0}, {0.3, 1e-9, 0.0}};
+      for (std::size_t i = 0; i < states.size(); ++i) {
+        const Eigen::VectorXd q = states[i];
+        const Eigen::VectorXd qd = Eigen::Vector3d(0.7, -40.0 + 10.0 * i, 25.0);
+        const double l = dyn.rest_length_m(0) * (1.0 + q[0]);
+        if (l * l * q.tail(2).squaredNorm() >= 1.0) ++lanes_closed_form;
+        DynamicsTerms ref, t;
+        dyn.evaluate_parts(q, qd, full, ref);
+        for (unsigned parts : kinds) {
+          dyn.evaluate_parts(q, qd, parts, t);
+          const auto where = ::testing::Message() << "state " << i << " parts " << parts
+                                                  << " payload " << payload << " points "
+                                                  << quadrature;
+          const double tol = 1e-14;
+          EXPECT_LE((t.G - ref.G).norm(), tol * ref.G.norm()) << where;
+          EXPECT_EQ(t.K, ref.K) << where;
+          if (parts & PccDynamics::kMass) {
+            EXPECT_LE((t.M - ref.M).norm(), tol * ref.M.norm()) << where;
+            EXPECT_EQ(t.M, t.M.transpose()) << where;
+          }
+          if (parts & PccDynamics::kMomentum) {
+            EXPECT_LE((t.Mqd - ref.Mqd).norm(), tol * ref.Mqd.norm()) << where;
+          }
+          if (parts & PccDynamics::kCoriolisForce) {
+            EXPECT_LE((t.Cqd - ref.Cqd).norm(), 1e-13 * ref.Cqd.norm() + 1e-300) << where;
+            // and C^T qd from the generic Coriolis matrix.
+            EXPECT_LE((t.Cqd - ref.C.transpose() * qd).norm(), 1e-12 * ref.Cqd.norm() + 1e-300)
+                << where;
+          }
+          if (!(parts & PccDynamics::kForcesOnly)) {
+            EXPECT_NEAR(t.gravity_energy, ref.gravity_energy, tol * std::abs(ref.gravity_energy))
+                << where;
+            EXPECT_EQ(t.elastic_energy, ref.elastic_energy) << where;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(lanes_closed_form, 0);  // the closed-form lanes were exercised
+}
+
 TEST(PccDynamics, ElasticJacobianMatchesFiniteDifferencesOfTheElasticForce) {
   // Closed-form Hessian of U_e (with the bending asymmetry) against central differences of K.
   for (bool planar : {false, true}) {
