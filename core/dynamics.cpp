@@ -191,12 +191,20 @@ void stiffness_integral(double x, const std::array<double, 3>& c, double* energy
   k = c[0] + c[1] * (th * th - 1.0);
   if (dk) *dk = 2.0 * c[1] * c[2] * th * (1.0 - th * th);
   if (!energy) return;
-  // B(x) = x tanh(c x)/c - ln cosh(c x)/c^2 = x^2/2 - c^2 x^4/4 + ...
+  // B(x) = x tanh(c x)/c - ln cosh(c x)/c^2 = x^2 (1/2 - y^2/4 + y^4/9 - 17 y^6/360
+  // + 31 y^8/1575 - 7601 y^10/935550 + ...), y = c x (the y^2n coefficient of y tanh y times
+  // 1 - 1/(2n)). The closed form cancels for small |y| (ln cosh y ~ y^2/2 from |y| + ln(...) -
+  // ln 2: relative error ~1e-16/y^2), so the series is used below |y| = 0.1, where its remainder
+  // is below 7e-15 relative.
   double b;
-  if (ay < 1e-4) {
-    b = x * x * (0.5 - 0.25 * y * y);
+  if (ay < 0.1) {
+    const double y2 = y * y;
+    b = x * x *
+        (0.5 + y2 * (-0.25 + y2 * (1.0 / 9.0 + y2 * (-17.0 / 360.0 +
+                                                     y2 * (31.0 / 1575.0 - y2 * (7601.0 / 935550.0))))));
   } else {
-    const double log_cosh = ay + std::log1p(1.0 + em) - std::numbers::ln2;
+    // ln cosh y = |y| + ln(1 + e^(-2|y|)) - ln 2, the log of 2 + em in [1, 2] (no log1p needed).
+    const double log_cosh = ay + std::log(2.0 + em) - std::numbers::ln2;
     b = x * th / c[2] - log_cosh / (c[2] * c[2]);
   }
   *energy = 0.5 * c[0] * x * x - c[1] * b;

@@ -361,6 +361,44 @@ TEST(PccDynamics, GravityAndElasticForcesAreGradientsOfTheirEnergies) {
   }
 }
 
+TEST(PccDynamics, ElasticEnergiesMatchQuadratureOfTheirStiffnessesDownToTinyStrains) {
+  // U = int_0^x k(s) s ds for the elongation (x = l0 eps) and, without asymmetry, the bending
+  // (x = l0 |kappa|) against a 20-panel 8-point Gauss-Legendre sum of the published k(s), from
+  // strains where the closed form cancels (ln cosh y ~ y^2/2 from |y| + ln(...) - ln 2) to large
+  // ones: relative 1e-13.
+  DynamicsParams p;
+  p.asymmetry = 0.0;
+  PccDynamics dyn(robot(1, false), p);
+  const double l0 = dyn.rest_length_m(0);
+  std::vector<double> nodes, weights;
+  gauss_legendre_01(8, nodes, weights);
+  auto quad = [&](const std::array<double, 3>& c, double x) {
+    double sum = 0.0;
+    const int panels = 20;
+    for (int k = 0; k < panels; ++k)
+      for (std::size_t g = 0; g < nodes.size(); ++g) {
+        const double s = x * (k + nodes[g]) / panels;
+        const double th = std::tanh(c[2] * s);
+        sum += weights[g] * x / panels * (c[0] + c[1] * (th * th - 1.0)) * s;
+      }
+    return sum;
+  };
+  for (double x : {1e-7, 1e-6, 3e-6, 1e-5, 1e-4, 3e-4, 1e-3, 5e-3, 2e-2, -4e-6, -2e-3}) {
+    Eigen::VectorXd q = Eigen::Vector3d(x / l0, 0.0, 0.0), K;
+    double u = 0.0;
+    dyn.elastic(q, K, &u);
+    const double expect = quad(p.elongation, x);
+    EXPECT_NEAR(u, expect, 1e-13 * std::abs(expect)) << "elongation x = " << x << " m";
+  }
+  for (double beta : {1e-6, 1e-4, 5e-4, 2e-3, 1e-2, 0.05, 0.14, 0.3, 1.0, 2.5}) {
+    Eigen::VectorXd q = Eigen::Vector3d(0.0, 0.6 * beta / l0, -0.8 * beta / l0), K;
+    double u = 0.0;
+    dyn.elastic(q, K, &u);
+    const double expect = quad(p.bending, beta);
+    EXPECT_NEAR(u, expect, 1e-13 * std::abs(expect)) << "bending beta = " << beta << " rad";
+  }
+}
+
 TEST(PccDynamics, ElasticForceIsLinearNearRestWithPublishedSmallStrainStiffness) {
   // tanh^2 ~ 0 near rest: K_eps = l0^2 (a1 - a2) eps, K_k = l0^2 (a4 - a5) k (no asymmetry).
   DynamicsParams p;
