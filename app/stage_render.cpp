@@ -34,7 +34,7 @@ render::AnimationInput animation_input(const Scene& scene, const RunArtifacts& r
       in.sim_q.push_back(core::from_dynamics_state(scene.robot, log.q[i]));
       in.sim_tip_mm.push_back(i < log.tip_mm.size() ? log.tip_mm[i] : Eigen::Vector3d::Zero());
       in.sim_target_mm.push_back(i < log.target_mm.size() ? log.target_mm[i] : Eigen::Vector3d::Zero());
-      in.sim_pressure_pa.push_back(i < log.u_pa.size() ? log.u_pa[i] : Eigen::VectorXd());
+      in.sim_pressure_pa.push_back(i < log.u_pa.size() ? Eigen::VectorXd(log.u_pa[i]) : Eigen::VectorXd());
     }
   }
   return in;

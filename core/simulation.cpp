@@ -39,7 +39,7 @@ class TargetPath {
 
 // Inputs recorded by (or replayed into) a run: per control step, the commanded pressures (Pa)
 // for bellows or the commanded tau for direct actuation, before the regulator delay.
-using InputSeries = std::vector<Eigen::VectorXd>;
+using InputSeries = StateRows;
 
 SimLog run(const RobotModel& model, const SimulationConfig& cfg, const IkTrack& track,
            const InputSeries* replay, InputSeries* record) {
@@ -93,11 +93,20 @@ SimLog run(const RobotModel& model, const SimulationConfig& cfg, const IkTrack& 
   log.t_s.reserve(reserve);
   log.tip_mm.reserve(reserve);
   log.target_mm.reserve(reserve);
+  log.energy_j.reserve(reserve);
+  log.energy_balance_j.reserve(reserve);
+  log.q.set_width(n);
+  log.qd.set_width(n);
+  log.q_d.set_width(n);
+  log.u_pa.set_width(bellows ? inputs : 0);
   log.q.reserve(reserve);
   log.qd.reserve(reserve);
   log.q_d.reserve(reserve);
   log.u_pa.reserve(reserve);
-  if (record) record->reserve(reserve);
+  if (record) {
+    record->set_width(inputs);
+    record->reserve(reserve);
+  }
 
   for (long k = 0; k <= steps; ++k) {
     const double t = t0 + static_cast<double>(k) * h;
@@ -142,7 +151,11 @@ SimLog run(const RobotModel& model, const SimulationConfig& cfg, const IkTrack& 
     log.q.push_back(q);
     log.qd.push_back(qd);
     log.q_d.push_back(qr);
-    log.u_pa.push_back(bellows ? applied : Eigen::VectorXd());
+    if (bellows) {
+      log.u_pa.push_back(applied);
+    } else {
+      log.u_pa.push_back(Eigen::VectorXd());  // width 0: no allocation
+    }
     const double e = tqr.kinetic + tqr.gravity_energy + tqr.elastic_energy;
     if (k == 0) e0 = e;
     log.energy_j.push_back(e);

@@ -9,6 +9,7 @@
 #include "core/dynamics.hpp"
 #include "core/ik_solver.hpp"
 #include "core/model.hpp"
+#include "core/state_rows.hpp"
 #include "core/status.hpp"
 
 namespace softik::core {
@@ -31,8 +32,8 @@ struct SimLog {
   std::vector<double> t_s;
   std::vector<Eigen::Vector3d> tip_mm;     // simulated tip
   std::vector<Eigen::Vector3d> target_mm;  // desired tip at that time
-  std::vector<Eigen::VectorXd> q, qd, q_d; // dynamics state (SI), its rate, and the reference
-  std::vector<Eigen::VectorXd> u_pa;       // bellow pressures (Pa); empty vectors when fully actuated
+  StateRows q, qd, q_d;                    // dynamics state (SI), its rate, and the reference
+  StateRows u_pa;                          // bellow pressures (Pa); rows of width 0 when fully actuated
   std::vector<std::string> warnings;       // counted numerical warnings, shown in reports
   bool failed = false;                     // NaN / divergence / step failure ended the run early
   std::string failure;                     // message when failed

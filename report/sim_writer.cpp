@@ -35,7 +35,7 @@ std::vector<std::string> sim_csv_columns(int dof, int bellows) {
 }
 
 std::string sim_csv(const core::SimLog& log) {
-  const int dof = log.size() ? static_cast<int>(log.q.front().size()) : 0;
+  const int dof = log.size() ? static_cast<int>(log.q.width()) : 0;
   std::string out;
   const auto cols = sim_csv_columns(dof, log.bellows);
   for (std::size_t i = 0; i < cols.size(); ++i) {
@@ -50,8 +50,10 @@ std::string sim_csv(const core::SimLog& log) {
     for (int r = 0; r < 3; ++r) out += ',', append_number(out, log.target_mm[k][r]);
     out += ',';
     append_number(out, (log.tip_mm[k] - log.target_mm[k]).norm());
-    for (const auto* v : {&log.q[k], &log.qd[k], &log.q_d[k]})
-      for (int j = 0; j < dof; ++j) out += ',', append_number(out, (*v)[j]);
+    for (const core::StateRows* rows : {&log.q, &log.qd, &log.q_d}) {
+      const core::StateRows::Row v = (*rows)[k];
+      for (int j = 0; j < dof; ++j) out += ',', append_number(out, v[j]);
+    }
     for (int b = 0; b < log.bellows; ++b) out += ',', append_number(out, log.u_pa[k][b]);
     out += '\n';
   }
