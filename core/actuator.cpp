@@ -6,6 +6,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/status.hpp"
+
 namespace softik::core {
 
 Eigen::MatrixXd input_map(const ActuatorParams& p, int segments, bool planar) {
@@ -37,18 +39,23 @@ int saturate_pressures(const ActuatorParams& p, Eigen::VectorXd& u) {
   return clamped;
 }
 
-DelayLine::DelayLine(int steps, const Eigen::VectorXd& initial) : steps_(steps), out_(initial) {}
+DelayLine::DelayLine(int steps, const Eigen::VectorXd& initial)
+    : steps_(steps), line_(initial.size(), std::max(steps, 0)), out_(initial) {}
 
 const Eigen::VectorXd& DelayLine::push(const Eigen::VectorXd& command) {
+  SOFTIK_CHECK_SIZE(command.size(), out_.size());
   if (steps_ <= 0) {
     out_ = command;
     return out_;
   }
-  line_.push_back(command);
-  if (static_cast<int>(line_.size()) > steps_) {
-    out_ = line_.front();
-    line_.pop_front();
+  auto slot = line_.col(next_);
+  if (filled_ == steps_) {
+    out_ = slot;  // the command pushed steps_ calls ago
+  } else {
+    ++filled_;
   }
+  slot = command;
+  next_ = next_ + 1 == steps_ ? 0 : next_ + 1;
   return out_;
 }
 

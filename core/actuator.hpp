@@ -2,7 +2,6 @@
 // Actuation of the PCC model (MATH.md section 8): tau = H u for m pneumatic bellows per segment,
 // or direct generalized forces (fully actuated, e.g. planar robots).
 #include <Eigen/Core>
-#include <deque>
 
 namespace softik::core {
 
@@ -30,7 +29,8 @@ Eigen::MatrixXd pressure_pseudo_inverse(const Eigen::MatrixXd& H);
 int saturate_pressures(const ActuatorParams& params, Eigen::VectorXd& u);
 
 // Fixed dead time of `steps` control steps: push the command, get what reaches the robot now
-// (the initial value until the line fills).
+// (the initial value until the line fills). A ring of `steps` preallocated columns: push()
+// allocates nothing. Commands have the initial value's size.
 class DelayLine {
  public:
   DelayLine(int steps, const Eigen::VectorXd& initial);
@@ -38,7 +38,9 @@ class DelayLine {
 
  private:
   int steps_;
-  std::deque<Eigen::VectorXd> line_;
+  Eigen::MatrixXd line_;  // column `next_` is the oldest command once the line is full
+  int next_ = 0;          // the slot the next command goes to
+  int filled_ = 0;        // commands in the line (<= steps_)
   Eigen::VectorXd out_;
 };
 
