@@ -49,7 +49,7 @@ class Reference {
 
  private:
   std::vector<double> t_;
-  std::vector<Eigen::VectorXd> q_, qd_;
+  Eigen::MatrixXd q_, qd_;  // one column per sample
   mutable std::size_t hint_ = 0;
 };
 
@@ -60,7 +60,8 @@ void reference_feedforward(const ControllerParams& c, const PccDynamics& dyn,
                            DynamicsTerms& scratch, Eigen::VectorXd& ff);
 
 // The control law at state (q, qd) with reference (qr, qdr, qddr); M_q is M(q) and ff_r the
-// reference's feedforward (reference_feedforward). Writes tau (size dof).
+// reference's feedforward (reference_feedforward). Writes tau (size dof); no allocation when tau
+// already has that size.
 void control_law(const ControllerParams& c, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                  const Eigen::VectorXd& qr, const Eigen::VectorXd& qdr, const Eigen::VectorXd& qddr,
                  const Eigen::MatrixXd& M_q, const Eigen::VectorXd& ff_r, Eigen::VectorXd& tau);

@@ -48,6 +48,45 @@ TEST(ControlLaw, AtTheReferenceAtRestItIsTheStaticFeedforward) {
   EXPECT_NEAR(tau[1] - (K + G)[1], -c.kv, 1e-12);
 }
 
+TEST(ControlLaw, EqualsTheLawsEigenExpressionsToTheBit) {
+  // control_law runs plain loops; they must sum in Eigen's order (the simulation's results are
+  // compared to the bit with the expression form it replaced).
+  Eigen::VectorXd q(4), qd(4), qr(4), qdr(4), qddr(4), ff(4), tau;
+  q << 0.01, 3.1, -2.2, 0.7;
+  qd << -0.3, 1.7, 0.2, -4.1;
+  qr << 0.02, 2.9, -2.0, 0.75;
+  qdr << 0.1, -0.9, 1.3, 0.4;
+  qddr << 2.5, -0.7, 0.3, 9.1;
+  ff << 1.5, -0.25, 3.75, 0.1;
+  Eigen::MatrixXd M(4, 4);
+  M << 2.1, 0.3, -0.7, 0.11, 0.3, 1.9, 0.2, -0.4, -0.7, 0.2, 3.3, 0.6, 0.11, -0.4, 0.6, 1.2;
+  for (ControllerMode mode : {ControllerMode::Model, ControllerMode::Pd}) {
+    for (bool rates : {false, true}) {
+      for (Feedforward f : {Feedforward::Static, Feedforward::Full}) {
+        ControllerParams c;
+        c.mode = mode;
+        c.kp = 1000.0 / 3.0;
+        c.kv = 5.1;
+        c.reference_rates = rates;
+        c.feedforward = f;
+        Eigen::VectorXd expected;
+        if (mode == ControllerMode::Model) {
+          Eigen::VectorXd a = c.kp * (qr - q) - c.kv * qd;
+          if (rates) a += c.kv * qdr + qddr;
+          expected.noalias() = M * a;
+        } else {
+          expected = c.kp * (qr - q) - c.kv * qd;
+          if (rates) expected += c.kv * qdr;
+          if (f == Feedforward::Full) expected.noalias() += M * qddr;
+        }
+        expected += ff;
+        control_law(c, q, qd, qr, qdr, qddr, M, ff, tau);
+        EXPECT_EQ(tau, expected) << static_cast<int>(mode) << rates << static_cast<int>(f);
+      }
+    }
+  }
+}
+
 TEST(DelayLine, DelaysByTheGivenNumberOfSteps) {
   DelayLine d(3, Eigen::VectorXd::Zero(1));
   for (int k = 1; k <= 10; ++k) {
