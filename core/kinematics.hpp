@@ -36,6 +36,12 @@ std::vector<Eigen::Vector3d> backbone_points(const RobotModel& model, const Conf
 // 3D: per segment [eps, kx, ky] with eps = (l - L)/L, kx = cos(phi) theta / l, ky = sin(phi) theta / l
 // (l in metres); planar: per segment [eps, k], k = theta / l. l is the arc length.
 Eigen::VectorXd to_dynamics_state(const RobotModel& model, const Configuration& q);
-Configuration from_dynamics_state(const RobotModel& model, const Eigen::VectorXd& state);
+Configuration from_dynamics_state(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& state);
+
+// tip_position(model, from_dynamics_state(model, state)), to the bit, without the intermediate
+// configuration (no allocation) and without the last segment's rotation (the tip needs only its
+// position); the simulation logs it at every control step.
+Eigen::Vector3d tip_position_of_dynamics_state(const RobotModel& model,
+                                               const Eigen::Ref<const Eigen::VectorXd>& state);
 
 }  // namespace softik::core

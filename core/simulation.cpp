@@ -142,8 +142,7 @@ SimLog run(const RobotModel& model, const SimulationConfig& cfg, const IkTrack& 
       tau = applied;
     }
     // Log the row: state at t and the input held over [t, t + h).
-    const Configuration cq = from_dynamics_state(model, q);
-    const Eigen::Vector3d tip = tip_position(model, cq);
+    const Eigen::Vector3d tip = tip_position_of_dynamics_state(model, q);  // the kinematic model's
     if (check_fk && (k % 10 == 0 || k == steps)) worst_fk = std::max(worst_fk, (tip - 1e3 * dyn.tip_position_m(q)).norm());
     log.t_s.push_back(t);
     log.tip_mm.push_back(tip);

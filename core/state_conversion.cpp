@@ -3,10 +3,39 @@
 // compensation, (L + dL) c(theta, n) without); eps = (l - L)/L, kappa = theta / l.
 #include <cmath>
 
+#include "core/jacobian.hpp"
 #include "core/kinematics.hpp"
 #include "core/status.hpp"
 
 namespace softik::core {
+namespace {
+
+struct SegmentConfiguration {
+  double dL_mm, theta, phi;
+};
+
+// Segment i's (dL, theta, phi) from the dynamics state (vps = 2 planar, 3 spatial).
+SegmentConfiguration segment_configuration(const RobotModel& model,
+                                           const Eigen::Ref<const Eigen::VectorXd>& state, int i,
+                                           int vps) {
+  const double L = model.segments[i].length_mm;
+  const double l_mm = L * (1.0 + state[vps * i]);
+  const double l = l_mm * 1e-3;
+  double theta, phi;
+  if (model.planar()) {
+    theta = state[vps * i + 1] * l;
+    phi = 0.0;
+  } else {
+    const double kx = state[vps * i + 1], ky = state[vps * i + 2];
+    theta = std::hypot(kx, ky) * l;
+    phi = (kx == 0.0 && ky == 0.0) ? 0.0 : std::atan2(ky, kx);
+  }
+  // Arc length -> dL: compensated models store the arc's extension, raw ones the chord sum.
+  const double chord_sum = model.compensate_drift ? l_mm : l_mm / drift_factor(theta, model.links);
+  return {chord_sum - L, theta, phi};
+}
+
+}  // namespace
 
 Eigen::VectorXd to_dynamics_state(const RobotModel& model, const Configuration& q) {
   const int segs = model.segment_count();
@@ -30,31 +59,47 @@ Eigen::VectorXd to_dynamics_state(const RobotModel& model, const Configuration& 
   return s;
 }
 
-Configuration from_dynamics_state(const RobotModel& model, const Eigen::VectorXd& state) {
+Configuration from_dynamics_state(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& state) {
   const int segs = model.segment_count();
   const int vps = model.planar() ? 2 : 3;
   SOFTIK_CHECK_SIZE(state.size(), vps * segs);
   Configuration q(kVarsPerSegment * segs);
   for (int i = 0; i < segs; ++i) {
-    const double L = model.segments[i].length_mm;
-    const double l_mm = L * (1.0 + state[vps * i]);
-    const double l = l_mm * 1e-3;
-    double theta, phi;
-    if (model.planar()) {
-      theta = state[vps * i + 1] * l;
-      phi = 0.0;
-    } else {
-      const double kx = state[vps * i + 1], ky = state[vps * i + 2];
-      theta = std::hypot(kx, ky) * l;
-      phi = (kx == 0.0 && ky == 0.0) ? 0.0 : std::atan2(ky, kx);
-    }
-    // Arc length -> dL: compensated models store the arc's extension, raw ones the chord sum.
-    const double chord_sum = model.compensate_drift ? l_mm : l_mm / drift_factor(theta, model.links);
-    q[3 * i] = chord_sum - L;
-    q[3 * i + 1] = theta;
-    q[3 * i + 2] = phi;
+    const SegmentConfiguration c = segment_configuration(model, state, i, vps);
+    q[3 * i] = c.dL_mm;
+    q[3 * i + 1] = c.theta;
+    q[3 * i + 2] = c.phi;
   }
   return q;
+}
+
+// The same chain as tip_position (kinematics.cpp, walk_chain and segment_local), operation for
+// operation: pos += rot p_i, rot = rot R_i; the last segment contributes only p (segment_local's
+// formula for it), so its rotation and its sin/cos of theta are skipped.
+Eigen::Vector3d tip_position_of_dynamics_state(const RobotModel& model,
+                                               const Eigen::Ref<const Eigen::VectorXd>& state) {
+  const int segs = model.segment_count();
+  const int vps = model.planar() ? 2 : 3;
+  SOFTIK_CHECK_SIZE(state.size(), vps * segs);
+  Eigen::Vector3d pos = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();
+  SegmentLocal s;
+  for (int i = 0; i < segs; ++i) {
+    const SegmentConfiguration c = segment_configuration(model, state, i, vps);
+    if (i + 1 < segs) {
+      segment_local(model, i, c.dL_mm, c.theta, c.phi, false, &s);
+      pos += rot * s.p;
+      rot = rot * s.R;
+      continue;
+    }
+    const double cp = std::cos(c.phi), sp = std::sin(c.phi);
+    const ArcShape a = arc_shape(c.theta);
+    const double chord_or_arc = model.segments[static_cast<std::size_t>(i)].length_mm + c.dL_mm;
+    const double l = model.compensate_drift ? chord_or_arc : chord_or_arc * drift_factor(c.theta, model.links);
+    s.p << l * cp * a.g, l * sp * a.g, l * a.h;
+    pos += rot * s.p;
+  }
+  return model.planar() ? Eigen::Vector3d(pos.z(), pos.x(), pos.y()) : pos;
 }
 
 }  // namespace softik::core

@@ -65,5 +65,35 @@ TEST(StateConversion, KinematicTipEqualsTheDynamicBackboneTip) {
   }
 }
 
+TEST(StateConversion, TipOfADynamicsStateIsTheKinematicTipToTheBit) {
+  // The simulation logs tip_position_of_dynamics_state at every step; it must be the kinematic
+  // model's tip (not the dynamic backbone's), for every convention and drift setting.
+  for (bool planar : {false, true}) {
+    for (bool comp : {true, false}) {
+      for (Convention conv : {Convention::Pcc, Convention::Paper}) {
+        for (int segments : {1, 2, 4}) {
+          RobotModel m = robot(segments, planar, comp);
+          m.convention = conv;
+          const int vps = planar ? 2 : 3;
+          for (int trial = 0; trial < 20; ++trial) {
+            Eigen::VectorXd s(vps * segments);
+            for (int j = 0; j < s.size(); ++j) {
+              const double r = std::sin(12.9898 * (trial + 1) + 78.233 * (j + 1)) * 43758.5453;
+              const double u = r - std::floor(r);  // in [0, 1)
+              s[j] = (j % vps == 0) ? 0.2 * (u - 0.5) : 40.0 * (u - 0.5);
+            }
+            if (trial == 0) s.setZero();                            // straight
+            if (trial == 1) for (int j = 1; j < s.size(); j += vps) s[j] = 1e-9;  // nearly straight
+            const Eigen::Vector3d a = tip_position(m, from_dynamics_state(m, s));
+            const Eigen::Vector3d b = tip_position_of_dynamics_state(m, s);
+            EXPECT_EQ(a, b) << "planar " << planar << " comp " << comp << " segments " << segments
+                            << " trial " << trial;
+          }
+        }
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace softik::core
