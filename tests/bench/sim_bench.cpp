@@ -3,6 +3,8 @@
 // Goals (issue 3): >= 1000x for one segment at 1 kHz, >= 100x for the four-segment planar case.
 #include <benchmark/benchmark.h>
 
+#include <malloc.h>
+
 #include <cmath>
 
 #include "core/kinematics.hpp"
@@ -12,6 +14,17 @@ namespace {
 
 using namespace softik::core;
 using softik::Result;
+
+// simulate() runs thousands of times in this process. Without this, glibc gives the heap top back
+// to the OS (trim) or unmaps a large block whenever an iteration frees its log (a few 100 kB,
+// one buffer per column), and the next iteration page-faults it back in while its loop is timed:
+// ~60 faults per run, ~0.1 us per step on this VM, more than the log's own cost. A run of the
+// CLI touches its log once either way. Both limits are far above what one run allocates.
+const bool kKeepHeap = [] {
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  return true;
+}();
 
 // A posture path for `segments` segments over T seconds (no IK solve: the benchmark times only
 // the simulation), targets from the FK: per segment dL = extension_mm sin(2 pi s),
