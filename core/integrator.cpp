@@ -10,8 +10,10 @@ namespace {
 
 // The loops of SmallLu / SmallLlt on column-major storage (x[i + n j] = (i, j)), with the size
 // a template constant N when N > 0 (one 3D segment: N = 3), so that they unroll; N = 0: size n.
+// After lu_factor, inv_diag[k] = 1 / U(k, k), so that solves multiply instead of divide (the
+// divisions are a chain of ~15-cycle latencies in the few-microsecond step).
 template <int N>
-void lu_factor(double* m, int* piv, int n_dynamic) {
+void lu_factor(double* m, int* piv, double* inv_diag, int n_dynamic) {
   const int n = N > 0 ? N : n_dynamic;
   for (int k = 0; k < n; ++k) {
     double* ck = m + n * k;
@@ -22,6 +24,7 @@ void lu_factor(double* m, int* piv, int n_dynamic) {
     if (p != k)
       for (int j = 0; j < n; ++j) std::swap(m[k + n * j], m[p + n * j]);
     const double inv = 1.0 / ck[k];
+    inv_diag[k] = inv;
     for (int i = k + 1; i < n; ++i) ck[i] *= inv;
     for (int j = k + 1; j < n; ++j) {
       double* cj = m + n * j;
@@ -32,7 +35,7 @@ void lu_factor(double* m, int* piv, int n_dynamic) {
 }
 
 template <int N>
-void lu_solve(const double* m, const int* piv, double* y, int n_dynamic) {
+void lu_solve(const double* m, const int* piv, const double* inv_diag, double* y, int n_dynamic) {
   const int n = N > 0 ? N : n_dynamic;
   for (int k = 0; k < n; ++k) std::swap(y[k], y[piv[k]]);
   for (int j = 0; j < n; ++j) {  // L y = P b (unit lower), column by column
@@ -41,14 +44,14 @@ void lu_solve(const double* m, const int* piv, double* y, int n_dynamic) {
   }
   for (int j = n - 1; j >= 0; --j) {  // U x = y
     const double* cj = m + n * j;
-    y[j] /= cj[j];
+    y[j] *= inv_diag[j];
     for (int i = 0; i < j; ++i) y[i] -= cj[i] * y[j];
   }
 }
 
-// Column j of L from the lower triangle of a.
+// Column j of L from the lower triangle of a; inv_diag[j] = 1 / L(j, j).
 template <int N>
-void llt_factor(const double* s, double* l, int n_dynamic) {
+void llt_factor(const double* s, double* l, double* inv_diag, int n_dynamic) {
   const int n = N > 0 ? N : n_dynamic;
   for (int j = 0; j < n; ++j) {
     double* lj = l + n * j;
@@ -61,23 +64,24 @@ void llt_factor(const double* s, double* l, int n_dynamic) {
     const double ljj = std::sqrt(lj[j]);  // NaN when a is not positive definite
     lj[j] = ljj;
     const double inv = 1.0 / ljj;
+    inv_diag[j] = inv;
     for (int i = j + 1; i < n; ++i) lj[i] *= inv;
   }
 }
 
 template <int N>
-void llt_solve(const double* l, double* y, int n_dynamic) {
+void llt_solve(const double* l, const double* inv_diag, double* y, int n_dynamic) {
   const int n = N > 0 ? N : n_dynamic;
   for (int j = 0; j < n; ++j) {  // L y = b
     const double* lj = l + n * j;
-    y[j] /= lj[j];
+    y[j] *= inv_diag[j];
     for (int i = j + 1; i < n; ++i) y[i] -= lj[i] * y[j];
   }
   for (int i = n - 1; i >= 0; --i) {  // L^T x = y
     const double* li = l + n * i;
     double t = y[i];
     for (int k = i + 1; k < n; ++k) t -= li[k] * y[k];
-    y[i] = t / li[i];
+    y[i] = t * inv_diag[i];
   }
 }
 
@@ -87,10 +91,11 @@ void SmallLu::compute(const Eigen::MatrixXd& a) {
   const int n = static_cast<int>(a.rows());
   lu_ = a;
   piv_.resize(n);
+  inv_diag_.resize(n);
   if (n == 3) {
-    lu_factor<3>(lu_.data(), piv_.data(), n);
+    lu_factor<3>(lu_.data(), piv_.data(), inv_diag_.data(), n);
   } else {
-    lu_factor<0>(lu_.data(), piv_.data(), n);
+    lu_factor<0>(lu_.data(), piv_.data(), inv_diag_.data(), n);
   }
 }
 
@@ -98,19 +103,20 @@ void SmallLu::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
   const int n = static_cast<int>(lu_.rows());
   x = b;
   if (n == 3) {
-    lu_solve<3>(lu_.data(), piv_.data(), x.data(), n);
+    lu_solve<3>(lu_.data(), piv_.data(), inv_diag_.data(), x.data(), n);
   } else {
-    lu_solve<0>(lu_.data(), piv_.data(), x.data(), n);
+    lu_solve<0>(lu_.data(), piv_.data(), inv_diag_.data(), x.data(), n);
   }
 }
 
 void SmallLlt::compute(const Eigen::MatrixXd& a) {
   const int n = static_cast<int>(a.rows());
   l_.resize(n, n);
+  inv_diag_.resize(n);
   if (n == 3) {
-    llt_factor<3>(a.data(), l_.data(), n);
+    llt_factor<3>(a.data(), l_.data(), inv_diag_.data(), n);
   } else {
-    llt_factor<0>(a.data(), l_.data(), n);
+    llt_factor<0>(a.data(), l_.data(), inv_diag_.data(), n);
   }
 }
 
@@ -118,9 +124,9 @@ void SmallLlt::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
   const int n = static_cast<int>(l_.rows());
   x = b;
   if (n == 3) {
-    llt_solve<3>(l_.data(), x.data(), n);
+    llt_solve<3>(l_.data(), inv_diag_.data(), x.data(), n);
   } else {
-    llt_solve<0>(l_.data(), x.data(), n);
+    llt_solve<0>(l_.data(), inv_diag_.data(), x.data(), n);
   }
 }
 

@@ -44,6 +44,7 @@ class SmallLu {
  private:
   Eigen::MatrixXd lu_;
   std::vector<int> piv_;
+  std::vector<double> inv_diag_;  // 1 / U(k, k)
 };
 
 class SmallLlt {
@@ -53,6 +54,7 @@ class SmallLlt {
 
  private:
   Eigen::MatrixXd l_;
+  std::vector<double> inv_diag_;  // 1 / L(j, j)
 };
 
 // y = A x for small dense A (n x m, any shape) by plain loops: Eigen's dynamic-size product
