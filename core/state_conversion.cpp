@@ -73,9 +73,9 @@ Configuration from_dynamics_state(const RobotModel& model, const Eigen::Ref<cons
   return q;
 }
 
-// The same chain as tip_position (kinematics.cpp, walk_chain and segment_local), operation for
-// operation: pos += rot p_i, rot = rot R_i; the last segment contributes only p (segment_local's
-// formula for it), so its rotation and its sin/cos of theta are skipped.
+// The same chain as tip_position (kinematics.cpp, walk_chain and segment_local): pos += rot p_i,
+// rot = rot R_i; the last segment contributes only p (segment_local's formula for it, with fewer
+// trig calls), so its rotation is skipped.
 Eigen::Vector3d tip_position_of_dynamics_state(const RobotModel& model,
                                                const Eigen::Ref<const Eigen::VectorXd>& state) {
   const int segs = model.segment_count();
@@ -84,21 +84,45 @@ Eigen::Vector3d tip_position_of_dynamics_state(const RobotModel& model,
   Eigen::Vector3d pos = Eigen::Vector3d::Zero();
   Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();
   SegmentLocal s;
-  for (int i = 0; i < segs; ++i) {
+  for (int i = 0; i + 1 < segs; ++i) {
     const SegmentConfiguration c = segment_configuration(model, state, i, vps);
-    if (i + 1 < segs) {
-      segment_local(model, i, c.dL_mm, c.theta, c.phi, false, &s);
-      pos += rot * s.p;
-      rot = rot * s.R;
-      continue;
-    }
-    const double cp = std::cos(c.phi), sp = std::sin(c.phi);
-    const ArcShape a = arc_shape(c.theta);
-    const double chord_or_arc = model.segments[static_cast<std::size_t>(i)].length_mm + c.dL_mm;
-    const double l = model.compensate_drift ? chord_or_arc : chord_or_arc * drift_factor(c.theta, model.links);
-    s.p << l * cp * a.g, l * sp * a.g, l * a.h;
+    segment_local(model, i, c.dL_mm, c.theta, c.phi, false, &s);
     pos += rot * s.p;
+    rot = rot * s.R;
   }
+  // The last segment contributes only its tip, l (g cos phi, g sin phi, h) with g = (1 - cos t)/t,
+  // h = sin t / t (segment_local's p): l is the arc length (with or without drift compensation
+  // the chain's chord sum times the drift factor is the arc), cos and sin of phi come straight
+  // from the curvature (kx, ky) / |kappa| and g, h from one sin and cos of t/2, without atan2,
+  // hypot and arc_shape's derivatives: the same values to rounding.
+  const int i = segs - 1;
+  const double l = model.segments[static_cast<std::size_t>(i)].length_mm * (1.0 + state[vps * i]);
+  double cp = 1.0, sp = 0.0, t;
+  if (model.planar()) {
+    t = state[vps * i + 1] * l * 1e-3;
+  } else {
+    const double kx = state[vps * i + 1], ky = state[vps * i + 2];
+    const double r = std::sqrt(kx * kx + ky * ky);
+    if (r > 0.0) {
+      const double inv = 1.0 / r;
+      cp = kx * inv;
+      sp = ky * inv;
+    }
+    t = r * l * 1e-3;
+  }
+  double g, hh;
+  if (std::abs(t) < 1e-2) {
+    const ArcShape a = arc_shape(t);  // its Taylor series
+    g = a.g;
+    hh = a.h;
+  } else {
+    const double sh = std::sin(0.5 * t), ch = std::cos(0.5 * t);
+    const double inv_t = 1.0 / t;
+    g = 2.0 * sh * sh * inv_t;
+    hh = 2.0 * sh * ch * inv_t;
+  }
+  s.p << l * cp * g, l * sp * g, l * hh;
+  pos += rot * s.p;
   return model.planar() ? Eigen::Vector3d(pos.z(), pos.x(), pos.y()) : pos;
 }
 

@@ -65,9 +65,10 @@ TEST(StateConversion, KinematicTipEqualsTheDynamicBackboneTip) {
   }
 }
 
-TEST(StateConversion, TipOfADynamicsStateIsTheKinematicTipToTheBit) {
+TEST(StateConversion, TipOfADynamicsStateIsTheKinematicTip) {
   // The simulation logs tip_position_of_dynamics_state at every step; it must be the kinematic
-  // model's tip (not the dynamic backbone's), for every convention and drift setting.
+  // model's tip (not the dynamic backbone's), for every convention and drift setting, to
+  // rounding (it takes phi's cos and sin from the curvature, not atan2).
   for (bool planar : {false, true}) {
     for (bool comp : {true, false}) {
       for (Convention conv : {Convention::Pcc, Convention::Paper}) {
@@ -86,7 +87,7 @@ TEST(StateConversion, TipOfADynamicsStateIsTheKinematicTipToTheBit) {
             if (trial == 1) for (int j = 1; j < s.size(); j += vps) s[j] = 1e-9;  // nearly straight
             const Eigen::Vector3d a = tip_position(m, from_dynamics_state(m, s));
             const Eigen::Vector3d b = tip_position_of_dynamics_state(m, s);
-            EXPECT_EQ(a, b) << "planar " << planar << " comp " << comp << " segments " << segments
+            EXPECT_LE((a - b).norm(), 1e-12 * (1.0 + a.norm())) << "planar " << planar << " comp " << comp << " segments " << segments
                             << " trial " << trial;
           }
         }
