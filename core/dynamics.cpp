@@ -1081,7 +1081,9 @@ void PccDynamics::evaluate_parts(const Eigen::VectorXd& q, const Eigen::VectorXd
   }
   out.gravity_energy = energies ? vg : std::numeric_limits<double>::quiet_NaN();
   Eigen::MatrixXd* dK = (parts & kElasticHessian) ? &out.dK : nullptr;
-  if (energies) {
+  if (parts & kNoElastic) {
+    // K (and dK, U_e) left to the caller.
+  } else if (energies) {
     elastic(q, out.K, &out.elastic_energy, dK);
   } else {
     elastic(q, out.K, nullptr, dK);

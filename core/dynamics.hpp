@@ -92,9 +92,11 @@ class PccDynamics {
   // O(n^2)). kMomentum: M qd without M (also O(n) per point). kForcesOnly: skip the energies
   // (the elastic one costs a log per segment; both are left NaN), for Newton residuals and
   // the controller. kElasticHessian: dK = dK/dq too (elastic_jacobian, sharing K's work).
+  // kNoElastic: K, dK and the elastic energy are not computed (left as they were; the
+  // integrator's later Newton iterates use K's linearization, see integrator.hpp).
   // Planar robots use a 2D sweep of their bending plane unless C is asked for.
   static constexpr unsigned kMass = 1u, kCoriolisMatrix = 2u, kCoriolisForce = 4u, kMomentum = 8u,
-                            kForcesOnly = 16u, kElasticHessian = 32u;
+                            kForcesOnly = 16u, kElasticHessian = 32u, kNoElastic = 64u;
   void evaluate_parts(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, unsigned parts,
                       DynamicsTerms& out) const;
 

@@ -148,12 +148,34 @@ void ImplicitMidpoint::residual(double h, const Eigen::VectorXd& tau, const Eige
                                 Eigen::VectorXd& r, bool with_hessian) {
   (void)v0;
   qm_ = q0 + 0.5 * h * vm;
+  // Within a step, the later iterates move qm by (h/2) |dv|, typically 1e-10 in strain and 1e-7
+  // in curvature (1/m): there K(qm) is K(qk) + dK(qk) (qm - qk), qk the first iterate's
+  // midpoint, to O(|qm - qk|^2). Taken while every strain moved by <= 1e-7 and every curvature
+  // by <= 1e-5 1/m, where the remainder 1/2 |K''| |qm - qk|^2 stays below 1e-13 N of the
+  // elongation force (|K''| ~ 13 N with the published stiffness, 2/h M ~ 0.05 N s: 1e-12 in
+  // vm, against the 1e-10 tolerance) and far below that in bending; else K is evaluated.
+  bool linear_k = !with_hessian && k_at_ == q0_id_;
+  if (linear_k) {
+    const int vps = dyn_.vars_per_segment();
+    for (int j = 0; j < qm_.size() && linear_k; ++j)
+      linear_k = std::abs(qm_[j] - qk_[j]) <= (j % vps == 0 ? 1e-7 : 1e-5);
+  }
   // M(qm) vm and dT/dq = C^T vm are all the residual needs of M and C.
   dyn_.evaluate_parts(qm_, vm,
                       PccDynamics::kMomentum | PccDynamics::kCoriolisForce |
                           PccDynamics::kForcesOnly |
-                          (with_hessian ? PccDynamics::kElasticHessian : 0u),
+                          (with_hessian ? PccDynamics::kElasticHessian : 0u) |
+                          (linear_k ? PccDynamics::kNoElastic : 0u),
                       terms_);
+  if (with_hessian) {
+    qk_ = qm_;
+    k0_ = terms_.K;
+    k_at_ = q0_id_;
+  } else if (linear_k) {
+    dq_ = qm_ - qk_;
+    mat_vec(terms_.dK, dq_, terms_.K);
+    terms_.K += k0_;
+  }
   r = terms_.Mqd;
   r -= p0_;
   r *= 2.0 / h;
@@ -197,6 +219,7 @@ StepResult ImplicitMidpoint::step(double h, const Eigen::VectorXd& tau, Eigen::V
                                   Eigen::VectorXd& qd) {
   StepResult res;
   const int n = dyn_.dof();
+  ++q0_id_;  // K's linearization (residual) is only used within this step
   // Momentum at the start: the last step's, when the state is the one it returned.
   const bool continued = have_last_ && q == q_last_ && qd == v_last_;
   if (continued) {

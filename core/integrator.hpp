@@ -16,6 +16,9 @@
 // same step was slow). The iteration stops when the error left in vm, estimated from the
 // observed contraction rate theta as max(theta, 0.01)/(1 - theta) |dv| (Hairer & Wanner IV.8),
 // is within tolerance (1 + |vm_j|) for every j; until theta is known, when |dv_j| is.
+// The first iterate evaluates K and dK/dq at its midpoint; later iterates of the same step, whose
+// midpoints move by ~1e-10 in strain and ~1e-7 1/m in curvature, take K from that linearization
+// while the move is small enough for its remainder to be negligible (ImplicitMidpoint::residual).
 // Deterministic.
 #include <Eigen/Core>
 #include <vector>
@@ -106,6 +109,9 @@ class ImplicitMidpoint {
   double w_h_ = 0.0;      // the step size W was built for
   int direct_full_ = 0;   // steps that build the full Jacobian at their first iterate
   double theta_ = -1.0;   // contraction rate the kept W showed last (-1 unknown)
+  // K and dK at qk_, the midpoint of the step numbered k_at_ (residual's linearization of K).
+  Eigen::VectorXd qk_, k0_, dq_;
+  long q0_id_ = 0, k_at_ = -1;
 };
 
 }  // namespace softik::core
