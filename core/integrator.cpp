@@ -85,28 +85,54 @@ void llt_solve(const double* l, const double* inv_diag, double* y, int n_dynamic
   }
 }
 
+bool all_finite(const Eigen::VectorXd& v) {
+  bool ok = true;
+  for (Eigen::Index j = 0; j < v.size(); ++j) ok = ok && std::isfinite(v[j]);
+  return ok;
+}
+
 }  // namespace
 
 void SmallLu::compute(const Eigen::MatrixXd& a) {
   const int n = static_cast<int>(a.rows());
   lu_ = a;
+  if (n == 3) {
+    // The inverse by cofactors, inv = adj(a) / det(a): one division instead of the factor's and
+    // the solves' chains of them (the one-segment Newton matrix is built every step). A singular
+    // matrix gives non-finite entries.
+    const double* m = a.data();  // column-major: a(i, j) = m[i + 3 j]
+    auto at = [m](int i, int j) { return m[i + 3 * j]; };
+    double* v = lu_.data();
+    for (int i = 0; i < 3; ++i) {
+      const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+      for (int j = 0; j < 3; ++j) {
+        const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+        v[j + 3 * i] = at(i1, j1) * at(i2, j2) - at(i1, j2) * at(i2, j1);  // inv(j, i) ~ cof(i, j)
+      }
+    }
+    const double det = at(0, 0) * v[0] + at(0, 1) * v[1] + at(0, 2) * v[2];
+    const double inv_det = 1.0 / det;
+    for (int k = 0; k < 9; ++k) v[k] *= inv_det;
+    return;
+  }
   piv_.resize(n);
   inv_diag_.resize(n);
-  if (n == 3) {
-    lu_factor<3>(lu_.data(), piv_.data(), inv_diag_.data(), n);
-  } else {
-    lu_factor<0>(lu_.data(), piv_.data(), inv_diag_.data(), n);
-  }
+  lu_factor<0>(lu_.data(), piv_.data(), inv_diag_.data(), n);
 }
 
 void SmallLu::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
   const int n = static_cast<int>(lu_.rows());
-  x = b;
   if (n == 3) {
-    lu_solve<3>(lu_.data(), piv_.data(), inv_diag_.data(), x.data(), n);
-  } else {
-    lu_solve<0>(lu_.data(), piv_.data(), inv_diag_.data(), x.data(), n);
+    const double* v = lu_.data();
+    const double b0 = b[0], b1 = b[1], b2 = b[2];
+    x.resize(3);
+    x[0] = v[0] * b0 + v[3] * b1 + v[6] * b2;
+    x[1] = v[1] * b0 + v[4] * b1 + v[7] * b2;
+    x[2] = v[2] * b0 + v[5] * b1 + v[8] * b2;
+    return;
   }
+  x = b;
+  lu_solve<0>(lu_.data(), piv_.data(), inv_diag_.data(), x.data(), n);
 }
 
 void SmallLlt::compute(const Eigen::MatrixXd& a) {
@@ -135,6 +161,8 @@ ImplicitMidpoint::ImplicitMidpoint(const PccDynamics& dynamics, IntegratorOption
   const int n = dyn_.dof();
   vm_.setZero(n);
   qm_.setZero(n);
+  dq_.setZero(n);
+  q1_.setZero(n);
   r_.setZero(n);
   dv_.setZero(n);
   rp_.setZero(n);
@@ -147,7 +175,11 @@ void ImplicitMidpoint::residual(double h, const Eigen::VectorXd& tau, const Eige
                                 const Eigen::VectorXd& v0, const Eigen::VectorXd& vm,
                                 Eigen::VectorXd& r, bool with_hessian) {
   (void)v0;
-  qm_ = q0 + 0.5 * h * vm;
+  // Plain loops over the n entries here and in step(): Eigen's dynamic-size expressions cost
+  // more than the arithmetic at n = 3.
+  const int n = static_cast<int>(vm.size());
+  const double hh = 0.5 * h;
+  for (int j = 0; j < n; ++j) qm_[j] = q0[j] + hh * vm[j];
   // Within a step, the later iterates move qm by (h/2) |dv|, typically 1e-10 in strain and 1e-7
   // in curvature (1/m): there K(qm) is K(qk) + dK(qk) (qm - qk), qk the first iterate's
   // midpoint, to O(|qm - qk|^2). Taken while every strain moved by <= 1e-7 and every curvature
@@ -172,15 +204,15 @@ void ImplicitMidpoint::residual(double h, const Eigen::VectorXd& tau, const Eige
     k0_ = terms_.K;
     k_at_ = q0_id_;
   } else if (linear_k) {
-    dq_ = qm_ - qk_;
+    for (int j = 0; j < n; ++j) dq_[j] = qm_[j] - qk_[j];
     mat_vec(terms_.dK, dq_, terms_.K);
-    terms_.K += k0_;
+    for (int j = 0; j < n; ++j) terms_.K[j] += k0_[j];
   }
-  r = terms_.Mqd;
-  r -= p0_;
-  r *= 2.0 / h;
-  r -= terms_.Cqd;
-  r += terms_.G + terms_.K + dyn_.damping_diagonal().cwiseProduct(vm) - tau;
+  const double s = 2.0 / h;
+  const Eigen::VectorXd& d = dyn_.damping_diagonal();
+  for (int j = 0; j < n; ++j)
+    r[j] = ((terms_.Mqd[j] - p0_[j]) * s - terms_.Cqd[j]) +
+           (((terms_.G[j] + terms_.K[j]) + d[j] * vm[j]) - tau[j]);
 }
 
 void ImplicitMidpoint::build_jacobian(double h, const Eigen::VectorXd& tau,
@@ -221,7 +253,7 @@ StepResult ImplicitMidpoint::step(double h, const Eigen::VectorXd& tau, Eigen::V
   const int n = dyn_.dof();
   ++q0_id_;  // K's linearization (residual) is only used within this step
   // Momentum at the start: the last step's, when the state is the one it returned.
-  const bool continued = have_last_ && q == q_last_ && qd == v_last_;
+  const bool continued = have_last_ && same_as_last(q, qd);
   if (continued) {
     p0_ = p_last_;
   } else {
@@ -231,9 +263,9 @@ StepResult ImplicitMidpoint::step(double h, const Eigen::VectorXd& tau, Eigen::V
   if (w_valid_ && w_h_ != h) w_valid_ = false;
   // Predictor: linear extrapolation of the velocity change vm - qd over the last two steps.
   if (continued && guess2_.size() == n) {
-    vm_ = qd + 2.0 * guess_ - guess2_;
+    for (int j = 0; j < n; ++j) vm_[j] = (qd[j] + 2.0 * guess_[j]) - guess2_[j];
   } else {
-    vm_ = qd + guess_;
+    for (int j = 0; j < n; ++j) vm_[j] = qd[j] + guess_[j];
   }
   // Jacobian stages: 0 = W kept from an earlier step, 1 = approximate W built in this step,
   // 2 = full Jacobian built in this step. An approximate W is cheap and is rebuilt every step;
@@ -251,7 +283,7 @@ StepResult ImplicitMidpoint::step(double h, const Eigen::VectorXd& tau, Eigen::V
   for (int it = 0; it < opt_.max_iterations; ++it) {
     residual(h, tau, q, qd, vm_, r_, build == 1);
     res.iterations = it + 1;
-    if (!r_.allFinite()) break;
+    if (!all_finite(r_)) break;
     if (build != 0) {
       build_jacobian(h, tau, q, qd, build == 2);
       if (build == 2) res.full_jacobian = true;
@@ -261,12 +293,17 @@ StepResult ImplicitMidpoint::step(double h, const Eigen::VectorXd& tau, Eigen::V
       since_build = 0;
     }
     lu_.solve(r_, dv_);
-    const double dv_norm = dv_.lpNorm<Eigen::Infinity>();
+    double dv_norm = 0.0;
+    bool finite = true;
+    for (int j = 0; j < n; ++j) {
+      dv_norm = std::max(dv_norm, std::abs(dv_[j]));
+      vm_[j] -= dv_[j];
+      finite = finite && std::isfinite(vm_[j]);
+    }
     if (last_dv > 0.0) theta = dv_norm / last_dv;
     last_dv = dv_norm;
     ++since_build;
-    vm_ -= dv_;
-    if (!vm_.allFinite()) break;
+    if (!finite) break;
     // Stop when the error left in vm, estimated as theta/(1 - theta) |dv| for the linearly
     // converging iteration (Hairer & Wanner IV.8), is within the tolerance; while the rate is
     // unknown (first update with a new W) when |dv| itself is.
@@ -279,21 +316,29 @@ StepResult ImplicitMidpoint::step(double h, const Eigen::VectorXd& tau, Eigen::V
     if (converged) {
       // p1 = 2 M(qm) vm - p0 with terms_'s M(qm) vm taken before the last update dv (as
       // M(qm) (vm + dv), M(qm) dv ~ M(q1) dv), qd1 = M(q1)^-1 p1.
-      q1_ = q + h * vm_;
+      for (int j = 0; j < n; ++j) q1_[j] = q[j] + h * vm_[j];
       // M, G, K and the energies at q1 (the kinetic one follows from p1 below).
       dyn_.evaluate_parts(q1_, none_, PccDynamics::kMass, end_terms_);
       Eigen::VectorXd& p1 = p_last_;
       mat_vec(end_terms_.M, dv_, p1);
-      p1 = 2.0 * (terms_.Mqd - p1) - p0_;
+      for (int j = 0; j < n; ++j) p1[j] = 2.0 * (terms_.Mqd[j] - p1[j]) - p0_[j];
       llt_.compute(end_terms_.M);
       llt_.solve(p1, v1_);
-      if (!v1_.allFinite()) break;
-      end_terms_.kinetic = 0.5 * v1_.dot(p1);
-      guess2_ = guess_;
-      guess_ = vm_ - qd;
+      if (!all_finite(v1_)) break;
+      const Eigen::VectorXd& d = dyn_.damping_diagonal();
+      double kinetic = 0.0, work = 0.0, dissipated = 0.0;
+      std::swap(guess2_, guess_);
+      guess_.resize(n);
+      for (int j = 0; j < n; ++j) {
+        kinetic += v1_[j] * p1[j];
+        work += tau[j] * vm_[j];
+        dissipated += vm_[j] * (d[j] * vm_[j]);
+        guess_[j] = vm_[j] - qd[j];
+      }
+      end_terms_.kinetic = 0.5 * kinetic;
       theta_ = theta;
-      res.work = h * tau.dot(vm_);
-      res.dissipated = h * vm_.dot(dyn_.damping_diagonal().cwiseProduct(vm_));
+      res.work = h * work;
+      res.dissipated = h * dissipated;
       q = q1_;
       qd = v1_;
       q_last_ = q;

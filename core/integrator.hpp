@@ -35,10 +35,11 @@ struct StepResult {
   double dissipated = 0.0;     // h vm^T R vm (J)
 };
 
-// Dense LU with partial pivoting and Cholesky for the integrator's small matrices (n = dof, a few
-// to a few dozen): plain loops on preallocated storage, no blocking or dispatch (which dominate
-// Eigen's dynamic-size decompositions at this size). A singular or non-definite matrix gives
-// non-finite solutions, which the step treats as a failure.
+// Dense LU with partial pivoting (n = 3: the inverse by cofactors) and Cholesky for the
+// integrator's small matrices (n = dof, a few to a few dozen): plain loops on preallocated
+// storage, no blocking or dispatch (which dominate Eigen's dynamic-size decompositions at this
+// size). A singular or non-definite matrix gives non-finite solutions, which the step treats as
+// a failure.
 class SmallLu {
  public:
   void compute(const Eigen::MatrixXd& a);
@@ -82,13 +83,22 @@ class ImplicitMidpoint {
   // M, G, K and the energies at the state the last successful step returned, when (q, qd) is
   // that state (saves the caller an evaluation); nullptr otherwise. C is not filled.
   const DynamicsTerms* terms_at(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
-    return (have_last_ && q == q_last_ && qd == v_last_) ? &end_terms_ : nullptr;
+    return (have_last_ && same_as_last(q, qd)) ? &end_terms_ : nullptr;
   }
 
  private:
   void residual(double h, const Eigen::VectorXd& tau, const Eigen::VectorXd& q0,
                 const Eigen::VectorXd& v0, const Eigen::VectorXd& vm, Eigen::VectorXd& r,
                 bool with_hessian);
+  // (q, qd) is the state the last step returned (entry by entry, no Eigen expression).
+  bool same_as_last(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
+    if (q.size() != q_last_.size() || qd.size() != v_last_.size()) return false;
+    for (Eigen::Index j = 0; j < q.size(); ++j)
+      if (q[j] != q_last_[j]) return false;
+    for (Eigen::Index j = 0; j < qd.size(); ++j)
+      if (qd[j] != v_last_[j]) return false;
+    return true;
+  }
   const PccDynamics& dyn_;
   IntegratorOptions opt_;
   // Momentum at the end of the last step (reused when the caller passes that state back).
