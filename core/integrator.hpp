@@ -65,6 +65,15 @@ class SmallLlt {
 // dispatch costs more than the product at these sizes (mass matrices, input maps).
 inline void mat_vec(const Eigen::MatrixXd& a, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
   const Eigen::Index n = a.rows();
+  if (n == 3 && a.cols() == 3) {  // one 3D segment, three bellows: unrolled, same sums
+    const double* m = a.data();
+    const double x0 = x[0], x1 = x[1], x2 = x[2];
+    y.resize(3);
+    y[0] = ((0.0 + m[0] * x0) + m[3] * x1) + m[6] * x2;
+    y[1] = ((0.0 + m[1] * x0) + m[4] * x1) + m[7] * x2;
+    y[2] = ((0.0 + m[2] * x0) + m[5] * x1) + m[8] * x2;
+    return;
+  }
   y.setZero(n);
   for (Eigen::Index k = 0; k < a.cols(); ++k) {
     const double xk = x[k];
