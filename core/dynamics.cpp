@@ -636,9 +636,43 @@ struct ArcE4 {
   V4 E1, E2, E3, E1p, E2p, E3p, E1pp, E2pp;
 };
 
+// sum_{j=Low}^{8} c[j] u^(j-Low) by Estrin's scheme (u2 = u^2, u4 = u^4, u8 = u^8): a chain of
+// ~6 operations instead of Horner's 16 (the series are latency-bound in the serial Newton loop).
+template <int Low>
+SOFTIK_KERNEL void estrin8(const double* c, const V4& u, const V4& u2, const V4& u4, const V4& u8,
+                           V4& f) {
+  const double* d = c + Low;  // d[0 .. 8 - Low]
+  const V4 p01 = d[0] + d[1] * u, p23 = d[2] + d[3] * u;
+  const V4 lo = p01 + p23 * u2;
+  if constexpr (Low == 0) {  // degree 8
+    const V4 hi = (d[4] + d[5] * u) + (d[6] + d[7] * u) * u2;
+    f = (lo + hi * u4) + d[8] * u8;
+  } else if constexpr (Low == 1) {  // degree 7
+    const V4 hi = (d[4] + d[5] * u) + (d[6] + d[7] * u) * u2;
+    f = lo + hi * u4;
+  } else {  // degree 6
+    const V4 hi = (d[4] + d[5] * u) + d[6] * u2;
+    f = lo + hi * u4;
+  }
+}
+
 template <int Top, bool Second>
 SOFTIK_KERNEL void arc_series4(const V4& u, ArcE4& e) {
-  if constexpr (Top > 0) {
+  if constexpr (Top == 8) {
+    const V4 u2 = u * u, u4 = u2 * u2, u8 = u4 * u4;
+    estrin8<0>(kArcSeries.f[1], u, u2, u4, u8, e.E2);
+    estrin8<1>(kArcSeries.fp[1], u, u2, u4, u8, e.E2p);
+    estrin8<0>(kArcSeries.f[2], u, u2, u4, u8, e.E3);
+    estrin8<1>(kArcSeries.fp[2], u, u2, u4, u8, e.E3p);
+    e.E1 = 1.0 - u * e.E3;
+    e.E1p = -(e.E3 + u * e.E3p);
+    if constexpr (Second) {
+      V4 E3pp;
+      estrin8<2>(kArcSeries.fpp[1], u, u2, u4, u8, e.E2pp);
+      estrin8<2>(kArcSeries.fpp[2], u, u2, u4, u8, E3pp);
+      e.E1pp = -(2.0 * e.E3p + u * E3pp);
+    }
+  } else if constexpr (Top > 0) {
     horner4<Top, 0>(kArcSeries.f[1], u, e.E2);
     horner4<Top, 1>(kArcSeries.fp[1], u, e.E2p);
     horner4<Top, 0>(kArcSeries.f[2], u, e.E3);
