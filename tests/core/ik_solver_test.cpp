@@ -53,7 +53,9 @@ void expect_in_bounds(const RobotModel& m, const IkTrack& track) {
       EXPECT_LE(p.q[3 * i], s.extension_max_mm + 1e-12);
       EXPECT_GE(p.q[3 * i + 1], s.bending_min_rad - 1e-12);
       EXPECT_LE(p.q[3 * i + 1], s.bending_max_rad + 1e-12);
-      if (m.planar()) EXPECT_EQ(p.q[3 * i + 2], 0.0);
+      if (m.planar()) {
+        EXPECT_EQ(p.q[3 * i + 2], 0.0);
+      }
     }
   }
 }
@@ -315,7 +317,9 @@ TEST(IkSolver, PathCirclingTheBaseAxisDoesNotStall) {
     const double spacing = 6 * kPi / static_cast<double>(track.points.size() - 1);
     for (std::size_t k = 0; k < track.points.size(); ++k) {
       EXPECT_TRUE(track.points[k].converged) << to_string(solver) << " point " << k;
-      if (k > 0) EXPECT_LT(std::abs(track.points[k].q[2] - track.points[k - 1].q[2]), 1.5 * spacing);
+      if (k > 0) {
+        EXPECT_LT(std::abs(track.points[k].q[2] - track.points[k - 1].q[2]), 1.5 * spacing);
+      }
     }
     // phi unwrapped: three turns
     EXPECT_NEAR(track.points.back().q[2] - track.points.front().q[2], 6 * kPi, 1e-6) << to_string(solver);
@@ -328,7 +332,7 @@ TEST(IkSolver, ThetaZeroStartDoesNotTrapAndAxisCrossingsSolve) {
   // line through the base axis (exactly on it at the middle sample)
   Trajectory path;
   path.p_mm.push_back({0, 20, 60});
-  for (int k = 0; k <= 20; ++k) path.p_mm.push_back({-10 + k, 0, 62});
+  for (int k = 0; k <= 20; ++k) path.p_mm.push_back({-10.0 + k, 0, 62});
   path.p_mm.push_back({0, -15, 61});
   for (std::size_t k = 0; k < path.p_mm.size(); ++k) path.t_s.push_back(0.1 * static_cast<double>(k));
   for (IkSolverKind solver : {IkSolverKind::Sqp, IkSolverKind::Dls, IkSolverKind::Analytic}) {
