@@ -388,13 +388,13 @@ PccDynamics::PccDynamics(const RobotModel& model, const DynamicsParams& params)
     base_.setIdentity();
   }
   gravity_local_ = base_.transpose() * params.gravity_mps2;
+  c_rot_ = 0.25 * params.radius_m * params.radius_m;
   if (segments_ == 1 && vps_ == 3) {
     // The one-segment kernel's lanes: the quadrature points, the payload's tip, zero padding.
-    const double c_rot = 0.25 * params.radius_m * params.radius_m;
     for (std::size_t g = 0; g < nodes_.size(); ++g) {
       lane_sg_.push_back(nodes_[g] * l0_[0]);
       lane_dm_.push_back(mass_[0] * weights_[g]);
-      lane_rot_.push_back(c_rot);
+      lane_rot_.push_back(c_rot_);
     }
     if (params.payload_kg > 0.0) {
       lane_sg_.push_back(l0_[0]);
@@ -907,7 +907,7 @@ void PccDynamics::evaluate_parts(const Eigen::VectorXd& q, const Eigen::VectorXd
     if (want_p) out.Mqd.setZero();
   }
   double vg = 0.0;
-  const double c_rot = 0.25 * params_.radius_m * params_.radius_m;
+  const double c_rot = c_rot_;
   const Eigen::Vector3d& g = gravity_local_;
   double* M = out.M.data();  // column-major n x n: M(j, k) = M[j + n k]
   double* G = out.G.data();

@@ -118,6 +118,7 @@ class PccDynamics {
   bool planar_ = false;
   DynamicsParams params_;
   std::vector<double> l0_, mass_;
+  double c_rot_ = 0.0;  // slice rotational inertia per unit mass, r^2 / 4 (thin disc)
   std::vector<double> nodes_, weights_;  // Gauss-Legendre on [0, 1]
   Eigen::Matrix3d base_;                 // local base frame -> world
   Eigen::Vector3d gravity_local_;        // gravity in the base frame

@@ -8,13 +8,13 @@ namespace softik::core {
 
 namespace {
 
-// The loops of SmallLu / SmallLlt on column-major storage (x[i + n j] = (i, j)), with the size
-// a template constant N when N > 0 (one 3D segment: N = 3), so that they unroll; N = 0: size n.
-// After lu_factor, inv_diag[k] = 1 / U(k, k), so that solves multiply instead of divide (the
-// divisions are a chain of ~15-cycle latencies in the few-microsecond step).
-template <int N>
-void lu_factor(double* m, int* piv, double* inv_diag, int n_dynamic) {
-  const int n = N > 0 ? N : n_dynamic;
+// The loops of SmallLu / SmallLlt on column-major storage (x[i + n j] = (i, j)). Cholesky's
+// take the size as a template constant N when N > 0 (one 3D segment: N = 3), so that they
+// unroll; N = 0: size n (LU is only used for n != 3, SmallLu inverts 3x3 by cofactors).
+// After the factors, inv_diag[k] = 1 / (the k-th diagonal entry), so that solves multiply
+// instead of divide (the divisions are a chain of ~15-cycle latencies in the few-microsecond
+// step).
+void lu_factor(double* m, int* piv, double* inv_diag, int n) {
   for (int k = 0; k < n; ++k) {
     double* ck = m + n * k;
     int p = k;
@@ -34,9 +34,7 @@ void lu_factor(double* m, int* piv, double* inv_diag, int n_dynamic) {
   }
 }
 
-template <int N>
-void lu_solve(const double* m, const int* piv, const double* inv_diag, double* y, int n_dynamic) {
-  const int n = N > 0 ? N : n_dynamic;
+void lu_solve(const double* m, const int* piv, const double* inv_diag, double* y, int n) {
   for (int k = 0; k < n; ++k) std::swap(y[k], y[piv[k]]);
   for (int j = 0; j < n; ++j) {  // L y = P b (unit lower), column by column
     const double* cj = m + n * j;
@@ -49,7 +47,7 @@ void lu_solve(const double* m, const int* piv, const double* inv_diag, double* y
   }
 }
 
-// Column j of L from the lower triangle of a; inv_diag[j] = 1 / L(j, j).
+// Column j of L from the lower triangle of a.
 template <int N>
 void llt_factor(const double* s, double* l, double* inv_diag, int n_dynamic) {
   const int n = N > 0 ? N : n_dynamic;
@@ -117,7 +115,7 @@ void SmallLu::compute(const Eigen::MatrixXd& a) {
   }
   piv_.resize(n);
   inv_diag_.resize(n);
-  lu_factor<0>(lu_.data(), piv_.data(), inv_diag_.data(), n);
+  lu_factor(lu_.data(), piv_.data(), inv_diag_.data(), n);
 }
 
 void SmallLu::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
@@ -132,7 +130,7 @@ void SmallLu::solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const {
     return;
   }
   x = b;
-  lu_solve<0>(lu_.data(), piv_.data(), inv_diag_.data(), x.data(), n);
+  lu_solve(lu_.data(), piv_.data(), inv_diag_.data(), x.data(), n);
 }
 
 void SmallLlt::compute(const Eigen::MatrixXd& a) {

@@ -46,7 +46,7 @@ class SmallLu {
   void solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) const;
 
  private:
-  Eigen::MatrixXd lu_;
+  Eigen::MatrixXd lu_;  // the LU factors, or for n = 3 the inverse
   std::vector<int> piv_;
   std::vector<double> inv_diag_;  // 1 / U(k, k)
 };
