@@ -49,9 +49,12 @@ configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/softik/version
 
 include(cmake/embed.cmake)
 
-# Layers: app -> report -> render -> core (assets is data, used by render/report/app)
+# Layers: app -> report -> media -> core and app -> render -> media (assets is data, used by
+# render, report and app). media (render/media) holds images, PNG files, the atomic file writer
+# and the manifest of a run's files: report reads and writes PNGs without linking GL.
 add_subdirectory(assets)
 add_subdirectory(core)
+add_subdirectory(render/media)
 add_subdirectory(render)
 add_subdirectory(report)
 add_subdirectory(app)

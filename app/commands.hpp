@@ -1,9 +1,10 @@
 #pragma once
 // One file per subcommand (app/cmd_<name>.cpp). Each adds its subcommand to the CLI; its callback
-// stores the process exit code in `exit_code` (see softik::ExitCode).
+// stores the process exit code in `exit_code` (see app/exit_code.hpp).
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "app/exit_code.hpp"
 #include "core/status.hpp"
 
 namespace softik::app {
@@ -19,7 +20,7 @@ void add_diff_command(CLI::App& app, int& exit_code);      // cmd_diff.cpp
 // Prints "softik: error: <message>" to stderr and returns the error's exit code.
 inline int report_error(const Error& e) {
   std::cerr << "softik: error: " << e.message << "\n";
-  return static_cast<int>(e.exit_code());
+  return static_cast<int>(exit_code_of(e));
 }
 
 }  // namespace softik::app

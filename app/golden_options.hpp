@@ -15,6 +15,7 @@
 #include <optional>
 #include <string>
 
+#include "app/exit_code.hpp"
 #include "app/pipeline.hpp"
 #include "core/status.hpp"
 #include "report/diff_report.hpp"

@@ -24,10 +24,10 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
-    return rc == 0 ? 0 : static_cast<int>(softik::ExitCode::InvalidInput);
+    return rc == 0 ? 0 : static_cast<int>(softik::app::ExitCode::InvalidInput);
   } catch (const std::exception& e) {
     std::cerr << "softik: internal error: " << e.what() << "\n";
-    return static_cast<int>(softik::ExitCode::RuntimeFailure);
+    return static_cast<int>(softik::app::ExitCode::RuntimeFailure);
   }
   return exit_code;
 }

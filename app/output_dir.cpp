@@ -9,6 +9,8 @@
 #include <string>
 #include <system_error>
 
+#include "render/media/file_writer.hpp"
+
 namespace softik::app {
 namespace fs = std::filesystem;
 namespace {
@@ -97,20 +99,7 @@ Status StagedDir::commit() {
 }
 
 Status write_file_atomic(const fs::path& file, std::string_view content) {
-  const fs::path tmp = file.string() + ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return runtime_error(file.string() + ": cannot write");
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    if (!out) return runtime_error(file.string() + ": write failed");
-  }
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    return runtime_error(file.string() + ": cannot rename into place");
-  }
-  return Status::success();
+  return media::write_file_atomic(file, content);
 }
 
 }  // namespace softik::app

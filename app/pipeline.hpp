@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "app/exit_code.hpp"
 #include "app/scene.hpp"
 #include "core/ik_solver.hpp"
 #include "core/simulation.hpp"

@@ -1,7 +1,8 @@
 #pragma once
 // Error channels (see docs/ARCHITECTURE.md):
 //  1. programmer errors: SOFTIK_CHECK throws std::logic_error with "expected ..., got ...";
-//  2. expected failures: returned as Status / Result<T> with a message naming the place;
+//  2. expected failures: returned as Status / Result<T> with a message naming the place (the
+//     app maps the kind to an exit code, app/exit_code.hpp);
 //  3. numerical outcomes: plain data in result structs (IkPoint::converged, SimLog::warnings).
 #include <sstream>
 #include <stdexcept>
@@ -11,17 +12,11 @@
 
 namespace softik {
 
-// Process exit codes shared by every subcommand.
-enum class ExitCode : int { Ok = 0, NotConverged = 1, InvalidInput = 2, RuntimeFailure = 3 };
-
 enum class ErrorKind { InvalidInput, Runtime };
 
 struct Error {
   ErrorKind kind = ErrorKind::Runtime;
   std::string message;
-  ExitCode exit_code() const {
-    return kind == ErrorKind::InvalidInput ? ExitCode::InvalidInput : ExitCode::RuntimeFailure;
-  }
 };
 
 inline Error invalid_input(std::string message) { return {ErrorKind::InvalidInput, std::move(message)}; }

@@ -7,9 +7,12 @@
 
 #include "core/status.hpp"
 #include "render/draw_list.hpp"
-#include "render/png_io.hpp"
+#include "render/media/image.hpp"
 
 namespace softik::render {
+
+// Frames are media images (render/media/image.hpp).
+using media::Image;
 
 class FrameRenderer {
  public:

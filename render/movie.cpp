@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "render/frame_renderer.hpp"
-#include "render/png_io.hpp"
+#include "render/media/png.hpp"
 #include "render/video_encoder.hpp"
 
 namespace softik::render {
@@ -183,7 +183,7 @@ Result<MovieOutputs> render_movie(FrameRenderer& gl, const Animation& anim, cons
   std::thread writer_thread([&] {
     while (auto job = to_writer.pop()) {
       for (const auto& name : job->png_names) {
-        if (Status st = write_png(dir / name, *job->image); !st.ok()) {
+        if (Status st = media::write_png(dir / name, *job->image); !st.ok()) {
           error.set(st.error());
           to_writer.close();
           to_encoder.close();

@@ -1,6 +1,7 @@
-# report: metrics, CSV/JSON writers, HTML reports, image diff.
+# report: summaries' formatters (CSV/JSON), checks, HTML reports, image diff. Links no GL: images
+# and files come from softik_media.
 file(GLOB _report_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(softik_report STATIC ${_report_sources})
 target_include_directories(softik_report PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(softik_report PUBLIC softik_render softik_core softik_assets
-  nlohmann_json::nlohmann_json PRIVATE ZLIB::ZLIB Threads::Threads)
+target_link_libraries(softik_report PUBLIC softik_media softik_core softik_assets
+  nlohmann_json::nlohmann_json)

@@ -1,8 +1,6 @@
 // Sections: [helpers] [comparison] [json] [html page] [html fragment] [text] [writing]
 #include "report/diff_report.hpp"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -11,6 +9,9 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+
+#include "render/media/file_writer.hpp"
+#include "render/media/png.hpp"
 
 namespace softik::report {
 namespace fs = std::filesystem;
@@ -119,9 +120,9 @@ Result<ImageEntry> compare_pair(const std::string& name, const fs::path& expecte
                                 const DiffLimits& limits, const fs::path& out_dir) {
   ImageEntry e;
   e.name = name;
-  Result<render::Image> a = render::read_png(expected_file);
+  Result<media::Image> a = media::read_png(expected_file);
   if (!a.ok()) return a.error();
-  Result<render::Image> b = render::read_png(actual_file);
+  Result<media::Image> b = media::read_png(actual_file);
   if (!b.ok()) return b.error();
   e.expected_width = a.value().width, e.expected_height = a.value().height;
   e.actual_width = b.value().width, e.actual_height = b.value().height;
@@ -146,10 +147,10 @@ Result<ImageEntry> compare_pair(const std::string& name, const fs::path& expecte
   if (Status s = copy_into(expected_file, out_dir / e.expected_copy); !s.ok()) return s.error();
   if (Status s = copy_into(actual_file, out_dir / e.actual_copy); !s.ok()) return s.error();
   if (e.verdict == Verdict::Fail) {
-    render::Image diff;
+    media::Image diff;
     diff_images(a.value(), b.value(), options, &diff);
     e.diff_png = stem_of(name) + ".diff.png";
-    if (Status s = render::write_png(out_dir / e.diff_png, diff); !s.ok()) return s.error();
+    if (Status s = media::write_png(out_dir / e.diff_png, diff); !s.ok()) return s.error();
   }
   return e;
 }
@@ -526,28 +527,12 @@ std::string diff_report_text(const DiffReport& r) {
 }
 
 // [writing] -------------------------------------------------------------------------------------
-namespace {
-Status write_text(const fs::path& file, const std::string& text) {
-  const fs::path tmp = file.string() + ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return runtime_error(file.string() + ": cannot write");
-    out << text;
-    if (!out) return runtime_error(file.string() + ": write failed");
-  }
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  if (ec) return runtime_error(file.string() + ": cannot rename into place: " + ec.message());
-  return Status::success();
-}
-}  // namespace
-
 Status write_diff_report(const DiffReport& r, const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) return runtime_error(dir.string() + ": cannot create: " + ec.message());
-  if (Status s = write_text(dir / "diff.json", diff_report_json(r)); !s.ok()) return s;
-  return write_text(dir / "index.html", diff_report_html(r));
+  if (Status s = media::write_file_atomic(dir / "diff.json", diff_report_json(r)); !s.ok()) return s;
+  return media::write_file_atomic(dir / "index.html", diff_report_html(r));
 }
 
 }  // namespace softik::report

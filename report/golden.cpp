@@ -1,12 +1,11 @@
 #include "report/golden.hpp"
 
-#include <unistd.h>
-
 #include <cctype>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "render/media/file_writer.hpp"
 #include "softik/version.hpp"
 
 namespace softik::report {
@@ -122,18 +121,7 @@ Result<std::optional<Provenance>> read_provenance(const fs::path& dir) {
 }
 
 Status write_provenance(const fs::path& dir, const Provenance& p) {
-  const fs::path file = dir / kProvenanceFile;
-  const fs::path tmp = file.string() + ".tmp-" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return runtime_error(file.string() + ": cannot write");
-    out << provenance_json(p);
-    if (!out) return runtime_error(file.string() + ": write failed");
-  }
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  if (ec) return runtime_error(file.string() + ": cannot rename into place: " + ec.message());
-  return Status::success();
+  return media::write_file_atomic(dir / kProvenanceFile, provenance_json(p));
 }
 
 std::vector<std::string> compare_provenance(const Provenance& e, const Provenance& a) {

@@ -6,13 +6,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <numbers>
 #include <numeric>
 #include <sstream>
 #include <system_error>
 
 #include "assets/assets.hpp"
+#include "render/media/file_writer.hpp"
 #include "report/svg_plot.hpp"
 
 namespace softik::report {
@@ -38,15 +38,6 @@ std::vector<double> ik_times(const core::IkTrack& ik) {
   std::vector<double> t;
   for (const auto& p : ik.points) t.push_back(p.t_s);
   return t;
-}
-
-// Writes `text` to `file` (whole file); Runtime error naming the file on failure.
-Status write_text(const fs::path& file, const std::string& text) {
-  std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  if (!out) return runtime_error(file.string() + ": cannot write");
-  out << text;
-  if (!out) return runtime_error(file.string() + ": write failed");
-  return Status::success();
 }
 
 // [plots] -----------------------------------------------------------------------------------
@@ -397,11 +388,11 @@ Status write_run_report(const RunReportInput& in_arg, const fs::path& dir) {
   }
   std::sort(files.begin(), files.end());
   files.push_back("summary.json");
-  if (auto s = write_text(dir / "summary.json", run_summary_json(make_run_summary(in))); !s.ok()) return s;
-  if (auto s = write_text(dir / "report.css", report_stylesheet()); !s.ok()) return s;
+  if (auto s = media::write_file_atomic(dir / "summary.json", run_summary_json(make_run_summary(in))); !s.ok()) return s;
+  if (auto s = media::write_file_atomic(dir / "report.css", report_stylesheet()); !s.ok()) return s;
   auto html = render_run_report(in, files);
   if (!html.ok()) return html.error();
-  return write_text(dir / "index.html", html.value());
+  return media::write_file_atomic(dir / "index.html", html.value());
 }
 
 }  // namespace softik::report

@@ -7,6 +7,8 @@
 #include <limits>
 #include <vector>
 
+#include "core/status.hpp"
+
 namespace softik::report {
 namespace {
 
@@ -160,8 +162,8 @@ bool is_antialiased(const std::uint8_t* img, int x1, int y1, int width, int heig
   });
 }
 
-ImageDiffStats diff_images(const render::Image& expected, const render::Image& actual,
-                           const DiffOptions& options, render::Image* diff_image) {
+ImageDiffStats diff_images(const media::Image& expected, const media::Image& actual,
+                           const DiffOptions& options, media::Image* diff_image) {
   SOFTIK_CHECK(expected.width == actual.width && expected.height == actual.height,
                "expected images of equal size, got " << expected.width << "x" << expected.height
                                                      << " and " << actual.width << "x"

@@ -3,10 +3,10 @@
 // distance in YIQ space (Kotsarenko & Ramos) over pixels blended on white, a threshold on its
 // square, and anti-aliasing detection (Vysniauskas 2009) from each pixel's 3x3 neighbourhood so that
 // edges re-rasterised with a sub-pixel offset are not counted. Identical buffers take a memcmp fast
-// path. Images are 8-bit RGBA, rows top to bottom (render::Image).
+// path. Images are 8-bit RGBA, rows top to bottom (media::Image).
 #include <cstdint>
 
-#include "render/png_io.hpp"
+#include "render/media/image.hpp"
 
 namespace softik::report {
 
@@ -52,7 +52,7 @@ bool is_antialiased(const std::uint8_t* img, int x, int y, int width, int height
 // sizes first and report them as a failure). When `diff_image` is not null it receives the diff
 // picture: differing pixels red, anti-aliasing yellow, the rest the expected image as grey faded
 // towards white (pixelmatch's output with alpha = options.alpha).
-ImageDiffStats diff_images(const render::Image& expected, const render::Image& actual,
-                           const DiffOptions& options, render::Image* diff_image = nullptr);
+ImageDiffStats diff_images(const media::Image& expected, const media::Image& actual,
+                           const DiffOptions& options, media::Image* diff_image = nullptr);
 
 }  // namespace softik::report

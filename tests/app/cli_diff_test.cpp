@@ -10,12 +10,12 @@
 #include <string>
 
 #include "app/golden_options.hpp"
-#include "render/png_io.hpp"
+#include "render/media/png.hpp"
 
 namespace softik::app {
 namespace {
 namespace fs = std::filesystem;
-using render::Image;
+using media::Image;
 
 Image filled(int w, int h, std::uint8_t v) {
   Image im;
@@ -62,8 +62,8 @@ std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 
 TEST(CliDiff, IdenticalFilesExitZero) {
   const fs::path d = fresh_dir("cli_same");
-  ASSERT_TRUE(render::write_png(d / "a.png", with_dots(20, 10, 3)).ok());
-  ASSERT_TRUE(render::write_png(d / "b.png", with_dots(20, 10, 3)).ok());
+  ASSERT_TRUE(media::write_png(d / "a.png", with_dots(20, 10, 3)).ok());
+  ASSERT_TRUE(media::write_png(d / "b.png", with_dots(20, 10, 3)).ok());
   const CliRun r = softik("diff " + q(d / "a.png") + " " + q(d / "b.png") + " -o " + q(d / "out"));
   EXPECT_EQ(r.rc, 0) << r.out;
   EXPECT_TRUE(fs::exists(d / "out/diff.json"));
@@ -72,8 +72,8 @@ TEST(CliDiff, IdenticalFilesExitZero) {
 
 TEST(CliDiff, DifferenceOverTheLimitExitsOneAndWritesEvidence) {
   const fs::path d = fresh_dir("cli_diff");
-  ASSERT_TRUE(render::write_png(d / "a.png", with_dots(20, 10, 0)).ok());
-  ASSERT_TRUE(render::write_png(d / "b.png", with_dots(20, 10, 3)).ok());
+  ASSERT_TRUE(media::write_png(d / "a.png", with_dots(20, 10, 0)).ok());
+  ASSERT_TRUE(media::write_png(d / "b.png", with_dots(20, 10, 3)).ok());
   const std::string files = q(d / "a.png") + " " + q(d / "b.png");
   CliRun r = softik("diff " + files + " -o " + q(d / "out"));
   EXPECT_EQ(r.rc, 1) << r.out;
@@ -95,7 +95,7 @@ TEST(CliDiff, DifferenceOverTheLimitExitsOneAndWritesEvidence) {
 
 TEST(CliDiff, CorruptedPngExitsTwoAndCreatesNoFolder) {
   const fs::path d = fresh_dir("cli_corrupt");
-  ASSERT_TRUE(render::write_png(d / "a.png", filled(8, 8, 0)).ok());
+  ASSERT_TRUE(media::write_png(d / "a.png", filled(8, 8, 0)).ok());
   {
     // A real PNG signature and header, then garbage.
     std::ifstream in(d / "a.png", std::ios::binary);
@@ -118,8 +118,8 @@ TEST(CliDiff, CorruptedPngExitsTwoAndCreatesNoFolder) {
 
 TEST(CliDiff, SizeMismatchIsAClearFailure) {
   const fs::path d = fresh_dir("cli_size");
-  ASSERT_TRUE(render::write_png(d / "a.png", filled(32, 18, 0)).ok());
-  ASSERT_TRUE(render::write_png(d / "b.png", filled(64, 36, 0)).ok());
+  ASSERT_TRUE(media::write_png(d / "a.png", filled(32, 18, 0)).ok());
+  ASSERT_TRUE(media::write_png(d / "b.png", filled(64, 36, 0)).ok());
   const CliRun r = softik("diff " + q(d / "a.png") + " " + q(d / "b.png") + " -o " + q(d / "out"));
   EXPECT_EQ(r.rc, 1);
   EXPECT_NE(r.out.find("sizes differ: expected 32x18, actual 64x36"), std::string::npos) << r.out;
@@ -128,8 +128,8 @@ TEST(CliDiff, SizeMismatchIsAClearFailure) {
 TEST(CliDiff, FoldersListMissingAndExtraFramesAndPrintProvenance) {
   const fs::path d = fresh_dir("cli_folders");
   fs::create_directories(d / "e"), fs::create_directories(d / "a");
-  for (const char* n : {"f1.png", "f2.png"}) ASSERT_TRUE(render::write_png(d / "e" / n, filled(8, 8, 9)).ok());
-  for (const char* n : {"f1.png", "f3.png"}) ASSERT_TRUE(render::write_png(d / "a" / n, filled(8, 8, 9)).ok());
+  for (const char* n : {"f1.png", "f2.png"}) ASSERT_TRUE(media::write_png(d / "e" / n, filled(8, 8, 9)).ok());
+  for (const char* n : {"f1.png", "f3.png"}) ASSERT_TRUE(media::write_png(d / "a" / n, filled(8, 8, 9)).ok());
   report::Provenance p{"llvmpipe", "22.3.6", "AMD EPYC", 4, 8, 8, "0.1.0"};
   ASSERT_TRUE(report::write_provenance(d / "e", p).ok());
   p.cpu_model = "Other CPU";
@@ -143,7 +143,7 @@ TEST(CliDiff, FoldersListMissingAndExtraFramesAndPrintProvenance) {
 
 TEST(CliDiff, ExistingForeignFolderIsNotReplaced) {
   const fs::path d = fresh_dir("cli_foreign");
-  ASSERT_TRUE(render::write_png(d / "a.png", filled(8, 8, 0)).ok());
+  ASSERT_TRUE(media::write_png(d / "a.png", filled(8, 8, 0)).ok());
   fs::create_directories(d / "mine");
   std::ofstream(d / "mine/keep.txt") << "precious";
   const CliRun r = softik("diff " + q(d / "a.png") + " " + q(d / "a.png") + " -o " + q(d / "mine"));
@@ -156,8 +156,8 @@ TEST(CliDiff, ExistingForeignFolderIsNotReplaced) {
 TEST(Golden, UpdateThenCompareDetectsAPlantedRegression) {
   const fs::path d = fresh_dir("golden_apply");
   fs::create_directories(d / "frames");
-  ASSERT_TRUE(render::write_png(d / "frames/frame_00000.png", with_dots(16, 9, 0)).ok());
-  ASSERT_TRUE(render::write_png(d / "frames/frame_00001.png", with_dots(16, 9, 0)).ok());
+  ASSERT_TRUE(media::write_png(d / "frames/frame_00000.png", with_dots(16, 9, 0)).ok());
+  ASSERT_TRUE(media::write_png(d / "frames/frame_00001.png", with_dots(16, 9, 0)).ok());
   RenderSummary summary;
   summary.renderer = "llvmpipe (LLVM 15.0.6, 256 bits); 4.5 (Core Profile) Mesa 22.3.6";
   summary.msaa = 4, summary.width = 16, summary.height = 9;
@@ -183,7 +183,7 @@ TEST(Golden, UpdateThenCompareDetectsAPlantedRegression) {
   EXPECT_TRUE(same.value().report.passed());
 
   // A regression in one frame: exit 1, the page named, the fragment links into golden-diff/.
-  ASSERT_TRUE(render::write_png(d / "frames/frame_00001.png", with_dots(16, 9, 4)).ok());
+  ASSERT_TRUE(media::write_png(d / "frames/frame_00001.png", with_dots(16, 9, 4)).ok());
   Result<GoldenOutcome> bad = apply_golden(o, d / "frames", summary, d / "run2/golden-diff");
   ASSERT_TRUE(bad.ok()) << bad.error().message;
   EXPECT_EQ(bad.value().exit_code, ExitCode::NotConverged);

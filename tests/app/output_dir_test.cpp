@@ -86,7 +86,7 @@ TEST(StagedDir, RefusesToReplaceAFolderSoftikDidNotWrite) {
   std::ofstream(target / "thesis.tex") << "precious";
   Result<StagedDir> d = StagedDir::create(target);
   ASSERT_FALSE(d.ok());
-  EXPECT_EQ(d.error().exit_code(), ExitCode::InvalidInput);
+  EXPECT_EQ(d.error().kind, ErrorKind::InvalidInput);
   EXPECT_EQ(read(target / "thesis.tex"), "precious");
   EXPECT_EQ(entries(root), 1);
 }
@@ -94,7 +94,7 @@ TEST(StagedDir, RefusesToReplaceAFolderSoftikDidNotWrite) {
 TEST(StagedDir, RefusesTheCurrentFolder) {
   Result<StagedDir> d = StagedDir::create(".");
   ASSERT_FALSE(d.ok());
-  EXPECT_EQ(d.error().exit_code(), ExitCode::InvalidInput);
+  EXPECT_EQ(d.error().kind, ErrorKind::InvalidInput);
 }
 
 TEST(WriteFileAtomic, WritesExactBytesAndLeavesNoTemporary) {

@@ -30,7 +30,7 @@ std::string load_error(const std::string& text) {
   EXPECT_FALSE(r.ok()) << "expected an error for:\n" << text;
   if (r.ok()) return "";
   EXPECT_EQ(r.error().kind, ErrorKind::InvalidInput);
-  EXPECT_EQ(r.error().exit_code(), ExitCode::InvalidInput);
+  EXPECT_EQ(r.error().kind, ErrorKind::InvalidInput);
   return r.error().message;
 }
 
@@ -282,7 +282,7 @@ TEST(SceneLoaderErrors, MissingFileIsInvalidInput) {
       std::filesystem::path(SOFTIK_TEST_TMP) / "app-ik" / "does-not-exist.toml";
   Result<Scene> r = load_scene_file(missing);
   ASSERT_FALSE(r.ok());
-  EXPECT_EQ(r.error().exit_code(), ExitCode::InvalidInput);
+  EXPECT_EQ(r.error().kind, ErrorKind::InvalidInput);
   EXPECT_TRUE(starts_with(r.error().message, missing.string() + ": scene file not found"))
       << r.error().message;
 }

@@ -8,12 +8,13 @@
 #include <filesystem>
 #include <random>
 
+#include "render/media/png.hpp"
 #include "report/diff_report.hpp"
 #include "report/image_diff.hpp"
 
 namespace {
 namespace fs = std::filesystem;
-using softik::render::Image;
+using softik::media::Image;
 
 // A render-like frame: light background, a few thick anti-aliased bars (exact coverage), offset
 // horizontally by `dx` pixels (sub-pixel allowed).
@@ -101,7 +102,7 @@ void BM_DiffFolder300Frames320x180(benchmark::State& state) {
       std::snprintf(name, sizeof name, "frame_%05d.png", i);
       const Image f = frame(320, 180, 0.01 * i);
       const Image g = i % 10 == 0 ? frame(320, 180, 0.01 * i + 3.0) : f;
-      if (!softik::render::write_png(e / name, f).ok() || !softik::render::write_png(a / name, g).ok()) {
+      if (!softik::media::write_png(e / name, f).ok() || !softik::media::write_png(a / name, g).ok()) {
         state.SkipWithError("cannot write the frames");
         return;
       }

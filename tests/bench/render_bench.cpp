@@ -146,7 +146,7 @@ void BM_DrawReadback(benchmark::State& state) {
     state.SkipWithError(renderer.error().message.c_str());
     return;
   }
-  softik::render::Image img;
+  softik::media::Image img;
   int frames = 0;
   const double cpu0 = process_cpu_ms();
   for (auto _ : state) {

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "render/animation.hpp"
-#include "render/png_io.hpp"
+#include "render/media/png.hpp"
 #include "test_scene.hpp"
 
 namespace softik::render {
@@ -125,7 +125,7 @@ TEST_F(FrameRendererTest, SameFrameTwiceGivesByteIdenticalPng) {
   ASSERT_TRUE(renderer_->render(anim.frame(4), a).ok());
   ASSERT_TRUE(renderer_->render(anim.frame(7), b).ok());  // something else in between
   ASSERT_TRUE(renderer_->render(anim.frame(4), b).ok());
-  EXPECT_EQ(encode_png(a.rgba.data(), a.width, a.height), encode_png(b.rgba.data(), b.width, b.height));
+  EXPECT_EQ(media::encode_png(a.rgba.data(), a.width, a.height), media::encode_png(b.rgba.data(), b.width, b.height));
 }
 
 TEST_F(FrameRendererTest, CopiedPlotPanelGivesTheSamePixelsAsDrawingIt) {

@@ -6,7 +6,7 @@
 #include <fstream>
 #include <iterator>
 
-#include "render/png_io.hpp"
+#include "render/media/png.hpp"
 #include "test_scene.hpp"
 
 namespace softik::render {
@@ -40,7 +40,7 @@ TEST(Movie, WritesVideoPosterKeyFramesPlotsAndEveryFrame) {
   const MovieOutputs& m = out.value();
   EXPECT_EQ(m.frames, 11);
   EXPECT_TRUE(std::filesystem::file_size(dir / m.video) > 0);
-  auto poster = read_png(dir / m.poster);
+  auto poster = media::read_png(dir / m.poster);
   ASSERT_TRUE(poster.ok());
   EXPECT_EQ(poster.value().width, 320);
   EXPECT_EQ(poster.value().height, 180);
@@ -55,7 +55,7 @@ TEST(Movie, WritesVideoPosterKeyFramesPlotsAndEveryFrame) {
   // One still plot per parameter (3D without simulation: theta, phi, length, tip error).
   EXPECT_EQ(m.plots, (std::vector<std::string>{"plots/theta.png", "plots/phi.png", "plots/length.png",
                                                "plots/tip_error.png"}));
-  auto plot = read_png(dir / "plots/theta.png");
+  auto plot = media::read_png(dir / "plots/theta.png");
   ASSERT_TRUE(plot.ok());
   EXPECT_EQ(plot.value().width, s.plot_width);
   EXPECT_EQ(plot.value().height, s.plot_height);

@@ -8,12 +8,13 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "render/media/png.hpp"
 #include "report/diff_report.hpp"
 
 namespace softik::report {
 namespace {
 namespace fs = std::filesystem;
-using render::Image;
+using media::Image;
 
 Image filled(int w, int h, std::uint8_t v) {
   Image im;
@@ -91,16 +92,16 @@ TEST(FolderDiff, MissingExtraAndResizedFilesAreListedAsFailures) {
   const fs::path d = fresh_dir("folders");
   const fs::path e = d / "expected", a = d / "actual", out = d / "out";
   fs::create_directories(e), fs::create_directories(a), fs::create_directories(out);
-  ASSERT_TRUE(render::write_png(e / "same.png", filled(8, 6, 100)).ok());
-  ASSERT_TRUE(render::write_png(a / "same.png", filled(8, 6, 100)).ok());
-  ASSERT_TRUE(render::write_png(e / "only_expected.png", filled(8, 6, 100)).ok());
-  ASSERT_TRUE(render::write_png(a / "only_actual.png", filled(8, 6, 100)).ok());
-  ASSERT_TRUE(render::write_png(e / "resized.png", filled(8, 6, 100)).ok());
-  ASSERT_TRUE(render::write_png(a / "resized.png", filled(16, 6, 100)).ok());
+  ASSERT_TRUE(media::write_png(e / "same.png", filled(8, 6, 100)).ok());
+  ASSERT_TRUE(media::write_png(a / "same.png", filled(8, 6, 100)).ok());
+  ASSERT_TRUE(media::write_png(e / "only_expected.png", filled(8, 6, 100)).ok());
+  ASSERT_TRUE(media::write_png(a / "only_actual.png", filled(8, 6, 100)).ok());
+  ASSERT_TRUE(media::write_png(e / "resized.png", filled(8, 6, 100)).ok());
+  ASSERT_TRUE(media::write_png(a / "resized.png", filled(16, 6, 100)).ok());
   Image changed = filled(8, 6, 100);
   changed.rgba[0] = changed.rgba[1] = changed.rgba[2] = 255;
-  ASSERT_TRUE(render::write_png(e / "changed.png", filled(8, 6, 100)).ok());
-  ASSERT_TRUE(render::write_png(a / "changed.png", changed).ok());
+  ASSERT_TRUE(media::write_png(e / "changed.png", filled(8, 6, 100)).ok());
+  ASSERT_TRUE(media::write_png(a / "changed.png", changed).ok());
   std::ofstream(e / "notes.txt") << "not an image, ignored";
 
   Result<DiffReport> r = compare_images(e, a, {}, {}, out);
@@ -126,7 +127,7 @@ TEST(FolderDiff, MissingExtraAndResizedFilesAreListedAsFailures) {
   EXPECT_TRUE(fs::exists(out / "actual/only_actual.png"));
   EXPECT_TRUE(fs::exists(out / "expected/only_expected.png"));
   EXPECT_FALSE(fs::exists(out / "expected/same.png"));
-  Result<Image> diff = render::read_png(out / "changed.diff.png");
+  Result<Image> diff = media::read_png(out / "changed.diff.png");
   ASSERT_TRUE(diff.ok());
   EXPECT_EQ(diff.value().rgba[0], 255);  // the changed pixel is red
   EXPECT_EQ(diff.value().rgba[1], 0);
@@ -143,8 +144,8 @@ TEST(FolderDiff, JsonHoldsEveryFigure) {
   const fs::path d = fresh_dir("json");
   Image a = filled(10, 10, 0), b = a;
   for (int i = 0; i < 5; ++i) b.rgba[i * 4] = b.rgba[i * 4 + 1] = b.rgba[i * 4 + 2] = 255;
-  ASSERT_TRUE(render::write_png(d / "a.png", a).ok());
-  ASSERT_TRUE(render::write_png(d / "b.png", b).ok());
+  ASSERT_TRUE(media::write_png(d / "a.png", a).ok());
+  ASSERT_TRUE(media::write_png(d / "b.png", b).ok());
   Result<DiffReport> r = compare_images(d / "a.png", d / "b.png", {}, {.max_diff_pixels = 4, .max_diff_ratio = std::nullopt}, d);
   ASSERT_TRUE(r.ok()) << r.error().message;
   const nlohmann::json j = nlohmann::json::parse(diff_report_json(r.value()));
@@ -187,7 +188,7 @@ TEST(FolderDiff, HtmlEscapesEveryName) {
 
 TEST(FolderDiff, MixedFileAndFolderIsInvalidInput) {
   const fs::path d = fresh_dir("mixed");
-  ASSERT_TRUE(render::write_png(d / "a.png", filled(4, 4, 0)).ok());
+  ASSERT_TRUE(media::write_png(d / "a.png", filled(4, 4, 0)).ok());
   Result<DiffReport> r = compare_images(d / "a.png", d, {}, {}, {});
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().kind, ErrorKind::InvalidInput);

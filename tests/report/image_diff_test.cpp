@@ -12,12 +12,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "render/media/png.hpp"
 #include "report/diff_report.hpp"
 
 namespace softik::report {
 namespace {
 namespace fs = std::filesystem;
-using render::Image;
+using media::Image;
 
 struct Rgba {
   std::uint8_t r, g, b, a = 255;
@@ -249,8 +250,8 @@ TEST(ImageDiff, CountMatchesImageMagickAbsoluteErrorWithFuzz) {
 
     const fs::path fa = dir / ("a" + std::to_string(trial) + ".png");
     const fs::path fb = dir / ("b" + std::to_string(trial) + ".png");
-    ASSERT_TRUE(render::write_png(fa, a).ok());
-    ASSERT_TRUE(render::write_png(fb, b).ok());
+    ASSERT_TRUE(media::write_png(fa, a).ok());
+    ASSERT_TRUE(media::write_png(fb, b).ok());
     const std::string out =
         run("compare -metric AE -fuzz 10% '" + fa.string() + "' '" + fb.string() + "' null:", &rc);
     ASSERT_NE(rc, 2) << out;

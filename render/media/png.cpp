@@ -1,11 +1,12 @@
-#include "render/png_io.hpp"
+#include "render/media/png.hpp"
 
 #include <zlib.h>
 
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <unistd.h>
+
+#include "render/media/file_writer.hpp"
 
 // stb_image_write with zlib as its deflate (STBIW_ZLIB_COMPRESS) ---------------------------------
 namespace {
@@ -40,7 +41,7 @@ unsigned char* softik_zlib_compress(unsigned char* data, int data_len, int* out_
 #include <stb/stb_image.h>
 #pragma GCC diagnostic pop
 
-namespace softik::render {
+namespace softik::media {
 namespace {
 // One fixed filter (1 = "sub") for every row: no per-row filter search. The globals are set once,
 // before any thread writes, and never changed.
@@ -66,18 +67,7 @@ Status write_png(const std::filesystem::path& file, const std::uint8_t* rgba, in
                  int height) {
   const std::vector<std::uint8_t> bytes = encode_png(rgba, width, height);
   if (bytes.empty()) return runtime_error(file.string() + ": PNG encoding failed");
-  const std::filesystem::path tmp = file.string() + ".tmp-" + std::to_string(::getpid()) + "-" +
-                                    std::to_string(reinterpret_cast<std::uintptr_t>(&bytes));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return runtime_error(file.string() + ": cannot write");
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    if (!out) return runtime_error(file.string() + ": write failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) return runtime_error(file.string() + ": cannot rename into place: " + ec.message());
-  return Status::success();
+  return write_file_atomic(file, bytes);
 }
 
 Result<Image> read_png(const std::filesystem::path& file) {
@@ -100,4 +90,4 @@ Result<Image> read_png(const std::filesystem::path& file) {
   return image;
 }
 
-}  // namespace softik::render
+}  // namespace softik::media
