@@ -3,8 +3,8 @@
 #include <memory>
 
 #include "app/commands.hpp"
-#include "app/output_dir.hpp"
 #include "app/pipeline.hpp"
+#include "app/progress.hpp"
 #include "app/scene_loader.hpp"
 
 namespace softik::app {
@@ -16,27 +16,21 @@ struct IkArgs {
 };
 
 int run_ik(const IkArgs& args) {
-  // Everything that can be bad input is checked before the output folder is touched.
   Result<Scene> scene = load_scene_argument(args.scene);
   if (!scene.ok()) return report_error(scene.error());
-  RunArtifacts run;
-  if (Status s = stage_ik(scene.value(), run); !s.ok()) return report_error(s.error());
-  // Outputs go to a staging folder that replaces DIR only when complete.
-  const std::filesystem::path target =
-      args.output.empty() ? std::filesystem::path("out") / scene.value().name
-                          : std::filesystem::path(args.output);
-  Result<StagedDir> dir = StagedDir::create(target);
-  if (!dir.ok()) return report_error(dir.error());
-  if (Status s = write_ik_outputs(scene.value(), run, dir.value().path()); !s.ok())
-    return report_error(s.error());
-  if (Status s = dir.value().commit(); !s.ok()) return report_error(s.error());
+  TerminalProgress progress;
+  PipelineOptions options;
+  options.stop_after = Stage::Ik;
+  options.output = args.output;
+  options.progress = std::ref(progress);
+  Result<RunResult> run = run_pipeline(scene.value(), options);
+  if (!run.ok()) return report_error(run.error());
   // Summary on stderr, the folder on stdout (scripts read it).
-  int converged = 0;
-  for (const core::IkPoint& p : run.ik.points) converged += p.converged ? 1 : 0;
-  std::cerr << "softik ik: " << converged << "/" << run.ik.points.size()
+  const RunResult& r = run.value();
+  std::cerr << "softik ik: " << r.ik_summary.converged << "/" << r.ik_summary.points
             << " points converged\n";
-  std::cout << dir.value().target().string() << "\n";
-  return static_cast<int>(ik_exit_code(run));
+  std::cout << r.folder.string() << "\n";
+  return static_cast<int>(run_exit_code(r));
 }
 
 }  // namespace

@@ -1,13 +1,12 @@
-// softik render [SCENE] [-o DIR] [--size WxH] [--fps N] [--png] [--camera NAME] [--golden DIR]: IK (and the
-// simulation when the scene has dynamics), then video.mp4, poster.png, plots/, keyframes/ and
-// optionally frames/ in DIR, next to ik.* (and sim.*).
+// softik render [SCENE] [-o DIR] [--size WxH] [--fps N] [--png] [--camera NAME] [--golden DIR]:
+// IK (and the simulation when the scene has dynamics), then video.mp4, poster.png, plots/,
+// keyframes/ and optionally frames/ in DIR, next to ik.* (and sim.*).
 #include <iostream>
 #include <memory>
-#include <algorithm>
 
 #include "app/commands.hpp"
-#include "app/output_dir.hpp"
 #include "app/pipeline.hpp"
+#include "app/progress.hpp"
 #include "app/render_options.hpp"
 #include "app/scene_loader.hpp"
 
@@ -22,37 +21,27 @@ struct RenderArgs {
 };
 
 int run_render(const RenderArgs& args) {
-  // Bad input (scene, size, fps, camera, golden folder) is rejected before any folder is touched.
   Result<Scene> loaded = load_scene_argument(args.scene);
   if (!loaded.ok()) return report_error(loaded.error());
   Scene scene = std::move(loaded).value();
-  render::RenderSettings& rs = scene.render;
-  if (Status s = apply_render_overrides(args.render, rs); !s.ok()) return report_error(s.error());
-  if (Status s = check_golden_options(args.golden); !s.ok()) return report_error(s.error());
-
-  // Stages.
-  RunArtifacts run;
-  if (Status s = stage_ik(scene, run); !s.ok()) return report_error(s.error());
-  if (scene.has_dynamics)
-    if (Status s = stage_simulate(scene, run); !s.ok()) return report_error(s.error());
-  const std::filesystem::path target =
-      args.output.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(args.output);
-  Result<StagedDir> dir = StagedDir::create(target);
-  if (!dir.ok()) return report_error(dir.error());
-  if (Status s = write_ik_outputs(scene, run, dir.value().path()); !s.ok()) return report_error(s.error());
-  if (scene.has_dynamics)
-    if (Status s = write_sim_outputs(scene, run, dir.value().path()); !s.ok()) return report_error(s.error());
-  if (Status s = stage_render(scene, run, dir.value().path()); !s.ok()) return report_error(s.error());
-  Result<int> golden = run_golden(args.golden, rs, run, dir.value().path(), target);
-  if (!golden.ok()) return report_error(golden.error());
-  if (Status s = dir.value().commit(); !s.ok()) return report_error(s.error());
-
+  if (Status s = apply_render_overrides(args.render, scene.render); !s.ok()) return report_error(s.error());
+  TerminalProgress progress;
+  PipelineOptions options;
+  options.stop_after = Stage::Render;
+  options.output = args.output;
+  options.golden = args.golden;
+  options.progress = std::ref(progress);
+  Result<RunResult> run = run_pipeline(scene, options);
+  if (!run.ok()) return report_error(run.error());
   // Summary on stderr, the folder on stdout (scripts read it).
-  const RenderSummary& r = run.render;
-  std::cerr << "softik render: " << r.frames << " frames " << r.width << "x" << r.height << " @ " << r.fps
-            << " fps, " << r.msaa << "x MSAA in " << r.seconds << " s (" << r.renderer << ")\n";
-  std::cout << dir.value().target().string() << "\n";
-  return std::max(static_cast<int>(ik_exit_code(run)), golden.value());
+  const RunResult& r = run.value();
+  if (r.golden) std::cerr << r.golden->console;
+  const media::RenderSummary& m = *r.render;
+  std::cerr << "softik render: " << m.frames << " frames " << m.width << "x" << m.height << " @ "
+            << m.fps << " fps, " << m.msaa << "x MSAA in " << stage_seconds(r, "render") << " s ("
+            << m.renderer << ")\n";
+  std::cout << r.folder.string() << "\n";
+  return static_cast<int>(run_exit_code(r));
 }
 
 }  // namespace

@@ -1,20 +1,19 @@
-// softik run [SCENE] [-o DIR] [render options] [--golden DIR [--update-golden]]: IK, simulation (when the scene has dynamics), rendering and the
-// HTML report, written into one staged folder that replaces DIR only when complete.
-#include <chrono>
-#include <fstream>
-#include <sstream>
+// softik run [SCENE] [-o DIR] [render options] [--golden DIR [--update-golden]]: IK, simulation
+// (when the scene has dynamics), rendering and the HTML report, written into one staged folder
+// that replaces DIR only when complete.
+#include <iostream>
+#include <memory>
 
 #include "app/commands.hpp"
-#include "app/output_dir.hpp"
 #include "app/pipeline.hpp"
+#include "app/progress.hpp"
 #include "app/render_options.hpp"
 #include "app/scene_loader.hpp"
-#include "report/metrics.hpp"
 
 namespace softik::app {
 namespace {
 
-struct RunOptions {
+struct RunArgs {
   std::string scene = "default";
   std::string out;
   bool no_render = false;
@@ -22,80 +21,45 @@ struct RunOptions {
   GoldenOptions golden;
 };
 
-// Runs `stage` and records its wall time under `name`, unless the stage recorded its own.
-template <class F>
-Status timed(RunArtifacts& run, const char* name, F&& stage) {
-  const std::size_t recorded = run.stage_seconds.size();
-  const auto t0 = std::chrono::steady_clock::now();
-  Status s = stage();
-  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (run.stage_seconds.size() == recorded) run.stage_seconds.emplace_back(name, sec);
-  return s;
-}
-
-int run_scene(const RunOptions& opt) {
-  // Scene and output folder (bad input leaves every folder as it was)
-  auto scene_r = load_scene_argument(opt.scene);
-  if (!scene_r.ok()) return report_error(scene_r.error());
-  Scene scene = std::move(scene_r).value();
-  if (auto s = apply_render_overrides(opt.render, scene.render); !s.ok()) return report_error(s.error());
-  if (opt.no_render && opt.golden.enabled())
-    return report_error(invalid_input("--golden needs the frames: it cannot be combined with --no-render"));
-  if (auto s = check_golden_options(opt.golden); !s.ok()) return report_error(s.error());
-  const std::filesystem::path dir = opt.out.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(opt.out);
-  auto staged_r = StagedDir::create(dir);
-  if (!staged_r.ok()) return report_error(staged_r.error());
-  StagedDir staged = std::move(staged_r).value();
-  const std::filesystem::path& work = staged.path();
-
-  // Stages, each timed
-  RunArtifacts run;
-  if (auto s = timed(run, "ik", [&] { return stage_ik(scene, run); }); !s.ok()) return report_error(s.error());
-  if (auto s = timed(run, "write ik", [&] { return write_ik_outputs(scene, run, work); }); !s.ok())
-    return report_error(s.error());
-  if (scene.has_dynamics) {
-    if (auto s = timed(run, "simulate", [&] { return stage_simulate(scene, run); }); !s.ok())
-      return report_error(s.error());
-    if (auto s = timed(run, "write sim", [&] { return write_sim_outputs(scene, run, work); }); !s.ok())
-      return report_error(s.error());
-  }
-  if (!opt.no_render) {
-    if (auto s = timed(run, "render", [&] { return stage_render(scene, run, work); }); !s.ok())
-      return report_error(s.error());
-    Result<int> g = run_golden(opt.golden, scene.render, run, work, dir);
-    if (!g.ok()) return report_error(g.error());
-  }
-  if (auto s = stage_report(scene, run, work); !s.ok()) return report_error(s.error());
-
-  // The verdict, as the report wrote it
-  std::ifstream in(work / "summary.json");
-  std::stringstream text;
-  text << in.rdbuf();
-  auto summary = report::parse_run_summary(text.str());
-  if (!summary.ok()) return report_error(runtime_error((work / "summary.json").string() + ": " + summary.error().message));
-  if (auto s = staged.commit(); !s.ok()) return report_error(s.error());
+int run_scene(const RunArgs& args) {
+  Result<Scene> loaded = load_scene_argument(args.scene);
+  if (!loaded.ok()) return report_error(loaded.error());
+  Scene scene = std::move(loaded).value();
+  if (Status s = apply_render_overrides(args.render, scene.render); !s.ok()) return report_error(s.error());
+  TerminalProgress progress;
+  PipelineOptions options;
+  options.stop_after = Stage::Report;
+  options.output = args.out;
+  options.render = !args.no_render;
+  options.golden = args.golden;
+  options.progress = std::ref(progress);
+  Result<RunResult> run = run_pipeline(scene, options);
+  if (!run.ok()) return report_error(run.error());
+  // The page on stdout; the verdict decides the exit code.
+  const RunResult& r = run.value();
+  if (r.golden) std::cerr << r.golden->console;
+  const std::filesystem::path dir =
+      args.out.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(args.out);
   std::cout << (dir / "index.html").string() << std::endl;
-  if (!summary.value().passed) {
-    std::cerr << "softik: run " << scene.name << ": checks failed (see the report)\n";
-    return static_cast<int>(ExitCode::NotConverged);
-  }
-  return 0;
+  const ExitCode code = run_exit_code(r);
+  if (code != ExitCode::Ok) std::cerr << "softik: run " << scene.name << ": checks failed (see the report)\n";
+  return static_cast<int>(code);
 }
 
 }  // namespace
 
 void add_run_command(CLI::App& app, int& exit_code) {
-  auto opt = std::make_shared<RunOptions>();
+  auto args = std::make_shared<RunArgs>();
   auto* cmd = app.add_subcommand(
       "run", "IK, simulation, rendering and an HTML report of one scene (exit 0 checks pass, "
              "1 a check failed, 2 invalid input, 3 runtime failure)");
-  cmd->add_option("scene", opt->scene, "scene file, or 'default' for the built-in scene")
+  cmd->add_option("scene", args->scene, "scene file, or 'default' for the built-in scene")
       ->capture_default_str();
-  cmd->add_option("-o,--out,--output", opt->out, "output folder (default out/<scene name>)");
-  cmd->add_flag("--no-render", opt->no_render, "skip the video and images (report with plots only)");
-  add_render_overrides(*cmd, opt->render);
-  add_golden_options(*cmd, opt->golden);
-  cmd->callback([opt, &exit_code] { exit_code = run_scene(*opt); });
+  cmd->add_option("-o,--out,--output", args->out, "output folder (default out/<scene name>)");
+  cmd->add_flag("--no-render", args->no_render, "skip the video and images (report with plots only)");
+  add_render_overrides(*cmd, args->render);
+  add_golden_options(*cmd, args->golden);
+  cmd->callback([args, &exit_code] { exit_code = run_scene(*args); });
 }
 
 }  // namespace softik::app

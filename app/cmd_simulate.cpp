@@ -6,10 +6,9 @@
 #include <memory>
 
 #include "app/commands.hpp"
-#include "app/output_dir.hpp"
 #include "app/pipeline.hpp"
+#include "app/progress.hpp"
 #include "app/scene_loader.hpp"
-#include "report/metrics.hpp"
 
 namespace softik::app {
 namespace {
@@ -23,34 +22,26 @@ int run_simulate(const SimulateArgs& args) {
   Result<Scene> loaded = load_scene_argument(args.scene);
   if (!loaded.ok()) return report_error(loaded.error());
   Scene& scene = loaded.value();
-  if (!scene.has_dynamics) {
-    // No [dynamics] table: simulate with the published defaults.
-    scene.has_dynamics = true;
-  }
-  RunArtifacts run;
-  if (Status s = stage_ik(scene, run); !s.ok()) return report_error(s.error());
-  const Status sim = stage_simulate(scene, run);
-  if (!sim.ok() && !run.sim) return report_error(sim.error());
-  const std::filesystem::path target = args.output.empty()
-                                           ? std::filesystem::path("out") / scene.name
-                                           : std::filesystem::path(args.output);
-  Result<StagedDir> dir = StagedDir::create(target);
-  if (!dir.ok()) return report_error(dir.error());
-  if (Status s = write_ik_outputs(scene, run, dir.value().path()); !s.ok()) return report_error(s.error());
-  if (Status s = write_sim_outputs(scene, run, dir.value().path()); !s.ok())
-    return report_error(s.error());
-  if (Status s = dir.value().commit(); !s.ok()) return report_error(s.error());
-  const core::SimSummary sum = core::summarize(*run.sim, scene.simulation);
-  const report::TrackingMetrics tm = report::tracking_metrics(*run.sim, run.sim->max_length_mm);
-  std::cerr << "softik simulate: " << run.sim->size() << " steps, rms error " << sum.rms_error_mm
-            << " mm (" << sum.rms_error_pct << " %), max " << sum.max_error_mm << " mm ("
-            << sum.max_error_pct << " %); second half: max " << tm.steady_max_error_mm
-            << " mm, path error max " << tm.steady_max_path_error_mm << " mm; "
-            << sum.real_time_factor << "x real time\n";
-  for (const std::string& w : run.sim->warnings) std::cerr << "softik simulate: warning: " << w << "\n";
-  std::cout << dir.value().target().string() << "\n";
-  if (!sim.ok()) return report_error(sim.error());
-  return static_cast<int>(ik_exit_code(run));
+  scene.has_dynamics = true;  // without a [dynamics] table: the published defaults
+  TerminalProgress progress;
+  PipelineOptions options;
+  options.stop_after = Stage::Simulation;
+  options.output = args.output;
+  options.commit_failed_simulation = true;
+  options.progress = std::ref(progress);
+  Result<RunResult> run = run_pipeline(scene, options);
+  if (!run.ok()) return report_error(run.error());
+  // Summary on stderr, the folder on stdout (scripts read it).
+  const RunResult& r = run.value();
+  const core::SimSummary& s = *r.sim_summary;
+  std::cerr << "softik simulate: " << s.steps << " steps, rms error " << s.rms_error_mm << " mm ("
+            << s.rms_error_pct << " %), max " << s.max_error_mm << " mm (" << s.max_error_pct
+            << " %); second half: max " << s.steady_max_error_mm << " mm, path error max "
+            << s.steady_max_path_error_mm << " mm; " << s.real_time_factor << "x real time\n";
+  for (const std::string& w : r.sim->warnings) std::cerr << "softik simulate: warning: " << w << "\n";
+  std::cout << r.folder.string() << "\n";
+  if (s.failed) return report_error(runtime_error("simulate: " + s.failure));
+  return static_cast<int>(run_exit_code(r));
 }
 
 }  // namespace

@@ -29,7 +29,7 @@ void add_golden_options(CLI::App& cmd, GoldenOptions& o) {
   pixels->excludes(ratio);
 }
 
-report::Provenance render_provenance(const RenderSummary& render) {
+report::Provenance render_provenance(const media::RenderSummary& render) {
   return report::machine_provenance(render.renderer, render.msaa, render.width, render.height);
 }
 
@@ -37,7 +37,7 @@ namespace {
 
 // Replaces the golden folder with the frames' PNGs and a provenance file.
 Result<GoldenOutcome> update_golden(const GoldenOptions& o, const fs::path& frames_dir,
-                                    const RenderSummary& render) {
+                                    const media::RenderSummary& render) {
   std::error_code ec;
   if (!fs::is_directory(frames_dir, ec))
     return runtime_error("golden update: no frames folder " + frames_dir.string() +
@@ -76,7 +76,7 @@ Status check_golden_options(const GoldenOptions& o) {
 }
 
 Result<GoldenOutcome> apply_golden(const GoldenOptions& o, const fs::path& frames_dir,
-                                   const RenderSummary& render, const fs::path& diff_dir,
+                                   const media::RenderSummary& render, const fs::path& diff_dir,
                                    const fs::path& shown_diff_dir) {
   if (!o.enabled()) return GoldenOutcome{};
   if (o.update) return update_golden(o, frames_dir, render);

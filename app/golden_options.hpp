@@ -16,8 +16,8 @@
 #include <string>
 
 #include "app/exit_code.hpp"
-#include "app/pipeline.hpp"
 #include "core/status.hpp"
+#include "render/media/render_summary.hpp"
 #include "report/diff_report.hpp"
 
 namespace softik::app {
@@ -50,7 +50,7 @@ struct GoldenOutcome {
 
 // The provenance of a render: its renderer string, MSAA and frame size, plus this machine's CPU
 // and softik version.
-report::Provenance render_provenance(const RenderSummary& render);
+report::Provenance render_provenance(const media::RenderSummary& render);
 
 // Off when options.dir is empty. Update: replaces options.dir (atomically, via StagedDir; it must be
 // empty, new or softik-written) with the *.png files of frames_dir and a provenance.json from
@@ -63,7 +63,7 @@ report::Provenance render_provenance(const RenderSummary& render);
 // holds unreadable PNGs.
 Result<GoldenOutcome> apply_golden(const GoldenOptions& options,
                                    const std::filesystem::path& frames_dir,
-                                   const RenderSummary& render,
+                                   const media::RenderSummary& render,
                                    const std::filesystem::path& diff_dir,
                                    const std::filesystem::path& shown_diff_dir = {});
 

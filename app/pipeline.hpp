@@ -1,69 +1,90 @@
 #pragma once
-// The stages of a run, top to bottom: IK -> simulation -> rendering -> report. Each stage takes the
-// scene and what earlier stages produced; each writer puts its files into an output folder
-// (normally a StagedDir's staging path). Stages never print; app/cmd_*.cpp map Errors to exit codes.
+// One run of a scene, top to bottom, in one function (MuJoCo's mj_step for a whole run):
+//
+//   check the options -> sample the path -> create the staged output folder
+//     -> IK (ik.csv, ik.json) -> simulation (sim.csv, sim.json) -> render (video.mp4, PNGs)
+//     -> golden frames (golden-diff/) -> report (index.html, report.css, summary.json) -> commit
+//
+// run_pipeline() is the only sequence of stages: `softik ik`, `simulate`, `render` and `run` are
+// adapters (app/cmd_*.cpp) that choose where it stops and print its result. Stages return data
+// and never print: progress goes through PipelineOptions::progress, stage times are measured
+// here only, every summary is computed once and kept in the RunResult that the writers, the
+// page and the verdict all read; every file written is recorded in RunResult::files.
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 #include "app/exit_code.hpp"
+#include "app/golden_options.hpp"
 #include "app/scene.hpp"
 #include "core/ik_solver.hpp"
+#include "core/ik_summary.hpp"
+#include "core/sim_summary.hpp"
 #include "core/simulation.hpp"
 #include "core/status.hpp"
 #include "core/trajectory.hpp"
+#include "render/media/manifest.hpp"
+#include "render/media/render_summary.hpp"
+#include "report/metrics.hpp"
 
 namespace softik::app {
 
-// What the render stage produced (paths relative to the output folder).
-struct RenderSummary {
-  bool done = false;
-  std::string renderer;      // GL_RENDERER / GL_VERSION string
-  int frames = 0;
-  int width = 0, height = 0, fps = 0, msaa = 0;
-  double seconds = 0.0;      // wall time of the stage
-  std::string video;         // "video.mp4"
-  std::string poster;        // "poster.png"
-  std::vector<std::string> plots;      // "plots/theta.png", ...
-  std::vector<std::string> key_frames; // "keyframes/frame_00010.png", ...
+// The last stage a run performs (each includes the ones before it).
+enum class Stage { Ik, Simulation, Render, Report };
+
+// Progress of a long stage: its name ("ik", "render"), items done, items in all; called last with
+// done == total. Called on the thread that runs the pipeline.
+using ProgressFn = std::function<void(std::string_view stage, std::size_t done, std::size_t total)>;
+
+struct PipelineOptions {
+  Stage stop_after = Stage::Report;
+  std::filesystem::path output;  // the folder the run replaces when complete ("" = out/<scene name>)
+  bool simulate = true;          // simulate when the scene has [dynamics] (and the run goes that far)
+  bool render = true;            // render when the run goes that far (false: `run --no-render`)
+  GoldenOptions golden;          // compare or update golden frames after the render
+  // A simulation that ends early (NaN, divergence) is a runtime failure; with this set the run
+  // still commits its folder (ik.*, the partial sim.csv, sim.json saying "failed") when it stops
+  // after the simulation: `softik simulate` keeps the evidence.
+  bool commit_failed_simulation = false;
+  ProgressFn progress;           // null: no progress
 };
 
-// The golden-frame comparison of a run (--golden DIR), for the report and the verdict.
-struct GoldenCheck {
-  bool compared = false;
-  bool passed = true;
-  int images = 0;          // golden images compared (missing and extra ones count as failing)
-  int failing = 0;         // images over the limits, missing or extra
-  std::string html;        // the report's visual-regression section (links into golden-diff/)
+// One stage's wall time, in the order run.
+struct StageTime {
+  std::string stage;  // "ik", "write ik", "simulate", "write sim", "render"
+  double seconds = 0.0;
 };
 
-struct RunArtifacts {
+// Everything a run produced, in memory (nothing is read back from its files).
+struct RunResult {
+  std::filesystem::path folder;  // the output folder (committed)
   core::Trajectory trajectory;
   core::IkTrack ik;
-  std::optional<core::SimLog> sim;
-  RenderSummary render;
-  GoldenCheck golden;
-  std::vector<std::pair<std::string, double>> stage_seconds;  // ("ik", 0.12), ...
+  core::IkSummary ik_summary;
+  std::optional<core::SimLog> sim;  // when simulated
+  std::optional<core::SimSummary> sim_summary;
+  std::optional<media::RenderSummary> render;  // when rendered
+  std::optional<GoldenOutcome> golden;         // with --golden / --update-golden
+  std::optional<report::CheckReport> verdict;  // with the report: [checks], golden frames
+  media::Manifest files;                       // every file written, relative to `folder`
+  std::vector<StageTime> stage_times;
 };
 
-// Samples the trajectory and solves IK along it.            app/stage_ik.cpp
-Status stage_ik(const Scene& scene, RunArtifacts& run);
-// ik.csv and ik.json into dir.                                app/stage_ik.cpp
-Status write_ik_outputs(const Scene& scene, const RunArtifacts& run, const std::filesystem::path& dir);
-// Exit code of an IK run: 0 all converged, 1 some not.       app/stage_ik.cpp
-ExitCode ik_exit_code(const RunArtifacts& run);
+// Runs the scene through the stages up to options.stop_after. Bad input (render settings, golden
+// options, the path) is found before the output folder is touched. Errors: InvalidInput (exit 2),
+// Runtime (exit 3, e.g. no GL context, a failed simulation); the staged folder is then discarded
+// (except with commit_failed_simulation, see above).
+Result<RunResult> run_pipeline(const Scene& scene, const PipelineOptions& options);
 
-// Simulates the closed loop when scene.has_dynamics.         app/stage_simulate.cpp
-Status stage_simulate(const Scene& scene, RunArtifacts& run);
-// sim.csv and sim.json into dir.                              app/stage_simulate.cpp
-Status write_sim_outputs(const Scene& scene, const RunArtifacts& run, const std::filesystem::path& dir);
+// The wall time of a stage ("render"), s; 0 when it did not run.
+double stage_seconds(const RunResult& run, std::string_view stage);
 
-// Renders video.mp4, poster.png, plots/*.png (and frames/ when asked) into dir.  app/stage_render.cpp
-Status stage_render(const Scene& scene, RunArtifacts& run, const std::filesystem::path& dir);
-
-// index.html (and its assets) into dir.                      app/stage_report.cpp
-Status stage_report(const Scene& scene, const RunArtifacts& run, const std::filesystem::path& dir);
+// The exit code of a finished run: the verdict when the report ran, else 1 when an IK point did
+// not converge or a golden frame failed, else 0.
+ExitCode run_exit_code(const RunResult& run);
 
 }  // namespace softik::app

@@ -53,4 +53,13 @@ void ProgressBar::finish() {
   std::fflush(stderr);
 }
 
+void TerminalProgress::operator()(std::string_view stage, std::size_t done, std::size_t total) {
+  if (!bar_ || stage != stage_) {
+    bar_ = std::make_unique<ProgressBar>(std::string(stage), total);
+    stage_ = stage;
+  }
+  bar_->update(done);
+  if (done >= total) bar_.reset();  // finish(): the final state and a new line
+}
+
 }  // namespace softik::app

@@ -1,10 +1,13 @@
 #pragma once
-// A one-line progress bar on stderr, drawn only when stderr is a terminal (isatty), so logs,
-// pipes and tests see nothing. Reusable by every command:
-//   ProgressBar bar("ik", points);  ... bar.update(done); ...  bar.finish();
+// Progress on stderr, drawn only when stderr is a terminal (isatty), so logs, pipes and tests see
+// nothing: a one-line ProgressBar, and TerminalProgress, the pipeline's progress callback of
+// every command (one bar per stage):
+//   TerminalProgress progress;  options.progress = std::ref(progress);  run_pipeline(...)
 #include <chrono>
 #include <cstddef>
+#include <memory>
 #include <string>
+#include <string_view>
 
 namespace softik::app {
 
@@ -36,6 +39,17 @@ class ProgressBar {
   bool finished_ = false;
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_draw_;
+};
+
+// A pipeline ProgressFn (app/pipeline.hpp): a bar per stage, ended when the stage reports
+// done == total or the next stage starts.
+class TerminalProgress {
+ public:
+  void operator()(std::string_view stage, std::size_t done, std::size_t total);
+
+ private:
+  std::string stage_;
+  std::unique_ptr<ProgressBar> bar_;
 };
 
 }  // namespace softik::app

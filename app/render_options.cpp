@@ -1,10 +1,8 @@
 #include "app/render_options.hpp"
 
-#include <iostream>
 #include <regex>
 
 namespace softik::app {
-namespace fs = std::filesystem;
 
 void add_render_overrides(CLI::App& cmd, RenderOverrides& o) {
   cmd.add_option("--size", o.size, "Frame size WIDTHxHEIGHT, even (default: the scene's [render], 1280x720)");
@@ -32,28 +30,6 @@ Status apply_render_overrides(const RenderOverrides& o, render::RenderSettings& 
   if (!o.camera.empty()) s.camera = o.camera;
   if (!o.second_camera.empty()) s.second_camera = o.second_camera == "none" ? "" : o.second_camera;
   return render::validate(s);
-}
-
-fs::path golden_frames_dir(const render::RenderSettings& s, const fs::path& work) {
-  return work / (s.png_frames ? "frames" : "keyframes");
-}
-
-Result<int> run_golden(const GoldenOptions& g, const render::RenderSettings& s, RunArtifacts& run,
-                       const fs::path& work, const fs::path& target) {
-  if (!g.enabled()) return 0;
-  Result<GoldenOutcome> r =
-      apply_golden(g, golden_frames_dir(s, work), run.render, work / "golden-diff", target / "golden-diff");
-  if (!r.ok()) return r.error();
-  const GoldenOutcome& o = r.value();
-  std::cerr << o.console;
-  if (o.mode == GoldenOutcome::Mode::Compared) {
-    run.golden.compared = true;
-    run.golden.passed = o.report.passed();
-    run.golden.images = static_cast<int>(o.report.images.size());
-    run.golden.failing = run.golden.images - o.report.count(report::Verdict::Pass);
-    run.golden.html = o.html_fragment;
-  }
-  return static_cast<int>(o.exit_code);
 }
 
 }  // namespace softik::app

@@ -27,6 +27,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 
+#include "core/enum_names.hpp"
 #include "core/jacobian.hpp"
 #include "core/kinematics.hpp"
 
@@ -497,14 +498,7 @@ Configuration rest_posture(const RobotModel& model) {
 
 }  // namespace
 
-const char* to_string(IkSolverKind kind) {
-  switch (kind) {
-    case IkSolverKind::Sqp: return "sqp";
-    case IkSolverKind::Dls: return "dls";
-    case IkSolverKind::Analytic: return "analytic";
-  }
-  return "unknown";
-}
+const char* to_string(IkSolverKind kind) { return name_of(kind); }
 
 Status validate_ik(const RobotModel& model, const IkOptions& o) {
   if (model.segment_count() < 1) return invalid_input("robot.segments: at least one segment is needed");

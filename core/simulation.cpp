@@ -245,44 +245,4 @@ Result<SimLog> simulate(const RobotModel& model, const SimulationConfig& cfg, co
   return open;
 }
 
-SimSummary summarize(const SimLog& log, const SimulationConfig& cfg) {
-  SimSummary s;
-  const std::size_t n = log.size();
-  if (n == 0) return s;
-  double sum2 = 0.0;
-  std::vector<double> err(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    err[i] = (log.tip_mm[i] - log.target_mm[i]).norm();
-    sum2 += err[i] * err[i];
-    s.max_error_mm = std::max(s.max_error_mm, err[i]);
-  }
-  s.rms_error_mm = std::sqrt(sum2 / static_cast<double>(n));
-  const double base = log.max_length_mm > 0 ? log.max_length_mm : 1.0;
-  s.rms_error_pct = 100.0 * s.rms_error_mm / base;
-  s.max_error_pct = 100.0 * s.max_error_mm / base;
-  const double tol = cfg.controller.settle_percent / 100.0 * base;
-  std::size_t last_bad = n;  // index of the last row above tolerance
-  for (std::size_t i = n; i-- > 0;) {
-    if (err[i] > tol) {
-      last_bad = i;
-      break;
-    }
-  }
-  if (last_bad == n) {
-    s.settling_time_s = log.t_s.front();
-  } else if (last_bad + 1 < n) {
-    s.settling_time_s = log.t_s[last_bad + 1];
-  }
-  double emin = 1e300, emax = -1e300, worst = 0.0;
-  for (std::size_t i = 0; i < log.energy_j.size(); ++i) {
-    emin = std::min(emin, log.energy_j[i]);
-    emax = std::max(emax, log.energy_j[i]);
-    worst = std::max(worst, std::abs(log.energy_balance_j[i]));
-  }
-  s.energy_drift = log.energy_j.empty() ? 0.0 : worst / std::max(emax - emin, 1e-12);
-  s.simulated_s = log.t_s.back() - log.t_s.front();
-  s.real_time_factor = log.wall_s > 0 ? s.simulated_s / log.wall_s : 0.0;
-  return s;
-}
-
 }  // namespace softik::core

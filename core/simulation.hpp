@@ -15,7 +15,7 @@
 namespace softik::core {
 
 // Everything the scene's [dynamics], [controller] and [actuator] tables say; defaults are the
-// published values (MATH.md section 8). Fields are added by the dynamics owner.
+// published values (MATH.md section 8).
 struct SimulationConfig {
   double rate_hz = 1000.0;  // control / integration rate
   int substeps = 1;         // integrator steps per control step (the control is held)
@@ -39,7 +39,6 @@ struct SimLog {
   std::string failure;                     // message when failed
   std::size_t size() const { return t_s.size(); }
 
-  // Added by the dynamics stage.
   std::vector<double> energy_j;            // T + V_g + U_e at each row (J)
   std::vector<double> energy_balance_j;    // E - E_0 - (input work - dissipation) (J)
   int bellows = 0;                         // u columns (0: fully actuated)
@@ -52,22 +51,11 @@ struct SimLog {
   std::string mode;                        // "model", "pd", "replay"
 };
 
-// Tracking figures of a log (mm, s). Errors are |tip - target|.
-struct SimSummary {
-  double rms_error_mm = 0.0, max_error_mm = 0.0;
-  double rms_error_pct = 0.0, max_error_pct = 0.0;  // of max_length_mm
-  double settling_time_s = -1.0;  // first t after which the error stays <= settle_percent; -1 never
-  double energy_drift = 0.0;      // max |energy balance| / max(E range, 1e-12 J)
-  double simulated_s = 0.0;
-  double real_time_factor = 0.0;  // simulated_s / wall_s
-};
-
 // Simulates the robot following the IK track (times t_s, postures q) under cfg.controller from
 // t = first IK time to the last + hold_s, one row per control step (rate_hz). InvalidInput for an
 // empty track; numerical trouble (NaN, divergence, Newton failure) is not an Error: the log ends
 // early with failed = true and keeps every row computed so far.
 Result<SimLog> simulate(const RobotModel& model, const SimulationConfig& cfg, const IkTrack& track);
-
-SimSummary summarize(const SimLog& log, const SimulationConfig& cfg);
+// The figures of a log: core/sim_summary.hpp.
 
 }  // namespace softik::core

@@ -12,7 +12,7 @@
 
 namespace softik::render {
 
-// What the renderer needs from a run (copied out of the app's RunArtifacts by stage_render).
+// What the renderer needs from a run (copied out of the app's RunResult by app/pipeline.cpp).
 struct AnimationInput {
   std::string scene_name;
   std::string title;

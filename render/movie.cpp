@@ -115,28 +115,31 @@ std::vector<int> key_frame_indices(int frames, int count) {
 
 int poster_frame_index(int frames) { return frames <= 1 ? 0 : (3 * (frames - 1)) / 4; }
 
-Result<MovieOutputs> render_movie(const Animation& anim, const RenderSettings& s,
-                                  const std::filesystem::path& dir, const ProgressFn& progress) {
+Result<media::RenderSummary> render_movie(const Animation& anim, const RenderSettings& s,
+                                          const std::filesystem::path& dir, const ProgressFn& progress,
+                                          media::Manifest* files) {
   if (Status v = validate(s); !v.ok()) return v.error();
   // GL first: without a context there is nothing to encode (never a black video).
   auto renderer = FrameRenderer::create(s.msaa, s.height);
   if (!renderer.ok()) return renderer.error();
-  return render_movie(*renderer.value(), anim, s, dir, progress, true);
+  return render_movie(*renderer.value(), anim, s, dir, progress, true, files);
 }
 
-Result<MovieOutputs> render_movie(FrameRenderer& gl, const Animation& anim, const RenderSettings& s,
-                                  const std::filesystem::path& dir, const ProgressFn& progress, bool stills) {
+Result<media::RenderSummary> render_movie(FrameRenderer& gl, const Animation& anim, const RenderSettings& s,
+                                          const std::filesystem::path& dir, const ProgressFn& progress,
+                                          bool stills, media::Manifest* files) {
   if (Status v = validate(s); !v.ok()) return v.error();
 
-  MovieOutputs out;
+  media::RenderSummary out;
   out.renderer = gl.description();
   out.frames = anim.frame_count();
   out.width = s.width;
   out.height = s.height;
   out.fps = s.fps;
   out.msaa = gl.msaa();
-  out.video = "video.mp4";
-  out.poster = "poster.png";
+  const std::string video_file = "video.mp4", poster_file = "poster.png";
+  media::Manifest written;  // handed to `files` once everything is written
+  written.add(video_file, media::FileKind::Video);
 
   std::error_code ec;
   for (const char* sub : {"keyframes", "plots"}) std::filesystem::create_directories(dir / sub, ec);
@@ -149,7 +152,7 @@ Result<MovieOutputs> render_movie(FrameRenderer& gl, const Animation& anim, cons
   vo.fps = s.fps;
   vo.crf = s.crf;
   vo.preset = s.preset;
-  auto encoder = VideoEncoder::open(dir / out.video, vo);
+  auto encoder = VideoEncoder::open(dir / video_file, vo);
   if (!encoder.ok()) return encoder.error();
   VideoEncoder& video = *encoder.value();
 
@@ -157,7 +160,8 @@ Result<MovieOutputs> render_movie(FrameRenderer& gl, const Animation& anim, cons
   const int n = out.frames;
   const std::vector<int> keys = key_frame_indices(n, s.key_frames);
   const int poster = poster_frame_index(n);
-  for (int k : keys) out.key_frames.push_back(frame_name("keyframes", k));
+  written.add(poster_file, media::FileKind::Poster);
+  for (int k : keys) written.add(frame_name("keyframes", k), media::FileKind::KeyFrame);
 
   // Threads: encoder (frames in order) and PNG writer.
   ErrorSlot error;
@@ -213,11 +217,11 @@ Result<MovieOutputs> render_movie(FrameRenderer& gl, const Animation& anim, cons
     FrameJob job{i, img, {}, true};
     if (s.png_frames) {
       job.png_names.push_back(frame_name("frames", i));
-      out.frame_files.push_back(job.png_names.back());
+      written.add(job.png_names.back(), media::FileKind::Frame);
     }
     for (int k : keys)
       if (k == i) job.png_names.push_back(frame_name("keyframes", i));
-    if (i == poster) job.png_names.push_back(out.poster);
+    if (i == poster) job.png_names.push_back(poster_file);
     if (!to_encoder.push(std::move(job))) break;
     if (progress) progress(i + 1, n);
   }
@@ -231,7 +235,7 @@ Result<MovieOutputs> render_movie(FrameRenderer& gl, const Animation& anim, cons
         break;
       }
       const std::string name = "plots/" + stem + ".png";
-      out.plots.push_back(name);
+      written.add(name, media::FileKind::Plot);
       if (!to_encoder.push(FrameJob{-1, img, {name}, false})) break;
     }
   }
@@ -239,6 +243,8 @@ Result<MovieOutputs> render_movie(FrameRenderer& gl, const Animation& anim, cons
   if (draw_error) return *draw_error;
   if (auto e = error.get()) return *e;
   if (Status st = video.finish(); !st.ok()) return st.error();
+  if (files)
+    for (const media::OutputFile& f : written.files()) files->add(f.path, f.kind);
   return out;
 }
 

@@ -10,37 +10,33 @@
 
 #include "core/status.hpp"
 #include "render/animation.hpp"
+#include "render/media/manifest.hpp"
+#include "render/media/render_summary.hpp"
 #include "render/render_settings.hpp"
 
 namespace softik::render {
-
-struct MovieOutputs {
-  std::string renderer;  // GL_RENDERER, GL_VERSION
-  int frames = 0;
-  int width = 0, height = 0, fps = 0, msaa = 0;
-  std::string video;                    // "video.mp4" (relative to the output folder)
-  std::string poster;                   // "poster.png"
-  std::vector<std::string> plots;       // "plots/theta.png", ...
-  std::vector<std::string> key_frames;  // "keyframes/frame_00010.png", ...
-  std::vector<std::string> frame_files; // "frames/frame_00000.png", ... (with png_frames)
-};
 
 // Called on the render thread after each frame (done frames, total frames).
 using ProgressFn = std::function<void(int done, int total)>;
 
 // Renders `animation` with `settings` into `dir` (which must exist): video.mp4, poster.png,
-// keyframes/, plots/ and, with settings.png_frames, frames/. Runtime error (exit 3) when no GL
-// context can be created, libx264 is missing or a file cannot be written; InvalidInput for
-// settings that fail validate().
-Result<MovieOutputs> render_movie(const Animation& animation, const RenderSettings& settings,
-                                  const std::filesystem::path& dir, const ProgressFn& progress = {});
+// keyframes/, plots/ and, with settings.png_frames, frames/. When `files` is given, every file
+// written is added to it (relative to dir, with its kind) once the render succeeded. Runtime
+// error (exit 3) when no GL context can be created, libx264 is missing or a file cannot be
+// written; InvalidInput for settings that fail validate().
+Result<media::RenderSummary> render_movie(const Animation& animation, const RenderSettings& settings,
+                                          const std::filesystem::path& dir,
+                                          const ProgressFn& progress = {},
+                                          media::Manifest* files = nullptr);
 
 class FrameRenderer;
 // The same with a renderer made earlier (created with settings.msaa; reused by benchmarks).
 // With stills = false, no plots/ are rendered.
-Result<MovieOutputs> render_movie(FrameRenderer& renderer, const Animation& animation,
-                                  const RenderSettings& settings, const std::filesystem::path& dir,
-                                  const ProgressFn& progress = {}, bool stills = true);
+Result<media::RenderSummary> render_movie(FrameRenderer& renderer, const Animation& animation,
+                                          const RenderSettings& settings,
+                                          const std::filesystem::path& dir,
+                                          const ProgressFn& progress = {}, bool stills = true,
+                                          media::Manifest* files = nullptr);
 
 // Frame indices of the key frames: `count` frames spread evenly over [0, frames), first and last
 // included (fewer when there are fewer frames).

@@ -9,9 +9,9 @@
 #include <numbers>
 #include <numeric>
 #include <sstream>
-#include <system_error>
 
 #include "assets/assets.hpp"
+#include "core/enum_names.hpp"
 #include "render/media/file_writer.hpp"
 #include "report/svg_plot.hpp"
 
@@ -100,9 +100,8 @@ void add_error_plots(const RunReportInput& in, std::vector<Figure>& out) {
     spec.x_label = "t (s)";
     spec.y_label = "error (mm)";
     PlotSeries s{"tracking error", in.sim->t_s, {}, series_color(1), false};
-    const std::size_t n = std::min({in.sim->t_s.size(), in.sim->tip_mm.size(), in.sim->target_mm.size()});
-    s.x.resize(n);
-    for (std::size_t i = 0; i < n; ++i) s.y.push_back((in.sim->tip_mm[i] - in.sim->target_mm[i]).norm());
+    s.y = in.metrics.sim ? in.metrics.sim->error_mm : std::vector<double>();
+    s.x.resize(s.y.size());
     spec.series.push_back(std::move(s));
     out.push_back({"plot-tracking-error", spec.title, svg_plot(spec)});
   }
@@ -110,12 +109,12 @@ void add_error_plots(const RunReportInput& in, std::vector<Figure>& out) {
 
 // Bellow pressures against time.
 void add_pressure_plot(const RunReportInput& in, std::vector<Figure>& out) {
-  if (!in.sim || !in.metrics.pressure.present) return;
+  if (!in.sim || !in.metrics.sim || !in.metrics.sim->pressure.present) return;
   PlotSpec spec;
   spec.title = "Bellow pressures";
   spec.x_label = "t (s)";
   spec.y_label = "pressure (kPa)";
-  const int bellows = in.metrics.pressure.bellows;
+  const int bellows = in.metrics.sim->pressure.bellows;
   const std::size_t n = std::min(in.sim->t_s.size(), in.sim->u_pa.size());
   for (int b = 0; b < bellows; ++b) {
     PlotSeries s;
@@ -173,31 +172,31 @@ void add_path_plots(const RunReportInput& in, std::vector<Figure>& out) {
 
 // [tables] ----------------------------------------------------------------------------------
 
-data metrics_rows(const RunMetrics& m) {
+data ik_rows(const core::IkSummary& ik_summary) {
+  const core::IkSummary& m = ik_summary;
   data ik = list();
-  ik.push_back(row({{"k", "points"}, {"v", std::to_string(m.ik.points)}}));
-  ik.push_back(row({{"k", "converged"}, {"v", std::to_string(m.ik.converged) + " (" + fmt(m.ik.converged_pct) + " %)"}}));
-  ik.push_back(row({{"k", "mean error"}, {"v", fmt(m.ik.mean_error_mm) + " mm"}}));
-  ik.push_back(row({{"k", "max error"}, {"v", fmt(m.ik.max_error_mm) + " mm"}}));
-  ik.push_back(row({{"k", "RMS error"}, {"v", fmt(m.ik.rms_error_mm) + " mm"}}));
-  ik.push_back(row({{"k", "time per point (mean / max)"}, {"v", fmt(m.ik.mean_solve_ms) + " / " + fmt(m.ik.max_solve_ms) + " ms"}}));
-  ik.push_back(row({{"k", "total solve time"}, {"v", fmt(m.ik.total_solve_s) + " s"}}));
-  ik.push_back(row({{"k", "mean iterations"}, {"v", fmt(m.ik.mean_iterations)}}));
-  ik.push_back(row({{"k", "solver"}, {"v", m.ik.solver}}));
-  if (m.ik.has_secondary) {
-    ik.push_back(row({{"k", "secondary task met"}, {"v", std::to_string(m.ik.secondary_met) + " (" + fmt(m.ik.secondary_met_pct) + " %)"}}));
-    ik.push_back(row({{"k", "max secondary error"}, {"v", fmt(m.ik.max_secondary_error_deg) + " deg"}}));
+  ik.push_back(row({{"k", "points"}, {"v", std::to_string(m.points)}}));
+  ik.push_back(row({{"k", "converged"}, {"v", std::to_string(m.converged) + " (" + fmt(m.converged_pct) + " %)"}}));
+  ik.push_back(row({{"k", "mean error"}, {"v", fmt(m.mean_error_mm) + " mm"}}));
+  ik.push_back(row({{"k", "max error"}, {"v", fmt(m.max_error_mm) + " mm"}}));
+  ik.push_back(row({{"k", "RMS error"}, {"v", fmt(m.rms_error_mm) + " mm"}}));
+  ik.push_back(row({{"k", "time per point (mean / max)"}, {"v", fmt(m.mean_solve_ms) + " / " + fmt(m.max_solve_ms) + " ms"}}));
+  ik.push_back(row({{"k", "total solve time"}, {"v", fmt(m.total_solve_s) + " s"}}));
+  ik.push_back(row({{"k", "mean iterations"}, {"v", fmt(m.mean_iterations)}}));
+  ik.push_back(row({{"k", "solver"}, {"v", core::name_of(m.solver)}}));
+  if (m.has_secondary) {
+    ik.push_back(row({{"k", "secondary task met"}, {"v", std::to_string(m.secondary_met) + " (" + fmt(m.secondary_met_pct) + " %)"}}));
+    ik.push_back(row({{"k", "max secondary error"}, {"v", fmt(m.max_secondary_error_deg) + " deg"}}));
   } else {
     ik.push_back(row({{"k", "secondary task"}, {"v", "none"}}));
   }
   return ik;
 }
 
-data tracking_rows(const RunMetrics& m) {
+data tracking_rows(const core::SimSummary& tr) {
   data t = list();
-  const auto& tr = m.tracking;
   t.push_back(row({{"k", "control steps"}, {"v", std::to_string(tr.steps)}}));
-  t.push_back(row({{"k", "simulated time"}, {"v", fmt(tr.duration_s) + " s"}}));
+  t.push_back(row({{"k", "simulated time"}, {"v", fmt(tr.simulated_s) + " s"}}));
   t.push_back(row({{"k", "RMS error"}, {"v", fmt(tr.rms_error_mm) + " mm (" + fmt(tr.rms_error_pct) + " %)"}}));
   t.push_back(row({{"k", "max error"}, {"v", fmt(tr.max_error_mm) + " mm (" + fmt(tr.max_error_pct) + " %)"}}));
   t.push_back(row({{"k", "max error, second half"}, {"v", fmt(tr.steady_max_error_mm) + " mm (" + fmt(tr.steady_max_error_pct) + " %)"}}));
@@ -212,9 +211,8 @@ data tracking_rows(const RunMetrics& m) {
   return t;
 }
 
-data pressure_rows(const RunMetrics& m) {
+data pressure_rows(const core::PressureSummary& p) {
   data t = list();
-  const auto& p = m.pressure;
   t.push_back(row({{"k", "bellows"}, {"v", std::to_string(p.bellows)}}));
   t.push_back(row({{"k", "range"}, {"v", fmt(p.min_kpa) + " … " + fmt(p.max_kpa) + " kPa"}}));
   t.push_back(row({{"k", "limit"}, {"v", "± " + fmt(p.limit_kpa) + " kPa"}}));
@@ -267,13 +265,14 @@ RunSummary make_run_summary(const RunReportInput& in) {
   s.metrics = in.metrics;
   s.checks = in.verdict;
   s.published = in.checks.published;
-  if (in.render.done && is_safe_relative_path(in.render.poster)) s.poster = in.render.poster;
+  const std::string poster = in.render && in.files ? in.files->first(media::FileKind::Poster) : "";
+  if (is_safe_relative_path(poster)) s.poster = poster;
   return s;
 }
 
 // [render] ----------------------------------------------------------------------------------
 
-Result<std::string> render_run_report(const RunReportInput& in, const std::vector<std::string>& data_files) {
+Result<std::string> render_run_report(const RunReportInput& in) {
   const auto tmpl_text = assets::find("assets/templates/run.mustache");
   if (!tmpl_text) return runtime_error("report template assets/templates/run.mustache is not embedded");
   mustache tmpl{std::string(*tmpl_text)};
@@ -289,7 +288,7 @@ Result<std::string> render_run_report(const RunReportInput& in, const std::vecto
   d.set("date", in.date_utc);
   d.set("version", in.version);
   d.set("revision", in.revision);
-  d.set("renderer", in.render.done ? in.render.renderer : std::string("not rendered"));
+  d.set("renderer", in.render ? in.render->renderer : std::string("not rendered"));
   d.set("passed", in.verdict.passed);
   d.set("badge", in.verdict.passed ? "PASS" : "FAIL");
   // Checks
@@ -312,21 +311,25 @@ Result<std::string> render_run_report(const RunReportInput& in, const std::vecto
   d.set("published_source", in.checks.published.source);
   d.set("published", pub);
   // Media (only files that are safe relative paths)
-  const bool video = in.render.done && is_safe_relative_path(in.render.video);
-  d.set("has_video", video);
-  d.set("video", in.render.video);
-  d.set("poster", is_safe_relative_path(in.render.poster) ? in.render.poster : std::string());
-  d.set("has_poster", in.render.done && is_safe_relative_path(in.render.poster));
-  d.set("video_info", std::to_string(in.render.width) + "×" + std::to_string(in.render.height) + ", " +
-                          std::to_string(in.render.fps) + " fps, " + std::to_string(in.render.frames) +
-                          " frames, " + std::to_string(in.render.msaa) + "× MSAA");
+  const media::Manifest none;
+  const media::Manifest& files = in.files ? *in.files : none;
+  const media::RenderSummary r = in.render ? *in.render : media::RenderSummary{};
+  const std::string video = files.first(media::FileKind::Video);
+  const std::string poster = files.first(media::FileKind::Poster);
+  d.set("has_video", in.render && is_safe_relative_path(video));
+  d.set("video", video);
+  d.set("poster", is_safe_relative_path(poster) ? poster : std::string());
+  d.set("has_poster", in.render && is_safe_relative_path(poster));
+  d.set("video_info", std::to_string(r.width) + "×" + std::to_string(r.height) + ", " +
+                          std::to_string(r.fps) + " fps, " + std::to_string(r.frames) +
+                          " frames, " + std::to_string(r.msaa) + "× MSAA");
   data keys = list();
-  for (const auto& k : in.render.key_frames)
+  for (const auto& k : files.paths(media::FileKind::KeyFrame))
     if (is_safe_relative_path(k)) keys.push_back(row({{"src", k}, {"alt", "key frame " + fs::path(k).stem().string()}}));
   d.set("key_frames", keys);
   d.set("has_key_frames", !keys.list_value().empty());
   data rplots = list();
-  for (const auto& p : in.render.plots)
+  for (const auto& p : files.paths(media::FileKind::Plot))
     if (is_safe_relative_path(p)) rplots.push_back(row({{"src", p}, {"alt", fs::path(p).stem().string()}}));
   d.set("render_plots", rplots);
   d.set("has_render_plots", !rplots.list_value().empty());
@@ -340,11 +343,13 @@ Result<std::string> render_run_report(const RunReportInput& in, const std::vecto
   for (const auto& f : figures) figs.push_back(row({{"id", f.id}, {"caption", f.caption}, {"svg", f.svg}}));
   d.set("figures", figs);
   // Metrics tables
-  d.set("ik_rows", metrics_rows(in.metrics));
-  d.set("has_tracking", in.metrics.tracking.present);
-  d.set("tracking_rows", tracking_rows(in.metrics));
-  d.set("has_pressure", in.metrics.pressure.present);
-  d.set("pressure_rows", pressure_rows(in.metrics));
+  const core::SimSummary no_sim;
+  const core::SimSummary& sim = in.metrics.sim ? *in.metrics.sim : no_sim;
+  d.set("ik_rows", ik_rows(in.metrics.ik));
+  d.set("has_tracking", in.metrics.sim.has_value());
+  d.set("tracking_rows", tracking_rows(sim));
+  d.set("has_pressure", sim.pressure.present);
+  d.set("pressure_rows", pressure_rows(sim.pressure));
   data warnings = list();
   if (in.sim)
     for (const auto& w : in.sim->warnings) warnings.push_back(row({{"text", w}}));
@@ -354,11 +359,14 @@ Result<std::string> render_run_report(const RunReportInput& in, const std::vecto
     stages.push_back(row({{"stage", name}, {"seconds", fmt(sec)}}));
   d.set("stages", stages);
   d.set("total_seconds", fmt(in.metrics.total_seconds));
-  // Files and scene
-  data files = list();
+  // Files and scene: the data files, sorted, then summary.json
+  std::vector<std::string> data_files = files.paths(media::FileKind::Data);
+  std::sort(data_files.begin(), data_files.end());
+  data_files.push_back("summary.json");
+  data links = list();
   for (const auto& f : data_files)
-    if (is_safe_relative_path(f)) files.push_back(row({{"href", f}}));
-  d.set("files", files);
+    if (is_safe_relative_path(f)) links.push_back(row({{"href", f}}));
+  d.set("files", links);
   d.set("resolved_toml", in.resolved_toml);
 
   std::string html = tmpl.render(d);
@@ -368,29 +376,11 @@ Result<std::string> render_run_report(const RunReportInput& in, const std::vecto
 
 // [write] -----------------------------------------------------------------------------------
 
-Status write_run_report(const RunReportInput& in_arg, const fs::path& dir) {
-  RunReportInput in = in_arg;
-  std::error_code ec;
-  // Media the renderer listed but that is not inside dir is dropped rather than linked
-  auto exists = [&](const std::string& rel) {
-    return is_safe_relative_path(rel) && fs::is_regular_file(dir / rel, ec);
-  };
-  if (!exists(in.render.video)) in.render.done = false;
-  if (!exists(in.render.poster)) in.render.poster.clear();
-  std::erase_if(in.render.key_frames, [&](const std::string& k) { return !exists(k); });
-  std::erase_if(in.render.plots, [&](const std::string& k) { return !exists(k); });
-  // Data files to link: every CSV / JSON in the folder, and the summary written below
-  std::vector<std::string> files;
-  for (const auto& e : fs::directory_iterator(dir, ec)) {
-    const std::string ext = e.path().extension().string();
-    const std::string name = e.path().filename().string();
-    if (e.is_regular_file() && (ext == ".csv" || ext == ".json") && name != "summary.json") files.push_back(name);
-  }
-  std::sort(files.begin(), files.end());
-  files.push_back("summary.json");
-  if (auto s = media::write_file_atomic(dir / "summary.json", run_summary_json(make_run_summary(in))); !s.ok()) return s;
+Status write_run_report(const RunReportInput& in, const fs::path& dir) {
+  if (auto s = media::write_file_atomic(dir / "summary.json", run_summary_json(make_run_summary(in))); !s.ok())
+    return s;
   if (auto s = media::write_file_atomic(dir / "report.css", report_stylesheet()); !s.ok()) return s;
-  auto html = render_run_report(in, files);
+  auto html = render_run_report(in);
   if (!html.ok()) return html.error();
   return media::write_file_atomic(dir / "index.html", html.value());
 }

@@ -10,19 +10,12 @@
 #include "core/simulation.hpp"
 #include "core/status.hpp"
 #include "core/trajectory.hpp"
+#include "render/media/manifest.hpp"
+#include "render/media/render_summary.hpp"
 #include "report/checks.hpp"
 #include "report/metrics.hpp"
 
 namespace softik::report {
-
-// What the renderer wrote (paths relative to the output folder).
-struct RenderInfo {
-  bool done = false;
-  std::string renderer;
-  int frames = 0, width = 0, height = 0, fps = 0, msaa = 0;
-  std::string video, poster;
-  std::vector<std::string> plots, key_frames;
-};
 
 struct RunReportInput {
   // Scene
@@ -31,14 +24,17 @@ struct RunReportInput {
   int dimension = 3;                         // 2: planar (X-Y), no phi plot
   std::vector<double> segment_lengths_mm;    // rest length per segment
   Checks checks;
-  // Run data (pointers may be null when a stage did not run)
+  // Stage records (null when a stage did not run)
   const core::Trajectory* trajectory = nullptr;
   const core::IkTrack* ik = nullptr;
   const core::SimLog* sim = nullptr;
-  RenderInfo render;
+  const media::RenderSummary* render = nullptr;  // null: not rendered
+  // The files the run wrote before the report (the page links its data files and media from it;
+  // null: none).
+  const media::Manifest* files = nullptr;
   std::string visual_regression_html;        // a golden-frame comparison's section ("" = none);
                                              // made by report::visual_regression_html, inserted raw
-  RunMetrics metrics;
+  RunMetrics metrics;                        // the stage summaries (computed once, by the pipeline)
   CheckReport verdict;
   std::string date_utc;                      // ISO 8601, shown in the header
   std::string version, revision;
@@ -51,11 +47,11 @@ double total_length_mm(const std::vector<double>& segment_lengths_mm);
 // [A-Za-z0-9._/-]. Report links are made only from such paths.
 bool is_safe_relative_path(const std::string& path);
 
-// The report page as HTML text. `data_files` are the CSV/JSON files to link (relative).
-Result<std::string> render_run_report(const RunReportInput& in, const std::vector<std::string>& data_files);
+// The report page as HTML text, linking the manifest's data files and media (only safe relative
+// paths) and summary.json.
+Result<std::string> render_run_report(const RunReportInput& in);
 
-// Writes index.html, report.css and summary.json into `dir`, linking every *.csv / *.json found
-// there and only media files that exist inside `dir`.
+// Writes summary.json, report.css and index.html into `dir` (atomically, each).
 Status write_run_report(const RunReportInput& in, const std::filesystem::path& dir);
 
 // The summary nightly reads back (summary.json).

@@ -3,12 +3,12 @@
 #include <nlopt.h>
 
 #include <Eigen/Core>
-#include <algorithm>
 #include <charconv>
 #include <sstream>
 #include <string_view>
 #include <nlohmann/json.hpp>
 
+#include "core/enum_names.hpp"
 #include "core/kinematics.hpp"
 #include "softik/version.hpp"
 
@@ -28,38 +28,7 @@ void append_int(std::string& out, long long v) {
   out.append(buf, r.ptr);
 }
 
-const char* solver_name(core::IkSolverKind k) {
-  switch (k) {
-    case core::IkSolverKind::Dls: return "dls";
-    case core::IkSolverKind::Analytic: return "analytic";
-    default: return "sqp";
-  }
-}
-
 }  // namespace
-
-IkSummary summarize_ik(const core::IkTrack& track) {
-  IkSummary s;
-  s.points = static_cast<int>(track.points.size());
-  if (track.points.empty()) return s;
-  std::vector<double> times;
-  times.reserve(track.points.size());
-  double err_sum = 0.0, time_sum = 0.0;
-  for (const core::IkPoint& p : track.points) {
-    s.converged += p.converged ? 1 : 0;
-    s.secondary_met += p.secondary_met ? 1 : 0;
-    err_sum += p.error_mm;
-    s.max_error_mm = std::max(s.max_error_mm, p.error_mm);
-    time_sum += p.solve_us;
-    times.push_back(p.solve_us);
-  }
-  s.mean_error_mm = err_sum / s.points;
-  s.mean_solve_us = time_sum / s.points;
-  std::sort(times.begin(), times.end());
-  const std::size_t n = times.size();
-  s.median_solve_us = n % 2 ? times[n / 2] : 0.5 * (times[n / 2 - 1] + times[n / 2]);
-  return s;
-}
 
 std::vector<std::string> ik_csv_columns(int segments) {
   std::vector<std::string> c = {"index", "t",        "x_d",       "y_d",        "z_d", "x",
@@ -122,9 +91,8 @@ std::string ik_csv(const core::RobotModel& model, const core::IkTrack& track) {
   return out;
 }
 
-std::string ik_json(const core::RobotModel& model, const core::IkTrack& track,
+std::string ik_json(const core::RobotModel& model, const core::IkSummary& s,
                     const IkRunInfo& info) {
-  const IkSummary s = summarize_ik(track);
   int nlopt_major = 0, nlopt_minor = 0, nlopt_bugfix = 0;
   nlopt_version(&nlopt_major, &nlopt_minor, &nlopt_bugfix);
   nlohmann::ordered_json j;
@@ -132,15 +100,15 @@ std::string ik_json(const core::RobotModel& model, const core::IkTrack& track,
   j["robot"] = {{"dimension", model.dimension},
                 {"segments", model.segment_count()},
                 {"links", model.links},
-                {"convention", model.convention == core::Convention::Paper ? "paper" : "pcc"},
+                {"convention", core::name_of(model.convention)},
                 {"compensate_drift", model.compensate_drift}};
-  j["solver"] = solver_name(track.solver);
+  j["solver"] = core::name_of(s.solver);
   j["points"] = s.points;
   j["converged"] = s.converged;
   j["mean_error_mm"] = s.mean_error_mm;
   j["max_error_mm"] = s.max_error_mm;
-  j["mean_solve_us"] = s.mean_solve_us;
-  j["median_solve_us"] = s.median_solve_us;
+  j["mean_solve_us"] = s.mean_solve_ms * 1e3;
+  j["median_solve_us"] = s.median_solve_ms * 1e3;
   j["secondary"] = {{"kind", info.secondary}, {"met", s.secondary_met}};
   j["versions"] = {
       {"softik", softik::kVersion},

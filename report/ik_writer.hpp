@@ -1,10 +1,11 @@
 #pragma once
 // Writers of an IK run's evidence: ik.csv (one row per trajectory point) and ik.json (summary).
-// Pure functions returning text; the caller writes the files (app/stage_ik.cpp).
+// Pure functions returning text; the pipeline writes the files (app/pipeline.cpp).
 #include <string>
 #include <vector>
 
 #include "core/ik_solver.hpp"
+#include "core/ik_summary.hpp"
 #include "core/model.hpp"
 
 namespace softik::report {
@@ -16,19 +17,6 @@ struct IkRunInfo {
   std::string secondary = "none";  // "none" | "tip_angle" | "tip_direction"
 };
 
-// Summary numbers of a track. Errors in mm, times in microseconds; 0 for an empty track.
-struct IkSummary {
-  int points = 0;
-  int converged = 0;
-  double mean_error_mm = 0.0;
-  double max_error_mm = 0.0;
-  double mean_solve_us = 0.0;
-  double median_solve_us = 0.0;  // middle value (mean of the two middle values for even counts)
-  int secondary_met = 0;
-};
-
-IkSummary summarize_ik(const core::IkTrack& track);
-
 // ik.csv column names for a robot with `segments` segments: the 12 leading columns
 // index,t,x_d,y_d,z_d,x,y,z,error_mm,converged,iterations,solve_us, then per segment k = 1..N
 // s{k}_dL,s{k}_theta,s{k}_phi,s{k}_length,s{k}_chord_length, then secondary_met,secondary_error.
@@ -39,10 +27,10 @@ std::vector<std::string> ik_csv_columns(int segments);
 // robots write z = 0 and phi = 0. Numbers in the shortest form that round-trips (std::to_chars).
 std::string ik_csv(const core::RobotModel& model, const core::IkTrack& track);
 
-// ik.json text (pretty-printed): points, converged, mean/max error (mm), mean/median solve time
-// (us), solver, secondary task and met count, scene name/title, versions (softik, git revision,
-// Eigen, NLopt).
-std::string ik_json(const core::RobotModel& model, const core::IkTrack& track,
+// ik.json text (pretty-printed) of the track's summary: points, converged, mean/max error (mm),
+// mean/median solve time (us), solver, secondary task and met count, scene name/title, versions
+// (softik, git revision, Eigen, NLopt).
+std::string ik_json(const core::RobotModel& model, const core::IkSummary& summary,
                     const IkRunInfo& info);
 
 }  // namespace softik::report

@@ -1,19 +1,18 @@
-// Run metrics, checks and the run summary JSON.
+// Checks, the paper's numbers beside ours, and the run summary JSON (summary.json).
 #include "report/metrics.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 
 #include <nlohmann/json.hpp>
+
+#include "core/enum_names.hpp"
 
 namespace softik::report {
 namespace {
 
 using nlohmann::json;
-
-double pct(double part, double whole) { return whole > 0.0 ? 100.0 * part / whole : 0.0; }
 
 // Optional numbers as JSON null / value.
 json opt(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
@@ -24,164 +23,29 @@ std::optional<double> opt_from(const json& j, const char* key) {
 
 }  // namespace
 
-IkMetrics ik_metrics(const core::IkTrack& track, bool secondary) {
-  IkMetrics m;
-  m.solver = core::to_string(track.solver);
-  m.has_secondary = secondary;
-  m.points = static_cast<int>(track.points.size());
-  if (m.points == 0) return m;
-  // Sums over points
-  double sum_err = 0.0, sum_sq = 0.0, sum_us = 0.0, sum_it = 0.0;
-  for (const auto& p : track.points) {
-    m.converged += p.converged ? 1 : 0;
-    sum_err += p.error_mm;
-    sum_sq += p.error_mm * p.error_mm;
-    m.max_error_mm = std::max(m.max_error_mm, p.error_mm);
-    sum_us += p.solve_us;
-    m.max_solve_ms = std::max(m.max_solve_ms, p.solve_us * 1e-3);
-    sum_it += p.iterations;
-    m.secondary_met += p.secondary_met ? 1 : 0;
-    m.max_secondary_error_deg =
-        std::max(m.max_secondary_error_deg, std::abs(p.secondary_error) * 180.0 / std::numbers::pi);
-  }
-  const double n = m.points;
-  m.converged_pct = pct(m.converged, n);
-  m.mean_error_mm = sum_err / n;
-  m.rms_error_mm = std::sqrt(sum_sq / n);
-  m.mean_solve_ms = sum_us * 1e-3 / n;
-  m.total_solve_s = sum_us * 1e-6;
-  m.mean_iterations = sum_it / n;
-  m.secondary_met_pct = pct(m.secondary_met, n);
-  return m;
-}
-
-PolylineDistance::PolylineDistance(std::vector<Eigen::Vector3d> points) : pts_(std::move(points)) {
-  if (pts_.size() == 1) pts_.push_back(pts_.front());
-  const std::size_t segments = pts_.size() > 1 ? pts_.size() - 1 : 0;
-  for (std::size_t c = 0; c * kChunk < segments; ++c) {
-    Eigen::Vector3d lo = pts_[c * kChunk], hi = lo;
-    const std::size_t end = std::min(pts_.size() - 1, (c + 1) * kChunk);
-    for (std::size_t i = c * kChunk; i <= end; ++i) {
-      lo = lo.cwiseMin(pts_[i]);
-      hi = hi.cwiseMax(pts_[i]);
-    }
-    lo_.push_back(lo);
-    hi_.push_back(hi);
-  }
-}
-
-double PolylineDistance::segment(const Eigen::Vector3d& p, std::size_t i) const {
-  const Eigen::Vector3d a = pts_[i], ab = pts_[i + 1] - a;
-  const double l2 = ab.squaredNorm();
-  const double s = l2 > 0.0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
-  return (a + s * ab - p).norm();
-}
-
-double PolylineDistance::operator()(const Eigen::Vector3d& p, std::size_t hint) const {
-  if (pts_.size() < 2) return HUGE_VAL;
-  const std::size_t segments = pts_.size() - 1;
-  double best = segment(p, std::min(hint, segments - 1));
-  for (std::size_t c = 0; c < lo_.size(); ++c) {
-    // Distance to the chunk's box: a lower bound for all of its segments.
-    const Eigen::Vector3d gap = (lo_[c] - p).cwiseMax(p - hi_[c]).cwiseMax(0.0);
-    if (gap.norm() >= best) continue;
-    const std::size_t end = std::min(segments, (c + 1) * kChunk);
-    for (std::size_t i = c * kChunk; i < end; ++i) best = std::min(best, segment(p, i));
-  }
-  return best;
-}
-
-TrackingMetrics tracking_metrics(const core::SimLog& log, double reference_mm) {
-  TrackingMetrics m;
-  m.present = true;
-  m.steps = static_cast<int>(log.size());
-  m.reference_mm = reference_mm;
-  m.warnings = static_cast<int>(log.warnings.size());
-  m.failed = log.failed;
-  m.failure = log.failure;
-  const std::size_t n = std::min(log.tip_mm.size(), log.target_mm.size());
-  if (n == 0) return m;
-  // Tip error per step
-  double sum_sq = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double e = (log.tip_mm[i] - log.target_mm[i]).norm();
-    sum_sq += e * e;
-    m.max_error_mm = std::max(m.max_error_mm, std::isfinite(e) ? e : HUGE_VAL);
-  }
-  m.rms_error_mm = std::sqrt(sum_sq / static_cast<double>(n));
-  // Steady state: the second half of the run by time (at least the last sample)
-  const double t_half = log.t_s.size() >= n ? 0.5 * (log.t_s.front() + log.t_s[n - 1]) : 0.0;
-  double steady_sq = 0.0, path_sq = 0.0;
-  std::size_t steady_n = 0;
-  const PolylineDistance path_distance(
-      std::vector<Eigen::Vector3d>(log.target_mm.begin(), log.target_mm.begin() + static_cast<std::ptrdiff_t>(n)));
-  for (std::size_t i = 0; i < n; ++i) {
-    if (log.t_s.size() >= n && log.t_s[i] < t_half && i + 1 < n) continue;
-    const double e = (log.tip_mm[i] - log.target_mm[i]).norm();
-    m.steady_max_error_mm = std::max(m.steady_max_error_mm, std::isfinite(e) ? e : HUGE_VAL);
-    steady_sq += e * e;
-    const double d = log.tip_mm[i].allFinite() ? path_distance(log.tip_mm[i], i) : HUGE_VAL;
-    m.steady_max_path_error_mm = std::max(m.steady_max_path_error_mm, d);
-    path_sq += d * d;
-    ++steady_n;
-  }
-  const double steady_count = static_cast<double>(std::max<std::size_t>(1, steady_n));
-  m.steady_rms_error_mm = std::sqrt(steady_sq / steady_count);
-  m.steady_rms_path_error_mm = std::sqrt(path_sq / steady_count);
-  m.steady_max_error_pct = pct(m.steady_max_error_mm, reference_mm);
-  m.final_error_mm = (log.tip_mm[n - 1] - log.target_mm[n - 1]).norm();
-  if (!log.t_s.empty()) m.duration_s = log.t_s.back() - log.t_s.front();
-  m.rms_error_pct = pct(m.rms_error_mm, reference_mm);
-  m.max_error_pct = pct(m.max_error_mm, reference_mm);
-  return m;
-}
-
-PressureMetrics pressure_metrics(const core::SimLog& log, double limit_kpa) {
-  PressureMetrics m;
-  m.limit_kpa = limit_kpa;
-  // Range and saturation over every sample
-  long samples = 0, saturated = 0;
-  double lo = HUGE_VAL, hi = -HUGE_VAL;
-  for (const auto& u : log.u_pa) {
-    if (u.size() == 0) continue;
-    m.bellows = std::max(m.bellows, static_cast<int>(u.size()));
-    for (Eigen::Index i = 0; i < u.size(); ++i) {
-      const double kpa = u[i] * 1e-3;
-      lo = std::min(lo, kpa);
-      hi = std::max(hi, kpa);
-      ++samples;
-      if (std::abs(kpa) >= 0.999 * limit_kpa) ++saturated;
-    }
-  }
-  if (samples == 0) return m;
-  m.present = true;
-  m.min_kpa = lo;
-  m.max_kpa = hi;
-  m.saturated_pct = pct(static_cast<double>(saturated), static_cast<double>(samples));
-  return m;
-}
-
 std::vector<PublishedComparison> compare_with_published(const Published& p, const RunMetrics& m) {
   std::vector<PublishedComparison> out;
   auto add = [&](const char* what, const std::optional<double>& paper, bool measured, double ours,
                  const char* unit) {
     if (paper) out.push_back({what, *paper, measured ? std::optional<double>(ours) : std::nullopt, unit});
   };
-  const bool ik = m.ik.points > 0, tr = m.tracking.present;
+  const bool ik = m.ik.points > 0, tr = m.sim.has_value();
+  const core::SimSummary& t = m.sim ? *m.sim : core::SimSummary{};
   add("mean IK error", p.mean_ik_error_mm, ik, m.ik.mean_error_mm, "mm");
   add("mean IK error (% of robot length)", p.mean_ik_error_pct, ik && m.robot_length_mm > 0,
       100.0 * m.ik.mean_error_mm / std::max(m.robot_length_mm, 1e-300), "%");
   add("IK time per point", p.ms_per_point, ik, m.ik.mean_solve_ms, "ms");
-  add("max tracking error (2nd half)", p.max_tracking_error_pct, tr, m.tracking.steady_max_error_pct, "%");
-  add("max tracking error (2nd half)", p.max_tracking_error_mm, tr, m.tracking.steady_max_error_mm, "mm");
-  add("max path error (2nd half)", p.max_path_error_mm, tr, m.tracking.steady_max_path_error_mm, "mm");
+  add("max tracking error (2nd half)", p.max_tracking_error_pct, tr, t.steady_max_error_pct, "%");
+  add("max tracking error (2nd half)", p.max_tracking_error_mm, tr, t.steady_max_error_mm, "mm");
+  add("max path error (2nd half)", p.max_path_error_mm, tr, t.steady_max_path_error_mm, "mm");
   return out;
 }
 
 CheckReport evaluate_checks(const Checks& c, const RunMetrics& m) {
   CheckReport r;
-  const bool sim = m.tracking.present;
-  const bool pressures = m.pressure.present;
+  const bool sim = m.sim.has_value();
+  const core::SimSummary& t = m.sim ? *m.sim : core::SimSummary{};
+  const bool pressures = sim && t.pressure.present;
   auto add = [&](const char* key, const char* label, const std::optional<double>& threshold,
                  bool at_most, std::optional<double> value, const char* unit) {
     if (!threshold) return;
@@ -203,23 +67,23 @@ CheckReport evaluate_checks(const Checks& c, const RunMetrics& m) {
   add("min_converged_pct", "converged points", c.min_converged_pct, false,
       when(ik, m.ik.converged_pct), "%");
   add("max_tracking_error_pct", "max tracking error", c.max_tracking_error_pct, true,
-      when(sim, m.tracking.max_error_pct), "%");
+      when(sim, t.max_error_pct), "%");
   add("max_steady_tracking_error_pct", "max tracking error, second half", c.max_steady_tracking_error_pct,
-      true, when(sim, m.tracking.steady_max_error_pct), "%");
+      true, when(sim, t.steady_max_error_pct), "%");
   add("mean_ik_error_mm", "mean IK error", c.mean_ik_error_mm, true, when(ik, m.ik.mean_error_mm), "mm");
   add("max_tracking_error_mm", "max tracking error", c.max_tracking_error_mm, true,
-      when(sim, m.tracking.max_error_mm), "mm");
+      when(sim, t.max_error_mm), "mm");
   add("max_steady_path_error_mm", "max path error, second half", c.max_steady_path_error_mm, true,
-      when(sim, m.tracking.steady_max_path_error_mm), "mm");
+      when(sim, t.steady_max_path_error_mm), "mm");
   add("min_secondary_met_pct", "secondary task met", c.min_secondary_met_pct, false,
       when(ik && m.ik.has_secondary, m.ik.secondary_met_pct), "%");
   add("max_saturation_pct", "pressure saturation", c.max_saturation_pct, true,
-      when(pressures, m.pressure.saturated_pct), "%");
+      when(pressures, t.pressure.saturated_pct), "%");
   add("max_ms_per_point", "IK time per point", c.max_ms_per_point, true, when(ik, m.ik.mean_solve_ms), "ms");
   // A failed simulation fails the run whatever the thresholds say
-  if (sim && m.tracking.failed) {
+  if (sim && t.failed) {
     r.passed = false;
-    r.notes.push_back("simulation failed: " + m.tracking.failure);
+    r.notes.push_back("simulation failed: " + t.failure);
   }
   if (!ik) {
     r.passed = false;
@@ -249,34 +113,37 @@ std::string run_summary_json(const RunSummary& s) {
              {"max_solve_ms", m.ik.max_solve_ms},
              {"total_solve_s", m.ik.total_solve_s},
              {"mean_iterations", m.ik.mean_iterations},
-             {"solver", m.ik.solver},
+             {"solver", core::name_of(m.ik.solver)},
              {"has_secondary", m.ik.has_secondary},
              {"secondary_met", m.ik.secondary_met},
              {"secondary_met_pct", m.ik.secondary_met_pct},
              {"max_secondary_error_deg", m.ik.max_secondary_error_deg}};
-  j["tracking"] = {{"present", m.tracking.present},
-                   {"steps", m.tracking.steps},
-                   {"duration_s", m.tracking.duration_s},
-                   {"rms_error_mm", m.tracking.rms_error_mm},
-                   {"max_error_mm", m.tracking.max_error_mm},
-                   {"final_error_mm", m.tracking.final_error_mm},
-                   {"reference_mm", m.tracking.reference_mm},
-                   {"rms_error_pct", m.tracking.rms_error_pct},
-                   {"max_error_pct", m.tracking.max_error_pct},
-                   {"steady_max_error_mm", m.tracking.steady_max_error_mm},
-                   {"steady_max_error_pct", m.tracking.steady_max_error_pct},
-                   {"steady_rms_error_mm", m.tracking.steady_rms_error_mm},
-                   {"steady_max_path_error_mm", m.tracking.steady_max_path_error_mm},
-                   {"steady_rms_path_error_mm", m.tracking.steady_rms_path_error_mm},
-                   {"warnings", m.tracking.warnings},
-                   {"failed", m.tracking.failed},
-                   {"failure", m.tracking.failure}};
-  j["pressure"] = {{"present", m.pressure.present},
-                   {"bellows", m.pressure.bellows},
-                   {"min_kpa", m.pressure.min_kpa},
-                   {"max_kpa", m.pressure.max_kpa},
-                   {"limit_kpa", m.pressure.limit_kpa},
-                   {"saturated_pct", m.pressure.saturated_pct}};
+  // Without a simulation the tracking and pressure objects say present = false, with zeros.
+  const core::SimSummary& t = m.sim ? *m.sim : core::SimSummary{};
+  j["tracking"] = {{"present", m.sim.has_value()},
+                   {"steps", t.steps},
+                   {"duration_s", t.simulated_s},
+                   {"rms_error_mm", t.rms_error_mm},
+                   {"max_error_mm", t.max_error_mm},
+                   {"final_error_mm", t.final_error_mm},
+                   {"reference_mm", t.reference_mm},
+                   {"rms_error_pct", t.rms_error_pct},
+                   {"max_error_pct", t.max_error_pct},
+                   {"steady_max_error_mm", t.steady_max_error_mm},
+                   {"steady_max_error_pct", t.steady_max_error_pct},
+                   {"steady_rms_error_mm", t.steady_rms_error_mm},
+                   {"steady_max_path_error_mm", t.steady_max_path_error_mm},
+                   {"steady_rms_path_error_mm", t.steady_rms_path_error_mm},
+                   {"warnings", t.warnings},
+                   {"failed", t.failed},
+                   {"failure", t.failure}};
+  const core::PressureSummary& p = t.pressure;
+  j["pressure"] = {{"present", p.present},
+                   {"bellows", p.bellows},
+                   {"min_kpa", p.min_kpa},
+                   {"max_kpa", p.max_kpa},
+                   {"limit_kpa", p.limit_kpa},
+                   {"saturated_pct", p.saturated_pct}};
   json stages = json::array();
   for (const auto& [name, sec] : m.stage_seconds) stages.push_back({{"stage", name}, {"seconds", sec}});
   j["stages"] = stages;
@@ -326,38 +193,39 @@ Result<RunSummary> parse_run_summary(std::string_view text) {
     m.ik.max_solve_ms = num(ik, "max_solve_ms");
     m.ik.total_solve_s = num(ik, "total_solve_s");
     m.ik.mean_iterations = num(ik, "mean_iterations");
-    m.ik.solver = ik.value("solver", "");
+    m.ik.solver = core::value_of<core::IkSolverKind>(ik.value("solver", "")).value_or(core::IkSolverKind::Sqp);
     m.ik.has_secondary = ik.value("has_secondary", false);
     m.ik.secondary_met = ik.value("secondary_met", 0);
     m.ik.secondary_met_pct = num(ik, "secondary_met_pct");
     m.ik.max_secondary_error_deg = num(ik, "max_secondary_error_deg");
     const json& tr = j.at("tracking");
-    m.tracking.present = tr.value("present", false);
-    m.tracking.steps = tr.value("steps", 0);
-    m.tracking.duration_s = num(tr, "duration_s");
-    m.tracking.rms_error_mm = num(tr, "rms_error_mm");
-    m.tracking.max_error_mm = num(tr, "max_error_mm");
-    m.tracking.final_error_mm = num(tr, "final_error_mm");
-    m.tracking.reference_mm = num(tr, "reference_mm");
-    m.tracking.rms_error_pct = num(tr, "rms_error_pct");
-    m.tracking.max_error_pct = num(tr, "max_error_pct");
-    m.tracking.steady_max_error_mm = tr.contains("steady_max_error_mm") ? num(tr, "steady_max_error_mm") : 0.0;
-    m.tracking.steady_max_error_pct = tr.contains("steady_max_error_pct") ? num(tr, "steady_max_error_pct") : 0.0;
-    m.tracking.steady_rms_error_mm = tr.contains("steady_rms_error_mm") ? num(tr, "steady_rms_error_mm") : 0.0;
-    m.tracking.steady_max_path_error_mm =
-        tr.contains("steady_max_path_error_mm") ? num(tr, "steady_max_path_error_mm") : 0.0;
-    m.tracking.steady_rms_path_error_mm =
-        tr.contains("steady_rms_path_error_mm") ? num(tr, "steady_rms_path_error_mm") : 0.0;
-    m.tracking.warnings = tr.value("warnings", 0);
-    m.tracking.failed = tr.value("failed", false);
-    m.tracking.failure = tr.value("failure", "");
-    const json& pr = j.at("pressure");
-    m.pressure.present = pr.value("present", false);
-    m.pressure.bellows = pr.value("bellows", 0);
-    m.pressure.min_kpa = num(pr, "min_kpa");
-    m.pressure.max_kpa = num(pr, "max_kpa");
-    m.pressure.limit_kpa = num(pr, "limit_kpa");
-    m.pressure.saturated_pct = num(pr, "saturated_pct");
+    if (tr.value("present", false)) {
+      core::SimSummary& t = m.sim.emplace();
+      auto steady = [&](const char* k) { return tr.contains(k) ? num(tr, k) : 0.0; };
+      t.steps = tr.value("steps", 0);
+      t.simulated_s = num(tr, "duration_s");
+      t.rms_error_mm = num(tr, "rms_error_mm");
+      t.max_error_mm = num(tr, "max_error_mm");
+      t.final_error_mm = num(tr, "final_error_mm");
+      t.reference_mm = num(tr, "reference_mm");
+      t.rms_error_pct = num(tr, "rms_error_pct");
+      t.max_error_pct = num(tr, "max_error_pct");
+      t.steady_max_error_mm = steady("steady_max_error_mm");
+      t.steady_max_error_pct = steady("steady_max_error_pct");
+      t.steady_rms_error_mm = steady("steady_rms_error_mm");
+      t.steady_max_path_error_mm = steady("steady_max_path_error_mm");
+      t.steady_rms_path_error_mm = steady("steady_rms_path_error_mm");
+      t.warnings = tr.value("warnings", 0);
+      t.failed = tr.value("failed", false);
+      t.failure = tr.value("failure", "");
+      const json& pr = j.at("pressure");
+      t.pressure.present = pr.value("present", false);
+      t.pressure.bellows = pr.value("bellows", 0);
+      t.pressure.min_kpa = num(pr, "min_kpa");
+      t.pressure.max_kpa = num(pr, "max_kpa");
+      t.pressure.limit_kpa = num(pr, "limit_kpa");
+      t.pressure.saturated_pct = num(pr, "saturated_pct");
+    }
     for (const auto& st : j.at("stages"))
       m.stage_seconds.emplace_back(st.at("stage").get<std::string>(), num(st, "seconds"));
     m.total_seconds = num(j, "total_seconds");

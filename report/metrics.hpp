@@ -1,103 +1,28 @@
 #pragma once
-// Numbers that summarise one run (IK, closed-loop tracking, pressures, timings), the pass/fail
-// verdict of a scene's [checks] against them, and the run summary (summary.json) that nightly
-// reports read back. Pure functions of the run's data: no I/O.
+// The pass/fail verdict of a scene's [checks] against a run's stage summaries (core::IkSummary,
+// core::SimSummary, computed once by the pipeline), the paper's numbers beside ours, and the run
+// summary (summary.json) that nightly reports read back. Pure functions of the run's data: no I/O.
 #include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
-#include "core/ik_solver.hpp"
-#include "core/simulation.hpp"
+#include "core/ik_summary.hpp"
+#include "core/sim_summary.hpp"
 #include "core/status.hpp"
-#include "core/trajectory.hpp"
 #include "report/checks.hpp"
 
 namespace softik::report {
 
-struct IkMetrics {
-  int points = 0;
-  int converged = 0;
-  double converged_pct = 0.0;       // 100 * converged / points (0 points: 0)
-  double mean_error_mm = 0.0;       // mean over points of |p_d - FK(q)|
-  double max_error_mm = 0.0;
-  double rms_error_mm = 0.0;
-  double mean_solve_ms = 0.0;       // mean solve time per point, ms
-  double max_solve_ms = 0.0;
-  double total_solve_s = 0.0;       // sum of per-point solve times, s
-  double mean_iterations = 0.0;
-  std::string solver;               // "sqp" | "dls" | "analytic"
-  bool has_secondary = false;       // the scene asked for a secondary task
-  int secondary_met = 0;
-  double secondary_met_pct = 0.0;   // 100 * secondary_met / points
-  double max_secondary_error_deg = 0.0;
-};
-
-struct TrackingMetrics {
-  bool present = false;             // a simulation ran
-  int steps = 0;
-  double duration_s = 0.0;          // last - first logged time
-  double rms_error_mm = 0.0;        // RMS over steps of |tip - target|
-  double max_error_mm = 0.0;
-  double final_error_mm = 0.0;
-  double reference_mm = 0.0;        // what % refers to: the robot's maximum length (every segment
-                                    // at its upper extension bound), mm, as sim.json
-  double rms_error_pct = 0.0;       // 100 * rms_error_mm / reference_mm
-  double max_error_pct = 0.0;
-  double steady_max_error_mm = 0.0;   // max error over the second half of the run (after the
-  double steady_max_error_pct = 0.0;  // start transient: the paper's runs start from rest)
-  double steady_rms_error_mm = 0.0;
-  // Path error: the distance from the tip to the nearest point of the desired path (the polyline
-  // of the targets), wherever along the path it is, over the second half of the run. A lag along
-  // the path does not count: this is the error a top view of both paths shows (the paper's
-  // Experiment 1 figure), where the error above is the error at the same instant.
-  double steady_max_path_error_mm = 0.0;
-  double steady_rms_path_error_mm = 0.0;
-  int warnings = 0;
-  bool failed = false;              // the simulation ended early (NaN, divergence)
-  std::string failure;
-};
-
-struct PressureMetrics {
-  bool present = false;             // the log holds pressures (an under-actuated robot)
-  int bellows = 0;                  // pressures per step
-  double min_kpa = 0.0, max_kpa = 0.0;
-  double limit_kpa = 100.0;         // |u| limit of the regulators, kPa
-  double saturated_pct = 0.0;       // % of pressure samples with |u| >= 99.9 % of the limit
-};
-
+// The stage summaries of a run and its timings: what the verdict, summary.json and the page read.
 struct RunMetrics {
-  IkMetrics ik;
-  TrackingMetrics tracking;
-  PressureMetrics pressure;
-  std::vector<std::pair<std::string, double>> stage_seconds;  // ("ik", 0.12), ...
+  core::IkSummary ik;
+  std::optional<core::SimSummary> sim;  // when the run simulated
+  std::vector<std::pair<std::string, double>> stage_seconds;  // ("ik", 0.12), ... in run order
   double total_seconds = 0.0;                                  // sum of stage_seconds
   double robot_length_mm = 0.0;  // summed rest length of the segments (what IK error % refer to)
 };
-
-// Summarises an IK track. `secondary` says whether the scene asked for a secondary task.
-IkMetrics ik_metrics(const core::IkTrack& track, bool secondary);
-// Distance from p to the polyline through `points` (the nearest point of any of its segments; a
-// single point is a degenerate segment). Chunks of segments are skipped by their bounding boxes.
-class PolylineDistance {
- public:
-  explicit PolylineDistance(std::vector<Eigen::Vector3d> points);
-  // `hint`: a segment index likely to be near (its distance starts the search), e.g. the sample of
-  // the same instant; any value is correct.
-  double operator()(const Eigen::Vector3d& p, std::size_t hint = 0) const;
-
- private:
-  static constexpr std::size_t kChunk = 32;
-  std::vector<Eigen::Vector3d> pts_;
-  std::vector<Eigen::Vector3d> lo_, hi_;  // bounding box of chunk c's points
-  double segment(const Eigen::Vector3d& p, std::size_t i) const;
-};
-
-// Summarises a closed-loop log; `reference_mm` (> 0) is the length tracking % refer to.
-TrackingMetrics tracking_metrics(const core::SimLog& log, double reference_mm);
-// Summarises a log's pressures (Pa in the log, kPa out) against `limit_kpa`.
-PressureMetrics pressure_metrics(const core::SimLog& log, double limit_kpa = 100.0);
 
 // One check of a scene's [checks] table against the run.
 struct CheckOutcome {

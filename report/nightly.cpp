@@ -54,7 +54,7 @@ std::map<std::string, double> key_metrics(const RunSummary& s) {
     put("converged_pct", x.ik.converged_pct);
     put("ms_per_point", x.ik.mean_solve_ms);
   }
-  if (x.tracking.present) put("tracking_steady_max_error_pct", x.tracking.steady_max_error_pct);
+  if (x.sim) put("tracking_steady_max_error_pct", x.sim->steady_max_error_pct);
   put("total_seconds", x.total_seconds);
   return m;
 }

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "report/metrics.hpp"
 
 namespace softik::report {
 
@@ -34,7 +33,7 @@ std::vector<std::string> sim_csv_columns(int dof, int bellows) {
   return c;
 }
 
-std::string sim_csv(const core::SimLog& log) {
+std::string sim_csv(const core::SimLog& log, const core::SimSummary& summary) {
   const int dof = log.size() ? static_cast<int>(log.q.width()) : 0;
   std::string out;
   const auto cols = sim_csv_columns(dof, log.bellows);
@@ -49,7 +48,7 @@ std::string sim_csv(const core::SimLog& log) {
     for (int r = 0; r < 3; ++r) out += ',', append_number(out, log.tip_mm[k][r]);
     for (int r = 0; r < 3; ++r) out += ',', append_number(out, log.target_mm[k][r]);
     out += ',';
-    append_number(out, (log.tip_mm[k] - log.target_mm[k]).norm());
+    append_number(out, summary.error_mm[k]);
     for (const core::StateRows* rows : {&log.q, &log.qd, &log.q_d}) {
       const core::StateRows::Row v = (*rows)[k];
       for (int j = 0; j < dof; ++j) out += ',', append_number(out, v[j]);
@@ -60,9 +59,9 @@ std::string sim_csv(const core::SimLog& log) {
   return out;
 }
 
-std::string sim_json(const core::SimLog& log, const core::SimulationConfig& cfg,
-                     const std::string& scene_name, const std::string& scene_title) {
-  const core::SimSummary s = core::summarize(log, cfg);
+std::string sim_json(const core::SimLog& log, const core::SimSummary& s,
+                     const core::SimulationConfig& cfg, const std::string& scene_name,
+                     const std::string& scene_title) {
   nlohmann::ordered_json j;
   j["scene"] = {{"name", scene_name}, {"title", scene_title}};
   j["status"] = log.failed ? "failed" : "ok";
@@ -79,13 +78,12 @@ std::string sim_json(const core::SimLog& log, const core::SimulationConfig& cfg,
   j["rms_error_pct"] = s.rms_error_pct;
   j["max_error_pct"] = s.max_error_pct;
   // After the start transient (runs start from rest): the second half of the run, at the same
-  // instant and as the distance to the desired path (report/metrics.hpp).
-  const TrackingMetrics tm = tracking_metrics(log, log.max_length_mm);
-  j["steady_max_error_mm"] = tm.steady_max_error_mm;
-  j["steady_rms_error_mm"] = tm.steady_rms_error_mm;
-  j["steady_max_error_pct"] = tm.steady_max_error_pct;
-  j["steady_max_path_error_mm"] = tm.steady_max_path_error_mm;
-  j["steady_rms_path_error_mm"] = tm.steady_rms_path_error_mm;
+  // instant and as the distance to the desired path (core/sim_summary.hpp).
+  j["steady_max_error_mm"] = s.steady_max_error_mm;
+  j["steady_rms_error_mm"] = s.steady_rms_error_mm;
+  j["steady_max_error_pct"] = s.steady_max_error_pct;
+  j["steady_max_path_error_mm"] = s.steady_max_path_error_mm;
+  j["steady_rms_path_error_mm"] = s.steady_rms_path_error_mm;
   j["settle_percent"] = cfg.controller.settle_percent;
   if (s.settling_time_s >= 0) {
     j["settling_time_s"] = s.settling_time_s;
@@ -97,8 +95,7 @@ std::string sim_json(const core::SimLog& log, const core::SimulationConfig& cfg,
   j["energy_drift"] = s.energy_drift;
   j["wall_s"] = log.wall_s;
   j["real_time_factor"] = s.real_time_factor;
-  j["newton_iterations_per_step"] =
-      log.size() > 1 ? static_cast<double>(log.newton_iterations) / static_cast<double>(log.size() - 1) : 0.0;
+  j["newton_iterations_per_step"] = s.newton_iterations_per_step;
   j["full_jacobian_steps"] = log.full_jacobian_steps;
   j["warnings"] = log.warnings;
   return j.dump(2) + "\n";

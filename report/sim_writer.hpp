@@ -1,10 +1,11 @@
 #pragma once
 // Writers of a simulation run's evidence: sim.csv (one row per control step) and sim.json
-// (summary). Pure functions returning text; app/stage_simulate.cpp writes the files.
+// (summary). Pure functions returning text; the pipeline writes the files (app/pipeline.cpp).
 #include <string>
 #include <vector>
 
 #include "core/model.hpp"
+#include "core/sim_summary.hpp"
 #include "core/simulation.hpp"
 
 namespace softik::report {
@@ -13,14 +14,16 @@ namespace softik::report {
 // (3 per segment in 3D, 2 planar), then u{b} for b = 1..bellows (none when fully actuated).
 std::vector<std::string> sim_csv_columns(int dof, int bellows);
 
-// sim.csv text. Units: s, mm (tip, target, error), SI for the state (strain, 1/m, and their
-// rates), Pa for u. Numbers in the shortest round-trip form.
-std::string sim_csv(const core::SimLog& log);
+// sim.csv text: the log's rows with the summary's per-step error. Units: s, mm (tip, target,
+// error), SI for the state (strain, 1/m, and their rates), Pa for u. Numbers in the shortest
+// round-trip form.
+std::string sim_csv(const core::SimLog& log, const core::SimSummary& summary);
 
 // sim.json: scene name/title, mode, rate, status ("ok" / "failed" + message), the summary
 // (RMS/max error in mm and in % of the maximum length, settling time, saturation counts, energy
 // drift, real-time factor), Newton statistics and the warnings.
-std::string sim_json(const core::SimLog& log, const core::SimulationConfig& cfg,
-                     const std::string& scene_name, const std::string& scene_title);
+std::string sim_json(const core::SimLog& log, const core::SimSummary& summary,
+                     const core::SimulationConfig& cfg, const std::string& scene_name,
+                     const std::string& scene_title);
 
 }  // namespace softik::report

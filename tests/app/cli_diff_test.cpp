@@ -158,7 +158,7 @@ TEST(Golden, UpdateThenCompareDetectsAPlantedRegression) {
   fs::create_directories(d / "frames");
   ASSERT_TRUE(media::write_png(d / "frames/frame_00000.png", with_dots(16, 9, 0)).ok());
   ASSERT_TRUE(media::write_png(d / "frames/frame_00001.png", with_dots(16, 9, 0)).ok());
-  RenderSummary summary;
+  media::RenderSummary summary;
   summary.renderer = "llvmpipe (LLVM 15.0.6, 256 bits); 4.5 (Core Profile) Mesa 22.3.6";
   summary.msaa = 4, summary.width = 16, summary.height = 9;
 

@@ -37,8 +37,8 @@ CliRun run(const std::string& cmd) {
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 
 // What `softik render` says on stderr: "... N frames WxH @ F fps, Mx MSAA in S s (RENDERER)".
-softik::app::RenderSummary parse_render_line(const std::string& out) {
-  softik::app::RenderSummary s;
+softik::media::RenderSummary parse_render_line(const std::string& out) {
+  softik::media::RenderSummary s;
   static const std::regex re(R"((\d+) frames (\d+)x(\d+) @ (\d+) fps, (\d+)x MSAA in \S+ s \((.*)\))");
   std::smatch m;
   if (std::regex_search(out, m, re)) {
@@ -81,7 +81,7 @@ TEST_P(GoldenFrames, FreshRenderMatchesGoldenFrames) {
                        " -o " + q(tmp / "render"));
   ASSERT_EQ(r.rc, 0) << "softik render failed:\n" << r.out;
   ASSERT_TRUE(fs::is_directory(tmp / "render/keyframes")) << r.out;
-  const softik::app::RenderSummary summary = parse_render_line(r.out);
+  const softik::media::RenderSummary summary = parse_render_line(r.out);
   EXPECT_FALSE(summary.renderer.empty()) << "no renderer line in:\n" << r.out;
 
   // SOFTIK_UPDATE_GOLDEN=1: write the golden folder instead of comparing (never implicit).

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "core/kinematics.hpp"
+#include "core/sim_summary.hpp"
 #include "core/simulation.hpp"
 
 namespace {

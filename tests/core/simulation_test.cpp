@@ -8,6 +8,7 @@
 #include <cstdlib>
 
 #include "core/kinematics.hpp"
+#include "core/sim_summary.hpp"
 
 namespace softik::core {
 namespace {

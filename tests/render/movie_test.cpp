@@ -5,6 +5,7 @@
 
 #include <fstream>
 #include <iterator>
+#include <set>
 
 #include "render/media/png.hpp"
 #include "test_scene.hpp"
@@ -31,30 +32,42 @@ TEST(Movie, WritesVideoPosterKeyFramesPlotsAndEveryFrame) {
   const Animation anim(testing::test_input(1.0), s);
   ASSERT_EQ(anim.frame_count(), 11);  // 0, 0.1, ..., 1.0 s at 10 fps
   int last_done = 0;
-  auto out = render_movie(anim, s, dir, [&](int done, int total) {
-    EXPECT_EQ(total, 11);
-    last_done = done;
-  });
+  media::Manifest files;
+  auto out = render_movie(
+      anim, s, dir,
+      [&](int done, int total) {
+        EXPECT_EQ(total, 11);
+        last_done = done;
+      },
+      &files);
   ASSERT_TRUE(out.ok()) << out.error().message;
   EXPECT_EQ(last_done, 11);
-  const MovieOutputs& m = out.value();
+  const media::RenderSummary& m = out.value();
   EXPECT_EQ(m.frames, 11);
-  EXPECT_TRUE(std::filesystem::file_size(dir / m.video) > 0);
-  auto poster = media::read_png(dir / m.poster);
+  EXPECT_EQ(files.first(media::FileKind::Video), "video.mp4");
+  EXPECT_TRUE(std::filesystem::file_size(dir / "video.mp4") > 0);
+  auto poster = media::read_png(dir / files.first(media::FileKind::Poster));
   ASSERT_TRUE(poster.ok());
   EXPECT_EQ(poster.value().width, 320);
   EXPECT_EQ(poster.value().height, 180);
-  ASSERT_EQ(m.key_frames, (std::vector<std::string>{"keyframes/frame_00000.png", "keyframes/frame_00010.png"}));
-  for (const auto& k : m.key_frames) EXPECT_TRUE(std::filesystem::exists(dir / k)) << k;
-  ASSERT_EQ(m.frame_files.size(), 11u);
+  const auto keys = files.paths(media::FileKind::KeyFrame);
+  ASSERT_EQ(keys, (std::vector<std::string>{"keyframes/frame_00000.png", "keyframes/frame_00010.png"}));
+  ASSERT_EQ(files.paths(media::FileKind::Frame).size(), 11u);
+  // Every file the manifest lists exists, and every file in the folder is listed.
+  std::set<std::string> listed, found;
+  for (const media::OutputFile& f : files.files()) listed.insert(f.path);
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) found.insert(std::filesystem::relative(e.path(), dir).generic_string());
+  EXPECT_EQ(listed, found);
   EXPECT_TRUE(std::filesystem::exists(dir / "frames/frame_00000.png"));
   EXPECT_TRUE(std::filesystem::exists(dir / "frames/frame_00010.png"));
   EXPECT_FALSE(std::filesystem::exists(dir / "frames/frame_00011.png"));
   // The key frame is the same picture as the frame of that index.
   EXPECT_EQ(bytes(dir / "keyframes/frame_00010.png"), bytes(dir / "frames/frame_00010.png"));
   // One still plot per parameter (3D without simulation: theta, phi, length, tip error).
-  EXPECT_EQ(m.plots, (std::vector<std::string>{"plots/theta.png", "plots/phi.png", "plots/length.png",
-                                               "plots/tip_error.png"}));
+  EXPECT_EQ(files.paths(media::FileKind::Plot),
+            (std::vector<std::string>{"plots/theta.png", "plots/phi.png", "plots/length.png",
+                                      "plots/tip_error.png"}));
   auto plot = media::read_png(dir / "plots/theta.png");
   ASSERT_TRUE(plot.ok());
   EXPECT_EQ(plot.value().width, s.plot_width);

@@ -5,8 +5,10 @@
 #include <fstream>
 #include <regex>
 #include <set>
-#include <sstream>
 
+#include "app/cli_support.hpp"
+#include "core/ik_summary.hpp"
+#include "core/sim_summary.hpp"
 #include "report/html_report.hpp"
 #include "report/svg_plot.hpp"
 
@@ -14,19 +16,8 @@ namespace softik::report {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::path(SOFTIK_TEST_TMP) / "h-report" / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string read(const fs::path& f) {
-  std::ifstream in(f);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+fs::path fresh_dir(const std::string& name) { return test::scratch_dir("h-report", name); }
+std::string read(const fs::path& f) { return test::read_file(f); }
 
 // Every href="..." and src="..." / poster="..." value of a page.
 std::vector<std::string> references(const std::string& html) {
@@ -41,6 +32,8 @@ struct Synthetic {
   core::Trajectory path;
   core::IkTrack ik;
   core::SimLog sim;
+  media::RenderSummary render;
+  media::Manifest files;
   RunReportInput in;
 };
 
@@ -79,10 +72,11 @@ void make_synthetic(Synthetic& s, bool with_sim) {
   in.trajectory = &s.path;
   in.ik = &s.ik;
   in.sim = with_sim ? &s.sim : nullptr;
-  in.metrics.ik = ik_metrics(s.ik, false);
+  in.files = &s.files;
+  in.metrics.ik = core::summarize(s.ik, core::IkOptions{});
   if (with_sim) {
-    in.metrics.tracking = tracking_metrics(s.sim, 64.4);
-    in.metrics.pressure = pressure_metrics(s.sim);
+    s.sim.max_length_mm = 64.4;
+    in.metrics.sim = core::summarize(s.sim, core::SimulationConfig{});
   }
   in.metrics.stage_seconds = {{"ik", 0.01}, {"render", 0.2}};
   in.metrics.total_seconds = 0.21;
@@ -101,7 +95,7 @@ TEST(HtmlReport, SceneStringsAreEscapedNotMarkup) {
   s.in.title = "<script>alert(1)</script>";
   s.in.description = "a & b <img src=x onerror=alert(2)>";
   s.in.resolved_toml = "title = \"</pre><script>alert(3)</script>\"";
-  auto html = render_run_report(s.in, {});
+  auto html = render_run_report(s.in);
   ASSERT_TRUE(html.ok()) << html.error().message;
   const std::string& h = html.value();
   EXPECT_EQ(h.find("<script>alert"), std::string::npos);
@@ -110,17 +104,23 @@ TEST(HtmlReport, SceneStringsAreEscapedNotMarkup) {
   EXPECT_NE(h.find("a &amp; b &lt;img"), std::string::npos);
 }
 
-TEST(HtmlReport, EveryReferencedFileExistsAndUnsafePathsAreDropped) {
+// The page links what the manifest lists (data files, video, poster, key frames) and nothing
+// else: no folder is scanned (a CSV lying in the folder but not in the manifest is not linked),
+// and unsafe paths in the manifest are dropped.
+TEST(HtmlReport, LinksTheManifestsFilesAndDropsUnsafePaths) {
   Synthetic s;
   make_synthetic(s, true);
   const fs::path dir = fresh_dir("links");
-  for (const char* f : {"ik.csv", "ik.json", "sim.csv", "video.mp4", "poster.png"}) std::ofstream(dir / f) << "x";
+  for (const char* f : {"ik.csv", "ik.json", "sim.csv", "video.mp4", "poster.png", "stray.csv"})
+    std::ofstream(dir / f) << "x";
   fs::create_directories(dir / "keyframes");
   std::ofstream(dir / "keyframes/frame_00001.png") << "x";
-  s.in.render.done = true;
-  s.in.render.video = "video.mp4";
-  s.in.render.poster = "poster.png";
-  s.in.render.key_frames = {"keyframes/frame_00001.png", "../outside.png", "/etc/passwd", "missing.png"};
+  for (const char* f : {"ik.csv", "ik.json", "sim.csv"}) s.files.add(f, media::FileKind::Data);
+  s.files.add("video.mp4", media::FileKind::Video);
+  s.files.add("poster.png", media::FileKind::Poster);
+  for (const char* f : {"keyframes/frame_00001.png", "../outside.png", "/etc/passwd"})
+    s.files.add(f, media::FileKind::KeyFrame);
+  s.in.render = &s.render;
   ASSERT_TRUE(write_run_report(s.in, dir).ok());
   const std::string html = read(dir / "index.html");
   const auto refs = references(html);
@@ -132,6 +132,7 @@ TEST(HtmlReport, EveryReferencedFileExistsAndUnsafePathsAreDropped) {
     EXPECT_TRUE(is_safe_relative_path(r)) << r;
     EXPECT_TRUE(fs::is_regular_file(dir / r)) << r;
   }
+  EXPECT_EQ(html.find("stray.csv"), std::string::npos);
   EXPECT_EQ(html.find("outside.png"), std::string::npos);
   EXPECT_EQ(html.find("/etc/passwd"), std::string::npos);
 }
@@ -142,7 +143,7 @@ TEST(HtmlReport, FailBadgeAndMetricsShown) {
   s.in.checks.max_tracking_error_pct = 0.1;  // 0.5 / 64.4 = 0.78 %: fails
   s.in.verdict = evaluate_checks(s.in.checks, s.in.metrics);
   ASSERT_FALSE(s.in.verdict.passed);
-  auto html = render_run_report(s.in, {});
+  auto html = render_run_report(s.in);
   ASSERT_TRUE(html.ok());
   const std::string& h = html.value();
   EXPECT_NE(h.find("class=\"badge fail\" id=\"badge\">FAIL"), std::string::npos);

@@ -1,0 +1,280 @@
+// run_pipeline: the stages of a run in order (app/pipeline.hpp).
+// Sections: [helpers] [stages] [report] [pipeline]
+#include "app/pipeline.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+
+#include "app/output_dir.hpp"
+#include "app/scene_loader.hpp"
+#include "core/enum_names.hpp"
+#include "core/kinematics.hpp"
+#include "render/animation.hpp"
+#include "render/media/file_writer.hpp"
+#include "render/movie.hpp"
+#include "report/html_report.hpp"
+#include "report/ik_writer.hpp"
+#include "report/sim_writer.hpp"
+#include "softik/version.hpp"
+
+namespace softik::app {
+namespace fs = std::filesystem;
+namespace {
+
+// [helpers] -------------------------------------------------------------------------------------
+
+// Runs `stage` and records its wall time under `name`: the one clock of a run's stages.
+template <class F>
+auto timed(RunResult& run, const char* name, F&& stage) {
+  const auto start = std::chrono::steady_clock::now();
+  auto result = stage();
+  run.stage_times.push_back(
+      {name, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+  return result;
+}
+
+// Writes a data file of the run atomically and records it.
+Status write_data(const fs::path& dir, RunResult& run, const std::string& name, std::string_view text) {
+  if (Status s = media::write_file_atomic(dir / name, text); !s.ok()) return s;
+  run.files.add(name, media::FileKind::Data);
+  return Status::success();
+}
+
+std::string utc_now_iso() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+// Everything that can be bad input in the options, before any work.
+Status check_options(const Scene& scene, const PipelineOptions& o, bool rendering) {
+  if (rendering)
+    if (Status s = render::validate(scene.render); !s.ok()) return s;
+  if (o.golden.enabled()) {
+    if (!rendering)
+      return invalid_input("--golden needs the frames: it cannot be combined with --no-render");
+    if (scene.render.key_frames == 0 && !scene.render.png_frames)
+      return invalid_input("--golden compares the key frames (or, with --png, every frame), but "
+                           "render.key_frames is 0");
+  }
+  return check_golden_options(o.golden);
+}
+
+// [stages] --------------------------------------------------------------------------------------
+
+// IK along the path; ik.csv and ik.json.
+Status stage_ik(const Scene& scene, const PipelineOptions& o, RunResult& run, const fs::path& dir) {
+  core::IkOptions options = scene.ik;
+  if (o.progress)
+    options.on_progress = [&o](std::size_t done, std::size_t total) { o.progress("ik", done, total); };
+  run.ik = timed(run, "ik", [&] { return core::solve_track(scene.robot, options, run.trajectory); });
+  if (run.ik.points.size() != run.trajectory.size())
+    return runtime_error("ik: solver returned " + std::to_string(run.ik.points.size()) +
+                         " points for a trajectory of " + std::to_string(run.trajectory.size()));
+  run.ik_summary = core::summarize(run.ik, scene.ik);
+  return timed(run, "write ik", [&]() -> Status {
+    report::IkRunInfo info{scene.name, scene.title, core::name_of(scene.ik.secondary)};
+    if (Status s = write_data(dir, run, "ik.csv", report::ik_csv(scene.robot, run.ik)); !s.ok()) return s;
+    return write_data(dir, run, "ik.json", report::ik_json(scene.robot, run.ik_summary, info));
+  });
+}
+
+// The closed loop tracking the IK postures; sim.csv and sim.json (also of a failed run).
+Status stage_simulate(const Scene& scene, RunResult& run, const fs::path& dir) {
+  Result<core::SimLog> log =
+      timed(run, "simulate", [&] { return core::simulate(scene.robot, scene.simulation, run.ik); });
+  if (!log.ok()) return log.error();
+  run.sim = std::move(log).value();
+  run.sim_summary = core::summarize(*run.sim, scene.simulation);
+  return timed(run, "write sim", [&]() -> Status {
+    if (Status s = write_data(dir, run, "sim.csv", report::sim_csv(*run.sim, *run.sim_summary)); !s.ok())
+      return s;
+    return write_data(dir, run, "sim.json",
+                      report::sim_json(*run.sim, *run.sim_summary, scene.simulation, scene.name, scene.title));
+  });
+}
+
+// What the renderer draws, out of the run (the simulation's SI state becomes postures).
+render::AnimationInput animation_input(const Scene& scene, const RunResult& run) {
+  render::AnimationInput in;
+  in.scene_name = scene.name;
+  in.title = scene.title;
+  in.robot = scene.robot;
+  in.path_t_s = run.trajectory.t_s;
+  in.path_mm = run.trajectory.p_mm;
+  for (const core::IkPoint& p : run.ik.points) {
+    in.ik_t_s.push_back(p.t_s);
+    in.ik_q.push_back(p.q);
+    in.ik_tip_mm.push_back(p.tip_mm);
+    in.ik_error_mm.push_back(p.error_mm);
+  }
+  if (run.sim && run.sim->size() > 0) {
+    const core::SimLog& log = *run.sim;
+    const std::size_t n = std::min(log.t_s.size(), log.q.size());
+    for (std::size_t i = 0; i < n; ++i) {
+      in.sim_t_s.push_back(log.t_s[i]);
+      in.sim_q.push_back(core::from_dynamics_state(scene.robot, log.q[i]));
+      in.sim_tip_mm.push_back(i < log.tip_mm.size() ? log.tip_mm[i] : Eigen::Vector3d::Zero());
+      in.sim_target_mm.push_back(i < log.target_mm.size() ? log.target_mm[i] : Eigen::Vector3d::Zero());
+      in.sim_pressure_pa.push_back(i < log.u_pa.size() ? Eigen::VectorXd(log.u_pa[i]) : Eigen::VectorXd());
+    }
+  }
+  return in;
+}
+
+// video.mp4, poster.png, keyframes/, plots/ (and frames/).
+Status stage_render(const Scene& scene, const PipelineOptions& o, RunResult& run, const fs::path& dir) {
+  render::ProgressFn progress;
+  if (o.progress)
+    progress = [&o](int done, int total) {
+      o.progress("render", static_cast<std::size_t>(done), static_cast<std::size_t>(total));
+    };
+  Result<media::RenderSummary> r = timed(run, "render", [&] {
+    const render::Animation animation(animation_input(scene, run), scene.render);
+    return render::render_movie(animation, scene.render, dir, progress, &run.files);
+  });
+  if (!r.ok()) return r.error();
+  run.render = std::move(r).value();
+  return Status::success();
+}
+
+// Compares (or updates) the golden frames: every frame when they were written, else the key frames.
+Status stage_golden(const PipelineOptions& o, RunResult& run, const fs::path& dir, const fs::path& target) {
+  if (!o.golden.enabled()) return Status::success();
+  const std::string frames = run.files.contains(media::FileKind::Frame)
+                                 ? run.files.folder(media::FileKind::Frame)
+                                 : run.files.folder(media::FileKind::KeyFrame);
+  Result<GoldenOutcome> g =
+      apply_golden(o.golden, dir / frames, *run.render, dir / "golden-diff", target / "golden-diff");
+  if (!g.ok()) return g.error();
+  run.golden = std::move(g).value();
+  if (run.golden->mode == GoldenOutcome::Mode::Compared) {
+    for (const report::ImageEntry& e : run.golden->report.images)
+      for (const std::string* file : {&e.diff_png, &e.expected_copy, &e.actual_copy})
+        if (!file->empty()) run.files.add("golden-diff/" + *file, media::FileKind::Evidence);
+    for (const char* name : {"golden-diff/diff.json", "golden-diff/index.html"})
+      run.files.add(name, media::FileKind::Evidence);
+  }
+  return Status::success();
+}
+
+// [report] --------------------------------------------------------------------------------------
+
+// The verdict: the scene's [checks] against the summaries, and the golden frames as one more row.
+report::CheckReport verdict_of(const Scene& scene, const RunResult& run, const report::RunMetrics& m) {
+  report::CheckReport verdict = report::evaluate_checks(scene.checks, m);
+  if (run.golden && run.golden->mode == GoldenOutcome::Mode::Compared) {
+    const report::DiffReport& d = run.golden->report;
+    const int images = static_cast<int>(d.images.size());
+    report::CheckOutcome o;
+    o.key = "golden";
+    o.label = "golden frames over the diff limits";
+    o.comparison = "<=";
+    o.threshold = 0.0;
+    o.value = static_cast<double>(images - d.count(report::Verdict::Pass));
+    o.unit = "of " + std::to_string(images) + " frames";
+    o.passed = d.passed();
+    verdict.passed = verdict.passed && o.passed;
+    verdict.outcomes.push_back(std::move(o));
+  }
+  return verdict;
+}
+
+// index.html, report.css and summary.json.
+Status stage_report(const Scene& scene, RunResult& run, const fs::path& dir) {
+  report::RunReportInput in;
+  in.name = scene.name;
+  in.title = scene.title;
+  in.description = scene.description;
+  in.source = scene.source;
+  in.resolved_toml = resolved_scene_toml(scene);
+  in.dimension = scene.robot.dimension;
+  for (const auto& s : scene.robot.segments) in.segment_lengths_mm.push_back(s.length_mm);
+  in.checks = scene.checks;
+  in.trajectory = &run.trajectory;
+  in.ik = &run.ik;
+  in.sim = run.sim ? &*run.sim : nullptr;
+  in.render = run.render ? &*run.render : nullptr;
+  in.files = &run.files;
+  report::RunMetrics& m = in.metrics;
+  m.ik = run.ik_summary;
+  m.sim = run.sim_summary;
+  for (const StageTime& t : run.stage_times) {
+    m.stage_seconds.emplace_back(t.stage, t.seconds);
+    m.total_seconds += t.seconds;
+  }
+  m.robot_length_mm = report::total_length_mm(in.segment_lengths_mm);
+  run.verdict = verdict_of(scene, run, m);
+  in.verdict = *run.verdict;
+  if (run.golden && run.golden->mode == GoldenOutcome::Mode::Compared)
+    in.visual_regression_html = run.golden->html_fragment;
+  in.date_utc = utc_now_iso();
+  in.version = kVersion;
+  in.revision = kGitRevision;
+  if (Status s = report::write_run_report(in, dir); !s.ok()) return s;
+  for (const char* name : {"summary.json", "report.css", "index.html"})
+    run.files.add(name, media::FileKind::Report);
+  return Status::success();
+}
+
+}  // namespace
+
+// [pipeline] ------------------------------------------------------------------------------------
+
+Result<RunResult> run_pipeline(const Scene& scene, const PipelineOptions& o) {
+  const bool simulating = o.stop_after >= Stage::Simulation && o.simulate && scene.has_dynamics;
+  const bool rendering = o.stop_after >= Stage::Render && o.render;
+  RunResult run;
+  // Bad input first: options, then the path (an expression may fail at a sample).
+  if (Status s = check_options(scene, o, rendering); !s.ok()) return s.error();
+  Result<core::Trajectory> path = core::sample_trajectory(scene.trajectory);
+  if (!path.ok()) return path.error();
+  run.trajectory = std::move(path).value();
+
+  // The staged output folder replaces the target only when complete.
+  const fs::path target = o.output.empty() ? fs::path("out") / scene.name : o.output;
+  Result<StagedDir> staged = StagedDir::create(target);
+  if (!staged.ok()) return staged.error();
+  const fs::path& dir = staged.value().path();
+  run.folder = staged.value().target();
+
+  // Stages
+  if (Status s = stage_ik(scene, o, run, dir); !s.ok()) return s.error();
+  if (simulating) {
+    if (Status s = stage_simulate(scene, run, dir); !s.ok()) return s.error();
+    if (run.sim_summary->failed) {
+      if (!(o.commit_failed_simulation && o.stop_after == Stage::Simulation))
+        return runtime_error("simulate: " + run.sim_summary->failure);
+      if (Status s = staged.value().commit(); !s.ok()) return s.error();
+      return run;
+    }
+  }
+  if (rendering) {
+    if (Status s = stage_render(scene, o, run, dir); !s.ok()) return s.error();
+    if (Status s = stage_golden(o, run, dir, target); !s.ok()) return s.error();
+  }
+  if (o.stop_after == Stage::Report)
+    if (Status s = stage_report(scene, run, dir); !s.ok()) return s.error();
+  if (Status s = staged.value().commit(); !s.ok()) return s.error();
+  return run;
+}
+
+double stage_seconds(const RunResult& run, std::string_view stage) {
+  double seconds = 0.0;
+  for (const StageTime& t : run.stage_times)
+    if (t.stage == stage) seconds += t.seconds;
+  return seconds;
+}
+
+ExitCode run_exit_code(const RunResult& run) {
+  if (run.sim_summary && run.sim_summary->failed) return ExitCode::RuntimeFailure;
+  if (run.verdict) return run.verdict->passed ? ExitCode::Ok : ExitCode::NotConverged;
+  if (run.golden && run.golden->exit_code != ExitCode::Ok) return run.golden->exit_code;
+  return run.ik_summary.converged < run.ik_summary.points ? ExitCode::NotConverged : ExitCode::Ok;
+}
+
+}  // namespace softik::app
