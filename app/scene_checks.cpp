@@ -1,78 +1,86 @@
-// Scene tables owned by the report: [checks] (pass/fail thresholds) and [published] (the paper's
-// numbers, shown beside ours; never used for pass/fail). Every key is optional.
-#include <optional>
-#include <string>
-
-#include "app/scene_sections.hpp"
+// [checks] (pass/fail thresholds of a run, report/checks.hpp) and [published] (the paper's numbers,
+// shown beside ours; never used for pass/fail). Every key is optional.
+#include "app/scene_schema.hpp"
 
 namespace softik::app {
-namespace {
 
-// An optional number: absent stays nullopt, present must lie in `range`.
-void read_optional(TomlSection& s, const char* key, std::optional<double>& out, Range range) {
-  if (s.has(key)) out = s.number_required(key, range);
+const TableSchema<Scene>& checks_table() {
+  static const TableSchema<Scene> table = [] {
+    TableSchema<Scene> t("checks");
+    t.optional_number("max_ik_error_mm", [](auto& s) -> auto& { return s.checks.max_ik_error_mm; },
+                      "mm", Range::non_negative(),
+                      "every point's IK error |p_d - FK(q)| is at most this");
+    t.optional_number("mean_ik_error_mm", [](auto& s) -> auto& { return s.checks.mean_ik_error_mm; },
+                      "mm", Range::non_negative(), "the mean IK error over the path is at most this");
+    t.optional_number("min_converged_pct", [](auto& s) -> auto& { return s.checks.min_converged_pct; },
+                      "%", Range::closed(0.0, 100.0),
+                      "at least this share of points converged (error <= `ik.tolerance_mm`)");
+    t.optional_number("max_tracking_error_pct",
+                      [](auto& s) -> auto& { return s.checks.max_tracking_error_pct; }, "%",
+                      Range::non_negative(),
+                      "the closed-loop tip error |tip - target| never exceeds this share of the "
+                      "robot's maximum length (sum of `length_mm` + upper `extension_mm`, as `sim.json`)");
+    t.optional_number("max_tracking_error_mm",
+                      [](auto& s) -> auto& { return s.checks.max_tracking_error_mm; }, "mm",
+                      Range::non_negative(), "the closed-loop tip error never exceeds this");
+    t.optional_number("max_steady_tracking_error_pct",
+                      [](auto& s) -> auto& { return s.checks.max_steady_tracking_error_pct; }, "%",
+                      Range::non_negative(),
+                      "the same over the second half of the run only (after the start transient; "
+                      "the paper's Fig. 6 bound of 2.5 % is of this kind)");
+    t.optional_number("max_steady_path_error_mm",
+                      [](auto& s) -> auto& { return s.checks.max_steady_path_error_mm; }, "mm",
+                      Range::non_negative(),
+                      "over the second half of the run, the tip is never farther than this from "
+                      "the desired path (the nearest point of the targets' polyline, wherever "
+                      "along the path: a lag does not count)");
+    t.optional_number("min_secondary_met_pct",
+                      [](auto& s) -> auto& { return s.checks.min_secondary_met_pct; }, "%",
+                      Range::closed(0.0, 100.0), "at least this share of points meet the secondary task");
+    t.optional_number("max_saturation_pct", [](auto& s) -> auto& { return s.checks.max_saturation_pct; },
+                      "%", Range::closed(0.0, 100.0),
+                      "at most this share of pressure samples sit at the regulator limit "
+                      "(|u| >= 99.9 % of 100 kPa)");
+    t.optional_number("max_ms_per_point", [](auto& s) -> auto& { return s.checks.max_ms_per_point; },
+                      "ms", Range::positive(), "the mean IK solve time per point is at most this");
+    return t;
+  }();
+  return table;
 }
 
-void write_optional(toml::table& t, const char* key, const std::optional<double>& v) {
-  if (v) t.insert_or_assign(key, *v);
-}
-
-}  // namespace
-
-void load_checks_section(TomlSection& root, Scene& scene) {
-  report::Checks& c = scene.checks;
-  // [checks]
-  TomlSection checks = root.section("checks");
-  if (checks.present()) {
-    read_optional(checks, "max_ik_error_mm", c.max_ik_error_mm, Range::non_negative());
-    read_optional(checks, "mean_ik_error_mm", c.mean_ik_error_mm, Range::non_negative());
-    read_optional(checks, "min_converged_pct", c.min_converged_pct, Range::closed(0.0, 100.0));
-    read_optional(checks, "max_tracking_error_pct", c.max_tracking_error_pct, Range::non_negative());
-    read_optional(checks, "max_tracking_error_mm", c.max_tracking_error_mm, Range::non_negative());
-    read_optional(checks, "max_steady_tracking_error_pct", c.max_steady_tracking_error_pct, Range::non_negative());
-    read_optional(checks, "max_steady_path_error_mm", c.max_steady_path_error_mm, Range::non_negative());
-    read_optional(checks, "min_secondary_met_pct", c.min_secondary_met_pct, Range::closed(0.0, 100.0));
-    read_optional(checks, "max_saturation_pct", c.max_saturation_pct, Range::closed(0.0, 100.0));
-    read_optional(checks, "max_ms_per_point", c.max_ms_per_point, Range::positive());
-  }
-  // [published]
-  TomlSection pub = root.section("published");
-  if (pub.present()) {
-    c.published.source = pub.string("source", "");
-    read_optional(pub, "mean_ik_error_mm", c.published.mean_ik_error_mm, Range::non_negative());
-    read_optional(pub, "mean_ik_error_pct", c.published.mean_ik_error_pct, Range::non_negative());
-    read_optional(pub, "ms_per_point", c.published.ms_per_point, Range::non_negative());
-    read_optional(pub, "max_tracking_error_pct", c.published.max_tracking_error_pct, Range::non_negative());
-    read_optional(pub, "max_tracking_error_mm", c.published.max_tracking_error_mm, Range::non_negative());
-    read_optional(pub, "max_path_error_mm", c.published.max_path_error_mm, Range::non_negative());
-  }
-}
-
-void write_checks_section(const Scene& scene, toml::table& root) {
-  const report::Checks& c = scene.checks;
-  toml::table checks;
-  write_optional(checks, "max_ik_error_mm", c.max_ik_error_mm);
-  write_optional(checks, "mean_ik_error_mm", c.mean_ik_error_mm);
-  write_optional(checks, "min_converged_pct", c.min_converged_pct);
-  write_optional(checks, "max_tracking_error_pct", c.max_tracking_error_pct);
-  write_optional(checks, "max_tracking_error_mm", c.max_tracking_error_mm);
-  write_optional(checks, "max_steady_tracking_error_pct", c.max_steady_tracking_error_pct);
-  write_optional(checks, "max_steady_path_error_mm", c.max_steady_path_error_mm);
-  write_optional(checks, "min_secondary_met_pct", c.min_secondary_met_pct);
-  write_optional(checks, "max_saturation_pct", c.max_saturation_pct);
-  write_optional(checks, "max_ms_per_point", c.max_ms_per_point);
-  if (!checks.empty()) root.insert_or_assign("checks", std::move(checks));
-  if (c.published.any() || !c.published.source.empty()) {
-    toml::table pub;
-    if (!c.published.source.empty()) pub.insert_or_assign("source", c.published.source);
-    write_optional(pub, "mean_ik_error_mm", c.published.mean_ik_error_mm);
-    write_optional(pub, "mean_ik_error_pct", c.published.mean_ik_error_pct);
-    write_optional(pub, "ms_per_point", c.published.ms_per_point);
-    write_optional(pub, "max_tracking_error_pct", c.published.max_tracking_error_pct);
-    write_optional(pub, "max_tracking_error_mm", c.published.max_tracking_error_mm);
-    write_optional(pub, "max_path_error_mm", c.published.max_path_error_mm);
-    root.insert_or_assign("published", std::move(pub));
-  }
+const TableSchema<Scene>& published_table() {
+  static const TableSchema<Scene> table = [] {
+    TableSchema<Scene> t("published");
+    t.string("source", [](auto& s) -> auto& { return s.checks.published.source; },
+             "where the numbers come from, e.g. `\"Keyvanara et al. 2023, Fig. 4\"`")
+        .write_when([](const Scene& s, const Scene&) { return !s.checks.published.source.empty(); });
+    t.optional_number("mean_ik_error_mm",
+                      [](auto& s) -> auto& { return s.checks.published.mean_ik_error_mm; }, "mm",
+                      Range::non_negative(), "published mean IK error (Fig. 4: 8.41e-6, Fig. 5: 7.78e-5)");
+    t.optional_number("mean_ik_error_pct",
+                      [](auto& s) -> auto& { return s.checks.published.mean_ik_error_pct; }, "%",
+                      Range::non_negative(),
+                      "the same as a share of the workspace (Fig. 5: 1.95e-5); ours is given as a "
+                      "share of the total rest length");
+    t.optional_number("ms_per_point", [](auto& s) -> auto& { return s.checks.published.ms_per_point; },
+                      "ms", Range::non_negative(), "published IK time per point (Fig. 4: 2.67, MATLAB)");
+    t.optional_number("max_tracking_error_pct",
+                      [](auto& s) -> auto& { return s.checks.published.max_tracking_error_pct; }, "%",
+                      Range::non_negative(),
+                      "published closed-loop tracking error bound (Fig. 6: 2.5); compared with ours "
+                      "over the second half of the run");
+    t.optional_number("max_tracking_error_mm",
+                      [](auto& s) -> auto& { return s.checks.published.max_tracking_error_mm; }, "mm",
+                      Range::non_negative(), "the same in mm, the error at the same instant");
+    t.optional_number("max_path_error_mm",
+                      [](auto& s) -> auto& { return s.checks.published.max_path_error_mm; }, "mm",
+                      Range::non_negative(),
+                      "published bound on the distance between the desired and the followed path "
+                      "(Experiment 1: 3, read off a top view of both paths); compared with our path "
+                      "error over the second half of the run");
+    return t;
+  }();
+  return table;
 }
 
 }  // namespace softik::app

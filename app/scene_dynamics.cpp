@@ -1,136 +1,163 @@
-// Scene tables owned by the dynamics stage: [dynamics], [controller], [actuator]
-// (scenes/README.md documents every key, unit, default and its source).
-#include <cmath>
-
-#include "app/scene_sections.hpp"
+// [dynamics], [controller], [actuator]: the closed loop (core/simulation.hpp and the structs it
+// holds). Defaults are the published values (MATH.md section 8, from the model authors' MATLAB
+// code BJCaasenbrood/soft-robot-model-MATLAB, for the 17.3 g, 64.4 mm three-bellow actuator).
+#include "app/scene_schema.hpp"
 
 namespace softik::app {
-
 namespace {
 
-std::array<double, 3> triple(TomlSection& s, std::string_view key, const std::array<double, 3>& def) {
-  Eigen::VectorXd d(3);
-  d << def[0], def[1], def[2];
-  const Eigen::VectorXd v = s.vector(key, d, 3);
-  return {v[0], v[1], v[2]};
-}
-
-toml::array to_array(const double* v, int n) {
-  toml::array a;
-  for (int i = 0; i < n; ++i) a.push_back(v[i]);
-  return a;
-}
+// [dynamics] start: the initial state.
+constexpr core::EnumName<bool> kStartNames[] = {{false, "rest"}, {true, "reference"}};
 
 }  // namespace
 
-void load_dynamics_sections(TomlSection& root, Scene& scene) {
-  core::SimulationConfig& c = scene.simulation;
-  const bool planar = scene.robot.planar();
-  TomlSection dyn = root.section("dynamics");
-  scene.has_dynamics = dyn.present();
-  c.rate_hz = dyn.number("rate_hz", c.rate_hz, Range::closed(1.0, 1e6));
-  c.substeps = static_cast<int>(dyn.integer("substeps", c.substeps, 1, 1000));
-  c.hold_s = dyn.number("hold_s", c.hold_s, Range::closed(0.0, 3600.0));
-  c.start_at_reference = dyn.choice("start", "rest", {"rest", "reference"}) == "reference";
-  core::DynamicsParams& p = c.dynamics;
-  p.line_density_kg_per_m = dyn.number("line_density_kg_per_m", p.line_density_kg_per_m, Range::positive());
-  p.radius_m = dyn.number("radius_m", p.radius_m, Range::non_negative());
-  p.payload_kg = dyn.number("payload_kg", p.payload_kg, Range::non_negative());
-  Eigen::VectorXd g_def = p.gravity_mps2;
-  if (planar) g_def = Eigen::Vector3d(0.0, -9.81, 0.0);
-  p.gravity_mps2 = dyn.vector("gravity_mps2", g_def, 3, planar ? 2 : 3);
-  p.elongation = triple(dyn, "elongation_stiffness", p.elongation);
-  p.bending = triple(dyn, "bending_stiffness", p.bending);
-  p.asymmetry = dyn.number("asymmetry", p.asymmetry, Range::non_negative());
-  p.asymmetry_lobes = static_cast<int>(dyn.integer("asymmetry_lobes", p.asymmetry_lobes, 0, 64));
-  {
-    Eigen::VectorXd d(2);
-    d << p.damping_elongation, p.damping_bending;
-    const Eigen::VectorXd v = dyn.vector("damping", d, 2, -1, Range::non_negative());
-    p.damping_elongation = v[0];
-    p.damping_bending = v[1];
-  }
-  p.quadrature_points = static_cast<int>(dyn.integer("quadrature_points", p.quadrature_points, 1, 8));
-  c.integrator.tolerance = dyn.number("newton_tolerance", c.integrator.tolerance, Range::closed(1e-15, 1e-2));
-  c.integrator.max_iterations =
-      static_cast<int>(dyn.integer("newton_max_iterations", c.integrator.max_iterations, 1, 1000));
-
-  TomlSection ctl = root.section("controller");
-  core::ControllerParams& k = c.controller;
-  const std::string mode = ctl.choice("mode", "model", {"model", "pd", "replay"});
-  k.mode = mode == "pd" ? core::ControllerMode::Pd
-                        : (mode == "replay" ? core::ControllerMode::Replay : core::ControllerMode::Model);
-  k.kp = ctl.number("kp", k.kp, Range::non_negative());
-  k.kv = ctl.number("kv", k.kv, Range::non_negative());
-  k.reference_rates = ctl.boolean("reference_rates", k.reference_rates);
-  const std::string ff = ctl.choice("feedforward", "static", {"static", "full"});
-  k.feedforward = ff == "full" ? core::Feedforward::Full : core::Feedforward::Static;
-  if (k.feedforward == core::Feedforward::Full && !k.reference_rates)
-    ctl.fail("feedforward", "\"full\" feeds the reference's rates forward, but reference_rates is false",
-             "reference_rates = true, or feedforward = \"static\"");
-  k.settle_percent = ctl.number("settle_percent", k.settle_percent, Range::positive());
-
-  TomlSection act = root.section("actuator");
-  core::ActuatorParams& a = c.actuator;
-  const std::string kind = act.choice("kind", planar ? "direct" : "bellows", {"bellows", "direct"});
-  a.kind = kind == "direct" ? core::ActuationKind::Direct : core::ActuationKind::Bellows;
-  a.bellows = static_cast<int>(act.integer("bellows", a.bellows, planar ? 2 : 3, 64));
-  a.alpha_elongation = act.number("alpha_elongation", a.alpha_elongation, Range::positive());
-  a.alpha_bending = act.number("alpha_bending", a.alpha_bending, Range::positive());
-  const auto pr = act.interval("pressure_kpa", {a.pressure_min_pa * 1e-3, a.pressure_max_pa * 1e-3},
-                               Range::closed(-1e4, 1e4));
-  if (!(pr[1] > pr[0])) act.fail("pressure_kpa", "empty pressure range", "[min, max] with min < max");
-  a.pressure_min_pa = pr[0] * 1e3;
-  a.pressure_max_pa = pr[1] * 1e3;
-  a.delay_s = act.number("delay_s", a.delay_s, Range::closed(0.0, 60.0));
+const TableSchema<Scene>& dynamics_table() {
+  static const TableSchema<Scene> table = [] {
+    TableSchema<Scene> t("dynamics");
+    t.number("rate_hz", [](auto& s) -> auto& { return s.simulation.rate_hz; }, "Hz",
+             Range::closed(1.0, 1e6),
+             "control and integration rate; one sim.csv row per control step (paper exp. 2: 250 Hz)");
+    t.integer("substeps", [](auto& s) -> auto& { return s.simulation.substeps; }, 1, 1000,
+              "integrator steps per control step (the control is held over the step)");
+    t.number("hold_s", [](auto& s) -> auto& { return s.simulation.hold_s; }, "s",
+             Range::closed(0.0, 3600.0),
+             "simulated time after the IK track's end, holding its last posture");
+    t.choice("start", [](auto& s) -> auto& { return s.simulation.start_at_reference; }, kStartNames,
+             "initial state: straight and unstretched at rest (the paper: \"from the initial state "
+             "of zero\"), or the first IK posture at rest");
+    t.number("line_density_kg_per_m",
+             [](auto& s) -> auto& { return s.simulation.dynamics.line_density_kg_per_m; }, "kg/m",
+             Range::positive(),
+             "backbone line density m0/l0 per unit rest length (0.0173 / 0.0644); segment mass = "
+             "density x L");
+    t.number("radius_m", [](auto& s) -> auto& { return s.simulation.dynamics.radius_m; }, "m",
+             Range::non_negative(),
+             "cross-section radius; each slice is a thin disc, inertia dm r^2/4 (I + t t^T)");
+    t.number("payload_kg", [](auto& s) -> auto& { return s.simulation.dynamics.payload_kg; }, "kg",
+             Range::non_negative(), "point mass at the robot's tip");
+    t.step([](TomlSection&, Scene& s, const Scene&) {
+      if (s.robot.planar()) s.simulation.dynamics.gravity_mps2 = Eigen::Vector3d(0.0, -9.81, 0.0);
+    });
+    t.vector3("gravity_mps2", [](auto& s) -> auto& { return s.simulation.dynamics.gravity_mps2; },
+              "[x, y, z]", "m/s^2",
+              "gravity in the world frame. 3D: the robot stands along +z (MATH.md: -z of the "
+              "world). Planar robots lie in the X-Y plane, so softik takes that plane as vertical "
+              "with -Y down (a softik choice: the paper's G(q_d) for its planar case needs gravity "
+              "in the plane)",
+              /*planar_xy=*/true);
+    t.vector3("elongation_stiffness", [](auto& s) -> auto& { return s.simulation.dynamics.elongation; },
+              "[a1, a2, a3]", "",
+              "`k_e(x) = a1 + a2 (tanh^2(a3 x) - 1)`, x = l0 eps (m), N/m");
+    t.vector3("bending_stiffness", [](auto& s) -> auto& { return s.simulation.dynamics.bending; },
+              "[a4, a5, a6]", "",
+              "`k_b(b) = A [a4 + a5 (tanh^2(a6 b) - 1)]`, b = l0 abs(kappa) (rad), N m");
+    t.number("asymmetry", [](auto& s) -> auto& { return s.simulation.dynamics.asymmetry; }, "",
+             Range::non_negative(),
+             "c in the bending asymmetry `A = 1 + c b (1 + sin(m phi))` (the MATLAB code's 0.5 x "
+             "0.75; 0 = symmetric)");
+    t.integer("asymmetry_lobes", [](auto& s) -> auto& { return s.simulation.dynamics.asymmetry_lobes; },
+              0, 64, "m in `sin(m phi)` (the number of bellows)");
+    t.numbers("damping", "[elongation, bending]", "", Range::non_negative(),
+              "Rayleigh damping `R = diag(0.01, 3.02e-7, 3.02e-7)` per segment (the thesis prints "
+              "1.05e-5 for bending)",
+              [](auto& s) -> auto& { return s.simulation.dynamics.damping_elongation; },
+              [](auto& s) -> auto& { return s.simulation.dynamics.damping_bending; });
+    t.integer("quadrature_points",
+              [](auto& s) -> auto& { return s.simulation.dynamics.quadrature_points; }, 1, 8,
+              "Gauss-Legendre points per segment for M, C, G");
+    t.number("newton_tolerance", [](auto& s) -> auto& { return s.simulation.integrator.tolerance; }, "",
+             Range::closed(1e-15, 1e-2),
+             "implicit midpoint Newton stop: every velocity update <= tol (1 + abs(v))");
+    t.integer("newton_max_iterations",
+              [](auto& s) -> auto& { return s.simulation.integrator.max_iterations; }, 1, 1000,
+              "per step; exceeding it ends the run as a step failure (exit 3)");
+    return t;
+  }();
+  return table;
 }
 
-void write_dynamics_sections(const Scene& scene, toml::table& root) {
-  if (!scene.has_dynamics) return;
-  const core::SimulationConfig& c = scene.simulation;
-  const core::DynamicsParams& p = c.dynamics;
-  toml::table d;
-  d.insert("rate_hz", c.rate_hz);
-  d.insert("substeps", c.substeps);
-  d.insert("hold_s", c.hold_s);
-  d.insert("start", c.start_at_reference ? "reference" : "rest");
-  d.insert("line_density_kg_per_m", p.line_density_kg_per_m);
-  d.insert("radius_m", p.radius_m);
-  d.insert("payload_kg", p.payload_kg);
-  d.insert("gravity_mps2", to_array(p.gravity_mps2.data(), 3));
-  d.insert("elongation_stiffness", to_array(p.elongation.data(), 3));
-  d.insert("bending_stiffness", to_array(p.bending.data(), 3));
-  d.insert("asymmetry", p.asymmetry);
-  d.insert("asymmetry_lobes", p.asymmetry_lobes);
-  const double damping[2] = {p.damping_elongation, p.damping_bending};
-  d.insert("damping", to_array(damping, 2));
-  d.insert("quadrature_points", p.quadrature_points);
-  d.insert("newton_tolerance", c.integrator.tolerance);
-  d.insert("newton_max_iterations", c.integrator.max_iterations);
-  root.insert("dynamics", std::move(d));
+const TableSchema<Scene>& controller_table() {
+  static const TableSchema<Scene> table = [] {
+    TableSchema<Scene> t("controller");
+    t.choice("mode", [](auto& s) -> auto& { return s.simulation.controller.mode; },
+             core::kControllerModeNames,
+             "`model`: `tau = M(q)[qdd_d + kv (qd_d - qd) + kp (q_d - q)] + K(q_d) + G(q_d)` (paper "
+             "Eq. controller1 with the stable signs, MATH.md section 9); `pd`: the same without M "
+             "(the 3D experiment's form, paper gains kp = 0.16, kv = 0); `replay`: open loop (paper "
+             "experiment 1): the commands of a `model` closed loop on the nominal robot (no "
+             "`actuator.delay_s`, no `payload_kg`) are recorded and applied without feedback to the "
+             "scene's robot");
+    t.number("kp", [](auto& s) -> auto& { return s.simulation.controller.kp; }, "",
+             Range::non_negative(),
+             "proportional gain times the identity (1/s^2 in `model` mode); paper 4-segment case: 1000");
+    t.number("kv", [](auto& s) -> auto& { return s.simulation.controller.kv; }, "",
+             Range::non_negative(),
+             "derivative gain times the identity (1/s in `model` mode); paper 4-segment case: 5");
+    t.boolean("reference_rates", [](auto& s) -> auto& { return s.simulation.controller.reference_rates; },
+              "feed `qd_d` (and `qdd_d`) forward from central differences of the IK track; the "
+              "paper sets both to 0 (\"slow paths\")");
+    t.choice("feedforward", [](auto& s) -> auto& { return s.simulation.controller.feedforward; },
+             core::kFeedforwardNames,
+             "what the law feeds forward besides `M(q) qdd_d`: `static` is `K(q_d) + G(q_d)` (the "
+             "paper's law); `full` adds the reference motion's Coriolis and damping forces "
+             "`C(q_d, qd_d) qd_d + R qd_d` (and, in `pd` mode, `M(q) qdd_d`), i.e. the model's "
+             "whole inverse dynamics along the reference. Needs `reference_rates = true`. On the "
+             "paper's Experiment 2 circle (1 Hz) it takes the steady tracking error from 4.9 mm to "
+             "0.10 mm")
+        .then([](TomlSection& t, Scene& s, const Scene&) {
+          const core::ControllerParams& k = s.simulation.controller;
+          if (k.feedforward == core::Feedforward::Full && !k.reference_rates)
+            t.fail("feedforward",
+                   "\"full\" feeds the reference's rates forward, but reference_rates is false",
+                   "reference_rates = true, or feedforward = \"static\"");
+        });
+    t.number("settle_percent", [](auto& s) -> auto& { return s.simulation.controller.settle_percent; },
+             "%", Range::positive(),
+             "settling time in sim.json: the first time after which the tip error stays below this "
+             "share of the robot's maximum length (the paper's 2.5 % figure)");
+    return t;
+  }();
+  return table;
+}
 
-  const core::ControllerParams& k = c.controller;
-  toml::table t;
-  t.insert("mode", k.mode == core::ControllerMode::Pd       ? "pd"
-                   : k.mode == core::ControllerMode::Replay ? "replay"
-                                                            : "model");
-  t.insert("kp", k.kp);
-  t.insert("kv", k.kv);
-  t.insert("reference_rates", k.reference_rates);
-  t.insert("feedforward", k.feedforward == core::Feedforward::Full ? "full" : "static");
-  t.insert("settle_percent", k.settle_percent);
-  root.insert("controller", std::move(t));
-
-  const core::ActuatorParams& a = c.actuator;
-  toml::table u;
-  u.insert("kind", a.kind == core::ActuationKind::Direct ? "direct" : "bellows");
-  u.insert("bellows", a.bellows);
-  u.insert("alpha_elongation", a.alpha_elongation);
-  u.insert("alpha_bending", a.alpha_bending);
-  const double pr[2] = {a.pressure_min_pa * 1e-3, a.pressure_max_pa * 1e-3};
-  u.insert("pressure_kpa", to_array(pr, 2));
-  u.insert("delay_s", a.delay_s);
-  root.insert("actuator", std::move(u));
+const TableSchema<Scene>& actuator_table() {
+  static const TableSchema<Scene> table = [] {
+    TableSchema<Scene> t("actuator");
+    t.step([](TomlSection&, Scene& s, const Scene&) {
+      if (s.robot.planar()) s.simulation.actuator.kind = core::ActuationKind::Direct;
+    });
+    t.choice("kind", [](auto& s) -> auto& { return s.simulation.actuator.kind; },
+             core::kActuationKindNames,
+             "`bellows`: `tau = H u` with pressures `u = H^+ tau_cmd` saturated to `pressure_kpa`; "
+             "`direct`: the generalized forces act directly (fully actuated, the paper's planar case)");
+    t.integer("bellows", [](auto& s) -> auto& { return s.simulation.actuator.bellows; }, 3, 64,
+              "m bellows per segment at `gamma_i = (i-1) 2 pi / m`")
+        .integer_range_by([](const Scene& s, const Scene&) {
+          return std::array<long long, 2>{s.robot.planar() ? 2 : 3, 64};
+        });
+    t.number("alpha_elongation", [](auto& s) -> auto& { return s.simulation.actuator.alpha_elongation; },
+             "J/Pa", Range::positive(),
+             "`a_e`, row 1 of H (MATLAB code; the paper identifies its own alpha_1 = 8e-4, units "
+             "not stated)");
+    t.number("alpha_bending", [](auto& s) -> auto& { return s.simulation.actuator.alpha_bending; },
+             "J m/Pa", Range::positive(),
+             "`a_k`: rows `-a_k cos gamma_i` and `a_k sin gamma_i` (the printed paper's second `cos` "
+             "row is the misprint MATH.md corrects; paper alpha_2 = 7.91e-7)");
+    t.interval("pressure_kpa", [](auto& s) -> auto& { return s.simulation.actuator.pressure_min_pa; },
+               [](auto& s) -> auto& { return s.simulation.actuator.pressure_max_pa; }, "kPa",
+               Range::closed(-1e4, 1e4), "regulator range", Conversion::Kilo)
+        .range_doc("[-1e4, 1e4], min < max")
+        .then([](TomlSection& t, Scene& s, const Scene&) {
+          const core::ActuatorParams& a = s.simulation.actuator;
+          if (!(a.pressure_max_pa > a.pressure_min_pa))
+            t.fail("pressure_kpa", "empty pressure range", "[min, max] with min < max");
+        });
+    t.number("delay_s", [](auto& s) -> auto& { return s.simulation.actuator.delay_s; }, "s",
+             Range::closed(0.0, 60.0),
+             "regulator dead time, rounded to control steps (the paper's valves lag 100-150 ms)");
+    return t;
+  }();
+  return table;
 }
 
 }  // namespace softik::app

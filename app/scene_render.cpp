@@ -1,59 +1,82 @@
-// [render] table: frame size, rate, MSAA, cameras, what is drawn, video quality
-// (scenes/README.md "## [render]" is the schema).
-#include "app/scene_sections.hpp"
+// [render]: frame size, rate, MSAA, cameras, what is drawn, video quality
+// (render/render_settings.hpp).
+#include "app/scene_schema.hpp"
 
 namespace softik::app {
+namespace {
 
-void load_render_section(TomlSection& root, Scene& scene) {
-  TomlSection r = root.section("render");
-  render::RenderSettings& s = scene.render;
-  s.width = static_cast<int>(r.integer("width", s.width, 16, 7680));
-  if (s.width % 2 != 0)
-    r.fail("width", "is " + std::to_string(s.width) + ", odd", "an even number (yuv420p H.264 needs even sizes)");
-  s.height = static_cast<int>(r.integer("height", s.height, 16, 4320));
-  if (s.height % 2 != 0)
-    r.fail("height", "is " + std::to_string(s.height) + ", odd", "an even number (yuv420p H.264 needs even sizes)");
-  s.fps = static_cast<int>(r.integer("fps", s.fps, 1, 240));
-  s.msaa = static_cast<int>(r.integer("msaa", s.msaa, 1, 8));
-  if (s.msaa != 1 && s.msaa != 2 && s.msaa != 4 && s.msaa != 8)
-    r.fail("msaa", "is " + std::to_string(s.msaa), "1, 2, 4 or 8 samples per pixel");
-  s.camera = r.choice("camera", s.camera, {"auto", "iso", "top", "front", "side", "plane"});
-  s.second_camera = r.choice("second_camera", s.second_camera.empty() ? "none" : s.second_camera,
-                             {"none", "iso", "top", "front", "side", "plane"});
-  if (s.second_camera == "none") s.second_camera.clear();
-  s.png_frames = r.boolean("png_frames", s.png_frames);
-  s.backbone = r.boolean("backbone", s.backbone);
-  s.ghost = r.boolean("ghost", s.ghost);
-  s.plots = r.boolean("plots", s.plots);
-  s.trail = r.boolean("trail", s.trail);
-  s.key_frames = static_cast<int>(r.integer("key_frames", s.key_frames, 0, 32));
-  s.plot_width = static_cast<int>(r.integer("plot_width", s.plot_width, 64, 4096));
-  s.plot_height = static_cast<int>(r.integer("plot_height", s.plot_height, 64, 4096));
-  s.crf = static_cast<int>(r.integer("crf", s.crf, 0, 51));
-  s.preset = r.choice("preset", s.preset,
-                      {"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow"});
+const core::EnumName<std::string> kCameraNames[] = {{"auto", "auto"}, {"iso", "iso"},
+                                                    {"top", "top"},   {"front", "front"},
+                                                    {"side", "side"}, {"plane", "plane"}};
+// The second view: "" (none) or a preset.
+const core::EnumName<std::string> kSecondCameraNames[] = {{"", "none"},       {"iso", "iso"},
+                                                          {"top", "top"},     {"front", "front"},
+                                                          {"side", "side"},   {"plane", "plane"}};
+const core::EnumName<std::string> kPresetNames[] = {
+    {"ultrafast", "ultrafast"}, {"superfast", "superfast"}, {"veryfast", "veryfast"},
+    {"faster", "faster"},       {"fast", "fast"},           {"medium", "medium"},
+    {"slow", "slow"}};
+
+// yuv420p H.264 needs even sizes.
+template <int render::RenderSettings::*Field>
+void require_even(TomlSection& t, const char* key, const Scene& s) {
+  const int v = s.render.*Field;
+  if (v % 2 != 0)
+    t.fail(key, "is " + std::to_string(v) + ", odd", "an even number (yuv420p H.264 needs even sizes)");
 }
 
-void write_render_section(const Scene& scene, toml::table& root) {
-  const render::RenderSettings& s = scene.render;
-  toml::table t;
-  t.insert("width", s.width);
-  t.insert("height", s.height);
-  t.insert("fps", s.fps);
-  t.insert("msaa", s.msaa);
-  t.insert("camera", s.camera);
-  t.insert("second_camera", s.second_camera.empty() ? std::string("none") : s.second_camera);
-  t.insert("png_frames", s.png_frames);
-  t.insert("backbone", s.backbone);
-  t.insert("ghost", s.ghost);
-  t.insert("plots", s.plots);
-  t.insert("trail", s.trail);
-  t.insert("key_frames", s.key_frames);
-  t.insert("plot_width", s.plot_width);
-  t.insert("plot_height", s.plot_height);
-  t.insert("crf", s.crf);
-  t.insert("preset", s.preset);
-  root.insert("render", std::move(t));
+}  // namespace
+
+const TableSchema<Scene>& render_table() {
+  static const TableSchema<Scene> table = [] {
+    TableSchema<Scene> t("render");
+    t.integer("width", [](auto& s) -> auto& { return s.render.width; }, 16, 7680,
+              "frame width, even (overridden by `--size WxH`)", "px")
+        .then([](TomlSection& t, Scene& s, const Scene&) {
+          require_even<&render::RenderSettings::width>(t, "width", s);
+        });
+    t.integer("height", [](auto& s) -> auto& { return s.render.height; }, 16, 4320,
+              "frame height, even (yuv420p H.264 needs even sizes)", "px")
+        .then([](TomlSection& t, Scene& s, const Scene&) {
+          require_even<&render::RenderSettings::height>(t, "height", s);
+        });
+    t.integer("fps", [](auto& s) -> auto& { return s.render.fps; }, 1, 240,
+              "frame i shows time t0 + i/fps; the frames cover the whole run (`--fps`)", "frames/s");
+    t.integer("msaa", [](auto& s) -> auto& { return s.render.msaa; }, 1, 8,
+              "samples per pixel: 1, 2, 4 or 8 (llvmpipe supports up to 4 here; more is an error)",
+              "samples")
+        .then([](TomlSection& t, Scene& s, const Scene&) {
+          const int m = s.render.msaa;
+          if (m != 1 && m != 2 && m != 4 && m != 8)
+            t.fail("msaa", "is " + std::to_string(m), "1, 2, 4 or 8 samples per pixel");
+        });
+    t.choice("camera", [](auto& s) -> auto& { return s.render.camera; }, kCameraNames,
+             "`auto` (iso for 3D robots, plane for planar), `iso`, `top`, `front`, `side`, `plane` "
+             "(orthographic X-Y) (`--camera`)");
+    t.choice("second_camera", [](auto& s) -> auto& { return s.render.second_camera; },
+             kSecondCameraNames, "a second view side by side: `none` or one of the presets (`--second-camera`)");
+    t.boolean("png_frames", [](auto& s) -> auto& { return s.render.png_frames; },
+              "also write every frame as `frames/frame_00000.png`, ... (`--png`)");
+    t.boolean("backbone", [](auto& s) -> auto& { return s.render.backbone; },
+              "draw the smooth PCC backbone (thin dark line) over the rigid links");
+    t.boolean("ghost", [](auto& s) -> auto& { return s.render.ghost; },
+              "with `[dynamics]`: the IK's desired posture as a translucent ghost over the simulated one");
+    t.boolean("plots", [](auto& s) -> auto& { return s.render.plots; },
+              "the plot panel (theta, phi, length per segment, tip error, pressures) on the right");
+    t.boolean("trail", [](auto& s) -> auto& { return s.render.trail; },
+              "tip paths drawn up to the current time (false: whole paths)");
+    t.integer("key_frames", [](auto& s) -> auto& { return s.render.key_frames; }, 0, 32,
+              "stills spread evenly (first and last included) into `keyframes/`");
+    t.integer("plot_width", [](auto& s) -> auto& { return s.render.plot_width; }, 64, 4096,
+              "width of each `plots/*.png`", "px");
+    t.integer("plot_height", [](auto& s) -> auto& { return s.render.plot_height; }, 64, 4096,
+              "height of each `plots/*.png`", "px");
+    t.integer("crf", [](auto& s) -> auto& { return s.render.crf; }, 0, 51,
+              "x264 quality (lower is better, larger files)");
+    t.choice("preset", [](auto& s) -> auto& { return s.render.preset; }, kPresetNames, "x264 preset");
+    return t;
+  }();
+  return table;
 }
 
 }  // namespace softik::app

@@ -1,15 +1,16 @@
-// [trajectory] table: kind-specific keys (scenes/README.md), and the waypoint CSV reader (core
-// does no I/O). Only the keys of the chosen kind are read, so a key of another kind is "unknown".
+// [trajectory]: the desired tip path (core/trajectory.hpp), and the waypoint CSV reader (core
+// does no I/O). Only the keys of the chosen kind (and flower style) apply, so a key of another
+// kind is "unknown".
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "app/scene_sections.hpp"
+#include "app/scene_schema.hpp"
 #include "core/trajectory.hpp"
 
 namespace softik::app {
@@ -18,43 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 using core::FlowerStyle;
 using core::TrajectoryKind;
-
-constexpr double kPi = std::numbers::pi;
-
-const std::vector<std::string> kKinds = {"flower", "circle", "helix", "line", "expression", "waypoints"};
-
-TrajectoryKind kind_of(const std::string& s) {
-  if (s == "circle") return TrajectoryKind::Circle;
-  if (s == "helix") return TrajectoryKind::Helix;
-  if (s == "line") return TrajectoryKind::Line;
-  if (s == "expression") return TrajectoryKind::Expression;
-  if (s == "waypoints") return TrajectoryKind::Waypoints;
-  return TrajectoryKind::Flower;
-}
-
-const char* kind_name(TrajectoryKind k) {
-  switch (k) {
-    case TrajectoryKind::Flower: return "flower";
-    case TrajectoryKind::Circle: return "circle";
-    case TrajectoryKind::Helix: return "helix";
-    case TrajectoryKind::Line: return "line";
-    case TrajectoryKind::Expression: return "expression";
-    case TrajectoryKind::Waypoints: return "waypoints";
-  }
-  return "flower";
-}
-
-// A point [x, y, z] in mm; planar robots may write [x, y].
-Eigen::Vector3d point(TomlSection& t, std::string_view key, const Eigen::Vector3d& def, bool planar) {
-  const Eigen::VectorXd v = t.vector(key, def, 3, planar ? 2 : 3);
-  return {v[0], v[1], v[2]};
-}
-
-Eigen::Vector3d unit_vector(TomlSection& t, std::string_view key, const Eigen::Vector3d& def) {
-  const Eigen::VectorXd v = t.vector(key, def, 3);
-  if (!(v.norm() > 1e-12)) t.fail(key, "is the zero vector", "a non-zero [x, y, z] (normalised on load)");
-  return Eigen::Vector3d(v[0], v[1], v[2]).normalized();
-}
+using core::TrajectorySpec;
 
 // Reads a waypoint CSV: a header `x,y,z` (planar: `x,y`), then one row of numbers per point (mm).
 // Errors name the CSV file and line.
@@ -121,151 +86,181 @@ std::vector<Eigen::Vector3d> read_waypoints(TomlSection& t, const std::string& k
   return pts;
 }
 
-}  // namespace
-
-void load_trajectory_section(TomlSection& root, Scene& scene) {
-  TomlSection t = root.section("trajectory");
-  core::TrajectorySpec& s = scene.trajectory;
-  const bool planar = scene.robot.planar();
-  s.kind = kind_of(t.choice("kind", "flower", kKinds));
-  if (s.kind == TrajectoryKind::Flower)
-    s.flower_style = t.choice("style", "rose", {"rose", "authors"}) == "authors" ? FlowerStyle::Authors : FlowerStyle::Rose;
-  const bool authors = s.kind == TrajectoryKind::Flower && s.flower_style == FlowerStyle::Authors;
-
-  // Sample count and duration
-  const long long default_points = s.kind == TrajectoryKind::Waypoints ? 0 : authors ? 1000 : 1150;
-  s.points = static_cast<int>(t.integer("points", default_points, s.kind == TrajectoryKind::Waypoints ? 0 : 1, 10000000));
-  if (authors && s.points % 4 != 0)
-    t.fail("points", "is " + std::to_string(s.points) + ", not a multiple of 4",
-           "a multiple of 4: the authors' flower has four equal petals");
-  s.duration_s = t.number("duration_s", 10.0, Range::non_negative());
-
+// The defaults that depend on the kind (and flower style); the rest are TrajectorySpec's
+// in-class defaults (a rose flower's).
+void apply_kind_defaults(TrajectorySpec& s) {
   switch (s.kind) {
     case TrajectoryKind::Flower:
-      if (authors) {
-        s.centre_mm = point(t, "centre_mm", {100, 100, 100}, planar);
-        s.radius_mm = t.number("radius_mm", 30.0, Range::positive());
-        s.depth_mm = t.number("depth_mm", 15.0, Range::non_negative());
-      } else {
-        s.centre_mm = point(t, "centre_mm", {0, 0, 60}, planar);
-        s.radius_mm = t.number("radius_mm", 25.0, Range::positive());
-        s.petals = static_cast<int>(t.integer("petals", 4, 1, 64));
-        s.normal = unit_vector(t, "normal", Eigen::Vector3d::UnitZ());
-        s.start_deg = t.number("start_deg", 0.0, Range::closed(-360, 360));
+      if (s.flower_style == FlowerStyle::Authors) {
+        s.points = 1000;
+        s.centre_mm = Eigen::Vector3d(100, 100, 100);
+        s.radius_mm = 30.0;
       }
       break;
-    case TrajectoryKind::Circle:
-    case TrajectoryKind::Helix: {
-      const bool helix = s.kind == TrajectoryKind::Helix;
-      s.centre_mm = point(t, "centre_mm", helix ? Eigen::Vector3d(0, 0, 55) : Eigen::Vector3d(0, 0, 60), planar);
-      s.radius_mm = t.number("radius_mm", helix ? 15.0 : 20.0, Range::positive());
-      s.normal = unit_vector(t, "normal", Eigen::Vector3d::UnitZ());
-      s.start_deg = t.number("start_deg", 0.0, Range::closed(-360, 360));
-      s.turns = t.number("turns", helix ? 2.0 : 1.0, Range::positive());
-      if (helix) s.pitch_mm = t.number("pitch_mm", 5.0);
+    case TrajectoryKind::Circle: s.radius_mm = 20.0; break;
+    case TrajectoryKind::Helix:
+      s.centre_mm = Eigen::Vector3d(0, 0, 55);
+      s.radius_mm = 15.0;
+      s.turns = 2.0;
       break;
-    }
+    case TrajectoryKind::Waypoints: s.points = 0; break;
     case TrajectoryKind::Line:
-      s.start_mm = point(t, "start_mm", {0, 0, 60}, planar);
-      s.end_mm = point(t, "end_mm", {20, 0, 60}, planar);
-      break;
-    case TrajectoryKind::Expression: {
-      const auto range = t.interval("t", {0.0, 2 * kPi});
-      s.t_min = range[0];
-      s.t_max = range[1];
-      const std::pair<const char*, std::string*> exprs[] = {{"x", &s.x_expr}, {"y", &s.y_expr}, {"z", &s.z_expr}};
-      for (const auto& [key, target] : exprs) {
-        *target = t.string(key, "0");
-        if (planar && std::string(key) == "z" && t.has("z") && *target != "0")
-          t.fail("z", "is given for a planar robot", "no z (planar paths lie in the X-Y plane)");
-        const Status st = core::check_expression(*target);
-        if (!st.ok()) t.fail(key, st.error().message, "a muparser expression in t, e.g. \"175 + 50*cos(t)\"");
-      }
-      break;
-    }
-    case TrajectoryKind::Waypoints: {
-      s.waypoints_file = t.string_required("file");
-      fs::path file(s.waypoints_file);
-      if (file.is_relative()) {
-        const fs::path scene_file(scene.source);
-        const bool embedded = scene.source.empty() || scene.source.front() == '<';
-        file = (embedded ? fs::current_path() : scene_file.parent_path()) / file;
-      }
-      std::error_code ec;
-      if (!fs::exists(file, ec))
-        t.fail("file", "\"" + file.string() + "\" does not exist", "a CSV file (header x,y,z) relative to the scene file");
-      s.waypoints_mm = read_waypoints(t, "file", file, planar);
-      break;
-    }
-  }
-  if (planar) {
-    s.centre_mm.z() = 0.0;
-    s.start_mm.z() = 0.0;
-    s.end_mm.z() = 0.0;
+    case TrajectoryKind::Expression: break;
   }
 }
 
-void write_trajectory_section(const Scene& scene, toml::table& root) {
-  const core::TrajectorySpec& s = scene.trajectory;
-  const bool planar = scene.robot.planar();
-  const auto vec = [planar](const Eigen::Vector3d& v) {
-    toml::array a;
-    a.push_back(v.x());
-    a.push_back(v.y());
-    if (!planar) a.push_back(v.z());
-    return a;
+// Which kinds a key belongs to.
+using Applies = std::function<bool(const Scene&, const Scene&)>;
+Applies kinds(std::initializer_list<TrajectoryKind> list) {
+  const std::vector<TrajectoryKind> v(list);
+  return [v](const Scene& s, const Scene&) {
+    return std::find(v.begin(), v.end(), s.trajectory.kind) != v.end();
   };
-  const auto vec3 = [](const Eigen::Vector3d& v) {
-    toml::array a;
-    for (int i = 0; i < 3; ++i) a.push_back(v[i]);
-    return a;
-  };
-  toml::table t;
-  t.insert("kind", kind_name(s.kind));
-  const bool authors = s.kind == TrajectoryKind::Flower && s.flower_style == FlowerStyle::Authors;
-  if (s.kind == TrajectoryKind::Flower) t.insert("style", authors ? "authors" : "rose");
-  t.insert("points", static_cast<long long>(s.points));
-  t.insert("duration_s", s.duration_s);
-  switch (s.kind) {
-    case TrajectoryKind::Flower:
-      t.insert("centre_mm", vec(s.centre_mm));
-      t.insert("radius_mm", s.radius_mm);
-      if (authors) {
-        t.insert("depth_mm", s.depth_mm);
-      } else {
-        t.insert("petals", static_cast<long long>(s.petals));
-        t.insert("normal", vec3(s.normal));
-        t.insert("start_deg", s.start_deg);
-      }
-      break;
-    case TrajectoryKind::Circle:
-    case TrajectoryKind::Helix:
-      t.insert("centre_mm", vec(s.centre_mm));
-      t.insert("radius_mm", s.radius_mm);
-      t.insert("normal", vec3(s.normal));
-      t.insert("start_deg", s.start_deg);
-      t.insert("turns", s.turns);
-      if (s.kind == TrajectoryKind::Helix) t.insert("pitch_mm", s.pitch_mm);
-      break;
-    case TrajectoryKind::Line:
-      t.insert("start_mm", vec(s.start_mm));
-      t.insert("end_mm", vec(s.end_mm));
-      break;
-    case TrajectoryKind::Expression: {
-      toml::array range;
-      range.push_back(s.t_min);
-      range.push_back(s.t_max);
-      t.insert("t", std::move(range));
-      t.insert("x", s.x_expr);
-      t.insert("y", s.y_expr);
-      if (!planar) t.insert("z", s.z_expr);
-      break;
-    }
-    case TrajectoryKind::Waypoints:
-      t.insert("file", s.waypoints_file);
-      break;
+}
+bool rose(const Scene& s, const Scene&) {
+  return s.trajectory.kind == TrajectoryKind::Flower && s.trajectory.flower_style == FlowerStyle::Rose;
+}
+bool authors(const Scene& s, const Scene&) {
+  return s.trajectory.kind == TrajectoryKind::Flower && s.trajectory.flower_style == FlowerStyle::Authors;
+}
+bool rose_circle_helix(const Scene& s, const Scene& c) {
+  return rose(s, c) || s.trajectory.kind == TrajectoryKind::Circle || s.trajectory.kind == TrajectoryKind::Helix;
+}
+
+// An expression key must parse and evaluate; planar robots have no z.
+void check_expression_key(TomlSection& t, const std::string& key, const std::string& expression,
+                          bool planar) {
+  if (planar && key == "z" && t.has("z") && expression != "0")
+    t.fail("z", "is given for a planar robot", "no z (planar paths lie in the X-Y plane)");
+  const Status st = core::check_expression(expression);
+  if (!st.ok()) t.fail(key, st.error().message, "a muparser expression in t, e.g. \"175 + 50*cos(t)\"");
+}
+
+// Resolves the waypoint file against the scene's folder and reads it.
+void load_waypoints(TomlSection& t, Scene& scene, const Scene&) {
+  TrajectorySpec& s = scene.trajectory;
+  fs::path file(s.waypoints_file);
+  if (file.is_relative()) {
+    const bool embedded = scene.source.empty() || scene.source.front() == '<';
+    file = (embedded ? fs::current_path() : fs::path(scene.source).parent_path()) / file;
   }
-  root.insert("trajectory", std::move(t));
+  std::error_code ec;
+  if (!fs::exists(file, ec))
+    t.fail("file", "\"" + file.string() + "\" does not exist", "a CSV file (header x,y,z) relative to the scene file");
+  s.waypoints_mm = read_waypoints(t, "file", file, scene.robot.planar());
+}
+
+}  // namespace
+
+const TableSchema<Scene>& trajectory_table() {
+  static const TableSchema<Scene> table = [] {
+    TableSchema<Scene> t("trajectory");
+    const auto flower = kinds({TrajectoryKind::Flower});
+    const auto centred = kinds({TrajectoryKind::Flower, TrajectoryKind::Circle, TrajectoryKind::Helix});
+    const auto circular = kinds({TrajectoryKind::Circle, TrajectoryKind::Helix});
+    const auto expression = kinds({TrajectoryKind::Expression});
+    // Kind and sampling
+    t.choice("kind", [](auto& s) -> auto& { return s.trajectory.kind; }, core::kTrajectoryKindNames,
+             "the path's shape; each kind has its own keys (below)")
+        .selects_case();
+    t.choice("style", [](auto& s) -> auto& { return s.trajectory.flower_style; }, core::kFlowerStyleNames,
+             "`rose`: a rose curve r = a cos(k u) about `centre_mm` in the plane orthogonal to "
+             "`normal` (`petals` even: k = petals/2, u in [0, 2 pi]; odd: k = petals, u in [0, pi]); "
+             "the default is a four-petal flower at z = 60 mm that a 64.4 mm segment with dL in "
+             "[-6.44, 6.44] mm and theta in [0, 140] deg reaches everywhere (its centre is on the "
+             "base axis, so the path crosses theta = 0). `authors`: the three-segment flower of the "
+             "authors' MATLAB code (MATH.md section 10): four petals of points/4 samples each")
+        .when(flower)
+        .selects_case();
+    t.step([](TomlSection&, Scene& s, const Scene&) { apply_kind_defaults(s.trajectory); });
+    t.integer("points", [](auto& s) -> auto& { return s.trajectory.points; }, 1, 10000000,
+              "samples of the path; waypoints: `0` keeps the file's rows as they are, otherwise the "
+              "polyline is resampled uniformly by arc length (first and last row kept); the "
+              "authors' flower: a multiple of 4")
+        .integer_range_by([](const Scene& s, const Scene&) {
+          return std::array<long long, 2>{s.trajectory.kind == TrajectoryKind::Waypoints ? 0 : 1, 10000000};
+        })
+        .then([](TomlSection& t, Scene& s, const Scene& c) {
+          if (authors(s, c) && s.trajectory.points % 4 != 0)
+            t.fail("points", "is " + std::to_string(s.trajectory.points) + ", not a multiple of 4",
+                   "a multiple of 4: the authors' flower has four equal petals");
+        });
+    t.number("duration_s", [](auto& s) -> auto& { return s.trajectory.duration_s; }, "s",
+             Range::non_negative(), "time of the last sample");
+
+    // flower, circle, helix
+    t.vector3("centre_mm", [](auto& s) -> auto& { return s.trajectory.centre_mm; }, "[x, y, z]", "mm",
+              "centre of the flower or circle; of the helix's first circle", true, true)
+        .when(centred);
+    t.number("radius_mm", [](auto& s) -> auto& { return s.trajectory.radius_mm; }, "mm",
+             Range::positive(), "circle radius; flower: the petal length a")
+        .when(centred);
+    t.number("depth_mm", [](auto& s) -> auto& { return s.trajectory.depth_mm; }, "mm",
+             Range::non_negative(), "the authors' flower depth b")
+        .when(authors);
+    t.integer("petals", [](auto& s) -> auto& { return s.trajectory.petals; }, 1, 64, "petals of the rose")
+        .when(rose);
+    t.direction("normal", [](auto& s) -> auto& { return s.trajectory.normal; },
+                "normal of the path's plane (with z: u is measured from +x)")
+        .when(rose_circle_helix);
+    t.number("start_deg", [](auto& s) -> auto& { return s.trajectory.start_deg; }, "deg",
+             Range::closed(-360, 360), "start angle of the path parameter (the rose: its rotation about `normal`)")
+        .when(rose_circle_helix);
+    t.number("turns", [](auto& s) -> auto& { return s.trajectory.turns; }, "", Range::positive(),
+             "turns of the circle or helix")
+        .when(circular);
+    t.number("pitch_mm", [](auto& s) -> auto& { return s.trajectory.pitch_mm; }, "mm per turn", Range{},
+             "rise along `normal` per turn (negative descends)")
+        .when(kinds({TrajectoryKind::Helix}));
+
+    // line
+    t.vector3("start_mm", [](auto& s) -> auto& { return s.trajectory.start_mm; }, "[x, y, z]", "mm",
+              "first point", true, true)
+        .when(kinds({TrajectoryKind::Line}));
+    t.vector3("end_mm", [](auto& s) -> auto& { return s.trajectory.end_mm; }, "[x, y, z]", "mm",
+              "last point", true, true)
+        .when(kinds({TrajectoryKind::Line}));
+
+    // expression
+    t.interval("t", [](auto& s) -> auto& { return s.trajectory.t_min; },
+               [](auto& s) -> auto& { return s.trajectory.t_max; }, "(parameter)", Range{},
+               "range of the parameter t, sampled uniformly")
+        .when(expression);
+    const std::pair<const char*, std::string TrajectorySpec::*> exprs[] = {
+        {"x", &TrajectorySpec::x_expr}, {"y", &TrajectorySpec::y_expr}, {"z", &TrajectorySpec::z_expr}};
+    for (const auto& [key, member] : exprs) {
+      const std::string name = key;
+      t.string(key, [member](auto& s) -> auto& { return s.trajectory.*member; },
+               "an expression in t (and the constant pi), mm, e.g. `\"175 + 50*cos(t)\"`; it must "
+               "evaluate to a finite number at every sample (else exit 2, naming the key); planar "
+               "robots: no `z` other than `\"0\"`")
+          .when(expression)
+          .then([name, member](TomlSection& t, Scene& s, const Scene&) {
+            check_expression_key(t, name, s.trajectory.*member, s.robot.planar());
+          });
+      if (name == "z") t.write_when([](const Scene& s, const Scene&) { return !s.robot.planar(); });
+    }
+
+    // waypoints
+    t.string_required("file", [](auto& s) -> auto& { return s.trajectory.waypoints_file; },
+                      "a CSV file relative to the scene file's folder (the current folder for the "
+                      "built-in scene): the header `x,y,z` (planar: `x,y`), then one row of finite "
+                      "numbers (mm) per waypoint; blank lines are skipped; a bad header or row is "
+                      "rejected as `path.csv:LINE: trajectory.file: ...` (exit 2)")
+        .when(kinds({TrajectoryKind::Waypoints}))
+        .range_doc("a path")
+        .then(load_waypoints);
+
+    // Planar paths lie in the X-Y plane.
+    t.step([](TomlSection&, Scene& s, const Scene&) {
+      if (!s.robot.planar()) return;
+      s.trajectory.centre_mm.z() = 0.0;
+      s.trajectory.start_mm.z() = 0.0;
+      s.trajectory.end_mm.z() = 0.0;
+    });
+    return t;
+  }();
+  return table;
 }
 
 }  // namespace softik::app

@@ -50,7 +50,7 @@ struct TrajectorySpec {
 
   // helix: centre_mm is the centre of the first turn's circle; the point rises along normal by
   // pitch_mm per turn: p(u) = centre + radius (cos u e1 + sin u e2) + pitch u / (2 pi) normal.
-  double pitch_mm = 10.0;
+  double pitch_mm = 5.0;
 
   // line: uniform samples from start_mm to end_mm.
   Eigen::Vector3d start_mm = Eigen::Vector3d(0.0, 0.0, 60.0);
