@@ -29,7 +29,10 @@ new_bin=$(realpath "$2")
 shift 2
 repo=$(cd "$(dirname "$0")/.." && pwd)
 if [ $# -gt 0 ]; then
-  scenes=("$@")
+  scenes=()
+  for s in "$@"; do  # files as absolute paths: each binary runs in its own folder
+    if [ -f "$s" ]; then scenes+=("$(realpath "$s")"); else scenes+=("$s"); fi
+  done
 else
   scenes=(default "$repo"/scenes/paper/*.toml)
 fi
@@ -66,8 +69,10 @@ for scene in "${scenes[@]}"; do
     run_both "$base.render" render "$scene" --png --size 320x180 -o "out/$base/render"
   fi
   # check's output is a file like any other
-  cp "$work/old/log/$base.check.stdout" "$work/old/out/$base/check.toml"
-  cp "$work/new/log/$base.check.stdout" "$work/new/out/$base/check.toml"
+  for side in old new; do
+    mkdir -p "$work/$side/out/$base"
+    cp "$work/$side/log/$base.check.stdout" "$work/$side/out/$base/check.toml"
+  done
 done
 
 # Normalises one file for comparison (prints the normalised bytes).
