@@ -18,12 +18,10 @@ struct IkArgs {
 int run_ik(const IkArgs& args) {
   Result<Scene> scene = load_scene_argument(args.scene);
   if (!scene.ok()) return report_error(scene.error());
-  TerminalProgress progress;
   PipelineOptions options;
   options.stop_after = Stage::Ik;
   options.output = args.output;
-  options.progress = std::ref(progress);
-  Result<RunResult> run = run_pipeline(scene.value(), options);
+  Result<RunResult> run = run_with_progress(scene.value(), options);
   if (!run.ok()) return report_error(run.error());
   // Summary on stderr, the folder on stdout (scripts read it).
   const RunResult& r = run.value();

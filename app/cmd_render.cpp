@@ -8,7 +8,6 @@
 #include "app/pipeline.hpp"
 #include "app/progress.hpp"
 #include "app/render_options.hpp"
-#include "app/scene_loader.hpp"
 
 namespace softik::app {
 namespace {
@@ -21,17 +20,14 @@ struct RenderArgs {
 };
 
 int run_render(const RenderArgs& args) {
-  Result<Scene> loaded = load_scene_argument(args.scene);
+  Result<Scene> loaded = load_scene_with_overrides(args.scene, args.render);
   if (!loaded.ok()) return report_error(loaded.error());
-  Scene scene = std::move(loaded).value();
-  if (Status s = apply_render_overrides(args.render, scene.render); !s.ok()) return report_error(s.error());
-  TerminalProgress progress;
+  const Scene& scene = loaded.value();
   PipelineOptions options;
   options.stop_after = Stage::Render;
   options.output = args.output;
   options.golden = args.golden;
-  options.progress = std::ref(progress);
-  Result<RunResult> run = run_pipeline(scene, options);
+  Result<RunResult> run = run_with_progress(scene, options);
   if (!run.ok()) return report_error(run.error());
   // Summary on stderr, the folder on stdout (scripts read it).
   const RunResult& r = run.value();

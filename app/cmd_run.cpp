@@ -8,7 +8,6 @@
 #include "app/pipeline.hpp"
 #include "app/progress.hpp"
 #include "app/render_options.hpp"
-#include "app/scene_loader.hpp"
 
 namespace softik::app {
 namespace {
@@ -22,18 +21,15 @@ struct RunArgs {
 };
 
 int run_scene(const RunArgs& args) {
-  Result<Scene> loaded = load_scene_argument(args.scene);
+  Result<Scene> loaded = load_scene_with_overrides(args.scene, args.render);
   if (!loaded.ok()) return report_error(loaded.error());
-  Scene scene = std::move(loaded).value();
-  if (Status s = apply_render_overrides(args.render, scene.render); !s.ok()) return report_error(s.error());
-  TerminalProgress progress;
+  const Scene& scene = loaded.value();
   PipelineOptions options;
   options.stop_after = Stage::Report;
   options.output = args.out;
   options.render = !args.no_render;
   options.golden = args.golden;
-  options.progress = std::ref(progress);
-  Result<RunResult> run = run_pipeline(scene, options);
+  Result<RunResult> run = run_with_progress(scene, options);
   if (!run.ok()) return report_error(run.error());
   // The page on stdout; the verdict decides the exit code.
   const RunResult& r = run.value();

@@ -23,13 +23,11 @@ int run_simulate(const SimulateArgs& args) {
   if (!loaded.ok()) return report_error(loaded.error());
   Scene& scene = loaded.value();
   scene.has_dynamics = true;  // without a [dynamics] table: the published defaults
-  TerminalProgress progress;
   PipelineOptions options;
   options.stop_after = Stage::Simulation;
   options.output = args.output;
   options.commit_failed_simulation = true;
-  options.progress = std::ref(progress);
-  Result<RunResult> run = run_pipeline(scene, options);
+  Result<RunResult> run = run_with_progress(scene, options);
   if (!run.ok()) return report_error(run.error());
   // Summary on stderr, the folder on stdout (scripts read it).
   const RunResult& r = run.value();

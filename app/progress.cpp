@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <functional>
 
 namespace softik::app {
 namespace {
@@ -60,6 +61,12 @@ void TerminalProgress::operator()(std::string_view stage, std::size_t done, std:
   }
   bar_->update(done);
   if (done >= total) bar_.reset();  // finish(): the final state and a new line
+}
+
+Result<RunResult> run_with_progress(const Scene& scene, PipelineOptions options) {
+  TerminalProgress progress;
+  options.progress = std::ref(progress);
+  return run_pipeline(scene, options);
 }
 
 }  // namespace softik::app

@@ -2,12 +2,14 @@
 // Progress on stderr, drawn only when stderr is a terminal (isatty), so logs, pipes and tests see
 // nothing: a one-line ProgressBar, and TerminalProgress, the pipeline's progress callback of
 // every command (one bar per stage):
-//   TerminalProgress progress;  options.progress = std::ref(progress);  run_pipeline(...)
+//   Result<RunResult> run = run_with_progress(scene, options);
 #include <chrono>
 #include <cstddef>
 #include <memory>
 #include <string>
 #include <string_view>
+
+#include "app/pipeline.hpp"
 
 namespace softik::app {
 
@@ -51,5 +53,8 @@ class TerminalProgress {
   std::string stage_;
   std::unique_ptr<ProgressBar> bar_;
 };
+
+// run_pipeline with a TerminalProgress as options.progress: what every pipeline command runs.
+Result<RunResult> run_with_progress(const Scene& scene, PipelineOptions options);
 
 }  // namespace softik::app

@@ -2,6 +2,8 @@
 
 #include <regex>
 
+#include "app/scene_loader.hpp"
+
 namespace softik::app {
 
 void add_render_overrides(CLI::App& cmd, RenderOverrides& o) {
@@ -30,6 +32,13 @@ Status apply_render_overrides(const RenderOverrides& o, render::RenderSettings& 
   if (!o.camera.empty()) s.camera = o.camera;
   if (!o.second_camera.empty()) s.second_camera = o.second_camera == "none" ? "" : o.second_camera;
   return render::validate(s);
+}
+
+Result<Scene> load_scene_with_overrides(const std::string& argument, const RenderOverrides& o) {
+  Result<Scene> scene = load_scene_argument(argument);
+  if (!scene.ok()) return scene;
+  if (Status s = apply_render_overrides(o, scene.value().render); !s.ok()) return s.error();
+  return scene;
 }
 
 }  // namespace softik::app

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "app/scene.hpp"
 #include "core/status.hpp"
 #include "render/render_settings.hpp"
 
@@ -23,5 +24,8 @@ void add_render_overrides(CLI::App& cmd, RenderOverrides& o);
 
 // Applies the overrides to `s` and validates the result (InvalidInput naming the option).
 Status apply_render_overrides(const RenderOverrides& o, render::RenderSettings& s);
+
+// The SCENE argument's scene with the overrides applied (`softik render`, `softik run`).
+Result<Scene> load_scene_with_overrides(const std::string& argument, const RenderOverrides& o);
 
 }  // namespace softik::app

@@ -1,11 +1,15 @@
 #pragma once
 // Template definitions of app/scene_schema.hpp (include that header, not this one).
+// Sections: [helpers] [keys] [modifiers] [read, write, doc] [arrays of tables]
 #include <memory>
 #include <sstream>
 #include <type_traits>
 #include <utility>
 
 namespace softik::app {
+
+// [helpers] -------------------------------------------------------------------------------------
+
 namespace schema_detail {
 
 // The section at a dotted path below root ("ik.secondary": root.section("ik").section("secondary")).
@@ -37,6 +41,8 @@ template <class T>
 using IntRangeFn = std::function<std::array<long long, 2>(const T&, const Scene&)>;
 
 }  // namespace schema_detail
+
+// [keys] ----------------------------------------------------------------------------------------
 
 template <class T>
 KeySpec<T>& TableSchema<T>::add(const char* name, const char* type, const char* unit,
@@ -300,6 +306,8 @@ TableSchema<T>& TableSchema<T>::direction(const char* name, Get get, const char*
   return *this;
 }
 
+// [modifiers] -----------------------------------------------------------------------------------
+
 template <class T>
 TableSchema<T>& TableSchema<T>::when(std::function<bool(const T&, const Scene&)> applies) {
   last().applies = std::move(applies);
@@ -359,6 +367,8 @@ TableSchema<T>& TableSchema<T>::step(std::function<void(TomlSection&, T&, const 
   return *this;
 }
 
+// [read, write, doc] ----------------------------------------------------------------------------
+
 template <class T>
 void TableSchema<T>::read(TomlSection& section, T& value, const Scene& scene, bool doc_only) const {
   for (const Entry& e : entries_) {
@@ -405,6 +415,8 @@ std::vector<DocRow> TableSchema<T>::doc(const T& defaults, const Scene& scene) c
   }
   return rows;
 }
+
+// [arrays of tables] ----------------------------------------------------------------------------
 
 template <class E, class Get>
 SceneTable array_entry(const TableSchema<E>& element, Get get, int min_count, int max_count) {

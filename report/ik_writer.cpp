@@ -3,32 +3,16 @@
 #include <nlopt.h>
 
 #include <Eigen/Core>
-#include <charconv>
 #include <sstream>
 #include <string_view>
 #include <nlohmann/json.hpp>
 
 #include "core/enum_names.hpp"
 #include "core/kinematics.hpp"
+#include "report/number_text.hpp"
 #include "softik/version.hpp"
 
 namespace softik::report {
-namespace {
-
-// Shortest decimal text that parses back to exactly v.
-void append_number(std::string& out, double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, r.ptr);
-}
-
-void append_int(std::string& out, long long v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, r.ptr);
-}
-
-}  // namespace
 
 std::vector<std::string> ik_csv_columns(int segments) {
   std::vector<std::string> c = {"index", "t",        "x_d",       "y_d",        "z_d", "x",

@@ -1,22 +1,12 @@
 // sim.csv and sim.json (see sim_writer.hpp).
 #include "report/sim_writer.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "report/number_text.hpp"
 
 namespace softik::report {
-
-namespace {
-
-void append_number(std::string& out, double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  out.append(buf, r.ptr);
-}
-
-}  // namespace
 
 std::vector<std::string> sim_csv_columns(int dof, int bellows) {
   std::vector<std::string> c = {"t", "x", "y", "z", "x_d", "y_d", "z_d", "error_mm"};

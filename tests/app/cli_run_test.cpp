@@ -18,22 +18,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/cli_support.hpp"
+
 namespace {
 namespace fs = std::filesystem;
 
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::path(SOFTIK_TEST_TMP) / "h-report" / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string read(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+fs::path scratch(const std::string& name) { return softik::test::scratch_dir("h-report", name); }
+std::string read(const fs::path& f) { return softik::test::read_file(f); }
 
 struct Cmd {
   int code = -1;
