@@ -1,8 +1,12 @@
-// softik nightly SCENES... -o OUT [--jobs N] [--shard K/N] [--night LABEL]
-// softik nightly --merge OUT SHARD_DIRS...
-// Runs every scene as its own `softik run` child process (so one crashing scene never stops the
-// others), up to --jobs at a time, then writes OUT/nightly.json, appends OUT/history.jsonl and
-// writes OUT/index.html. Sections: [scenes] [children] [results] [merge] [command]
+// softik nightly SCENES... -o OUT [--jobs N] [--shard K/N] [--night LABEL] [--timeout S]
+//                 [--keep N] [--golden DIR] [--fail-on-regression]
+// softik nightly --merge OUT SHARD_DIRS... [--keep N] [--fail-on-regression]
+// Runs every scene as its own `softik run` child process (each in its own process group, so one
+// crashing scene never stops the others and a signal to the nightly reaches every child), up to
+// --jobs at a time, into OUT/nights/<night>/runs/<name>; then writes OUT/nightly.json,
+// OUT/junit.xml, appends OUT/history.jsonl, writes OUT/index.html and the per-metric history
+// pages, and prunes nights beyond --keep. docs/nightly.md is the user's view.
+// Sections: [options] [scenes] [children] [results] [merge] [command]
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -11,6 +15,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstring>
 #include <ctime>
 #include <fstream>
@@ -21,10 +26,12 @@
 
 #include "app/commands.hpp"
 #include "app/output_dir.hpp"
+#include "app/scene_loader.hpp"
 #include "report/history.hpp"
 #include "report/html_report.hpp"
 #include "report/metrics.hpp"
 #include "report/nightly.hpp"
+#include "report/nightly_page.hpp"
 #include "softik/version.hpp"
 
 extern char** environ;
@@ -34,6 +41,9 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kNightlyMarker = ".softik-nightly";
+constexpr const char* kNightMarker = ".softik-night";
+
+// [options] ---------------------------------------------------------------------------------
 
 struct NightlyOptions {
   std::vector<std::string> paths;
@@ -42,12 +52,17 @@ struct NightlyOptions {
   std::string shard;
   std::string night;
   double timeout_s = 900.0;
+  int keep = 14;
+  std::string golden;
+  std::optional<std::int64_t> golden_max_diff_pixels;
+  bool fail_on_regression = false;
   bool merge = false;
 };
 
 struct SceneJob {
   fs::path file;
-  std::string name;
+  std::string name;        // run name (runs/<name>, the history key)
+  std::string scene_name;  // the scene's `name` ("" when it does not load)
 };
 
 std::string utc_now_iso_ms() {
@@ -72,10 +87,10 @@ std::string read_text(const fs::path& file) {
 
 // [scenes] ----------------------------------------------------------------------------------
 
-// Output name of a scene file: its stem lowered to [a-z0-9-] (never a path outside runs/).
-std::string run_name(const fs::path& file) {
+// A name lowered to [a-z0-9-] (never a path outside runs/).
+std::string run_name(const std::string& text) {
   std::string name;
-  for (char c : file.stem().string()) {
+  for (char c : text) {
     const unsigned char u = static_cast<unsigned char>(c);
     if (std::isalnum(u)) name += static_cast<char>(std::tolower(u));
     else if (!name.empty() && name.back() != '-') name += '-';
@@ -84,7 +99,8 @@ std::string run_name(const fs::path& file) {
   return name.empty() ? "scene" : name;
 }
 
-// Files as given and *.toml in given folders, sorted; unique output names.
+// Files as given and *.toml in given folders, sorted; unique run names from each scene's
+// `name` (the file stem when the scene does not load: its run reports why).
 Result<std::vector<SceneJob>> collect_scenes(const std::vector<std::string>& paths) {
   std::vector<fs::path> files;
   std::error_code ec;
@@ -107,10 +123,13 @@ Result<std::vector<SceneJob>> collect_scenes(const std::vector<std::string>& pat
   std::vector<SceneJob> jobs;
   std::set<std::string> used;
   for (const auto& f : files) {
-    std::string name = run_name(f);
-    for (int k = 2; used.count(name); ++k) name = run_name(f) + "-" + std::to_string(k);
+    auto scene = load_scene_file(f);
+    const std::string scene_name = scene.ok() ? scene.value().name : std::string();
+    const std::string base = run_name(scene_name.empty() ? f.stem().string() : scene_name);
+    std::string name = base;
+    for (int k = 2; used.count(name); ++k) name = base + "-" + std::to_string(k);
     used.insert(name);
-    jobs.push_back({f, name});
+    jobs.push_back({f, name, scene_name});
   }
   return jobs;
 }
@@ -130,7 +149,7 @@ bool parse_shard(const std::string& text, int* k, int* n) {
 }
 
 // OUT must be new, empty, or an earlier nightly's folder.
-Status prepare_out(const fs::path& out) {
+Status check_out(const fs::path& out) {
   std::error_code ec;
   if (fs::exists(out, ec)) {
     if (!fs::is_directory(out, ec)) return invalid_input(out.string() + ": exists and is not a folder");
@@ -138,39 +157,94 @@ Status prepare_out(const fs::path& out) {
       return invalid_input(out.string() + ": exists, is not empty and is not a softik nightly folder (no " +
                            kNightlyMarker + "); refusing to write into it");
   }
-  fs::create_directories(out / "runs", ec);
-  fs::create_directories(out / "logs", ec);
+  return Status::success();
+}
+
+// Creates OUT and tonight's nights/<folder>/{runs,logs}.
+Status prepare_out(const fs::path& out, const std::string& folder) {
+  if (auto s = check_out(out); !s.ok()) return s;
+  std::error_code ec;
+  const fs::path night = out / "nights" / folder;
+  fs::create_directories(night / "runs", ec);
+  fs::create_directories(night / "logs", ec);
   if (ec) return runtime_error(out.string() + ": cannot create: " + ec.message());
   std::ofstream(out / kNightlyMarker) << "written by softik nightly\n";
+  std::ofstream(night / kNightMarker) << "one night of softik nightly; pruned beyond --keep\n";
   return Status::success();
 }
 
 // [children] --------------------------------------------------------------------------------
 
+// SIGINT / SIGTERM received while children run (0 = none).
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void on_signal(int sig) { g_signal = sig; }
+
+// Handlers for SIGINT and SIGTERM while the children run; the old ones come back on destruction.
+class SignalForwarding {
+ public:
+  SignalForwarding() {
+    g_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~SignalForwarding() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  SignalForwarding(const SignalForwarding&) = delete;
+  SignalForwarding& operator=(const SignalForwarding&) = delete;
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
 struct Child {
-  pid_t pid = -1;
+  pid_t pid = -1;  // also its process group id
   std::size_t index = 0;
   std::chrono::steady_clock::time_point start;
   bool timed_out = false;
 };
 
-// Starts `softik run SCENE -o DIR` with stdout and stderr into `log`.
-Result<pid_t> spawn_run(const SceneJob& job, const fs::path& dir, const fs::path& log) {
+// Starts `softik run SCENE -o DIR [--golden G]` in a new process group, with stdout and stderr
+// into `log` and SIGINT / SIGTERM at their defaults (even when the nightly was started with
+// them ignored).
+Result<pid_t> spawn_run(const std::vector<std::string>& args, const fs::path& log, const std::string& what) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  const std::string exe = "/proc/self/exe";
-  std::vector<std::string> args = {"softik", "run", job.file.string(), "-o", dir.string()};
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setpgroup(&attr, 0);
+  sigset_t defaults, none;
+  sigemptyset(&defaults);
+  sigaddset(&defaults, SIGINT);
+  sigaddset(&defaults, SIGTERM);
+  sigemptyset(&none);
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
+  std::vector<std::string> argv_text = args;
   std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
+  for (auto& a : argv_text) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, "/proc/self/exe", &actions, &attr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) return runtime_error("cannot start softik run for " + job.file.string() + ": " + std::strerror(rc));
+  posix_spawnattr_destroy(&attr);
+  if (rc != 0) return runtime_error("cannot start softik run for " + what + ": " + std::strerror(rc));
   return pid;
+}
+
+// The staging folder a killed `softik run -o DIR` (pid) leaves: DIR.partial-<pid>
+// (app/output_dir.hpp's StagedDir naming).
+void remove_staging_of(const fs::path& dir, pid_t pid) {
+  std::error_code ec;
+  fs::remove_all(dir.string() + ".partial-" + std::to_string(pid), ec);
 }
 
 // The last non-empty line of a log (the child's error message).
@@ -183,31 +257,58 @@ std::string last_line(const fs::path& log) {
   return last;
 }
 
+struct NightLayout {
+  fs::path out;        // OUT
+  std::string folder;  // nights/<folder>
+  std::string rel(const std::string& tail) const { return "nights/" + folder + "/" + tail; }
+  fs::path path(const std::string& tail) const { return out / rel(tail); }
+};
+
 // What a finished child produced.
-report::NightlyRun collect_run(const SceneJob& job, const fs::path& out, int wait_status, bool timed_out,
-                               double seconds) {
+report::NightlyRun collect_run(const SceneJob& job, const NightLayout& night, int wait_status, bool timed_out,
+                               double seconds, const std::string& golden_dir) {
   report::NightlyRun r;
   r.scene = job.name;
   r.source = job.file.string();
   r.seconds = seconds;
-  r.log = "logs/" + job.name + ".log";
-  if (WIFEXITED(wait_status)) {
-    r.exit_code = WEXITSTATUS(wait_status);
-  } else if (WIFSIGNALED(wait_status)) {
-    r.exit_code = -WTERMSIG(wait_status);
-  }
-  // Only a run that exited 0 or 1 wrote this night's report (a failed run keeps the old one)
-  if (r.exit_code == 0 || r.exit_code == 1) {
-    auto summary = report::parse_run_summary(read_text(out / "runs" / job.name / "summary.json"));
+  r.log = night.rel("logs/" + job.name + ".log");
+  if (WIFEXITED(wait_status)) r.exit_code = WEXITSTATUS(wait_status);
+  else if (WIFSIGNALED(wait_status)) r.exit_code = -WTERMSIG(wait_status);
+  const std::string run_dir = "runs/" + job.name;
+  // Only a run that exited 0 or 1 wrote this night's report
+  if (!timed_out && (r.exit_code == 0 || r.exit_code == 1)) {
+    auto summary = report::parse_run_summary(read_text(night.path(run_dir + "/summary.json")));
     if (summary.ok()) {
       const auto& s = summary.value();
       r.title = s.title;
-      r.status = s.passed ? "pass" : "fail";
-      r.message = s.passed ? "" : "checks failed";
-      r.report = "runs/" + job.name + "/index.html";
-      if (!s.poster.empty() && report::is_safe_relative_path(s.poster)) r.poster = "runs/" + job.name + "/" + s.poster;
+      r.report = night.rel(run_dir + "/index.html");
+      if (!s.poster.empty() && report::is_safe_relative_path(s.poster)) r.poster = night.rel(run_dir + "/" + s.poster);
       r.metrics = report::key_metrics(s);
       r.paper = report::published_comparison(s);
+      bool other_failed = false;
+      for (const auto& o : s.checks.outcomes) {
+        if (o.key == "golden") {
+          r.golden.compared = true;
+          r.golden.failing = o.value ? static_cast<int>(*o.value) : 0;
+          // The check's unit is "of N frames" (app/stage_report.cpp)
+          if (std::sscanf(o.unit.c_str(), "of %d", &r.golden.images) != 1) r.golden.images = 0;
+          r.golden.golden_dir = golden_dir;
+          r.golden.diff_page = night.rel(run_dir + "/golden-diff/index.html");
+          if (!o.passed && !fs::exists(night.path(run_dir + "/golden-diff/index.html"))) r.golden.diff_page.clear();
+        } else if (!o.passed) {
+          other_failed = true;
+        }
+      }
+      other_failed = other_failed || !s.checks.notes.empty();
+      const bool visual = r.golden.compared && r.golden.failing > 0;
+      if (s.passed) r.status = "pass";
+      else if (visual && !other_failed) r.status = "visual";
+      else r.status = "fail";
+      if (r.status == "visual")
+        r.message = std::to_string(r.golden.failing) + " of " + std::to_string(r.golden.images) +
+                    " golden frames differ from " + golden_dir;
+      else if (r.status == "fail")
+        r.message = visual ? "checks failed; golden frames differ" : "checks failed";
       return r;
     }
     r.status = "error";
@@ -215,41 +316,95 @@ report::NightlyRun collect_run(const SceneJob& job, const fs::path& out, int wai
     return r;
   }
   r.status = "error";
-  if (timed_out) r.message = "timed out after " + report::format_number(seconds) + " s";
+  if (timed_out) r.message = "timed out after " + report::format_number(seconds) + " s (killed)";
   else if (r.exit_code < 0) r.message = std::string("killed by signal ") + std::to_string(-r.exit_code) + " (" + strsignal(-r.exit_code) + ")";
-  else r.message = "exit " + std::to_string(r.exit_code) + ": " + last_line(out / r.log);
+  else r.message = "exit " + std::to_string(r.exit_code) + ": " + last_line(night.path("logs/" + job.name + ".log"));
   return r;
 }
 
-// Runs every job, at most `jobs` at a time; results in job order.
-Result<std::vector<report::NightlyRun>> run_all(const std::vector<SceneJob>& scenes, const fs::path& out, int jobs,
-                                                double timeout_s) {
+// Sends `sig` to every child's process group, waits up to `grace` for them, then SIGKILLs the
+// rest; reaps all of them and removes their staging folders.
+void stop_children(std::vector<Child>& running, const std::vector<SceneJob>& scenes, const NightLayout& night,
+                   int sig, std::chrono::milliseconds grace) {
+  for (const auto& c : running) ::kill(-c.pid, sig);
+  const auto deadline = std::chrono::steady_clock::now() + grace;
+  while (!running.empty()) {
+    for (auto it = running.begin(); it != running.end();) {
+      int status = 0;
+      const pid_t done = ::waitpid(it->pid, &status, WNOHANG);
+      if (done == it->pid || (done < 0 && errno == ECHILD)) {
+        ::kill(-it->pid, SIGKILL);  // anything the child left in its group
+        remove_staging_of(night.path("runs/" + scenes[it->index].name), it->pid);
+        it = running.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    if (running.empty()) break;
+    if (std::chrono::steady_clock::now() > deadline)
+      for (const auto& c : running) ::kill(-c.pid, SIGKILL);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+// Runs every job, at most `jobs` at a time; results in job order. On SIGINT / SIGTERM every
+// child gets the signal, is reaped and its staging folder removed; then returns the signal
+// number in *interrupted (results are then incomplete).
+Result<std::vector<report::NightlyRun>> run_all(const std::vector<SceneJob>& scenes, const NightLayout& night,
+                                                const NightlyOptions& opt, int jobs, int* interrupted) {
   std::vector<report::NightlyRun> results(scenes.size());
   std::vector<Child> running;
   std::size_t next = 0;
+  *interrupted = 0;
+  SignalForwarding forwarding;
   while (next < scenes.size() || !running.empty()) {
+    if (g_signal != 0) {
+      *interrupted = g_signal;
+      stop_children(running, scenes, night, g_signal, std::chrono::milliseconds(5000));
+      return results;
+    }
     // Start children up to the limit
     while (next < scenes.size() && static_cast<int>(running.size()) < jobs) {
       const auto& job = scenes[next];
-      auto pid = spawn_run(job, out / "runs" / job.name, out / "logs" / (job.name + ".log"));
-      if (!pid.ok()) return pid.error();
+      std::vector<std::string> args = {"softik", "run", job.file.string(), "-o", night.path("runs/" + job.name).string()};
+      if (!opt.golden.empty() && !job.scene_name.empty() && fs::is_directory(fs::path(opt.golden) / job.scene_name)) {
+        args.insert(args.end(), {"--golden", (fs::path(opt.golden) / job.scene_name).string()});
+        if (opt.golden_max_diff_pixels)
+          args.insert(args.end(), {"--golden-max-diff-pixels", std::to_string(*opt.golden_max_diff_pixels)});
+      }
+      auto pid = spawn_run(args, night.path("logs/" + job.name + ".log"), job.file.string());
+      if (!pid.ok()) {
+        stop_children(running, scenes, night, SIGTERM, std::chrono::milliseconds(5000));
+        return pid.error();
+      }
       running.push_back({pid.value(), next, std::chrono::steady_clock::now(), false});
       ++next;
     }
-    // Reap finished children; kill the ones over time
+    // Reap finished children; kill the ones over time (their whole group)
     bool reaped = false;
     for (auto it = running.begin(); it != running.end();) {
       int status = 0;
       const pid_t done = ::waitpid(it->pid, &status, WNOHANG);
       const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->start).count();
       if (done == it->pid) {
-        results[it->index] = collect_run(scenes[it->index], out, status, it->timed_out, sec);
+        const SceneJob& job = scenes[it->index];
+        ::kill(-it->pid, SIGKILL);  // grandchildren, if any
+        if (it->timed_out || !WIFEXITED(status)) remove_staging_of(night.path("runs/" + job.name), it->pid);
+        std::string golden;
+        if (!opt.golden.empty() && !job.scene_name.empty()) golden = (fs::path(opt.golden) / job.scene_name).string();
+        results[it->index] = collect_run(job, night, status, it->timed_out, sec, golden);
+        if (!opt.golden.empty() && results[it->index].status == "pass" && !results[it->index].golden.compared) {
+          // --golden without this scene's golden folder: a visual regression (nothing to compare)
+          results[it->index].status = "visual";
+          results[it->index].message = "no golden frames " + (golden.empty() ? opt.golden + "/<name>" : golden) +
+                                       " (make them with softik run SCENE --golden DIR/<name> --update-golden)";
+        }
         it = running.erase(it);
         reaped = true;
         continue;
       }
-      if (!it->timed_out && sec > timeout_s) {
-        ::kill(it->pid, SIGKILL);
+      if (!it->timed_out && sec > opt.timeout_s) {
+        ::kill(-it->pid, SIGKILL);
         it->timed_out = true;
       }
       ++it;
@@ -261,53 +416,122 @@ Result<std::vector<report::NightlyRun>> run_all(const std::vector<SceneJob>& sce
 
 // [results] ---------------------------------------------------------------------------------
 
-// nightly.json, history.jsonl (appended), report.css and index.html into out.
-Status write_nightly(const report::NightlyResult& result, const fs::path& out) {
+// Night folders to keep: the last `keep` nights of the history (in file order) plus tonight.
+std::set<std::string> nights_to_keep(const std::vector<report::HistoryEntry>& history, const std::string& tonight, int keep) {
+  std::vector<std::string> order;
+  for (const auto& e : history)
+    if (std::find(order.begin(), order.end(), e.night) == order.end()) order.push_back(e.night);
+  std::erase(order, tonight);
+  order.push_back(tonight);
+  std::set<std::string> folders;
+  for (std::size_t i = order.size() > static_cast<std::size_t>(keep) ? order.size() - keep : 0; i < order.size(); ++i)
+    folders.insert(report::night_folder(order[i]));
+  return folders;
+}
+
+// Removes nights/<folder> (only softik-written ones) not in `keep`; returns the folders left.
+std::set<std::string> prune_nights(const fs::path& out, const std::set<std::string>& keep) {
+  std::set<std::string> left;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(out / "nights", ec)) {
+    const std::string name = e.path().filename().string();
+    if (!e.is_directory()) continue;
+    if (!keep.count(name) && fs::exists(e.path() / kNightMarker)) fs::remove_all(e.path(), ec);
+    else left.insert(name);
+  }
+  return left;
+}
+
+// Regressions, nightly.json, junit.xml, history.jsonl (appended), the pages; prunes old nights.
+Status write_nightly(report::NightlyResult& result, const fs::path& out, int keep) {
+  const fs::path history_file = out / "history.jsonl";
+  report::detect_regressions(result, report::read_history(history_file));
   if (auto s = write_file_atomic(out / "nightly.json", report::nightly_json(result)); !s.ok()) return s;
-  if (auto s = report::append_history(out / "history.jsonl", report::history_entries(result)); !s.ok()) return s;
-  const auto history = report::read_history(out / "history.jsonl");
+  if (auto s = write_file_atomic(out / "junit.xml", report::nightly_junit(result)); !s.ok()) return s;
+  if (auto s = report::append_history(history_file, report::history_entries(result)); !s.ok()) return s;
+  const auto history = report::read_history(history_file);
+  const auto kept = prune_nights(out, nights_to_keep(history, result.night, keep));
   auto html = report::render_nightly_index(result, history);
   if (!html.ok()) return html.error();
+  auto pages = report::render_history_pages(result, history, kept);
+  if (!pages.ok()) return pages.error();
+  for (const auto& p : pages.value()) {
+    std::error_code ec;
+    fs::create_directories((out / p.path).parent_path(), ec);
+    if (auto s = write_file_atomic(out / p.path, p.html); !s.ok()) return s;
+  }
   if (auto s = write_file_atomic(out / "report.css", report::report_stylesheet()); !s.ok()) return s;
+  if (auto s = write_file_atomic(out / "nightly.css", report::nightly_stylesheet()); !s.ok()) return s;
   return write_file_atomic(out / "index.html", html.value());
 }
 
-int finish(const report::NightlyResult& result, const fs::path& out) {
-  if (auto s = write_nightly(result, out); !s.ok()) return report_error(s.error());
-  for (const auto& r : result.runs)
+int finish(report::NightlyResult& result, const fs::path& out, int keep) {
+  if (auto s = write_nightly(result, out, keep); !s.ok()) return report_error(s.error());
+  for (const auto& r : result.runs) {
     if (r.status != "pass") std::cerr << "softik: nightly: " << r.scene << ": " << r.status << ": " << r.message << "\n";
+    for (const auto& g : r.regressions) std::cerr << "softik: nightly: " << r.scene << ": regression: " << g.text << "\n";
+  }
   std::cerr << "softik: nightly: " << (result.runs.size() - result.failed()) << " of " << result.runs.size()
-            << " passed in " << report::format_number(result.seconds) << " s\n";
+            << " passed, " << result.regressions() << " regressions, in " << report::format_number(result.seconds)
+            << " s\n";
   std::cout << (out / "index.html").string() << std::endl;
-  return result.failed() == 0 ? 0 : static_cast<int>(ExitCode::NotConverged);
+  return result.exit_code();
+}
+
+Status check_common(const NightlyOptions& opt) {
+  if (opt.keep < 1) return invalid_input("--keep " + std::to_string(opt.keep) + ": expected at least 1 night");
+  return Status::success();
 }
 
 int run_nightly(const NightlyOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   if (opt.out.empty()) return report_error(invalid_input("nightly: -o OUT is required"));
+  if (auto s = check_common(opt); !s.ok()) return report_error(s.error());
   int shard_k = 1, shard_n = 1;
   if (!opt.shard.empty() && !parse_shard(opt.shard, &shard_k, &shard_n))
     return report_error(invalid_input("--shard " + opt.shard + ": expected K/N with 1 <= K <= N"));
+  if (!opt.night.empty() && !report::is_valid_night_label(opt.night))
+    return report_error(invalid_input("--night " + opt.night + ": expected 1..64 characters of [A-Za-z0-9._:+-], "
+                                      "starting with a letter or digit"));
+  std::error_code ec;
+  if (!opt.golden.empty() && !fs::is_directory(opt.golden, ec))
+    return report_error(invalid_input("--golden " + opt.golden + ": no such folder (it holds one folder of golden "
+                                      "frames per scene name)"));
   auto scenes_r = collect_scenes(opt.paths);
   if (!scenes_r.ok()) return report_error(scenes_r.error());
-  // This shard's slice of the sorted list
-  std::vector<SceneJob> scenes;
-  for (std::size_t i = 0; i < scenes_r.value().size(); ++i)
-    if (static_cast<int>(i % shard_n) == shard_k - 1) scenes.push_back(scenes_r.value()[i]);
   const fs::path out = opt.out;
-  if (auto s = prepare_out(out); !s.ok()) return report_error(s.error());
-  const int jobs = opt.jobs > 0 ? opt.jobs : std::max(1u, std::thread::hardware_concurrency());
+  if (auto s = check_out(out); !s.ok()) return report_error(s.error());
+
   report::NightlyResult result;
   result.night = opt.night.empty() ? utc_now_iso_ms() : opt.night;
+  result.folder = report::night_folder(result.night);
   result.revision = kGitRevision;
   result.version = kVersion;
   result.shard = opt.shard;
-  auto runs = run_all(scenes, out, jobs, opt.timeout_s);
+  result.fail_on_regression = opt.fail_on_regression;
+  // The whole list (what --merge checks), then this shard's slice of it
+  std::vector<SceneJob> scenes;
+  for (std::size_t i = 0; i < scenes_r.value().size(); ++i) {
+    const SceneJob& job = scenes_r.value()[i];
+    result.scenes.push_back({job.file.string(), job.name});
+    if (static_cast<int>(i % shard_n) == shard_k - 1) scenes.push_back(job);
+  }
+  if (auto s = prepare_out(out, result.folder); !s.ok()) return report_error(s.error());
+  const int jobs = opt.jobs > 0 ? opt.jobs : std::max(1u, std::thread::hardware_concurrency());
+  int interrupted = 0;
+  auto runs = run_all(scenes, {out, result.folder}, opt, jobs, &interrupted);
   if (!runs.ok()) return report_error(runs.error());
+  if (interrupted != 0) {
+    // Nothing of an interrupted night is recorded; die of the same signal, as a shell expects
+    std::cerr << "softik: nightly: " << strsignal(interrupted) << ": children stopped, night not recorded\n";
+    std::signal(interrupted, SIG_DFL);
+    std::raise(interrupted);
+    return 128 + interrupted;
+  }
   result.runs = std::move(runs).value();
   std::sort(result.runs.begin(), result.runs.end(), [](const auto& a, const auto& b) { return a.scene < b.scene; });
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return finish(result, out);
+  return finish(result, out, opt.keep);
 }
 
 // [merge] -----------------------------------------------------------------------------------
@@ -319,12 +543,29 @@ Status replace_tree(const fs::path& from, const fs::path& to) {
     if (!fs::exists(to / kOutputMarker, ec)) return invalid_input(to.string() + ": exists and was not written by softik");
     fs::remove_all(to, ec);
   }
+  fs::create_directories(to.parent_path(), ec);
   fs::copy(from, to, fs::copy_options::recursive, ec);
   if (ec) return runtime_error("cannot copy " + from.string() + " to " + to.string() + ": " + ec.message());
   return Status::success();
 }
 
+// Whether `inner` is `outer` or lies inside it (both made absolute and normal, symlinks resolved
+// where they exist).
+bool is_within(const fs::path& inner, const fs::path& outer) {
+  std::error_code ec;
+  const fs::path a = fs::weakly_canonical(fs::absolute(inner, ec), ec);
+  const fs::path b = fs::weakly_canonical(fs::absolute(outer, ec), ec);
+  auto ai = a.begin();
+  for (auto bi = b.begin(); bi != b.end(); ++bi, ++ai) {
+    if (bi->empty()) continue;  // a trailing separator
+    if (ai == a.end() || *ai != *bi) return false;
+  }
+  return true;
+}
+
 int merge_nightly(const NightlyOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (auto s = check_common(opt); !s.ok()) return report_error(s.error());
   std::vector<std::string> paths = opt.paths;
   std::string out_text = opt.out;
   if (out_text.empty()) {
@@ -334,8 +575,23 @@ int merge_nightly(const NightlyOptions& opt) {
   }
   if (paths.empty()) return report_error(invalid_input("nightly --merge: no shard folders given"));
   const fs::path out = out_text;
-  // Read every shard first: bad input changes nothing
+  // Inputs are only ever read: OUT may not be one of them, lie inside one or hold one
+  for (std::size_t i = 0; i < paths.size(); ++i) {
+    if (is_within(out, paths[i]))
+      return report_error(invalid_input("nightly --merge: OUT " + out_text + " is " +
+                                        (is_within(paths[i], out) ? "the shard folder " : "inside the shard folder ") +
+                                        paths[i] + "; merge into a folder of its own"));
+    if (is_within(paths[i], out))
+      return report_error(invalid_input("nightly --merge: shard folder " + paths[i] + " lies inside OUT " + out_text +
+                                        "; merge into a folder of its own"));
+    for (std::size_t j = 0; j < i; ++j)
+      if (is_within(paths[i], paths[j]) && is_within(paths[j], paths[i]))
+        return report_error(invalid_input("nightly --merge: shard folder " + paths[i] + " is given twice"));
+  }
+  // Read and check every shard first: bad input changes nothing
   std::vector<report::NightlyResult> shards;
+  std::map<int, std::size_t> shard_of_k;
+  int shard_n = 0;
   std::set<std::string> seen;
   for (const auto& p : paths) {
     const fs::path file = fs::path(p) / "nightly.json";
@@ -343,31 +599,85 @@ int merge_nightly(const NightlyOptions& opt) {
     if (!fs::is_regular_file(file, ec)) return report_error(invalid_input(file.string() + ": no such file (not a nightly folder)"));
     auto r = report::parse_nightly_json(read_text(file));
     if (!r.ok()) return report_error(invalid_input(file.string() + ": " + r.error().message));
-    for (const auto& run : r.value().runs)
+    const report::NightlyResult& s = r.value();
+    if (s.scenes.empty())
+      return report_error(invalid_input(file.string() + ": no scene list (written by an older softik); run the shards again"));
+    if (!shards.empty()) {
+      const report::NightlyResult& first = shards.front();
+      if (s.night != first.night)
+        return report_error(invalid_input("nightly --merge: shards of different nights: " + first.night + " (" +
+                                          paths.front() + ") and " + s.night + " (" + p + "); give every shard the same --night"));
+      auto same_list = [](const auto& a, const auto& b) {
+        return std::equal(a.begin(), a.end(), b.begin(), b.end(),
+                          [](const auto& x, const auto& y) { return x.source == y.source && x.name == y.name; });
+      };
+      if (!same_list(s.scenes, first.scenes))
+        return report_error(invalid_input("nightly --merge: " + p + " was run on a different scene list (" +
+                                          std::to_string(s.scenes.size()) + " scenes) than " + paths.front() + " (" +
+                                          std::to_string(first.scenes.size()) + " scenes)"));
+    }
+    int k = 1, n = 1;
+    if (!s.shard.empty() && !parse_shard(s.shard, &k, &n))
+      return report_error(invalid_input(file.string() + ": shard \"" + s.shard + "\" is not K/N"));
+    if (shard_n == 0) shard_n = n;
+    if (n != shard_n)
+      return report_error(invalid_input("nightly --merge: " + p + " is shard " + std::to_string(k) + "/" + std::to_string(n) +
+                                        ", the others are of " + std::to_string(shard_n)));
+    if (shard_of_k.count(k))
+      return report_error(invalid_input("nightly --merge: " + p + " and " + paths[shard_of_k[k]] + " are both shard " +
+                                        std::to_string(k) + "/" + std::to_string(n)));
+    shard_of_k[k] = shards.size();
+    for (const auto& run : s.runs)
       if (!seen.insert(run.scene).second)
         return report_error(invalid_input(file.string() + ": scene " + run.scene + " is in more than one shard"));
     shards.push_back(std::move(r).value());
   }
-  if (auto s = prepare_out(out); !s.ok()) return report_error(s.error());
+  const report::NightlyResult& first = shards.front();
+  if (auto s = prepare_out(out, first.folder); !s.ok()) return report_error(s.error());
   report::NightlyResult merged;
-  merged.night = shards.front().night;
-  merged.revision = shards.front().revision;
-  merged.version = shards.front().version;
+  merged.night = first.night;
+  merged.folder = first.folder;
+  merged.revision = first.revision;
+  merged.version = first.version;
+  merged.scenes = first.scenes;
+  merged.fail_on_regression = opt.fail_on_regression;
   for (std::size_t i = 0; i < shards.size(); ++i) {
     const fs::path dir = paths[i];
     merged.seconds = std::max(merged.seconds, shards[i].seconds);
+    if (shards[i].revision != merged.revision)
+      merged.notes.push_back("shard " + shards[i].shard + " was built from revision " + shards[i].revision + ", not " +
+                             merged.revision);
     for (const auto& run : shards[i].runs) {
       std::error_code ec;
-      // This night's report (only runs that wrote one) and the log
-      if (!run.report.empty() && fs::is_directory(dir / "runs" / run.scene, ec))
-        if (auto s = replace_tree(dir / "runs" / run.scene, out / "runs" / run.scene); !s.ok()) return report_error(s.error());
-      if (!run.log.empty() && fs::is_regular_file(dir / run.log, ec))
+      const std::string run_dir = "nights/" + shards[i].folder + "/runs/" + run.scene;
+      if (!run.report.empty() && fs::is_directory(dir / run_dir, ec))
+        if (auto s = replace_tree(dir / run_dir, out / run_dir); !s.ok()) return report_error(s.error());
+      if (!run.log.empty() && fs::is_regular_file(dir / run.log, ec)) {
+        fs::create_directories((out / run.log).parent_path(), ec);
         fs::copy_file(dir / run.log, out / run.log, fs::copy_options::overwrite_existing, ec);
+      }
       merged.runs.push_back(run);
     }
   }
+  // A missing shard: its scenes are errors of tonight (from the recorded scene list)
+  for (int k = 1; k <= shard_n; ++k) {
+    if (shard_of_k.count(k)) continue;
+    const std::string label = std::to_string(k) + "/" + std::to_string(shard_n);
+    merged.missing_shards.push_back(label);
+    for (std::size_t i = 0; i < merged.scenes.size(); ++i) {
+      if (static_cast<int>(i % shard_n) != k - 1) continue;
+      report::NightlyRun run;
+      run.scene = merged.scenes[i].name;
+      run.source = merged.scenes[i].source;
+      run.status = "error";
+      run.exit_code = -1;
+      run.message = "shard " + label + " missing: not run or not given to --merge";
+      merged.runs.push_back(std::move(run));
+    }
+  }
   std::sort(merged.runs.begin(), merged.runs.end(), [](const auto& a, const auto& b) { return a.scene < b.scene; });
-  return finish(merged, out);
+  (void)t0;
+  return finish(merged, out, opt.keep);
 }
 
 }  // namespace
@@ -377,14 +687,21 @@ int merge_nightly(const NightlyOptions& opt) {
 void add_nightly_command(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<NightlyOptions>();
   auto* cmd = app.add_subcommand(
-      "nightly", "run many scenes in parallel and write a nightly index with trends "
-                 "(exit 0 all pass, 1 any failed, 2 invalid input)");
+      "nightly", "run many scenes in parallel and write a nightly index with trends, regressions and junit.xml "
+                 "(exit 0 all pass, 1 any failed or, with --fail-on-regression, regressed, 2 invalid input)");
   cmd->add_option("paths", opt->paths, "scene files and folders (searched for *.toml); with --merge: OUT SHARD_DIRS...");
-  cmd->add_option("-o,--out,--output", opt->out, "nightly folder (runs/, logs/, index.html, history.jsonl)");
+  cmd->add_option("-o,--out,--output", opt->out, "nightly folder (index.html, nightly.json, junit.xml, history.jsonl, nights/)");
   cmd->add_option("-j,--jobs", opt->jobs, "scenes run at once (default: number of cores)")->check(CLI::Range(1, 256));
   cmd->add_option("--shard", opt->shard, "run only slice K of N of the sorted scene list (index % N == K-1)");
-  cmd->add_option("--night", opt->night, "night id in the history (default: the UTC start time)");
+  cmd->add_option("--night", opt->night, "night label in the history (default: the UTC start time)");
   cmd->add_option("--timeout", opt->timeout_s, "seconds before a scene's run is killed")->check(CLI::PositiveNumber);
+  cmd->add_option("--keep", opt->keep, "nights whose run folders are kept in nights/ (older ones are pruned)")
+      ->capture_default_str();
+  cmd->add_option("--golden", opt->golden, "compare each scene's frames with DIR/<scene name>/ (softik run --golden)");
+  cmd->add_option("--golden-max-diff-pixels", opt->golden_max_diff_pixels,
+                  "a golden frame passes with at most N differing pixels (default 0)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--fail-on-regression", opt->fail_on_regression, "exit 1 when a metric regressed");
   cmd->add_flag("--merge", opt->merge, "combine shard folders: softik nightly --merge OUT SHARD_DIRS...");
   cmd->callback([opt, &exit_code] { exit_code = opt->merge ? merge_nightly(*opt) : run_nightly(*opt); });
 }

@@ -1,45 +1,53 @@
-// Nightly results, trends, regressions and the index page.
+// Nightly results, trends, regression detection, nightly.json and junit.xml.
+// Sections: [metrics] [statistics] [trends] [labels] [json] [junit]
 #include "report/nightly.hpp"
-
-#include <kainjow/mustache.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
-#include "assets/assets.hpp"
-#include "report/html_report.hpp"
-#include "report/svg_plot.hpp"
+#include "report/junit.hpp"
 
 namespace softik::report {
 namespace {
-using kainjow::mustache::data;
-using kainjow::mustache::mustache;
 using nlohmann::json;
-
-data cells(std::initializer_list<std::pair<const char*, std::string>> kv) {
-  data d;
-  for (const auto& [k, v] : kv) d.set(k, v);
-  return d;
-}
-
 }  // namespace
+
+// [metrics] ---------------------------------------------------------------------------------
 
 int NightlyResult::failed() const {
   return static_cast<int>(std::count_if(runs.begin(), runs.end(), [](const NightlyRun& r) { return r.status != "pass"; }));
 }
 
+int NightlyResult::regressions() const {
+  int n = 0;
+  for (const auto& r : runs) n += static_cast<int>(r.regressions.size());
+  return n;
+}
+
+int NightlyResult::exit_code() const {
+  return failed() > 0 || (fail_on_regression && regressions() > 0) ? 1 : 0;
+}
+
 const std::vector<KeyMetric>& key_metric_names() {
   static const std::vector<KeyMetric> k = {
-      {"ik_mean_error_mm", "IK mean error (mm)", false, 1.25, 1e-9},
-      {"ik_max_error_mm", "IK max error (mm)", false, 1.25, 1e-9},
-      {"converged_pct", "converged (%)", true, 1.0, 0.5},
-      {"ms_per_point", "IK time per point (ms)", false, 1.5, 0.05},
-      {"tracking_steady_max_error_pct", "max tracking error, 2nd half (%)", false, 1.25, 0.01},
-      {"total_seconds", "run time (s)", false, 1.5, 0.5},
+      {"ik_mean_error_mm", "IK mean error (mm)", false, false, 1.25, 1e-9},
+      {"ik_max_error_mm", "IK max error (mm)", false, false, 1.25, 1e-9},
+      {"converged_pct", "converged (%)", true, false, 1.0, 0.5},
+      {"ms_per_point", "IK time per point (ms)", false, true, 1.5, 0.05},
+      {"tracking_steady_max_error_pct", "max tracking error, 2nd half (%)", false, false, 1.25, 0.01},
+      {"total_seconds", "run time (s)", false, true, 1.5, 0.5},
   };
   return k;
+}
+
+const KeyMetric* find_key_metric(std::string_view key) {
+  for (const auto& m : key_metric_names())
+    if (key == m.key) return &m;
+  return nullptr;
 }
 
 std::map<std::string, double> key_metrics(const RunSummary& s) {
@@ -67,45 +75,174 @@ std::vector<std::string> published_comparison(const RunSummary& s) {
   return out;
 }
 
-bool is_regression(const KeyMetric& m, const std::vector<double>& previous, double current) {
-  if (previous.empty() || !std::isfinite(current)) return false;
-  if (m.higher_is_better) {
-    const double best = *std::max_element(previous.begin(), previous.end());
-    return current < best - m.floor;
+// [statistics] ------------------------------------------------------------------------------
+
+double median(std::vector<double> v) {
+  std::erase_if(v, [](double x) { return !std::isfinite(x); });
+  if (v.empty()) return NAN;
+  const std::size_t mid = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(mid), v.end());
+  const double hi = v[mid];
+  if (v.size() % 2 == 1) return hi;
+  const double lo = *std::max_element(v.begin(), v.begin() + static_cast<long>(mid));
+  return 0.5 * (lo + hi);
+}
+
+double median_absolute_deviation(const std::vector<double>& v) {
+  const double m = median(v);
+  if (!std::isfinite(m)) return NAN;
+  std::vector<double> dev;
+  for (double x : v)
+    if (std::isfinite(x)) dev.push_back(std::abs(x - m));
+  return median(dev);
+}
+
+// [trends] ----------------------------------------------------------------------------------
+namespace {
+
+std::string revision_and_night(const NightPoint& p) {
+  return (p.revision.empty() ? std::string("?") : p.revision.substr(0, 12)) + " (" + p.night + ")";
+}
+
+Regression make_regression(const KeyMetric& m, double from, double to, const NightPoint& before,
+                           const NightPoint& after) {
+  Regression r;
+  r.metric = m.key;
+  r.from = from, r.to = to;
+  r.ratio = from != 0.0 ? to / from : std::numeric_limits<double>::infinity();
+  r.from_night = before.night, r.from_revision = before.revision;
+  r.to_night = after.night, r.to_revision = after.revision;
+  const std::string change = m.higher_is_better ? format_number(to - from) : format_number(r.ratio) + "x";
+  r.text = std::string(m.label) + " " + format_number(from) + " -> " + format_number(to) + " (" + change +
+           ") between " + revision_and_night(before) + " and " + revision_and_night(after);
+  return r;
+}
+
+// Accuracy: tonight against the best earlier night, worse by the factor and the floor.
+void judge_accuracy(const KeyMetric& m, Trend& t) {
+  const NightPoint& now = t.points.back();
+  const NightPoint* best = nullptr;
+  for (std::size_t i = 0; i + 1 < t.points.size(); ++i) {
+    const NightPoint& p = t.points[i];
+    if (!std::isfinite(p.value)) continue;
+    if (!best || (m.higher_is_better ? p.value > best->value : p.value < best->value)) best = &p;
   }
-  const double best = *std::min_element(previous.begin(), previous.end());
-  return current > best * m.factor && current - best > m.floor;
+  if (!best) {
+    t.note = "no earlier night to compare with";
+    return;
+  }
+  if (!std::isfinite(now.value)) {
+    t.note = "not measured tonight";
+    return;
+  }
+  t.judged = true;
+  t.center = best->value;
+  if (m.higher_is_better) {
+    t.band_lo = best->value - m.floor;
+    t.band_hi = std::numeric_limits<double>::infinity();
+    t.regressed = now.value < t.band_lo;
+  } else {
+    t.band_lo = -std::numeric_limits<double>::infinity();
+    t.band_hi = std::max(best->value * m.factor, best->value + m.floor);
+    t.regressed = now.value > t.band_hi;
+  }
+  if (t.regressed) t.regression = make_regression(m, best->value, now.value, *best, now);
+}
+
+// Timing: the median of the recent nights against the baseline's median and noise band.
+void judge_timing(const KeyMetric& m, Trend& t, const RegressionPolicy& policy) {
+  std::vector<std::size_t> finite;  // indices of measured nights
+  for (std::size_t i = 0; i < t.points.size(); ++i)
+    if (std::isfinite(t.points[i].value)) finite.push_back(i);
+  if (!std::isfinite(t.points.back().value)) {
+    t.note = "not measured tonight";
+    return;
+  }
+  const std::size_t recent = std::min(policy.recent, finite.size());
+  const std::size_t baseline_n = finite.size() - recent;
+  std::vector<double> base, rec;
+  for (std::size_t j = 0; j < baseline_n; ++j) base.push_back(t.points[finite[j]].value);
+  for (std::size_t j = baseline_n; j < finite.size(); ++j) rec.push_back(t.points[finite[j]].value);
+  const double med = median(base);
+  if (baseline_n < policy.min_baseline) {
+    t.note = "needs " + std::to_string(policy.min_baseline + policy.recent) + " nights to judge, has " +
+             std::to_string(finite.size());
+    return;
+  }
+  const double sigma = 1.4826 * median_absolute_deviation(base);
+  const double half = std::max({policy.mad_k * sigma, (m.factor - 1.0) * std::abs(med), m.floor});
+  t.judged = true;
+  t.center = med;
+  t.band_lo = med - half, t.band_hi = med + half;
+  const double now = t.points.back().value, recent_median = median(rec);
+  auto outside = [&](double v) { return m.higher_is_better ? v < t.band_lo : v > t.band_hi; };
+  // Every recent night outside the band: fewer consecutive slow nights are machine load
+  t.regressed = rec.size() == policy.recent && std::all_of(rec.begin(), rec.end(), outside);
+  (void)now;
+  if (!t.regressed) return;
+  // The step: the first recent night outside the band, and the night before it.
+  std::size_t step = finite[baseline_n];
+  for (std::size_t j = baseline_n; j < finite.size(); ++j)
+    if (outside(t.points[finite[j]].value)) {
+      step = finite[j];
+      break;
+    }
+  std::size_t before = finite.front();
+  for (std::size_t i : finite)
+    if (i < step) before = i;
+  t.regression = make_regression(m, med, recent_median, t.points[before], t.points[step]);
+}
+
+}  // namespace
+
+Trend judge_trend(const KeyMetric& m, std::vector<NightPoint> points, const RegressionPolicy& policy) {
+  Trend t;
+  t.metric = m.key;
+  t.points = std::move(points);
+  if (t.points.empty()) return t;
+  if (m.timing) judge_timing(m, t, policy);
+  else judge_accuracy(m, t);
+  return t;
 }
 
 std::vector<Trend> scene_trends(const std::string& scene, const std::map<std::string, double>& tonight_metrics,
                                 const std::vector<HistoryEntry>& history, const std::string& tonight,
-                                std::size_t max_nights) {
+                                const std::string& tonight_revision, const RegressionPolicy& policy) {
   // Earlier nights of this scene, oldest first (the last entry per night counts)
   std::vector<const HistoryEntry*> earlier;
+  std::map<std::string, std::size_t> index_of_night;
   for (const auto& e : history) {
     if (e.scene != scene || e.night == tonight) continue;
-    if (!earlier.empty() && earlier.back()->night == e.night) earlier.back() = &e;
-    else earlier.push_back(&e);
+    const auto it = index_of_night.find(e.night);
+    if (it != index_of_night.end()) {
+      earlier[it->second] = &e;
+      continue;
+    }
+    index_of_night[e.night] = earlier.size();
+    earlier.push_back(&e);
   }
-  if (earlier.size() > max_nights) earlier.erase(earlier.begin(), earlier.end() - static_cast<long>(max_nights));
+  if (earlier.size() > policy.window) earlier.erase(earlier.begin(), earlier.end() - static_cast<long>(policy.window));
   std::vector<Trend> out;
   for (const auto& km : key_metric_names()) {
-    Trend t;
-    t.metric = km.key;
-    std::vector<double> previous;
+    std::vector<NightPoint> points;
     for (const auto* e : earlier) {
       const auto it = e->metrics.find(km.key);
-      const double v = it == e->metrics.end() ? NAN : it->second;
-      t.values.push_back(v);
-      if (std::isfinite(v)) previous.push_back(v);
+      points.push_back({e->night, e->revision, it == e->metrics.end() ? NAN : it->second});
     }
     const auto it = tonight_metrics.find(km.key);
-    const double now = it == tonight_metrics.end() ? NAN : it->second;
-    t.values.push_back(now);
-    t.regressed = is_regression(km, previous, now);
-    out.push_back(std::move(t));
+    points.push_back({tonight, tonight_revision, it == tonight_metrics.end() ? NAN : it->second});
+    out.push_back(judge_trend(km, std::move(points), policy));
   }
   return out;
+}
+
+void detect_regressions(NightlyResult& r, const std::vector<HistoryEntry>& history, const RegressionPolicy& policy) {
+  for (auto& run : r.runs) {
+    run.regressions.clear();
+    if (run.status == "error") continue;  // nothing measured
+    for (const Trend& t : scene_trends(run.scene, run.metrics, history, r.night, r.revision, policy))
+      if (t.regression) run.regressions.push_back(*t.regression);
+  }
 }
 
 std::vector<HistoryEntry> history_entries(const NightlyResult& r) {
@@ -114,21 +251,69 @@ std::vector<HistoryEntry> history_entries(const NightlyResult& r) {
   return out;
 }
 
+// [labels] ----------------------------------------------------------------------------------
+
+std::string night_folder(const std::string& label) {
+  std::string out;
+  for (char c : label) {
+    const auto u = static_cast<unsigned char>(c);
+    out += std::isalnum(u) || c == '.' || c == '_' || c == '-' ? c : '-';
+  }
+  if (out.empty() || out.front() == '.') out.insert(out.begin(), 'n');
+  return out;
+}
+
+bool is_valid_night_label(const std::string& label) {
+  if (label.empty() || label.size() > 64 || !std::isalnum(static_cast<unsigned char>(label.front()))) return false;
+  return std::all_of(label.begin(), label.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == ':' || c == '+' || c == '-';
+  });
+}
+
+// [json] ------------------------------------------------------------------------------------
+namespace {
+
+json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+double number_from(const json& j, const char* key) {
+  return j.contains(key) && j.at(key).is_number() ? j.at(key).get<double>() : NAN;
+}
+
+}  // namespace
+
 std::string nightly_json(const NightlyResult& r) {
   json j;
   j["night"] = r.night;
+  j["folder"] = r.folder;
   j["revision"] = r.revision;
   j["version"] = r.version;
   j["shard"] = r.shard;
   j["seconds"] = r.seconds;
+  j["fail_on_regression"] = r.fail_on_regression;
+  j["passed"] = r.failed() == 0;
+  j["regressions"] = r.regressions();
+  j["exit_code"] = r.exit_code();
+  json scenes = json::array();
+  for (const auto& s : r.scenes) scenes.push_back({{"source", s.source}, {"name", s.name}});
+  j["scenes"] = scenes;
+  j["missing_shards"] = r.missing_shards;
+  j["notes"] = r.notes;
   json runs = json::array();
   for (const auto& x : r.runs) {
     json m = json::object();
     for (const auto& [k, v] : x.metrics) m[k] = v;
+    json regs = json::array();
+    for (const auto& g : x.regressions)
+      regs.push_back({{"metric", g.metric}, {"from", g.from}, {"to", g.to}, {"ratio", number_or_null(g.ratio)},
+                      {"from_night", g.from_night}, {"from_revision", g.from_revision},
+                      {"to_night", g.to_night}, {"to_revision", g.to_revision}, {"text", g.text}});
+    json golden = nullptr;
+    if (x.golden.compared)
+      golden = {{"images", x.golden.images}, {"failing", x.golden.failing}, {"diff_page", x.golden.diff_page},
+                {"golden_dir", x.golden.golden_dir}};
     runs.push_back({{"scene", x.scene}, {"source", x.source}, {"title", x.title}, {"status", x.status},
                     {"exit_code", x.exit_code}, {"message", x.message}, {"report", x.report},
                     {"poster", x.poster}, {"log", x.log}, {"seconds", x.seconds}, {"metrics", m},
-                    {"paper", x.paper}});
+                    {"paper", x.paper}, {"golden", golden}, {"regressions", regs}});
   }
   j["runs"] = runs;
   return j.dump(2) + "\n";
@@ -139,10 +324,16 @@ Result<NightlyResult> parse_nightly_json(std::string_view text) {
     const json j = json::parse(text);
     NightlyResult r;
     r.night = j.at("night").get<std::string>();
+    r.folder = j.value("folder", night_folder(r.night));
     r.revision = j.value("revision", "");
     r.version = j.value("version", "");
     r.shard = j.value("shard", "");
     r.seconds = j.value("seconds", 0.0);
+    r.fail_on_regression = j.value("fail_on_regression", false);
+    if (j.contains("scenes"))
+      for (const auto& s : j.at("scenes")) r.scenes.push_back({s.at("source").get<std::string>(), s.at("name").get<std::string>()});
+    if (j.contains("missing_shards")) r.missing_shards = j.at("missing_shards").get<std::vector<std::string>>();
+    if (j.contains("notes")) r.notes = j.at("notes").get<std::vector<std::string>>();
     for (const auto& x : j.at("runs")) {
       NightlyRun run;
       run.scene = x.at("scene").get<std::string>();
@@ -159,6 +350,15 @@ Result<NightlyResult> parse_nightly_json(std::string_view text) {
         for (const auto& line : x.at("paper")) run.paper.push_back(line.get<std::string>());
       for (const auto& [k, v] : x.at("metrics").items())
         if (v.is_number()) run.metrics[k] = v.get<double>();
+      if (x.contains("golden") && x.at("golden").is_object()) {
+        const json& g = x.at("golden");
+        run.golden = {true, g.value("images", 0), g.value("failing", 0), g.value("diff_page", ""), g.value("golden_dir", "")};
+      }
+      if (x.contains("regressions"))
+        for (const auto& g : x.at("regressions"))
+          run.regressions.push_back({g.at("metric").get<std::string>(), number_from(g, "from"), number_from(g, "to"),
+                                     number_from(g, "ratio"), g.value("from_night", ""), g.value("from_revision", ""),
+                                     g.value("to_night", ""), g.value("to_revision", ""), g.value("text", "")});
       r.runs.push_back(std::move(run));
     }
     return r;
@@ -167,80 +367,46 @@ Result<NightlyResult> parse_nightly_json(std::string_view text) {
   }
 }
 
-Result<std::string> render_nightly_index(const NightlyResult& r, const std::vector<HistoryEntry>& history) {
-  const auto text = assets::find("assets/templates/nightly.mustache");
-  if (!text) return runtime_error("report template assets/templates/nightly.mustache is not embedded");
-  mustache tmpl{std::string(*text)};
-  if (!tmpl.is_valid()) return runtime_error("nightly.mustache: " + tmpl.error_message());
+// [junit] -----------------------------------------------------------------------------------
 
-  data d;
-  const int failed = r.failed();
-  d.set("night", r.night);
-  d.set("version", r.version);
-  d.set("revision", r.revision);
-  d.set("shard", r.shard);
-  d.set("has_shard", !r.shard.empty());
-  d.set("passed", failed == 0);
-  d.set("badge", failed == 0 ? "PASS" : "FAIL");
-  d.set("summary", std::to_string(r.runs.size() - failed) + " of " + std::to_string(r.runs.size()) +
-                       " runs passed");
-  d.set("seconds", format_number(r.seconds));
-  // Header of the metric columns
-  data heads(data::type::list);
-  for (const auto& km : key_metric_names()) heads.push_back(cells({{"label", km.label}}));
-  d.set("metric_heads", heads);
-  // One row per run, with tonight's values and trends
-  data rows(data::type::list);
-  int regressions = 0;
+std::string nightly_junit(const NightlyResult& r) {
+  JunitSuite suite;
+  suite.name = "softik nightly " + r.night;
+  suite.seconds = r.seconds;
   for (const auto& run : r.runs) {
-    data row;
-    row.set("scene", run.scene);
-    row.set("title", run.title);
-    row.set("status", run.status);
-    row.set("badge", run.status == "pass" ? "pass" : run.status == "fail" ? "fail" : "error");
-    row.set("is_pass", run.status == "pass");
-    row.set("message", run.message);
-    row.set("has_report", is_safe_relative_path(run.report));
-    row.set("report", run.report);
-    row.set("has_poster", is_safe_relative_path(run.poster));
-    row.set("poster", run.poster);
-    row.set("has_log", is_safe_relative_path(run.log));
-    row.set("log", run.log);
-    row.set("seconds", format_number(run.seconds));
-    data paper(data::type::list);
-    for (const auto& line : run.paper) {
-      data l;
-      l.set("text", line);
-      paper.push_back(l);
+    JunitCase c;
+    c.name = run.scene;
+    c.classname = "softik.nightly";
+    c.seconds = run.seconds;
+    using O = JunitCase::Outcome;
+    if (run.status == "error") {
+      c.outcome = O::Error;
+      c.type = run.exit_code < 0 ? "killed" : run.message.rfind("timed out", 0) == 0 ? "timeout" : "error";
+      c.message = run.message;
+    } else if (run.status == "fail") {
+      c.outcome = O::Failure;
+      c.type = "checks";
+      c.message = run.message.empty() ? "checks failed" : run.message;
+    } else if (run.status == "visual") {
+      c.outcome = O::Failure;
+      c.type = "visual regression";
+      c.message = run.message;
+    } else if (r.fail_on_regression && !run.regressions.empty()) {
+      c.outcome = O::Failure;
+      c.type = "metric regression";
+      c.message = run.regressions.front().text;
     }
-    row.set("paper", paper);
-    const auto trends = scene_trends(run.scene, run.metrics, history, r.night);
-    data mcells(data::type::list);
-    bool any_regressed = false;
-    for (std::size_t i = 0; i < trends.size(); ++i) {
-      const auto& t = trends[i];
-      const double now = t.values.back();
-      data c;
-      c.set("value", std::isfinite(now) ? format_number(now) : std::string("—"));
-      c.set("regressed", t.regressed);
-      c.set("nights", std::to_string(t.values.size()));
-      const bool has_trend = std::count_if(t.values.begin(), t.values.end(), [](double v) { return std::isfinite(v); }) > 1;
-      c.set("has_trend", has_trend);
-      c.set("spark", has_trend ? svg_sparkline(t.values, t.regressed) : std::string());
-      any_regressed = any_regressed || t.regressed;
-      regressions += t.regressed ? 1 : 0;
-      mcells.push_back(c);
-    }
-    row.set("metrics", mcells);
-    row.set("regressed", any_regressed);
-    rows.push_back(row);
+    for (const auto& g : run.regressions) c.details += g.text + "\n";
+    std::string out = "source: " + run.source + "\nreport: " + run.report + "\nlog: " + run.log + "\n";
+    for (const auto& [k, v] : run.metrics) out += k + " = " + format_number(v) + "\n";
+    for (const auto& g : run.regressions) out += "regression: " + g.text + "\n";
+    if (run.golden.compared)
+      out += "golden frames: " + std::to_string(run.golden.failing) + " of " + std::to_string(run.golden.images) +
+             " failing; diff page " + run.golden.diff_page + "\n";
+    c.system_out = out;
+    suite.cases.push_back(std::move(c));
   }
-  d.set("runs", rows);
-  d.set("regressions", std::to_string(regressions));
-  d.set("has_regressions", regressions > 0);
-  std::string html = tmpl.render(d);
-  if (!tmpl.is_valid()) return runtime_error("nightly.mustache: " + tmpl.error_message());
-  return html;
+  return junit_xml(suite);
 }
 
 }  // namespace softik::report
