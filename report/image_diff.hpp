@@ -4,7 +4,14 @@
 // square, and anti-aliasing detection (Vysniauskas 2009) from each pixel's 3x3 neighbourhood so that
 // edges re-rasterised with a sub-pixel offset are not counted. Identical buffers take a memcmp fast
 // path. Images are 8-bit RGBA, rows top to bottom (render::Image).
+//
+// Speed: the colour delta of a whole row is computed first by a loop the compiler vectorises
+// (compiled for SSE2 and, picked at run time, AVX2: the same IEEE operations in the same order,
+// so the same bits as color_delta()); anti-aliasing detection, the expensive part, stops once the
+// differing pixels exceed DiffOptions::aa_stop_after (the verdict cannot change any more) and
+// the stats say so.
 #include <cstdint>
+#include <vector>
 
 #include "render/png_io.hpp"
 
@@ -18,7 +25,22 @@ struct DiffOptions {
   bool include_aa = false;
   // Opacity of the expected image under the diff marks in the diff image (pixelmatch's `alpha`).
   double alpha = 0.1;
+  // Ignore masks: pixels inside any of these rectangles never count (CLI --mask x,y,w,h, a
+  // scene's [render] golden_mask). Parts outside the image are clipped.
+  struct Rect {
+    int x = 0, y = 0, w = 0, h = 0;  // pixels, top-left origin
+  };
+  std::vector<Rect> masks;
+  // Stop anti-aliasing detection once more than this many differing pixels were found (the
+  // image fails whatever the rest is); later over-threshold pixels then count as differing
+  // untested. Negative: never stop (every pixel tested).
+  std::int64_t aa_stop_after = -1;
 };
+
+// The aa_stop_after that keeps a verdict exact for a pass limit of `limit_pixels` differing
+// pixels: the limit, but at least 1 % of the image (so the counts of usual failures, a few
+// hundred pixels, stay exact too).
+std::int64_t aa_stop_for_limit(std::int64_t limit_pixels, std::int64_t image_pixels);
 
 // Every figure of one comparison of two images of equal size.
 struct ImageDiffStats {
@@ -27,6 +49,12 @@ struct ImageDiffStats {
   std::int64_t pixels = 0;         // width * height
   std::int64_t diff_pixels = 0;    // over the threshold and not anti-aliasing (red)
   std::int64_t aa_pixels = 0;      // over the threshold but classed as anti-aliasing (yellow)
+  std::int64_t masked_pixels = 0;  // inside an ignore mask (never counted; light blue)
+  // Anti-aliasing detection stopped after aa_stop_after differing pixels: `untested_pixels` of
+  // diff_pixels (those found later) were counted without the test, so diff_pixels is an upper
+  // bound and aa_pixels a lower one.
+  bool aa_stopped = false;
+  std::int64_t untested_pixels = 0;
   double diff_ratio = 0.0;         // diff_pixels / pixels
   int max_channel_delta = 0;       // largest |expected - actual| of any R, G, B or A byte, 0..255
   double rmse = 0.0;               // root mean square of the R, G, B, A byte differences, 0..255
@@ -50,9 +78,19 @@ bool is_antialiased(const std::uint8_t* img, int x, int y, int width, int height
 
 // Compares `expected` with `actual` (same width and height, else std::logic_error: callers check
 // sizes first and report them as a failure). When `diff_image` is not null it receives the diff
-// picture: differing pixels red, anti-aliasing yellow, the rest the expected image as grey faded
-// towards white (pixelmatch's output with alpha = options.alpha).
+// picture: differing pixels red (255, 0, 0), anti-aliasing yellow (255, 255, 0), masked pixels
+// light blue (190, 215, 255), the rest the expected image as grey faded towards white
+// (pixelmatch's output with alpha = options.alpha).
 ImageDiffStats diff_images(const render::Image& expected, const render::Image& actual,
                            const DiffOptions& options, render::Image* diff_image = nullptr);
+
+// The differing regions of a diff picture: its red pixels grouped into boxes (pixels closer than
+// `gap` in x and y join one box), largest first, at most `max_regions` (the rest merged into the
+// last). Boxes are inclusive pixel bounds.
+struct DiffRegion {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  std::int64_t pixels = 0;  // red pixels inside
+};
+std::vector<DiffRegion> diff_regions(const render::Image& diff_image, int gap = 8, int max_regions = 6);
 
 }  // namespace softik::report

@@ -1,6 +1,6 @@
 // Image diff speed. Goal: two 1920x1080 frames in <= 15 ms (the identical fast path far less), and
 // a 300-frame folder (320x180 frames, PNG decoding included).
-//   build/h-diff/tests/bench/diff_bench --benchmark_min_time=0.5
+//   build/release/tests/bench/diff_bench --benchmark_min_time=0.5
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -66,8 +66,27 @@ void BM_Diff1080pWithDiffImage(benchmark::State& state) {
 }
 BENCHMARK(BM_Diff1080pWithDiffImage)->Unit(benchmark::kMillisecond);
 
-// Worst case: every pixel differs (seeded noise) and every one goes through the anti-aliasing test.
+// Worst case: every pixel differs (seeded noise), with the options `softik diff` and --golden use
+// (pass limit 0 differing pixels): anti-aliasing detection stops after 1 % of the pixels.
 void BM_Diff1080pAllPixelsDiffer(benchmark::State& state) {
+  Image a = frame(1920, 1080, 0.0), b = a;
+  std::mt19937 rng(7);
+  for (auto& v : b.rgba) v = static_cast<std::uint8_t>(rng());
+  for (std::size_t k = 3; k < b.rgba.size(); k += 4) b.rgba[k] = 255;
+  softik::report::DiffOptions o;
+  o.aa_stop_after = softik::report::aa_stop_for_limit(0, 1920 * 1080);
+  std::int64_t n = 0, untested = 0;
+  for (auto _ : state) {
+    const auto s = softik::report::diff_images(a, b, o);
+    n = s.diff_pixels, untested = s.untested_pixels;
+  }
+  state.counters["diff_pixels"] = static_cast<double>(n);
+  state.counters["untested"] = static_cast<double>(untested);
+}
+BENCHMARK(BM_Diff1080pAllPixelsDiffer)->Unit(benchmark::kMillisecond);
+
+// The same with every over-threshold pixel through the anti-aliasing test (aa_stop_after < 0).
+void BM_Diff1080pAllPixelsDifferEveryPixelTested(benchmark::State& state) {
   Image a = frame(1920, 1080, 0.0), b = a;
   std::mt19937 rng(7);
   for (auto& v : b.rgba) v = static_cast<std::uint8_t>(rng());
@@ -76,7 +95,7 @@ void BM_Diff1080pAllPixelsDiffer(benchmark::State& state) {
   for (auto _ : state) n = softik::report::diff_images(a, b, {}).diff_pixels;
   state.counters["diff_pixels"] = static_cast<double>(n);
 }
-BENCHMARK(BM_Diff1080pAllPixelsDiffer)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Diff1080pAllPixelsDifferEveryPixelTested)->Unit(benchmark::kMillisecond);
 
 // Worst case without anti-aliasing detection (--include-aa).
 void BM_Diff1080pAllPixelsDifferIncludeAA(benchmark::State& state) {

@@ -198,6 +198,99 @@ TEST(ImageDiff, DifferentSizesAreRejected) {
   EXPECT_THROW(diff_images(filled(10, 10, kWhite), filled(10, 11, kWhite), {}), std::logic_error);
 }
 
+// The vectorised screen decides like color_delta() on every pixel: random colours and
+// opacities, at thresholds where many pixels sit close to the limit.
+TEST(ImageDiff, ScreenedRowsCountExactlyWhatColorDeltaCounts) {
+  std::mt19937 rng(99);
+  std::uniform_int_distribution<int> byte(0, 255), small(-12, 12), pick(0, 3);
+  for (double threshold : {0.0, 0.02, 0.05, 0.1, 0.3}) {
+    Image a = filled(97, 23, kWhite), b = a;
+    for (std::size_t k = 0; k < a.rgba.size(); k += 4) {
+      for (int c = 0; c < 4; ++c) a.rgba[k + c] = static_cast<std::uint8_t>(byte(rng));
+      if (pick(rng) != 0) a.rgba[k + 3] = 255;  // mostly opaque, some translucent
+      for (int c = 0; c < 4; ++c) {
+        const int v = a.rgba[k + c] + (pick(rng) == 0 ? byte(rng) : small(rng));
+        b.rgba[k + c] = static_cast<std::uint8_t>(std::clamp(v, 0, 255));
+      }
+      if (pick(rng) != 0) b.rgba[k + 3] = a.rgba[k + 3];
+    }
+    const double max_delta = 35215.0 * threshold * threshold;
+    std::int64_t expected = 0;
+    for (std::size_t k = 0; k < a.rgba.size(); k += 4) expected += std::abs(color_delta(&a.rgba[k], &b.rgba[k], false)) > max_delta;
+    ASSERT_GT(expected, 0);
+    DiffOptions o;
+    o.threshold = threshold;
+    o.include_aa = true;
+    EXPECT_EQ(diff_images(a, b, o).diff_pixels, expected) << "threshold " << threshold;
+    Image diff;
+    EXPECT_EQ(diff_images(a, b, o, &diff).diff_pixels, expected) << "threshold " << threshold << " (with the diff picture)";
+  }
+}
+
+TEST(ImageDiff, MaskedChangeInsidePassesAndOutsideFails) {
+  Image a = filled(80, 60, kWhite);
+  Image inside = a, outside = a;
+  bar(inside, 10, 10, 20, 14, kDark);    // the "time text"
+  bar(outside, 10, 30, 20, 34, kDark);
+  DiffOptions o;
+  o.masks = {{8, 8, 30, 10}};  // x 8..37, y 8..17
+  const ImageDiffStats in = diff_images(a, inside, o);
+  EXPECT_EQ(in.diff_pixels, 0);
+  EXPECT_EQ(in.masked_pixels, 30 * 10);
+  EXPECT_TRUE(within_limits(in, {}));
+  EXPECT_EQ(diff_images(a, outside, o).diff_pixels, 10 * 4);
+  EXPECT_EQ(diff_images(a, inside, {}).diff_pixels, 10 * 4);  // without the mask it counts
+  // The diff picture shows the mask light blue; masks outside the image are clipped
+  Image diff;
+  o.masks.push_back({70, 50, 100, 100});
+  const ImageDiffStats clipped = diff_images(a, inside, o, &diff);
+  EXPECT_EQ(clipped.masked_pixels, 30 * 10 + 10 * 10);
+  EXPECT_EQ(diff.rgba[(12 * 80 + 12) * 4 + 2], 255);
+  EXPECT_EQ(diff.rgba[(12 * 80 + 12) * 4 + 0], 190);
+}
+
+TEST(ImageDiff, AntiAliasingDetectionStopsAfterTheLimitAndSaysSo) {
+  // 300 real differences, then many anti-aliased edge pixels further down
+  Image a = filled(200, 100, kWhite), b = a;
+  bar(b, 0, 0, 100, 3, kDark);
+  coverage_box(a, 20.3, 40.0, 20, 90, 40.0);
+  coverage_box(b, 20.7, 40.0, 20, 90, 40.0);
+  const ImageDiffStats full = diff_images(a, b, {});
+  EXPECT_EQ(full.diff_pixels, 300);
+  EXPECT_EQ(full.aa_pixels, 2 * 70);
+  EXPECT_FALSE(full.aa_stopped);
+  DiffOptions o;
+  o.aa_stop_after = 100;
+  const ImageDiffStats stopped = diff_images(a, b, o);
+  EXPECT_TRUE(stopped.aa_stopped);
+  EXPECT_EQ(stopped.aa_pixels, 0);            // every edge pixel came after the stop
+  EXPECT_EQ(stopped.untested_pixels, 300 - 101 + 2 * 70);
+  EXPECT_EQ(stopped.diff_pixels + stopped.aa_pixels, full.diff_pixels + full.aa_pixels);
+  EXPECT_FALSE(within_limits(stopped, {.max_diff_pixels = 100, .max_diff_ratio = std::nullopt}));
+  EXPECT_EQ(aa_stop_for_limit(0, 1920 * 1080), 20736);
+  EXPECT_EQ(aa_stop_for_limit(50000, 1920 * 1080), 50000);
+}
+
+TEST(ImageDiff, RegionsGroupTheRedPixelsIntoBoxes) {
+  Image a = filled(120, 80, kWhite), b = a;
+  bar(b, 10, 10, 16, 14, kDark);   // 24 px
+  bar(b, 18, 12, 20, 13, kDark);   // 2 px, 2 px away: the same region
+  bar(b, 90, 60, 100, 70, kDark);  // 100 px
+  Image diff;
+  diff_images(a, b, {}, &diff);
+  const auto r = diff_regions(diff, 8);
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(r[0].pixels, 100);
+  EXPECT_EQ(r[0].x0, 90);
+  EXPECT_EQ(r[0].y1, 69);
+  EXPECT_EQ(r[1].pixels, 26);
+  EXPECT_EQ(r[1].x0, 10);
+  EXPECT_EQ(r[1].x1, 19);
+  EXPECT_EQ(r[1].y0, 10);
+  EXPECT_EQ(r[1].y1, 13);
+  EXPECT_EQ(diff_regions(diff, 8, 1).size(), 1u);
+}
+
 // ImageMagick ------------------------------------------------------------------------------------
 
 // Runs a shell command, returns its combined output; exit status in *rc.
