@@ -11,8 +11,9 @@ namespace fs = std::filesystem;
 
 void add_golden_options(CLI::App& cmd, GoldenOptions& o) {
   auto* golden = cmd.add_option("--golden", o.dir,
-                                "compare the rendered frames against this golden folder (the "
-                                "report gains a visual-regression section; exit 1 on a regression)");
+                                "compare the rendered key frames (every frame with --png) against this "
+                                "golden folder (the report gains a visual-regression section; exit 1 on "
+                                "a regression)");
   cmd.add_flag("--update-golden", o.update,
                "write the rendered frames and provenance.json into the --golden folder instead "
                "of comparing (replaces it)")
@@ -88,11 +89,18 @@ Result<GoldenOutcome> apply_golden(const GoldenOptions& o, const fs::path& frame
   if (ec) return runtime_error(diff_dir.string() + ": cannot create: " + ec.message());
   report::DiffOptions options;
   options.threshold = o.threshold;
+  options.masks = o.masks;
   Result<report::DiffReport> r = report::compare_images(
       o.dir, frames_dir, options, {o.max_diff_pixels, o.max_diff_ratio}, diff_dir);
   if (!r.ok()) return r.error();
   report::DiffReport report = std::move(r).value();
   if (!report.actual_provenance) report.actual_provenance = render_provenance(render);
+  // The page, diff.json and the approve command name the frames where they will be, not the
+  // staging folder they are in now
+  if (!shown_diff_dir.empty()) {
+    report.actual_path = (shown_diff_dir.parent_path() / frames_dir.filename()).string();
+    report.approve_command = report::approve_command(report);
+  }
   if (Status s = report::write_diff_report(report, diff_dir); !s.ok()) return s.error();
 
   // Verdict, console lines and the report fragment.
@@ -104,7 +112,8 @@ Result<GoldenOutcome> apply_golden(const GoldenOptions& o, const fs::path& frame
   console << "golden frames " << o.dir << ":\n" << report::diff_report_text(report);
   if (!report.passed()) console << "golden diff page: " << g.diff_page.string() << "\n";
   g.console = console.str();
-  g.html_fragment = report::visual_regression_html(report, diff_dir.filename().string() + "/");
+  g.html_fragment = report::visual_regression_html(report, diff_dir.filename().string() + "/",
+                                                   frames_dir.filename().string() + "/");
   g.report = std::move(report);
   return g;
 }

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "app/pipeline.hpp"
 #include "core/status.hpp"
@@ -27,6 +28,7 @@ struct GoldenOptions {
   double threshold = 0.1;        // --golden-threshold (YIQ, as `softik diff --threshold`)
   std::optional<std::int64_t> max_diff_pixels;  // --golden-max-diff-pixels (default 0)
   std::optional<double> max_diff_ratio;         // --golden-max-diff-ratio
+  std::vector<report::DiffOptions::Rect> masks; // the scene's [render] golden_mask (ignored regions)
   bool enabled() const { return !dir.empty(); }
 };
 
@@ -58,8 +60,11 @@ report::Provenance render_provenance(const RenderSummary& render);
 // (created; normally a subfolder of the run's staging folder, e.g. "golden-diff"), and fills the
 // console text and the HTML fragment (its links are relative to diff_dir's parent: "golden-diff/").
 // `shown_diff_dir` is where diff_dir will be after the staging folder is committed (used in the
-// console text and diff_page; "" = diff_dir). InvalidInput when the golden folder is missing or
-// holds unreadable PNGs.
+// console text, diff_page, and for the compared frames' folder in the page, diff.json and the
+// approve command: <shown_diff_dir>/../<frames_dir's name>; "" = diff_dir). The frames compared
+// are those in frames_dir: the key frames (keyframes/, [render] key_frames of them) or, with
+// --png, every frame (frames/). InvalidInput when the golden folder is missing or holds
+// unreadable PNGs.
 Result<GoldenOutcome> apply_golden(const GoldenOptions& options,
                                    const std::filesystem::path& frames_dir,
                                    const RenderSummary& render,

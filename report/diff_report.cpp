@@ -1,4 +1,4 @@
-// Sections: [helpers] [comparison] [json] [html page] [html fragment] [text] [writing]
+// Sections: [helpers] [comparison] [approve] [json] [junit] [html page] [html fragment] [text] [writing]
 #include "report/diff_report.hpp"
 
 #include <unistd.h>
@@ -11,6 +11,12 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+
+#include <kainjow/mustache.hpp>
+
+#include "assets/assets.hpp"
+#include "report/junit.hpp"
+#include "report/svg_plot.hpp"
 
 namespace softik::report {
 namespace fs = std::filesystem;
@@ -131,12 +137,24 @@ Result<ImageEntry> compare_pair(const std::string& name, const fs::path& expecte
     e.message = "sizes differ: expected " + size_text(e.expected_width, e.expected_height) +
                 ", actual " + size_text(e.actual_width, e.actual_height);
   } else {
-    e.stats = diff_images(a.value(), b.value(), options);
+    // Anti-aliasing detection may stop once the image fails whatever the rest is
+    DiffOptions o = options;
+    const std::int64_t pixels = static_cast<std::int64_t>(e.expected_width) * e.expected_height;
+    std::int64_t limit = 0;
+    if (limits.max_diff_pixels) limit = *limits.max_diff_pixels;
+    if (limits.max_diff_ratio) limit = static_cast<std::int64_t>(*limits.max_diff_ratio * static_cast<double>(pixels));
+    if (o.aa_stop_after < 0) o.aa_stop_after = aa_stop_for_limit(limit, pixels);
+    e.stats = diff_images(a.value(), b.value(), o);
     e.verdict = within_limits(e.stats, limits) ? Verdict::Pass : Verdict::Fail;
-    if (e.verdict == Verdict::Fail)
+    if (e.verdict == Verdict::Fail) {
       e.message = std::to_string(e.stats.diff_pixels) + " differing pixels (" +
                   fmt("%.4f", 100.0 * e.stats.diff_ratio) + " %), over the limit of " +
                   limits_text(limits);
+      if (e.stats.aa_stopped)
+        e.message += "; anti-aliasing detection stopped after " + std::to_string(o.aa_stop_after) +
+                     " differing pixels, so " + std::to_string(e.stats.untested_pixels) +
+                     " of them were not tested for anti-aliasing";
+    }
   }
   if (e.verdict == Verdict::Pass || out_dir.empty()) return e;
 
@@ -147,7 +165,10 @@ Result<ImageEntry> compare_pair(const std::string& name, const fs::path& expecte
   if (Status s = copy_into(actual_file, out_dir / e.actual_copy); !s.ok()) return s.error();
   if (e.verdict == Verdict::Fail) {
     render::Image diff;
-    diff_images(a.value(), b.value(), options, &diff);
+    DiffOptions o = options;
+    o.aa_stop_after = -1;  // the picture marks every pixel as it is (yellow or red)
+    diff_images(a.value(), b.value(), o, &diff);
+    e.regions = diff_regions(diff);
     e.diff_png = stem_of(name) + ".diff.png";
     if (Status s = render::write_png(out_dir / e.diff_png, diff); !s.ok()) return s.error();
   }
@@ -222,7 +243,61 @@ Result<DiffReport> compare_images(const fs::path& expected, const fs::path& actu
     }
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.approve_command = approve_command(r);
   return r;
+}
+
+// [approve] -------------------------------------------------------------------------------------
+namespace {
+
+// A word for a POSIX shell: single-quoted unless it is plain.
+std::string shell_quote(const std::string& s) {
+  if (!s.empty() && s.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-./,=:+") == std::string::npos)
+    return s;
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string absolute_text(const std::string& p) {
+  std::error_code ec;
+  const fs::path a = fs::absolute(p, ec);
+  return ec ? p : a.lexically_normal().string();
+}
+
+bool is_failing(Verdict v) { return v == Verdict::Fail || v == Verdict::SizeMismatch || v == Verdict::Extra; }
+
+}  // namespace
+
+std::string approve_command(const DiffReport& r) {
+  std::string c = "softik diff " + shell_quote(absolute_text(r.expected_path)) + " " +
+                  shell_quote(absolute_text(r.actual_path)) + " --approve";
+  if (r.options.threshold != DiffOptions{}.threshold) c += " --threshold " + fmt("%g", r.options.threshold);
+  if (r.limits.max_diff_pixels) c += " --max-diff-pixels " + std::to_string(*r.limits.max_diff_pixels);
+  if (r.limits.max_diff_ratio) c += " --max-diff-ratio " + fmt("%g", *r.limits.max_diff_ratio);
+  if (r.options.include_aa) c += " --include-aa";
+  for (const auto& m : r.options.masks)
+    c += " --mask " + std::to_string(m.x) + "," + std::to_string(m.y) + "," + std::to_string(m.w) + "," + std::to_string(m.h);
+  return c;
+}
+
+Result<std::vector<std::string>> approve_failing(const DiffReport& r) {
+  std::vector<std::string> copied;
+  for (const ImageEntry& e : r.images) {
+    if (!is_failing(e.verdict)) continue;
+    const fs::path from = r.folders ? fs::path(r.actual_path) / e.name : fs::path(r.actual_path);
+    const fs::path to = r.folders ? fs::path(r.expected_path) / e.name : fs::path(r.expected_path);
+    const fs::path tmp = to.string() + ".approve-" + std::to_string(::getpid());
+    std::error_code ec;
+    fs::copy_file(from, tmp, fs::copy_options::overwrite_existing, ec);
+    if (!ec) fs::rename(tmp, to, ec);
+    if (ec) {
+      fs::remove(tmp, ec);
+      return runtime_error("--approve: cannot copy " + from.string() + " over " + to.string() + ": " + ec.message());
+    }
+    copied.push_back(e.name);
+  }
+  return copied;
 }
 
 // [json] ----------------------------------------------------------------------------------------
@@ -234,7 +309,8 @@ nlohmann::ordered_json provenance_to_json(const std::optional<Provenance>& p) {
 }  // namespace
 
 std::string diff_report_json(const DiffReport& r) {
-  nlohmann::ordered_json j;
+  using J = nlohmann::ordered_json;
+  J j;
   j["expected"] = r.expected_path;
   j["actual"] = r.actual_path;
   j["folders"] = r.folders;
@@ -242,11 +318,12 @@ std::string diff_report_json(const DiffReport& r) {
   j["options"] = {{"threshold", r.options.threshold},
                   {"include_aa", r.options.include_aa},
                   {"alpha", r.options.alpha}};
-  nlohmann::ordered_json lim = nlohmann::ordered_json::object();
-  lim["max_diff_pixels"] = r.limits.max_diff_pixels ? nlohmann::ordered_json(*r.limits.max_diff_pixels)
-                                                    : nlohmann::ordered_json(nullptr);
-  lim["max_diff_ratio"] = r.limits.max_diff_ratio ? nlohmann::ordered_json(*r.limits.max_diff_ratio)
-                                                  : nlohmann::ordered_json(nullptr);
+  J masks = J::array();
+  for (const auto& m : r.options.masks) masks.push_back({m.x, m.y, m.w, m.h});
+  j["masks"] = masks;
+  J lim = J::object();
+  lim["max_diff_pixels"] = r.limits.max_diff_pixels ? J(*r.limits.max_diff_pixels) : J(nullptr);
+  lim["max_diff_ratio"] = r.limits.max_diff_ratio ? J(*r.limits.max_diff_ratio) : J(nullptr);
   lim["rule"] = limits_text(r.limits);
   j["limits"] = lim;
   j["totals"] = {{"images", r.images.size()},
@@ -258,9 +335,10 @@ std::string diff_report_json(const DiffReport& r) {
   j["seconds"] = r.seconds;
   j["expected_provenance"] = provenance_to_json(r.expected_provenance);
   j["actual_provenance"] = provenance_to_json(r.actual_provenance);
-  nlohmann::ordered_json images = nlohmann::ordered_json::array();
+  j["approve_command"] = r.passed() ? J(nullptr) : J(r.approve_command);
+  J images = J::array();
   for (const ImageEntry& e : r.images) {
-    nlohmann::ordered_json im;
+    J im;
     im["name"] = e.name;
     im["verdict"] = verdict_name(e.verdict);
     im["message"] = e.message;
@@ -273,13 +351,17 @@ std::string diff_report_json(const DiffReport& r) {
       im["diff_pixels"] = s.diff_pixels;
       im["diff_ratio"] = s.diff_ratio;
       im["aa_pixels"] = s.aa_pixels;
+      im["masked_pixels"] = s.masked_pixels;
+      im["aa_stopped"] = s.aa_stopped;
+      im["untested_pixels"] = s.untested_pixels;
       im["max_channel_delta"] = s.max_channel_delta;
       im["rmse"] = s.rmse;
-      im["psnr_db"] = std::isinf(s.psnr_db) ? nlohmann::ordered_json(nullptr)
-                                            : nlohmann::ordered_json(s.psnr_db);
-      im["diff_bbox"] = s.diff_pixels ? nlohmann::ordered_json({s.bbox_x0, s.bbox_y0, s.bbox_x1, s.bbox_y1})
-                                      : nlohmann::ordered_json(nullptr);
+      im["psnr_db"] = std::isinf(s.psnr_db) ? J(nullptr) : J(s.psnr_db);
+      im["diff_bbox"] = s.diff_pixels ? J({s.bbox_x0, s.bbox_y0, s.bbox_x1, s.bbox_y1}) : J(nullptr);
     }
+    J regions = J::array();
+    for (const auto& g : e.regions) regions.push_back({{"box", {g.x0, g.y0, g.x1, g.y1}}, {"pixels", g.pixels}});
+    im["regions"] = regions;
     im["files"] = {{"expected", e.expected_copy}, {"actual", e.actual_copy}, {"diff", e.diff_png}};
     images.push_back(std::move(im));
   }
@@ -287,215 +369,205 @@ std::string diff_report_json(const DiffReport& r) {
   return j.dump(2) + "\n";
 }
 
+// [junit] ---------------------------------------------------------------------------------------
+
+std::string diff_report_junit(const DiffReport& r) {
+  JunitSuite suite;
+  suite.name = "softik diff " + r.expected_path + " vs " + r.actual_path;
+  suite.seconds = r.seconds;
+  for (const ImageEntry& e : r.images) {
+    JunitCase c;
+    c.name = e.name;
+    c.classname = "softik.diff";
+    c.seconds = r.images.empty() ? 0.0 : r.seconds / static_cast<double>(r.images.size());
+    if (e.verdict != Verdict::Pass) {
+      c.outcome = JunitCase::Outcome::Failure;
+      c.type = verdict_name(e.verdict);
+      c.message = e.message;
+      c.details = e.diff_png.empty() ? "" : "diff picture: " + e.diff_png + "\n";
+    }
+    if (e.verdict == Verdict::Pass || e.verdict == Verdict::Fail)
+      c.system_out = "differing pixels: " + std::to_string(e.stats.diff_pixels) + "\nanti-aliased: " +
+                     std::to_string(e.stats.aa_pixels) + "\nmax channel delta: " +
+                     std::to_string(e.stats.max_channel_delta) + "\nPSNR dB: " + psnr_text(e.stats.psnr_db) + "\n";
+    suite.cases.push_back(std::move(c));
+  }
+  return junit_xml(suite);
+}
+
 // [html page] -----------------------------------------------------------------------------------
-std::string html_escape(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 namespace {
+using kainjow::mustache::data;
+using kainjow::mustache::mustache;
 
-const char* kCss = R"css(
-body{font-family:system-ui,sans-serif;margin:1.5em;color:#222;background:#fafafa}
-h1{font-size:1.4em}h2{font-size:1.15em;margin-top:1.6em}
-table{border-collapse:collapse;margin:.5em 0}
-td,th{border:1px solid #ccc;padding:.25em .6em;text-align:right;font-variant-numeric:tabular-nums}
-th{background:#eee}td.l,th.l{text-align:left}
-.pass{color:#186a1e;font-weight:600}.fail,.size-mismatch,.missing,.extra{color:#b00020;font-weight:600}
-.trio{display:flex;gap:1em;flex-wrap:wrap;align-items:flex-start}
-.trio figure{margin:0}.trio figcaption{font-size:.85em;color:#555}
-img.px{image-rendering:pixelated;border:1px solid #999;max-width:100%}
-.swipe{position:relative;display:inline-block;border:1px solid #999;line-height:0}
-.swipe img{image-rendering:pixelated;display:block;max-width:100%}
-.swipe img.over{position:absolute;left:0;top:0;clip-path:inset(0 0 0 50%)}
-.swipe input{position:absolute;left:0;bottom:-1.8em;width:100%;margin:0}
-.swipewrap{margin-bottom:2.5em}.note{color:#555;font-size:.9em}
-)css";
+data list() { return data(data::type::list); }
 
-std::string td(const std::string& text, bool left = false) {
-  return std::string(left ? "<td class=\"l\">" : "<td>") + html_escape(text) + "</td>";
+std::string render_template(const char* path, const data& d) {
+  const auto text = assets::find(path);
+  if (!text) return std::string("<!-- ") + path + " is not embedded -->";
+  mustache tmpl{std::string(*text)};
+  std::string html = tmpl.render(d);
+  if (!tmpl.is_valid()) return std::string("<!-- ") + path + ": " + xml_escape(tmpl.error_message()) + " -->";
+  return html;
 }
 
-// An <img>; `width` > 0 sets its displayed width in CSS pixels.
-std::string img(const std::string& src, const std::string& alt, const char* cls = "px", int width = 0) {
-  return "<img class=\"" + std::string(cls) + "\" src=\"" + html_escape(url_path(src)) +
-         "\" alt=\"" + html_escape(alt) + "\"" +
-         (width > 0 ? " width=\"" + std::to_string(width) + "\"" : std::string()) + ">";
-}
-
-// Small frames (golden 320x180) are shown enlarged, pixelated, so single pixels can be seen.
-int display_width(int w) { return w <= 0 ? 0 : (w < 480 ? 2 * w : w); }
-
-std::string summary_table(const DiffReport& r, const std::string& link_prefix, bool anchors) {
-  std::ostringstream h;
-  h << "<table><tr><th class=\"l\">image</th><th class=\"l\">verdict</th><th>size</th>"
-       "<th>differing pixels</th><th>ratio %</th><th>anti-aliased</th><th>max channel delta</th>"
-       "<th>RMSE</th><th>PSNR dB</th></tr>\n";
-  for (std::size_t i = 0; i < r.images.size(); ++i) {
-    const ImageEntry& e = r.images[i];
-    const bool stats = e.verdict == Verdict::Pass || e.verdict == Verdict::Fail;
-    h << "<tr>";
-    if (anchors && e.verdict != Verdict::Pass)
-      h << "<td class=\"l\"><a href=\"" << html_escape(link_prefix) << "#img" << i << "\">"
-        << html_escape(e.name) << "</a></td>";
-    else
-      h << td(e.name, true);
-    h << "<td class=\"l " << verdict_name(e.verdict) << "\">" << verdict_name(e.verdict) << "</td>";
-    if (e.verdict == Verdict::SizeMismatch)
-      h << td(size_text(e.expected_width, e.expected_height) + " vs " +
-              size_text(e.actual_width, e.actual_height));
-    else
-      h << td(stats ? size_text(e.stats.width, e.stats.height) : "");
-    if (stats) {
-      h << td(std::to_string(e.stats.diff_pixels)) << td(fmt("%.4f", 100.0 * e.stats.diff_ratio))
-        << td(std::to_string(e.stats.aa_pixels)) << td(std::to_string(e.stats.max_channel_delta))
-        << td(fmt("%.3f", e.stats.rmse)) << td(psnr_text(e.stats.psnr_db));
-    } else {
-      h << "<td colspan=\"6\" class=\"l\">" << html_escape(e.message) << "</td>";
-    }
-    h << "</tr>\n";
+// Provenance rows: only when both sides have one, only the fields that differ.
+data provenance_rows(const DiffReport& r) {
+  data rows = list();
+  if (!r.expected_provenance || !r.actual_provenance) return rows;
+  for (const std::string& line : compare_provenance(*r.expected_provenance, *r.actual_provenance)) {
+    const auto colon = line.find(": "), ne = line.find("  !=  ");
+    data row;
+    row.set("field", line.substr(0, colon));
+    row.set("expected", line.substr(colon + 2, ne - colon - 2));
+    row.set("actual", line.substr(ne + 6));
+    rows.push_back(row);
   }
-  h << "</table>\n";
-  return h.str();
+  return rows;
 }
 
-std::string provenance_table(const DiffReport& r) {
-  if (!r.expected_provenance && !r.actual_provenance) return "";
-  const Provenance none;
-  std::ostringstream h;
-  h << "<h2>Provenance</h2><p class=\"note\">Where each side was made: a differing machine "
-       "(renderer, Mesa, CPU) explains small differences that are not regressions.</p>"
-       "<table><tr><th class=\"l\">field</th><th class=\"l\">expected</th><th class=\"l\">actual</th></tr>\n";
-  auto row = [&](const char* field, const std::string& a, const std::string& b) {
-    const bool differ = a != b;
-    h << "<tr><td class=\"l\">" << field << "</td><td class=\"l\">" << html_escape(a.empty() ? "unknown" : a)
-      << "</td><td class=\"l" << (differ ? " fail" : "") << "\">" << html_escape(b.empty() ? "unknown" : b)
-      << "</td></tr>\n";
-  };
-  const Provenance& a = r.expected_provenance ? *r.expected_provenance : none;
-  const Provenance& b = r.actual_provenance ? *r.actual_provenance : none;
-  auto num = [](int v) { return v ? std::to_string(v) : std::string(); };
-  row("renderer", a.renderer, b.renderer);
-  row("Mesa", a.mesa_version, b.mesa_version);
-  row("CPU", a.cpu_model, b.cpu_model);
-  row("MSAA", num(a.msaa), num(b.msaa));
-  row("size", a.width ? size_text(a.width, a.height) : "", b.width ? size_text(b.width, b.height) : "");
-  row("softik", a.softik_version, b.softik_version);
-  h << "</table>\n";
-  return h.str();
+// A magnified crop of one region of an image: a box of the padded region's size times `zoom`
+// holding the whole image scaled by `zoom`, shifted so that the region shows.
+data crop(const std::string& src, const std::string& label, const DiffRegion& g, int w, int h) {
+  const int pad = 6;
+  const int x0 = std::max(0, g.x0 - pad), y0 = std::max(0, g.y0 - pad);
+  const int x1 = std::min(w - 1, g.x1 + pad), y1 = std::min(h - 1, g.y1 + pad);
+  const int cw = x1 - x0 + 1, ch = y1 - y0 + 1;
+  const int zoom = std::clamp(220 / std::max(cw, ch), 1, 12);
+  data c;
+  c.set("src", url_path(src));
+  c.set("label", label);
+  c.set("box_style", "width:" + std::to_string(cw * zoom) + "px;height:" + std::to_string(ch * zoom) + "px");
+  c.set("img_style", "width:" + std::to_string(w * zoom) + "px;height:" + std::to_string(h * zoom) +
+                         "px;left:-" + std::to_string(x0 * zoom) + "px;top:-" + std::to_string(y0 * zoom) + "px");
+  return c;
 }
 
-// One failing image: the numbers, expected / actual / diff side by side, and the swipe slider.
-std::string image_section(const ImageEntry& e, std::size_t index) {
-  std::ostringstream h;
-  h << "<h2 id=\"img" << index << "\">" << html_escape(e.name) << " <span class=\""
-    << verdict_name(e.verdict) << "\">" << verdict_name(e.verdict) << "</span></h2>\n";
-  h << "<p>" << html_escape(e.message) << "</p>\n";
-  if (e.verdict == Verdict::Fail) {
-    const ImageDiffStats& s = e.stats;
-    h << "<table><tr><th class=\"l\">differing pixels</th>" << td(std::to_string(s.diff_pixels))
-      << "</tr><tr><th class=\"l\">ratio</th>" << td(fmt("%.4f %%", 100.0 * s.diff_ratio))
-      << "</tr><tr><th class=\"l\">anti-aliased (not counted)</th>" << td(std::to_string(s.aa_pixels))
-      << "</tr><tr><th class=\"l\">max channel delta</th>" << td(std::to_string(s.max_channel_delta))
-      << "</tr><tr><th class=\"l\">RMSE</th>" << td(fmt("%.3f", s.rmse))
-      << "</tr><tr><th class=\"l\">PSNR</th>" << td(psnr_text(s.psnr_db) + " dB")
-      << "</tr><tr><th class=\"l\">differences within</th>"
-      << td("x " + std::to_string(s.bbox_x0) + ".." + std::to_string(s.bbox_x1) + ", y " +
-            std::to_string(s.bbox_y0) + ".." + std::to_string(s.bbox_y1))
-      << "</tr></table>\n";
+data image_data(const ImageEntry& e, std::size_t index) {
+  data d;
+  const bool stats = e.verdict == Verdict::Pass || e.verdict == Verdict::Fail;
+  d.set("index", std::to_string(index));
+  d.set("name", e.name);
+  d.set("verdict", verdict_name(e.verdict));
+  d.set("failing", e.verdict != Verdict::Pass);
+  d.set("message", e.message);
+  d.set("size", e.verdict == Verdict::SizeMismatch
+                    ? size_text(e.expected_width, e.expected_height) + " vs " + size_text(e.actual_width, e.actual_height)
+                    : stats ? size_text(e.stats.width, e.stats.height) : std::string());
+  d.set("has_stats", stats);
+  d.set("diff_pixels", std::to_string(e.stats.diff_pixels));
+  d.set("ratio", fmt("%.4f", 100.0 * e.stats.diff_ratio));
+  d.set("aa_pixels", std::to_string(e.stats.aa_pixels));
+  d.set("masked_pixels", std::to_string(e.stats.masked_pixels));
+  d.set("max_channel_delta", std::to_string(e.stats.max_channel_delta));
+  d.set("rmse", fmt("%.3f", e.stats.rmse));
+  d.set("psnr", psnr_text(e.stats.psnr_db));
+  d.set("bbox", e.stats.diff_pixels ? "x " + std::to_string(e.stats.bbox_x0) + ".." + std::to_string(e.stats.bbox_x1) +
+                                          ", y " + std::to_string(e.stats.bbox_y0) + ".." + std::to_string(e.stats.bbox_y1)
+                                    : std::string("none"));
+  const int w = e.expected_width, h = e.expected_height;
+  d.set("width", std::to_string(w > 0 ? w : e.actual_width));
+  d.set("height", std::to_string(h > 0 ? h : e.actual_height));
+  d.set("aw", std::to_string(e.actual_width));
+  d.set("ah", std::to_string(e.actual_height));
+  d.set("has_expected", !e.expected_copy.empty());
+  d.set("expected", url_path(e.expected_copy));
+  d.set("has_actual", !e.actual_copy.empty());
+  d.set("actual", url_path(e.actual_copy));
+  d.set("has_diff", !e.diff_png.empty());
+  d.set("diff", url_path(e.diff_png));
+  d.set("can_compare", e.verdict == Verdict::Fail && !e.expected_copy.empty() && !e.actual_copy.empty());
+  data regions = list();
+  for (std::size_t i = 0; i < e.regions.size(); ++i) {
+    const DiffRegion& g = e.regions[i];
+    data rg;
+    rg.set("n", std::to_string(i + 1));
+    rg.set("box", "x " + std::to_string(g.x0) + ".." + std::to_string(g.x1) + ", y " + std::to_string(g.y0) + ".." +
+                      std::to_string(g.y1));
+    rg.set("pixels", std::to_string(g.pixels));
+    data crops = list();
+    if (!e.expected_copy.empty()) crops.push_back(crop(e.expected_copy, "expected", g, w, h));
+    if (!e.actual_copy.empty()) crops.push_back(crop(e.actual_copy, "actual", g, w, h));
+    if (!e.diff_png.empty()) crops.push_back(crop(e.diff_png, "diff", g, w, h));
+    rg.set("crops", crops);
+    regions.push_back(rg);
   }
-  const int we = display_width(e.expected_width), wa = display_width(e.actual_width);
-  h << "<div class=\"trio\">";
-  if (!e.expected_copy.empty())
-    h << "<figure>" << img(e.expected_copy, "expected " + e.name, "px", we) << "<figcaption>expected</figcaption></figure>";
-  if (!e.actual_copy.empty())
-    h << "<figure>" << img(e.actual_copy, "actual " + e.name, "px", wa) << "<figcaption>actual</figcaption></figure>";
-  if (!e.diff_png.empty())
-    h << "<figure>" << img(e.diff_png, "diff " + e.name, "px", we)
-      << "<figcaption>diff: red = different, yellow = anti-aliasing</figcaption></figure>";
-  h << "</div>\n";
-  if (e.verdict == Verdict::Fail && !e.expected_copy.empty() && !e.actual_copy.empty()) {
-    h << "<p class=\"note\">Swipe: expected on the left of the handle, actual on the right.</p>"
-         "<div class=\"swipewrap\"><div class=\"swipe\">"
-      << img(e.expected_copy, "expected " + e.name, "under", we)
-      << img(e.actual_copy, "actual " + e.name, "over", we)
-      << "<input type=\"range\" min=\"0\" max=\"100\" value=\"50\" aria-label=\"swipe\" "
-         "oninput=\"this.previousElementSibling.style.clipPath='inset(0 0 0 '+this.value+'%)'\">"
-         "</div></div>\n";
+  d.set("regions", regions);
+  d.set("has_regions", !e.regions.empty());
+  return d;
+}
+
+data report_data(const DiffReport& r) {
+  data d;
+  d.set("passed", r.passed());
+  d.set("badge", r.passed() ? "PASS" : "FAIL");
+  d.set("expected_path", r.expected_path);
+  d.set("actual_path", r.actual_path);
+  d.set("images_count", std::to_string(r.images.size()));
+  d.set("pass_count", std::to_string(r.count(Verdict::Pass)));
+  d.set("fail_count", std::to_string(r.count(Verdict::Fail)));
+  d.set("size_count", std::to_string(r.count(Verdict::SizeMismatch)));
+  d.set("missing_count", std::to_string(r.count(Verdict::Missing)));
+  d.set("extra_count", std::to_string(r.count(Verdict::Extra)));
+  d.set("failing_count", std::to_string(static_cast<int>(r.images.size()) - r.count(Verdict::Pass)));
+  d.set("threshold", fmt("%g", r.options.threshold));
+  d.set("aa_rule", r.options.include_aa ? "anti-aliased pixels counted" : "anti-aliased pixels not counted");
+  d.set("limit", limits_text(r.limits));
+  data masks = list();
+  for (const auto& m : r.options.masks) {
+    data x;
+    x.set("text", std::to_string(m.x) + "," + std::to_string(m.y) + "," + std::to_string(m.w) + "," + std::to_string(m.h));
+    masks.push_back(x);
   }
-  return h.str();
+  d.set("masks", masks);
+  d.set("has_masks", !r.options.masks.empty());
+  d.set("approve_command", r.approve_command);
+  d.set("has_approve", !r.passed() && !r.approve_command.empty());
+  d.set("seconds", fmt("%.3f", r.seconds));
+  const data prov = provenance_rows(r);
+  d.set("provenance", prov);
+  d.set("has_provenance", !prov.list_value().empty());
+  data images = list();
+  for (std::size_t i = 0; i < r.images.size(); ++i) images.push_back(image_data(r.images[i], i));
+  d.set("images", images);
+  return d;
 }
 
 }  // namespace
 
 std::string diff_report_html(const DiffReport& r) {
-  std::ostringstream h;
-  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
-       "<meta name=\"viewport\" content=\"width=device-width,initial-scale=1\">"
-       "<title>softik diff: "
-    << (r.passed() ? "pass" : "FAIL") << "</title><style>" << kCss << "</style></head><body>\n";
-  h << "<h1>softik diff: <span class=\"" << (r.passed() ? "pass\">pass" : "fail\">FAIL")
-    << "</span></h1>\n";
-  h << "<p>expected <code>" << html_escape(r.expected_path) << "</code>, actual <code>"
-    << html_escape(r.actual_path) << "</code></p>\n";
-  h << "<p>" << r.images.size() << " images: " << r.count(Verdict::Pass) << " pass, "
-    << r.count(Verdict::Fail) << " fail, " << r.count(Verdict::SizeMismatch) << " size mismatch, "
-    << r.count(Verdict::Missing) << " missing, " << r.count(Verdict::Extra) << " extra. "
-    << "Threshold " << html_escape(fmt("%g", r.options.threshold)) << " (YIQ, as pixelmatch), "
-    << (r.options.include_aa ? "anti-aliased pixels counted" : "anti-aliased pixels not counted")
-    << "; an image passes with " << html_escape(limits_text(r.limits)) << ".</p>\n";
-  h << "<h2>Summary</h2>" << summary_table(r, "", true);
-  h << provenance_table(r);
-  for (std::size_t i = 0; i < r.images.size(); ++i)
-    if (r.images[i].verdict != Verdict::Pass) h << image_section(r.images[i], i);
-  h << "<p class=\"note\">diff.json holds every figure. Compared in "
-    << html_escape(fmt("%.3f", r.seconds)) << " s.</p>\n</body></html>\n";
-  return h.str();
+  data d = report_data(r);
+  const auto css = assets::find("assets/diff.css");
+  d.set("css", css ? std::string(*css) : std::string());
+  return render_template("assets/templates/diff.mustache", d);
 }
 
 // [html fragment] -------------------------------------------------------------------------------
-std::string visual_regression_html(const DiffReport& r, const std::string& link_prefix) {
-  std::ostringstream h;
-  const int bad = static_cast<int>(r.images.size()) - r.count(Verdict::Pass);
-  h << "<section class=\"visual-regression\" id=\"visual-regression\"><h2>Visual regression</h2>\n<p>Golden frames <code>"
-    << html_escape(r.expected_path) << "</code>: <span class=\""
-    << (r.passed() ? "pass\">pass" : "fail\">FAIL") << "</span>, " << r.images.size()
-    << " frames, " << bad << " failing (an image passes with " << html_escape(limits_text(r.limits))
-    << "; threshold " << html_escape(fmt("%g", r.options.threshold)) << "). <a href=\""
-    << html_escape(url_path(link_prefix + "index.html")) << "\">Full diff page</a>.</p>\n";
-  h << summary_table(r, url_path(link_prefix + "index.html"), true);
-  for (const ImageEntry& e : r.images) {
-    if (e.verdict == Verdict::Pass) continue;
-    h << "<div class=\"trio\">";
-    for (const auto& [file, label] : {std::pair{e.expected_copy, "expected"},
-                                      std::pair{e.actual_copy, "actual"}, std::pair{e.diff_png, "diff"}}) {
-      if (file.empty()) continue;
-      h << "<figure>" << img(link_prefix + file, std::string(label) + " " + e.name)
-        << "<figcaption>" << html_escape(e.name) << ": " << label << "</figcaption></figure>";
-    }
-    h << "</div>\n";
+std::string visual_regression_html(const DiffReport& r, const std::string& link_prefix, const std::string& frames_prefix) {
+  data d = report_data(r);
+  d.set("page", url_path(link_prefix + "index.html"));
+  data strip = list();
+  for (std::size_t i = 0; i < r.images.size(); ++i) {
+    const ImageEntry& e = r.images[i];
+    data f;
+    f.set("name", e.name);
+    f.set("verdict", verdict_name(e.verdict));
+    f.set("failing", e.verdict != Verdict::Pass);
+    // A failing frame as its diff picture (or its actual copy), a passing one as the frame
+    std::string src;
+    if (!e.diff_png.empty()) src = link_prefix + e.diff_png;
+    else if (!e.actual_copy.empty()) src = link_prefix + e.actual_copy;
+    else if (!e.expected_copy.empty()) src = link_prefix + e.expected_copy;
+    else if (!frames_prefix.empty()) src = frames_prefix + e.name;
+    f.set("has_src", !src.empty());
+    f.set("src", url_path(src));
+    f.set("href", url_path(link_prefix + "index.html") + "#img" + std::to_string(i));
+    f.set("width", std::to_string(e.actual_width > 0 ? e.actual_width : e.expected_width));
+    f.set("height", std::to_string(e.actual_height > 0 ? e.actual_height : e.expected_height));
+    strip.push_back(f);
   }
-  if (!r.passed() && (r.expected_provenance || r.actual_provenance)) {
-    const Provenance none;
-    h << "<pre>";
-    for (const std::string& line : compare_provenance(r.expected_provenance.value_or(none),
-                                                      r.actual_provenance.value_or(none)))
-      h << html_escape(line) << "\n";
-    h << "</pre>\n";
-  }
-  h << "</section>\n";
-  return h.str();
+  d.set("strip", strip);
+  return render_template("assets/templates/visual_regression.mustache", d);
 }
 
 // [text] ----------------------------------------------------------------------------------------
@@ -515,12 +587,10 @@ std::string diff_report_text(const DiffReport& r) {
     << r.count(Verdict::Pass) << " pass, " << r.count(Verdict::Fail) << " fail, "
     << r.count(Verdict::SizeMismatch) << " size mismatch, " << r.count(Verdict::Missing)
     << " missing, " << r.count(Verdict::Extra) << " extra\n";
-  if (!r.passed() && (r.expected_provenance || r.actual_provenance)) {
-    const Provenance none;
-    t << "provenance (expected vs actual):\n";
-    for (const std::string& line : compare_provenance(r.expected_provenance.value_or(none),
-                                                      r.actual_provenance.value_or(none)))
-      t << "  " << line << "\n";
+  if (!r.passed() && r.expected_provenance && r.actual_provenance) {
+    const auto lines = compare_provenance(*r.expected_provenance, *r.actual_provenance);
+    if (!lines.empty()) t << "provenance (expected vs actual):\n";
+    for (const std::string& line : lines) t << "  " << line << "\n";
   }
   return t.str();
 }

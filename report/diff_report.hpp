@@ -1,9 +1,11 @@
 #pragma once
 // Comparing two PNG files or two folders of PNGs (matched by file name), and the evidence of it:
 // DIR/<name>.diff.png for each failing image, DIR/expected/ and DIR/actual/ copies of the compared
-// failing PNGs (so the page is self-contained), DIR/index.html (summary table, side-by-side images,
-// a swipe slider, the numbers) and DIR/diff.json (every figure). Used by `softik diff` and by the
-// golden-frame checks of `softik render` / `softik run`.
+// failing PNGs (so the page is self-contained), DIR/index.html (assets/templates/diff.mustache:
+// the summary with a failing-only filter, each failing image side by side or as overlay, blink
+// or slider, a magnified crop of each differing region, the --approve command) and DIR/diff.json
+// (every figure); DIR/junit.xml on request. Used by `softik diff` and by the golden-frame checks
+// of `softik render` / `softik run`.
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -35,10 +37,13 @@ struct ImageEntry {
   std::string message;       // why it failed, one line ("" when it passed)
   // Files in the output folder, relative to it ("" when not written).
   std::string expected_copy, actual_copy, diff_png;
+  std::vector<DiffRegion> regions;  // differing regions (failing images), largest first
 };
 
 struct DiffReport {
-  std::string expected_path, actual_path;  // as given
+  // The compared paths as they are after the run (callers replace a staging folder's path with
+  // the folder it became: the page and diff.json name only paths that exist).
+  std::string expected_path, actual_path;
   bool folders = false;                    // two folders (else two files)
   DiffOptions options;
   DiffLimits limits;
@@ -46,6 +51,9 @@ struct DiffReport {
   // provenance.json of the expected / actual folder (or of the folders holding the files).
   std::optional<Provenance> expected_provenance, actual_provenance;
   double seconds = 0.0;                    // wall time of the comparison
+  // The exact command that accepts the failing actual images as the new expected ones (shown on
+  // the page when something failed; approve_command() makes it).
+  std::string approve_command;
 
   int count(Verdict v) const;
   bool passed() const;  // every image within the limits, nothing missing or extra
@@ -64,26 +72,39 @@ Result<DiffReport> compare_images(const std::filesystem::path& expected,
                                   const std::filesystem::path& actual, const DiffOptions& options,
                                   const DiffLimits& limits, const std::filesystem::path& out_dir);
 
-// diff.json: options, limits, totals, provenance and every per-image figure (PSNR null = infinite).
+// `softik diff 'EXPECTED' 'ACTUAL' --approve` with the options that make the same images fail
+// (threshold, limit, --include-aa, every --mask), absolute paths, shell-quoted.
+std::string approve_command(const DiffReport& report);
+
+// What --approve does: copies each failing actual image (fail, size mismatch, extra) over the
+// expected one (via a temporary file and rename), never touching passing images; missing ones
+// are listed, not deleted. Returns the names copied. Runtime error naming the file on failure.
+Result<std::vector<std::string>> approve_failing(const DiffReport& report);
+
+// diff.json: options, limits, masks, totals, provenance and every per-image figure (PSNR null =
+// infinite), the regions and the approve command.
 std::string diff_report_json(const DiffReport& report);
 
+// junit.xml: one <testcase> per image (classname "softik.diff"), a <failure> for every image that
+// does not pass (type = its verdict).
+std::string diff_report_junit(const DiffReport& report);
+
 // index.html: a complete, self-contained page (inline CSS and a few lines of vanilla JS, no
-// network). Every string from the inputs is HTML-escaped.
+// network), from assets/templates/diff.mustache; every string from the inputs is escaped.
 std::string diff_report_html(const DiffReport& report);
 
-// An HTML fragment (a <section>) with the visual-regression summary table and, per failing image,
-// expected / actual / diff thumbnails, for inclusion in a run's report page. `link_prefix` is the
-// path from that page to the diff folder ("golden-diff/"), prepended to every image link.
-std::string visual_regression_html(const DiffReport& report, const std::string& link_prefix);
+// An HTML fragment (a <section>, assets/templates/visual_regression.mustache) for a run's report:
+// the verdict, a link to the full diff page and one strip of every compared frame (failing ones
+// as their diff picture, marked), linking into the diff page. `link_prefix` is the path from that
+// page to the diff folder ("golden-diff/"), `frames_prefix` to the compared frames ("keyframes/").
+std::string visual_regression_html(const DiffReport& report, const std::string& link_prefix,
+                                   const std::string& frames_prefix = "");
 
 // Writes index.html and diff.json into `dir`.
 Status write_diff_report(const DiffReport& report, const std::filesystem::path& dir);
 
-// Console text: one line per failing image, a totals line, and when something failed and a
-// provenance is known the expected-vs-actual provenance lines.
+// Console text: one line per failing image, a totals line, and when something failed and both
+// sides have a provenance, the fields that differ.
 std::string diff_report_text(const DiffReport& report);
-
-// HTML-escapes & < > " ' (for text and attribute values).
-std::string html_escape(std::string_view text);
 
 }  // namespace softik::report

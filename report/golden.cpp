@@ -139,10 +139,8 @@ Status write_provenance(const fs::path& dir, const Provenance& p) {
 std::vector<std::string> compare_provenance(const Provenance& e, const Provenance& a) {
   std::vector<std::string> lines;
   auto row = [&](const char* field, const std::string& x, const std::string& y) {
-    if (x.empty() && y.empty()) return;
-    const bool differ = x != y;
-    lines.push_back(std::string(field) + ": " + or_unknown(x) + (differ ? "  !=  " : "  ==  ") +
-                    or_unknown(y));
+    if (x == y) return;
+    lines.push_back(std::string(field) + ": " + or_unknown(x) + "  !=  " + or_unknown(y));
   };
   auto num = [](int v) { return v == 0 ? std::string() : std::to_string(v); };
   row("renderer", e.renderer, a.renderer);

@@ -44,8 +44,8 @@ Result<std::optional<Provenance>> read_provenance(const std::filesystem::path& d
 // Writes DIR/provenance.json (via a temporary sibling and rename).
 Status write_provenance(const std::filesystem::path& dir, const Provenance& p);
 
-// One line per field, "field: expected | actual", marking differing ones with "!=" so a machine
-// change stands out; fields unknown on both sides are left out.
+// One line per field that differs, "field: expected  !=  actual" ("unknown" for an empty side),
+// so a machine change stands out; equal fields are left out.
 std::vector<std::string> compare_provenance(const Provenance& expected, const Provenance& actual);
 
 }  // namespace softik::report

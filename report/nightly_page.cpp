@@ -61,7 +61,7 @@ const char* status_label(const std::string& status) {
 
 std::string svg_trend(const KeyMetric& m, const Trend& t, int width, int height, bool large,
                       const std::vector<std::string>& point_links) {
-  const double left = large ? 64 : 40, right = large ? 12 : 6, top = large ? 10 : 6, bottom = large ? 30 : 14;
+  const double left = large ? 70 : 48, right = large ? 12 : 6, top = large ? 10 : 6, bottom = large ? 30 : 14;
   const double pw = width - left - right, ph = height - top - bottom;
   // Value range: the points and the finite parts of the band
   double lo = HUGE_VAL, hi = -HUGE_VAL;
@@ -92,7 +92,7 @@ std::string svg_trend(const KeyMetric& m, const Trend& t, int width, int height,
     const double b1 = y_of(std::max(lo, std::isfinite(t.band_lo) ? t.band_lo : lo));
     o << "<rect class=\"band\" x=\"" << px(left) << "\" y=\"" << px(b0) << "\" width=\"" << px(pw) << "\" height=\""
       << px(std::max(0.0, b1 - b0)) << "\"><title>"
-      << xml_escape(std::string(m.timing ? "noise band (median ± max(4 robust sigma, floor))" : "not a regression")
+      << xml_escape(std::string(m.timing ? "noise band (median ± max(4 robust sigma, 50 %, floor))" : "not a regression")
                     + ": " + (std::isfinite(t.band_lo) ? format_number(t.band_lo) : std::string("-inf")) + " … " +
                     (std::isfinite(t.band_hi) ? format_number(t.band_hi) : std::string("+inf")))
       << "</title></rect>";
@@ -183,9 +183,10 @@ Result<std::string> render_nightly_index(const NightlyResult& r, const std::vect
   (void)pass;
   d.set("summary", std::to_string(r.runs.size() - failed) + " of " + std::to_string(r.runs.size()) + " runs passed");
   d.set("seconds", format_number(r.seconds));
-  d.set("policy", "timing: median of the last " + std::to_string(policy.recent) + " nights against the median of up to " +
-                      std::to_string(policy.window) + " earlier nights, outside ± max(" + format_number(policy.mad_k) +
-                      " × 1.4826 × MAD, factor, floor); accuracy: against the best earlier night");
+  d.set("policy", "Timing metrics regress when each of the last " + std::to_string(policy.recent) +
+                      " nights lies outside the noise band: the median of up to " + std::to_string(policy.window) +
+                      " earlier nights ± max(" + format_number(policy.mad_k) +
+                      " × 1.4826 × MAD, 50 %, a floor); accuracy metrics against the best earlier night");
   d.set("exit_rule", r.fail_on_regression ? "--fail-on-regression: a regression fails the nightly (exit 1)"
                                           : "regressions are reported; add --fail-on-regression to fail on them");
   d.set("notes", text_list(r.notes));

@@ -421,3 +421,47 @@ TEST(CliNightlySignals, ATimedOutRunIsKilledAndItsStagingFolderRemoved) {
 }
 
 }  // namespace
+
+#include "browser/browser_support.hpp"
+
+namespace {
+
+// The nightly page, a history page and a golden diff page in headless Chromium at 1280 and 420 px:
+// no sideways scrolling, every image loaded, no console errors; and valid HTML for the Nu checker.
+TEST(CliNightlyBrowser, PagesFitBothWidthsLoadEveryImageAndValidate) {
+  std::string why;
+  const fs::path deps = softik::test::browser_deps(&why);
+  if (deps.empty()) GTEST_SKIP() << why;
+  const fs::path dir = scratch("nightly-browser");
+  const fs::path scenes = scene_folder(dir, true);
+  const fs::path golden = dir / "golden";
+  ASSERT_EQ(sh(kSoftik + " run " + q(scenes / "a.toml") + " -o " + q(dir / "g") + " --golden " + q(golden / "a") +
+               " --update-golden >/dev/null 2>&1"),
+            0);
+  fs::path first;
+  for (const auto& e : fs::directory_iterator(golden / "a"))
+    if (e.path().extension() == ".png" && (first.empty() || e.path() < first)) first = e.path();
+  ASSERT_EQ(sh("convert " + q(first) + " -fill black -draw 'rectangle 20,20 25,25' " + q(first)), 0);
+  const fs::path out = dir / "out";
+  sh(nightly(scenes, out, "--night 2026-12-12"));
+  sh(nightly(scenes, out, "--night 2026-12-13 --golden " + q(golden)));
+  const std::vector<fs::path> pages = {out / "index.html", out / "history/a/ik_mean_error_mm.html",
+                                       out / "nights/2026-12-13/runs/a/golden-diff/index.html"};
+  for (const auto& p : pages) ASSERT_TRUE(fs::is_regular_file(p)) << p;
+  const auto page = softik::test::check_pages(deps, dir / "shots", pages);
+  EXPECT_EQ(page.code, 0) << page.out;
+  const auto j = nlohmann::json::parse(page.out.substr(page.out.find('{')), nullptr, false);
+  ASSERT_FALSE(j.is_discarded()) << page.out;
+  for (const auto& r : j["pages"]) {
+    EXPECT_FALSE(r["scrolls"].get<bool>()) << r.dump();
+    EXPECT_TRUE(r["broken_images"].empty()) << r.dump();
+    EXPECT_TRUE(r["console_errors"].empty()) << r.dump();
+  }
+  EXPECT_GT(j["pages"][0]["images"].get<int>(), 0);        // the posters
+  EXPECT_GT(j["pages"][0]["trend_titles"].get<int>(), 0);  // hover texts: night, revision, value
+  const auto nu = softik::test::nu_check(deps, pages);
+  EXPECT_EQ(nu.code, 0) << nu.out;
+  EXPECT_EQ(nu.out, "");
+}
+
+}  // namespace

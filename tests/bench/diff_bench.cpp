@@ -103,8 +103,9 @@ void BM_Diff1080pAllPixelsDifferIncludeAA(benchmark::State& state) {
   std::mt19937 rng(7);
   for (auto& v : b.rgba) v = static_cast<std::uint8_t>(rng());
   for (std::size_t k = 3; k < b.rgba.size(); k += 4) b.rgba[k] = 255;
-  for (auto _ : state)
-    benchmark::DoNotOptimize(softik::report::diff_images(a, b, {.include_aa = true}).diff_pixels);
+  softik::report::DiffOptions o;
+  o.include_aa = true;
+  for (auto _ : state) benchmark::DoNotOptimize(softik::report::diff_images(a, b, o).diff_pixels);
 }
 BENCHMARK(BM_Diff1080pAllPixelsDifferIncludeAA)->Unit(benchmark::kMillisecond);
 

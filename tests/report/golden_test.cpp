@@ -70,11 +70,13 @@ TEST(Provenance, ComparisonMarksTheChangedMachine) {
   const Provenance a{"llvmpipe", "22.3.6", "AMD EPYC", 4, 320, 180, "0.1.0"};
   Provenance b = a;
   b.cpu_model = "Intel Xeon";
+  // Only the fields that differ
   const std::vector<std::string> lines = compare_provenance(a, b);
-  ASSERT_EQ(lines.size(), 6u);
-  EXPECT_EQ(lines[2], "cpu_model: AMD EPYC  !=  Intel Xeon");
-  EXPECT_EQ(lines[0], "renderer: llvmpipe  ==  llvmpipe");
-  EXPECT_EQ(lines[4], "size: 320x180  ==  320x180");
+  ASSERT_EQ(lines.size(), 1u);
+  EXPECT_EQ(lines[0], "cpu_model: AMD EPYC  !=  Intel Xeon");
+  EXPECT_TRUE(compare_provenance(a, a).empty());
+  b.msaa = 0;
+  EXPECT_EQ(compare_provenance(a, b).at(1), "msaa: 4  !=  unknown");
 }
 
 TEST(Provenance, MachineProvenanceReadsThisCpu) {
@@ -160,6 +162,28 @@ TEST(FolderDiff, JsonHoldsEveryFigure) {
   EXPECT_NEAR(im["psnr_db"].get<double>(), -20.0 * std::log10(std::sqrt(15.0 / 400.0)), 1e-9);
   EXPECT_EQ(im["diff_bbox"][2].get<int>(), 4);
   EXPECT_EQ(im["files"]["diff"], "a.diff.png");
+  // The five changed pixels of row 0 are one region
+  ASSERT_EQ(im["regions"].size(), 1u);
+  EXPECT_EQ(im["regions"][0]["box"], nlohmann::json({0, 0, 4, 0}));
+  EXPECT_EQ(im["regions"][0]["pixels"], 5);
+  EXPECT_NE(j["approve_command"].get<std::string>().find(" --approve --max-diff-pixels 4"), std::string::npos);
+}
+
+TEST(FolderDiff, ProvenanceLinesOnlyWhenBothSidesHaveOne) {
+  DiffReport r;
+  ImageEntry e;
+  e.name = "a.png";
+  e.verdict = Verdict::Fail;
+  r.images.push_back(e);
+  r.actual_provenance = Provenance{"llvmpipe", "22.3.6", "AMD EPYC", 4, 8, 8, "0.1.0"};
+  EXPECT_EQ(diff_report_text(r).find("provenance"), std::string::npos);   // expected side unknown
+  EXPECT_EQ(diff_report_html(r).find("id=\"provenance\""), std::string::npos);
+  r.expected_provenance = r.actual_provenance;
+  r.expected_provenance->cpu_model = "Intel Xeon";
+  const std::string text = diff_report_text(r);
+  EXPECT_NE(text.find("cpu_model: Intel Xeon  !=  AMD EPYC"), std::string::npos) << text;
+  EXPECT_EQ(text.find("renderer"), std::string::npos) << text;  // equal fields are left out
+  EXPECT_NE(diff_report_html(r).find("id=\"provenance\""), std::string::npos);
 }
 
 TEST(FolderDiff, HtmlEscapesEveryName) {
@@ -174,12 +198,12 @@ TEST(FolderDiff, HtmlEscapesEveryName) {
   r.images.push_back(e);
   r.expected_provenance = Provenance{"<b>gpu</b>", "", "", 0, 0, 0, ""};
   for (const std::string& html : {diff_report_html(r), visual_regression_html(r, "golden-diff/")}) {
-    EXPECT_EQ(html.find("<script>"), std::string::npos);
+    EXPECT_EQ(html.find("<script>alert"), std::string::npos);  // (the page has a script of its own)
     EXPECT_EQ(html.find("<img onerror"), std::string::npos);
     EXPECT_EQ(html.find("<b>gpu"), std::string::npos);
   }
   const std::string page = diff_report_html(r);
-  EXPECT_NE(page.find("&lt;script&gt;alert(&#39;x&#39;)&lt;/script&gt;"), std::string::npos);
+  EXPECT_NE(page.find("&lt;script&gt;alert(&apos;x&apos;)&lt;/script&gt;"), std::string::npos);
   EXPECT_NE(page.find("a&amp;b"), std::string::npos);
   // Links are percent-encoded.
   EXPECT_NE(page.find("src=\"expected/%3Cimg%20onerror%3Dx%3E.png\""), std::string::npos);

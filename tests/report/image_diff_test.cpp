@@ -54,6 +54,17 @@ void coverage_box(Image& im, double left, double width, int y0, int y1, double g
   }
 }
 
+DiffOptions aa_counted() {
+  DiffOptions o;
+  o.include_aa = true;
+  return o;
+}
+DiffOptions with_threshold(double t) {
+  DiffOptions o;
+  o.threshold = t;
+  return o;
+}
+
 const Rgba kWhite{255, 255, 255}, kDark{40, 40, 60}, kRed{200, 30, 30}, kBlue{30, 30, 200};
 
 TEST(ImageDiff, BlackWhiteDistanceIsLumaWeightSquared) {
@@ -160,7 +171,7 @@ TEST(ImageDiff, SubPixelShiftedEdgeIsAntiAliasingAndPasses) {
   EXPECT_EQ(s.aa_pixels, 2 * 40);
   EXPECT_TRUE(within_limits(s, {}));
   // Without anti-aliasing detection the same pixels count.
-  const ImageDiffStats counted = diff_images(a, b, {.include_aa = true});
+  const ImageDiffStats counted = diff_images(a, b, aa_counted());
   EXPECT_EQ(counted.diff_pixels, 2 * 40);
 }
 
@@ -172,7 +183,7 @@ TEST(ImageDiff, SmallShadeChangesStayBelowTheThreshold) {
   EXPECT_EQ(s.max_channel_delta, 10);
   EXPECT_NEAR(s.rmse, std::sqrt(3.0 * 100 / 4.0), 1e-12);
   // At threshold 0.03 (max delta 31.7) the same step counts everywhere.
-  EXPECT_EQ(diff_images(a, b, {.threshold = 0.03}).diff_pixels, 400);
+  EXPECT_EQ(diff_images(a, b, with_threshold(0.03)).diff_pixels, 400);
 }
 
 TEST(ImageDiff, DiffImageMarksDifferencesRedAndAntiAliasingYellow) {
@@ -337,7 +348,7 @@ TEST(ImageDiff, CountMatchesImageMagickAbsoluteErrorWithFuzz) {
         for (int c = 0; c < 3; ++c) p[c] = static_cast<std::uint8_t>(a.rgba[i * 4 + c] + step(rng));
       }
     }
-    const ImageDiffStats s = diff_images(a, b, {.include_aa = true});
+    const ImageDiffStats s = diff_images(a, b, aa_counted());
     EXPECT_EQ(s.diff_pixels, static_cast<std::int64_t>(big.size()));
 
     const fs::path fa = dir / ("a" + std::to_string(trial) + ".png");
