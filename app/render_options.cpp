@@ -41,8 +41,10 @@ fs::path golden_frames_dir(const render::RenderSettings& s, const fs::path& work
 Result<int> run_golden(const GoldenOptions& g, const render::RenderSettings& s, RunArtifacts& run,
                        const fs::path& work, const fs::path& target) {
   if (!g.enabled()) return 0;
+  GoldenOptions with_masks = g;
+  for (const auto& m : s.golden_mask) with_masks.masks.push_back({m[0], m[1], m[2], m[3]});
   Result<GoldenOutcome> r =
-      apply_golden(g, golden_frames_dir(s, work), run.render, work / "golden-diff", target / "golden-diff");
+      apply_golden(with_masks, golden_frames_dir(s, work), run.render, work / "golden-diff", target / "golden-diff");
   if (!r.ok()) return r.error();
   const GoldenOutcome& o = r.value();
   std::cerr << o.console;

@@ -32,6 +32,11 @@ void load_render_section(TomlSection& root, Scene& scene) {
   s.crf = static_cast<int>(r.integer("crf", s.crf, 0, 51));
   s.preset = r.choice("preset", s.preset,
                       {"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow"});
+  s.golden_mask.clear();
+  for (const auto& m : r.number_rows("golden_mask", 4, 64, Range::closed(0, 16384))) {
+    if (m[2] < 1 || m[3] < 1) r.fail("golden_mask", "has a rectangle of width or height 0", "[x, y, w, h] with w, h >= 1");
+    s.golden_mask.push_back({static_cast<int>(m[0]), static_cast<int>(m[1]), static_cast<int>(m[2]), static_cast<int>(m[3])});
+  }
 }
 
 void write_render_section(const Scene& scene, toml::table& root) {
@@ -53,6 +58,9 @@ void write_render_section(const Scene& scene, toml::table& root) {
   t.insert("plot_height", s.plot_height);
   t.insert("crf", s.crf);
   t.insert("preset", s.preset);
+  toml::array mask;
+  for (const auto& m : s.golden_mask) mask.push_back(toml::array{m[0], m[1], m[2], m[3]});
+  t.insert("golden_mask", std::move(mask));
   root.insert("render", std::move(t));
 }
 

@@ -226,6 +226,29 @@ std::vector<double> TomlSection::numbers(std::string_view key, const std::vector
   return v;
 }
 
+std::vector<std::vector<double>> TomlSection::number_rows(std::string_view key, std::size_t row_length,
+                                                          std::size_t max_rows, Range range) {
+  mark(key);
+  const toml::node* n = get(key);
+  if (!n) return {};
+  const std::string expected = "an array of at most " + std::to_string(max_rows) + " arrays of " +
+                               std::to_string(row_length) + " numbers";
+  auto a = n->as_array();
+  if (!a) fail(key, std::string("is ") + type_name(*n), expected);
+  if (a->size() > max_rows) fail(key, "has " + std::to_string(a->size()) + " elements", expected);
+  std::vector<std::vector<double>> rows;
+  for (const auto& e : *a) {
+    auto row = e.as_array();
+    if (!row) fail_at(e.source(), key_path(key), std::string("has an element that is ") + type_name(e), expected);
+    if (row->size() != row_length)
+      fail_at(e.source(), key_path(key), "has an element of " + std::to_string(row->size()) + " numbers", expected);
+    std::vector<double> v;
+    for (const auto& x : *row) v.push_back(as_number(*this, key, x, range));
+    rows.push_back(std::move(v));
+  }
+  return rows;
+}
+
 TomlSection TomlSection::section(std::string_view key) {
   const toml::node* n = get(key);
   if (n && !n->is_table()) fail(key, std::string("is ") + type_name(*n), "a table");

@@ -71,6 +71,9 @@ class TomlSection {
                          int min_len = -1, Range range = {});
   std::vector<double> numbers(std::string_view key, const std::vector<double>& def,
                               std::size_t min_count, std::size_t max_count, Range range = {});
+  // An array of up to max_rows arrays of exactly row_length numbers each ([[x, y, w, h], ...]).
+  std::vector<std::vector<double>> number_rows(std::string_view key, std::size_t row_length,
+                                               std::size_t max_rows, Range range = {});
 
   // Sub-tables. An absent table gives a section with present() == false (reads return defaults).
   TomlSection section(std::string_view key);

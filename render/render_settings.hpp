@@ -1,7 +1,9 @@
 #pragma once
 // What a scene's [render] table says (scenes/README.md "## [render]" is the schema) and the CLI
 // overrides of `softik render`. Sizes in pixels, rates in frames per second.
+#include <array>
 #include <string>
+#include <vector>
 
 #include "core/status.hpp"
 
@@ -24,6 +26,9 @@ struct RenderSettings {
   int plot_height = 360;
   int crf = 20;              // x264 constant rate factor (0..51, lower is better)
   std::string preset = "veryfast";  // x264 preset
+  // Regions ignored by golden-frame comparisons (--golden), e.g. the time text: {x, y, w, h} in
+  // pixels of the frame, top-left origin.
+  std::vector<std::array<int, 4>> golden_mask;
 };
 
 // InvalidInput naming the field when a size, rate or count is out of range (odd or absurd sizes).
