@@ -4,27 +4,19 @@
 #include <cstdio>
 #include <sstream>
 
+#include "report/svg_plot.hpp"
+
 namespace softik::report {
 namespace {
 
-// XML text and attribute escaping; characters XML 1.0 forbids (C0 controls but tab, LF, CR) go.
+// The shared escaper (report/svg_plot.hpp) after dropping the characters XML 1.0 forbids (C0
+// controls but tab, LF and CR).
 std::string xml_text(const std::string& s) {
-  std::string out;
-  out.reserve(s.size());
-  for (char c : s) {
-    const auto u = static_cast<unsigned char>(c);
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default:
-        if (u < 0x20 && c != '\t' && c != '\n' && c != '\r') break;
-        out += c;
-    }
-  }
-  return out;
+  std::string kept;
+  kept.reserve(s.size());
+  for (char c : s)
+    if (static_cast<unsigned char>(c) >= 0x20 || c == '\t' || c == '\n' || c == '\r') kept += c;
+  return xml_escape(kept);
 }
 
 std::string seconds_text(double s) {

@@ -185,7 +185,7 @@ TEST(CliDiff, MaskTurnsAPlantedChangeInsideIntoAPassAndOutsideStillFails) {
   // Two masks, neither covering the whole square: the uncovered part counts
   CliRun part = softik("diff " + files + " --mask 0,0,4,4 --mask 18,18,5,10");
   EXPECT_EQ(part.rc, 1) << part.out;
-  EXPECT_NE(part.out.find("6 differing pixels"), std::string::npos) << part.out;  // column x = 25
+  EXPECT_NE(part.out.find("18 differing pixels"), std::string::npos) << part.out;  // columns x = 23..25
   EXPECT_EQ(softik("diff " + files + " --mask 1,2,3").rc, 2);
   EXPECT_EQ(softik("diff " + files + " --mask 1,2,0,4").rc, 2);
 }
@@ -318,7 +318,8 @@ TEST(Golden, UpdateThenCompareDetectsAPlantedRegression) {
   EXPECT_EQ(bad.value().report.images[1].stats.diff_pixels, 4);
   EXPECT_NE(bad.value().console.find("golden diff page: " + (d / "run2/golden-diff/index.html").string()),
             std::string::npos) << bad.value().console;
-  EXPECT_NE(bad.value().console.find("provenance (expected vs actual)"), std::string::npos);
+  // Same machine on both sides: no provenance lines (only differing fields are printed)
+  EXPECT_EQ(bad.value().console.find("provenance (expected vs actual)"), std::string::npos);
   EXPECT_TRUE(fs::exists(d / "run2/golden-diff/frame_00001.diff.png"));
   EXPECT_NE(bad.value().html_fragment.find("src=\"golden-diff/frame_00001.diff.png\""), std::string::npos);
 
@@ -404,11 +405,7 @@ TEST(CliDiffBrowser, DiffPageAndRunStripFitValidateAndNameRealPaths) {
   EXPECT_EQ(page.code, 0) << page.out;
   const auto j = nlohmann::json::parse(page.out.substr(page.out.find('{')), nullptr, false);
   ASSERT_FALSE(j.is_discarded()) << page.out;
-  for (const auto& r : j["pages"]) {
-    EXPECT_FALSE(r["scrolls"].get<bool>()) << r.dump();
-    EXPECT_TRUE(r["broken_images"].empty()) << r.dump();
-    EXPECT_TRUE(r["console_errors"].empty()) << r.dump();
-  }
+  EXPECT_EQ(softik::test::page_problems(page.out), "");
   EXPECT_EQ(j["pages"][0]["modes"].size(), 4u);  // overlay, blink, slider, side by side
   const auto nu = softik::test::nu_check(deps, pages);
   EXPECT_EQ(nu.code, 0) << nu.out;

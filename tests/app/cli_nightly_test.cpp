@@ -452,11 +452,7 @@ TEST(CliNightlyBrowser, PagesFitBothWidthsLoadEveryImageAndValidate) {
   EXPECT_EQ(page.code, 0) << page.out;
   const auto j = nlohmann::json::parse(page.out.substr(page.out.find('{')), nullptr, false);
   ASSERT_FALSE(j.is_discarded()) << page.out;
-  for (const auto& r : j["pages"]) {
-    EXPECT_FALSE(r["scrolls"].get<bool>()) << r.dump();
-    EXPECT_TRUE(r["broken_images"].empty()) << r.dump();
-    EXPECT_TRUE(r["console_errors"].empty()) << r.dump();
-  }
+  EXPECT_EQ(softik::test::page_problems(page.out), "");
   EXPECT_GT(j["pages"][0]["images"].get<int>(), 0);        // the posters
   EXPECT_GT(j["pages"][0]["trend_titles"].get<int>(), 0);  // hover texts: night, revision, value
   const auto nu = softik::test::nu_check(deps, pages);

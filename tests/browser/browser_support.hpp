@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 namespace softik::test {
 
 struct BrowserRun {
@@ -73,6 +75,21 @@ inline BrowserRun nu_check(const std::filesystem::path& deps, const std::vector<
   std::string cmd = "java -jar " + browser_q(deps / "node_modules/vnu-jar/build/dist/vnu.jar") + " --errors-only";
   for (const auto& p : pages) cmd += " " + browser_q(p);
   return browser_sh(cmd);
+}
+
+// What check_pages.mjs found wrong on any page, one line per problem ("" when nothing).
+inline std::string page_problems(const std::string& check_pages_json) {
+  const auto j = nlohmann::json::parse(check_pages_json.substr(std::min(check_pages_json.find('{'), check_pages_json.size())),
+                                       nullptr, false);
+  if (j.is_discarded() || !j.contains("pages")) return "no JSON from check_pages.mjs: " + check_pages_json;
+  std::string problems;
+  for (const auto& r : j["pages"]) {
+    const std::string where = r["page"].get<std::string>() + " at " + std::to_string(r["width"].get<int>()) + " px: ";
+    if (r["scrolls"].get<bool>()) problems += where + "scrolls sideways (" + r["scroll_width"].dump() + " px)\n";
+    for (const char* k : {"broken_images", "console_errors", "page_errors", "failed"})
+      if (!r[k].empty()) problems += where + k + " " + r[k].dump() + "\n";
+  }
+  return problems;
 }
 
 }  // namespace softik::test
