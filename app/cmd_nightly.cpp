@@ -564,7 +564,6 @@ bool is_within(const fs::path& inner, const fs::path& outer) {
 }
 
 int merge_nightly(const NightlyOptions& opt) {
-  const auto t0 = std::chrono::steady_clock::now();
   if (auto s = check_common(opt); !s.ok()) return report_error(s.error());
   std::vector<std::string> paths = opt.paths;
   std::string out_text = opt.out;
@@ -676,7 +675,6 @@ int merge_nightly(const NightlyOptions& opt) {
     }
   }
   std::sort(merged.runs.begin(), merged.runs.end(), [](const auto& a, const auto& b) { return a.scene < b.scene; });
-  (void)t0;
   return finish(merged, out, opt.keep);
 }
 

@@ -521,6 +521,7 @@ data report_data(const DiffReport& r) {
   }
   d.set("masks", masks);
   d.set("has_masks", !r.options.masks.empty());
+  d.set("approvable_count", std::to_string(r.count(Verdict::Fail) + r.count(Verdict::SizeMismatch) + r.count(Verdict::Extra)));
   d.set("approve_command", r.approve_command);
   d.set("has_approve", !r.passed() && !r.approve_command.empty());
   d.set("seconds", fmt("%.3f", r.seconds));

@@ -174,11 +174,10 @@ void judge_timing(const KeyMetric& m, Trend& t, const RegressionPolicy& policy) 
   t.judged = true;
   t.center = med;
   t.band_lo = med - half, t.band_hi = med + half;
-  const double now = t.points.back().value, recent_median = median(rec);
+  const double recent_median = median(rec);
   auto outside = [&](double v) { return m.higher_is_better ? v < t.band_lo : v > t.band_hi; };
   // Every recent night outside the band: fewer consecutive slow nights are machine load
   t.regressed = rec.size() == policy.recent && std::all_of(rec.begin(), rec.end(), outside);
-  (void)now;
   if (!t.regressed) return;
   // The step: the first recent night outside the band, and the night before it.
   std::size_t step = finite[baseline_n];

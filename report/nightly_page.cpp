@@ -177,10 +177,8 @@ Result<std::string> render_nightly_index(const NightlyResult& r, const std::vect
   d.set("revision", r.revision);
   d.set("shard", r.shard);
   d.set("has_shard", !r.shard.empty());
-  const bool pass = failed == 0 && regressions == 0;
   d.set("badge_class", failed > 0 ? "fail" : regressions > 0 ? "warn" : "pass");
   d.set("badge", failed > 0 ? "FAIL" : regressions > 0 ? "REGRESSION" : "PASS");
-  (void)pass;
   d.set("summary", std::to_string(r.runs.size() - failed) + " of " + std::to_string(r.runs.size()) + " runs passed");
   d.set("seconds", format_number(r.seconds));
   d.set("policy", "Timing metrics regress when each of the last " + std::to_string(policy.recent) +

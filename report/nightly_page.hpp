@@ -17,7 +17,7 @@ namespace softik::report {
 // The trend chart: an <svg class="trend"> with a y axis (min / max values, more ticks when
 // `large`), an x axis with the first and last nights' labels, the noise band (class "band"),
 // the series and one point per night whose <title> says night, revision and value (the hover
-// text). Points link to `night_link(point)` when that is not empty (only in `large` charts).
+// text). In `large` charts point i links to point_links[i] when that is not empty.
 // Sizes in CSS px.
 std::string svg_trend(const KeyMetric& metric, const Trend& trend, int width, int height, bool large,
                       const std::vector<std::string>& point_links = {});
@@ -25,7 +25,7 @@ std::string svg_trend(const KeyMetric& metric, const Trend& trend, int width, in
 // Link from the index to a scene's metric history page: "history/<scene>/<metric>.html".
 std::string history_page_path(const std::string& scene, const std::string& metric);
 
-// The index page. `kept` holds the nights/<folder> names present on disk.
+// The index page (trends over `history`, judged with `policy`).
 Result<std::string> render_nightly_index(const NightlyResult& result, const std::vector<HistoryEntry>& history,
                                          const RegressionPolicy& policy = {});
 
