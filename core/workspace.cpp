@@ -1,0 +1,245 @@
+// The workspace sampler: blocks of the low-discrepancy sequence on a thread pool, then the
+// measures (core/workspace.hpp).
+// Sections: [helpers] [sampling] [measures] [queries]
+#include "core/workspace.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <thread>
+
+#include "core/kinematics.hpp"
+#include "core/status.hpp"
+
+namespace softik::core {
+namespace {
+
+// [helpers] -----------------------------------------------------------------------------------
+
+constexpr std::int64_t kBlock = 16384;  // samples per work item
+constexpr int kMaxSlices = 24;
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// An upper bound on |tip| (mm): the summed longest arcs (a chord is never longer than its arc).
+double reach_bound(const RobotModel& m) {
+  double r = 0.0;
+  for (const SegmentSpec& s : m.segments) {
+    const double bend = std::max(std::abs(s.bending_min_rad), std::abs(s.bending_max_rad));
+    r += (s.length_mm + s.extension_max_mm) * (m.compensate_drift ? 1.0 : drift_factor(bend, m.links));
+  }
+  return r;
+}
+
+Distribution distribution(const std::vector<float>& v) {
+  Distribution d;
+  if (v.empty()) return d;
+  std::vector<float> s = v;
+  const auto at = [&](double f) {
+    const auto k = static_cast<std::size_t>(std::llround(f * static_cast<double>(s.size() - 1)));
+    std::nth_element(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(k), s.end());
+    return static_cast<double>(s[k]);
+  };
+  d.median = at(0.5);
+  d.p05 = at(0.05);
+  d.p95 = at(0.95);
+  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+  d.min = *lo, d.max = *hi;
+  double sum = 0.0;
+  for (float x : v) sum += x;
+  d.mean = sum / static_cast<double>(v.size());
+  return d;
+}
+
+// The grid the samples are counted in: the (r, z) profile (3D) or the X-Y plane (planar).
+OccupancyGrid make_region(const RobotModel& m, double reach, double h) {
+  const int n = static_cast<int>(std::ceil(2.0 * reach / h)) + 2;
+  if (m.planar()) return OccupancyGrid::make(-0.5 * n * h, -0.5 * n * h, h, n, n, false);
+  return OccupancyGrid::make(0.0, -0.5 * n * h, h, n / 2 + 1, n, true);
+}
+
+struct Partial {
+  OccupancyGrid region;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
+};
+
+}  // namespace
+
+std::int64_t workspace_region_cells(const RobotModel& model, double voxel_mm) {
+  const double n = std::ceil(2.0 * reach_bound(model) / voxel_mm) + 2;
+  return static_cast<std::int64_t>(model.planar() ? n * n : (n / 2 + 1) * n);
+}
+
+std::vector<double> slice_heights(double z_lo, double z_hi, double spacing_mm) {
+  std::vector<double> z;
+  if (!(z_hi > z_lo)) return z;
+  double step = spacing_mm;
+  const auto count_for = [&](double s) {
+    return std::floor(z_hi / s) - std::ceil(z_lo / s) + 1;  // multiples in [z_lo, z_hi]
+  };
+  if (!(step > 0.0)) {
+    step = std::pow(10.0, std::floor(std::log10((z_hi - z_lo) / 6.0)));
+    for (int k = 0; k < 12 && count_for(step) > 6; ++k) step *= (k % 3 == 1 ? 2.5 : 2.0);
+  }
+  for (double k = std::ceil(z_lo / step); k * step <= z_hi && z.size() < kMaxSlices; k += 1.0) {
+    const double h = k * step;
+    if (h > z_lo && h < z_hi) z.push_back(h);
+  }
+  return z;
+}
+
+// [sampling] ----------------------------------------------------------------------------------
+
+Workspace compute_workspace(const RobotModel& model, const WorkspaceOptions& options) {
+  SOFTIK_CHECK(options.samples >= 1, "expected samples >= 1, got " << options.samples);
+  SOFTIK_CHECK(options.voxel_mm > 0.0, "expected voxel_mm > 0, got " << options.voxel_mm);
+  SOFTIK_CHECK(options.slices_mm >= 0.0, "expected slices_mm >= 0, got " << options.slices_mm);
+  SOFTIK_CHECK(options.rows >= 0, "expected rows >= 0, got " << options.rows);
+  SOFTIK_CHECK(options.threads >= 0, "expected threads >= 0, got " << options.threads);
+  Workspace ws;
+  ws.robot = model;
+  ws.options = options;
+  ws.samples = options.samples;
+  ws.threads = options.threads > 0 ? options.threads
+                                   : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  ws.options.threads = ws.threads;
+  ws.reach_bound_mm = reach_bound(model);
+  const double h = options.voxel_mm;
+  const double reach = ws.reach_bound_mm + h;
+
+  const WorkspaceKernel kernel(model);
+  const LowDiscrepancySequence sequence(kernel.space().dimension());
+  const OccupancyGrid empty_region = make_region(model, reach, h);
+  std::optional<VoxelGrid> voxels;
+  if (!model.planar()) {
+    const int n = static_cast<int>(std::ceil(2.0 * reach / h));
+    if (static_cast<double>(n) * n * n <= static_cast<double>(options.max_voxels))
+      voxels = VoxelGrid::make(Eigen::Vector3d::Constant(-0.5 * n * h), h, n, n, n);
+  }
+  const auto total = static_cast<std::size_t>(options.samples);
+  std::vector<float> manip(total), cond(total);
+  const std::int64_t keep = std::min(options.rows, options.samples);
+  ws.rows.resize(static_cast<std::size_t>(keep));
+  const int vars = kVarsPerSegment * model.segment_count();
+
+  std::vector<Partial> partials(static_cast<std::size_t>(ws.threads));
+  std::atomic<std::int64_t> next_block{0};
+  const std::int64_t blocks = (options.samples + kBlock - 1) / kBlock;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto worker = [&](Partial& part) {
+    part.region = empty_region;
+    WorkspaceKernel::Scratch scratch = kernel.make_scratch();
+    std::vector<double> u(static_cast<std::size_t>(sequence.dimension())), q(static_cast<std::size_t>(vars));
+    const bool planar = model.planar();
+    for (std::int64_t b; (b = next_block.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
+      const std::int64_t end = std::min(options.samples, (b + 1) * kBlock);
+      LowDiscrepancySequence::Cursor cursor(sequence, static_cast<std::uint64_t>(b * kBlock));
+      for (std::int64_t n = b * kBlock; n < end; ++n) {
+        cursor.next(u.data());
+        kernel.configuration(u.data(), q.data());
+        const TipSample s = kernel.evaluate(q.data(), scratch);
+        const Eigen::Vector3d& p = s.tip_mm;
+        part.lo = part.lo.cwiseMin(p);
+        part.hi = part.hi.cwiseMax(p);
+        const auto w = static_cast<float>(s.dexterity.manipulability);
+        const auto c = static_cast<float>(s.dexterity.inverse_condition);
+        if (planar) {
+          part.region.add(p.x(), p.y(), w, c);
+        } else {
+          part.region.add(std::sqrt(p.x() * p.x() + p.y() * p.y()), p.z(), w, c);
+          if (voxels) voxels->add_atomic(p);
+        }
+        const auto k = static_cast<std::size_t>(n);
+        manip[k] = w;
+        cond[k] = c;
+        if (n < keep) ws.rows[k] = {Eigen::Map<const Eigen::VectorXd>(q.data(), vars), s};
+      }
+    }
+  };
+  {
+    std::vector<std::thread> pool;
+    for (int t = 1; t < ws.threads; ++t) pool.emplace_back(worker, std::ref(partials[static_cast<std::size_t>(t)]));
+    worker(partials[0]);
+    for (std::thread& t : pool) t.join();
+  }
+  ws.sampling_s = seconds_since(t0);
+  ws.samples_per_second = static_cast<double>(options.samples) / std::max(ws.sampling_s, 1e-12);
+
+  // [measures] --------------------------------------------------------------------------------
+  const auto t1 = std::chrono::steady_clock::now();
+  ws.region = std::move(partials[0].region);
+  ws.box_lo = partials[0].lo;
+  ws.box_hi = partials[0].hi;
+  for (std::size_t t = 1; t < partials.size(); ++t) {
+    ws.region.merge(partials[t].region);
+    ws.box_lo = ws.box_lo.cwiseMin(partials[t].lo);
+    ws.box_hi = ws.box_hi.cwiseMax(partials[t].hi);
+  }
+  partials.clear();
+  if (model.planar()) {
+    ws.region_measure = measure_area(ws.region);
+    ws.area_mm2 = ws.region_measure.corrected;
+  } else {
+    ws.region_measure = measure_revolved_volume(ws.region);
+    ws.volume_mm3 = ws.region_measure.corrected;
+    ws.area_mm2 = measure_area(ws.region).corrected;
+    if (voxels) ws.voxel_measure = measure_volume(*voxels);
+    ws.slice_heights_mm = slice_heights(ws.box_lo.z(), ws.box_hi.z(), options.slices_mm);
+    if (options.slices_mm > 0.0 && ws.slice_heights_mm.size() == static_cast<std::size_t>(kMaxSlices))
+      ws.warnings.push_back("slices_mm = " + std::to_string(options.slices_mm) + " mm: only the lowest " +
+                            std::to_string(kMaxSlices) + " horizontal slices are kept");
+  }
+  ws.manipulability = distribution(manip);
+  ws.inverse_condition = distribution(cond);
+  const double density = ws.region_measure.mean_interior_count;
+  if (density < 4.0) {
+    std::ostringstream w;
+    w.precision(3);
+    w << "undersampled: " << density << " samples per interior " << h << " mm cell (under 4): the set has "
+      << "holes and its " << (model.planar() ? "area" : "volume")
+      << " is a lower bound; raise samples or voxel_mm";
+    ws.warnings.push_back(w.str());
+  }
+  ws.analysis_s = seconds_since(t1);
+  return ws;
+}
+
+// [queries] -----------------------------------------------------------------------------------
+
+Reach reach_of(const Workspace& ws, const Eigen::Vector3d& p, std::optional<double> tolerance_mm) {
+  const double tol = tolerance_mm.value_or(ws.options.voxel_mm);
+  const Eigen::Vector2d in_plane = ws.planar() ? Eigen::Vector2d(p.x(), p.y())
+                                               : Eigen::Vector2d(std::hypot(p.x(), p.y()), p.z());
+  Reach r;
+  r.distance_mm = distance_to_occupied(ws.region, in_plane);
+  r.inside = r.distance_mm <= tol;
+  return r;
+}
+
+std::vector<Reach> reach_of(const Workspace& ws, const std::vector<Eigen::Vector3d>& targets,
+                            std::optional<double> tolerance_mm) {
+  std::vector<Reach> out;
+  out.reserve(targets.size());
+  for (const Eigen::Vector3d& p : targets) out.push_back(reach_of(ws, p, tolerance_mm));
+  return out;
+}
+
+std::vector<Dexterity> dexterity_along(const RobotModel& model, const std::vector<Configuration>& postures) {
+  const WorkspaceKernel kernel(model);
+  WorkspaceKernel::Scratch scratch = kernel.make_scratch();
+  std::vector<Dexterity> out;
+  out.reserve(postures.size());
+  for (const Configuration& q : postures) {
+    SOFTIK_CHECK_SIZE(q.size(), kVarsPerSegment * model.segment_count());
+    out.push_back(kernel.evaluate(q.data(), scratch).dexterity);
+  }
+  return out;
+}
+
+}  // namespace softik::core
