@@ -15,6 +15,7 @@ void add_render_command(CLI::App& app, int& exit_code);    // cmd_render.cpp
 void add_run_command(CLI::App& app, int& exit_code);       // cmd_run.cpp
 void add_nightly_command(CLI::App& app, int& exit_code);   // cmd_nightly.cpp
 void add_diff_command(CLI::App& app, int& exit_code);      // cmd_diff.cpp
+void add_workspace_command(CLI::App& app, int& exit_code); // cmd_workspace.cpp
 
 // Prints "softik: error: <message>" to stderr and returns the error's exit code.
 inline int report_error(const Error& e) {

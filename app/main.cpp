@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   softik::app::add_run_command(app, exit_code);
   softik::app::add_nightly_command(app, exit_code);
   softik::app::add_diff_command(app, exit_code);
+  softik::app::add_workspace_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -7,6 +7,7 @@
 #include "core/model.hpp"
 #include "core/simulation.hpp"
 #include "core/trajectory.hpp"
+#include "core/workspace.hpp"
 #include "render/render_settings.hpp"
 #include "report/checks.hpp"
 
@@ -24,6 +25,7 @@ struct Scene {
   core::SimulationConfig simulation;
   render::RenderSettings render;
   report::Checks checks;
+  core::WorkspaceOptions workspace;  // [workspace]: softik workspace
 };
 
 }  // namespace softik::app

@@ -137,6 +137,7 @@ Scene parse_scene(std::string_view text, const std::string& file) {
   load_dynamics_sections(root, scene);
   load_render_section(root, scene);
   load_checks_section(root, scene);
+  load_workspace_section(root, scene);
   check_unknown_keys(*ctx, doc);
   return scene;
 }
@@ -248,6 +249,7 @@ std::string resolved_scene_toml(const Scene& scene) {
   write_dynamics_sections(scene, root);
   write_render_section(scene, root);
   write_checks_section(scene, root);
+  write_workspace_section(scene, root);
 
   std::ostringstream os;
   os << "# Resolved scene " << scene.source << " (every default filled in)\n";

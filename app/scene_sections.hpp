@@ -25,4 +25,8 @@ void write_render_section(const Scene& scene, toml::table& root);
 void load_checks_section(TomlSection& root, Scene& scene);
 void write_checks_section(const Scene& scene, toml::table& root);
 
+// [workspace]                         app/scene_workspace.cpp
+void load_workspace_section(TomlSection& root, Scene& scene);
+void write_workspace_section(const Scene& scene, toml::table& root);
+
 }  // namespace softik::app

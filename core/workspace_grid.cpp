@@ -237,17 +237,37 @@ OccupancyGrid horizontal_slice(const OccupancyGrid& p, double z_mm) {
   const double r_max = p.x0 + p.nx * p.cell_mm;
   const int n = 2 * static_cast<int>(std::ceil(r_max / p.cell_mm));
   OccupancyGrid g = OccupancyGrid::make(-0.5 * n * p.cell_mm, -0.5 * n * p.cell_mm, p.cell_mm, n, n, false);
-  const int j = p.cell_y(z_mm);
-  if (j < 0 || j >= p.ny) return g;
+  // The profile's reachable fraction, bilinear between cell centres (mirrored across the axis)
+  const std::vector<double> f = reachable_fraction(p);
+  const auto at = [&](int i, int j) {
+    if (p.axis_at_x0 && i < 0) i = -1 - i;
+    return p.inside_grid(i, j) ? f[p.index(i, j)] : 0.0;
+  };
+  const double v = (z_mm - p.y0) / p.cell_mm - 0.5;
+  const int j = static_cast<int>(std::floor(v));
+  const double tv = v - j;
   for (int b = 0; b < n; ++b)
     for (int a = 0; a < n; ++a) {
-      const Eigen::Vector2d c = g.center(a, b);
-      const int i = p.cell_x(c.norm());
-      if (i < 0 || i >= p.nx || p.count[p.index(i, j)] == 0) continue;
-      const std::size_t dst = g.index(a, b), src = p.index(i, j);
-      g.count[dst] = 1;
-      g.best_manipulability[dst] = p.best_manipulability[src];
-      g.best_inverse_condition[dst] = p.best_inverse_condition[src];
+      const double r = g.center(a, b).norm();
+      const double u = (r - p.x0) / p.cell_mm - 0.5;
+      const int i = static_cast<int>(std::floor(u));
+      const double tu = u - i;
+      const double frac = (1 - tv) * ((1 - tu) * at(i, j) + tu * at(i + 1, j)) +
+                          tv * ((1 - tu) * at(i, j + 1) + tu * at(i + 1, j + 1));
+      if (!(frac > 0.0)) continue;
+      const std::size_t dst = g.index(a, b);
+      g.count[dst] = static_cast<std::uint32_t>(std::lround(std::min(frac, 1.0) * 1000.0));
+      if (g.count[dst] == 0) continue;
+      // The best values among the four profile cells interpolated
+      for (int dj = 0; dj <= 1; ++dj)
+        for (int di = 0; di <= 1; ++di) {
+          int ii = i + di;
+          if (p.axis_at_x0 && ii < 0) ii = -1 - ii;
+          if (!p.inside_grid(ii, j + dj)) continue;
+          const std::size_t src = p.index(ii, j + dj);
+          g.best_manipulability[dst] = std::max(g.best_manipulability[dst], p.best_manipulability[src]);
+          g.best_inverse_condition[dst] = std::max(g.best_inverse_condition[dst], p.best_inverse_condition[src]);
+        }
     }
   return g;
 }

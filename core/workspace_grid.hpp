@@ -78,8 +78,10 @@ CellMeasure measure_volume(const VoxelGrid& voxels);
 // the slice y = 0 of the workspace.
 OccupancyGrid mirrored_profile(const OccupancyGrid& profile);
 // The horizontal slice at height z of the revolved profile, as an x-y grid with the profile's
-// cell size over [-r_max, r_max]^2 (a cell is occupied when its centre's radius falls in an
-// occupied profile cell at that height; its best values are that cell's).
+// cell size over [-r_max, r_max]^2. Each cell's count is the profile's reachable fraction at the
+// cell centre's radius and z (bilinear between profile cell centres), in thousandths: so
+// reachable_fraction() and boundary_contours() of the slice read that fraction back. Its best
+// values are the largest of the four profile cells interpolated.
 OccupancyGrid horizontal_slice(const OccupancyGrid& profile, double z_mm);
 
 // Reachable fraction of every cell (the boundary correction's weights: 1 interior, the estimate
