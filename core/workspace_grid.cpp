@@ -37,10 +37,13 @@ int OccupancyGrid::cell_x(double x) const { return static_cast<int>(std::floor((
 int OccupancyGrid::cell_y(double y) const { return static_cast<int>(std::floor((y - y0) / cell_mm)); }
 
 void OccupancyGrid::add(double x, double y, float manipulability, float inverse_condition) {
-  const int i = std::clamp(cell_x(x), 0, nx - 1), j = std::clamp(cell_y(y), 0, ny - 1);
+  const double inv = 1.0 / cell_mm;  // (the compiler hoists nothing across calls: one division)
+  const double u = (x - x0) * inv, v = (y - y0) * inv;
+  const int i = std::clamp(static_cast<int>(std::floor(u)), 0, nx - 1);
+  const int j = std::clamp(static_cast<int>(std::floor(v)), 0, ny - 1);
   const std::size_t k = index(i, j);
   ++count[k];
-  const double frac = std::clamp((x - (x0 + i * cell_mm)) / cell_mm, 0.0, 1.0);
+  const double frac = std::clamp(u - i, 0.0, 1.0);
   x_offset_sum[k] += static_cast<std::uint64_t>(std::min(frac * 0x1p32, 0x1p32 - 1.0));
   best_manipulability[k] = std::max(best_manipulability[k], manipulability);
   best_inverse_condition[k] = std::max(best_inverse_condition[k], inverse_condition);

@@ -24,10 +24,11 @@ struct LocalArc {
 
 LocalArc local_arc(const RobotModel& m, int segment, double dL, double theta) {
   LocalArc a;
-  a.st = std::sin(theta);
-  a.ct = std::cos(theta);
-  const double sh = std::sin(0.5 * theta);
+  // One sin/cos pair of the half angle: sin t = 2 s c, cos t = 1 - 2 s^2, 1 - cos t = 2 s^2
+  const double sh = std::sin(0.5 * theta), ch = std::cos(0.5 * theta);
   a.v = 2.0 * sh * sh;
+  a.st = 2.0 * sh * ch;
+  a.ct = 1.0 - a.v;
   if (std::abs(theta) < 1e-2) {
     const ArcShape s = arc_shape(theta);  // the series branch
     a.g = s.g, a.h = s.h, a.dg = s.dg, a.dh = s.dh;
@@ -119,6 +120,11 @@ LowDiscrepancySequence::LowDiscrepancySequence(int dimension) {
       const auto j = 1 + static_cast<int>(rng() % static_cast<std::uint64_t>(i));  // in [1, i]
       std::swap(base.perm[static_cast<std::size_t>(i)], base.perm[static_cast<std::size_t>(j)]);
     }
+    base.step.resize(static_cast<std::size_t>(candidate - 1));
+    for (int d = 0; d + 1 < candidate; ++d)
+      base.step[static_cast<std::size_t>(d)] =
+          (static_cast<std::int64_t>(base.perm[static_cast<std::size_t>(d + 1)]) - base.perm[static_cast<std::size_t>(d)]) *
+          static_cast<std::int64_t>(base.weight[0]);
     bases_.push_back(std::move(base));
   }
 }
@@ -138,6 +144,7 @@ void LowDiscrepancySequence::point(std::uint64_t n, double* u) const {
 
 LowDiscrepancySequence::Cursor::Cursor(const LowDiscrepancySequence& seq, std::uint64_t start) : seq_(&seq) {
   for (const Base& base : seq.bases_) {
+    offset_.push_back(digits_.size());
     std::uint64_t m = start, num = 0;
     for (int k = 0; k < base.digits; ++k) {
       const auto b = static_cast<std::uint64_t>(base.b);
@@ -151,21 +158,31 @@ LowDiscrepancySequence::Cursor::Cursor(const LowDiscrepancySequence& seq, std::u
 }
 
 void LowDiscrepancySequence::Cursor::next(double* u) {
-  std::size_t offset = 0;
-  for (std::size_t j = 0; j < seq_->bases_.size(); ++j) {
+  const std::size_t dims = numerator_.size();
+  for (std::size_t j = 0; j < dims; ++j) {
     const Base& base = seq_->bases_[j];
     u[j] = static_cast<double>(numerator_[j]) * base.inverse_scale;
-    // n + 1 in base b: carry through the digits that are b - 1
-    std::uint16_t* d = digits_.data() + offset;
-    for (int k = 0; k < base.digits; ++k) {
-      const std::uint16_t old = d[k];
-      const auto now = static_cast<std::uint16_t>(old + 1 == base.b ? 0 : old + 1);
-      d[k] = now;
-      numerator_[j] += (base.perm[now] - static_cast<std::int64_t>(base.perm[old])) *
-                       static_cast<std::int64_t>(base.weight[static_cast<std::size_t>(k)]);
-      if (now != 0) break;
+    // n + 1 in base b: the least significant digit steps, or wraps and carries
+    std::uint16_t& d0 = digits_[offset_[j]];
+    if (d0 + 1 < base.b) {
+      numerator_[j] += static_cast<std::uint64_t>(base.step[d0]);  // modular: a negative step wraps back
+      ++d0;
+    } else {
+      carry(j);
     }
-    offset += static_cast<std::size_t>(base.digits);
+  }
+}
+
+void LowDiscrepancySequence::Cursor::carry(std::size_t j) {
+  const Base& base = seq_->bases_[j];
+  std::uint16_t* d = digits_.data() + offset_[j];
+  for (int k = 0; k < base.digits; ++k) {
+    const std::uint16_t old = d[k];
+    const auto now = static_cast<std::uint16_t>(old + 1 == base.b ? 0 : old + 1);
+    d[k] = now;
+    numerator_[j] += static_cast<std::uint64_t>((base.perm[now] - static_cast<std::int64_t>(base.perm[old])) *
+                                                static_cast<std::int64_t>(base.weight[static_cast<std::size_t>(k)]));
+    if (now != 0) break;
   }
 }
 
@@ -210,7 +227,7 @@ WorkspaceKernel::Scratch WorkspaceKernel::make_scratch() const {
 }
 
 void WorkspaceKernel::configuration(const double* u, double* q) const {
-  std::fill(q, q + kVarsPerSegment * model_.segment_count(), 0.0);
+  if (model_.planar()) std::fill(q, q + kVarsPerSegment * model_.segment_count(), 0.0);  // phi = 0
   for (int j = 0; j < space_.dimension(); ++j) {
     const auto k = static_cast<std::size_t>(j);
     q[space_.slot[k]] = space_.lo[k] + u[j] * space_.span[k];
@@ -228,14 +245,26 @@ TipSample WorkspaceKernel::one_segment_3d(const double* q, Scratch& s, bool jaco
   const double cp = std::cos(q[2]), sp = std::sin(q[2]);
   TipSample out;
   out.tip_mm = {a.l * cp * a.g, a.l * sp * a.g, a.l * a.h};
-  // Columns (dL, theta, phi) as core::segment_local's dp_ddL, dp_dtheta, dp_dphi
-  Eigen::Matrix3d j;
-  j.col(0) << a.dl_ddL * cp * a.g, a.dl_ddL * sp * a.g, a.dl_ddL * a.h;
-  j.col(1) << a.dl_dth * cp * a.g + a.l * cp * a.dg, a.dl_dth * sp * a.g + a.l * sp * a.dg,
-      a.dl_dth * a.h + a.l * a.dh;
-  j.col(2) << -a.l * sp * a.g, a.l * cp * a.g, 0.0;
-  if (jacobian) s.jacobian = j;
-  out.dexterity = dexterity_from_gram(j * j.transpose(), false, det3(j));
+  // The columns (dL, theta, phi) of core::segment_local's dp_ddL, dp_dtheta, dp_dphi: the first
+  // two lie in the bending plane (radial direction (cos phi, sin phi, 0) and z), the third is
+  // l g along the normal (-sin phi, cos phi, 0). So the singular values are |l g| and those of
+  // the 2x2 in-plane block M, in closed form; phi drops out.
+  const double ar = a.dl_ddL * a.g, az = a.dl_ddL * a.h;
+  const double br = a.dl_dth * a.g + a.l * a.dg, bz = a.dl_dth * a.h + a.l * a.dh;
+  const double c = a.l * a.g;
+  if (jacobian) {
+    s.jacobian.col(0) << ar * cp, ar * sp, az;
+    s.jacobian.col(1) << br * cp, br * sp, bz;
+    s.jacobian.col(2) << -c * sp, c * cp, 0.0;
+  }
+  const double det_m = ar * bz - az * br;
+  const double frob = ar * ar + az * az + br * br + bz * bz;
+  const double big = 0.5 * (frob + std::sqrt(std::max(frob * frob - 4.0 * det_m * det_m, 0.0)));
+  const double small = big > 0.0 ? det_m * det_m / big : 0.0;  // without cancellation
+  const double c2 = c * c;
+  out.dexterity.manipulability = std::abs(det_m * c);
+  const double lmax = std::max(big, c2), lmin = std::min(small, c2);
+  out.dexterity.inverse_condition = lmax > 0.0 ? std::sqrt(lmin / lmax) : 0.0;
   return out;
 }
 

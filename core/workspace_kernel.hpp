@@ -50,9 +50,11 @@ class LowDiscrepancySequence {
     void next(double* u);
 
    private:
+    void carry(std::size_t dimension);  // the least significant digit wraps: the rare path
     const LowDiscrepancySequence* seq_;
     std::vector<std::uint16_t> digits_;    // K digits per dimension, least significant first
     std::vector<std::uint64_t> numerator_; // per dimension
+    std::vector<std::size_t> offset_;      // where each dimension's digits start
   };
 
  private:
@@ -61,6 +63,7 @@ class LowDiscrepancySequence {
     double inverse_scale = 0.0;            // 1 / b^K
     std::vector<std::uint64_t> weight;     // b^(K-1-k) for digit k
     std::vector<std::uint16_t> perm;       // digit permutation, perm[0] = 0
+    std::vector<std::int64_t> step;        // (perm[d+1] - perm[d]) b^(K-1): digit 0 going d -> d+1
   };
   std::vector<Base> bases_;
 };

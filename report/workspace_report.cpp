@@ -138,6 +138,9 @@ std::string workspace_json(const WorkspaceReportInput& in) {
     j["volume"] = measure_json(ws.region_measure, "mm3");
     j["profile_area_mm2"] = ws.area_mm2;
     j["voxel_check"] = ws.voxel_measure ? measure_json(*ws.voxel_measure, "mm3") : nlohmann::ordered_json(nullptr);
+    // The voxels see about 1/(cells across the profile) of the profile's density: many-segment
+    // robots leave them too sparse to mean anything (their volume then only bounds from below)
+    if (ws.voxel_measure) j["voxel_check"]["reliable"] = ws.voxel_measure->mean_interior_count >= 4.0;
     j["slices_mm"] = ws.slice_heights_mm;
   }
   j["manipulability"] = distribution_json(ws.manipulability);
@@ -190,7 +193,12 @@ Result<std::string> render_workspace_report(const WorkspaceReportInput& in) {
   } else {
     add("volume", "volume (mm³)", fmt(ws.volume_mm3));
     add("volume-raw", "uncorrected occupancy (mm³)", fmt(ws.region_measure.raw));
-    if (ws.voxel_measure) add("volume-voxels", "3D voxel cross-check (mm³)", fmt(ws.voxel_measure->corrected));
+    if (ws.voxel_measure)
+      add("volume-voxels", "3D voxel cross-check (mm³)",
+          fmt(ws.voxel_measure->corrected) +
+              (ws.voxel_measure->mean_interior_count >= 4.0
+                   ? std::string()
+                   : " (undersampled: " + fmt(ws.voxel_measure->mean_interior_count) + " samples per voxel)"));
   }
   add("cell", "cell size (mm)", fmt(ws.options.voxel_mm));
   add("density", "samples per interior cell", fmt(ws.region_measure.mean_interior_count));
