@@ -4,6 +4,7 @@
 #include "core/workspace.hpp"
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -21,6 +22,7 @@ namespace {
 
 constexpr std::int64_t kBlock = 16384;  // samples per work item
 constexpr int kMaxSlices = 24;
+constexpr std::int64_t kStatSamples = 10'000'000;  // values kept for the percentiles (4 bytes each)
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -36,10 +38,17 @@ double reach_bound(const RobotModel& m) {
   return r;
 }
 
-Distribution distribution(const std::vector<float>& v) {
+// Percentiles of the values kept (the first kStatSamples samples); min, max and mean over all.
+struct Extremes {
+  double min = std::numeric_limits<double>::infinity(), max = -std::numeric_limits<double>::infinity();
+  void add(double v) { min = std::min(min, v), max = std::max(max, v); }
+  void merge(const Extremes& o) { min = std::min(min, o.min), max = std::max(max, o.max); }
+};
+
+Distribution distribution(const std::vector<float>& kept, const Extremes& all, double mean) {
   Distribution d;
-  if (v.empty()) return d;
-  std::vector<float> s = v;
+  if (kept.empty()) return d;
+  std::vector<float> s = kept;
   const auto at = [&](double f) {
     const auto k = static_cast<std::size_t>(std::llround(f * static_cast<double>(s.size() - 1)));
     std::nth_element(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(k), s.end());
@@ -48,11 +57,7 @@ Distribution distribution(const std::vector<float>& v) {
   d.median = at(0.5);
   d.p05 = at(0.05);
   d.p95 = at(0.95);
-  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-  d.min = *lo, d.max = *hi;
-  double sum = 0.0;
-  for (float x : v) sum += x;
-  d.mean = sum / static_cast<double>(v.size());
+  d.min = all.min, d.max = all.max, d.mean = mean;
   return d;
 }
 
@@ -65,6 +70,7 @@ OccupancyGrid make_region(const RobotModel& m, double reach, double h) {
 
 struct Partial {
   OccupancyGrid region;
+  Extremes manip, cond;
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
 };
@@ -123,7 +129,9 @@ Workspace compute_workspace(const RobotModel& model, const WorkspaceOptions& opt
       voxels = VoxelGrid::make(Eigen::Vector3d::Constant(-0.5 * n * h), h, n, n, n);
   }
   const auto total = static_cast<std::size_t>(options.samples);
-  std::vector<float> manip(total), cond(total);
+  const auto kept = static_cast<std::size_t>(std::min(options.samples, kStatSamples));
+  std::vector<float> manip(kept), cond(kept);
+  (void)total;
   const std::int64_t keep = std::min(options.rows, options.samples);
   ws.rows.resize(static_cast<std::size_t>(keep));
   const int vars = kVarsPerSegment * model.segment_count();
@@ -131,6 +139,8 @@ Workspace compute_workspace(const RobotModel& model, const WorkspaceOptions& opt
   std::vector<Partial> partials(static_cast<std::size_t>(ws.threads));
   std::atomic<std::int64_t> next_block{0};
   const std::int64_t blocks = (options.samples + kBlock - 1) / kBlock;
+  // Sums per block, added in block order afterwards: the mean does not depend on the threads
+  std::vector<std::array<double, 2>> block_sum(static_cast<std::size_t>(blocks), {0.0, 0.0});
   const auto t0 = std::chrono::steady_clock::now();
   const auto worker = [&](Partial& part) {
     part.region = empty_region;
@@ -156,8 +166,14 @@ Workspace compute_workspace(const RobotModel& model, const WorkspaceOptions& opt
           if (voxels) voxels->add_atomic(p);
         }
         const auto k = static_cast<std::size_t>(n);
-        manip[k] = w;
-        cond[k] = c;
+        part.manip.add(s.dexterity.manipulability);
+        part.cond.add(s.dexterity.inverse_condition);
+        block_sum[static_cast<std::size_t>(b)][0] += s.dexterity.manipulability;
+        block_sum[static_cast<std::size_t>(b)][1] += s.dexterity.inverse_condition;
+        if (k < kept) {
+          manip[k] = w;
+          cond[k] = c;
+        }
         if (n < keep) ws.rows[k] = {Eigen::Map<const Eigen::VectorXd>(q.data(), vars), s};
       }
     }
@@ -181,7 +197,6 @@ Workspace compute_workspace(const RobotModel& model, const WorkspaceOptions& opt
     ws.box_lo = ws.box_lo.cwiseMin(partials[t].lo);
     ws.box_hi = ws.box_hi.cwiseMax(partials[t].hi);
   }
-  partials.clear();
   if (model.planar()) {
     ws.region_measure = measure_area(ws.region);
     ws.area_mm2 = ws.region_measure.corrected;
@@ -195,8 +210,16 @@ Workspace compute_workspace(const RobotModel& model, const WorkspaceOptions& opt
       ws.warnings.push_back("slices_mm = " + std::to_string(options.slices_mm) + " mm: only the lowest " +
                             std::to_string(kMaxSlices) + " horizontal slices are kept");
   }
-  ws.manipulability = distribution(manip);
-  ws.inverse_condition = distribution(cond);
+  Extremes manip_all, cond_all;
+  for (const Partial& p : partials) {
+    manip_all.merge(p.manip);
+    cond_all.merge(p.cond);
+  }
+  double manip_sum = 0.0, cond_sum = 0.0;
+  for (const auto& b : block_sum) manip_sum += b[0], cond_sum += b[1];
+  const double count = static_cast<double>(options.samples);
+  ws.manipulability = distribution(manip, manip_all, manip_sum / count);
+  ws.inverse_condition = distribution(cond, cond_all, cond_sum / count);
   const double density = ws.region_measure.mean_interior_count;
   if (density < 4.0) {
     std::ostringstream w;

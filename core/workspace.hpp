@@ -39,7 +39,8 @@ struct WorkspaceOptions {
   std::int64_t max_voxels = std::int64_t{1} << 27;
 };
 
-// Distribution of a per-sample value over all samples.
+// Distribution of a per-sample value: min, max and mean over all samples, the percentiles over the
+// first 10^7 (themselves low-discrepancy; float precision, 1e-7 relative).
 struct Distribution {
   double min = 0.0, p05 = 0.0, median = 0.0, p95 = 0.0, max = 0.0, mean = 0.0;
 };

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <numbers>
@@ -180,6 +181,25 @@ TEST(Workspace, ResultsDoNotDependOnTheThreadCount) {
   ASSERT_TRUE(a.voxel_measure && b.voxel_measure);
   EXPECT_EQ(a.voxel_measure->corrected, b.voxel_measure->corrected);
   for (std::size_t k = 0; k < a.rows.size(); ++k) ASSERT_EQ(a.rows[k].sample.tip_mm, b.rows[k].sample.tip_mm);
+}
+
+TEST(Workspace, DistributionsAreThoseOfTheSamples) {
+  RobotModel m = one_segment(3);
+  WorkspaceOptions o;
+  o.samples = 50000;
+  o.rows = 50000;  // every sample kept: the distribution can be recomputed from the rows
+  o.voxel_mm = 2.0;
+  const Workspace ws = compute_workspace(m, o);
+  std::vector<double> w;
+  for (const WorkspaceRow& r : ws.rows) w.push_back(r.sample.dexterity.manipulability);
+  double sum = 0.0;
+  for (double x : w) sum += x;
+  std::sort(w.begin(), w.end());
+  EXPECT_NEAR(ws.manipulability.mean, sum / w.size(), 1e-9 * sum / w.size());
+  EXPECT_EQ(ws.manipulability.min, w.front());
+  EXPECT_EQ(ws.manipulability.max, w.back());
+  EXPECT_NEAR(ws.manipulability.median, w[w.size() / 2], 1e-4 * w.back());  // float storage
+  EXPECT_NEAR(ws.manipulability.p95, w[static_cast<std::size_t>(0.95 * (w.size() - 1) + 0.5)], 1e-4 * w.back());
 }
 
 TEST(Workspace, TargetsOutsideAreMarkedOutside) {
