@@ -3,112 +3,10 @@
 
 #include <cmath>
 
-#include "core/kinematics.hpp"
+#include "core/arc.hpp"
 #include "core/status.hpp"
 
 namespace softik::core {
-
-ArcShape arc_shape(double t) {
-  ArcShape s;
-  const double t2 = t * t;
-  if (std::abs(t) < 1e-2) {
-    // Taylor series: g = sum (-1)^(k+1) t^(2k-1)/(2k)!, h = sum (-1)^k t^(2k)/(2k+1)!
-    s.g = t * (0.5 - t2 * (1.0 / 24 - t2 * (1.0 / 720 - t2 * (1.0 / 40320 - t2 / 3628800))));
-    s.dg = 0.5 - t2 * (1.0 / 8 - t2 * (1.0 / 144 - t2 * (1.0 / 5760 - t2 / 403200)));
-    s.h = 1.0 - t2 * (1.0 / 6 - t2 * (1.0 / 120 - t2 * (1.0 / 5040 - t2 / 362880)));
-    s.dh = -t * (1.0 / 3 - t2 * (1.0 / 30 - t2 * (1.0 / 840 - t2 / 45360)));
-    return s;
-  }
-  const double st = std::sin(t), ct = std::cos(t), sh = std::sin(0.5 * t);
-  // 1 - cos t = 2 sin^2(t/2): no cancellation
-  const double one_minus_cos = 2.0 * sh * sh;
-  s.g = one_minus_cos / t;
-  s.h = st / t;
-  s.dg = (t * st - one_minus_cos) / t2;
-  s.dh = (t * ct - st) / t2;
-  return s;
-}
-
-double drift_factor_derivative(double theta, int links) {
-  // c = x / sin x with x = theta / (2n); dc/dtheta = (1/(2n)) (sin x - x cos x) / sin^2 x
-  const double x = theta / (2.0 * links);
-  double dc_dx;
-  if (std::abs(x) < 1e-3) {
-    const double x2 = x * x;
-    dc_dx = x * (1.0 / 3 + x2 * (7.0 / 90 + x2 * 31.0 / 2520));
-  } else {
-    const double sx = std::sin(x);
-    dc_dx = (sx - x * std::cos(x)) / (sx * sx);
-  }
-  return dc_dx / (2.0 * links);
-}
-
-void segment_local(const RobotModel& model, int segment, double dL, double theta, double phi,
-                   bool with_derivatives, SegmentLocal* out) {
-  const SegmentSpec& spec = model.segments[static_cast<std::size_t>(segment)];
-  const double cp = std::cos(phi), sp = std::sin(phi);
-  const double ct = std::cos(theta), st = std::sin(theta);
-  const double sh = std::sin(0.5 * theta);
-  const double v = 2.0 * sh * sh;  // 1 - cos theta
-  const ArcShape a = arc_shape(theta);
-
-  // Arc length: with compensation dL extends the arc; without, L + dL is the chord sum
-  const double chord_or_arc = spec.length_mm + dL;
-  double l, dl_ddL, dl_dtheta;
-  if (model.compensate_drift) {
-    l = chord_or_arc;
-    dl_ddL = 1.0;
-    dl_dtheta = 0.0;
-  } else {
-    const double c = drift_factor(theta, model.links);
-    l = chord_or_arc * c;
-    dl_ddL = c;
-    dl_dtheta = chord_or_arc * drift_factor_derivative(theta, model.links);
-  }
-  out->arc_length_mm = l;
-  out->p << l * cp * a.g, l * sp * a.g, l * a.h;
-
-  // Local rotation
-  if (model.convention == Convention::Pcc) {
-    out->R << 1.0 - cp * cp * v, -cp * sp * v, cp * st,  //
-        -cp * sp * v, 1.0 - sp * sp * v, sp * st,       //
-        -cp * st, -sp * st, ct;
-  } else {
-    out->R << cp * ct, -sp, cp * st,  //
-        sp * ct, cp, sp * st,         //
-        -st, 0.0, ct;
-  }
-  if (!with_derivatives) return;
-
-  out->dp_ddL << dl_ddL * cp * a.g, dl_ddL * sp * a.g, dl_ddL * a.h;
-  out->dp_dtheta << dl_dtheta * cp * a.g + l * cp * a.dg, dl_dtheta * sp * a.g + l * sp * a.dg,
-      dl_dtheta * a.h + l * a.dh;
-  out->dp_dphi << -l * sp * a.g, l * cp * a.g, 0.0;
-  if (model.convention == Convention::Pcc) {
-    const double c2s = cp * cp - sp * sp, cs = cp * sp;
-    out->dR_dtheta << -cp * cp * st, -cs * st, cp * ct,  //
-        -cs * st, -sp * sp * st, sp * ct,               //
-        -cp * ct, -sp * ct, -st;
-    out->dR_dphi << 2.0 * cs * v, -c2s * v, -sp * st,  //
-        -c2s * v, -2.0 * cs * v, cp * st,             //
-        sp * st, -cp * st, 0.0;
-  } else {
-    out->dR_dtheta << -cp * st, 0.0, cp * ct,  //
-        -sp * st, 0.0, sp * ct,               //
-        -ct, 0.0, -st;
-    out->dR_dphi << -sp * ct, -cp, -sp * st,  //
-        cp * ct, -sp, cp * st,               //
-        0.0, 0.0, 0.0;
-  }
-}
-
-Eigen::Matrix3d planar_frame() {
-  Eigen::Matrix3d m;
-  m << 0, 0, 1,  //
-      1, 0, 0,   //
-      0, 1, 0;
-  return m;
-}
 
 void TipJacobian::evaluate(const RobotModel& model, const Configuration& q, bool want_direction) {
   const int n = model.segment_count();
@@ -172,15 +70,78 @@ void TipJacobian::evaluate(const RobotModel& model, const Configuration& q, bool
   }
 }
 
-Eigen::Vector3d tip_direction(const RobotModel& model, const Configuration& q) {
-  const Eigen::Matrix3d r = tip_rotation(model, q);
-  return model.planar() ? Eigen::Vector3d(r.col(0)) : Eigen::Vector3d(r.col(2));
-}
-
-double tip_angle_rad(const RobotModel& model, const Configuration& q) {
-  double a = 0.0;
-  for (int i = 0; i < model.segment_count(); ++i) a += q[3 * i + 1];
-  return a;
+void NodeJacobian::evaluate(const RobotModel& model, const Configuration& q, bool with_jacobian) {
+  const int segs = model.segment_count(), n = model.links;
+  SOFTIK_CHECK_SIZE(q.size(), kVarsPerSegment * segs);
+  const bool planar = model.planar();
+  const auto count = static_cast<std::size_t>(1 + segs * n);
+  if (nodes_.size() != count || seg_.size() != static_cast<std::size_t>(segs)) {
+    seg_.resize(static_cast<std::size_t>(segs));
+    base_rot_.resize(static_cast<std::size_t>(segs + 1));
+    base_pos_.resize(static_cast<std::size_t>(segs + 1));
+    nodes_.resize(count);
+    nodes_internal_.resize(count);
+    jac_.assign(count, Eigen::Matrix3Xd::Zero(3, kVarsPerSegment * segs));
+  }
+  // Forward pass: segment frames (the chain of kinematics.cpp's walk_chain)
+  Eigen::Vector3d pos = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d rot = Eigen::Matrix3d::Identity();
+  nodes_internal_[0].setZero();
+  for (int i = 0; i < segs; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const double phi = planar ? 0.0 : q[3 * i + 2];
+    segment_local(model, i, q[3 * i], q[3 * i + 1], phi, with_jacobian, &seg_[k]);
+    base_rot_[k] = rot;
+    base_pos_[k] = pos;
+    pos += rot * seg_[k].p;
+    rot = rot * seg_[k].R;
+  }
+  base_rot_[static_cast<std::size_t>(segs)] = rot;
+  base_pos_[static_cast<std::size_t>(segs)] = pos;
+  // Nodes: own-segment columns from the arc at fraction f, earlier segments through their frames
+  for (int i = 0; i < segs; ++i) {
+    const auto si = static_cast<std::size_t>(i);
+    const SegmentLocal& s = seg_[si];
+    const double theta = q[3 * i + 1], phi = planar ? 0.0 : q[3 * i + 2];
+    const double cp = std::cos(phi), sp = std::sin(phi), l = s.arc_length_mm;
+    const Eigen::Matrix3d& base = base_rot_[si];
+    for (int k = 1; k <= n; ++k) {
+      const auto node = static_cast<std::size_t>(i * n + k);
+      const double f = static_cast<double>(k) / n;
+      const ArcShape a = arc_shape(f * theta);
+      const double lf = f * l;
+      const Eigen::Vector3d shape(cp * a.g, sp * a.g, a.h);
+      const Eigen::Vector3d local(lf * cp * a.g, lf * sp * a.g, lf * a.h);
+      const Eigen::Vector3d p = base_pos_[si] + base * local;
+      nodes_internal_[node] = p;
+      if (!with_jacobian) continue;
+      Eigen::Matrix3Xd& J = jac_[node];
+      J.setZero();
+      J.col(3 * i) = base * (f * s.dl_ddL * shape);
+      J.col(3 * i + 1) = base * (f * s.dl_dtheta * shape + lf * f * Eigen::Vector3d(cp * a.dg, sp * a.dg, a.dh));
+      J.col(3 * i + 2) = base * Eigen::Vector3d(-lf * sp * a.g, lf * cp * a.g, 0.0);
+      for (int j = 0; j < i; ++j) {
+        const auto sj = static_cast<std::size_t>(j);
+        // The node seen from segment j's tip frame
+        const Eigen::Vector3d w = base_rot_[sj + 1].transpose() * (p - base_pos_[sj + 1]);
+        J.col(3 * j) = base_rot_[sj] * seg_[sj].dp_ddL;
+        J.col(3 * j + 1) = base_rot_[sj] * (seg_[sj].dp_dtheta + seg_[sj].dR_dtheta * w);
+        J.col(3 * j + 2) = base_rot_[sj] * (seg_[sj].dp_dphi + seg_[sj].dR_dphi * w);
+      }
+    }
+  }
+  // Output frame
+  for (std::size_t k = 0; k < count; ++k) {
+    const Eigen::Vector3d& v = nodes_internal_[k];
+    nodes_[k] = planar ? Eigen::Vector3d(v.z(), v.x(), v.y()) : v;
+    if (!planar || !with_jacobian) continue;
+    Eigen::Matrix3Xd& J = jac_[k];
+    for (int c = 0; c < J.cols(); ++c) {
+      const Eigen::Vector3d col = J.col(c);
+      J.col(c) << col.z(), col.x(), col.y();
+    }
+    for (int i = 0; i < segs; ++i) J.col(3 * i + 2).setZero();
+  }
 }
 
 }  // namespace softik::core

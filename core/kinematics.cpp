@@ -8,7 +8,7 @@
 
 #include <cmath>
 
-#include "core/jacobian.hpp"
+#include "core/arc.hpp"
 #include "core/status.hpp"
 
 namespace softik::core {
@@ -49,16 +49,6 @@ Eigen::Vector3d to_output_frame(const RobotModel& model, const Eigen::Vector3d& 
 }
 
 }  // namespace
-
-double drift_factor(double theta_rad, int links) {
-  // c = x / sin x with x = theta / (2n): the sine form of (theta/n) / sqrt(2 - 2 cos(theta/n))
-  const double x = theta_rad / (2.0 * links);
-  if (std::abs(x) < 1e-4) {
-    const double x2 = x * x;
-    return 1.0 + x2 * (1.0 / 6 + x2 * 7.0 / 360);
-  }
-  return x / std::sin(x);
-}
 
 double arc_length_mm(const RobotModel& model, const Configuration& q, int segment) {
   check_configuration(model, q);
@@ -126,6 +116,17 @@ std::vector<Eigen::Vector3d> backbone_points(const RobotModel& model, const Conf
     }
   });
   return pts;
+}
+
+Eigen::Vector3d tip_direction(const RobotModel& model, const Configuration& q) {
+  const Eigen::Matrix3d r = tip_rotation(model, q);
+  return model.planar() ? Eigen::Vector3d(r.col(0)) : Eigen::Vector3d(r.col(2));
+}
+
+double tip_angle_rad(const RobotModel& model, const Configuration& q) {
+  double a = 0.0;
+  for (int i = 0; i < model.segment_count(); ++i) a += q[3 * i + 1];
+  return a;
 }
 
 }  // namespace softik::core

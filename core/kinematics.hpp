@@ -5,12 +5,10 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "core/arc.hpp"  // drift_factor
 #include "core/model.hpp"
 
 namespace softik::core {
-
-// Drift-compensation factor c(theta, n) = (theta/n) / (2 sin(theta/(2n))) (sine form, c(0) = 1).
-double drift_factor(double theta_rad, int links);
 
 // Arc length l of segment k (mm) and the chord sum of its links (mm) at configuration q.
 double arc_length_mm(const RobotModel& model, const Configuration& q, int segment);
@@ -21,6 +19,12 @@ Eigen::Vector3d tip_position(const RobotModel& model, const Configuration& q);
 
 // Tip orientation (rotation of the tip frame in the base frame).
 Eigen::Matrix3d tip_rotation(const RobotModel& model, const Configuration& q);
+
+// Unit tangent of the backbone at the tip (3D: tip_rotation * e_z; planar: (cos a, sin a, 0)).
+Eigen::Vector3d tip_direction(const RobotModel& model, const Configuration& q);
+
+// Planar tip angle from +X (rad): sum of theta (paper Eq. tip_angle). Meaningful for dimension 2.
+double tip_angle_rad(const RobotModel& model, const Configuration& q);
 
 // Every link node of the rigid-link chain, base first: nodes[0] is the base (origin), then
 // links nodes per segment; segment k's links run from nodes[k*links] to nodes[(k+1)*links].

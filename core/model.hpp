@@ -30,6 +30,8 @@ struct RobotModel {
   // links are chords of that arc (chord sum l / c(theta, n)). Without it, L + dL is the chord sum
   // (the paper's raw rigid-link model) and the arc length is (L + dL) * c(theta, n).
   bool compensate_drift = true;
+  // Body radius (mm): for collisions every rigid link is a capsule of this radius (0: a line).
+  double radius_mm = 0.0;
   std::vector<SegmentSpec> segments;
 
   int segment_count() const { return static_cast<int>(segments.size()); }

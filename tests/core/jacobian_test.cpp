@@ -1,4 +1,5 @@
-// The analytic tip Jacobian (position and tangent direction) against central finite differences.
+// The analytic tip Jacobian (position and tangent direction) and the link nodes' Jacobians
+// against central finite differences.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -112,17 +113,40 @@ TEST(Jacobian, StraightSingleSegmentBendsTipAlongItsPlaneAtHalfTheLength) {
   EXPECT_LE((jac.position().col(0) - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
 }
 
-TEST(Jacobian, ArcShapeSeriesJoinsClosedFormSmoothly) {
-  // Both sides of the series threshold agree with the closed form to rounding
-  for (double t : {0.0099999, 0.0100001, -0.0099999}) {
-    const ArcShape a = arc_shape(t);
-    EXPECT_NEAR(a.g, static_cast<double>((1.0L - std::cos(static_cast<long double>(t))) / t), 1e-16);
-    EXPECT_NEAR(a.h, std::sin(t) / t, 1e-15);
-    EXPECT_NEAR(a.dg, (t * std::sin(t) - (1 - std::cos(t))) / (t * t), 1e-9);
-    EXPECT_NEAR(a.dh, (t * std::cos(t) - std::sin(t)) / (t * t), 1e-9);
+TEST(Jacobian, NodeJacobiansMatchLinkNodesAndCentralFiniteDifferences) {
+  const Case cases[] = {{3, 4, 3, true, Convention::Pcc}, {2, 6, 3, false, Convention::Paper},
+                        {3, 3, 2, true, Convention::Pcc}, {1, 1, 3, true, Convention::Pcc}};
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (const Case& c : cases) {
+    const RobotModel m = robot(c.segments, c.links, c.compensate, c.conv, c.dimension);
+    NodeJacobian nj;
+    for (int trial = 0; trial < 5; ++trial) {
+      Configuration q(3 * c.segments);
+      for (int i = 0; i < c.segments; ++i)
+        q.segment(3 * i, 3) << 5 * u(rng), (c.dimension == 2 ? 2.0 : 1.0) * (1.0 + u(rng)), kPi * u(rng);
+      if (c.dimension == 2)
+        for (int i = 0; i < c.segments; ++i) q[3 * i + 2] = 0.0;
+      nj.evaluate(m, q);
+      const std::vector<Eigen::Vector3d> nodes = link_nodes(m, q);
+      ASSERT_EQ(nj.size(), static_cast<int>(nodes.size()));
+      const double h = 1e-6;
+      for (int k = 0; k < nj.size(); ++k) {
+        EXPECT_LE((nj.nodes()[static_cast<std::size_t>(k)] - nodes[static_cast<std::size_t>(k)]).norm(), 1e-12);
+        Eigen::Matrix3Xd fd(3, q.size());
+        for (int j = 0; j < q.size(); ++j) {
+          Configuration a = q, b = q;
+          a[j] += h;
+          b[j] -= h;
+          fd.col(j) = (link_nodes(m, a)[static_cast<std::size_t>(k)] - link_nodes(m, b)[static_cast<std::size_t>(k)]) / (2 * h);
+        }
+        if (m.planar())
+          for (int i = 0; i < m.segment_count(); ++i) fd.col(3 * i + 2).setZero();
+        EXPECT_LE((nj.jacobian(k) - fd).cwiseAbs().maxCoeff(), 1e-6) << "node " << k << " segments " << c.segments;
+      }
+      EXPECT_EQ(nj.jacobian(0).norm(), 0.0);
+    }
   }
-  EXPECT_NEAR(drift_factor_derivative(0.5, 6), (drift_factor(0.5 + 1e-6, 6) - drift_factor(0.5 - 1e-6, 6)) / 2e-6, 1e-9);
-  EXPECT_NEAR(drift_factor_derivative(1e-4, 6), (drift_factor(1e-4 + 1e-6, 6) - drift_factor(1e-4 - 1e-6, 6)) / 2e-6, 1e-9);
 }
 
 }  // namespace

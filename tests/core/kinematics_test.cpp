@@ -1,5 +1,5 @@
 // Forward kinematics: the closed-form rigid-link chain against an explicit link-by-link sum, the
-// analytic PCC arc, hand-derived values of the authors' MATLAB chaining, and the drift factor.
+// analytic PCC arc, and hand-derived values of the authors' MATLAB chaining (the drift factor: arc_test.cpp).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -207,25 +207,6 @@ TEST(Kinematics, PlanarTwoSegmentsMatchHandComputation) {
   Configuration q = Configuration::Zero(6);
   q[4] = kPi / 2;
   EXPECT_LE((tip_position(m, q) - Eigen::Vector3d(100.0, 40.0, 0.0)).norm(), 1e-12);
-}
-
-TEST(Kinematics, DriftFactorSineFormMatchesCosineFormAndIsAccurateNearZero) {
-  for (int n : {1, 2, 6, 100}) {
-    for (double th : {0.3, 1.0, 2.4, -1.7}) {
-      // The printed cosine form, in long double so its cancellation stays below 1e-13
-      const long double x = static_cast<long double>(th) / n;
-      const long double cosine_form = x / std::sqrt(2.0L - 2.0L * std::cos(x));
-      EXPECT_NEAR(drift_factor(th, n), static_cast<double>(std::abs(cosine_form)), 1e-13);
-    }
-    EXPECT_EQ(drift_factor(0.0, n), 1.0);
-  }
-  // Near zero the series 1 + x^2/6 (x = theta/(2n)) is exact to rounding; the cosine form is not
-  const double th = 1e-5;
-  const double x = th / 12.0;
-  const double series = 1.0 + x * x / 6.0;
-  EXPECT_NEAR(drift_factor(th, 6), series, 1e-15);
-  const double cosine_form = (th / 6) / std::sqrt(2.0 - 2.0 * std::cos(th / 6));
-  EXPECT_GT(std::abs(cosine_form - series), 1e-12);
 }
 
 // forward_kinematics.m of MahboubehKeyvanara/Inverse-Kinematics-of-Soft-Robots, transcribed:
