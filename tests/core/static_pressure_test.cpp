@@ -1,0 +1,94 @@
+// Static pressures and the min_pressure secondary task. The claims are relative to the dynamic
+// model (whatever its K and G are): the pressures hold the posture (H u = K + G at rest), and
+// min_pressure lowers |u| against kind = none on a redundant robot while every point stays
+// within the position tolerance.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+
+#include "core/actuator.hpp"
+#include "core/dynamics.hpp"
+#include "core/ik_solver.hpp"
+#include "core/kinematics.hpp"
+#include "core/static_pressure.hpp"
+#include "ik_test_paths.hpp"
+
+namespace softik::core {
+namespace {
+
+bool sanitized() { return std::getenv("SOFTIK_SANITIZED") != nullptr; }
+int scaled(int n) { return sanitized() ? std::max(10, n / 8) : n; }
+
+RobotModel two_segments() {
+  RobotModel m;
+  m.segments.assign(2, SegmentSpec{});  // 64.4 mm, dL +-6.44 mm, theta [0, 140 deg]
+  return m;
+}
+
+TEST(StaticPressure, PressuresHoldThePostureAtRestInTheDynamicModel) {
+  const RobotModel m = two_segments();
+  const StaticPressureSpec spec;  // published parameters, three bellows per segment
+  StaticPressureModel model(m, spec);
+  const PccDynamics dyn(m, spec.dynamics);
+  const Eigen::MatrixXd H = input_map(spec.actuator, m.segment_count(), m.planar());
+  test_paths::SplitMix64 rng{5};
+  for (int trial = 0; trial < 10; ++trial) {
+    Configuration q(6);
+    q << rng.uniform(-6, 6), rng.uniform(0.05, 2.0), rng.uniform(-3, 3), rng.uniform(-6, 6), rng.uniform(0.05, 2.0),
+        rng.uniform(-3, 3);
+    const Eigen::VectorXd u = model.evaluate(q);
+    ASSERT_EQ(u.size(), 6);
+    // At rest (qd = qdd = 0) the equation of motion is K + G = H u
+    DynamicsTerms terms;
+    const Eigen::VectorXd s = to_dynamics_state(m, q);
+    dyn.evaluate(s, Eigen::VectorXd::Zero(s.size()), false, terms);
+    const Eigen::VectorXd residual = H * u - (terms.K + terms.G);
+    EXPECT_LE(residual.norm(), 1e-9 * (terms.K + terms.G).norm()) << trial;
+  }
+}
+
+TEST(StaticPressure, MinPressureLowersThePressureNormAgainstNoneAndKeepsThePosition) {
+  const RobotModel m = two_segments();
+  // A smooth reachable path (postures in bounds), 3 position equations for 6 unknowns
+  const test_paths::PosturePath gen = test_paths::smooth_posture_path(m, scaled(60), 9, 1.0);
+  IkOptions none;
+  none.static_pressure = StaticPressureSpec{};
+  IkOptions minp = none;
+  minp.secondary = SecondaryTask::MinPressure;
+  ASSERT_TRUE(validate_ik(m, minp).ok());
+  const IkTrack a = solve_track(m, none, gen.path);
+  const IkTrack b = solve_track(m, minp, gen.path);
+  StaticPressureModel model(m, StaticPressureSpec{});
+  double sum_none = 0.0, sum_min = 0.0;
+  int lower = 0;
+  for (std::size_t k = 0; k < a.points.size(); ++k) {
+    const IkPoint& pa = a.points[k];
+    const IkPoint& pb = b.points[k];
+    ASSERT_TRUE(pb.converged) << k;
+    EXPECT_LE((tip_position(m, pb.q) - pb.target_mm).norm(), minp.tolerance_mm) << k;
+    // The reported pressures are the model's at the reported posture
+    ASSERT_EQ(pb.static_pressure_pa.size(), 6);
+    EXPECT_LE((pb.static_pressure_pa - model.evaluate(pb.q)).norm(), 1e-6 * (1.0 + pb.static_pressure_pa.norm()));
+    sum_none += pa.static_pressure_pa.norm();
+    sum_min += pb.static_pressure_pa.norm();
+    lower += pb.static_pressure_pa.norm() < pa.static_pressure_pa.norm();
+  }
+  EXPECT_LT(sum_min, 0.9 * sum_none) << "mean |u|: min_pressure " << sum_min / a.points.size() << " Pa, none "
+                                     << sum_none / a.points.size() << " Pa";
+  EXPECT_GT(lower, static_cast<int>(a.points.size()) * 9 / 10);
+}
+
+TEST(StaticPressure, MinPressureNeedsTheStaticModelWithBellows) {
+  const RobotModel m = two_segments();
+  IkOptions o;
+  o.secondary = SecondaryTask::MinPressure;
+  EXPECT_FALSE(validate_ik(m, o).ok());
+  o.static_pressure = StaticPressureSpec{};
+  EXPECT_TRUE(validate_ik(m, o).ok());
+  o.static_pressure->actuator.kind = ActuationKind::Direct;
+  EXPECT_FALSE(validate_ik(m, o).ok());
+}
+
+}  // namespace
+}  // namespace softik::core
