@@ -153,15 +153,15 @@ class Seeds {
 // ---------------------------------------------------------------------------------------------
 // [Search]
 
-// Takes x to the target (else to the closest posture it can find), collision-free when the
-// workspace has obstacles. Returns the residual evaluations spent.
-void reach_from(Workspace& w, SqpStages& sqp, Eigen::VectorXd& x, int polish) {
+// Takes x to the target (else toward the closest posture), collision-free when the workspace
+// has obstacles, on an exploration budget of `budget` iterations per method.
+void reach_from(Workspace& w, SqpStages& sqp, Eigen::VectorXd& x, int budget) {
   const double tol = w.options.tolerance_mm;
-  if (!w.body) refine(w, x, w.options.max_iterations, false);
+  if (!w.body) refine(w, x, budget, false);
   w.evaluate(x.data());
   if (w.pos_error > tol || !w.collision_free(x)) {
-    sqp.run('C', x);
-    refine_collision_free(w, x, polish, false);
+    sqp.run('C', x, budget);
+    refine_collision_free(w, x, budget, false);
   }
 }
 
@@ -208,6 +208,7 @@ SearchOutcome global_search(Workspace& w, SqpStages& sqp, const Eigen::VectorXd&
   const IkOptions& o = w.options;
   const double tol = o.tolerance_mm;
   const int polish = std::max(20, o.max_iterations / 4);
+  const int explore = std::max(10, o.max_iterations / 8);  // per method and start
   const int evaluations_before = w.evaluations;
   w.x_prev = x_previous;
 
@@ -249,8 +250,8 @@ SearchOutcome global_search(Workspace& w, SqpStages& sqp, const Eigen::VectorXd&
   };
   const auto done = [&] {
     if (reaching >= o.restart_solutions) return true;
-    // Unreachable so far: half the budget at least, and the best distance found repeatedly
-    return reaching == 0 && 2 * out.restarts >= o.restarts && agreeing >= o.restart_solutions;
+    // Unreachable so far: a quarter of the budget at least, and the best distance found repeatedly
+    return reaching == 0 && 4 * out.restarts >= o.restarts && agreeing >= o.restart_solutions;
   };
 
   // The local result, pulled toward the previous posture like every other candidate
@@ -265,10 +266,17 @@ SearchOutcome global_search(Workspace& w, SqpStages& sqp, const Eigen::VectorXd&
   while (out.restarts < o.restarts && !done()) {
     seeds.get(out.restarts, &x);
     ++out.restarts;
-    reach_from(w, sqp, x, polish);
+    reach_from(w, sqp, x, explore);
     w.evaluate(x.data());
     if (w.pos_error <= tol && w.collision_free(x)) pull_toward_previous(w, sqp, x, polish);
     consider(x, false);
+  }
+  // Unreachable: the closest posture found, polished on the full budget
+  if (best.x.size() && !best.reached) {
+    Eigen::VectorXd x_best = best.x;
+    sqp.run('C', x_best);
+    refine_collision_free(w, x_best, polish, false);
+    consider(x_best, best.local);
   }
   out.x = best.x.size() ? best.x : x_local;
   out.local_kept = best.x.size() == 0 || best.local;

@@ -490,7 +490,7 @@ SqpStages::SqpStages(Workspace& w, bool with_obstacles) : w_(w) {
   hi_.resize(n);
 }
 
-int SqpStages::run(char stage, Eigen::VectorXd& x) {
+int SqpStages::run(char stage, Eigen::VectorXd& x, int max_evaluations) {
   nlopt_opt opt = stage == 'A'   ? a_.get()
                  : stage == 'B' ? b_.get()
                  : stage == 'P' ? p_.get()
@@ -509,7 +509,9 @@ int SqpStages::run(char stage, Eigen::VectorXd& x) {
   const Eigen::VectorXd start = x;
   double f = 0.0;
   const int before = w_.evaluations;
+  if (max_evaluations > 0) nlopt_set_maxeval(opt, max_evaluations);
   const nlopt_result r = nlopt_optimize(opt, x.data(), &f);
+  if (max_evaluations > 0) nlopt_set_maxeval(opt, w_.options.max_iterations);
   const int used = std::max(1, w_.evaluations - before);
   if (r < 0 && r != NLOPT_ROUNDOFF_LIMITED && r != NLOPT_FORCED_STOP) {
     // A failed stage leaves x as NLopt found it; fall back to the start when it is unusable

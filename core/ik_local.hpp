@@ -135,8 +135,9 @@ class SqpStages {
 
   // Runs one stage ('A', 'B', 'C', 'P' or 'M') from x (in place); returns the evaluation count.
   // NLopt's result code is not trusted either way (2.7.1 reports roundoff_limited with a
-  // usable x): the caller measures x.
-  int run(char stage, Eigen::VectorXd& x);
+  // usable x): the caller measures x. max_evaluations > 0: this run's budget instead of
+  // options.max_iterations.
+  int run(char stage, Eigen::VectorXd& x, int max_evaluations = 0);
 
  private:
   Workspace& w_;

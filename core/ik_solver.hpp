@@ -51,8 +51,8 @@ struct IkOptions {
   std::function<void(std::size_t done, std::size_t total)> on_progress;
 
   // Global fallback (core/ik_global.hpp): when it runs, the budget of extra starts per point,
-  // and the number of starts reaching the target (or, for an unreachable target, after half the
-  // budget, agreeing on the closest distance) after which it stops early. Among the postures
+  // and the number of starts reaching the target (or, for an unreachable target, after a quarter
+  // of the budget, agreeing on the closest distance) after which it stops early. Among the postures
   // that reach the target it returns the one closest to the previous point's posture.
   GlobalSearch global = GlobalSearch::Auto;
   int restarts = 32;
