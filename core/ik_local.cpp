@@ -426,6 +426,16 @@ double objective_pressure(unsigned n, const double* x, double* grad, void* data)
 }
 
 
+// An SLSQP stage minimising `objective` with the position rows as equality constraints (tol:
+// their tolerances), on the options' iteration budget.
+NloptHandle position_kept_stage(Workspace& w, nlopt_func objective, const double* tol) {
+  NloptHandle h(nlopt_create(NLOPT_LD_SLSQP, static_cast<unsigned>(w.layout.m)));
+  nlopt_set_min_objective(h.get(), objective, &w);
+  nlopt_add_equality_mconstraint(h.get(), static_cast<unsigned>(w.layout.rows), constraint_position<false>, &w, tol);
+  nlopt_set_maxeval(h.get(), w.options.max_iterations);
+  return h;
+}
+
 }  // namespace
 
 SqpStages::SqpStages(Workspace& w, bool with_obstacles) : w_(w) {
@@ -448,12 +458,9 @@ SqpStages::SqpStages(Workspace& w, bool with_obstacles) : w_(w) {
   nlopt_set_maxeval(a_.get(), w.options.max_iterations);
   // B: the secondary task yields; position as equality constraints
   if (w.secondary) {
-    b_.reset(nlopt_create(NLOPT_LD_SLSQP, n));
-    nlopt_set_min_objective(b_.get(), objective_secondary, &w);
-    nlopt_add_equality_mconstraint(b_.get(), pr, constraint_position<false>, &w, tol.data());
+    b_ = position_kept_stage(w, objective_secondary, tol.data());
     nlopt_set_ftol_abs(b_.get(), 1e-20);
     nlopt_set_xtol_rel(b_.get(), 1e-12);
-    nlopt_set_maxeval(b_.get(), w.options.max_iterations);
   }
   // C: closest reachable posture, bounds only
   c_.reset(nlopt_create(NLOPT_LD_SLSQP, n));
@@ -464,21 +471,15 @@ SqpStages::SqpStages(Workspace& w, bool with_obstacles) : w_(w) {
   nlopt_set_maxeval(c_.get(), w.options.max_iterations);
   // P: the smallest static pressures; position as equality constraints
   if (w.min_pressure) {
-    p_.reset(nlopt_create(NLOPT_LD_SLSQP, n));
-    nlopt_set_min_objective(p_.get(), objective_pressure, &w);
-    nlopt_add_equality_mconstraint(p_.get(), pr, constraint_position<false>, &w, tol.data());
+    p_ = position_kept_stage(w, objective_pressure, tol.data());
     nlopt_set_ftol_rel(p_.get(), 1e-10);
     nlopt_set_xtol_rel(p_.get(), 1e-10);
-    nlopt_set_maxeval(p_.get(), w.options.max_iterations);
   }
   // M (the global fallback): the posture nearest the reference x_prev that keeps the position
   if (w.options.global != GlobalSearch::Off) {
-    m_.reset(nlopt_create(NLOPT_LD_SLSQP, n));
-    nlopt_set_min_objective(m_.get(), objective_motion, &w);
-    nlopt_add_equality_mconstraint(m_.get(), pr, constraint_position<false>, &w, tol.data());
+    m_ = position_kept_stage(w, objective_motion, tol.data());
     nlopt_set_ftol_abs(m_.get(), 1e-16);
     nlopt_set_xtol_rel(m_.get(), 1e-10);
-    nlopt_set_maxeval(m_.get(), w.options.max_iterations);
   }
   // Obstacles: inequalities on the nearest links of every obstacle, in every stage
   if (w.body && with_obstacles) {

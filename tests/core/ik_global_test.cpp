@@ -142,17 +142,7 @@ TEST(IkGlobal, FourPlanarSegmentsWideBendingReachEveryPointOfASmoothReachablePat
 // whose first waypoint (120, 0) mm lies 1.5 mm inside the straight posture's reach: only an
 // S-bend gets there from the straight start.
 TEST(IkGlobal, SBendFromTheStraightStartReachesAnAxialWaypoint) {
-  RobotModel m;
-  m.dimension = 2;
-  for (int i = 0; i < 3; ++i) {
-    SegmentSpec s;
-    s.length_mm = 45.0;
-    s.extension_min_mm = -4.5;
-    s.extension_max_mm = 4.5;
-    s.bending_min_rad = -140 * kDeg;
-    s.bending_max_rad = 140 * kDeg;
-    m.segments.push_back(s);
-  }
+  const RobotModel m = test_paths::planar_robot(3, 45.0, 4.5, 140.0);
   Trajectory path;
   for (int k = 0; k <= 40; ++k) {
     const double s = k / 40.0;

@@ -81,22 +81,26 @@ inline PosturePath smooth_posture_path(const RobotModel& m, int points, std::uin
 // local method alone (sqp and dls) misses 81 points in a row on it.
 inline constexpr std::uint64_t kFourPlanarSeed = 22;
 
-// The first case: four planar segments of 64.4 mm, extension [-6, 6] mm, bending
-// [-120, 120] deg, 4 links.
-inline RobotModel four_planar_wide() {
+// A planar robot of `count` equal segments: length, extension [-ext, ext] mm, bending
+// [-bend, bend] deg, `links` links per segment.
+inline RobotModel planar_robot(int count, double length_mm, double ext_mm, double bend_deg, int links = 6) {
   RobotModel m;
   m.dimension = 2;
-  m.links = 4;
-  for (int i = 0; i < 4; ++i) {
+  m.links = links;
+  for (int i = 0; i < count; ++i) {
     SegmentSpec s;
-    s.length_mm = 64.4;
-    s.extension_min_mm = -6.0;
-    s.extension_max_mm = 6.0;
-    s.bending_min_rad = -120.0 * std::numbers::pi / 180.0;
-    s.bending_max_rad = 120.0 * std::numbers::pi / 180.0;
+    s.length_mm = length_mm;
+    s.extension_min_mm = -ext_mm;
+    s.extension_max_mm = ext_mm;
+    s.bending_min_rad = -bend_deg * std::numbers::pi / 180.0;
+    s.bending_max_rad = bend_deg * std::numbers::pi / 180.0;
     m.segments.push_back(s);
   }
   return m;
 }
+
+// The first case: four planar segments of 64.4 mm, extension [-6, 6] mm, bending
+// [-120, 120] deg, 4 links.
+inline RobotModel four_planar_wide() { return planar_robot(4, 64.4, 6.0, 120.0, 4); }
 
 }  // namespace softik::core::test_paths
