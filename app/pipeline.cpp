@@ -142,14 +142,18 @@ Status stage_render(const Scene& scene, const PipelineOptions& o, RunResult& run
   return Status::success();
 }
 
-// Compares (or updates) the golden frames: every frame when they were written, else the key frames.
-Status stage_golden(const PipelineOptions& o, RunResult& run, const fs::path& dir, const fs::path& target) {
+// Compares (or updates) the golden frames: every frame when they were written, else the key
+// frames; the scene's [render] golden_mask regions are ignored.
+Status stage_golden(const Scene& scene, const PipelineOptions& o, RunResult& run, const fs::path& dir,
+                    const fs::path& target) {
   if (!o.golden.enabled()) return Status::success();
   const std::string frames = run.files.contains(media::FileKind::Frame)
                                  ? run.files.folder(media::FileKind::Frame)
                                  : run.files.folder(media::FileKind::KeyFrame);
+  GoldenOptions golden = o.golden;
+  for (const auto& m : scene.render.golden_mask) golden.masks.push_back({m[0], m[1], m[2], m[3]});
   Result<GoldenOutcome> g =
-      apply_golden(o.golden, dir / frames, *run.render, dir / "golden-diff", target / "golden-diff");
+      apply_golden(golden, dir / frames, *run.render, dir / "golden-diff", target / "golden-diff");
   if (!g.ok()) return g.error();
   run.golden = std::move(g).value();
   if (run.golden->mode == GoldenOutcome::Mode::Compared) {
@@ -255,7 +259,7 @@ Result<RunResult> run_pipeline(const Scene& scene, const PipelineOptions& o) {
   }
   if (rendering) {
     if (Status s = stage_render(scene, o, run, dir); !s.ok()) return s.error();
-    if (Status s = stage_golden(o, run, dir, target); !s.ok()) return s.error();
+    if (Status s = stage_golden(scene, o, run, dir, target); !s.ok()) return s.error();
   }
   if (o.stop_after == Stage::Report)
     if (Status s = stage_report(scene, run, dir); !s.ok()) return s.error();

@@ -50,6 +50,7 @@ const std::vector<SceneTable>& scene_tables() {
       table_entry(render_table()),
       table_entry(checks_table(), {.omit_if_empty = true}),
       table_entry(published_table(), {.omit_if_empty = true}),
+      table_entry(workspace_table()),
   };
   return tables;
 }

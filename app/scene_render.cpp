@@ -74,6 +74,15 @@ const TableSchema<Scene>& render_table() {
     t.integer("crf", [](auto& s) -> auto& { return s.render.crf; }, 0, 51,
               "x264 quality (lower is better, larger files)");
     t.choice("preset", [](auto& s) -> auto& { return s.render.preset; }, kPresetNames, "x264 preset");
+    t.integer_rows("golden_mask", [](auto& s) -> auto& { return s.render.golden_mask; },
+                   "[[x, y, w, h], ...]", 64, Range::closed(0, 16384),
+                   "regions (pixels of the frame, top-left origin) golden-frame comparisons "
+                   "(`--golden`) ignore, e.g. the time text; `w`, `h` >= 1", "px")
+        .then([](TomlSection& t, Scene& s, const Scene&) {
+          for (const auto& m : s.render.golden_mask)
+            if (m[2] < 1 || m[3] < 1)
+              t.fail("golden_mask", "has a rectangle of width or height 0", "[x, y, w, h] with w, h >= 1");
+        });
     return t;
   }();
   return table;

@@ -137,6 +137,11 @@ class TableSchema {
   // A non-zero [x, y, z], normalised on load.
   template <class Get>
   TableSchema& direction(const char* name, Get get, const char* doc);
+  // Up to max_rows rows of integers into a std::vector<std::array<int, N>> (e.g. rectangles
+  // [[x, y, w, h], ...]); absent keeps the field, the resolved scene writes every row.
+  template <class Get>
+  TableSchema& integer_rows(const char* name, Get get, const char* type, std::size_t max_rows,
+                            Range range, const char* doc, const char* unit = "");
 
   // Modifiers of the key declared last.
   TableSchema& when(std::function<bool(const T&, const Scene&)> applies);
@@ -220,6 +225,7 @@ const TableSchema<Scene>& actuator_table();                // app/scene_dynamics
 const TableSchema<Scene>& render_table();                  // app/scene_render.cpp
 const TableSchema<Scene>& checks_table();                  // app/scene_checks.cpp
 const TableSchema<Scene>& published_table();               // app/scene_checks.cpp
+const TableSchema<Scene>& workspace_table();               // app/scene_workspace.cpp
 
 }  // namespace softik::app
 

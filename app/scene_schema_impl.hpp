@@ -3,6 +3,7 @@
 // Sections: [helpers] [keys] [modifiers] [read, write, doc] [arrays of tables]
 #include <memory>
 #include <sstream>
+#include <tuple>
 #include <type_traits>
 #include <utility>
 
@@ -303,6 +304,48 @@ TableSchema<T>& TableSchema<T>::direction(const char* name, Get get, const char*
     f = Eigen::Vector3d(r[0], r[1], r[2]).normalized();
   };
   k.range_text = [](const T&, const Scene&) { return std::string("non-zero, normalised on load"); };
+  return *this;
+}
+
+template <class T>
+template <class Get>
+TableSchema<T>& TableSchema<T>::integer_rows(const char* name, Get get, const char* type,
+                                             std::size_t max_rows, Range range, const char* doc,
+                                             const char* unit) {
+  KeySpec<T>& k = add(name, type, unit, doc);
+  const std::string key = name;
+  k.read = [=](TomlSection& t, T& v, const Scene&) {
+    auto& rows = get(v);
+    using Row = typename std::remove_reference_t<decltype(rows)>::value_type;
+    const auto read = t.number_rows(key, std::tuple_size_v<Row>, max_rows, range);
+    if (!t.has(key)) return;
+    rows.clear();
+    for (const std::vector<double>& r : read) {
+      Row row{};
+      for (std::size_t i = 0; i < row.size(); ++i) row[i] = static_cast<typename Row::value_type>(r[i]);
+      rows.push_back(row);
+    }
+  };
+  k.write = [=](const T& v, const Scene&, toml::table& out) {
+    toml::array rows;
+    for (const auto& r : get(v)) {
+      toml::array row;
+      for (const auto x : r) row.push_back(x);
+      rows.push_back(std::move(row));
+    }
+    out.insert_or_assign(key, std::move(rows));
+  };
+  k.show = [=](const T& v, const Scene&) {
+    std::string out;
+    for (const auto& r : get(v)) {
+      std::vector<double> row(r.begin(), r.end());
+      out += (out.empty() ? "" : ", ") + show_numbers(row);
+    }
+    return "`[" + out + "]`";
+  };
+  k.range_text = [=](const T&, const Scene&) {
+    return "at most " + std::to_string(max_rows) + " rows, each " + schema_detail::describe_range(range);
+  };
   return *this;
 }
 

@@ -24,6 +24,8 @@ inline constexpr EnumName<Convention> kConventionNames[] = {{Convention::Pcc, "p
                                                             {Convention::Paper, "paper"}};
 inline constexpr EnumName<IkSolverKind> kIkSolverNames[] = {
     {IkSolverKind::Sqp, "sqp"}, {IkSolverKind::Dls, "dls"}, {IkSolverKind::Analytic, "analytic"}};
+inline constexpr EnumName<GlobalSearch> kGlobalSearchNames[] = {
+    {GlobalSearch::Auto, "auto"}, {GlobalSearch::Always, "always"}, {GlobalSearch::Off, "off"}};
 inline constexpr EnumName<SecondaryTask> kSecondaryTaskNames[] = {
     {SecondaryTask::None, "none"},
     {SecondaryTask::TipAngle, "tip_angle"},
@@ -44,6 +46,7 @@ inline constexpr EnumName<ActuationKind> kActuationKindNames[] = {
 // The table of an enum, found by overload on the enum type: enum_names(IkSolverKind{}).
 inline std::span<const EnumName<Convention>> enum_names(Convention) { return kConventionNames; }
 inline std::span<const EnumName<IkSolverKind>> enum_names(IkSolverKind) { return kIkSolverNames; }
+inline std::span<const EnumName<GlobalSearch>> enum_names(GlobalSearch) { return kGlobalSearchNames; }
 inline std::span<const EnumName<SecondaryTask>> enum_names(SecondaryTask) { return kSecondaryTaskNames; }
 inline std::span<const EnumName<TrajectoryKind>> enum_names(TrajectoryKind) { return kTrajectoryKindNames; }
 inline std::span<const EnumName<FlowerStyle>> enum_names(FlowerStyle) { return kFlowerStyleNames; }

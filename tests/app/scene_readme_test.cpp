@@ -75,6 +75,7 @@ TEST(EnumNames, EveryValueRoundTrips) {
   };
   check(core::kConventionNames);
   check(core::kIkSolverNames);
+  check(core::kGlobalSearchNames);
   check(core::kSecondaryTaskNames);
   check(core::kTrajectoryKindNames);
   check(core::kFlowerStyleNames);
