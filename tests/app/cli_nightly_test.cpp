@@ -43,13 +43,14 @@ int sh(const std::string& command) {
 
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 
-std::string tiny_scene(const std::string& name, int points, double duration_s = 0.5, int fps = 8) {
+std::string tiny_scene(const std::string& name, int points, double duration_s = 0.5, int fps = 8,
+                       int width = 96, int height = 64) {
   std::ostringstream s;
   s << "name = \"" << name << "\"\ntitle = \"Tiny " << name << "\"\n"
     << "[robot]\ndimension = 3\nlinks = 6\n"
     << "[[robot.segments]]\nlength_mm = 64.4\nextension_mm = [-6.44, 6.44]\nbending_deg = [0.0, 140.0]\n"
     << "[trajectory]\nkind = \"flower\"\npoints = " << points << "\nduration_s = " << duration_s << "\n"
-    << "[render]\nwidth = 96\nheight = 64\nfps = " << fps << "\nmsaa = 1\n"
+    << "[render]\nwidth = " << width << "\nheight = " << height << "\nfps = " << fps << "\nmsaa = 1\n"
     << "[checks]\nmax_ik_error_mm = 1e-3\n";
   return s.str();
 }
@@ -272,7 +273,9 @@ void plant_slow_history(const fs::path& out, const std::vector<std::string>& sce
 TEST(CliNightly, FailOnRegressionTurnsAPersistentSlowdownIntoExitOne) {
   const fs::path dir = scratch("nightly-regression");
   fs::create_directories(dir / "scenes");
-  std::ofstream(dir / "scenes/slow.toml") << tiny_scene("slow", 40, 20.0, 30);  // 600 frames, ~2 s of work: > 0.5 s
+  // 600 frames at 960x540: about 2.6 s of work on a 2-core CI machine, 5x the 0.5 s noise floor
+  // that tonight must exceed (96x64 took 0.33 s there and made this test depend on the machine).
+  std::ofstream(dir / "scenes/slow.toml") << tiny_scene("slow", 40, 20.0, 30, 960, 540);
   plant_slow_history(dir / "out1", {"slow"});
   plant_slow_history(dir / "out2", {"slow"});
   // Reported, exit 0 ...
