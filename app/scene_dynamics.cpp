@@ -63,7 +63,9 @@ void load_dynamics_sections(TomlSection& root, Scene& scene) {
   k.kp = ctl.number("kp", k.kp, Range::non_negative());
   k.kv = ctl.number("kv", k.kv, Range::non_negative());
   k.reference_rates = ctl.boolean("reference_rates", k.reference_rates);
-  const std::string ff = ctl.choice("feedforward", "static", {"static", "full"});
+  // core's default (the full feedforward) where it is defined: with the reference's rates.
+  const bool ff_full = k.feedforward == core::Feedforward::Full && k.reference_rates;
+  const std::string ff = ctl.choice("feedforward", ff_full ? "full" : "static", {"static", "full"});
   k.feedforward = ff == "full" ? core::Feedforward::Full : core::Feedforward::Static;
   if (k.feedforward == core::Feedforward::Full && !k.reference_rates)
     ctl.fail("feedforward", "\"full\" feeds the reference's rates forward, but reference_rates is false",

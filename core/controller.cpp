@@ -74,17 +74,38 @@ void Reference::at(double t, Eigen::VectorXd& q, Eigen::VectorXd& qd, Eigen::Vec
 
 void reference_feedforward(const ControllerParams& c, const PccDynamics& dyn,
                            const Eigen::VectorXd& qr, const Eigen::VectorXd& qdr,
-                           DynamicsTerms& scratch, Eigen::VectorXd& ff) {
+                           const Eigen::VectorXd& lam_d, DynamicsData& data, Eigen::VectorXd& ff) {
+  const Eigen::Index n = qr.size();
+  ff.resize(n);
   if (c.feedforward == Feedforward::Full) {
-    // C(q_d, qd_d) as a matrix (the EOM's C qd, not the C^T qd the integrator uses).
-    dyn.evaluate_parts(qr, qdr, PccDynamics::kCoriolisMatrix | PccDynamics::kForcesOnly, scratch);
-    ff.noalias() = scratch.C * qdr;
-    ff += dyn.damping_diagonal().cwiseProduct(qdr);
-    ff += scratch.K + scratch.G;
+    dyn.evaluate(qr, qdr, PccDynamics::kCoriolis | PccDynamics::kForcesOnly, data);
+    const Eigen::VectorXd& R = dyn.damping_diagonal();
+    const Eigen::VectorXd& gain = dyn.creep_gain();
+    for (Eigen::Index j = 0; j < n; ++j)
+      ff[j] = ((data.Kq[j] + data.G[j]) + (data.Cqd[j] + R[j] * qdr[j])) - gain[j] * lam_d[j];
   } else {
-    dyn.evaluate_parts(qr, qdr, PccDynamics::kForcesOnly, scratch);  // K(q_d), G(q_d) only
-    ff = scratch.K + scratch.G;
+    dyn.evaluate(qr, qdr, PccDynamics::kForcesOnly, data);  // K(q_d) q_d, G(q_d) only
+    for (Eigen::Index j = 0; j < n; ++j) ff[j] = data.Kq[j] + data.G[j];
   }
+}
+
+const Eigen::VectorXd& ReferenceCreep::at(double t, const Eigen::VectorXd& qdr) {
+  const int n = dyn_.dof();
+  if (!started_) {
+    lam_.setZero(n);
+    qdr_last_ = qdr;
+    t_last_ = t;
+    started_ = true;
+    return lam_;
+  }
+  const double hh = 0.5 * (t - t_last_);
+  const Eigen::VectorXd& g1 = dyn_.creep_decay();
+  const Eigen::VectorXd& g2 = dyn_.creep_coupling();
+  for (int j = 0; j < n; ++j)
+    lam_[j] = ((1.0 - hh * g1[j]) * lam_[j] - hh * g2[j] * (qdr_last_[j] + qdr[j])) / (1.0 + hh * g1[j]);
+  qdr_last_ = qdr;
+  t_last_ = t;
+  return lam_;
 }
 
 // Plain loops instead of Eigen expressions and a dynamic-size product: no temporaries and no

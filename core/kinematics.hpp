@@ -33,8 +33,9 @@ std::vector<Eigen::Vector3d> backbone_points(const RobotModel& model, const Conf
                                              int samples_per_segment);
 
 // Conversions to and from the dynamics state (MATH.md section 8), SI units (core/state_conversion.cpp):
-// 3D: per segment [eps, kx, ky] with eps = (l - L)/L, kx = cos(phi) theta / l, ky = sin(phi) theta / l
-// (l in metres); planar: per segment [eps, k], k = theta / l. l is the arc length.
+// 3D: per segment [eps, kx, ky] with eps = (l - L)/L, kx = cos(phi) theta / L, ky = sin(phi) theta / L
+// (L the rest length in metres: curvature per rest length, the authors' code's coordinates);
+// planar: per segment [eps, k], k = theta / L. l is the arc length.
 Eigen::VectorXd to_dynamics_state(const RobotModel& model, const Configuration& q);
 Configuration from_dynamics_state(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& state);
 

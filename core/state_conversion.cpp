@@ -1,6 +1,7 @@
 // Conversions between the kinematic configuration (dL [mm], theta, phi) and the dynamics state
-// (MATH.md section 8), SI units. The arc length l is arc_length_mm (L + dL with drift
-// compensation, (L + dL) c(theta, n) without); eps = (l - L)/L, kappa = theta / l.
+// (MATH.md section 8, the authors' code's coordinates), SI units. The arc length l is
+// arc_length_mm (L + dL with drift compensation, (L + dL) c(theta, n) without); eps = (l - L)/L,
+// kappa = theta / L: curvature per REST length (theta = L |kappa| whatever the stretch).
 #include <cmath>
 
 #include "core/jacobian.hpp"
@@ -20,14 +21,14 @@ SegmentConfiguration segment_configuration(const RobotModel& model,
                                            int vps) {
   const double L = model.segments[i].length_mm;
   const double l_mm = L * (1.0 + state[vps * i]);
-  const double l = l_mm * 1e-3;
+  const double L_m = L * 1e-3;
   double theta, phi;
   if (model.planar()) {
-    theta = state[vps * i + 1] * l;
+    theta = state[vps * i + 1] * L_m;
     phi = 0.0;
   } else {
     const double kx = state[vps * i + 1], ky = state[vps * i + 2];
-    theta = std::hypot(kx, ky) * l;
+    theta = std::hypot(kx, ky) * L_m;
     phi = (kx == 0.0 && ky == 0.0) ? 0.0 : std::atan2(ky, kx);
   }
   // Arc length -> dL: compensated models store the arc's extension, raw ones the chord sum.
@@ -45,15 +46,15 @@ Eigen::VectorXd to_dynamics_state(const RobotModel& model, const Configuration& 
   for (int i = 0; i < segs; ++i) {
     const double L = model.segments[i].length_mm;
     const double l_mm = arc_length_mm(model, q, i);
-    const double l = l_mm * 1e-3;
+    const double L_m = L * 1e-3;
     const double theta = q[3 * i + 1];
     const double phi = q[3 * i + 2];
     s[vps * i] = (l_mm - L) / L;
     if (model.planar()) {
-      s[vps * i + 1] = theta / l;
+      s[vps * i + 1] = theta / L_m;
     } else {
-      s[vps * i + 1] = std::cos(phi) * theta / l;
-      s[vps * i + 2] = std::sin(phi) * theta / l;
+      s[vps * i + 1] = std::cos(phi) * theta / L_m;
+      s[vps * i + 2] = std::sin(phi) * theta / L_m;
     }
   }
   return s;
@@ -96,10 +97,11 @@ Eigen::Vector3d tip_position_of_dynamics_state(const RobotModel& model,
   // from the curvature (kx, ky) / |kappa| and g, h from one sin and cos of t/2, without atan2,
   // hypot and arc_shape's derivatives: the same values to rounding.
   const int i = segs - 1;
-  const double l = model.segments[static_cast<std::size_t>(i)].length_mm * (1.0 + state[vps * i]);
+  const double L = model.segments[static_cast<std::size_t>(i)].length_mm;
+  const double l = L * (1.0 + state[vps * i]);
   double cp = 1.0, sp = 0.0, t;
   if (model.planar()) {
-    t = state[vps * i + 1] * l * 1e-3;
+    t = state[vps * i + 1] * L * 1e-3;
   } else {
     const double kx = state[vps * i + 1], ky = state[vps * i + 2];
     const double r = std::sqrt(kx * kx + ky * ky);
@@ -108,7 +110,7 @@ Eigen::Vector3d tip_position_of_dynamics_state(const RobotModel& model,
       cp = kx * inv;
       sp = ky * inv;
     }
-    t = r * l * 1e-3;
+    t = r * L * 1e-3;
   }
   double g, hh;
   if (std::abs(t) < 1e-2) {

@@ -140,9 +140,13 @@ TEST(SceneLoaderErrors, UnknownKeyIsNamedWithItsPlace) {
 TEST(SceneLoader, FullFeedforwardReachesTheControllerAndNeedsTheReferenceRates) {
   const Scene s = load_ok(kBase3d + "[controller]\nreference_rates = true\nfeedforward = \"full\"\n");
   EXPECT_EQ(s.simulation.controller.feedforward, core::Feedforward::Full);
-  EXPECT_EQ(load_ok(kBase3d).simulation.controller.feedforward, core::Feedforward::Static);
-  const std::string m = load_error(kBase3d + "[controller]\nfeedforward = \"full\"\n");  // line 7
-  EXPECT_TRUE(starts_with(m, "t.toml:7:15: controller.feedforward: ")) << m;
+  // core's default: the full feedforward with the reference's rates; static without them.
+  EXPECT_EQ(load_ok(kBase3d).simulation.controller.feedforward, core::Feedforward::Full);
+  EXPECT_EQ(load_ok(kBase3d + "[controller]\nreference_rates = false\n").simulation.controller.feedforward,
+            core::Feedforward::Static);
+  const std::string m =
+      load_error(kBase3d + "[controller]\nreference_rates = false\nfeedforward = \"full\"\n");  // line 8
+  EXPECT_TRUE(starts_with(m, "t.toml:8:15: controller.feedforward: ")) << m;
   EXPECT_NE(m.find("reference_rates"), std::string::npos) << m;
 }
 

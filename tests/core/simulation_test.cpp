@@ -1,5 +1,5 @@
 // End-to-end simulation on hand-made IK tracks: convergence, logs, saturation, failure handling,
-// open-loop replay.
+// open-loop replay; the open-loop pressure schedule and initial conditions.
 #include "core/simulation.hpp"
 
 #include <gtest/gtest.h>
@@ -26,7 +26,8 @@ IkTrack track(const RobotModel& m, double T, int points) {
     p.t_s = T * i / (points - 1);
     const double s = p.t_s / T;
     p.q = Configuration(3);
-    p.q << 2.0 * s, 0.6 * std::sin(M_PI * s), 2.0 * M_PI * s;
+    // Extension within what 100 kPa gives (k_e(0) = 49.4: ~0.09 mm for the 64.4 mm segment).
+    p.q << 0.05 * s, 0.6 * std::sin(M_PI * s), 2.0 * M_PI * s;
     p.target_mm = tip_position(m, p.q);
     p.tip_mm = p.target_mm;
     p.converged = true;
@@ -41,7 +42,6 @@ TEST(Simulation, ClosedLoopTracksASlowPathAndRowsMatchTheRate) {
   cfg.rate_hz = 500;
   cfg.hold_s = 2.0;
   cfg.start_at_reference = true;
-  cfg.controller.reference_rates = true;
   const bool sanitized = std::getenv("SOFTIK_SANITIZED") != nullptr;
   const double T = sanitized ? 2.0 : 4.0;
   Result<SimLog> r = simulate(m, cfg, track(m, T, 200));
@@ -53,12 +53,20 @@ TEST(Simulation, ClosedLoopTracksASlowPathAndRowsMatchTheRate) {
   EXPECT_NEAR(log.t_s[1] - log.t_s[0], 2e-3, 1e-15);
   // Pressures respect the regulator range.
   for (const auto& u : log.u_pa) EXPECT_LE(u.cwiseAbs().maxCoeff(), 100e3 + 1e-9);
-  // After the hold the tip sits on the final target (static feedforward is exact).
+  // After the hold the tip sits on the final target (the feedforward is exact at rest).
   const double final_error = (log.tip_mm.back() - log.target_mm.back()).norm();
   EXPECT_LT(final_error, 0.05);
   const SimSummary s = summarize(log, cfg);
   EXPECT_LT(s.rms_error_mm, 2.0);
-  EXPECT_LT(s.energy_drift, 1e-3);  // energy balance of the integrator
+  // The energy balance checks the integrator where the model is conservative (mass conserved, no
+  // stiffness asymmetry); in the authors' conventions it also shows the work the model's
+  // non-conservative terms do (docs/MATH.md).
+  SimulationConfig cons = cfg;
+  cons.dynamics.mass_convention = MassConvention::Conserving;
+  cons.dynamics.asymmetry = 0.0;
+  Result<SimLog> rc = simulate(m, cons, track(m, T, 200));
+  ASSERT_TRUE(rc.ok() && !rc.value().failed);
+  EXPECT_LT(summarize(rc.value(), cons).energy_drift, 1e-3);
   EXPECT_NEAR(log.max_length_mm, 64.4 + 6.44, 1e-12);
 }
 
@@ -110,6 +118,74 @@ TEST(Simulation, OpenLoopReplayReproducesTheClosedLoopAndDegradesWithRegulatorDe
   ASSERT_TRUE(late.ok());
   EXPECT_GT(summarize(late.value(), rep).rms_error_mm,
             2.0 * summarize(open.value(), rep).rms_error_mm);
+}
+
+TEST(Simulation, PressureScheduleRunsOpenLoopWithoutATrack) {
+  // Two rows 1 s apart: the pressures ramp linearly, then hold for hold_s; no IK track, so no
+  // reference (q_d = q, target = tip) and the mode is "pressures".
+  const RobotModel m = one_segment();
+  SimulationConfig cfg;
+  cfg.rate_hz = 200;
+  cfg.hold_s = 0.5;
+  cfg.controller.mode = ControllerMode::Pressures;
+  cfg.pressures.t_s = {0.0, 1.0};
+  cfg.pressures.u_pa = StateRows{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(20e3, 0, 10e3)};
+  Result<SimLog> r = simulate(m, cfg, IkTrack{});
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  const SimLog& log = r.value();
+  ASSERT_FALSE(log.failed) << log.failure;
+  EXPECT_EQ(log.mode, "pressures");
+  EXPECT_FALSE(log.has_reference);
+  EXPECT_EQ(log.size(), 301u);
+  EXPECT_NEAR(log.u_pa[100][0], 10e3, 1e-9);  // t = 0.5 s: halfway
+  EXPECT_NEAR(log.u_pa[100][2], 5e3, 1e-9);
+  EXPECT_EQ(log.u_pa[300][0], 20e3);           // held after the last row
+  EXPECT_EQ(log.q_d[150], log.q[150]);
+  EXPECT_EQ(log.tip_mm[150], log.target_mm[150]);
+  // Bellow 1 bends the segment toward phi = -90 deg, bellow 3 toward 150 deg: ky < 0 dominates.
+  EXPECT_LT(log.q.back()[2], -1.0);
+  // The regulator's dead time shifts the schedule.
+  cfg.actuator.delay_s = 0.1;
+  Result<SimLog> late = simulate(m, cfg, IkTrack{});
+  ASSERT_TRUE(late.ok());
+  EXPECT_NEAR(late.value().u_pa[120][0], 10e3, 1e-9);  // t = 0.6 s sees u(0.5 s)
+  // A schedule whose columns do not match the bellows, or whose times do not increase: invalid.
+  cfg.pressures.u_pa = StateRows{Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1)};
+  EXPECT_EQ(simulate(m, cfg, IkTrack{}).error().kind, ErrorKind::InvalidInput);
+  cfg.pressures.u_pa = StateRows{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1)};
+  cfg.pressures.t_s = {0.0, 0.0};
+  EXPECT_EQ(simulate(m, cfg, IkTrack{}).error().kind, ErrorKind::InvalidInput);
+}
+
+TEST(Simulation, InitialStateRatesAndCreepAreTheFirstRow) {
+  // A release from a bent posture with zero input: the first row is the given state, and the
+  // free oscillation settles on the gravity equilibrium (nearly straight, slightly compressed).
+  const RobotModel m = one_segment();
+  SimulationConfig cfg;
+  cfg.rate_hz = 1000;
+  cfg.controller.mode = ControllerMode::Pressures;
+  cfg.pressures.t_s = {0.0, 3.0};
+  cfg.pressures.u_pa = StateRows{Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
+  cfg.initial_state = Eigen::Vector3d(0.0, 0.0, 4.6);
+  cfg.initial_rates = Eigen::Vector3d(0.0, 1.0, 0.0);
+  cfg.initial_creep = Eigen::Vector3d(0.0, 0.0, 1e-4);
+  Result<SimLog> r = simulate(m, cfg, IkTrack{});
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  const SimLog& log = r.value();
+  ASSERT_FALSE(log.failed) << log.failure;
+  EXPECT_EQ(log.q[0], cfg.initial_state);
+  EXPECT_EQ(log.qd[0], cfg.initial_rates);
+  EXPECT_EQ(log.lam[0], cfg.initial_creep);
+  // It swings through zero and back.
+  double lowest = 1e9;
+  for (std::size_t i = 0; i < 200; ++i) lowest = std::min(lowest, log.q[i][2]);
+  EXPECT_LT(lowest, -1.0);
+  EXPECT_LT(log.q.back().tail(2).norm(), 0.05);
+  EXPECT_LT(log.qd.back().norm(), 1e-3);
+  // Energy: released from rest-ish, it only loses energy (balance closes).
+  EXPECT_LT(log.energy_j.back(), log.energy_j.front());
+  cfg.initial_state = Eigen::Vector2d(0.0, 1.0);
+  EXPECT_EQ(simulate(m, cfg, IkTrack{}).error().kind, ErrorKind::InvalidInput);
 }
 
 }  // namespace

@@ -25,16 +25,17 @@ TEST(StateConversion, MatchesTheDefinitionsByHand) {
   Configuration q(3);
   q << 3.0, 1.0, 0.5;  // dL mm, theta, phi
   const Eigen::VectorXd s = to_dynamics_state(m, q);
-  const double l = 0.0674;  // compensated: arc length L + dL
+  const double L = 0.0644;  // curvature per rest length: theta / L, whatever the stretch
   EXPECT_NEAR(s[0], 3.0 / 64.4, 1e-15);
-  EXPECT_NEAR(s[1], std::cos(0.5) / l, 1e-12);
-  EXPECT_NEAR(s[2], std::sin(0.5) / l, 1e-12);
-  // Without compensation L + dL is the chord sum; the arc is longer by c(theta, n).
+  EXPECT_NEAR(s[1], std::cos(0.5) / L, 1e-12);
+  EXPECT_NEAR(s[2], std::sin(0.5) / L, 1e-12);
+  // Without compensation L + dL is the chord sum; the arc is longer by c(theta, n); the
+  // curvature per rest length does not change.
   const RobotModel raw = robot(1, false, false);
   const double c = (1.0 / 6) / (2 * std::sin(1.0 / 12));
   const Eigen::VectorXd r = to_dynamics_state(raw, q);
   EXPECT_NEAR(r[0], (67.4 * c - 64.4) / 64.4, 1e-12);
-  EXPECT_NEAR(std::hypot(r[1], r[2]), 1.0 / (0.0674 * c), 1e-9);
+  EXPECT_NEAR(std::hypot(r[1], r[2]), 1.0 / L, 1e-9);
 }
 
 TEST(StateConversion, RoundTripsBothWays) {
@@ -54,7 +55,7 @@ TEST(StateConversion, KinematicTipEqualsTheDynamicBackboneTip) {
   // Compensated PCC kinematics and the dynamics' arc chain describe the same robot.
   for (bool planar : {false, true}) {
     const RobotModel m = robot(4, planar);
-    PccDynamics dyn(m, DynamicsParams{});
+    PccDynamics dyn(m, DynamicsParams{});  // the dynamics' backbone in its own coordinates
     Eigen::VectorXd s(dyn.dof());
     for (int j = 0; j < dyn.dof(); ++j)
       s[j] = (j % dyn.vars_per_segment() == 0) ? 0.01 * (j + 1) : 3.0 * std::sin(1.7 * j + 0.3);
