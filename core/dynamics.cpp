@@ -62,27 +62,29 @@ PccDynamics::PccDynamics(const RobotModel& model, const DynamicsParams& params) 
     for (std::size_t g = 0; g < nodes_.size(); ++g) {
       lane_s_.push_back(nodes_[g] * l0_[0]);
       lane_dm_.push_back(mass_[0] * weights_[g]);
+      lane_point_.push_back(0.0);
       lane_rot_.push_back(c_rot_);
-      lane_body_.push_back(1.0);
     }
     if (params.payload_kg > 0.0) {
       lane_s_.push_back(l0_[0]);
-      lane_dm_.push_back(params.payload_kg);
+      lane_dm_.push_back(0.0);
+      lane_point_.push_back(params.payload_kg);
       lane_rot_.push_back(0.0);
-      lane_body_.push_back(0.0);
     }
     for (double x : lane_s_) lane_s_max_ = std::max(lane_s_max_, x);
     while (lane_s_.size() % 4 != 0) {
       lane_s_.push_back(0.0);
       lane_dm_.push_back(0.0);
+      lane_point_.push_back(0.0);
       lane_rot_.push_back(0.0);
-      lane_body_.push_back(0.0);
     }
   }
   damping_.resize(n_);
   creep_decay_.setZero(n_);
   creep_coupling_.setZero(n_);
   creep_gain_.setZero(n_);
+  creep_storage_.setZero(n_);
+  creep_dissipation_.setZero(n_);
   for (int i = 0; i < segments_; ++i) {
     for (int c = 0; c < vps_; ++c) {
       const int j = i * vps_ + c;
@@ -92,27 +94,21 @@ PccDynamics::PccDynamics(const RobotModel& model, const DynamicsParams& params) 
         creep_decay_[j] = params.creep_decay[kind];
         creep_coupling_[j] = params.creep_coupling[kind];
         creep_gain_[j] = params.creep_gain[kind];
+        if (creep_coupling_[j] > 0.0) {
+          creep_storage_[j] = creep_gain_[j] / creep_coupling_[j];
+          creep_dissipation_[j] = creep_storage_[j] * creep_decay_[j];
+        }
       }
     }
   }
 }
 
-double PccDynamics::mass_scale(double eps) const {
-  return params_.mass_convention == MassConvention::Code ? 1.0 / (1.0 + eps) : 1.0;
-}
-
-double PccDynamics::rot_scale(int segment, double eps) const {
-  // The code's slice inertia r0^2 / (4 l), l = l0 (1 + eps), against the disc's r0^2 / 4.
-  return params_.mass_convention == MassConvention::Code ? 1.0 / (l0_[segment] * (1.0 + eps))
-                                                         : 1.0;
-}
-
 double PccDynamics::creep_energy(const Eigen::VectorXd& lam) const {
   SOFTIK_CHECK_SIZE(lam.size(), n_);
   double e = 0.0;
-  for (int j = 0; j < n_; ++j)
-    if (creep_coupling_[j] > 0.0) e += 0.5 * creep_gain_[j] / creep_coupling_[j] * lam[j] * lam[j];
-  return e;
+  const double* w = creep_storage_.data();
+  for (int j = 0; j < n_; ++j) e += w[j] * lam[j] * lam[j];
+  return 0.5 * e;
 }
 
 void PccDynamics::evaluate_with(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
@@ -139,8 +135,14 @@ void PccDynamics::evaluate_with(const Eigen::VectorXd& q, const Eigen::VectorXd&
   if (parts & kMass) {
     // 1/2 qd^T M qd without a temporary.
     double T = 0.0;
-    if (qd.size() == n_)
-      for (int k = 0; k < n_; ++k) T += qd[k] * data.M.col(k).dot(qd);
+    if (qd.size() == n_) {
+      const double* M = data.M.data();
+      for (int k = 0; k < n_; ++k) {
+        double c = 0.0;
+        for (int j = 0; j < n_; ++j) c += M[j + n_ * k] * qd[j];
+        T += qd[k] * c;
+      }
+    }
     data.kinetic = 0.5 * T;
   }
 }
@@ -149,7 +151,21 @@ void PccDynamics::elastic(const Eigen::VectorXd& q, Eigen::VectorXd& Kq, double*
                           Eigen::MatrixXd* jacobian) const {
   SOFTIK_CHECK_SIZE(q.size(), n_);
   if (Kq.size() != n_) Kq.resize(n_);
-  if (jacobian) jacobian->setZero(n_, n_);
+  if (jacobian) {
+    if (jacobian->rows() != n_ || jacobian->cols() != n_) jacobian->resize(n_, n_);
+    if (segments_ > 1) jacobian->setZero();  // the blocks off the diagonal
+  }
+  if (segments_ == 1) {  // one segment: straight into the outputs
+    double J[9];
+    secant_elastic_force(params_, l0_[0], q[0], q[1], vps_ == 3 ? q[2] : 0.0, vps_, Kq.data(),
+                         energy, jacobian ? J : nullptr);
+    if (jacobian) {
+      double* d = jacobian->data();
+      for (int r = 0; r < vps_; ++r)
+        for (int c = 0; c < vps_; ++c) d[r + vps_ * c] = J[r * vps_ + c];
+    }
+    return;
+  }
   double u_total = 0.0, J[9];
   for (int s = 0; s < segments_; ++s) {
     const int off = s * vps_;

@@ -103,6 +103,10 @@ class PccDynamics {
   const Eigen::VectorXd& creep_coupling() const { return creep_coupling_; }
   const Eigen::VectorXd& creep_gain() const { return creep_gain_; }
   bool creep() const { return params_.creep; }
+  // Per entry, gain / coupling and gain decay / coupling (0 where the coupling is 0): the creep
+  // storage 1/2 sum w_s lam^2 and its dissipation rate sum w_d lam^2.
+  const Eigen::VectorXd& creep_storage_weight() const { return creep_storage_; }
+  const Eigen::VectorXd& creep_dissipation_weight() const { return creep_dissipation_; }
   // Creep storage 1/2 sum_j (gain_j / coupling_j) lam_j^2 (J; entries with zero coupling count 0):
   // with it, T + V_g + U_e + this decreases at the rate qd^T R qd + lam^T Klm G2^-1 G1 lam
   // minus the input power where the model is passive (docs/MATH.md).
@@ -121,19 +125,27 @@ class PccDynamics {
   double c_rot_ = 0.0;                   // r0^2 / 4
   Eigen::Matrix3d base_;                 // local base frame -> world
   Eigen::Vector3d gravity_local_;        // gravity in the base frame
-  Eigen::VectorXd damping_, creep_decay_, creep_coupling_, creep_gain_;
+  Eigen::VectorXd damping_, creep_decay_, creep_coupling_, creep_gain_, creep_storage_,
+      creep_dissipation_;
   // One 3D segment: the lanes of the four-points-at-a-time kernel (rest arc position sigma l0,
-  // mass at rest, slice inertia factor before the convention's scaling, 1 for body points and
-  // 0 for the payload; padded to a multiple of 4) and the largest arc position. Empty otherwise.
-  std::vector<double> lane_s_, lane_dm_, lane_rot_, lane_body_;
+  // body mass at rest (0 for the payload), point mass (the payload's), slice inertia factor
+  // before the convention's scaling; padded to a multiple of 4) and the largest arc position.
+  // Empty otherwise.
+  std::vector<double> lane_s_, lane_dm_, lane_point_, lane_rot_;
   double lane_s_max_ = 0.0;
 
   // Per-segment factors of the mass convention at strain eps: the body's mass and slice
-  // inertia scale by mass_scale(eps) and rot_scale(s, eps) relative to m0 / l0 and r0^2 / 4.
-  double mass_scale(double eps) const;
+  // inertia scale by mass_scale(eps) and rot_scale(s, eps) relative to m0 / l0 and r0^2 / 4
+  // (the code's m0 / (l0 (1 + eps)) and r0^2 / (4 l0 (1 + eps))).
+  double mass_scale(double eps) const {
+    return params_.mass_convention == MassConvention::Code ? 1.0 / (1.0 + eps) : 1.0;
+  }
+  double rot_scale(int segment, double eps) const {
+    return params_.mass_convention == MassConvention::Code ? 1.0 / (l0_[segment] * (1.0 + eps))
+                                                           : 1.0;
+  }
   void evaluate_with(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, unsigned parts,
                      DynamicsData& data, const Eigen::VectorXd* w, bool kernel) const;
-  double rot_scale(int segment, double eps) const;
 
   // The sweeps behind evaluate (dynamics_sweep.cpp, dynamics_one_segment.cpp): M / M w / C qd /
   // G and V_g into data.

@@ -115,20 +115,26 @@ SOFTIK_KERNEL void arc_series4(const V4& u, ArcE4& e) {
   }
 }
 
-// Per-lane sums of one segment's points: V_g, G, M's lower triangle (00 10 20 11 21 22), C qd.
+// Per-lane sums of one segment's points: V_g, G, M's lower triangle (00 10 20 11 21 22), M w,
+// C qd.
 struct OneSums {
-  V4 vg, G[3], M[6], Cqd[3];
+  V4 vg, G[3], M[6], Mw[3], Cqd[3];
 };
+
+// What a chunk computes besides V_g and G: C qd (Rates) and the mass matrix (Mass = kMatrix) or
+// its product with a vector w (Mass = kTimes, O(1) per column instead of O(n)).
+constexpr int kNoMass = 0, kMatrix = 1, kTimes = 2;
 
 SOFTIK_KERNEL V4 dot3(const V4* x, const V4* y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; }
 
 // One chunk of four lanes: rest arc positions s, masses dm and slice inertia factors rot (0 for
 // the payload's point mass; dm = 0 pads), already scaled by the mass convention.
-// q = (eps, kx, ky) and qd its rate. Rates: C qd; WithW: the rotational terms; WantM: the mass
-// matrix.
-template <int Top, bool Rates, bool WithW, bool WantM>
+// q = (eps, kx, ky), qd its rate, w the vector M multiplies (Mass = kTimes).
+template <int Top, bool Rates, int Mass>
 SOFTIK_KERNEL void one_segment_chunk(const V4& s, const V4& dm, const V4& rot, const double* q,
-                                     const double* qd, const double* g, OneSums& S) {
+                                     const double* qd, const double* w, const double* g,
+                                     OneSums& S) {
+  constexpr bool WithW = Rates || Mass != kNoMass;  // the rotational terms
   const double stretch = 1.0 + q[0], kx = q[1], ky = q[2];
   const double kxx = kx * kx, kyy = ky * ky, kxy = kx * ky, k2 = kxx + kyy;
   const V4 s2 = s * s;
@@ -159,7 +165,20 @@ SOFTIK_KERNEL void one_segment_chunk(const V4& s, const V4& dm, const V4& rot, c
     const V4 fxy = f * kxy;
     const V4 jw[2][3] = {{-fxy, s - f * kyy, -(b * ky)}, {f * kxx - s, fxy, b * kx}};
     const V4 tw[2] = {dot3(t, jw[0]), dot3(t, jw[1])};
-    if constexpr (WantM) {
+    if constexpr (Mass == kTimes) {
+      // M w = dm [Jv^T (Jv w) + Jw^T I (Jw w)], I x = rot (x + t (t . x)).
+      V4 a[3], b[3];
+      for (int r = 0; r < 3; ++r) {
+        a[r] = (jv[0][r] * w[0] + jv[1][r] * w[1]) + jv[2][r] * w[2];
+        b[r] = jw[0][r] * w[1] + jw[1][r] * w[2];
+      }
+      const V4 tb = dot3(t, b);
+      const V4 ib[3] = {rot * (b[0] + t[0] * tb), rot * (b[1] + t[1] * tb),
+                        rot * (b[2] + t[2] * tb)};
+      S.Mw[0] += dm * dot3(jv[0], a);
+      for (int j = 1; j < 3; ++j) S.Mw[j] += dm * (dot3(jv[j], a) + dot3(jw[j - 1], ib));
+    }
+    if constexpr (Mass == kMatrix) {
       int idx = 0;
       for (int k = 0; k < 3; ++k) {
         for (int j = k; j < 3; ++j, ++idx) {
@@ -214,66 +233,95 @@ SOFTIK_KERNEL void one_segment_chunk(const V4& s, const V4& dm, const V4& rot, c
   }
 }
 
+// The lanes' inputs: rest arc positions, body masses (0 for the payload and padding), point
+// masses (the payload's), slice inertia factors; and the mass convention's scales of the body
+// (mass and inertia factor) at this strain.
+struct OneLanes {
+  std::size_t count;
+  const double *s, *dm_body, *dm_point, *rot;
+  double mass_scale, rot_scale;
+  const double* w;  // the vector M multiplies (kTimes)
+};
+
+// The lane sums, added in lane order: V_g, G, M's lower triangle, M w, C qd.
+struct OneResult {
+  double vg, G[3], M[6], Mw[3], Cqd[3];
+};
+
 // All lanes of a one-segment robot; Top picked from the largest u.
-template <int Top, bool Rates, bool WithW, bool WantM>
-SOFTIK_KERNEL void one_segment_lanes(std::size_t lanes, const double* s, const double* dm,
-                                     const double* rot, const double* q, const double* qd,
+template <int Top, bool Rates, int Mass>
+SOFTIK_KERNEL void one_segment_lanes(const OneLanes& in, const double* q, const double* qd,
                                      const double* g, OneSums& S) {
-  for (std::size_t c = 0; c < lanes; c += 4) {
-    V4 s4, dm4, rot4;
-    load4(s + c, s4);
-    load4(dm + c, dm4);
-    load4(rot + c, rot4);
-    one_segment_chunk<Top, Rates, WithW, WantM>(s4, dm4, rot4, q, qd, g, S);
+  for (std::size_t c = 0; c < in.count; c += 4) {
+    V4 s4, body4, point4, rot4;
+    load4(in.s + c, s4);
+    load4(in.dm_body + c, body4);
+    load4(in.dm_point + c, point4);
+    load4(in.rot + c, rot4);
+    const V4 dm4 = body4 * in.mass_scale + point4;
+    rot4 = rot4 * in.rot_scale;
+    one_segment_chunk<Top, Rates, Mass>(s4, dm4, rot4, q, qd, in.w, g, S);
   }
 }
 
-template <bool Rates, bool WithW, bool WantM>
-SOFTIK_KERNEL void one_segment_series(double u_max, std::size_t lanes, const double* s,
-                                      const double* dm, const double* rot, const double* q,
-                                      const double* qd, const double* g, OneSums& S) {
+template <bool Rates, int Mass>
+SOFTIK_KERNEL void one_segment_series(double u_max, const OneLanes& in, const double* q,
+                                      const double* qd, const double* g, OneResult& out) {
+  OneSums S;  // only the sums asked for are zeroed (and read)
+  S.vg = V4{};
+  for (int j = 0; j < 3; ++j) S.G[j] = V4{};
+  if constexpr (Mass == kMatrix)
+    for (int i = 0; i < 6; ++i) S.M[i] = V4{};
+  if constexpr (Mass == kTimes)
+    for (int j = 0; j < 3; ++j) S.Mw[j] = V4{};
+  if constexpr (Rates)
+    for (int j = 0; j < 3; ++j) S.Cqd[j] = V4{};
   if (u_max < 0.25) {
-    one_segment_lanes<8, Rates, WithW, WantM>(lanes, s, dm, rot, q, qd, g, S);
+    one_segment_lanes<8, Rates, Mass>(in, q, qd, g, S);
   } else if (u_max < 1.0) {
-    one_segment_lanes<12, Rates, WithW, WantM>(lanes, s, dm, rot, q, qd, g, S);
+    one_segment_lanes<12, Rates, Mass>(in, q, qd, g, S);
   } else {
-    one_segment_lanes<0, Rates, WithW, WantM>(lanes, s, dm, rot, q, qd, g, S);
+    one_segment_lanes<0, Rates, Mass>(in, q, qd, g, S);
   }
+  out.vg = lane_sum(S.vg);
+  for (int j = 0; j < 3; ++j) out.G[j] = lane_sum(S.G[j]);
+  if constexpr (Mass == kMatrix)
+    for (int i = 0; i < 6; ++i) out.M[i] = lane_sum(S.M[i]);
+  if constexpr (Mass == kTimes)
+    for (int j = 0; j < 3; ++j) out.Mw[j] = lane_sum(S.Mw[j]);
+  if constexpr (Rates)
+    for (int j = 0; j < 3; ++j) out.Cqd[j] = lane_sum(S.Cqd[j]);
 }
 
 // The kernel compiled twice: for the baseline (SSE2) and, picked at run time where the CPU has
 // it, for AVX2 (one instruction per V4 operation instead of two). AVX2 alone, without FMA, does
 // the same IEEE multiplications and additions in the same order: both give the same bits.
-template <bool Rates, bool WithW, bool WantM>
-void one_segment_baseline(double u_max, std::size_t lanes, const double* s, const double* dm,
-                          const double* rot, const double* q, const double* qd, const double* g,
-                          OneSums& S) {
-  one_segment_series<Rates, WithW, WantM>(u_max, lanes, s, dm, rot, q, qd, g, S);
+template <bool Rates, int Mass>
+void one_segment_baseline(double u_max, const OneLanes& in, const double* q, const double* qd,
+                          const double* g, OneResult& out) {
+  one_segment_series<Rates, Mass>(u_max, in, q, qd, g, out);
 }
 
 #if SOFTIK_HAVE_AVX2_DISPATCH
-template <bool Rates, bool WithW, bool WantM>
-__attribute__((target("avx2"))) void one_segment_avx2(double u_max, std::size_t lanes,
-                                                      const double* s, const double* dm,
-                                                      const double* rot, const double* q,
-                                                      const double* qd, const double* g,
-                                                      OneSums& S) {
-  one_segment_series<Rates, WithW, WantM>(u_max, lanes, s, dm, rot, q, qd, g, S);
+template <bool Rates, int Mass>
+__attribute__((target("avx2"))) void one_segment_avx2(double u_max, const OneLanes& in,
+                                                      const double* q, const double* qd,
+                                                      const double* g, OneResult& out) {
+  one_segment_series<Rates, Mass>(u_max, in, q, qd, g, out);
 }
 #endif
 
-template <bool Rates, bool WithW, bool WantM>
-void one_segment_dispatch(double u_max, std::size_t lanes, const double* s, const double* dm,
-                          const double* rot, const double* q, const double* qd, const double* g,
-                          OneSums& S) {
+template <bool Rates, int Mass>
+void one_segment_dispatch(double u_max, const OneLanes& in, const double* q, const double* qd,
+                          const double* g, OneResult& out) {
 #if SOFTIK_HAVE_AVX2_DISPATCH
   static const bool avx2 = __builtin_cpu_supports("avx2");
   if (avx2) {
-    one_segment_avx2<Rates, WithW, WantM>(u_max, lanes, s, dm, rot, q, qd, g, S);
+    one_segment_avx2<Rates, Mass>(u_max, in, q, qd, g, out);
     return;
   }
 #endif
-  one_segment_baseline<Rates, WithW, WantM>(u_max, lanes, s, dm, rot, q, qd, g, S);
+  one_segment_baseline<Rates, Mass>(u_max, in, q, qd, g, out);
 }
 
 }  // namespace
@@ -281,57 +329,56 @@ void one_segment_dispatch(double u_max, std::size_t lanes, const double* s, cons
 void PccDynamics::sweep_one_segment(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                     const Eigen::VectorXd* w, unsigned parts,
                                     DynamicsData& data) const {
+  const bool want_m = (parts & kMass) != 0;
   const bool want_mw = (parts & kMassTimes) != 0;
-  const bool want_m = (parts & kMass) != 0 || want_mw;  // M w = M times w for three columns
   const bool rates = (parts & kCoriolis) != 0;
   const double qv[3] = {q[0], q[1], q[2]};
   const double qdv[3] = {rates ? qd[0] : 0.0, rates ? qd[1] : 0.0, rates ? qd[2] : 0.0};
+  const double wv[3] = {want_mw ? (*w)[0] : 0.0, want_mw ? (*w)[1] : 0.0, want_mw ? (*w)[2] : 0.0};
   const double gv[3] = {gravity_local_[0], gravity_local_[1], gravity_local_[2]};
   const double u_max = lane_s_max_ * lane_s_max_ * (q[1] * q[1] + q[2] * q[2]);
-  // The lanes' masses and inertia factors in the mass convention at this strain (the payload's
-  // lane keeps its mass; its inertia factor is 0).
-  const std::size_t lanes = lane_s_.size();
-  constexpr std::size_t kMaxLanes = 12;  // 8 points + payload, padded
-  double dm[kMaxLanes], rot[kMaxLanes];
-  const double fm = mass_scale(q[0]), fr = rot_scale(0, q[0]);
-  for (std::size_t l = 0; l < lanes; ++l) {
-    dm[l] = lane_dm_[l] * (lane_body_[l] != 0.0 ? fm : 1.0);
-    rot[l] = lane_rot_[l] * fr;
-  }
-  OneSums S;  // only the sums asked for are zeroed (and read)
-  S.vg = V4{};
-  for (int j = 0; j < 3; ++j) S.G[j] = V4{};
-  if (want_m)
-    for (int i = 0; i < 6; ++i) S.M[i] = V4{};
-  if (rates)
-    for (int j = 0; j < 3; ++j) S.Cqd[j] = V4{};
-  const double* sl = lane_s_.data();
-  if (rates && want_m) {
-    one_segment_dispatch<true, true, true>(u_max, lanes, sl, dm, rot, qv, qdv, gv, S);
-  } else if (rates) {
-    one_segment_dispatch<true, true, false>(u_max, lanes, sl, dm, rot, qv, qdv, gv, S);
-  } else if (want_m) {
-    one_segment_dispatch<false, true, true>(u_max, lanes, sl, dm, rot, qv, qdv, gv, S);
+  const OneLanes in{lane_s_.size(),   lane_s_.data(),     lane_dm_.data(), lane_point_.data(),
+                    lane_rot_.data(), mass_scale(q[0]),   rot_scale(0, q[0]), wv};
+  OneResult r;
+  // M w alone in the lanes; with M asked for too, M times w afterwards.
+  const int mass = want_m ? kMatrix : (want_mw ? kTimes : kNoMass);
+  if (rates) {
+    if (mass == kMatrix) {
+      one_segment_dispatch<true, kMatrix>(u_max, in, qv, qdv, gv, r);
+    } else if (mass == kTimes) {
+      one_segment_dispatch<true, kTimes>(u_max, in, qv, qdv, gv, r);
+    } else {
+      one_segment_dispatch<true, kNoMass>(u_max, in, qv, qdv, gv, r);
+    }
   } else {
-    one_segment_dispatch<false, false, false>(u_max, lanes, sl, dm, rot, qv, qdv, gv, S);
-  }
-  data.gravity_energy = lane_sum(S.vg);
-  for (int j = 0; j < 3; ++j) data.G[j] = lane_sum(S.G[j]);
-  if (want_m) {
-    const int lower[6][2] = {{0, 0}, {1, 0}, {2, 0}, {1, 1}, {2, 1}, {2, 2}};
-    for (int i = 0; i < 6; ++i) {
-      const double v = lane_sum(S.M[i]);
-      data.M(lower[i][0], lower[i][1]) = v;
-      data.M(lower[i][1], lower[i][0]) = v;
+    if (mass == kMatrix) {
+      one_segment_dispatch<false, kMatrix>(u_max, in, qv, qdv, gv, r);
+    } else if (mass == kTimes) {
+      one_segment_dispatch<false, kTimes>(u_max, in, qv, qdv, gv, r);
+    } else {
+      one_segment_dispatch<false, kNoMass>(u_max, in, qv, qdv, gv, r);
     }
   }
-  if (want_mw) {
-    const double* m = data.M.data();
-    const double w0 = (*w)[0], w1 = (*w)[1], w2 = (*w)[2];
-    for (int r = 0; r < 3; ++r) data.Mw[r] = (m[r] * w0 + m[r + 3] * w1) + m[r + 6] * w2;
+  data.gravity_energy = r.vg;
+  double* G = data.G.data();
+  for (int j = 0; j < 3; ++j) G[j] = r.G[j];
+  if (want_m) {
+    double* M = data.M.data();  // column-major 3 x 3
+    M[0] = r.M[0];
+    M[1] = M[3] = r.M[1];
+    M[2] = M[6] = r.M[2];
+    M[4] = r.M[3];
+    M[5] = M[7] = r.M[4];
+    M[8] = r.M[5];
+    if (want_mw)
+      for (int i = 0; i < 3; ++i) data.Mw[i] = (M[i] * wv[0] + M[i + 3] * wv[1]) + M[i + 6] * wv[2];
+  } else if (want_mw) {
+    for (int i = 0; i < 3; ++i) data.Mw[i] = r.Mw[i];
   }
-  if (rates)
-    for (int j = 0; j < 3; ++j) data.Cqd[j] = lane_sum(S.Cqd[j]);
+  if (rates) {
+    double* C = data.Cqd.data();
+    for (int j = 0; j < 3; ++j) C[j] = r.Cqd[j];
+  }
 }
 
 }  // namespace softik::core

@@ -55,17 +55,23 @@ void secant_elastic_force(const DynamicsParams& p, double l0, double eps, double
   const double c = p.asymmetry;
   double sin_m = 0.0, cos_m = 1.0, cphi = 1.0, sphi = 0.0;
   if (r > 0.0) {
-    cphi = kx / r;
-    sphi = ky / r;
-    // sin(m phi), cos(m phi) from (cos phi + i sin phi)^m: no atan2, sin or cos.
-    double cr = 1.0, ci = 0.0;
-    for (int i = 0; i < (m < 0 ? -m : m); ++i) {
-      const double nr = cr * cphi - ci * sphi;
-      ci = cr * sphi + ci * cphi;
-      cr = nr;
+    const double inv_r = 1.0 / r;
+    cphi = kx * inv_r;
+    sphi = ky * inv_r;
+    if (m == 3) {  // three bellows: the triple-angle formulas
+      sin_m = sphi * (3.0 - 4.0 * sphi * sphi);
+      cos_m = cphi * (4.0 * cphi * cphi - 3.0);
+    } else {
+      // sin(m phi), cos(m phi) from (cos phi + i sin phi)^m: no atan2, sin or cos.
+      double cr = 1.0, ci = 0.0;
+      for (int i = 0; i < (m < 0 ? -m : m); ++i) {
+        const double nr = cr * cphi - ci * sphi;
+        ci = cr * sphi + ci * cphi;
+        cr = nr;
+      }
+      cos_m = cr;
+      sin_m = (m < 0) ? -ci : ci;
     }
-    cos_m = cr;
-    sin_m = (m < 0) ? -ci : ci;
   }
   const double A = 1.0 + c * beta * (1.0 + sin_m);
   const double kb_l0 = l0 * A * kb0;  // the secant stiffness l0 k_b
@@ -85,7 +91,7 @@ void secant_elastic_force(const DynamicsParams& p, double l0, double eps, double
   if (r > 0.0) {
     const double dAx = c * l0 * ((1.0 + sin_m) * cphi - m * cos_m * sphi);
     const double dAy = c * l0 * ((1.0 + sin_m) * sphi + m * cos_m * cphi);
-    const double radial = A * dkb0 * l0 / r;
+    const double radial = A * dkb0 * beta / (r * r);  // A k_b0' l0 / r
     grad[0] = kb0 * dAx + radial * kx;
     grad[1] = kb0 * dAy + radial * ky;
   }

@@ -26,9 +26,12 @@
 // fast (and built at once for the next 8 steps when even the approximate W of the same step was
 // slow). The iteration stops when the error left in v1, estimated from the
 // observed contraction rate theta as max(theta, 0.01)/(1 - theta) |dv| (Hairer & Wanner IV.8), is
-// within tolerance (1 + |v1_j|) for every j; until theta is known, when |dv_j| is. a0 comes from
-// the last step's end (M, C v, G, K q there, evaluated once): first same as last, plus
-// M(q0)^-1 (tau0 - the last step's tau1). Deterministic (plain loops, fixed order).
+// within tolerance (1 + |v1_j|) for every j; until theta is known, when |dv_j| is (the observed
+// rate trusted down to 1e-3). The predictor is the step of the model linearized at its start.
+// a0 comes from the last step's end: M(q1) there (evaluated once, with G, K q and the energies)
+// and the trapezoidal identity M1 a1 = 2/h M1 (v1 - v0 - h/2 a0), plus M1^-1 (tau0 - tau1). Later iterates of a step take K q from its
+// linearization at the iterate that built W while they stay close to it (residual).
+// Deterministic (plain loops, fixed order).
 #include <Eigen/Core>
 
 #include "core/dynamics.hpp"
@@ -61,15 +64,16 @@ class Trapezoidal {
     return step(h, tau, tau, q, qd, lam);
   }
 
-  // M, C qd, G, K q and the energies at the state the last successful step returned, when
-  // (q, qd, lam) is that state (saves the caller an evaluation); nullptr otherwise.
+  // M, G, K q and the energies at the state the last successful step returned, when (q, qd, lam)
+  // is that state (saves the caller an evaluation); nullptr otherwise. C qd is not filled.
   const DynamicsData* data_at(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                               const Eigen::VectorXd& lam) const {
     return (have_last_ && same_as_last(q, qd, lam)) ? &end_ : nullptr;
   }
 
  private:
-  // F without the input at the state end_ describes: Klm lam - C v - K q - R v - G.
+  // F without the input at the state end_ describes (evaluated with C qd): Klm lam - C v - K q
+  // - R v - G.
   void internal_force(const Eigen::VectorXd& v, const Eigen::VectorXd& lam, Eigen::VectorXd& f) const;
   // The creep states at the end of the step for the end velocity v1.
   void creep_end(const Eigen::VectorXd& v1, Eigen::VectorXd& lam1) const;
@@ -93,8 +97,12 @@ class Trapezoidal {
   // The step being solved.
   double h_ = 0.0;
   const Eigen::VectorXd *q0_ = nullptr, *v0_ = nullptr, *lam0_ = nullptr, *tau1_ = nullptr;
-  Eigen::VectorXd a0_, creep_c_, creep_d_, creep_dv_, lam1_, q1_, v1_, w_, r_, dv_, rp_, vp_, tmp_;
-  Eigen::VectorXd guess_, guess2_;  // velocity changes v1 - v0 of the last two steps
+  Eigen::VectorXd a0_, creep_c_, creep_dv_, lam1_, q1_, v1_, w_, r_, dv_, rp_, vp_, tmp_;
+  Eigen::VectorXd guess_;  // the velocity change v1 - v0 of the last step
+  // Kq and its Jacobian (in data_.dKq) at qk_, an iterate of the step numbered k_at_
+  // (residual's linearization of K).
+  Eigen::VectorXd qk_, kq0_, dq_;
+  long step_id_ = 0, k_at_ = -1;
   Eigen::MatrixXd W_;
   SmallLu lu_;
   bool w_valid_ = false;  // lu_ holds a factorised W (from this or an earlier step)

@@ -1,6 +1,7 @@
 // Real-time factor of the PCC closed loop (simulated seconds per wall second).
 //   build/<dir>/tests/bench/sim_bench --benchmark_min_time=1
-// Goals (issue 3): >= 1000x for one segment at 1 kHz, >= 100x for the four-segment planar case.
+// Goals (issues 3, 12): >= 1000x for one segment at 1 kHz, >= 100x for the four-segment planar
+// case, with the authors' model as configured by default (creep on, their mass convention).
 #include <benchmark/benchmark.h>
 
 #include <malloc.h>
@@ -56,16 +57,15 @@ void run(benchmark::State& state, int segments, bool planar, double rate_hz) {
   SimulationConfig cfg;
   cfg.rate_hz = rate_hz;
   cfg.actuator.kind = planar ? ActuationKind::Direct : ActuationKind::Bellows;
-  double bend = planar ? 0.4 : 0.5, extension = 2.0;
+  // The extension: 2 mm for the fully actuated planar robots; 0.05 mm under bellows, whose
+  // elongation stiffness (k_e(0) = 49.4, the authors' model) gives ~0.09 mm at 100 kPa.
+  double bend = planar ? 0.4 : 0.5, extension = planar ? 2.0 : 0.05;
   if (!planar && segments > 1) {
-    // A stack of 3D segments standing up: the lowest bellows carry the three segments above
-    // (about 0.04 J of the 0.07 J the three bellows give at 100 kPa in elongation, and the side
-    // load of the bent stack). At 0.5 rad per segment the pressures saturate from the start and
-    // the robot falls over (291 mm RMS error); 0.1 rad per segment, contracting first, started
-    // at rest on the reference (the phase offsets make q_d(0) bent) keeps every pressure within
-    // +-100 kPa and tracks to ~1.5 mm RMS.
+    // A stack of 3D segments standing up: the lowest bellows carry the side load of the three
+    // segments above. 0.1 rad per segment, contracting first, started at rest on the reference
+    // (the phase offsets make q_d(0) bent).
     bend = 0.1;
-    extension = -2.0;
+    extension = -0.05;
     cfg.start_at_reference = true;
   }
   const double T = 2.0;
