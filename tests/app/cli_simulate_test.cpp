@@ -18,6 +18,8 @@ fs::path tmp_dir(const std::string& name) { return softik::test::scratch_dir("h-
 std::string read(const fs::path& p) { return softik::test::read_file(p); }
 int run(const std::string& args) { return softik::test::softik(args, fs::current_path()).code; }
 
+// A circle the tip reaches at the rest length (z = 63.35 mm for r = 10 mm): the authors' actuator
+// model barely extends (0.09 mm at 100 kPa).
 std::string scene(const std::string& dynamics) {
   return R"toml(name = "sim-cli"
 [robot]
@@ -34,7 +36,7 @@ duration_s = 0.5
 t = [0.0, 0.5]
 x = "10*cos(4*t)"
 y = "10*sin(4*t)"
-z = "62"
+z = "63.35"
 )toml" + dynamics;
 }
 
