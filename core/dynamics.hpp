@@ -5,7 +5,7 @@
 // State per segment (SI): 3D q_i = [eps, kx, ky], planar q_i = [eps, k], eps = (l - l0)/l0 (l the
 // arc length, l0 the rest length) and the curvature per REST length, kx = cos(phi) theta / l0,
 // ky = sin(phi) theta / l0 (1/m; theta the segment's bending angle). The backbone is
-// core/arc.hpp's arc; frames chain torsion-free (T_i = T_{i-1} [R_i | p_i], MATH.md section 5).
+// core/dynamics_arc.hpp's arc; frames chain torsion-free (T_i = T_{i-1} [R_i | p_i], MATH.md section 5).
 // 3D robots: base frame = world (tangent +z). Planar robots: local z -> world +X, local x ->
 // world +Y (bending toward +Y is positive k), motion stays in z = 0.
 // M, C qd and G integrate the backbone's mass with Gauss-Legendre quadrature per segment in the
@@ -24,7 +24,7 @@
 #include <array>
 #include <vector>
 
-#include "core/arc.hpp"
+#include "core/dynamics_arc.hpp"
 #include "core/dynamics_params.hpp"
 #include "core/model.hpp"
 

@@ -2,7 +2,7 @@
 // robot (one bellows actuator), the common case and its simulation's hot loop.
 // Its points (and the payload's tip) are independent given q, so they are evaluated as the four
 // lanes of a GCC/Clang vector (two SSE2 operations each on baseline x86-64, one with AVX), with
-// arc_point's formulas (core/arc.hpp) and the generic sweep's accumulation (dynamics_sweep.cpp)
+// arc_point's formulas (core/dynamics_arc.hpp) and the generic sweep's accumulation (dynamics_sweep.cpp)
 // written out for one segment (base frame = identity) and their time derivatives along qd by hand
 // instead of Dual numbers. Each lane keeps its own sums, added in lane order at the end:
 // deterministic, and equal to the generic sweep to rounding

@@ -8,7 +8,7 @@
 #include <numbers>
 #include <vector>
 
-#include "core/arc.hpp"
+#include "core/dynamics_arc.hpp"
 
 namespace softik::core {
 namespace {

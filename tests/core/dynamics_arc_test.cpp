@@ -1,6 +1,6 @@
-// The arc of core/arc.hpp: its functions E1..E3, Gauss-Legendre nodes, and the arc point (position,
+// The arc of core/dynamics_arc.hpp: its functions E1..E3, Gauss-Legendre nodes, and the arc point (position,
 // tangent, rotation, Jacobian columns) against the circle's closed form and finite differences.
-#include "core/arc.hpp"
+#include "core/dynamics_arc.hpp"
 
 #include <gtest/gtest.h>
 

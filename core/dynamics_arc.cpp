@@ -1,5 +1,5 @@
-// Arc functions E1..E3 (series and closed forms) and Gauss-Legendre nodes (see arc.hpp).
-#include "core/arc.hpp"
+// Arc functions E1..E3 (series and closed forms) and Gauss-Legendre nodes (see dynamics_arc.hpp).
+#include "core/dynamics_arc.hpp"
 
 #include <cmath>
 #include <numbers>
