@@ -25,6 +25,7 @@ softik_test_folder(softik_core_tests core softik_core)
 softik_test_folder(softik_app_tests app softik_app)
 softik_test_folder(softik_render_tests render softik_render)
 softik_test_folder(softik_report_tests report softik_report)
+add_subdirectory(slurm)
 
 if(SOFTIK_BUILD_BENCHMARKS)
   add_subdirectory(bench)
