@@ -1,9 +1,10 @@
 // A single-node Slurm cluster for tests; see local_slurm.hpp.
-// Sections: [shell] [programs] [configuration] [daemons] [jobs] [stop]
+// Sections: [programs] [configuration] [keeper] [shell] [cluster] [jobs]
 #include "local_slurm.hpp"
 
 #include <arpa/inet.h>
 #include <fcntl.h>
+#include <poll.h>
 #include <netinet/in.h>
 #include <pwd.h>
 #include <signal.h>
@@ -142,6 +143,208 @@ std::string user_name() {
   return pw ? pw->pw_name : std::to_string(::geteuid());
 }
 
+// [keeper] ----------------------------------------------------------------------------------
+
+// The keeper process: starts the daemons, reports "ready" (or why not) on `status`, then waits
+// until `control` reaches EOF (the test process closed it or died) or a signal asks it to stop,
+// and stops everything. Never returns.
+class Keeper {
+ public:
+  Keeper(fs::path dir, fs::path keep_logs, std::map<std::string, std::string> programs)
+      : dir_(std::move(dir)), keep_logs_(std::move(keep_logs)), prog_(std::move(programs)) {}
+  [[noreturn]] void run(int control, int status, double timeout_s);
+
+ private:
+  struct Daemon {
+    std::string name;
+    pid_t pid = -1;
+    bool exited = false;
+  };
+  bool start_daemons(double timeout_s, std::string* why_not);
+  bool spawn(const std::string& name, const std::vector<std::string>& argv, std::string* why_not);
+  void reap();                       // exited children (noting daemons that exited)
+  std::string exited_daemon() const;  // a daemon's name, or ""
+  void stop_daemon(Daemon& d);
+  void kill_adopted();               // what the daemons left behind: our other children
+  void stop();
+  std::string env() const { return "SLURM_CONF=" + shell_quote((dir_ / "slurm.conf").string()); }
+
+  fs::path dir_, keep_logs_;
+  std::map<std::string, std::string> prog_;
+  std::vector<Daemon> daemons_;  // started in order munged, slurmctld, slurmd
+};
+
+volatile sig_atomic_t g_keeper_stop = 0;
+void on_keeper_signal(int) { g_keeper_stop = 1; }
+
+void Keeper::run(int control, int status, double timeout_s) {
+  // Our own process group (a terminal's ^C to the test does not stop us before we clean up), and
+  // handlers rather than SIG_IGN (the daemons get default dispositions back at exec)
+  ::setpgid(0, 0);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) ::signal(sig, on_keeper_signal);
+  ::signal(SIGPIPE, SIG_IGN);
+  ::prctl(PR_SET_CHILD_SUBREAPER, 1);
+  std::string why_not;
+  const bool ok = start_daemons(timeout_s, &why_not);
+  const std::string reply = ok ? "ready\n" : "error " + why_not;
+  if (::write(status, reply.data(), reply.size()) < 0) {
+  }
+  ::close(status);
+  while (ok && !g_keeper_stop) {
+    pollfd p{control, POLLIN, 0};
+    if (::poll(&p, 1, 200) > 0) {
+      char buf[64];
+      if (::read(control, buf, sizeof buf) <= 0) break;  // EOF: stop() or the test process died
+    }
+    reap();
+  }
+  stop();
+  ::_exit(0);
+}
+
+bool Keeper::start_daemons(double timeout_s, std::string* why_not) {
+  const std::string d = dir_.string();
+  const fs::path conf = dir_ / "slurm.conf";
+  auto seconds_since = [](Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  if (!spawn("munged", {prog_["munged"], "--foreground", "--socket=" + d + "/munge.socket",
+                        "--key-file=" + d + "/munge.key", "--pid-file=" + d + "/munged.pid",
+                        "--seed-file=" + d + "/munged.seed", "--log-file=" + d + "/munged.log"},
+             why_not))
+    return false;
+  // munged takes requests once its socket exists
+  std::error_code ec;
+  for (const auto t0 = Clock::now(); !fs::exists(dir_ / "munge.socket", ec); sleep_s(0.05)) {
+    reap();
+    if (!exited_daemon().empty() || seconds_since(t0) > timeout_s) {
+      *why_not = "munged did not start:\n" + last_lines(dir_ / "munged.out", 10) + last_lines(dir_ / "munged.log", 10);
+      return false;
+    }
+  }
+  if (!spawn("slurmctld", {prog_["slurmctld"], "-D", "-f", conf.string()}, why_not) ||
+      !spawn("slurmd", {prog_["slurmd"], "-D", "-N", "localnode", "-f", conf.string()}, why_not))
+    return false;
+  for (const auto t0 = Clock::now();; sleep_s(0.1)) {
+    reap();
+    if (const std::string dead = exited_daemon(); !dead.empty()) {
+      *why_not = dead + " exited at start:\n" + last_lines(dir_ / (dead + ".out"), 10) +
+                 last_lines(dir_ / (dead + ".log"), 10);
+      return false;
+    }
+    std::string state = run_shell(env() + " " + shell_quote(prog_["sinfo"]) + " -h -o %T 2>/dev/null").out;
+    while (!state.empty() && std::isspace(static_cast<unsigned char>(state.back()))) state.pop_back();
+    if (state == "idle") return true;
+    if (seconds_since(t0) > timeout_s) {
+      *why_not = "the node is not idle after " + std::to_string(static_cast<int>(timeout_s)) + " s (sinfo: '" + state +
+                 "'):\n" + last_lines(dir_ / "slurmctld.log", 10) + last_lines(dir_ / "slurmd.log", 10);
+      return false;
+    }
+  }
+}
+
+// fork + exec with stdout/stderr into <dir>/<name>.out; the child dies with the keeper.
+bool Keeper::spawn(const std::string& name, const std::vector<std::string>& argv, std::string* why_not) {
+  const std::string out = (dir_ / (name + ".out")).string();
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t keeper = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    *why_not = "fork failed: " + std::string(std::strerror(errno));
+    return false;
+  }
+  if (pid == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != keeper) ::_exit(127);  // the keeper died before prctl
+    const int fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int null = ::open("/dev/null", O_RDONLY);
+    if (fd < 0 || null < 0) ::_exit(127);
+    ::dup2(null, 0);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    ::execv(args[0], args.data());
+    ::_exit(127);
+  }
+  daemons_.push_back({name, pid, false});
+  return true;
+}
+
+void Keeper::reap() {
+  int status = 0;
+  for (pid_t pid; (pid = ::waitpid(-1, &status, WNOHANG)) > 0;)
+    for (auto& d : daemons_)
+      if (d.pid == pid) d.exited = true;
+}
+
+std::string Keeper::exited_daemon() const {
+  for (const auto& d : daemons_)
+    if (d.exited) return d.name;
+  return "";
+}
+
+void Keeper::stop_daemon(Daemon& d) {
+  if (d.exited) return;
+  ::kill(d.pid, SIGTERM);
+  for (const auto t0 = Clock::now(); std::chrono::duration<double>(Clock::now() - t0).count() < 10.0; sleep_s(0.05)) {
+    if (::waitpid(d.pid, nullptr, WNOHANG) == d.pid) {
+      d.exited = true;
+      return;
+    }
+  }
+  ::kill(d.pid, SIGKILL);
+  ::waitpid(d.pid, nullptr, 0);
+  d.exited = true;
+}
+
+// Our children are the daemons and what we adopted as subreaper (slurmstepd, jobs' orphans): with
+// the daemons stopped, every child left is the cluster's. Found in /proc/<pid>/stat (field 4 is
+// the parent pid); killed and reaped by pid, in rounds (a killed slurmstepd's job becomes ours).
+void Keeper::kill_adopted() {
+  const pid_t self = ::getpid();
+  for (int round = 0; round < 20; ++round) {
+    std::vector<pid_t> children;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator("/proc", ec)) {
+      const std::string name = e.path().filename().string();
+      if (name.empty() || !std::isdigit(static_cast<unsigned char>(name[0]))) continue;
+      const std::string stat = read_text(e.path() / "stat");
+      const auto close = stat.rfind(')');
+      if (close == std::string::npos) continue;
+      std::istringstream rest(stat.substr(close + 1));
+      std::string state;
+      pid_t ppid = 0;
+      rest >> state >> ppid;
+      if (ppid == self) children.push_back(static_cast<pid_t>(std::atoi(name.c_str())));
+    }
+    if (children.empty()) return;
+    for (pid_t pid : children) ::kill(pid, SIGKILL);
+    for (pid_t pid : children) ::waitpid(pid, nullptr, 0);
+  }
+}
+
+void Keeper::stop() {
+  reap();
+  // Jobs first, so slurmstepd ends them and exits on its own
+  if (exited_daemon().empty()) {
+    run_shell(env() + " scancel --user=" + shell_quote(user_name()) + " >/dev/null 2>&1");
+    for (const auto t0 = Clock::now(); std::chrono::duration<double>(Clock::now() - t0).count() < 20.0; sleep_s(0.2)) {
+      const ShellResult q = run_shell(env() + " squeue -h -o %i 2>/dev/null");
+      if (q.code != 0 || q.out.find_first_not_of(" \n") == std::string::npos) break;
+      reap();
+    }
+  }
+  for (auto it = daemons_.rbegin(); it != daemons_.rend(); ++it) stop_daemon(*it);  // slurmd, slurmctld, munged
+  kill_adopted();
+  std::error_code ec;
+  if (!keep_logs_.empty()) {
+    fs::create_directories(keep_logs_, ec);
+    for (const char* f : {"slurmctld.log", "slurmd.log", "munged.log", "slurmctld.out", "slurmd.out", "munged.out",
+                          "slurm.conf"})
+      fs::copy_file(dir_ / f, keep_logs_ / f, fs::copy_options::overwrite_existing, ec);
+  }
+  fs::remove_all(dir_, ec);
+}
+
 }  // namespace
 
 // [shell] -----------------------------------------------------------------------------------
@@ -159,15 +362,15 @@ ShellResult run_shell(const std::string& command) {
 }
 
 bool SlurmJob::ended() const {
-  static const std::set<std::string> final_states = {"COMPLETED", "FAILED",    "CANCELLED",     "TIMEOUT",
-                                                     "NODE_FAIL", "PREEMPTED", "BOOT_FAIL",     "DEADLINE",
+  static const std::set<std::string> final_states = {"COMPLETED", "FAILED",    "CANCELLED", "TIMEOUT",
+                                                     "NODE_FAIL", "PREEMPTED", "BOOT_FAIL", "DEADLINE",
                                                      "OUT_OF_MEMORY"};
   return final_states.count(state) > 0;
 }
 
-// [daemons] ---------------------------------------------------------------------------------
+// [cluster] ---------------------------------------------------------------------------------
 
-std::unique_ptr<LocalSlurm> LocalSlurm::start(std::string* why_not, double timeout_s) {
+std::unique_ptr<LocalSlurm> LocalSlurm::start(const fs::path& keep_logs, std::string* why_not, double timeout_s) {
   std::map<std::string, std::string> prog;
   for (const char* name : {"munged", "slurmctld", "slurmd", "sinfo", "sbatch", "scontrol", "squeue", "scancel"}) {
     prog[name] = find_program(name);
@@ -176,7 +379,6 @@ std::unique_ptr<LocalSlurm> LocalSlurm::start(std::string* why_not, double timeo
       return nullptr;
     }
   }
-  std::unique_ptr<LocalSlurm> s(new LocalSlurm());
   // A short folder: munged's socket path must fit a sockaddr_un (108 bytes)
   std::string base = std::getenv("TMPDIR") ? std::getenv("TMPDIR") : "/tmp";
   if (base.size() > 60) base = "/tmp";
@@ -185,6 +387,7 @@ std::unique_ptr<LocalSlurm> LocalSlurm::start(std::string* why_not, double timeo
     *why_not = "cannot create a folder under " + base + ": " + std::strerror(errno);
     return nullptr;
   }
+  std::unique_ptr<LocalSlurm> s(new LocalSlurm());
   s->dir_ = templ;
   // munged refuses a socket folder that others cannot traverse, and a key others can read
   ::chmod(s->dir_.c_str(), 0755);
@@ -202,89 +405,49 @@ std::unique_ptr<LocalSlurm> LocalSlurm::start(std::string* why_not, double timeo
   int ctld_port = 0, slurmd_port = 0;
   if (!free_ports(&ctld_port, &slurmd_port)) {
     *why_not = "no free TCP ports on 127.0.0.1";
+    fs::remove_all(s->dir_, ec);
     return nullptr;
   }
   const std::string hardware = node_hardware(prog["slurmd"], &s->cpus_);
-  const fs::path conf = s->dir_ / "slurm.conf";
-  std::ofstream(conf) << slurm_conf(s->dir_, user_name(), ctld_port, slurmd_port, hardware);
+  std::ofstream(s->dir_ / "slurm.conf") << slurm_conf(s->dir_, user_name(), ctld_port, slurmd_port, hardware);
 
-  // Orphans of slurmd (slurmstepd is double-forked) and of jobs become our children, not init's
-  ::prctl(PR_SET_CHILD_SUBREAPER, 1);
-  const std::string d = s->dir_.string();
-  if (!s->spawn("munged", {prog["munged"], "--foreground", "--socket=" + d + "/munge.socket",
-                           "--key-file=" + d + "/munge.key", "--pid-file=" + d + "/munged.pid",
-                           "--seed-file=" + d + "/munged.seed", "--log-file=" + d + "/munged.log"},
-                why_not))
+  int control[2], status[2];
+  if (::pipe2(control, O_CLOEXEC) != 0 || ::pipe2(status, O_CLOEXEC) != 0) {
+    *why_not = "pipe failed: " + std::string(std::strerror(errno));
+    fs::remove_all(s->dir_, ec);
     return nullptr;
-  // munged accepts connections once its socket exists
-  for (const auto t0 = Clock::now(); !fs::exists(s->dir_ / "munge.socket", ec);) {
-    if (!s->dead_daemon().empty() || std::chrono::duration<double>(Clock::now() - t0).count() > timeout_s) {
-      *why_not = "munged did not start:\n" + last_lines(s->dir_ / "munged.out", 10) + last_lines(s->dir_ / "munged.log", 10);
-      return nullptr;
-    }
-    sleep_s(0.05);
   }
-  if (!s->spawn("slurmctld", {prog["slurmctld"], "-D", "-f", conf.string()}, why_not) ||
-      !s->spawn("slurmd", {prog["slurmd"], "-D", "-N", "localnode", "-f", conf.string()}, why_not))
-    return nullptr;
-  const auto t0 = Clock::now();
-  std::string state;
-  while (true) {
-    if (const std::string dead = s->dead_daemon(); !dead.empty()) {
-      *why_not = dead + " exited at start:\n" + last_lines(s->dir_ / (dead + ".out"), 10) +
-                 last_lines(s->dir_ / (dead + ".log"), 10);
-      return nullptr;
-    }
-    state = run_shell(s->env() + " " + shell_quote(prog["sinfo"]) + " -h -o %T 2>/dev/null").out;
-    while (!state.empty() && std::isspace(static_cast<unsigned char>(state.back()))) state.pop_back();
-    if (state == "idle") return s;
-    if (std::chrono::duration<double>(Clock::now() - t0).count() > timeout_s) {
-      *why_not = "the node is not idle after " + std::to_string(static_cast<int>(timeout_s)) + " s (sinfo: '" + state +
-                 "'):\n" + last_lines(s->dir_ / "slurmctld.log", 10) + last_lines(s->dir_ / "slurmd.log", 10);
-      return nullptr;
-    }
-    sleep_s(0.1);
+  std::fflush(nullptr);  // the keeper is a copy of this process: nothing buffered twice
+  const pid_t keeper = ::fork();
+  if (keeper == 0) {
+    ::close(control[1]);
+    ::close(status[0]);
+    Keeper(s->dir_, keep_logs, prog).run(control[0], status[1], timeout_s);
   }
-}
-
-// fork + exec with stdout/stderr into <dir>/<name>.out; the child dies with this process.
-bool LocalSlurm::spawn(const std::string& name, const std::vector<std::string>& argv, std::string* why_not) {
-  const std::string out = (dir_ / (name + ".out")).string();
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  const pid_t parent = ::getpid();
-  const pid_t pid = ::fork();
-  if (pid < 0) {
+  ::close(control[0]);
+  ::close(status[1]);
+  if (keeper < 0) {
+    ::close(control[1]);
+    ::close(status[0]);
     *why_not = "fork failed: " + std::string(std::strerror(errno));
-    return false;
+    fs::remove_all(s->dir_, ec);
+    return nullptr;
   }
-  if (pid == 0) {
-    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (::getppid() != parent) ::_exit(127);  // the parent died before prctl
-    const int fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int null = ::open("/dev/null", O_RDONLY);
-    if (fd < 0 || null < 0) ::_exit(127);
-    ::dup2(null, 0);
-    ::dup2(fd, 1);
-    ::dup2(fd, 2);
-    ::execv(args[0], args.data());
-    ::_exit(127);
+  s->keeper_ = keeper;
+  s->keeper_pipe_ = control[1];
+  std::string reply;
+  char buf[4096];
+  for (ssize_t n; (n = ::read(status[0], buf, sizeof buf)) != 0;) {
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) break;
+    reply.append(buf, static_cast<std::size_t>(n));
   }
-  daemons_.push_back({name, pid, false});
-  return true;
-}
-
-std::string LocalSlurm::dead_daemon() const {
-  for (const auto& d : daemons_) {
-    if (d.reaped) return d.name;
-    int status = 0;
-    if (::waitpid(d.pid, &status, WNOHANG) == d.pid) {
-      const_cast<Daemon&>(d).reaped = true;
-      return d.name;
-    }
+  ::close(status[0]);
+  if (reply != "ready\n") {
+    *why_not = reply.rfind("error ", 0) == 0 ? reply.substr(6) : "the keeper process ended: " + reply;
+    return nullptr;  // ~LocalSlurm waits for the keeper, which has cleaned up
   }
-  return "";
+  return s;
 }
 
 std::string LocalSlurm::env() const { return "SLURM_CONF=" + shell_quote((dir_ / "slurm.conf").string()); }
@@ -321,84 +484,18 @@ std::vector<SlurmJob> LocalSlurm::wait_ended(const std::string& job_id, double t
     bool all = !tasks.empty();
     for (const auto& t : tasks) all = all && t.ended();
     if (all) return tasks;
-    const_cast<LocalSlurm*>(this)->reap_adopted_zombies();
     sleep_s(0.2);
   }
   return {};
 }
 
-// [stop] ------------------------------------------------------------------------------------
-
 LocalSlurm::~LocalSlurm() { stop(); }
 
-void LocalSlurm::reap_adopted_zombies() {
-  int status = 0;
-  for (pid_t pid; (pid = ::waitpid(-1, &status, WNOHANG)) > 0;)
-    for (auto& d : daemons_)
-      if (d.pid == pid) d.reaped = true;
-}
-
-void LocalSlurm::stop_daemon(Daemon& d) {
-  if (d.reaped) return;
-  ::kill(d.pid, SIGTERM);
-  int status = 0;
-  for (const auto t0 = Clock::now(); std::chrono::duration<double>(Clock::now() - t0).count() < 10.0; sleep_s(0.05))
-    if (::waitpid(d.pid, &status, WNOHANG) == d.pid) {
-      d.reaped = true;
-      return;
-    }
-  ::kill(d.pid, SIGKILL);
-  ::waitpid(d.pid, &status, 0);
-  d.reaped = true;
-}
-
-// Children of this process other than the daemons: what the cluster left behind (we are its
-// subreaper). Read from /proc/<pid>/stat (field 4 is the parent pid).
-void LocalSlurm::reap_adopted() {
-  const pid_t self = ::getpid();
-  for (int round = 0; round < 20; ++round) {
-    std::vector<pid_t> children;
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator("/proc", ec)) {
-      const std::string name = e.path().filename().string();
-      if (name.empty() || !std::isdigit(static_cast<unsigned char>(name[0]))) continue;
-      const std::string stat = read_text(e.path() / "stat");
-      const auto close = stat.rfind(')');
-      if (close == std::string::npos) continue;
-      std::istringstream rest(stat.substr(close + 1));
-      std::string state;
-      pid_t ppid = 0;
-      rest >> state >> ppid;
-      if (ppid == self) children.push_back(static_cast<pid_t>(std::atoi(name.c_str())));
-    }
-    if (children.empty()) return;
-    for (pid_t pid : children) ::kill(pid, SIGKILL);
-    for (pid_t pid : children) ::waitpid(pid, nullptr, 0);
-  }
-}
-
 void LocalSlurm::stop() {
-  if (stopped_) return;
-  stopped_ = true;
-  // Jobs first, so slurmstepd ends them and exits on its own
-  if (dead_daemon().empty()) {
-    run_shell(env() + " scancel --user=" + shell_quote(user_name()) + " >/dev/null 2>&1");
-    for (const auto t0 = Clock::now(); std::chrono::duration<double>(Clock::now() - t0).count() < 20.0; sleep_s(0.2)) {
-      const ShellResult q = run_shell(env() + " squeue -h -o %i 2>/dev/null");
-      if (q.code != 0 || q.out.find_first_not_of(" \n") == std::string::npos) break;
-      reap_adopted_zombies();
-    }
-  }
-  for (auto it = daemons_.rbegin(); it != daemons_.rend(); ++it) stop_daemon(*it);  // slurmd, slurmctld, munged
-  reap_adopted();
-  std::error_code ec;
-  if (!keep_logs_.empty()) {
-    fs::create_directories(keep_logs_, ec);
-    for (const char* f : {"slurmctld.log", "slurmd.log", "munged.log", "slurmctld.out", "slurmd.out", "munged.out",
-                          "slurm.conf"})
-      fs::copy_file(dir_ / f, keep_logs_ / f, fs::copy_options::overwrite_existing, ec);
-  }
-  if (!dir_.empty()) fs::remove_all(dir_, ec);
+  if (keeper_pipe_ >= 0) ::close(keeper_pipe_);
+  keeper_pipe_ = -1;
+  if (keeper_ > 0) ::waitpid(keeper_, nullptr, 0);
+  keeper_ = -1;
 }
 
 }  // namespace softik::test

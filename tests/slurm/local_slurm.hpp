@@ -1,18 +1,23 @@
 #pragma once
 // A throwaway single-node Slurm cluster on localhost for tests (Debian 12's slurm-wlm 22.05 and
-// munge): munged, slurmctld and slurmd run in the foreground as children of the test process, in
-// a private folder under $TMPDIR (or /tmp), on two free TCP ports, with a fresh munge key, so
-// several clusters (ctest -j, other checkouts) never meet. They are stopped by their process ids
-// (never by name); PR_SET_PDEATHSIG kills them should the test process itself die, and the test
-// process is the child subreaper of everything they leave behind (slurmstepd, job processes), which
-// stop() kills and reaps by pid.
+// munge): munged, slurmctld and slurmd in a private folder under $TMPDIR (or /tmp), on two free TCP
+// ports, with a fresh munge key, so several clusters (ctest -j, other checkouts) never meet.
 //
-// The configuration is the smallest that works in a container without systemd or writable cgroups:
-// proctrack/linuxproc (job processes found through /proc parent links; no cgroup), task/none,
+// Lifetime: start() forks a keeper process (its own process group) that starts the daemons as its
+// children and is the child subreaper of all they leave behind (slurmd double-forks slurmstepd;
+// jobs' orphans). The keeper stops everything, by process id and never by name, when the test
+// process closes its end of a pipe: on stop(), and also when the test process dies, however (even
+// SIGKILL). It then cancels every job, waits (<= 20 s) for them to leave, sends SIGTERM to slurmd,
+// slurmctld and munged (SIGKILL after 10 s), kills and reaps what is left among its children,
+// copies the daemons' logs and removes the folder. The daemons also die with the keeper
+// (PR_SET_PDEATHSIG).
+//
+// Configuration: the smallest that works in a container without systemd or writable cgroups:
+// proctrack/linuxproc (job processes found through /proc parent links), task/none,
 // jobacct_gather/none, accounting_storage/none (so no sacct: job states come from scontrol, kept
-// for MinJobAge = 600 s after the end), select/cons_tres with CR_Core on one node that has this
-// machine's sockets, cores and threads (slurmd -C), SlurmUser = SlurmdUser = the current user (no
-// root needed: jobs run as the user who runs the test).
+// MinJobAge = 600 s after the end), select/cons_tres with CR_Core on one node with this machine's
+// boards, sockets, cores and threads (slurmd -C), SlurmUser = SlurmdUser = the current user (no
+// root needed: jobs run as the user who runs the test), KillWait = 2 s.
 #include <sys/types.h>
 
 #include <filesystem>
@@ -35,9 +40,10 @@ struct SlurmJob {
 
 class LocalSlurm {
  public:
-  // Starts the daemons in a new folder and waits (<= timeout_s) until sinfo shows the node idle.
-  // nullptr when that fails; *why_not then says why (missing program, a daemon's last log lines).
-  static std::unique_ptr<LocalSlurm> start(std::string* why_not, double timeout_s = 30.0);
+  // Starts the cluster and waits (<= timeout_s) until sinfo shows the node idle; the daemons' logs
+  // go to `keep_logs` when it stops. nullptr when that fails; *why_not then says why (a missing
+  // program, a daemon's last log lines).
+  static std::unique_ptr<LocalSlurm> start(const fs::path& keep_logs, std::string* why_not, double timeout_s = 30.0);
   ~LocalSlurm();  // stop()
   LocalSlurm(const LocalSlurm&) = delete;
   LocalSlurm& operator=(const LocalSlurm&) = delete;
@@ -45,39 +51,22 @@ class LocalSlurm {
   // "SLURM_CONF='<folder>/slurm.conf'": put it before sbatch, squeue, scancel, scontrol.
   std::string env() const;
   int cpus() const { return cpus_; }
-  const fs::path& folder() const { return dir_; }
 
-  // Every job and array task with this job id (an array's tasks each, pending ones split or not).
+  // Every job and array task with this job id (an array's tasks each, or unsplit while pending).
   std::vector<SlurmJob> jobs(const std::string& job_id) const;
-  // Polls (every 0.2 s, <= timeout_s) until every task of the job has ended; its tasks then.
-  // An empty vector on timeout.
+  // Polls (every 0.2 s, <= timeout_s) until every task of the job has ended; its tasks then, or an
+  // empty vector on timeout.
   std::vector<SlurmJob> wait_ended(const std::string& job_id, double timeout_s) const;
 
-  // Cancels every job, waits (<= 20 s) for them to leave, stops slurmd, slurmctld and munged
-  // (SIGTERM, then SIGKILL after 10 s), kills and reaps what they left behind, copies the daemons'
-  // logs to `keep_logs` (when set) and removes the folder. Idempotent.
+  // Has the keeper stop the cluster (see above) and waits for it. Idempotent.
   void stop();
-  // Where stop() copies the daemons' logs (slurmctld.log, slurmd.log, munged.log).
-  void keep_logs_in(const fs::path& dir) { keep_logs_ = dir; }
 
  private:
   LocalSlurm() = default;
-  struct Daemon {
-    std::string name;
-    pid_t pid = -1;
-    bool reaped = false;
-  };
-  bool spawn(const std::string& name, const std::vector<std::string>& argv, std::string* why_not);
-  std::string dead_daemon() const;  // the name of a daemon that exited, or ""
-  void stop_daemon(Daemon& d);
-  void reap_adopted_zombies();      // reap exited adopted children (and note exited daemons)
-  void reap_adopted();              // kill and reap the children we adopted as subreaper
-
   fs::path dir_;
-  fs::path keep_logs_;
   int cpus_ = 1;
-  std::vector<Daemon> daemons_;     // started in order munged, slurmctld, slurmd
-  bool stopped_ = false;
+  pid_t keeper_ = -1;
+  int keeper_pipe_ = -1;  // our end; the keeper stops the cluster when it closes
 };
 
 // Runs a shell command; its exit code (-1 when it was killed by a signal) and stdout.

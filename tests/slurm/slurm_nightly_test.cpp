@@ -300,13 +300,12 @@ void SlurmNightly::SetUpTestSuite() {
   root_ = fs::path(SOFTIK_TEST_TMP) / "slurm";
   fs::remove_all(root_);
   fs::create_directories(root_);
-  cluster_ = LocalSlurm::start(&why_not_);
+  cluster_ = LocalSlurm::start(root_ / "daemon-logs", &why_not_);
   if (!cluster_) {
     // ctest's SKIP_REGULAR_EXPRESSION (tests/slurm/CMakeLists.txt) turns this line into a skip
     std::cout << "softik slurm test skipped: " << why_not_ << std::endl;
     return;
   }
-  cluster_->keep_logs_in(root_ / "daemon-logs");
   // The jobs find `softik` on PATH, as the docs assume (sbatch --export=ALL)
   const std::string path = fs::path(SOFTIK_BINARY).parent_path().string() + ":" + std::getenv("PATH");
   ::setenv("PATH", path.c_str(), 1);
