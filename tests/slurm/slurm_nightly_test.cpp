@@ -300,7 +300,11 @@ void SlurmNightly::SetUpTestSuite() {
   root_ = fs::path(SOFTIK_TEST_TMP) / "slurm";
   fs::remove_all(root_);
   fs::create_directories(root_);
+  const auto t0 = std::chrono::steady_clock::now();
   cluster_ = LocalSlurm::start(root_ / "daemon-logs", &why_not_);
+  std::cout << "slurm: cluster of " << (cluster_ ? cluster_->cpus() : 0) << " CPUs "
+            << (cluster_ ? "up" : "not up") << " after "
+            << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s" << std::endl;
   if (!cluster_) {
     // ctest's SKIP_REGULAR_EXPRESSION (tests/slurm/CMakeLists.txt) turns this line into a skip
     std::cout << "softik slurm test skipped: " << why_not_ << std::endl;
