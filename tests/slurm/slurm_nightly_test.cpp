@@ -117,6 +117,14 @@ std::vector<std::string> tree(const fs::path& dir) {
   return files;
 }
 
+// Whether a file of this name lies anywhere under `dir` (a run's log: logs/ or nights/<night>/logs/).
+bool has_file(const fs::path& dir, const std::string& name) {
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator(); ++it)
+    if (it->path().filename() == name) return true;
+  return false;
+}
+
 // Timings differ run to run; everything else a run reports is deterministic.
 bool is_timing(const std::string& key) {
   for (const char* t : {"seconds", "ms_per", "_time", "time_", "wall", "_us", "_ms"})
@@ -144,7 +152,7 @@ json without_timings(json j) {
 // One run's row of a nightly index.html: <tr ... data-scene="X" data-status="Y"> and its cells.
 struct PageRow {
   std::string scene, status;
-  std::vector<std::string> cells;  // inner HTML of each <td>, timing columns left out
+  std::vector<std::string> cells;  // inner HTML of each <td>; timing columns left out, "N s" masked
 };
 
 struct Page {
@@ -200,7 +208,9 @@ Page parse_page(const std::string& html) {
     for (std::size_t c = 0; (c = body.find("<td", c)) != std::string::npos; ++column) {
       std::size_t end = 0;
       const std::string cell = between(body, c, ">", "</td>", &end);
-      if (column >= timing.size() || !timing[column]) row.cells.push_back(cell);
+      // A wall time inside another cell ("wall 0.86 s") is a timing too
+      static const std::regex seconds("[0-9][0-9.e+-]* s\\b");
+      if (column >= timing.size() || !timing[column]) row.cells.push_back(std::regex_replace(cell, seconds, "# s"));
       c = end;
     }
     page.rows.push_back(row);
@@ -360,12 +370,13 @@ void SlurmNightly::SetUpTestSuite() {
                                      {full_.shard(1), full_.shard(2), other_list_.shard(3)});
     ok = ok && !refused_night_job_.empty() && !refused_list_job_.empty();
     // Cancel task 2 of the killed night once it has started b (a 10 s render): its log exists then
-    const fs::path started = killed_.shard(2) / "logs" / "b.log";
     const auto t0 = std::chrono::steady_clock::now();
-    while (ok && !fs::exists(started) && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(90))
+    bool started = false;
+    while (ok && !(started = has_file(killed_.shard(2), "b.log")) &&
+           std::chrono::steady_clock::now() - t0 < std::chrono::seconds(90))
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    killed_cancel_ = fs::exists(started) ? run_shell(cluster_->env() + " scancel " + killed_.array + "_2 2>&1").out
-                                         : "task 2 never started b";
+    killed_cancel_ = started ? run_shell(cluster_->env() + " scancel " + killed_.array + "_2 2>&1").out
+                             : "task 2 never started b";
   }
   if (!ok) {
     // Not a skip: the cluster runs, so the workflow itself failed
@@ -451,8 +462,9 @@ TEST_F(SlurmNightly, ThreeArrayTasksAndTheirMergeEqualTheUnshardedNight) {
     EXPECT_TRUE(fs::is_regular_file(merged / run["report"].get<std::string>())) << scene;
     EXPECT_TRUE(fs::is_regular_file(merged / run["poster"].get<std::string>())) << scene;
     EXPECT_TRUE(fs::is_regular_file(merged / run["log"].get<std::string>())) << scene;
-    const auto files = tree(merged / "runs" / scene);
-    EXPECT_EQ(files, tree(one / "runs" / scene)) << scene;
+    const fs::path run_dir = fs::path(run["report"].get<std::string>()).parent_path();
+    const auto files = tree(merged / run_dir);
+    EXPECT_EQ(files, tree(one / run_dir)) << scene;
     EXPECT_NE(std::find(files.begin(), files.end(), "video.mp4"), files.end()) << scene;
   }
 }
