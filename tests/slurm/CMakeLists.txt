@@ -4,6 +4,7 @@
 # that is a failure instead.
 add_executable(softik_slurm_tests slurm_nightly_test.cpp slurm_docs_test.cpp local_slurm.cpp)
 target_link_libraries(softik_slurm_tests PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(softik_slurm_tests PRIVATE ${CMAKE_SOURCE_DIR})
 # 1 once `softik nightly --merge` checks its inputs (issue 15 items 3 and 10): the tests of a
 # cancelled task and of shards that do not belong together then run instead of skipping.
 set(SOFTIK_SLURM_MERGE_CHECKS 0)

@@ -6,15 +6,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "tests/app/cli_support.hpp"
+
 namespace {
 namespace fs = std::filesystem;
-
-std::string read(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using softik::test::read_file;
 
 // The text of the first ``` block after the marker, or "" when there is none.
 std::string block_after(const std::string& doc, const std::string& marker) {
@@ -29,9 +25,9 @@ std::string block_after(const std::string& doc, const std::string& marker) {
 
 TEST(SlurmDocs, TheDocsShowTheScriptsTheTestRuns) {
   const fs::path src = SOFTIK_SOURCE_DIR;
-  const std::string doc = read(src / "docs/nightly.md");
+  const std::string doc = read_file(src / "docs/nightly.md");
   for (const char* file : {"docs/slurm/nightly.sbatch", "docs/slurm/submit-nightly.sh"}) {
-    const std::string text = read(src / file);
+    const std::string text = read_file(src / file);
     ASSERT_FALSE(text.empty()) << file;
     EXPECT_EQ(block_after(doc, std::string("<!-- ") + file + " -->"), text)
         << "docs/nightly.md's block after <!-- " << file << " --> differs from the file; copy the file into it";

@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "local_slurm.hpp"
+#include "tests/app/cli_support.hpp"
 
 #ifndef SOFTIK_SLURM_MERGE_CHECKS
 #define SOFTIK_SLURM_MERGE_CHECKS 0
@@ -87,12 +88,8 @@ void write_crashing_scene(const fs::path& file) {
 
 // [files] -----------------------------------------------------------------------------------
 
-std::string read(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using softik::test::read_file;
+std::string read(const fs::path& f) { return read_file(f); }
 
 json read_json(const fs::path& f) {
   const std::string text = read(f);
@@ -554,25 +551,25 @@ TEST_F(SlurmNightly, ATaskCancelledWhileRunningLeavesItsScenesMissingInTheMerge)
   expect_missing_shard_reported(killed_, merge[0], job_output(killed_, "slurm-" + killed_.merge + ".out"));
 }
 
+// A merge job that must be refused: exit 2, nothing written, a message with every fragment.
+void expect_refused(const LocalSlurm& cluster, const std::string& job, const fs::path& out,
+                    const std::vector<std::string>& fragments) {
+  const auto merge = cluster.wait_ended(job, kJobTimeoutS);
+  ASSERT_EQ(merge.size(), 1u);
+  const std::string output = read(out.string() + ".slurm.out");
+  EXPECT_EQ(merge[0].exit_code, 2) << output;
+  EXPECT_FALSE(fs::exists(out)) << "a refused merge writes nothing";
+  for (const auto& f : fragments) EXPECT_NE(output.find(f), std::string::npos) << f << " not in: " << output;
+}
+
 TEST_F(SlurmNightly, AMergeOfShardsFromDifferentNightsIsRefused) {
   if (!kMergeChecks) GTEST_SKIP() << kMergeChecksPending;
-  const auto merge = cluster_->wait_ended(refused_night_job_, kJobTimeoutS);
-  ASSERT_EQ(merge.size(), 1u);
-  const std::string output = read(root_ / "refused-night.slurm.out");
-  EXPECT_EQ(merge[0].exit_code, 2) << output;
-  EXPECT_FALSE(fs::exists(root_ / "refused-night")) << "a refused merge writes nothing";
-  EXPECT_NE(output.find("n1"), std::string::npos) << output;
-  EXPECT_NE(output.find("n2"), std::string::npos) << output;
+  expect_refused(*cluster_, refused_night_job_, root_ / "refused-night", {"n1", "n2"});
 }
 
 TEST_F(SlurmNightly, AMergeOfShardsOfDifferentSceneListsIsRefused) {
   if (!kMergeChecks) GTEST_SKIP() << kMergeChecksPending;
-  const auto merge = cluster_->wait_ended(refused_list_job_, kJobTimeoutS);
-  ASSERT_EQ(merge.size(), 1u);
-  const std::string output = read(root_ / "refused-list.slurm.out");
-  EXPECT_EQ(merge[0].exit_code, 2) << output;
-  EXPECT_FALSE(fs::exists(root_ / "refused-list")) << "a refused merge writes nothing";
-  EXPECT_NE(output.find("scene"), std::string::npos) << output;
+  expect_refused(*cluster_, refused_list_job_, root_ / "refused-list", {"scene"});
 }
 
 }  // namespace
