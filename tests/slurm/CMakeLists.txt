@@ -5,14 +5,10 @@
 add_executable(softik_slurm_tests slurm_nightly_test.cpp slurm_docs_test.cpp local_slurm.cpp)
 target_link_libraries(softik_slurm_tests PRIVATE GTest::gtest GTest::gtest_main nlohmann_json::nlohmann_json)
 target_include_directories(softik_slurm_tests PRIVATE ${CMAKE_SOURCE_DIR})
-# 1 once `softik nightly --merge` checks its inputs (issue 15 items 3 and 10): the tests of a
-# cancelled task and of shards that do not belong together then run instead of skipping.
-set(SOFTIK_SLURM_MERGE_CHECKS 0)
 target_compile_definitions(softik_slurm_tests PRIVATE
   SOFTIK_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   SOFTIK_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
-  SOFTIK_BINARY="$<TARGET_FILE:softik>"
-  SOFTIK_SLURM_MERGE_CHECKS=${SOFTIK_SLURM_MERGE_CHECKS})
+  SOFTIK_BINARY="$<TARGET_FILE:softik>")
 add_dependencies(softik_slurm_tests softik)
 add_test(NAME slurm.nightly COMMAND softik_slurm_tests --gtest_filter=SlurmNightly.*)
 set_tests_properties(slurm.nightly PROPERTIES LABELS slurm TIMEOUT 300

@@ -5,8 +5,7 @@
 // and shards that do not belong together must show in the merge's page and exit code.
 //
 // Every night is submitted at the start (the cluster works them in parallel on this machine's cores);
-// each test then waits for its jobs. The merge-check tests (issue 15 items 3/10) need the merge's
-// input checks; they skip until SOFTIK_SLURM_MERGE_CHECKS is 1 (tests/slurm/CMakeLists.txt).
+// each test then waits for its jobs.
 // Sections: [scenes] [files] [pages] [cluster] [tests]
 #include <gtest/gtest.h>
 
@@ -24,10 +23,6 @@
 #include "local_slurm.hpp"
 #include "tests/app/cli_support.hpp"
 
-#ifndef SOFTIK_SLURM_MERGE_CHECKS
-#define SOFTIK_SLURM_MERGE_CHECKS 0
-#endif
-
 namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -35,10 +30,6 @@ using softik::test::LocalSlurm;
 using softik::test::run_shell;
 using softik::test::SlurmJob;
 
-constexpr bool kMergeChecks = SOFTIK_SLURM_MERGE_CHECKS != 0;
-constexpr const char* kMergeChecksPending =
-    "needs the merge's input checks (issue 15 items 3 and 10, branch cipages): set SOFTIK_SLURM_MERGE_CHECKS "
-    "to 1 in tests/slurm/CMakeLists.txt when they are on main";
 constexpr double kJobTimeoutS = 150.0;
 
 std::string q(const std::string& s) { return "'" + s + "'"; }
@@ -333,15 +324,12 @@ void SlurmNightly::SetUpTestSuite() {
   write_scenes(full_.dir / "scenes");
   write_scenes(crash_.dir / "scenes");
   write_crashing_scene(crash_.dir / "scenes" / "crash.toml");  // sorted a b c crash d e f: shard 1/3 = a crash f
-  bool ok = true;
-  if (kMergeChecks) {
-    // First, so its task 2 starts at once; cancelled below once it runs (its folder then has no
-    // nightly.json)
-    write_scenes(killed_.dir / "scenes", /*slow_b=*/true);
-    ok = ok && submit(*cluster_, &killed_, options);
-  }
-  ok = ok && submit(*cluster_, &full_, options) && submit(*cluster_, &crash_, options);
-  if (kMergeChecks && ok) {
+  // First, so its task 2 starts at once; cancelled below once it runs (its folder then has no
+  // nightly.json)
+  write_scenes(killed_.dir / "scenes", /*slow_b=*/true);
+  bool ok = submit(*cluster_, &killed_, options) && submit(*cluster_, &full_, options) &&
+       submit(*cluster_, &crash_, options);
+  if (ok) {
     // Task 2 cancelled before it starts: no folder at all
     write_scenes(cancelled_.dir / "scenes");
     ok = submit(*cluster_, &cancelled_, options + " --hold") &&
@@ -524,7 +512,6 @@ void expect_missing_shard_reported(const Night& n, const SlurmJob& merge, const 
 }
 
 TEST_F(SlurmNightly, ACancelledPendingTaskLeavesItsScenesMissingInTheMerge) {
-  if (!kMergeChecks) GTEST_SKIP() << kMergeChecksPending;
   const auto tasks = wait(cancelled_, cancelled_.array);
   const auto merge = wait(cancelled_, cancelled_.merge);
   // A pending task cancelled before the array splits leaves no record: only 1 and 3 ran
@@ -539,7 +526,6 @@ TEST_F(SlurmNightly, ACancelledPendingTaskLeavesItsScenesMissingInTheMerge) {
 }
 
 TEST_F(SlurmNightly, ATaskCancelledWhileRunningLeavesItsScenesMissingInTheMerge) {
-  if (!kMergeChecks) GTEST_SKIP() << kMergeChecksPending;
   EXPECT_TRUE(killed_cancel_.empty()) << killed_cancel_;
   const auto tasks = wait(killed_, killed_.array);
   const auto merge = wait(killed_, killed_.merge);
@@ -563,12 +549,10 @@ void expect_refused(const LocalSlurm& cluster, const std::string& job, const fs:
 }
 
 TEST_F(SlurmNightly, AMergeOfShardsFromDifferentNightsIsRefused) {
-  if (!kMergeChecks) GTEST_SKIP() << kMergeChecksPending;
   expect_refused(*cluster_, refused_night_job_, root_ / "refused-night", {"n1", "n2"});
 }
 
 TEST_F(SlurmNightly, AMergeOfShardsOfDifferentSceneListsIsRefused) {
-  if (!kMergeChecks) GTEST_SKIP() << kMergeChecksPending;
   expect_refused(*cluster_, refused_list_job_, root_ / "refused-list", {"scene"});
 }
 
