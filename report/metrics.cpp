@@ -55,42 +55,6 @@ IkMetrics ik_metrics(const core::IkTrack& track, bool secondary) {
   return m;
 }
 
-PolylineDistance::PolylineDistance(std::vector<Eigen::Vector3d> points) : pts_(std::move(points)) {
-  if (pts_.size() == 1) pts_.push_back(pts_.front());
-  const std::size_t segments = pts_.size() > 1 ? pts_.size() - 1 : 0;
-  for (std::size_t c = 0; c * kChunk < segments; ++c) {
-    Eigen::Vector3d lo = pts_[c * kChunk], hi = lo;
-    const std::size_t end = std::min(pts_.size() - 1, (c + 1) * kChunk);
-    for (std::size_t i = c * kChunk; i <= end; ++i) {
-      lo = lo.cwiseMin(pts_[i]);
-      hi = hi.cwiseMax(pts_[i]);
-    }
-    lo_.push_back(lo);
-    hi_.push_back(hi);
-  }
-}
-
-double PolylineDistance::segment(const Eigen::Vector3d& p, std::size_t i) const {
-  const Eigen::Vector3d a = pts_[i], ab = pts_[i + 1] - a;
-  const double l2 = ab.squaredNorm();
-  const double s = l2 > 0.0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
-  return (a + s * ab - p).norm();
-}
-
-double PolylineDistance::operator()(const Eigen::Vector3d& p, std::size_t hint) const {
-  if (pts_.size() < 2) return HUGE_VAL;
-  const std::size_t segments = pts_.size() - 1;
-  double best = segment(p, std::min(hint, segments - 1));
-  for (std::size_t c = 0; c < lo_.size(); ++c) {
-    // Distance to the chunk's box: a lower bound for all of its segments.
-    const Eigen::Vector3d gap = (lo_[c] - p).cwiseMax(p - hi_[c]).cwiseMax(0.0);
-    if (gap.norm() >= best) continue;
-    const std::size_t end = std::min(segments, (c + 1) * kChunk);
-    for (std::size_t i = c * kChunk; i < end; ++i) best = std::min(best, segment(p, i));
-  }
-  return best;
-}
-
 TrackingMetrics tracking_metrics(const core::SimLog& log, double reference_mm) {
   TrackingMetrics m;
   m.present = true;
@@ -113,7 +77,7 @@ TrackingMetrics tracking_metrics(const core::SimLog& log, double reference_mm) {
   const double t_half = log.t_s.size() >= n ? 0.5 * (log.t_s.front() + log.t_s[n - 1]) : 0.0;
   double steady_sq = 0.0, path_sq = 0.0;
   std::size_t steady_n = 0;
-  const PolylineDistance path_distance(
+  const core::PolylineDistance path_distance(
       std::vector<Eigen::Vector3d>(log.target_mm.begin(), log.target_mm.begin() + static_cast<std::ptrdiff_t>(n)));
   for (std::size_t i = 0; i < n; ++i) {
     if (log.t_s.size() >= n && log.t_s[i] < t_half && i + 1 < n) continue;

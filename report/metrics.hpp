@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/ik_solver.hpp"
+#include "core/polyline_distance.hpp"
 #include "core/simulation.hpp"
 #include "core/status.hpp"
 #include "core/trajectory.hpp"
@@ -78,22 +79,6 @@ struct RunMetrics {
 
 // Summarises an IK track. `secondary` says whether the scene asked for a secondary task.
 IkMetrics ik_metrics(const core::IkTrack& track, bool secondary);
-// Distance from p to the polyline through `points` (the nearest point of any of its segments; a
-// single point is a degenerate segment). Chunks of segments are skipped by their bounding boxes.
-class PolylineDistance {
- public:
-  explicit PolylineDistance(std::vector<Eigen::Vector3d> points);
-  // `hint`: a segment index likely to be near (its distance starts the search), e.g. the sample of
-  // the same instant; any value is correct.
-  double operator()(const Eigen::Vector3d& p, std::size_t hint = 0) const;
-
- private:
-  static constexpr std::size_t kChunk = 32;
-  std::vector<Eigen::Vector3d> pts_;
-  std::vector<Eigen::Vector3d> lo_, hi_;  // bounding box of chunk c's points
-  double segment(const Eigen::Vector3d& p, std::size_t i) const;
-};
-
 // Summarises a closed-loop log; `reference_mm` (> 0) is the length tracking % refer to.
 TrackingMetrics tracking_metrics(const core::SimLog& log, double reference_mm);
 // Summarises a log's pressures (Pa in the log, kPa out) against `limit_kpa`.
