@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "core/kinematics.hpp"
+#include "core/status.hpp"
 
 namespace softik::render {
 
@@ -84,7 +85,10 @@ Animation::Animation(AnimationInput input, const RenderSettings& settings)
   span(in_.sim_t_s);
   if (t0_ > t1_) span(in_.path_t_s);
   if (t0_ > t1_) t0_ = t1_ = 0;
-  frames_ = 1 + static_cast<int>(std::floor((t1_ - t0_) * settings_.fps + 1e-9));
+  // In doubles first: the app caps the count (app/scene_budget.hpp, kMaxFrames) well below 2^31.
+  const double frames = 1.0 + std::floor((t1_ - t0_) * settings_.fps + 1e-9);
+  SOFTIK_CHECK(frames >= 1.0 && frames < 2147483647.0, "expected a frame count that fits an int, got " << frames);
+  frames_ = static_cast<int>(frames);
 
   // Scale of the robot: total rest length.
   double total = 0;

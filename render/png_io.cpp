@@ -5,7 +5,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <unistd.h>
+
+#include "render/input_file.hpp"
 
 // stb_image_write with zlib as its deflate (STBIW_ZLIB_COMPRESS) ---------------------------------
 namespace {
@@ -81,17 +84,32 @@ Status write_png(const std::filesystem::path& file, const std::uint8_t* rgba, in
 }
 
 Result<Image> read_png(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return invalid_input(file.string() + ": cannot open");
-  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  Result<std::string> read = read_input_file(file, kMaxPngFileBytes, {"PNG file", "a PNG image"});
+  if (!read.ok()) return read.error();
+  const std::string& bytes = read.value();
+  return decode_png(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), file.string());
+}
+
+Result<Image> decode_png(const std::uint8_t* data, std::size_t size, const std::string& name) {
   static const unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (bytes.size() < 8 || std::memcmp(bytes.data(), kSignature, 8) != 0)
-    return invalid_input(file.string() + ": not a PNG file");
-  int w = 0, h = 0, channels = 0;
-  unsigned char* pixels = stbi_load_from_memory(bytes.data(), static_cast<int>(bytes.size()), &w,
-                                                &h, &channels, 4);
+  if (size < 8 || std::memcmp(data, kSignature, 8) != 0)
+    return invalid_input(name + ": not a PNG file");
+  if (size > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    return invalid_input(name + ": PNG of " + std::to_string(size) + " bytes is too large");
+  const auto* bytes = reinterpret_cast<const unsigned char*>(data);
+  // The header first: refuse an oversized image before decoding (a 432 KB PNG can hold 4e8 pixels).
+  int w = 0, h = 0, header_channels = 0;
+  if (!stbi_info_from_memory(bytes, static_cast<int>(size), &w, &h, &header_channels))
+    return invalid_input(name + ": corrupt PNG (" + stbi_failure_reason() + ")");
+  const std::int64_t pixels_in_file = static_cast<std::int64_t>(w) * h;
+  if (w <= 0 || h <= 0 || pixels_in_file > kMaxImagePixels)
+    return invalid_input(name + ": PNG of " + std::to_string(w) + "x" + std::to_string(h) + " = " +
+                         std::to_string(pixels_in_file) + " pixels, over the limit of " +
+                         std::to_string(kMaxImagePixels) + " pixels (7680x4320, 8K UHD)");
+  int channels = 0;
+  unsigned char* pixels = stbi_load_from_memory(bytes, static_cast<int>(size), &w, &h, &channels, 4);
   if (!pixels)
-    return invalid_input(file.string() + ": corrupt PNG (" + stbi_failure_reason() + ")");
+    return invalid_input(name + ": corrupt PNG (" + stbi_failure_reason() + ")");
   Image image;
   image.width = w;
   image.height = h;

@@ -28,8 +28,15 @@ inline Status write_png(const std::filesystem::path& file, const Image& image) {
   return write_png(file, image.rgba.data(), image.width, image.height);
 }
 
+// The largest image read_png() decodes: 7680 x 4320 (8K UHD), 33.2 Mpixel, 133 MB as RGBA
+// (docs/limits.md). Larger images are refused from their header, before decoding.
+inline constexpr std::int64_t kMaxImagePixels = std::int64_t{7680} * 4320;
+
 // Reads a PNG (any bit depth / colour type, converted to 8-bit RGBA). InvalidInput when the file
-// is missing, unreadable or not a PNG, naming the file and the decoder's reason.
+// is missing, not a regular file, over render::kMaxPngFileBytes (256 MiB), not a PNG, over
+// kMaxImagePixels or corrupt, naming the file and the reason.
 Result<Image> read_png(const std::filesystem::path& file);
+// The same from bytes in memory; `name` is used in messages.
+Result<Image> decode_png(const std::uint8_t* data, std::size_t size, const std::string& name);
 
 }  // namespace softik::render
