@@ -9,9 +9,12 @@
 #include <sstream>
 #include <system_error>
 
+#include "app/scene_budget.hpp"
 #include "app/scene_sections.hpp"
 #include "app/toml_reader.hpp"
+#include "app/toml_prescan.hpp"
 #include "assets/assets.hpp"
+#include "render/input_file.hpp"
 
 namespace softik::app {
 namespace fs = std::filesystem;
@@ -21,6 +24,8 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr int kMaxSegments = 100;
 constexpr const char* kDefaultSceneAsset = "scenes/default.toml";
 constexpr const char* kDefaultSceneName = "<default>";
+constexpr render::InputKind kSceneFileKind{
+    "scene file", "a .toml scene file, or \"default\" for the built-in scene"};
 
 bool valid_name(const std::string& name) {
   if (name.empty() || name.size() > 64) return false;
@@ -120,10 +125,11 @@ void load_ik(TomlSection& root, Scene& scene) {
   const Eigen::VectorXd dir = sec.vector("direction", Eigen::Vector3d::UnitZ(), 3);
   if (!(dir.norm() > 1e-12))
     sec.fail("direction", "is the zero vector", "a non-zero [x, y, z] (normalised on load)");
-  o.secondary_direction = dir.normalized();
+  o.secondary_direction = unit_direction(Eigen::Vector3d(dir[0], dir[1], dir[2]));
 }
 
 Scene parse_scene(std::string_view text, const std::string& file) {
+  if (Status s = prescan_toml(text, file); !s.ok()) throw SceneError(s.error().message);
   const toml::table doc = parse_toml(text, file);
   auto ctx = std::make_shared<TomlContext>();
   ctx->file = file;
@@ -138,6 +144,7 @@ Scene parse_scene(std::string_view text, const std::string& file) {
   load_render_section(root, scene);
   load_checks_section(root, scene);
   check_unknown_keys(*ctx, doc);
+  check_run_cost_at_load(root, scene);
   return scene;
 }
 
@@ -173,18 +180,9 @@ Result<Scene> load_scene_text(std::string_view text, const std::string& file) {
 }
 
 Result<Scene> load_scene_file(const fs::path& file) {
-  std::error_code ec;
-  if (!fs::exists(file, ec))
-    return invalid_input(file.string() + ": scene file not found (expected a .toml scene file, "
-                                         "or \"default\" for the built-in scene)");
-  if (fs::is_directory(file, ec))
-    return invalid_input(file.string() + ": is a folder (expected a .toml scene file)");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return invalid_input(file.string() + ": cannot read the scene file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) return invalid_input(file.string() + ": cannot read the scene file");
-  return load_scene_text(text.str(), file.string());
+  Result<std::string> text = render::read_input_file(file, render::kMaxSceneFileBytes, kSceneFileKind);
+  if (!text.ok()) return text.error();
+  return load_scene_text(text.value(), file.string());
 }
 
 Result<Scene> load_default_scene() {

@@ -2,12 +2,23 @@
 // One loader and one writer per scene table, each in the file of the stage that owns the table.
 // Loaders read with TomlSection (which records known keys and throws SceneError);
 // writers add the resolved values (every default filled in) to a toml::table.
+#include <Eigen/Core>
+#include <cmath>
+#include <limits>
 #include <toml++/toml.h>
 
 #include "app/scene.hpp"
 #include "app/toml_reader.hpp"
 
 namespace softik::app {
+
+// A direction normalised on load, left as written when it is a unit vector to rounding (4 ulp),
+// so that the resolved scene loads back to the same numbers (found by tests/fuzz: renormalising
+// (0, 0.70710678118654746, 0.70710678118654746) moved both components by 1 ulp every round).
+inline Eigen::Vector3d unit_direction(const Eigen::Vector3d& v) {
+  const double n = v.norm();
+  return std::abs(n - 1.0) <= 4 * std::numeric_limits<double>::epsilon() ? v : Eigen::Vector3d(v / n);
+}
 
 // [trajectory]                        app/scene_trajectory.cpp
 void load_trajectory_section(TomlSection& root, Scene& scene);

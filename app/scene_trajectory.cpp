@@ -9,8 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "app/scene_budget.hpp"
 #include "app/scene_sections.hpp"
 #include "core/trajectory.hpp"
+#include "render/input_file.hpp"
 
 namespace softik::app {
 namespace {
@@ -53,15 +55,17 @@ Eigen::Vector3d point(TomlSection& t, std::string_view key, const Eigen::Vector3
 Eigen::Vector3d unit_vector(TomlSection& t, std::string_view key, const Eigen::Vector3d& def) {
   const Eigen::VectorXd v = t.vector(key, def, 3);
   if (!(v.norm() > 1e-12)) t.fail(key, "is the zero vector", "a non-zero [x, y, z] (normalised on load)");
-  return Eigen::Vector3d(v[0], v[1], v[2]).normalized();
+  return unit_direction(Eigen::Vector3d(v[0], v[1], v[2]));
 }
 
 // Reads a waypoint CSV: a header `x,y,z` (planar: `x,y`), then one row of numbers per point (mm).
 // Errors name the CSV file and line.
 std::vector<Eigen::Vector3d> read_waypoints(TomlSection& t, const std::string& key, const fs::path& file,
                                             bool planar) {
-  std::ifstream in(file);
-  if (!in) t.fail(key, "cannot read \"" + file.string() + "\"", "a readable CSV file relative to the scene file");
+  Result<std::string> text = render::read_input_file(
+      file, render::kMaxWaypointFileBytes, {"waypoint file", "a CSV file (header x,y,z) relative to the scene file"});
+  if (!text.ok()) t.fail(key, text.error().message, "");
+  std::istringstream in{std::string(render::strip_utf8_bom(text.value()))};
   const std::string where = file.string();
   const auto csv_error = [&](int line, const std::string& what) -> void {
     throw SceneError(where + ":" + std::to_string(line) + ": " + t.key_path(key) + ": " + what);
@@ -180,17 +184,14 @@ void load_trajectory_section(TomlSection& root, Scene& scene) {
           t.fail("z", "is given for a planar robot", "no z (planar paths lie in the X-Y plane)");
         const Status st = core::check_expression(*target);
         if (!st.ok()) t.fail(key, st.error().message, "a muparser expression in t, e.g. \"175 + 50*cos(t)\"");
+        const Status samples = core::check_expression_samples(*target, s.t_min, s.t_max, s.points);
+        if (!samples.ok()) t.fail(key, samples.error().message, "a finite number at every sample of t");
       }
       break;
     }
     case TrajectoryKind::Waypoints: {
       s.waypoints_file = t.string_required("file");
-      fs::path file(s.waypoints_file);
-      if (file.is_relative()) {
-        const fs::path scene_file(scene.source);
-        const bool embedded = scene.source.empty() || scene.source.front() == '<';
-        file = (embedded ? fs::current_path() : scene_file.parent_path()) / file;
-      }
+      const fs::path file = resolve_scene_path(scene.source, s.waypoints_file);
       std::error_code ec;
       if (!fs::exists(file, ec))
         t.fail("file", "\"" + file.string() + "\" does not exist", "a CSV file (header x,y,z) relative to the scene file");

@@ -35,6 +35,11 @@ Status check_common(const TrajectorySpec& spec) {
   return Status::success();
 }
 
+// The parameter of an expression path at sample i of count.
+double expression_parameter(double t_min, double t_max, int i, int count) {
+  return t_min + (t_max - t_min) * fraction(i, count);
+}
+
 // Fills t_s for `count` samples spread over the duration.
 void fill_times(const TrajectorySpec& spec, int count, Trajectory* out) {
   out->t_s.resize(static_cast<std::size_t>(count));
@@ -161,7 +166,7 @@ Result<Trajectory> sample_expression(const TrajectorySpec& spec) {
   tr.p_mm.reserve(static_cast<std::size_t>(spec.points));
   try {
     for (int i = 0; i < spec.points; ++i) {
-      t = spec.t_min + (spec.t_max - spec.t_min) * fraction(i, spec.points);
+      t = expression_parameter(spec.t_min, spec.t_max, i, spec.points);
       const Eigen::Vector3d p(ex.eval(), ey.eval(), ez.eval());
       for (int k = 0; k < 3; ++k)
         if (!std::isfinite(p[k]))
@@ -213,6 +218,25 @@ Status check_expression(const std::string& expression) {
   if (!e.set(expression, &error)) return invalid_input(error);
   try {
     if (!std::isfinite(e.eval())) return invalid_input("evaluates to a non-finite number at t = 0");
+  } catch (const mu::Parser::exception_type& ex) {
+    return invalid_input(ex.GetMsg());
+  }
+  return Status::success();
+}
+
+Status check_expression_samples(const std::string& expression, double t_min, double t_max, int points) {
+  double t = t_min;
+  Expression e(&t);
+  std::string error;
+  if (!e.set(expression, &error)) return invalid_input(error);
+  try {
+    for (int i = 0; i < points; ++i) {
+      t = expression_parameter(t_min, t_max, i, points);
+      const double v = e.eval();
+      if (!std::isfinite(v))
+        return invalid_input("evaluates to " + std::to_string(v) + " at t = " + std::to_string(t) +
+                             " (sample " + std::to_string(i) + " of " + std::to_string(points) + ")");
+    }
   } catch (const mu::Parser::exception_type& ex) {
     return invalid_input(ex.GetMsg());
   }

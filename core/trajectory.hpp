@@ -76,4 +76,9 @@ Result<Trajectory> sample_trajectory(const TrajectorySpec& spec);
 // The message names no key (the loader prefixes its place).
 Status check_expression(const std::string& expression);
 
+// Checks that the expression is finite at every sample sample_trajectory() takes, t = t_min +
+// (t_max - t_min) i / (points - 1), i = 0..points-1 (e.g. "sqrt(3-t)" is NaN past t = 3), so
+// that the loader can name the key's place; the message gives the first bad t.
+Status check_expression_samples(const std::string& expression, double t_min, double t_max, int points);
+
 }  // namespace softik::core
