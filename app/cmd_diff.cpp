@@ -2,6 +2,7 @@
 // with an HTML page, diff.json and diff PNGs as evidence (report/diff_report.hpp).
 #include <memory>
 
+#include "app/cli_validators.hpp"
 #include "app/commands.hpp"
 #include "app/output_dir.hpp"
 #include "report/diff_report.hpp"
@@ -20,7 +21,7 @@ struct DiffArgs {
 
 // Compares, writes the evidence folder atomically, prints the verdict; returns the exit code.
 int run_diff(const DiffArgs& args) {
-  Result<StagedDir> staged = StagedDir::create(args.out_dir);
+  Result<StagedDir> staged = StagedDir::create(args.out_dir, {args.expected, args.actual});
   if (!staged.ok()) return report_error(staged.error());
   const report::DiffLimits limits{args.max_diff_pixels, args.max_diff_ratio};
 
@@ -64,7 +65,7 @@ void add_diff_command(CLI::App& app, int& exit_code) {
       ->capture_default_str();
   auto* pixels = cmd->add_option("--max-diff-pixels", args->max_diff_pixels,
                                  "an image passes with at most N differing pixels (default 0)")
-                     ->check(CLI::NonNegativeNumber);
+                     ->check(non_negative_count("a pixel count"));
   auto* ratio = cmd->add_option("--max-diff-ratio", args->max_diff_ratio,
                                 "an image passes with a differing-pixel ratio of at most R (0..1)")
                     ->check(CLI::Range(0.0, 1.0));

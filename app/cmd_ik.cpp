@@ -5,6 +5,7 @@
 #include "app/commands.hpp"
 #include "app/output_dir.hpp"
 #include "app/pipeline.hpp"
+#include "app/scene_budget.hpp"
 #include "app/scene_loader.hpp"
 
 namespace softik::app {
@@ -19,13 +20,15 @@ int run_ik(const IkArgs& args) {
   // Everything that can be bad input is checked before the output folder is touched.
   Result<Scene> scene = load_scene_argument(args.scene);
   if (!scene.ok()) return report_error(scene.error());
-  RunArtifacts run;
-  if (Status s = stage_ik(scene.value(), run); !s.ok()) return report_error(s.error());
-  // Outputs go to a staging folder that replaces DIR only when complete.
   const std::filesystem::path target =
       args.output.empty() ? std::filesystem::path("out") / scene.value().name
                           : std::filesystem::path(args.output);
-  Result<StagedDir> dir = StagedDir::create(target);
+  const std::vector<std::filesystem::path> inputs = scene_input_paths(scene.value());
+  if (Status s = check_output_target(target, inputs); !s.ok()) return report_error(s.error());
+  RunArtifacts run;
+  if (Status s = stage_ik(scene.value(), run); !s.ok()) return report_error(s.error());
+  // Outputs go to a staging folder that replaces DIR only when complete.
+  Result<StagedDir> dir = StagedDir::create(target, inputs);
   if (!dir.ok()) return report_error(dir.error());
   if (Status s = write_ik_outputs(scene.value(), run, dir.value().path()); !s.ok())
     return report_error(s.error());

@@ -19,6 +19,7 @@
 #include <sstream>
 #include <thread>
 
+#include "app/cli_validators.hpp"
 #include "app/commands.hpp"
 #include "app/output_dir.hpp"
 #include "report/history.hpp"
@@ -384,7 +385,8 @@ void add_nightly_command(CLI::App& app, int& exit_code) {
   cmd->add_option("-j,--jobs", opt->jobs, "scenes run at once (default: number of cores)")->check(CLI::Range(1, 256));
   cmd->add_option("--shard", opt->shard, "run only slice K of N of the sorted scene list (index % N == K-1)");
   cmd->add_option("--night", opt->night, "night id in the history (default: the UTC start time)");
-  cmd->add_option("--timeout", opt->timeout_s, "seconds before a scene's run is killed")->check(CLI::PositiveNumber);
+  cmd->add_option("--timeout", opt->timeout_s, "seconds before a scene's run is killed")
+      ->check(positive_number("a number of seconds"));
   cmd->add_flag("--merge", opt->merge, "combine shard folders: softik nightly --merge OUT SHARD_DIRS...");
   cmd->callback([opt, &exit_code] { exit_code = opt->merge ? merge_nightly(*opt) : run_nightly(*opt); });
 }

@@ -8,6 +8,7 @@
 #include "app/commands.hpp"
 #include "app/output_dir.hpp"
 #include "app/pipeline.hpp"
+#include "app/scene_budget.hpp"
 #include "app/render_options.hpp"
 #include "app/scene_loader.hpp"
 
@@ -29,15 +30,20 @@ int run_render(const RenderArgs& args) {
   render::RenderSettings& rs = scene.render;
   if (Status s = apply_render_overrides(args.render, rs); !s.ok()) return report_error(s.error());
   if (Status s = check_golden_options(args.golden); !s.ok()) return report_error(s.error());
+  if (Status s = check_run_cost(scene, scene.has_dynamics, true, fps_option(args.render.fps)); !s.ok())
+    return report_error(s.error());
+  if (Status s = check_render_support(scene); !s.ok()) return report_error(s.error());
+  const std::filesystem::path target =
+      args.output.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(args.output);
+  const std::vector<std::filesystem::path> inputs = run_input_paths(scene, args.golden);
+  if (Status s = check_run_output(target, inputs, args.golden); !s.ok()) return report_error(s.error());
 
   // Stages.
   RunArtifacts run;
   if (Status s = stage_ik(scene, run); !s.ok()) return report_error(s.error());
   if (scene.has_dynamics)
     if (Status s = stage_simulate(scene, run); !s.ok()) return report_error(s.error());
-  const std::filesystem::path target =
-      args.output.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(args.output);
-  Result<StagedDir> dir = StagedDir::create(target);
+  Result<StagedDir> dir = StagedDir::create(target, inputs);
   if (!dir.ok()) return report_error(dir.error());
   if (Status s = write_ik_outputs(scene, run, dir.value().path()); !s.ok()) return report_error(s.error());
   if (scene.has_dynamics)

@@ -8,6 +8,7 @@
 #include "app/output_dir.hpp"
 #include "app/pipeline.hpp"
 #include "app/render_options.hpp"
+#include "app/scene_budget.hpp"
 #include "app/scene_loader.hpp"
 #include "report/metrics.hpp"
 
@@ -42,8 +43,14 @@ int run_scene(const RunOptions& opt) {
   if (opt.no_render && opt.golden.enabled())
     return report_error(invalid_input("--golden needs the frames: it cannot be combined with --no-render"));
   if (auto s = check_golden_options(opt.golden); !s.ok()) return report_error(s.error());
+  if (auto s = check_run_cost(scene, scene.has_dynamics, !opt.no_render, fps_option(opt.render.fps)); !s.ok())
+    return report_error(s.error());
+  if (!opt.no_render)
+    if (auto s = check_render_support(scene); !s.ok()) return report_error(s.error());
   const std::filesystem::path dir = opt.out.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(opt.out);
-  auto staged_r = StagedDir::create(dir);
+  const std::vector<std::filesystem::path> inputs = run_input_paths(scene, opt.golden);
+  if (auto s = check_run_output(dir, inputs, opt.golden); !s.ok()) return report_error(s.error());
+  auto staged_r = StagedDir::create(dir, inputs);
   if (!staged_r.ok()) return report_error(staged_r.error());
   StagedDir staged = std::move(staged_r).value();
   const std::filesystem::path& work = staged.path();

@@ -8,6 +8,7 @@
 #include "app/commands.hpp"
 #include "app/output_dir.hpp"
 #include "app/pipeline.hpp"
+#include "app/scene_budget.hpp"
 #include "app/scene_loader.hpp"
 #include "report/metrics.hpp"
 
@@ -26,15 +27,19 @@ int run_simulate(const SimulateArgs& args) {
   if (!scene.has_dynamics) {
     // No [dynamics] table: simulate with the published defaults.
     scene.has_dynamics = true;
+    if (Status s = check_run_cost(scene, true, false, "`simulate`'s default [dynamics]"); !s.ok())
+      return report_error(s.error());
   }
+  const std::filesystem::path target = args.output.empty()
+                                           ? std::filesystem::path("out") / scene.name
+                                           : std::filesystem::path(args.output);
+  const std::vector<std::filesystem::path> inputs = scene_input_paths(scene);
+  if (Status s = check_output_target(target, inputs); !s.ok()) return report_error(s.error());
   RunArtifacts run;
   if (Status s = stage_ik(scene, run); !s.ok()) return report_error(s.error());
   const Status sim = stage_simulate(scene, run);
   if (!sim.ok() && !run.sim) return report_error(sim.error());
-  const std::filesystem::path target = args.output.empty()
-                                           ? std::filesystem::path("out") / scene.name
-                                           : std::filesystem::path(args.output);
-  Result<StagedDir> dir = StagedDir::create(target);
+  Result<StagedDir> dir = StagedDir::create(target, inputs);
   if (!dir.ok()) return report_error(dir.error());
   if (Status s = write_ik_outputs(scene, run, dir.value().path()); !s.ok()) return report_error(s.error());
   if (Status s = write_sim_outputs(scene, run, dir.value().path()); !s.ok())

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "app/terminal_text.hpp"
 #include "core/status.hpp"
 
 namespace softik::app {
@@ -16,9 +17,10 @@ void add_run_command(CLI::App& app, int& exit_code);       // cmd_run.cpp
 void add_nightly_command(CLI::App& app, int& exit_code);   // cmd_nightly.cpp
 void add_diff_command(CLI::App& app, int& exit_code);      // cmd_diff.cpp
 
-// Prints "softik: error: <message>" to stderr and returns the error's exit code.
+// Prints "softik: error: <message>" to stderr (control characters escaped) and returns the
+// error's exit code.
 inline int report_error(const Error& e) {
-  std::cerr << "softik: error: " << e.message << "\n";
+  std::cerr << "softik: error: " << escape_for_terminal(e.message) << "\n";
   return static_cast<int>(e.exit_code());
 }
 

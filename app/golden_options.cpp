@@ -4,6 +4,7 @@
 #include <sstream>
 #include <vector>
 
+#include "app/cli_validators.hpp"
 #include "app/output_dir.hpp"
 
 namespace softik::app {
@@ -22,7 +23,7 @@ void add_golden_options(CLI::App& cmd, GoldenOptions& o) {
       ->capture_default_str();
   auto* pixels = cmd.add_option("--golden-max-diff-pixels", o.max_diff_pixels,
                                 "a golden frame passes with at most N differing pixels (default 0)")
-                     ->check(CLI::NonNegativeNumber);
+                     ->check(non_negative_count("a pixel count"));
   auto* ratio = cmd.add_option("--golden-max-diff-ratio", o.max_diff_ratio,
                                "a golden frame passes with a differing-pixel ratio of at most R")
                     ->check(CLI::Range(0.0, 1.0));

@@ -1,6 +1,7 @@
 // softik: scene file in, verified motion and evidence out.
 #include <CLI/CLI.hpp>
 #include <exception>
+#include <new>
 #include <iostream>
 
 #include "app/commands.hpp"
@@ -25,6 +26,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : static_cast<int>(softik::ExitCode::InvalidInput);
+  } catch (const std::bad_alloc&) {
+    // The run budget (app/scene_budget.hpp) refuses oversized scenes at load; this is the rest.
+    std::cerr << "softik: error: out of memory (see docs/limits.md for what a run needs)\n";
+    return static_cast<int>(softik::ExitCode::RuntimeFailure);
   } catch (const std::exception& e) {
     std::cerr << "softik: internal error: " << e.what() << "\n";
     return static_cast<int>(softik::ExitCode::RuntimeFailure);

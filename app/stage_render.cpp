@@ -7,6 +7,7 @@
 #include "core/kinematics.hpp"
 #include "render/animation.hpp"
 #include "render/movie.hpp"
+#include "render/video_probe.hpp"
 
 namespace softik::app {
 
@@ -54,6 +55,8 @@ Status stage_render(const Scene& scene, RunArtifacts& run, const std::filesystem
   });
   bar.finish();
   if (!out.ok()) return out.error();
+  // The files must be what the render claims (a stream, every frame): never a PASS otherwise.
+  if (Status s = render::verify_movie_outputs(dir, out.value()); !s.ok()) return s;
 
   RenderSummary& r = run.render;
   const render::MovieOutputs& m = out.value();
