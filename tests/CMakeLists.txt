@@ -25,6 +25,9 @@ softik_test_folder(softik_core_tests core softik_core)
 softik_test_folder(softik_app_tests app softik_app)
 softik_test_folder(softik_render_tests render softik_render)
 softik_test_folder(softik_report_tests report softik_report)
+# The fuzz targets' corpus and regression inputs, replayed through the same code (tests/fuzz).
+softik_test_folder(softik_fuzz_replay_tests fuzz softik_app)
+target_sources(softik_fuzz_replay_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_targets.cpp)
 
 if(SOFTIK_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -1,0 +1,13 @@
+// libFuzzer entry point of softik::fuzz::image_diff_target (tests/fuzz/fuzz_targets.hpp).
+#include <cstdio>
+#include <cstdlib>
+
+#include "tests/fuzz/fuzz_targets.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (const char* failure = softik::fuzz::image_diff_target(data, size)) {
+    std::fprintf(stderr, "softik fuzz: image_diff: %s\n", failure);
+    std::abort();
+  }
+  return 0;
+}

@@ -1,0 +1,13 @@
+// libFuzzer entry point of softik::fuzz::waypoints_target (tests/fuzz/fuzz_targets.hpp).
+#include <cstdio>
+#include <cstdlib>
+
+#include "tests/fuzz/fuzz_targets.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (const char* failure = softik::fuzz::waypoints_target(data, size)) {
+    std::fprintf(stderr, "softik fuzz: waypoints: %s\n", failure);
+    std::abort();
+  }
+  return 0;
+}
