@@ -24,6 +24,7 @@
 #include <sstream>
 #include <thread>
 
+#include "app/cli_validators.hpp"
 #include "app/commands.hpp"
 #include "app/output_dir.hpp"
 #include "app/scene_loader.hpp"
@@ -692,13 +693,14 @@ void add_nightly_command(CLI::App& app, int& exit_code) {
   cmd->add_option("-j,--jobs", opt->jobs, "scenes run at once (default: number of cores)")->check(CLI::Range(1, 256));
   cmd->add_option("--shard", opt->shard, "run only slice K of N of the sorted scene list (index % N == K-1)");
   cmd->add_option("--night", opt->night, "night label in the history (default: the UTC start time)");
-  cmd->add_option("--timeout", opt->timeout_s, "seconds before a scene's run is killed")->check(CLI::PositiveNumber);
+  cmd->add_option("--timeout", opt->timeout_s, "seconds before a scene's run is killed")
+      ->check(positive_number("a number of seconds"));
   cmd->add_option("--keep", opt->keep, "nights whose run folders are kept in nights/ (older ones are pruned)")
       ->capture_default_str();
   cmd->add_option("--golden", opt->golden, "compare each scene's frames with DIR/<scene name>/ (softik run --golden)");
   cmd->add_option("--golden-max-diff-pixels", opt->golden_max_diff_pixels,
                   "a golden frame passes with at most N differing pixels (default 0)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_count("a pixel count"));
   cmd->add_flag("--fail-on-regression", opt->fail_on_regression, "exit 1 when a metric regressed");
   cmd->add_flag("--merge", opt->merge, "combine shard folders: softik nightly --merge OUT SHARD_DIRS...");
   cmd->callback([opt, &exit_code] { exit_code = opt->merge ? merge_nightly(*opt) : run_nightly(*opt); });
