@@ -67,6 +67,10 @@ class Animation {
   std::vector<Eigen::Vector3d> nodes(int frame) const;
   std::vector<Eigen::Vector3d> nodes_of(const core::Configuration& q) const;
   const AnimationInput& input() const { return in_; }
+  // Radius of the drawn links (mm); joints are 1.3x, the base disc 2.6x this.
+  float link_radius_mm() const { return link_radius_; }
+  // What the frames leave out and why (e.g. a frame too small for the plot panel), one line each.
+  const std::vector<std::string>& notes() const { return notes_; }
 
  private:
   void add_robot(SceneDrawList& scene, const core::Configuration& q, float alpha) const;
@@ -85,6 +89,7 @@ class Animation {
   Bounds bounds_;
   std::vector<View> view_templates_;  // cameras and static geometry (grid, axes, desired path)
   std::vector<Plot> plots_;
+  std::vector<std::string> notes_;
 };
 
 // Index of the sample nearest to t in sorted times (0 when empty).

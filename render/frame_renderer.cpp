@@ -413,6 +413,8 @@ struct FrameRenderer::Impl {
   Color cached_background;
   PixelRect panel_rect;
   std::vector<std::uint8_t> readback;
+  bool record_text = false;
+  std::vector<DrawnText> drawn_text, cached_panel_text;  // the last frame's texts; the cached panel's
   std::string font_data;  // ImGui keeps pointers into it
 
   ~Impl() {
@@ -649,7 +651,10 @@ struct FrameRenderer::Impl {
     glClearColor(bg.r, bg.g, bg.b, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
     ImDrawList* dl = begin_imgui_frame(f);
-    draw_plot_panel(dl, p, fonts, PanelPart::Static);
+    cached_panel_text.clear();
+    PanelFonts panel_fonts = fonts;
+    panel_fonts.record = &cached_panel_text;
+    draw_plot_panel(dl, p, panel_fonts, PanelPart::Static);
     panel_rect = touched_pixels(dl, f.width, f.height);
     ImGui::Render();
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
@@ -669,6 +674,8 @@ struct FrameRenderer::Impl {
       return IM_COL32(b(c.r), b(c.g), b(c.b), b(c.a));
     };
     const float tp = fonts.text_px;
+    std::vector<DrawnText>* rec = record_text ? &drawn_text : nullptr;
+    drawn_text.clear();
     // Labels of every view, clipped to the view.
     for (const auto& v : f.views) {
       dl->PushClipRect(ImVec2(v.x, v.y), ImVec2(v.x + v.width, v.y + v.height), true);
@@ -676,26 +683,31 @@ struct FrameRenderer::Impl {
         const Eigen::Vector3d p = v.camera.project(l.anchor.cast<double>());
         if (p.z() > 1.0 || p.z() < -1.0) continue;
         const ImVec2 sz = fonts.text->CalcTextSizeA(tp, 1e9f, 0, l.text.c_str());
-        dl->AddText(fonts.text, tp, ImVec2(std::round(v.x + p.x() + l.dx_px - sz.x * 0.5f),
-                                           std::round(v.y + p.y() + l.dy_px - sz.y * 0.5f)), col(l.color), l.text.c_str());
+        add_text(dl, fonts.text, tp, std::round(v.x + p.x() + l.dx_px - sz.x * 0.5f),
+                 std::round(v.y + p.y() + l.dy_px - sz.y * 0.5f), col(l.color), l.text, "view label", rec);
       }
       if (!v.caption.empty())
-        dl->AddText(fonts.text, tp, ImVec2(v.x + tp * 0.6f, v.y + tp * 0.4f), IM_COL32(110, 110, 110, 255), v.caption.c_str());
+        add_text(dl, fonts.text, tp, v.x + tp * 0.6f, v.y + tp * 0.4f, IM_COL32(110, 110, 110, 255), v.caption,
+                 "caption", rec);
       dl->PopClipRect();
       if (v.x > 0) dl->AddLine(ImVec2(v.x + 0.5f, v.y), ImVec2(v.x + 0.5f, v.y + v.height), IM_COL32(210, 210, 210, 255), 1.0f);
     }
     // Title strip.
     if (!f.title.empty() || !f.subtitle.empty()) {
-      dl->AddText(big, big_px, ImVec2(std::round(big_px * 0.6f), std::round(big_px * 0.35f)), IM_COL32(25, 25, 25, 255), f.title.c_str());
+      add_text(dl, big, big_px, std::round(big_px * 0.6f), std::round(big_px * 0.35f), IM_COL32(25, 25, 25, 255),
+               f.title, "title", rec);
       const ImVec2 sz = fonts.text->CalcTextSizeA(fonts.title_px, 1e9f, 0, f.subtitle.c_str());
-      dl->AddText(fonts.title, fonts.title_px, ImVec2(std::round(f.width - sz.x - big_px * 0.6f), std::round(big_px * 0.5f)),
-                  IM_COL32(60, 60, 60, 255), f.subtitle.c_str());
+      add_text(dl, fonts.title, fonts.title_px, std::round(f.width - sz.x - big_px * 0.6f), std::round(big_px * 0.5f),
+               IM_COL32(60, 60, 60, 255), f.subtitle, "time", rec);
     }
     // The cached panel is drawn first, as a copy; that equals drawing it here when nothing drawn
     // so far (views, labels, title) touches its pixels. Its cursor comes in the usual order.
     const bool copy_panel = cache && !intersect(panel_rect, views_box) && !touches(dl, panel_rect);
+    if (copy_panel && rec) rec->insert(rec->end(), cached_panel_text.begin(), cached_panel_text.end());
+    PanelFonts panel_fonts = fonts;
+    panel_fonts.record = rec;
     for (std::size_t i = 0; i < f.panels.size(); ++i)
-      draw_plot_panel(dl, f.panels[i], fonts, i == 0 && copy_panel ? PanelPart::Cursor : PanelPart::All);
+      draw_plot_panel(dl, f.panels[i], panel_fonts, i == 0 && copy_panel ? PanelPart::Cursor : PanelPart::All);
     ImGui::Render();
     if (copy_panel && !panel_rect.empty()) {
       const PixelRect& r = panel_rect;
@@ -713,6 +725,8 @@ FrameRenderer::FrameRenderer() : impl_(std::make_unique<Impl>()) {}
 FrameRenderer::~FrameRenderer() = default;
 const std::string& FrameRenderer::description() const { return impl_->gl->description(); }
 int FrameRenderer::msaa() const { return impl_->msaa; }
+void FrameRenderer::set_record_text(bool enabled) { impl_->record_text = enabled; }
+const std::vector<DrawnText>& FrameRenderer::drawn_text() const { return impl_->drawn_text; }
 void FrameRenderer::set_panel_cache(bool enabled) {
   impl_->panel_cache = enabled;
   impl_->panel_cached = false;

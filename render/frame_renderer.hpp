@@ -4,9 +4,11 @@
 // FrameRenderer per thread; it must be used on the thread that created it.
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/status.hpp"
 #include "render/draw_list.hpp"
+#include "render/plot_panel.hpp"
 #include "render/png_io.hpp"
 
 namespace softik::render {
@@ -28,6 +30,11 @@ class FrameRenderer {
   // Whether the plot panel's unchanging part is drawn once and copied into the following frames
   // (the default; the pixels are the same either way, tests compare the two).
   void set_panel_cache(bool enabled);
+
+  // With recording on, render() keeps the bounding box of every text it drew (the glyph quads'
+  // extent, in frame pixels, origin top-left): what tests check the layout against.
+  void set_record_text(bool enabled);
+  const std::vector<DrawnText>& drawn_text() const;
 
  private:
   FrameRenderer();

@@ -119,6 +119,29 @@ void simplify(std::vector<ImVec2>& pts, float tol) {
 
 }  // namespace
 
+void add_text(ImDrawList* dl, ImFont* font, float px, float x, float y, unsigned color, const std::string& text,
+              const char* kind, std::vector<DrawnText>* record) {
+  const int v0 = dl->VtxBuffer.Size;
+  dl->AddText(font, px, ImVec2(x, y), color, text.c_str());
+  if (!record || dl->VtxBuffer.Size == v0) return;
+  DrawnText d{text, kind, 1e30f, 1e30f, -1e30f, -1e30f};
+  for (int i = v0; i < dl->VtxBuffer.Size; ++i) {
+    const ImVec2 p = dl->VtxBuffer[i].pos;
+    d.x0 = std::min(d.x0, p.x);
+    d.y0 = std::min(d.y0, p.y);
+    d.x1 = std::max(d.x1, p.x);
+    d.y1 = std::max(d.y1, p.y);
+  }
+  // What the clip rectangle lets through.
+  const ImVec2 c0 = dl->GetClipRectMin(), c1 = dl->GetClipRectMax();
+  d.cut = d.x0 < c0.x - 0.5f || d.y0 < c0.y - 0.5f || d.x1 > c1.x + 0.5f || d.y1 > c1.y + 0.5f;
+  d.x0 = std::max(d.x0, c0.x);
+  d.y0 = std::max(d.y0, c0.y);
+  d.x1 = std::min(d.x1, c1.x);
+  d.y1 = std::min(d.y1, c1.y);
+  if (d.x1 > d.x0 && d.y1 > d.y0) record->push_back(std::move(d));
+}
+
 std::vector<double> nice_ticks(double lo, double hi, int target) {
   std::vector<double> out;
   if (!(hi > lo) || target < 1) return out;
@@ -184,21 +207,21 @@ void draw_plot_panel(ImDrawList* dl, const PlotPanel& panel, const PanelFonts& f
 
     // Title with unit, grid, ticks.
     const std::string title = plot.title + " [" + plot.unit + "]";
-    dl->AddText(fonts.title, hp, ImVec2(lo.x, cy + hp * 0.25f), ink, title.c_str());
+    add_text(dl, fonts.title, hp, lo.x, cy + hp * 0.25f, ink, title, "panel", fonts.record);
     const std::vector<double> vticks = nice_ticks(vmin, vmax, 4);
     const double vstep = vticks.size() > 1 ? vticks[1] - vticks[0] : 1;
     for (double v : vticks) {
       dl->AddLine(ImVec2(lo.x, Y(v)), ImVec2(hi.x, Y(v)), faint, 1.0f);
       const std::string s = tick_text(v, vstep);
       const ImVec2 sz = fonts.text->CalcTextSizeA(tp, 1e9f, 0, s.c_str());
-      dl->AddText(fonts.text, tp, ImVec2(lo.x - sz.x - tp * 0.4f, Y(v) - sz.y * 0.5f), ink, s.c_str());
+      add_text(dl, fonts.text, tp, lo.x - sz.x - tp * 0.4f, Y(v) - sz.y * 0.5f, ink, s, "panel", fonts.record);
     }
     const double tstep = tticks.size() > 1 ? tticks[1] - tticks[0] : 1;
     for (double t : tticks) {
       dl->AddLine(ImVec2(X(t), lo.y), ImVec2(X(t), hi.y), faint, 1.0f);
       const std::string s = tick_text(t, tstep) + (t == tticks.back() ? " s" : "");
       const ImVec2 sz = fonts.text->CalcTextSizeA(tp, 1e9f, 0, s.c_str());
-      dl->AddText(fonts.text, tp, ImVec2(X(t) - sz.x * 0.5f, hi.y + tp * 0.25f), ink, s.c_str());
+      add_text(dl, fonts.text, tp, X(t) - sz.x * 0.5f, hi.y + tp * 0.25f, ink, s, "panel", fonts.record);
     }
     dl->AddRect(lo, hi, frame_col, 0, 0, 1.0f);
 
@@ -223,7 +246,7 @@ void draw_plot_panel(ImDrawList* dl, const PlotPanel& panel, const PanelFonts& f
       const ImVec2 sz = fonts.text->CalcTextSizeA(tp, 1e9f, 0, it->label.c_str());
       lx -= sz.x;
       const float ly = cy + hp * 0.3f;
-      dl->AddText(fonts.text, tp, ImVec2(lx, ly), ink, it->label.c_str());
+      add_text(dl, fonts.text, tp, lx, ly, ink, it->label, "panel", fonts.record);
       lx -= tp * 1.8f;
       const float my = ly + sz.y * 0.55f;
       if (it->dashed) dashed_polyline(dl, {ImVec2(lx, my), ImVec2(lx + tp * 1.4f, my)}, to_u32(it->color), 2.0f, 3.0f);

@@ -46,6 +46,79 @@ inline AnimationInput test_input(double seconds = 1.0) {
   return in;
 }
 
+// test_input with a simulated run: the tracked tip lags the IK's by 0.05 s (100 samples per
+// second), three bellow pressures with a start transient.
+inline AnimationInput test_input_with_sim(double seconds = 2.0) {
+  AnimationInput in = test_input(seconds);
+  for (int i = 0; i * 0.01 <= seconds + 1e-9; ++i) {
+    const double t = i * 0.01;
+    core::Configuration q = core::Configuration::Zero(6);
+    q[4] = 0.9 * std::sin((t - 0.05) * 2.0);
+    core::Configuration qd = core::Configuration::Zero(6);
+    qd[4] = 0.9 * std::sin(t * 2.0);
+    in.sim_t_s.push_back(t);
+    in.sim_q.push_back(q);
+    in.sim_tip_mm.push_back(test_nodes(q).back());
+    in.sim_target_mm.push_back(test_nodes(qd).back());
+    const double kick = 40e3 * std::exp(-t / 0.05);
+    in.sim_pressure_pa.push_back(Eigen::Vector3d(2e4 + 1e4 * std::sin(t) + kick, 2e4, 2e4 - 1e4 * std::sin(t)));
+  }
+  return in;
+}
+
+// A planar robot of four 30 mm segments (6 links each) in the X-Y plane, base tangent +X: the
+// links turn by theta_k / 6 each (heading at a link's middle), a closed form of its own.
+inline std::vector<Eigen::Vector3d> planar_nodes(const core::Configuration& q) {
+  std::vector<Eigen::Vector3d> nodes{Eigen::Vector3d::Zero()};
+  double heading = 0;
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 4; ++k) {
+    const double th = q.size() > 3 * k + 1 ? q[3 * k + 1] : 0.0;
+    for (int j = 0; j < 6; ++j) {
+      const double a = heading + th / 6 * (j + 0.5);
+      p += Eigen::Vector3d(std::cos(a), std::sin(a), 0) * 5.0;
+      nodes.push_back(p);
+    }
+    heading += th;
+  }
+  return nodes;
+}
+
+// The planar robot tracing a wave for `seconds`, IK every 0.02 s, a simulation every 0.01 s.
+inline AnimationInput planar_input(double seconds = 2.0) {
+  AnimationInput in;
+  in.scene_name = "planar-test";
+  in.title = "four planar segments (layout test)";
+  in.robot.dimension = 2;
+  in.robot.links = 6;
+  in.robot.segments.resize(4);
+  for (auto& s : in.robot.segments) s.length_mm = 30;
+  auto q_at = [](double t) {
+    core::Configuration q = core::Configuration::Zero(12);
+    for (int k = 0; k < 4; ++k) q[3 * k + 1] = 0.7 * std::sin(1.5 * t + k);
+    return q;
+  };
+  for (int i = 0; i * 0.02 <= seconds + 1e-9; ++i) {
+    const double t = i * 0.02;
+    in.ik_t_s.push_back(t);
+    in.ik_q.push_back(q_at(t));
+    in.ik_tip_mm.push_back(planar_nodes(q_at(t)).back());
+    in.ik_error_mm.push_back(1e-12 * (1 + i % 7));
+    in.path_t_s.push_back(t);
+    in.path_mm.push_back(planar_nodes(q_at(t)).back());
+  }
+  for (int i = 0; i * 0.01 <= seconds + 1e-9; ++i) {
+    const double t = i * 0.01;
+    in.sim_t_s.push_back(t);
+    in.sim_q.push_back(q_at(t - 0.04));
+    in.sim_tip_mm.push_back(planar_nodes(q_at(t - 0.04)).back());
+    in.sim_target_mm.push_back(planar_nodes(q_at(t)).back());
+  }
+  in.link_nodes = planar_nodes;
+  in.backbone = planar_nodes;
+  return in;
+}
+
 inline RenderSettings small_settings() {
   RenderSettings s;
   s.width = 320;
