@@ -51,6 +51,7 @@ int run_render(const RenderArgs& args) {
   const RenderSummary& r = run.render;
   std::cerr << "softik render: " << r.frames << " frames " << r.width << "x" << r.height << " @ " << r.fps
             << " fps, " << r.msaa << "x MSAA in " << r.seconds << " s (" << r.renderer << ")\n";
+  for (const auto& n : r.notes) std::cerr << "softik render: note: " << n << "\n";
   std::cout << dir.value().target().string() << "\n";
   return std::max(static_cast<int>(ik_exit_code(run)), golden.value());
 }

@@ -62,6 +62,7 @@ int run_scene(const RunOptions& opt) {
   if (!opt.no_render) {
     if (auto s = timed(run, "render", [&] { return stage_render(scene, run, work); }); !s.ok())
       return report_error(s.error());
+    for (const auto& n : run.render.notes) std::cerr << "softik run: note: " << n << "\n";
     Result<int> g = run_golden(opt.golden, scene.render, run, work, dir);
     if (!g.ok()) return report_error(g.error());
   }

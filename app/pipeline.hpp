@@ -27,6 +27,7 @@ struct RenderSummary {
   std::string poster;        // "poster.png"
   std::vector<std::string> plots;      // "plots/theta.png", ...
   std::vector<std::string> key_frames; // "keyframes/frame_00010.png", ...
+  std::vector<std::string> notes;      // what the frames leave out (render::MovieOutputs::notes)
 };
 
 // The golden-frame comparison of a run (--golden DIR), for the report and the verdict.

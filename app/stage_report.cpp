@@ -37,9 +37,12 @@ Status stage_report(const Scene& scene, const RunArtifacts& run, const std::file
   in.trajectory = &run.trajectory;
   in.ik = &run.ik;
   in.sim = run.sim ? &*run.sim : nullptr;
+  in.robot = &scene.robot;
+  in.ik_options = &scene.ik;
+  in.render_settings = &scene.render;
   const RenderSummary& r = run.render;
   in.render = {r.done, r.renderer, r.frames, r.width, r.height, r.fps, r.msaa, r.video, r.poster,
-               r.plots, r.key_frames};
+               r.plots, r.key_frames, r.notes};
   // Metrics and verdict
   const double length = report::total_length_mm(in.segment_lengths_mm);
   report::RunMetrics& m = in.metrics;

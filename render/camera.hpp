@@ -3,6 +3,7 @@
 // named presets (iso, top, front, side, plane) and automatic framing of an axis-aligned box.
 // World units are mm in the robot's base frame (3D: base tangent +z; planar: the X-Y plane).
 #include <Eigen/Core>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -45,9 +46,34 @@ struct Camera {
 // The preset names accepted by scenes and the CLI.
 const std::vector<std::string>& camera_preset_names();  // iso, top, front, side, plane
 
-// A preset aimed at `box` so that all of it is visible in a width x height viewport with a
-// small margin. `planar` robots default to the orthographic X-Y view for "plane" and "top".
-// InvalidInput for an unknown name (the message lists the presets).
+// Where a view looks from: the eye's direction from the target by azimuth (about +z, from +x
+// towards +y) and elevation (above the x-y plane), the projection, and what frames it.
+struct ViewSpec {
+  double azimuth_deg = -51.34, elevation_deg = 27.97;  // iso: the eye towards (1, -1.25, 0.85)
+  bool orthographic = false;
+  double fov_deg = 35.0;                    // perspective: vertical field of view
+  double zoom = 1.0;                        // > 1 magnifies
+  std::optional<double> distance_mm;        // eye to target; unset: as close as the fit allows
+  std::optional<Eigen::Vector3d> target_mm; // unset: centred on the framed box
+  // The unit vector from the target towards the eye.
+  Eigen::Vector3d eye_direction() const;
+};
+
+// The preset's view: iso (perspective), front (from -y), side (from +x), top and plane (from +z, y up;
+// all three orthographic). InvalidInput for an unknown name (the message lists the presets).
+Result<ViewSpec> preset_view(const std::string& preset);
+
+// Pixels kept free at a viewport's edges (room for tick labels).
+struct Margins {
+  float left = 0, right = 0, top = 0, bottom = 0;
+};
+
+// A camera from `spec` that shows every corner of `box` inside the viewport less the margins, as
+// large as that allows (then times zoom), the box's projection centred there unless the spec sets
+// the target (then the distance alone is fitted, or taken from distance_mm).
+Camera frame_box(const ViewSpec& spec, const Bounds& box, int width, int height, const Margins& margins = {});
+
+// frame_box(preset_view(preset)) with a margin of 6 % of the viewport's height on every side.
 Result<Camera> make_camera(const std::string& preset, const Bounds& box, int width, int height);
 
 }  // namespace softik::render

@@ -1,25 +1,20 @@
 #pragma once
 // The abstract frame: what to draw, with no OpenGL (MuJoCo's mjv_ scene). Built from robot state
-// by render/animation.hpp, rasterised by render/frame_renderer.hpp in one GL pass.
-// Positions in mm (world = robot base frame); sizes of lines and text in pixels.
+// by render/animation.hpp, rasterised by render/frame_renderer.hpp in one GL pass. Positions in
+// mm (world = robot base frame); sizes of lines and text in pixels; every text already placed by
+// the layout pass (render/text_layout.hpp) in frame pixels, origin top-left.
 #include <Eigen/Core>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "render/camera.hpp"
+#include "render/figure.hpp"
+#include "render/palette.hpp"
+#include "render/text_layout.hpp"
 
 namespace softik::render {
-
-struct Color {
-  float r = 0, g = 0, b = 0, a = 1;  // 0..1, straight (not premultiplied) alpha
-  Color with_alpha(float alpha) const { return {r, g, b, alpha}; }
-  Color scaled(float k) const { return {r * k, g * k, b * k, a}; }
-  static Color rgb(int r, int g, int b, float a = 1.0f) { return {r / 255.0f, g / 255.0f, b / 255.0f, a}; }
-};
-
-// The i-th segment's colour (a 10-colour categorical palette, repeating).
-Color segment_color(int segment);
 
 // A shaded cylinder from a to b (mm); capped with flat discs.
 struct Cylinder {
@@ -34,7 +29,7 @@ struct Sphere {
   Color color;
 };
 
-// A polyline of constant pixel width; dashed when dash_px > 0 (dash and gap of that length).
+// A polyline of constant pixel width, one ribbon with mitred joins; dashed when dash_px > 0.
 struct Polyline {
   std::vector<Eigen::Vector3f> points;
   Color color;
@@ -42,12 +37,12 @@ struct Polyline {
   float dash_px = 0;
 };
 
-// Text anchored at a 3D point (centred on its projection, offset by pixels).
-struct Label {
-  Eigen::Vector3f anchor;
-  std::string text;
-  Color color;
-  float dx_px = 0, dy_px = 0;
+// A ring drawn over the view's geometry (not depth tested): the current target, outlined so it
+// shows on any colour.
+struct Marker {
+  Eigen::Vector3f center;
+  float radius_px = 6;
+  Color ring, halo;
 };
 
 // Everything one 3D view shows.
@@ -55,7 +50,7 @@ struct SceneDrawList {
   std::vector<Cylinder> cylinders;
   std::vector<Sphere> spheres;
   std::vector<Polyline> lines;
-  std::vector<Label> labels;
+  std::vector<Marker> markers;
 };
 
 // A 3D view in a rectangle of the frame (pixels, origin top-left).
@@ -63,38 +58,25 @@ struct View {
   int x = 0, y = 0, width = 0, height = 0;
   Camera camera;  // its width/height equal the view's
   SceneDrawList scene;
-  std::string caption;  // e.g. "iso", drawn in the view's corner
 };
 
-// One time series of a plot.
-struct PlotSeries {
-  std::string label;
-  Color color;
-  std::vector<float> t_s, value;
-  bool dashed = false;
-};
-
-struct Plot {
-  std::string title;  // "bending theta"
-  std::string unit;   // "deg"
-  std::vector<PlotSeries> series;
-};
-
-// A stack of plots sharing the time axis [t0_s, t1_s], with a cursor at cursor_s (NaN: none).
-struct PlotPanel {
-  int x = 0, y = 0, width = 0, height = 0;
-  double t0_s = 0, t1_s = 1;
-  double cursor_s = NAN;
-  std::vector<Plot> plots;
+// A figure (render/figure.hpp) placed in the frame, shared between frames (the panel).
+struct PlacedFigure {
+  std::shared_ptr<const Figure> figure;
+  float x = 0, y = 0;
+  float scale = 1;  // figure pixels to frame pixels
 };
 
 struct FrameDrawList {
   int width = 0, height = 0;
   Color background = Color::rgb(250, 250, 248);
+  bool transparent = false;           // clear to transparent (PNG stills); the colour stays the video's
   std::vector<View> views;
-  std::vector<PlotPanel> panels;  // zero or one in frames; one per still plot
-  std::string title;              // top-left, large
-  std::string subtitle;           // top-right (time)
+  std::vector<PlacedFigure> figures;  // frames: the plot panel; still plots: the plot
+  double cursor_s = NAN;              // a cursor at this time on every time axis of figures[0]
+  Color cursor = Color::rgb(34, 34, 34, 0.7f);
+  std::vector<FigLine> overlay;       // 2D lines in frame pixels over the views (legend swatches)
+  std::vector<TextItem> texts;        // title, time, captions, axis and tick labels, view legends
 };
 
 }  // namespace softik::render

@@ -1,9 +1,12 @@
-// GL pass: instanced shaded cylinders and spheres, screen-space polylines, ImGui text and plots.
+// GL pass: instanced shaded cylinders and spheres, screen-space polylines (render/geometry.hpp
+// builds them on the CPU), ImGui text, figures and markers; MSAA only where the views are.
 //
-// [SECTION] meshes (unit cylinder, unit sphere)
 // [SECTION] shaders
-// [SECTION] framebuffers (MSAA colour + depth, resolve target)
-// [SECTION] per-frame drawing
+// [SECTION] ImGui draw-list pixel boxes
+// [SECTION] the renderer's state (GL objects, fonts, framebuffers)
+// [SECTION] meshes and lines of a view
+// [SECTION] overlay (markers, 2D lines, texts, figures, the cached plot panel)
+// [SECTION] render and read back
 #include "render/frame_renderer.hpp"
 
 #define GL_GLEXT_PROTOTYPES 1
@@ -15,108 +18,18 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <numbers>
 
 #include "assets/assets.hpp"
+#include "render/animation.hpp"
+#include "render/geometry.hpp"
 #include "render/gl_context.hpp"
-#include "render/plot_panel.hpp"
+#include "render/gl_handles.hpp"
 
 namespace softik::render {
 
 namespace {
-
-// [SECTION] meshes ------------------------------------------------------------------------------
-struct MeshVertex {
-  float p[3];
-  float n[3];
-};
-
-// Meshes come in levels of detail: `sides` segments around (and sides / 2 stacks for spheres).
-// The polygon's vertices sit a little outside the unit circle, at 2 / (1 + cos(pi / sides)), so
-// that the outline straddles the circle: its largest deviation from the round shape is then
-// r (1 - cos(pi / sides)) / (1 + cos(pi / sides)), half that of an inscribed polygon.
-constexpr int kMeshLevels[] = {8, 10, 12, 16, 20, 24, 32, 48, 64};
-float straddle_scale(int sides) { return 2.0f / (1.0f + std::cos(std::numbers::pi_v<float> / sides)); }
-
-// The level whose outline deviates by at most `tol_px` from a circle of radius r_px pixels.
-int mesh_level(float r_px, float tol_px = 0.15f) {
-  const int n = static_cast<int>(std::size(kMeshLevels));
-  for (int i = 0; i < n; ++i) {
-    const float c = std::cos(std::numbers::pi_v<float> / kMeshLevels[i]);
-    if (r_px * (1 - c) / (1 + c) <= tol_px) return i;
-  }
-  return n - 1;
-}
-
-// Unit cylinder along +z from z=0 to z=1, radius 1 (straddled), with caps.
-std::vector<MeshVertex> cylinder_mesh(int sides) {
-  std::vector<MeshVertex> v;
-  const float k = straddle_scale(sides);
-  for (int i = 0; i < sides; ++i) {
-    const float a0 = 2 * std::numbers::pi_v<float> * i / sides, a1 = 2 * std::numbers::pi_v<float> * (i + 1) / sides;
-    const float n0x = std::cos(a0), n0y = std::sin(a0), n1x = std::cos(a1), n1y = std::sin(a1);
-    const float c0 = k * n0x, s0 = k * n0y, c1 = k * n1x, s1 = k * n1y;
-    const MeshVertex q[4] = {{{c0, s0, 0}, {n0x, n0y, 0}}, {{c1, s1, 0}, {n1x, n1y, 0}},
-                             {{c1, s1, 1}, {n1x, n1y, 0}}, {{c0, s0, 1}, {n0x, n0y, 0}}};
-    for (int k : {0, 1, 2, 0, 2, 3}) v.push_back(q[k]);
-    v.push_back({{0, 0, 1}, {0, 0, 1}});
-    v.push_back({{c0, s0, 1}, {0, 0, 1}});
-    v.push_back({{c1, s1, 1}, {0, 0, 1}});
-    v.push_back({{0, 0, 0}, {0, 0, -1}});
-    v.push_back({{c1, s1, 0}, {0, 0, -1}});
-    v.push_back({{c0, s0, 0}, {0, 0, -1}});
-  }
-  return v;
-}
-
-// Unit sphere (latitude-longitude, straddled), as many stacks as half the slices (equal steps).
-std::vector<MeshVertex> sphere_mesh(int slices) {
-  std::vector<MeshVertex> v;
-  const int stacks = slices / 2;
-  const float k = straddle_scale(slices);
-  auto at = [&](int i, int j) {
-    const float th = std::numbers::pi_v<float> * j / stacks, ph = 2 * std::numbers::pi_v<float> * i / slices;
-    const float x = std::sin(th) * std::cos(ph), y = std::sin(th) * std::sin(ph), z = std::cos(th);
-    return MeshVertex{{k * x, k * y, k * z}, {x, y, z}};
-  };
-  for (int j = 0; j < stacks; ++j)
-    for (int i = 0; i < slices; ++i) {
-      const MeshVertex a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
-      if (j > 0) { v.push_back(a); v.push_back(d); v.push_back(b); }
-      if (j < stacks - 1) { v.push_back(b); v.push_back(d); v.push_back(c); }
-    }
-  return v;
-}
-
-// Per-instance data: rotation columns, scale, offset, colour.
-struct Instance {
-  float ax[3], ay[3], az[3], scale[3], offset[3], color[4];
-};
-
-Instance make_instance(const Eigen::Matrix3f& r, const Eigen::Vector3f& s, const Eigen::Vector3f& o, const Color& c) {
-  Instance in{};
-  for (int i = 0; i < 3; ++i) {
-    in.ax[i] = r(i, 0);
-    in.ay[i] = r(i, 1);
-    in.az[i] = r(i, 2);
-    in.scale[i] = s[i];
-    in.offset[i] = o[i];
-  }
-  in.color[0] = c.r; in.color[1] = c.g; in.color[2] = c.b; in.color[3] = c.a;
-  return in;
-}
-
-// A rotation whose z column is `axis` (unit).
-Eigen::Matrix3f frame_from_axis(const Eigen::Vector3f& axis) {
-  const Eigen::Vector3f helper = std::abs(axis.z()) < 0.9f ? Eigen::Vector3f::UnitZ() : Eigen::Vector3f::UnitX();
-  const Eigen::Vector3f x = helper.cross(axis).normalized();
-  const Eigen::Vector3f y = axis.cross(x);
-  Eigen::Matrix3f r;
-  r.col(0) = x;
-  r.col(1) = y;
-  r.col(2) = axis;
-  return r;
-}
 
 // [SECTION] shaders -------------------------------------------------------------------------------
 const char* kMeshVs = R"(#version 330 core
@@ -186,159 +99,7 @@ GLuint link_program(const char* vs, const char* fs, std::string& log) {
   return p;
 }
 
-// Pixels a view's geometry can touch, conservatively, as [x0, x1) x [y0, y1) in the view's own
-// GL window coordinates (origin bottom-left); the whole view when anything is behind the eye.
-struct PixelRect {
-  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-  bool empty() const { return x1 <= x0 || y1 <= y0; }
-};
-
-PixelRect geometry_rect(const View& v) {
-  const Eigen::Matrix4f vp = v.camera.view_projection().cast<float>();
-  const PixelRect whole{0, 0, v.width, v.height};
-  float lo_x = 1e30f, lo_y = 1e30f, hi_x = -1e30f, hi_y = -1e30f;
-  bool behind = false;
-  auto add = [&](const Eigen::Vector3f& p, float margin_px) {
-    const Eigen::Vector4f c = vp * p.homogeneous();
-    if (c.w() <= 1e-6f) {
-      behind = true;
-      return;
-    }
-    const float x = (c.x() / c.w() + 1) * 0.5f * v.width, y = (c.y() / c.w() + 1) * 0.5f * v.height;
-    lo_x = std::min(lo_x, x - margin_px);
-    hi_x = std::max(hi_x, x + margin_px);
-    lo_y = std::min(lo_y, y - margin_px);
-    hi_y = std::max(hi_y, y + margin_px);
-  };
-  // Corners of the axis-aligned box of radius r around p (contains the sphere / cylinder end).
-  auto add_ball = [&](const Eigen::Vector3f& p, float r) {
-    for (int k = 0; k < 8; ++k)
-      add(p + Eigen::Vector3f(k & 1 ? r : -r, k & 2 ? r : -r, k & 4 ? r : -r), 2.0f);
-  };
-  for (const auto& c : v.scene.cylinders) {
-    add_ball(c.a, c.radius);
-    add_ball(c.b, c.radius);
-  }
-  for (const auto& sp : v.scene.spheres) add_ball(sp.center, sp.radius);
-  for (const auto& line : v.scene.lines)
-    for (std::size_t i = 1; i < line.points.size(); ++i) {
-      // Segments with an end behind the eye are not drawn (draw_view_lines skips them).
-      const Eigen::Vector4f c0 = vp * line.points[i - 1].homogeneous(), c1 = vp * line.points[i].homogeneous();
-      if (c0.w() <= 1e-6f || c1.w() <= 1e-6f) continue;
-      add(line.points[i - 1], line.width_px * 0.5f + 2.0f);
-      add(line.points[i], line.width_px * 0.5f + 2.0f);
-    }
-  if (behind) return whole;
-  if (lo_x > hi_x) return {};
-  PixelRect r{static_cast<int>(std::floor(lo_x)), static_cast<int>(std::floor(lo_y)),
-              static_cast<int>(std::ceil(hi_x)) + 1, static_cast<int>(std::ceil(hi_y)) + 1};
-  r.x0 = std::clamp(r.x0, 0, v.width);
-  r.x1 = std::clamp(r.x1, 0, v.width);
-  r.y0 = std::clamp(r.y0, 0, v.height);
-  r.y1 = std::clamp(r.y1, 0, v.height);
-  return r;
-}
-
-struct LineVertex {
-  float p[3];
-  float c[4];
-};
-
-// A polyline point in pixels from the view's centre (y up) with its NDC depth.
-struct ScreenPoint {
-  Eigen::Vector2f s;
-  float z;
-};
-
-ScreenPoint lerp(const ScreenPoint& a, const ScreenPoint& b, float t) {
-  return {a.s + (b.s - a.s) * t, a.z + (b.z - a.z) * t};
-}
-
-// Drops points within `tol` px of the chord between the last kept point and a later one, whose
-// depth also stays within `ztol` (NDC) of the chord's (so two lines along the same path keep
-// their depth order, see draw_view_lines), and coincident points. Greedy from the start, so the
-// thinned prefix of a trail that grows from frame to frame stays the same; chords span at most 64
-// points (bounded work). A 1 kHz path drawn at 720p has several points per pixel: most go.
-void thin_polyline(std::vector<ScreenPoint>& pts, float tol, float ztol) {
-  if (pts.size() < 3) return;
-  std::vector<ScreenPoint> out{pts.front()};
-  std::size_t anchor = 0;
-  auto fits = [&](std::size_t a, std::size_t b) {  // all points strictly between within tol of a-b
-    const Eigen::Vector2f d = pts[b].s - pts[a].s;
-    const float len2 = d.squaredNorm();
-    for (std::size_t k = a + 1; k < b; ++k) {
-      const Eigen::Vector2f e = pts[k].s - pts[a].s;
-      const float u = len2 > 0 ? std::clamp(e.dot(d) / len2, 0.0f, 1.0f) : 0.0f;
-      if ((e - u * d).squaredNorm() > tol * tol) return false;
-      if (std::abs(pts[k].z - (pts[a].z + u * (pts[b].z - pts[a].z))) > ztol) return false;
-    }
-    return true;
-  };
-  for (std::size_t j = anchor + 2; j < pts.size(); ++j) {
-    if (j - anchor <= 64 && fits(anchor, j)) continue;
-    anchor = j - 1;
-    if ((pts[anchor].s - out.back().s).squaredNorm() > 1e-8f) out.push_back(pts[anchor]);
-  }
-  if ((pts.back().s - out.back().s).squaredNorm() > 1e-8f || out.size() == 1) out.push_back(pts.back());
-  pts.swap(out);
-}
-
-// One stroke of half width hw (px) along pts as triangles: butt ends, miter joins (the quads of
-// neighbouring segments share their edge, so no gaps or overlaps), bevelled where the miter
-// would be longer than 2 hw (turns sharper than 120 degrees). `bias` is subtracted from depth.
-void emit_polyline(const std::vector<ScreenPoint>& pts, float hw, float W, float H, const float rgba[4], float bias,
-                   std::vector<LineVertex>& verts) {
-  auto put = [&](const Eigen::Vector2f& p, float z) {
-    verts.push_back({{p.x() / (W * 0.5f), p.y() / (H * 0.5f), z - bias}, {rgba[0], rgba[1], rgba[2], rgba[3]}});
-  };
-  // Segment normals (left of the direction); degenerate segments were thinned away.
-  std::vector<Eigen::Vector2f> normal;
-  for (std::size_t i = 1; i < pts.size(); ++i) {
-    const Eigen::Vector2f d = pts[i].s - pts[i - 1].s;
-    const float len = d.norm();
-    normal.push_back(len > 1e-6f ? Eigen::Vector2f(-d.y() / len, d.x() / len)
-                                 : (normal.empty() ? Eigen::Vector2f(0, 1) : normal.back()));
-  }
-  if (normal.empty()) return;
-  // Left and right corners where segment i starts (lo) and ends (hi).
-  Eigen::Vector2f start_off = normal.front() * hw;
-  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
-    Eigen::Vector2f end_off = normal[i] * hw, next_off = end_off;
-    bool bevel = false;
-    if (i + 2 < pts.size()) {
-      const Eigen::Vector2f m = normal[i] + normal[i + 1];
-      const float mn = m.norm();
-      const float c = mn > 1e-6f ? (m / mn).dot(normal[i]) : 0.0f;  // cos of half the turn
-      if (c >= 0.5f) {
-        end_off = next_off = (m / mn) * (hw / c);
-      } else {
-        next_off = normal[i + 1] * hw;
-        bevel = true;
-      }
-    }
-    const ScreenPoint& a = pts[i];
-    const ScreenPoint& b = pts[i + 1];
-    put(a.s + start_off, a.z);
-    put(a.s - start_off, a.z);
-    put(b.s - end_off, b.z);
-    put(a.s + start_off, a.z);
-    put(b.s - end_off, b.z);
-    put(b.s + end_off, b.z);
-    if (bevel) {  // fill the outer wedge between the two segments' ends
-      const Eigen::Vector2f d0 = b.s - a.s, d1 = pts[i + 2].s - b.s;
-      const float side = d0.x() * d1.y() - d0.y() * d1.x() > 0 ? -1.0f : 1.0f;  // left turn: outer is right
-      put(b.s, b.z);
-      put(b.s + side * end_off, b.z);
-      put(b.s + side * next_off, b.z);
-    }
-    start_off = next_off;
-  }
-}
-
-bool intersect(const PixelRect& a, const PixelRect& b) {
-  return !a.empty() && !b.empty() && a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
-}
-
+// [SECTION] ImGui draw-list pixel boxes ----------------------------------------------------------
 // Pixels a draw list's triangle can touch: its box clipped to its command's clip rectangle, with a
 // pixel of margin (top-left origin).
 PixelRect triangle_pixels(const ImDrawList* dl, const ImDrawCmd& cmd, unsigned first_index) {
@@ -381,75 +142,74 @@ bool touches(const ImDrawList* dl, const PixelRect& r) {
   return false;
 }
 
+ImU32 to_u32(const Color& c) {
+  auto b = [](float v) { return static_cast<int>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+  return IM_COL32(b(c.r), b(c.g), b(c.b), b(c.a));
+}
+
 }  // namespace
 
+// [SECTION] the renderer's state ----------------------------------------------------------------
 struct FrameRenderer::Impl {
+  // Declared first, destroyed last: every GL name below dies while its context is current.
   std::unique_ptr<GlContext> gl;
   int msaa = 4;
   ImGuiContext* imgui = nullptr;
-  PanelFonts fonts;
-  ImFont* big = nullptr;
-  float big_px = 20;
-  GLuint mesh_prog = 0, line_prog = 0;
+  bool backend_ready = false;  // ImGui's GL backend initialised
+  std::string font_data;  // ImGui keeps pointers into it
+  std::map<int, ImFont*> fonts_by_px;
+  FontTable fonts;
+  GlProgram mesh_prog, line_prog;
   GLint u_vp = -1, u_eye = -1, u_key = -1;
   // One vertex array per level of detail (kMeshLevels) and shape.
   struct Mesh {
-    GLuint vao = 0, vbo = 0;
+    GlVertexArray vao;
+    GlBuffer vbo;
     GLsizei count = 0;
   };
   std::vector<Mesh> cylinders, spheres;
-  GLuint vao_line = 0, vbo_inst = 0, vbo_line = 0;
+  GlVertexArray vao_line;
+  GlBuffer vbo_inst, vbo_line;
   // Framebuffers for the current size: the multisampled pair covers only the 3D views' bounding
   // box (ms_w x ms_h); the single-sample target (fb_w x fb_h) is the whole frame.
   int fb_w = 0, fb_h = 0, ms_w = 0, ms_h = 0;
-  GLuint fbo_ms = 0, rb_color_ms = 0, rb_depth = 0, fbo_res = 0, rb_res = 0;
-  // The first plot panel without its cursor, drawn over the background into a frame-sized buffer
-  // and copied into every frame while it stays the same: a movie's frames differ only in the
-  // cursor, and the panel's thousands of antialiased line triangles and glyphs cost about as much
-  // GL time as the multisampled views. `panel_rect` (top-left origin) bounds the panel's pixels.
-  GLuint fbo_panel = 0, rb_panel = 0;
+  GlFramebuffer fbo_ms, fbo_res, fbo_panel;
+  GlRenderbuffer rb_color_ms, rb_depth, rb_res, rb_panel;
+  // The first figure without its cursor, drawn over the background into a frame-sized buffer and
+  // copied into every frame while it stays the same: a movie's frames differ only in the cursor,
+  // and the panel's thousands of antialiased line triangles and glyphs cost about as much GL time
+  // as the multisampled views. `panel_rect` (top-left origin) bounds the panel's pixels.
   bool panel_cache = true, panel_cached = false;
-  PlotPanel cached_panel;
+  PlacedFigure cached_figure;
   Color cached_background;
+  bool cached_transparent = false;
   PixelRect panel_rect;
   std::vector<std::uint8_t> readback;
   bool record_text = false;
   std::vector<DrawnText> drawn_text, cached_panel_text;  // the last frame's texts; the cached panel's
-  std::string font_data;  // ImGui keeps pointers into it
 
   ~Impl() {
     if (!gl) return;
     (void)gl->make_current();
     if (imgui) {
       ImGui::SetCurrentContext(imgui);
-      ImGui_ImplOpenGL3_Shutdown();
+      if (backend_ready) ImGui_ImplOpenGL3_Shutdown();
       ImGui::DestroyContext(imgui);
     }
-    release_framebuffers();
-    for (auto* meshes : {&cylinders, &spheres})
-      for (Mesh& mesh : *meshes) {
-        glDeleteBuffers(1, &mesh.vbo);
-        glDeleteVertexArrays(1, &mesh.vao);
-      }
-    GLuint bufs[] = {vbo_inst, vbo_line};
-    glDeleteBuffers(2, bufs);
-    glDeleteVertexArrays(1, &vao_line);
-    glDeleteProgram(mesh_prog);
-    glDeleteProgram(line_prog);
   }
 
   void release_framebuffers() {
-    if (fbo_ms) glDeleteFramebuffers(1, &fbo_ms);
-    if (fbo_res) glDeleteFramebuffers(1, &fbo_res);
-    if (fbo_panel) glDeleteFramebuffers(1, &fbo_panel);
-    GLuint rbs[] = {rb_color_ms, rb_depth, rb_res, rb_panel};
-    glDeleteRenderbuffers(4, rbs);
-    fbo_ms = fbo_res = fbo_panel = rb_color_ms = rb_depth = rb_res = rb_panel = 0;
+    fbo_ms.reset();
+    fbo_res.reset();
+    fbo_panel.reset();
+    rb_color_ms.reset();
+    rb_depth.reset();
+    rb_res.reset();
+    rb_panel.reset();
     fb_w = fb_h = ms_w = ms_h = 0;
     panel_cached = false;
   }
 
-  // [SECTION] framebuffers ---------------------------------------------------------------------------
   Status ensure_framebuffers(int w, int h, int mw, int mh) {
     if (w == fb_w && h == fb_h && mw == ms_w && mh == ms_h) return Status::success();
     release_framebuffers();
@@ -458,26 +218,26 @@ struct FrameRenderer::Impl {
                            std::to_string(gl->max_size()));
     mw = std::max(mw, 1);
     mh = std::max(mh, 1);
-    glGenRenderbuffers(1, &rb_color_ms);
-    glBindRenderbuffer(GL_RENDERBUFFER, rb_color_ms);
+    rb_color_ms.reset(gen_renderbuffer());
+    glBindRenderbuffer(GL_RENDERBUFFER, rb_color_ms.get());
     glRenderbufferStorageMultisample(GL_RENDERBUFFER, msaa > 1 ? msaa : 0, GL_RGBA8, mw, mh);
-    glGenRenderbuffers(1, &rb_depth);
-    glBindRenderbuffer(GL_RENDERBUFFER, rb_depth);
+    rb_depth.reset(gen_renderbuffer());
+    glBindRenderbuffer(GL_RENDERBUFFER, rb_depth.get());
     glRenderbufferStorageMultisample(GL_RENDERBUFFER, msaa > 1 ? msaa : 0, GL_DEPTH_COMPONENT24, mw, mh);
-    glGenFramebuffers(1, &fbo_ms);
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo_ms);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb_color_ms);
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, rb_depth);
+    fbo_ms.reset(gen_framebuffer());
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo_ms.get());
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb_color_ms.get());
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, rb_depth.get());
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
       return runtime_error("multisample framebuffer incomplete (" + std::to_string(w) + "x" + std::to_string(h) + ")");
     // Single-sample RGBA8 targets: the resolve (what is read back) and the cached plot panel.
-    auto color_target = [w, h](GLuint& rb, GLuint& fbo) {
-      glGenRenderbuffers(1, &rb);
-      glBindRenderbuffer(GL_RENDERBUFFER, rb);
+    auto color_target = [w, h](GlRenderbuffer& rb, GlFramebuffer& fbo) {
+      rb.reset(gen_renderbuffer());
+      glBindRenderbuffer(GL_RENDERBUFFER, rb.get());
       glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
-      glGenFramebuffers(1, &fbo);
-      glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb);
+      fbo.reset(gen_framebuffer());
+      glBindFramebuffer(GL_FRAMEBUFFER, fbo.get());
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb.get());
       return glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
     };
     if (!color_target(rb_res, fbo_res)) return runtime_error("resolve framebuffer incomplete");
@@ -489,7 +249,36 @@ struct FrameRenderer::Impl {
     return check_gl_errors("framebuffer setup");
   }
 
-  // [SECTION] per-frame drawing ------------------------------------------------------------------------
+  // Bakes the embedded font at every size in `sizes` not baked yet (outside an ImGui frame), and
+  // uploads the grown atlas.
+  void ensure_fonts(std::vector<int> sizes) {
+    std::sort(sizes.begin(), sizes.end());
+    sizes.erase(std::unique(sizes.begin(), sizes.end()), sizes.end());
+    ImGui::SetCurrentContext(imgui);
+    ImGuiIO& io = ImGui::GetIO();
+    bool added = false;
+    for (int px : sizes) {
+      px = std::clamp(px, 6, 200);
+      if (fonts_by_px.count(px)) continue;
+      ImFontConfig cfg;
+      cfg.FontDataOwnedByAtlas = false;
+      cfg.OversampleH = 2;
+      ImFont* f = io.Fonts->AddFontFromMemoryTTF(font_data.data(), static_cast<int>(font_data.size()),
+                                                 static_cast<float>(px), &cfg, text_glyph_ranges());
+      if (!f) continue;
+      fonts_by_px[px] = f;
+      added = true;
+    }
+    if (!added) return;
+    fonts.fonts.assign(fonts_by_px.begin(), fonts_by_px.end());
+    // Adding a font invalidates the atlas' pixels; the backend's texture is made again from them.
+    if (backend_ready) {
+      ImGui_ImplOpenGL3_DestroyFontsTexture();
+      ImGui_ImplOpenGL3_CreateFontsTexture();
+    }
+  }
+
+  // [SECTION] meshes and lines of a view --------------------------------------------------------
   // An instance with its view depth (for sorting) and level of detail.
   struct Placed {
     float depth;
@@ -506,8 +295,8 @@ struct FrameRenderer::Impl {
       std::size_t j = i;
       for (; j < xs.size() && xs[j].level == xs[i].level; ++j) inst.push_back(xs[j].inst);
       const Mesh& mesh = meshes[xs[i].level];
-      glBindVertexArray(mesh.vao);
-      glBindBuffer(GL_ARRAY_BUFFER, vbo_inst);
+      glBindVertexArray(mesh.vao.get());
+      glBindBuffer(GL_ARRAY_BUFFER, vbo_inst.get());
       glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(inst.size() * sizeof(Instance)), inst.data(), GL_STREAM_DRAW);
       glDrawArraysInstanced(GL_TRIANGLES, 0, mesh.count, static_cast<GLsizei>(inst.size()));
       i = j;
@@ -556,77 +345,18 @@ struct FrameRenderer::Impl {
     draw_meshes(sph, spheres);
   }
 
-  // Polylines as screen-space triangles in NDC (pixel widths, optional dashes), depth tested.
   void draw_view_lines(const View& v) {
     std::vector<LineVertex> verts;
-    const Eigen::Matrix4f vp = v.camera.view_projection().cast<float>();
-    const float W = static_cast<float>(v.width), H = static_cast<float>(v.height);
-    std::vector<ScreenPoint> run, piece;
-    for (std::size_t li = 0; li < v.scene.lines.size(); ++li) {
-      const Polyline& line = v.scene.lines[li];
-      const float hw = line.width_px * 0.5f;
-      // Lines win the depth test against the surface they lie on, and a later line wins over an
-      // earlier one along the same path (a trail over the desired path: thinned differently,
-      // their depths would otherwise fight and speckle): 16 more 24-bit depth steps per line.
-      const float bias = 2e-5f + 2e-6f * static_cast<float>(li);
-      const float rgba[4] = {line.color.r, line.color.g, line.color.b, line.color.a};
-      float phase = 0;
-      // Runs of points in front of the eye (a segment with an end behind it is not drawn).
-      for (std::size_t i = 0; i < line.points.size();) {
-        run.clear();
-        for (; i < line.points.size(); ++i) {
-          const Eigen::Vector4f c = vp * line.points[i].homogeneous();
-          if (c.w() <= 1e-6f) {
-            ++i;
-            break;
-          }
-          run.push_back({{c.x() / c.w() * W * 0.5f, c.y() / c.w() * H * 0.5f}, c.z() / c.w()});
-        }
-        thin_polyline(run, 0.1f, 2.5e-7f);  // 0.1 px, 2 depth steps
-        if (run.size() < 2) continue;
-        if (line.dash_px <= 0) {
-          emit_polyline(run, hw, W, H, rgba, bias, verts);
-          continue;
-        }
-        // Dashes: pieces of the run that are "on", each drawn with its joins.
-        const float dash = line.dash_px;
-        piece.clear();
-        for (std::size_t k = 1; k < run.size(); ++k) {
-          const ScreenPoint& p0 = run[k - 1];
-          const ScreenPoint& p1 = run[k];
-          const float len = (p1.s - p0.s).norm();
-          float a = 0;
-          while (a < len) {
-            const float m = std::fmod(phase, 2 * dash);
-            const bool on = m < dash;
-            const float b = std::min(len, a + (on ? dash - m : 2 * dash - m));
-            if (on) {
-              if (piece.empty()) piece.push_back(lerp(p0, p1, a / len));
-              piece.push_back(lerp(p0, p1, b / len));
-              // A dash ends inside the segment; one reaching its end goes on into the next.
-              if (b < len || k + 1 == run.size()) {
-                emit_polyline(piece, hw, W, H, rgba, bias, verts);
-                piece.clear();
-              }
-            } else if (!piece.empty()) {
-              emit_polyline(piece, hw, W, H, rgba, bias, verts);
-              piece.clear();
-            }
-            phase += b - a;
-            a = b;
-          }
-        }
-        if (piece.size() >= 2) emit_polyline(piece, hw, W, H, rgba, bias, verts);
-      }
-    }
+    stroke_view_lines(v, verts);
     if (verts.empty()) return;
-    glUseProgram(line_prog);
-    glBindVertexArray(vao_line);
-    glBindBuffer(GL_ARRAY_BUFFER, vbo_line);
+    glUseProgram(line_prog.get());
+    glBindVertexArray(vao_line.get());
+    glBindBuffer(GL_ARRAY_BUFFER, vbo_line.get());
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(verts.size() * sizeof(LineVertex)), verts.data(), GL_STREAM_DRAW);
     glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(verts.size()));
   }
 
+  // [SECTION] overlay ---------------------------------------------------------------------------
   ImDrawList* begin_imgui_frame(const FrameDrawList& f) {
     ImGui::SetCurrentContext(imgui);
     ImGuiIO& io = ImGui::GetIO();
@@ -637,90 +367,93 @@ struct FrameRenderer::Impl {
     return ImGui::GetBackgroundDrawList();
   }
 
-  // Draws the static part of f's first panel into fbo_panel unless it is there already. The same
+  static bool same_placement(const PlacedFigure& a, const PlacedFigure& b) {
+    return a.figure == b.figure && a.x == b.x && a.y == b.y && a.scale == b.scale;
+  }
+
+  // Draws the static part of f's first figure into fbo_panel unless it is there already. The same
   // display size and ImGui geometry as in the frame: the copy holds the very pixels drawing the
-  // panel over the background in the frame would give.
+  // figure over the background in the frame would give.
   void update_panel_cache(const FrameDrawList& f) {
-    const PlotPanel& p = f.panels.front();
+    const PlacedFigure& p = f.figures.front();
     const Color& bg = f.background;
-    if (panel_cached && bg.r == cached_background.r && bg.g == cached_background.g && bg.b == cached_background.b &&
-        same_static_part(cached_panel, p))
+    if (panel_cached && bg == cached_background && f.transparent == cached_transparent &&
+        same_placement(cached_figure, p))
       return;
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo_panel);
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo_panel.get());
     glViewport(0, 0, f.width, f.height);
-    glClearColor(bg.r, bg.g, bg.b, 1.0f);
+    if (f.transparent) glClearColor(0, 0, 0, 0);
+    else glClearColor(bg.r, bg.g, bg.b, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
     ImDrawList* dl = begin_imgui_frame(f);
     cached_panel_text.clear();
-    PanelFonts panel_fonts = fonts;
-    panel_fonts.record = &cached_panel_text;
-    draw_plot_panel(dl, p, panel_fonts, PanelPart::Static);
+    draw_figure(dl, *p.figure, fonts, {p.x, p.y, p.scale, FigurePart::Static, NAN, f.cursor, &cached_panel_text});
     panel_rect = touched_pixels(dl, f.width, f.height);
     ImGui::Render();
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
-    glBindFramebuffer(GL_FRAMEBUFFER, fbo_res);
-    cached_panel = p;
+    glBindFramebuffer(GL_FRAMEBUFFER, fbo_res.get());
+    cached_figure = p;
     cached_background = bg;
+    cached_transparent = f.transparent;
     panel_cached = true;
   }
 
-  // Text and plots over the resolved frame; `views_box` (top-left origin) is the multisampled box.
+  // Markers, 2D lines, texts and figures over the resolved frame; `views_box` (top-left origin)
+  // is the multisampled box.
   void draw_overlay(const FrameDrawList& f, const PixelRect& views_box) {
-    const bool cache = panel_cache && !f.panels.empty();
+    const bool cache = panel_cache && !f.figures.empty() && f.figures.front().figure;
     if (cache) update_panel_cache(f);
     ImDrawList* dl = begin_imgui_frame(f);
-    auto col = [](const Color& c) {
-      auto b = [](float v) { return static_cast<int>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
-      return IM_COL32(b(c.r), b(c.g), b(c.b), b(c.a));
-    };
-    const float tp = fonts.text_px;
     std::vector<DrawnText>* rec = record_text ? &drawn_text : nullptr;
     drawn_text.clear();
-    // Labels of every view, clipped to the view.
+    // Markers of every view, over its geometry, clipped to the view.
     for (const auto& v : f.views) {
+      if (v.scene.markers.empty()) continue;
       dl->PushClipRect(ImVec2(v.x, v.y), ImVec2(v.x + v.width, v.y + v.height), true);
-      for (const auto& l : v.scene.labels) {
-        const Eigen::Vector3d p = v.camera.project(l.anchor.cast<double>());
+      for (const Marker& mk : v.scene.markers) {
+        const Eigen::Vector3d p = v.camera.project(mk.center.cast<double>());
         if (p.z() > 1.0 || p.z() < -1.0) continue;
-        const ImVec2 sz = fonts.text->CalcTextSizeA(tp, 1e9f, 0, l.text.c_str());
-        add_text(dl, fonts.text, tp, std::round(v.x + p.x() + l.dx_px - sz.x * 0.5f),
-                 std::round(v.y + p.y() + l.dy_px - sz.y * 0.5f), col(l.color), l.text, "view label", rec);
+        const ImVec2 c(static_cast<float>(v.x + p.x()), static_cast<float>(v.y + p.y()));
+        dl->AddCircle(c, mk.radius_px, to_u32(mk.halo), 0, 4.5f);
+        dl->AddCircle(c, mk.radius_px, to_u32(mk.ring), 0, 2.0f);
       }
-      if (!v.caption.empty())
-        add_text(dl, fonts.text, tp, v.x + tp * 0.6f, v.y + tp * 0.4f, IM_COL32(110, 110, 110, 255), v.caption,
-                 "caption", rec);
       dl->PopClipRect();
-      if (v.x > 0) dl->AddLine(ImVec2(v.x + 0.5f, v.y), ImVec2(v.x + 0.5f, v.y + v.height), IM_COL32(210, 210, 210, 255), 1.0f);
     }
-    // Title strip.
-    if (!f.title.empty() || !f.subtitle.empty()) {
-      add_text(dl, big, big_px, std::round(big_px * 0.6f), std::round(big_px * 0.35f), IM_COL32(25, 25, 25, 255),
-               f.title, "title", rec);
-      const ImVec2 sz = fonts.text->CalcTextSizeA(fonts.title_px, 1e9f, 0, f.subtitle.c_str());
-      add_text(dl, fonts.title, fonts.title_px, std::round(f.width - sz.x - big_px * 0.6f), std::round(big_px * 0.5f),
-               IM_COL32(60, 60, 60, 255), f.subtitle, "time", rec);
+    for (std::size_t i = 1; i < f.views.size(); ++i) {
+      const View& v = f.views[i];
+      dl->AddLine(ImVec2(v.x + 0.5f, v.y), ImVec2(v.x + 0.5f, v.y + v.height), to_u32(f.cursor.with_alpha(0.25f)), 1.0f);
     }
-    // The cached panel is drawn first, as a copy; that equals drawing it here when nothing drawn
-    // so far (views, labels, title) touches its pixels. Its cursor comes in the usual order.
+    std::vector<ImVec2> pts;
+    for (const FigLine& l : f.overlay) {
+      pts.clear();
+      for (const auto& p : l.points) pts.emplace_back(p.x(), p.y());
+      if (pts.size() >= 2) dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), to_u32(l.color), ImDrawFlags_None, l.width);
+    }
+    for (const TextItem& t : f.texts) draw_text(dl, t, fonts, 0, 0, 1, rec);
+    // The cached figure is drawn first, as a copy; that equals drawing it here when nothing drawn
+    // so far (views, markers, texts) touches its pixels. Its cursor comes in the usual order.
     const bool copy_panel = cache && !intersect(panel_rect, views_box) && !touches(dl, panel_rect);
     if (copy_panel && rec) rec->insert(rec->end(), cached_panel_text.begin(), cached_panel_text.end());
-    PanelFonts panel_fonts = fonts;
-    panel_fonts.record = rec;
-    for (std::size_t i = 0; i < f.panels.size(); ++i)
-      draw_plot_panel(dl, f.panels[i], panel_fonts, i == 0 && copy_panel ? PanelPart::Cursor : PanelPart::All);
+    for (std::size_t i = 0; i < f.figures.size(); ++i) {
+      const PlacedFigure& p = f.figures[i];
+      if (!p.figure) continue;
+      const FigurePart part = i == 0 && copy_panel ? FigurePart::Cursor : FigurePart::All;
+      draw_figure(dl, *p.figure, fonts, {p.x, p.y, p.scale, part, i == 0 ? f.cursor_s : NAN, f.cursor, rec});
+    }
     ImGui::Render();
     if (copy_panel && !panel_rect.empty()) {
       const PixelRect& r = panel_rect;
-      glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_panel);
-      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_res);
+      glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_panel.get());
+      glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_res.get());
       glBlitFramebuffer(r.x0, f.height - r.y1, r.x1, f.height - r.y0, r.x0, f.height - r.y1, r.x1, f.height - r.y0,
                         GL_COLOR_BUFFER_BIT, GL_NEAREST);
-      glBindFramebuffer(GL_FRAMEBUFFER, fbo_res);
+      glBindFramebuffer(GL_FRAMEBUFFER, fbo_res.get());
     }
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
   }
 };
 
+// [SECTION] render and read back -----------------------------------------------------------
 FrameRenderer::FrameRenderer() : impl_(std::make_unique<Impl>()) {}
 FrameRenderer::~FrameRenderer() = default;
 const std::string& FrameRenderer::description() const { return impl_->gl->description(); }
@@ -745,27 +478,27 @@ Result<std::unique_ptr<FrameRenderer>> FrameRenderer::create(int msaa, int text_
 
   // Shaders.
   std::string log;
-  m.mesh_prog = link_program(kMeshVs, kMeshFs, log);
-  m.line_prog = link_program(kLineVs, kLineFs, log);
+  m.mesh_prog = GlProgram(link_program(kMeshVs, kMeshFs, log));
+  m.line_prog = GlProgram(link_program(kLineVs, kLineFs, log));
   if (!log.empty()) return runtime_error("shader compilation failed: " + log);
-  m.u_vp = glGetUniformLocation(m.mesh_prog, "vp");
-  m.u_eye = glGetUniformLocation(m.mesh_prog, "eye");
-  m.u_key = glGetUniformLocation(m.mesh_prog, "key");
+  m.u_vp = glGetUniformLocation(m.mesh_prog.get(), "vp");
+  m.u_eye = glGetUniformLocation(m.mesh_prog.get(), "eye");
+  m.u_key = glGetUniformLocation(m.mesh_prog.get(), "key");
 
   // Meshes with instance attributes 2..7.
-  glGenBuffers(1, &m.vbo_inst);
+  m.vbo_inst.reset(gen_buffer());
   auto make_mesh = [&](const std::vector<MeshVertex>& verts) {
     Impl::Mesh mesh;
-    glGenVertexArrays(1, &mesh.vao);
-    glBindVertexArray(mesh.vao);
-    glGenBuffers(1, &mesh.vbo);
-    glBindBuffer(GL_ARRAY_BUFFER, mesh.vbo);
+    mesh.vao.reset(gen_vertex_array());
+    glBindVertexArray(mesh.vao.get());
+    mesh.vbo.reset(gen_buffer());
+    glBindBuffer(GL_ARRAY_BUFFER, mesh.vbo.get());
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(verts.size() * sizeof(MeshVertex)), verts.data(), GL_STATIC_DRAW);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(MeshVertex), reinterpret_cast<void*>(0));
     glEnableVertexAttribArray(1);
     glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(MeshVertex), reinterpret_cast<void*>(12));
-    glBindBuffer(GL_ARRAY_BUFFER, m.vbo_inst);
+    glBindBuffer(GL_ARRAY_BUFFER, m.vbo_inst.get());
     for (int a = 0; a < 6; ++a) {
       glEnableVertexAttribArray(2 + a);
       glVertexAttribPointer(2 + a, a == 5 ? 4 : 3, GL_FLOAT, GL_FALSE, sizeof(Instance),
@@ -779,17 +512,17 @@ Result<std::unique_ptr<FrameRenderer>> FrameRenderer::create(int msaa, int text_
     m.cylinders.push_back(make_mesh(cylinder_mesh(sides)));
     m.spheres.push_back(make_mesh(sphere_mesh(sides)));
   }
-  glGenVertexArrays(1, &m.vao_line);
-  glBindVertexArray(m.vao_line);
-  glGenBuffers(1, &m.vbo_line);
-  glBindBuffer(GL_ARRAY_BUFFER, m.vbo_line);
+  m.vao_line.reset(gen_vertex_array());
+  glBindVertexArray(m.vao_line.get());
+  m.vbo_line.reset(gen_buffer());
+  glBindBuffer(GL_ARRAY_BUFFER, m.vbo_line.get());
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(LineVertex), reinterpret_cast<void*>(0));
   glEnableVertexAttribArray(1);
   glVertexAttribPointer(1, 4, GL_FLOAT, GL_FALSE, sizeof(LineVertex), reinterpret_cast<void*>(12));
   glBindVertexArray(0);
 
-  // ImGui with the embedded font at sizes derived from the frame height.
+  // ImGui with the embedded font, baked at the sizes a frame of that height uses (more on demand).
   const auto font = softik::assets::find("assets/DejaVuSans.ttf");
   if (!font) return runtime_error("embedded font assets/DejaVuSans.ttf is missing");
   m.font_data.assign(font->data(), font->size());
@@ -799,21 +532,14 @@ Result<std::unique_ptr<FrameRenderer>> FrameRenderer::create(int msaa, int text_
   ImGuiIO& io = ImGui::GetIO();
   io.IniFilename = nullptr;
   io.LogFilename = nullptr;
-  ImFontConfig cfg;
-  cfg.FontDataOwnedByAtlas = false;
-  cfg.OversampleH = 2;
-  const float base = std::clamp(text_height / 52.0f, 11.0f, 40.0f);
-  m.fonts.text_px = std::round(base);
-  m.fonts.title_px = std::round(base * 1.15f);
-  m.big_px = std::round(base * 1.5f);
-  auto add = [&](float px) {
-    return io.Fonts->AddFontFromMemoryTTF(m.font_data.data(), static_cast<int>(m.font_data.size()), px, &cfg);
-  };
-  m.fonts.text = add(m.fonts.text_px);
-  m.fonts.title = add(m.fonts.title_px);
-  m.big = add(m.big_px);
-  if (!m.fonts.text || !m.fonts.title || !m.big) return runtime_error("cannot load the embedded font");
+  RenderSettings sized;
+  sized.height = std::max(16, text_height);
+  const FrameLayout lay = frame_layout(sized);
+  m.ensure_fonts({static_cast<int>(lay.text_px), static_cast<int>(std::round(1.1f * lay.text_px)),
+                  static_cast<int>(lay.title_px), static_cast<int>(std::round(1.15f * lay.text_px))});
+  if (m.fonts.fonts.empty()) return runtime_error("cannot load the embedded font");
   if (!ImGui_ImplOpenGL3_Init("#version 330 core")) return runtime_error("ImGui OpenGL3 backend failed to initialise");
+  m.backend_ready = true;
   if (Status s = check_gl_errors("renderer setup"); !s.ok()) return s.error();
   return r;
 }
@@ -821,6 +547,12 @@ Result<std::unique_ptr<FrameRenderer>> FrameRenderer::create(int msaa, int text_
 Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
   Impl& m = *impl_;
   if (f.width <= 0 || f.height <= 0) return invalid_input("empty frame size");
+  // Every text size the frame needs, baked before the ImGui frame begins.
+  std::vector<int> sizes;
+  for (const TextItem& t : f.texts) sizes.push_back(static_cast<int>(std::lround(t.px)));
+  for (const PlacedFigure& p : f.figures)
+    if (p.figure) collect_text_sizes(*p.figure, p.scale, sizes);
+  m.ensure_fonts(std::move(sizes));
   // Bounding box of the 3D views (top-left origin, clipped to the frame). Only the views need
   // multisampling: text and plots are ImGui geometry with their own antialiasing, so they are
   // drawn after the resolve into the single-sample frame, and the multisampled buffers (clear,
@@ -841,13 +573,17 @@ Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
   if (Status s = m.ensure_framebuffers(f.width, f.height, bw, bh); !s.ok()) return s;
 
   glDisable(GL_SCISSOR_TEST);
-  glClearColor(f.background.r, f.background.g, f.background.b, 1.0f);
+  // Transparent frames accumulate premultiplied colour over (0, 0, 0, 0): opaque meshes write
+  // alpha 1, and straight-alpha sources blended with (SRC_ALPHA, 1 - SRC_ALPHA) for colour and
+  // (1, 1 - SRC_ALPHA) for alpha give exactly premultiplied "over"; read back, it is divided out.
+  if (f.transparent) glClearColor(0, 0, 0, 0);
+  else glClearColor(f.background.r, f.background.g, f.background.b, 1.0f);
   glClearDepth(1.0);
   PixelRect drawn;  // in the box's coordinates: where the views' geometry may be
   if (any_view) {
     // Clear the views' box once (colour and depth; views do not overlap, so no per-view depth
     // clear: a scissored clear is a full-screen quad on llvmpipe).
-    glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_ms);
+    glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_ms.get());
     glViewport(0, 0, bw, bh);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
 
@@ -876,7 +612,7 @@ Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
       glDepthFunc(GL_LEQUAL);
       glDepthMask(GL_TRUE);
       glDisable(GL_BLEND);
-      glUseProgram(m.mesh_prog);
+      glUseProgram(m.mesh_prog.get());
       const Eigen::Matrix4f vp = v.camera.view_projection().cast<float>();
       glUniformMatrix4fv(m.u_vp, 1, GL_FALSE, vp.data());
       const Eigen::Vector3f eye = v.camera.eye.cast<float>();
@@ -897,7 +633,7 @@ Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
       glEnable(GL_BLEND);
       glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
       m.draw_view_lines(v);
-      glUseProgram(m.mesh_prog);
+      glUseProgram(m.mesh_prog.get());
       glDepthMask(GL_FALSE);
       m.draw_view_meshes(v, true);  // both faces: the far side shows through the ghost
       glDepthMask(GL_TRUE);
@@ -907,23 +643,23 @@ Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
   }
 
   // The single-sample frame: background, the resolved views' box, then text and plots on top.
-  glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_res);
+  glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_res.get());
   glViewport(0, 0, f.width, f.height);
   glClear(GL_COLOR_BUFFER_BIT);
   if (!drawn.empty()) {
     // Resolve only where geometry may be (the resolve is a per-sample shader pass on llvmpipe);
     // elsewhere the box holds the background colour in every sample, as the clear just wrote.
-    glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo_ms);
-    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.fbo_res);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo_ms.get());
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.fbo_res.get());
     glBlitFramebuffer(drawn.x0, drawn.y0, drawn.x1, drawn.y1, gx0 + drawn.x0, gy0 + drawn.y0, gx0 + drawn.x1,
                       gy0 + drawn.y1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
-    glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_res);
+    glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_res.get());
   }
   glDisable(GL_BLEND);
   m.draw_overlay(f, any_view ? PixelRect{bx0, by0, bx1, by1} : PixelRect{});
 
   // Read back (GL rows are bottom-up: flip while copying).
-  glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo_res);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo_res.get());
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   const std::size_t row = static_cast<std::size_t>(f.width) * 4;
   m.readback.resize(row * f.height);
@@ -933,10 +669,24 @@ Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
   out.width = f.width;
   out.height = f.height;
   out.rgba.resize(row * f.height);
+  const std::size_t words = static_cast<std::size_t>(f.width);
+  if (f.transparent) {
+    // Premultiplied -> straight alpha (PNG), rounding to nearest.
+    for (int y = 0; y < f.height; ++y) {
+      const std::uint8_t* src = m.readback.data() + row * (f.height - 1 - y);
+      std::uint8_t* dst = out.rgba.data() + row * y;
+      for (std::size_t i = 0; i < words; ++i) {
+        const unsigned a = src[4 * i + 3];
+        for (int c = 0; c < 3; ++c)
+          dst[4 * i + c] = a == 0 ? 0 : static_cast<std::uint8_t>(std::min(255u, (src[4 * i + c] * 255u + a / 2) / a));
+        dst[4 * i + 3] = static_cast<std::uint8_t>(a);
+      }
+    }
+    return Status::success();
+  }
   // Flip and make opaque in one pass (blending may leave alpha < 255 where translucent geometry
   // was drawn): RGBA8 as little-endian 32-bit words, alpha in the top byte.
   static_assert(sizeof(std::uint32_t) == 4);
-  const std::size_t words = static_cast<std::size_t>(f.width);
   for (int y = 0; y < f.height; ++y) {
     const std::uint8_t* src = m.readback.data() + row * (f.height - 1 - y);
     std::uint8_t* dst = out.rgba.data() + row * y;

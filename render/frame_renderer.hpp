@@ -8,26 +8,28 @@
 
 #include "core/status.hpp"
 #include "render/draw_list.hpp"
-#include "render/plot_panel.hpp"
+#include "render/figure_draw.hpp"
 #include "render/png_io.hpp"
 
 namespace softik::render {
 
 class FrameRenderer {
  public:
-  // Creates the GL context and resources. `text_height` (frame height in pixels) sizes the fonts.
-  // Runtime error when no GL context can be created, InvalidInput when msaa exceeds the driver's.
+  // Creates the GL context and resources. `text_height` (frame height in pixels) picks the font
+  // sizes baked up front (others are baked when a frame first needs them). Runtime error when no
+  // GL context can be created, InvalidInput when msaa exceeds the driver's.
   static Result<std::unique_ptr<FrameRenderer>> create(int msaa, int text_height);
   ~FrameRenderer();
 
-  // Draws `frame` (any size up to the driver's maximum) and reads it back into `out`
-  // (RGBA8, rows top to bottom, 4 * width * height bytes). Checks glGetError once.
+  // Draws `frame` (any size up to the driver's maximum) and reads it back into `out` (RGBA8,
+  // rows top to bottom, 4 * width * height bytes; opaque, or straight alpha for a transparent
+  // frame). Checks glGetError once.
   Status render(const FrameDrawList& frame, Image& out);
 
   const std::string& description() const;  // GL_RENDERER, GL_VERSION
   int msaa() const;
 
-  // Whether the plot panel's unchanging part is drawn once and copied into the following frames
+  // Whether the first figure's unchanging part is drawn once and copied into the following frames
   // (the default; the pixels are the same either way, tests compare the two).
   void set_panel_cache(bool enabled);
 

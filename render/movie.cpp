@@ -4,10 +4,12 @@
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
+#include <fstream>
 #include <mutex>
 #include <optional>
 #include <thread>
 
+#include "render/figure_svg.hpp"
 #include "render/frame_renderer.hpp"
 #include "render/png_io.hpp"
 #include "render/video_encoder.hpp"
@@ -94,6 +96,26 @@ struct FrameJob {
   bool encode = true;
 };
 
+// Straight-alpha RGBA composited over an opaque colour (what the video shows of a transparent frame).
+void composite_over(const Image& img, const Color& bg, std::vector<std::uint8_t>& out) {
+  out.resize(img.rgba.size());
+  const int b[3] = {static_cast<int>(std::lround(bg.r * 255)), static_cast<int>(std::lround(bg.g * 255)),
+                    static_cast<int>(std::lround(bg.b * 255))};
+  for (std::size_t i = 0; i + 3 < img.rgba.size(); i += 4) {
+    const int a = img.rgba[i + 3];
+    for (int c = 0; c < 3; ++c) out[i + c] = static_cast<std::uint8_t>((img.rgba[i + c] * a + b[c] * (255 - a) + 127) / 255);
+    out[i + 3] = 255;
+  }
+}
+
+Status write_text_file(const std::filesystem::path& file, const std::string& text) {
+  std::ofstream o(file, std::ios::binary | std::ios::trunc);
+  if (!o) return runtime_error(file.string() + ": cannot write");
+  o << text;
+  if (!o) return runtime_error(file.string() + ": write failed");
+  return Status::success();
+}
+
 std::string frame_name(const char* folder, int i) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%s/frame_%05d.png", folder, i);
@@ -137,6 +159,7 @@ Result<MovieOutputs> render_movie(FrameRenderer& gl, const Animation& anim, cons
   out.msaa = gl.msaa();
   out.video = "video.mp4";
   out.poster = "poster.png";
+  out.notes = anim.notes();
 
   std::error_code ec;
   for (const char* sub : {"keyframes", "plots"}) std::filesystem::create_directories(dir / sub, ec);
@@ -163,10 +186,18 @@ Result<MovieOutputs> render_movie(FrameRenderer& gl, const Animation& anim, cons
   ErrorSlot error;
   Channel<FrameJob> to_encoder(3), to_writer(6);
   Channel<std::shared_ptr<Image>> recycled(8);
+  const bool transparent = s.background == "transparent";
+  const Color video_background = anim.frame(0).background;
   std::thread encoder_thread([&] {
+    std::vector<std::uint8_t> opaque;
     while (auto job = to_encoder.pop()) {
       if (job->encode) {
-        if (Status st = video.add_frame(job->image->rgba.data()); !st.ok()) {
+        const std::uint8_t* pixels = job->image->rgba.data();
+        if (transparent) {
+          composite_over(*job->image, video_background, opaque);
+          pixels = opaque.data();
+        }
+        if (Status st = video.add_frame(pixels); !st.ok()) {
           error.set(st.error());
           to_encoder.close();
           break;
@@ -224,13 +255,19 @@ Result<MovieOutputs> render_movie(FrameRenderer& gl, const Animation& anim, cons
 
   // Still plots at report size (not part of the video).
   if (stills && !draw_error && !error.get()) {
-    for (auto& [stem, frame] : anim.still_plots()) {
-      auto img = std::make_shared<Image>();
-      if (Status st = gl.render(frame, *img); !st.ok()) {
+    for (const Animation::Still& still : anim.stills()) {
+      const std::string svg = "plots/" + still.stem + ".svg";
+      if (Status st = write_text_file(dir / svg, figure_svg(*still.figure, still.stem)); !st.ok()) {
         draw_error = st.error();
         break;
       }
-      const std::string name = "plots/" + stem + ".png";
+      out.plots.push_back(svg);
+      auto img = std::make_shared<Image>();
+      if (Status st = gl.render(anim.still_frame(still), *img); !st.ok()) {
+        draw_error = st.error();
+        break;
+      }
+      const std::string name = "plots/" + still.stem + ".png";
       out.plots.push_back(name);
       if (!to_encoder.push(FrameJob{-1, img, {name}, false})) break;
     }

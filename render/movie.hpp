@@ -20,16 +20,18 @@ struct MovieOutputs {
   int width = 0, height = 0, fps = 0, msaa = 0;
   std::string video;                    // "video.mp4" (relative to the output folder)
   std::string poster;                   // "poster.png"
-  std::vector<std::string> plots;       // "plots/theta.png", ...
+  std::vector<std::string> plots;       // "plots/theta.svg", "plots/theta.png", ...
   std::vector<std::string> key_frames;  // "keyframes/frame_00010.png", ...
   std::vector<std::string> frame_files; // "frames/frame_00000.png", ... (with png_frames)
+  std::vector<std::string> notes;       // what the frames leave out (Animation::notes), for stderr and the report
 };
 
 // Called on the render thread after each frame (done frames, total frames).
 using ProgressFn = std::function<void(int done, int total)>;
 
 // Renders `animation` with `settings` into `dir` (which must exist): video.mp4, poster.png,
-// keyframes/, plots/ and, with settings.png_frames, frames/. Runtime error (exit 3) when no GL
+// keyframes/, plots/ (every plot as .svg and .png) and, with settings.png_frames, frames/. With
+// background = "transparent" the PNGs have alpha and the video shows the theme's background. Runtime error (exit 3) when no GL
 // context can be created, libx264 is missing or a file cannot be written; InvalidInput for
 // settings that fail validate().
 Result<MovieOutputs> render_movie(const Animation& animation, const RenderSettings& settings,

@@ -7,13 +7,13 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <numbers>
 #include <numeric>
 #include <sstream>
 #include <system_error>
 
 #include "assets/assets.hpp"
-#include "report/svg_plot.hpp"
+#include "render/figure_svg.hpp"
+#include "render/run_plots.hpp"
 
 namespace softik::report {
 namespace fs = std::filesystem;
@@ -34,12 +34,6 @@ data row(std::initializer_list<std::pair<const char*, std::string>> cells) {
 
 std::string fmt(double v) { return format_number(v); }
 
-std::vector<double> ik_times(const core::IkTrack& ik) {
-  std::vector<double> t;
-  for (const auto& p : ik.points) t.push_back(p.t_s);
-  return t;
-}
-
 // Writes `text` to `file` (whole file); Runtime error naming the file on failure.
 Status write_text(const fs::path& file, const std::string& text) {
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
@@ -51,133 +45,33 @@ Status write_text(const fs::path& file, const std::string& text) {
 
 // [plots] -----------------------------------------------------------------------------------
 
-struct Figure {
+struct PageFigure {
   std::string id, caption, svg;
 };
 
-// theta, phi, length per segment against time.
-void add_parameter_plots(const RunReportInput& in, std::vector<Figure>& out) {
-  const core::IkTrack& ik = *in.ik;
-  if (ik.points.empty()) return;
-  const std::vector<double> t = ik_times(ik);
-  const int segments = static_cast<int>(ik.points.front().q.size() / core::kVarsPerSegment);
-  const char* names[] = {"length", "theta", "phi"};
-  for (int var : {1, 2, 0}) {
-    if (var == 2 && in.dimension == 2) continue;  // planar: phi = 0
-    PlotSpec spec;
-    spec.x_label = "t (s)";
-    if (var == 0) {
-      spec.title = "Segment arc length L + dL";
-      spec.y_label = "length (mm)";
-    } else {
-      spec.title = std::string("Bending ") + (var == 1 ? "angle theta" : "plane angle phi");
-      spec.y_label = std::string(names[var]) + " (deg)";
-    }
-    for (int s = 0; s < segments; ++s) {
-      PlotSeries series;
-      series.label = "segment " + std::to_string(s + 1);
-      series.color = series_color(static_cast<std::size_t>(s));
-      series.x = t;
-      const double rest = s < static_cast<int>(in.segment_lengths_mm.size()) ? in.segment_lengths_mm[s] : 0.0;
-      for (const auto& p : ik.points) {
-        const int i = s * core::kVarsPerSegment + var;
-        const double v = i < p.q.size() ? p.q[i] : NAN;
-        series.y.push_back(var == 0 ? rest + v : v * 180.0 / std::numbers::pi);
-      }
-      spec.series.push_back(std::move(series));
-    }
-    out.push_back({std::string("plot-") + names[var], spec.title, svg_plot(spec)});
+// The run's plots from the one plot generator (render/run_plots.hpp): the very figures of
+// plots/*.svg (same data, layout, palette and theme), inlined.
+std::vector<PageFigure> run_figures(const RunReportInput& in) {
+  std::vector<PageFigure> out;
+  if (!in.ik) return out;
+  core::RobotModel robot;
+  if (in.robot) {
+    robot = *in.robot;
+  } else {  // only what the report knows: the segments' rest lengths and the dimension
+    robot.dimension = in.dimension;
+    robot.segments.resize(in.segment_lengths_mm.size());
+    for (std::size_t k = 0; k < in.segment_lengths_mm.size(); ++k) robot.segments[k].length_mm = in.segment_lengths_mm[k];
   }
-}
-
-// IK error and closed-loop tracking error against time.
-void add_error_plots(const RunReportInput& in, std::vector<Figure>& out) {
-  if (in.ik && !in.ik->points.empty()) {
-    PlotSpec spec;
-    spec.title = "IK tip error |p_d - FK(q)|";
-    spec.x_label = "t (s)";
-    spec.y_label = "error (mm, log)";
-    spec.log_y = true;
-    PlotSeries s{"IK error", ik_times(*in.ik), {}, series_color(0), false};
-    for (const auto& p : in.ik->points) s.y.push_back(p.error_mm);
-    spec.series.push_back(std::move(s));
-    out.push_back({"plot-ik-error", spec.title, svg_plot(spec)});
+  const core::IkOptions options = in.ik_options ? *in.ik_options : core::IkOptions{};
+  const render::AnimationInput data = render::animation_input(
+      in.name, in.title, robot, options, in.trajectory ? *in.trajectory : core::Trajectory{}, *in.ik, in.sim);
+  const render::RenderSettings settings = in.render_settings ? *in.render_settings : render::RenderSettings{};
+  for (const auto& [stem, fig] : render::plot_figures(data, settings)) {
+    std::string id = "plot-" + stem;
+    std::replace(id.begin(), id.end(), '_', '-');
+    out.push_back({id, fig->title, render::figure_svg(*fig, id)});
   }
-  if (in.sim && in.sim->size() > 0) {
-    PlotSpec spec;
-    spec.title = "Closed-loop tracking error |tip - target|";
-    spec.x_label = "t (s)";
-    spec.y_label = "error (mm)";
-    PlotSeries s{"tracking error", in.sim->t_s, {}, series_color(1), false};
-    const std::size_t n = std::min({in.sim->t_s.size(), in.sim->tip_mm.size(), in.sim->target_mm.size()});
-    s.x.resize(n);
-    for (std::size_t i = 0; i < n; ++i) s.y.push_back((in.sim->tip_mm[i] - in.sim->target_mm[i]).norm());
-    spec.series.push_back(std::move(s));
-    out.push_back({"plot-tracking-error", spec.title, svg_plot(spec)});
-  }
-}
-
-// Bellow pressures against time.
-void add_pressure_plot(const RunReportInput& in, std::vector<Figure>& out) {
-  if (!in.sim || !in.metrics.pressure.present) return;
-  PlotSpec spec;
-  spec.title = "Bellow pressures";
-  spec.x_label = "t (s)";
-  spec.y_label = "pressure (kPa)";
-  const int bellows = in.metrics.pressure.bellows;
-  const std::size_t n = std::min(in.sim->t_s.size(), in.sim->u_pa.size());
-  for (int b = 0; b < bellows; ++b) {
-    PlotSeries s;
-    s.label = "bellow " + std::to_string(b + 1);
-    s.color = series_color(static_cast<std::size_t>(b));
-    for (std::size_t i = 0; i < n; ++i) {
-      s.x.push_back(in.sim->t_s[i]);
-      s.y.push_back(b < in.sim->u_pa[i].size() ? in.sim->u_pa[i][b] * 1e-3 : NAN);
-    }
-    spec.series.push_back(std::move(s));
-  }
-  out.push_back({"plot-pressures", spec.title, svg_plot(spec)});
-}
-
-// Desired vs IK vs tracked tip paths, projected on X-Y (and X-Z in 3D).
-void add_path_plots(const RunReportInput& in, std::vector<Figure>& out) {
-  const int planes = in.dimension == 2 ? 1 : 2;
-  for (int plane = 0; plane < planes; ++plane) {
-    const int ax = 0, ay = plane == 0 ? 1 : 2;
-    const char* axis_names = "xyz";
-    PlotSpec spec;
-    spec.title = std::string("Tip path, ") + (plane == 0 ? "X-Y" : "X-Z") + " plane";
-    spec.x_label = std::string(1, axis_names[ax]) + " (mm)";
-    spec.y_label = std::string(1, axis_names[ay]) + " (mm)";
-    spec.equal_aspect = true;
-    spec.height = 360;
-    auto project = [&](const std::vector<Eigen::Vector3d>& pts, PlotSeries& s) {
-      for (const auto& p : pts) {
-        s.x.push_back(p[ax]);
-        s.y.push_back(p[ay]);
-      }
-    };
-    if (in.trajectory && in.trajectory->size() > 0) {
-      PlotSeries s{"desired", {}, {}, "#555555", true};
-      project(in.trajectory->p_mm, s);
-      spec.series.push_back(std::move(s));
-    }
-    if (in.ik && !in.ik->points.empty()) {
-      PlotSeries s{"IK", {}, {}, series_color(0), false};
-      for (const auto& p : in.ik->points) {
-        s.x.push_back(p.tip_mm[ax]);
-        s.y.push_back(p.tip_mm[ay]);
-      }
-      spec.series.push_back(std::move(s));
-    }
-    if (in.sim && in.sim->size() > 0) {
-      PlotSeries s{"tracked", {}, {}, series_color(1), false};
-      project(in.sim->tip_mm, s);
-      spec.series.push_back(std::move(s));
-    }
-    if (spec.series.empty()) return;
-    out.push_back({std::string("plot-path-") + (plane == 0 ? "xy" : "xz"), spec.title, svg_plot(spec)});
-  }
+  return out;
 }
 
 // [tables] ----------------------------------------------------------------------------------
@@ -338,13 +232,12 @@ Result<std::string> render_run_report(const RunReportInput& in, const std::vecto
   for (const auto& p : in.render.plots)
     if (is_safe_relative_path(p)) rplots.push_back(row({{"src", p}, {"alt", fs::path(p).stem().string()}}));
   d.set("render_plots", rplots);
+  data rnotes = list();
+  for (const auto& n : in.render.notes) rnotes.push_back(row({{"text", n}}));
+  d.set("render_notes", rnotes);
   d.set("has_render_plots", !rplots.list_value().empty());
   // Plots
-  std::vector<Figure> figures;
-  add_path_plots(in, figures);
-  if (in.ik) add_parameter_plots(in, figures);
-  add_error_plots(in, figures);
-  add_pressure_plot(in, figures);
+  const std::vector<PageFigure> figures = run_figures(in);
   data figs = list();
   for (const auto& f : figures) figs.push_back(row({{"id", f.id}, {"caption", f.caption}, {"svg", f.svg}}));
   d.set("figures", figs);

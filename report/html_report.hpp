@@ -10,6 +10,7 @@
 #include "core/simulation.hpp"
 #include "core/status.hpp"
 #include "core/trajectory.hpp"
+#include "render/render_settings.hpp"
 #include "report/checks.hpp"
 #include "report/metrics.hpp"
 
@@ -22,6 +23,7 @@ struct RenderInfo {
   int frames = 0, width = 0, height = 0, fps = 0, msaa = 0;
   std::string video, poster;
   std::vector<std::string> plots, key_frames;
+  std::vector<std::string> notes;  // what the frames leave out (render::MovieOutputs::notes)
 };
 
 struct RunReportInput {
@@ -35,6 +37,10 @@ struct RunReportInput {
   const core::Trajectory* trajectory = nullptr;
   const core::IkTrack* ik = nullptr;
   const core::SimLog* sim = nullptr;
+  // For the plots (the same figures as plots/*.svg; null: what the fields above say, defaults)
+  const core::RobotModel* robot = nullptr;
+  const core::IkOptions* ik_options = nullptr;
+  const render::RenderSettings* render_settings = nullptr;
   RenderInfo render;
   std::string visual_regression_html;        // a golden-frame comparison's section ("" = none);
                                              // made by report::visual_regression_html, inserted raw

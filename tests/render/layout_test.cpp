@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -27,24 +28,54 @@ bool overlap(const Box& a, const Box& b) {
 
 Box box_of(const DrawnText& t) { return {t.x0, t.y0, t.x1, t.y1}; }
 
-// Screen boxes (frame pixels) of the robot drawn in `view` with link nodes `nodes`: each link the
-// box around its ends' projections grown by the joint radius in pixels there, and the base disc.
-std::vector<Box> robot_boxes(const View& view, const std::vector<Eigen::Vector3d>& nodes, double link_radius_mm,
-                             bool planar) {
+// A link on screen: the segment between its ends' projections swept by the joint radius (px).
+struct Capsule {
+  Eigen::Vector2d a, b;
+  double r;
+};
+
+double point_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d d = b - a;
+  const double u = d.squaredNorm() > 0 ? std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+  return (p - a - u * d).norm();
+}
+
+// Whether a capsule reaches into a box by more than half a pixel: the segment's distance to the
+// (shrunk) box below the radius (0 when it crosses the box).
+bool capsule_hits(const Capsule& c, const Box& box) {
+  const double x0 = box.x0 + 0.5, y0 = box.y0 + 0.5, x1 = box.x1 - 0.5, y1 = box.y1 - 0.5;
+  if (x1 <= x0 || y1 <= y0) return false;
+  auto inside = [&](const Eigen::Vector2d& p) { return p.x() >= x0 && p.x() <= x1 && p.y() >= y0 && p.y() <= y1; };
+  if (inside(c.a) || inside(c.b)) return true;
+  const Eigen::Vector2d corners[4] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+  double d = 1e300;
+  for (int k = 0; k < 4; ++k) {
+    d = std::min(d, point_segment(corners[k], c.a, c.b));
+    d = std::min(d, point_segment(c.a, corners[k], corners[(k + 1) % 4]));
+    d = std::min(d, point_segment(c.b, corners[k], corners[(k + 1) % 4]));
+    // The segment crossing an edge.
+    const Eigen::Vector2d p = corners[k], q = corners[(k + 1) % 4];
+    auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() * v.y() - u.y() * v.x(); };
+    const double d1 = cross(q - p, c.a - p), d2 = cross(q - p, c.b - p), d3 = cross(c.b - c.a, p - c.a),
+                 d4 = cross(c.b - c.a, q - c.a);
+    if (d1 * d2 < 0 && d3 * d4 < 0) return true;
+  }
+  return d < c.r;
+}
+
+// The robot drawn in `view` with link nodes `nodes`, in frame pixels: each link a capsule of the
+// joint radius (1.3 r) in pixels at its ends, and the base disc (2.6 r).
+std::vector<Capsule> robot_capsules(const View& view, const std::vector<Eigen::Vector3d>& nodes, double link_radius_mm,
+                                    bool planar) {
   const Camera& cam = view.camera;
   const Eigen::Vector3d right = (cam.target - cam.eye).cross(cam.up).normalized();
-  auto px = [&](const Eigen::Vector3d& p, double r_mm) {
-    const Eigen::Vector3d c = cam.project(p), e = cam.project(p + right * r_mm);
-    return std::pair{c, (e - c).head<2>().norm()};
-  };
-  std::vector<Box> out;
+  const Eigen::Vector2d offset(view.x, view.y);
+  std::vector<Capsule> out;
   auto add = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r_mm) {
-    const auto [pa, ra] = px(a, r_mm);
-    const auto [pb, rb] = px(b, r_mm);
-    out.push_back({static_cast<float>(view.x + std::min(pa.x() - ra, pb.x() - rb)),
-                   static_cast<float>(view.y + std::min(pa.y() - ra, pb.y() - rb)),
-                   static_cast<float>(view.x + std::max(pa.x() + ra, pb.x() + rb)),
-                   static_cast<float>(view.y + std::max(pa.y() + ra, pb.y() + rb))});
+    const Eigen::Vector3d pa = cam.project(a), pb = cam.project(b);
+    const double ra = (cam.project(a + right * r_mm) - pa).head<2>().norm();
+    const double rb = (cam.project(b + right * r_mm) - pb).head<2>().norm();
+    out.push_back({pa.head<2>() + offset, pb.head<2>() + offset, std::max(ra, rb)});
   };
   for (std::size_t i = 1; i < nodes.size(); ++i) add(nodes[i - 1], nodes[i], 1.3 * link_radius_mm);
   // The base disc (radius 2.6 r, 0.8 r thick, behind the first node along the base tangent).
@@ -111,12 +142,13 @@ TEST(FrameLayout, NoTextOverlapsAnotherOrTheRobotAtAnySizeAndCamera) {
             postures.push_back(anim.nodes_of(c.input.ik_q[nearest_index(c.input.ik_t_s, anim.frame_time(frame))]));
           for (const View& v : anim.frame(frame).views)
             for (const auto& nodes : postures)
-              for (const Box& rb : robot_boxes(v, nodes, anim.link_radius_mm(), c.input.robot.planar()))
+              for (const Capsule& cap : robot_capsules(v, nodes, anim.link_radius_mm(), c.input.robot.planar()))
                 for (const DrawnText& t : texts)
-                  if (t.kind == "view label" && overlap(box_of(t), rb)) fail("label \"" + t.text + "\" lies on the robot");
+                  if (t.kind != "title" && t.kind != "time" && t.kind != "plot title" && capsule_hits(cap, box_of(t)))
+                    fail(t.kind + " \"" + t.text + "\" lies on the robot");
           // The panel is there, or a note says why not.
           bool panel = false;
-          for (const DrawnText& t : texts) panel = panel || t.kind == "panel";
+          for (const DrawnText& t : texts) panel = panel || t.kind == "plot title";
           if (s.plots && !panel && anim.notes().empty()) fail("the plot panel is missing and no note says why");
         }
       }

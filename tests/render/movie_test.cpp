@@ -52,13 +52,27 @@ TEST(Movie, WritesVideoPosterKeyFramesPlotsAndEveryFrame) {
   EXPECT_FALSE(std::filesystem::exists(dir / "frames/frame_00011.png"));
   // The key frame is the same picture as the frame of that index.
   EXPECT_EQ(bytes(dir / "keyframes/frame_00010.png"), bytes(dir / "frames/frame_00010.png"));
-  // One still plot per parameter (3D without simulation: theta, phi, length, tip error).
-  EXPECT_EQ(m.plots, (std::vector<std::string>{"plots/theta.png", "plots/phi.png", "plots/length.png",
-                                               "plots/tip_error.png"}));
+  // Every plot as SVG and PNG (3D without simulation: theta, phi, tip error, length, the tip path
+  // in x-y and x-z).
+  std::vector<std::string> want;
+  for (const char* stem : {"theta", "phi", "tip_error", "length", "path_xy", "path_xz"})
+    for (const char* ext : {".svg", ".png"}) want.push_back(std::string("plots/") + stem + ext);
+  EXPECT_EQ(m.plots, want);
+  for (const auto& p : m.plots) EXPECT_TRUE(std::filesystem::file_size(dir / p) > 0) << p;
   auto plot = read_png(dir / "plots/theta.png");
   ASSERT_TRUE(plot.ok());
   EXPECT_EQ(plot.value().width, s.plot_width);
   EXPECT_EQ(plot.value().height, s.plot_height);
+  // plot_scale: the same plot at twice the pixels.
+  RenderSettings s2 = s;
+  s2.plot_scale = 2;
+  const auto dir2 = testing::scratch("movie_scale2");
+  ASSERT_TRUE(render_movie(Animation(testing::test_input(), s2), s2, dir2).ok());
+  auto plot2 = read_png(dir2 / "plots/theta.png");
+  ASSERT_TRUE(plot2.ok());
+  EXPECT_EQ(plot2.value().width, 2 * s.plot_width);
+  EXPECT_EQ(plot2.value().height, 2 * s.plot_height);
+  EXPECT_EQ(bytes(dir / "plots/theta.svg"), bytes(dir2 / "plots/theta.svg"));  // the same figure
 }
 
 TEST(Movie, RenderingTheSameSceneTwiceGivesByteIdenticalPngs) {

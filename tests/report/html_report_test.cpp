@@ -8,7 +8,6 @@
 #include <sstream>
 
 #include "report/html_report.hpp"
-#include "report/svg_plot.hpp"
 
 namespace softik::report {
 namespace {
@@ -149,7 +148,7 @@ TEST(HtmlReport, FailBadgeAndMetricsShown) {
   EXPECT_NE(h.find(format_number(0.5 / 64.4 * 100.0) + " %"), std::string::npos);  // max tracking %
   EXPECT_NE(h.find("8.41e-06 mm"), std::string::npos);                              // published
   EXPECT_NE(h.find("1e-06 mm"), std::string::npos);                                 // ours
-  EXPECT_NE(h.find("id=\"plot-pressures\""), std::string::npos);
+  EXPECT_NE(h.find("id=\"plot-pressure\""), std::string::npos);
   EXPECT_NE(h.find("id=\"plot-theta\""), std::string::npos);
   EXPECT_NE(h.find("id=\"plot-path-xz\""), std::string::npos);
 }
@@ -162,42 +161,6 @@ TEST(SafePath, RejectsEscapesAndOddCharacters) {
   EXPECT_FALSE(is_safe_relative_path("a//b"));
   EXPECT_FALSE(is_safe_relative_path("x\" onload=\"y"));
   EXPECT_FALSE(is_safe_relative_path(""));
-}
-
-TEST(SvgPlot, OnePathPerSeriesAndEscapedLabels) {
-  PlotSpec spec;
-  spec.title = "a < b";
-  spec.x_label = "t & s";
-  spec.series.push_back({"one", {0, 1, 2}, {0, 1, 4}, "#000", false});
-  spec.series.push_back({"<two>", {0, 1, 2}, {1, 1, 1}, "#111", true});
-  const std::string svg = svg_plot(spec);
-  EXPECT_EQ(svg.rfind("<svg", 0), 0u);
-  std::size_t paths = 0;
-  for (std::size_t p = svg.find("<path class=\"series\""); p != std::string::npos; p = svg.find("<path class=\"series\"", p + 1)) ++paths;
-  EXPECT_EQ(paths, 2u);
-  EXPECT_NE(svg.find("a &lt; b"), std::string::npos);
-  EXPECT_NE(svg.find("&lt;two&gt;"), std::string::npos);
-  EXPECT_EQ(svg.find("<two>"), std::string::npos);
-}
-
-TEST(SvgPlot, LongSeriesAreThinnedToTheLimitKeepingEnds) {
-  PlotSpec spec;
-  PlotSeries s;
-  for (int i = 0; i < 10000; ++i) {
-    s.x.push_back(i);
-    s.y.push_back(std::sin(i * 1e-3));
-  }
-  spec.series.push_back(s);
-  spec.max_points = 500;
-  const std::string svg = svg_plot(spec);
-  const auto d0 = svg.find(" d=\"");
-  const auto d1 = svg.find('"', d0 + 4);
-  const std::string d = svg.substr(d0 + 4, d1 - d0 - 4);
-  const auto commands = std::count(d.begin(), d.end(), 'L') + std::count(d.begin(), d.end(), 'M');
-  EXPECT_LE(commands, 501);
-  EXPECT_GE(commands, 400);
-  // The last point (x = 9999) sits at the right edge of the plot area (640 - 12)
-  EXPECT_NE(d.find("628.00"), std::string::npos);
 }
 
 }  // namespace

@@ -1,0 +1,64 @@
+#pragma once
+// What the pictures of a run are made from: the trajectory, the IK track and the optional
+// simulation, as time series in mm, rad and Pa (copied out of core's records once, the dynamics
+// state already turned into kinematic configurations). The frames (render/animation.hpp) and every
+// plot (render/run_plots.hpp, for the panel, plots/ and the report) read this and nothing else.
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/ik_solver.hpp"
+#include "core/model.hpp"
+#include "core/simulation.hpp"
+#include "core/trajectory.hpp"
+
+namespace softik::render {
+
+struct AnimationInput {
+  std::string scene_name;
+  std::string title;
+  core::RobotModel robot;
+  // Desired tip path (mm) and its times (s).
+  std::vector<double> path_t_s;
+  std::vector<Eigen::Vector3d> path_mm;
+  // IK track: time, posture, tip (mm), tip error (mm), secondary task error (rad) per point.
+  std::vector<double> ik_t_s;
+  std::vector<core::Configuration> ik_q;
+  std::vector<Eigen::Vector3d> ik_tip_mm;
+  std::vector<double> ik_error_mm;
+  std::vector<double> ik_secondary_error_rad;
+  // The IK's secondary task: none, tip_angle (planar, rad from +X) or tip_direction (3D, unit
+  // vector in the base frame).
+  core::SecondaryTask secondary = core::SecondaryTask::None;
+  double secondary_angle_rad = 0.0;
+  Eigen::Vector3d secondary_direction = Eigen::Vector3d::UnitZ();
+  // Optional simulation (empty when none): posture (converted from the dynamics state; empty when
+  // the log has none), simulated tip, desired tip at that time, bellow pressures (Pa, may be empty
+  // vectors), all per sim_t_s.
+  std::vector<double> sim_t_s;
+  std::vector<core::Configuration> sim_q;
+  std::vector<Eigen::Vector3d> sim_tip_mm;
+  std::vector<Eigen::Vector3d> sim_target_mm;
+  std::vector<Eigen::VectorXd> sim_pressure_pa;
+  bool has_sim() const { return !sim_t_s.empty(); }
+  bool has_secondary() const { return secondary != core::SecondaryTask::None; }
+  // Geometry of a posture (mm); empty: core::link_nodes and core::backbone_points (24 samples
+  // per segment). Tests and other robot models may supply their own.
+  std::function<std::vector<Eigen::Vector3d>(const core::Configuration&)> link_nodes;
+  std::function<std::vector<Eigen::Vector3d>(const core::Configuration&)> backbone;
+  // Tip tangent of a posture (unit, base frame); empty: from core::tip_rotation.
+  std::function<Eigen::Vector3d(const core::Configuration&)> tip_tangent;
+};
+
+// The run's records as an AnimationInput (sim may be null). The simulation's dynamics state goes
+// through core::from_dynamics_state, so nothing here depends on its layout.
+AnimationInput animation_input(const std::string& scene_name, const std::string& title, const core::RobotModel& robot,
+                               const core::IkOptions& ik_options, const core::Trajectory& trajectory,
+                               const core::IkTrack& ik, const core::SimLog* sim);
+
+// The tip tangent of q (unit, base frame): in.tip_tangent, else core::tip_rotation's (3D: its z
+// column; planar: its x column).
+Eigen::Vector3d tip_tangent(const AnimationInput& in, const core::Configuration& q);
+
+}  // namespace softik::render
