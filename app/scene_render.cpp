@@ -1,6 +1,7 @@
 // [render] table: frame size, rate, MSAA, cameras, what is drawn, video quality
 // (scenes/README.md "## [render]" is the schema).
 #include "app/scene_sections.hpp"
+#include "render/palette.hpp"
 
 namespace softik::app {
 
@@ -29,6 +30,11 @@ void load_render_section(TomlSection& root, Scene& scene) {
   s.key_frames = static_cast<int>(r.integer("key_frames", s.key_frames, 0, 32));
   s.plot_width = static_cast<int>(r.integer("plot_width", s.plot_width, 64, 4096));
   s.plot_height = static_cast<int>(r.integer("plot_height", s.plot_height, 64, 4096));
+  s.theme = r.choice("theme", s.theme, render::theme_names());
+  s.background = r.string("background", s.background);
+  if (render::Color c; s.background != "theme" && s.background != "transparent" && !render::parse_hex(s.background, c))
+    r.fail("background", "is \"" + s.background + "\"", "\"theme\", \"transparent\" (PNG stills) or a colour \"#rrggbb\"");
+  s.title = r.string("title", s.title);
   s.crf = static_cast<int>(r.integer("crf", s.crf, 0, 51));
   s.preset = r.choice("preset", s.preset,
                       {"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow"});
@@ -51,6 +57,9 @@ void write_render_section(const Scene& scene, toml::table& root) {
   t.insert("key_frames", s.key_frames);
   t.insert("plot_width", s.plot_width);
   t.insert("plot_height", s.plot_height);
+  t.insert("theme", s.theme);
+  t.insert("background", s.background);
+  t.insert("title", s.title);
   t.insert("crf", s.crf);
   t.insert("preset", s.preset);
   root.insert("render", std::move(t));
