@@ -18,7 +18,23 @@ void load_render_section(TomlSection& root, Scene& scene) {
   s.msaa = static_cast<int>(r.integer("msaa", s.msaa, 1, 8));
   if (s.msaa != 1 && s.msaa != 2 && s.msaa != 4 && s.msaa != 8)
     r.fail("msaa", "is " + std::to_string(s.msaa), "1, 2, 4 or 8 samples per pixel");
-  s.camera = r.choice("camera", s.camera, {"auto", "iso", "top", "front", "side", "plane"});
+  const std::vector<std::string> presets = {"auto", "iso", "top", "front", "side", "plane"};
+  if (r.is_table("camera")) {
+    // [render.camera]: a preset changed key by key; unset keys keep the preset's values.
+    TomlSection c = r.section("camera");
+    render::CameraView& v = s.view;
+    s.camera = c.choice("preset", s.camera, presets);
+    if (c.has("azimuth_deg")) v.azimuth_deg = c.number("azimuth_deg", 0.0, Range::closed(-360, 360));
+    if (c.has("elevation_deg")) v.elevation_deg = c.number("elevation_deg", 0.0, Range::closed(-89, 90));
+    if (c.has("distance_mm")) v.distance_mm = c.number("distance_mm", 1.0, Range::positive());
+    v.zoom = c.number("zoom", v.zoom, Range::closed(0.1, 20));
+    if (c.has("target_mm")) v.target_mm = Eigen::Vector3d(c.vector("target_mm", Eigen::Vector3d::Zero(), 3, 2));
+    if (c.has("fov_deg")) v.fov_deg = c.number("fov_deg", 35.0, Range::closed(5, 120));
+    v.follow = c.boolean("follow", v.follow);
+    v.orbit_deg_per_s = c.number("orbit_deg_per_s", v.orbit_deg_per_s, Range::closed(-360, 360));
+  } else {
+    s.camera = r.choice("camera", s.camera, presets);
+  }
   s.second_camera = r.choice("second_camera", s.second_camera.empty() ? "none" : s.second_camera,
                              {"none", "iso", "top", "front", "side", "plane"});
   if (s.second_camera == "none") s.second_camera.clear();
@@ -47,7 +63,24 @@ void write_render_section(const Scene& scene, toml::table& root) {
   t.insert("height", s.height);
   t.insert("fps", s.fps);
   t.insert("msaa", s.msaa);
-  t.insert("camera", s.camera);
+  const render::CameraView& v = s.view;
+  const bool table = v.azimuth_deg || v.elevation_deg || v.distance_mm || v.zoom != 1.0 || v.target_mm || v.fov_deg ||
+                     v.follow || v.orbit_deg_per_s != 0.0;
+  if (table) {
+    toml::table c;
+    c.insert("preset", s.camera);
+    if (v.azimuth_deg) c.insert("azimuth_deg", *v.azimuth_deg);
+    if (v.elevation_deg) c.insert("elevation_deg", *v.elevation_deg);
+    if (v.distance_mm) c.insert("distance_mm", *v.distance_mm);
+    c.insert("zoom", v.zoom);
+    if (v.target_mm) c.insert("target_mm", toml::array{v.target_mm->x(), v.target_mm->y(), v.target_mm->z()});
+    if (v.fov_deg) c.insert("fov_deg", *v.fov_deg);
+    c.insert("follow", v.follow);
+    c.insert("orbit_deg_per_s", v.orbit_deg_per_s);
+    t.insert("camera", std::move(c));
+  } else {
+    t.insert("camera", s.camera);
+  }
   t.insert("second_camera", s.second_camera.empty() ? std::string("none") : s.second_camera);
   t.insert("png_frames", s.png_frames);
   t.insert("backbone", s.backbone);

@@ -89,6 +89,11 @@ const toml::node* TomlSection::get(std::string_view key) const {
 
 bool TomlSection::has(std::string_view key) const { return get(key) != nullptr; }
 
+bool TomlSection::is_table(std::string_view key) const {
+  const toml::node* n = get(key);
+  return n && n->is_table();
+}
+
 void TomlSection::mark(std::string_view key) { ctx_->known.insert(key_path(key)); }
 
 toml::source_region TomlSection::where(std::string_view key) const {

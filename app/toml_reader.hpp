@@ -48,6 +48,7 @@ class TomlSection {
 
   bool present() const { return table_ != nullptr; }
   bool has(std::string_view key) const;
+  bool is_table(std::string_view key) const;  // present and a table
   const std::string& path() const { return path_; }
   const std::string& file() const { return ctx_->file; }
   std::string key_path(std::string_view key) const;
