@@ -43,9 +43,11 @@ void load_render_section(TomlSection& root, Scene& scene) {
   s.ghost = r.boolean("ghost", s.ghost);
   s.plots = r.boolean("plots", s.plots);
   s.trail = r.boolean("trail", s.trail);
+  s.shadow = r.boolean("shadow", s.shadow);
   s.key_frames = static_cast<int>(r.integer("key_frames", s.key_frames, 0, 32));
   s.plot_width = static_cast<int>(r.integer("plot_width", s.plot_width, 64, 4096));
   s.plot_height = static_cast<int>(r.integer("plot_height", s.plot_height, 64, 4096));
+  s.plot_scale = r.number("plot_scale", s.plot_scale, Range::closed(1, 4));
   s.theme = r.choice("theme", s.theme, render::theme_names());
   s.background = r.string("background", s.background);
   if (render::Color c; s.background != "theme" && s.background != "transparent" && !render::parse_hex(s.background, c))
@@ -87,9 +89,11 @@ void write_render_section(const Scene& scene, toml::table& root) {
   t.insert("ghost", s.ghost);
   t.insert("plots", s.plots);
   t.insert("trail", s.trail);
+  t.insert("shadow", s.shadow);
   t.insert("key_frames", s.key_frames);
   t.insert("plot_width", s.plot_width);
   t.insert("plot_height", s.plot_height);
+  t.insert("plot_scale", s.plot_scale);
   t.insert("theme", s.theme);
   t.insert("background", s.background);
   t.insert("title", s.title);
