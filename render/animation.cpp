@@ -519,7 +519,7 @@ void Animation::decorate(ViewState& vs, const Camera& cam, const CoverageMask& r
     axis_label(ez, "z [mm]", true, ticks(ez, zs, mark));
   }
   // The desired path: a wide translucent band (the IK's thin trail runs inside it), its shadow.
-  Polyline desired{{}, th.role(Role::Desired).with_alpha(0.5f), 5.0f * lw, 0};
+  Polyline desired{{}, th.role(Role::Desired), 5.0f * lw, 0};
   for (const auto& p : in_.path_mm) desired.points.push_back(f3(p));
   if (desired.points.size() >= 2) {
     if (vs.floor && settings_.shadow) {
@@ -543,7 +543,7 @@ void Animation::decorate(ViewState& vs, const Camera& cam, const CoverageMask& r
     bool ring;
   };
   std::vector<Entry> entries;
-  if (!in_.path_mm.empty()) entries.push_back({"desired", th.role(Role::Desired).with_alpha(0.5f), 5.0f, false});
+  if (!in_.path_mm.empty()) entries.push_back({"desired", th.role(Role::Desired), 5.0f, false});
   if (!in_.ik_tip_mm.empty()) entries.push_back({"IK", th.role(Role::Ik), 2.5f, false});
   if (in_.has_sim()) entries.push_back({"tracked", th.role(Role::Tracked), 2.5f, false});
   if (!in_.path_mm.empty()) entries.push_back({"target", th.ink, 0, true});

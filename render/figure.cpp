@@ -426,7 +426,7 @@ Figure layout_plot(const PlotSpec& spec, float W, float H, const FigureStyle& st
     panels.push_back({{area.x0, area.y0, area.x0 + main_w, area.y1}, xr, yr, "whole run"});
     Range zx{t_mid, xr.hi};
     char cap[64];
-    std::snprintf(cap, sizeof cap, "steady state, t >= %s s", tick_text(t_mid, 0.1).c_str());
+    std::snprintf(cap, sizeof cap, "steady state, t >= %.3g s", t_mid);
     panels.push_back({{area.x0 + main_w + std::round(gap), area.y0, area.x1, area.y1}, zx, late, cap});
   } else {
     panels.push_back({area, xr, yr, ""});

@@ -24,7 +24,7 @@ Theme make_light() {
   t.plot_grid = Color::rgb(226, 226, 223);
   t.plot_frame = Color::rgb(150, 150, 150);
   t.shadow = Color::rgb(218, 218, 214);
-  t.desired = Color::rgb(140, 140, 140);
+  t.desired = Color::rgb(190, 190, 190);
   return t;
 }
 
@@ -38,7 +38,7 @@ Theme make_dark() {
   t.plot_grid = Color::rgb(50, 55, 62);
   t.plot_frame = Color::rgb(110, 116, 124);
   t.shadow = Color::rgb(18, 20, 24);
-  t.desired = Color::rgb(160, 160, 160);
+  t.desired = Color::rgb(92, 92, 92);
   return t;
 }
 
@@ -52,7 +52,7 @@ Theme make_paper() {
   t.plot_grid = Color::rgb(222, 222, 222);
   t.plot_frame = Color::rgb(0, 0, 0);
   t.shadow = Color::rgb(222, 222, 222);
-  t.desired = Color::rgb(120, 120, 120);
+  t.desired = Color::rgb(190, 190, 190);
   t.line_scale = 1.5f;
   return t;
 }

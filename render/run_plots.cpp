@@ -258,8 +258,7 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
         y.push_back(q[ay]);
       }
     };
-    Series d = series("desired", th.role(Role::Desired), {}, {}, 0, 4.5f);
-    d.color = d.color.with_alpha(0.55f);
+    Series d = series("desired", th.role(Role::Desired), {}, {}, 0, 4.5f);  // a band the IK runs inside
     project(in.path_mm, d.x, d.y);
     Series ik = series("IK", th.role(Role::Ik), {}, {});
     project(in.ik_tip_mm, ik.x, ik.y);

@@ -23,7 +23,7 @@ endfunction()
 
 softik_test_folder(softik_core_tests core softik_core)
 softik_test_folder(softik_app_tests app softik_app)
-softik_test_folder(softik_render_tests render softik_render)
+softik_test_folder(softik_render_tests render softik_render PkgConfig::IMGUI)  # stb_truetype for text_layout_test
 softik_test_folder(softik_report_tests report softik_report)
 
 if(SOFTIK_BUILD_BENCHMARKS)

@@ -152,6 +152,49 @@ TEST_F(FrameRendererTest, CopiedPlotPanelGivesTheSamePixelsAsDrawingIt) {
   EXPECT_GT(moved, 100);
 }
 
+TEST_F(FrameRendererTest, TransparentBackgroundLeavesAlphaZeroWhereNothingIsDrawn) {
+  RenderSettings s = small_settings();
+  s.background = "transparent";
+  const Animation anim(test_input(), s);
+  Image img;
+  const FrameDrawList f = anim.frame(5);
+  ASSERT_TRUE(f.transparent);
+  ASSERT_TRUE(renderer_->render(f, img).ok());
+  const View& v = anim.views().front();
+  auto alpha = [&](int x, int y) { return img.rgba[4 * (static_cast<std::size_t>(y) * img.width + x) + 3]; };
+  EXPECT_EQ(alpha(v.x + v.width - 3, v.y + 3), 0);  // an empty corner
+  // The links are opaque and keep their colour (straight alpha, not premultiplied).
+  const auto nodes = test_nodes(anim.posture(5));
+  const Eigen::Vector3d p = v.camera.project(0.5 * (nodes[1] + nodes[2]));
+  const int px = static_cast<int>(v.x + p.x()), py = static_cast<int>(v.y + p.y());
+  EXPECT_EQ(alpha(px, py), 255);
+  EXPECT_TRUE(hue_near(img, px, py, segment_color(0), 1));
+  // The same frame opaque: identical where the transparent one is opaque.
+  s.background = "theme";
+  Image opaque;
+  ASSERT_TRUE(renderer_->render(Animation(test_input(), s).frame(5), opaque).ok());
+  int compared = 0;
+  for (std::size_t i = 0; i + 3 < img.rgba.size(); i += 4)
+    if (img.rgba[i + 3] == 255) {
+      ++compared;
+      for (int c = 0; c < 3; ++c) ASSERT_NEAR(img.rgba[i + c], opaque.rgba[i + c], 1) << i;
+    }
+  EXPECT_GT(compared, 200);
+}
+
+TEST_F(FrameRendererTest, ThemesChangeTheBackgroundAndTheInk) {
+  RenderSettings s = small_settings();
+  for (const char* name : {"light", "dark", "paper"}) {
+    s.theme = name;
+    Image img;
+    ASSERT_TRUE(renderer_->render(Animation(test_input(), s).frame(2), img).ok());
+    const Color bg = find_theme(name)->background;
+    const std::array<int, 3> want{static_cast<int>(std::lround(bg.r * 255)), static_cast<int>(std::lround(bg.g * 255)),
+                                  static_cast<int>(std::lround(bg.b * 255))};
+    EXPECT_EQ(pixel(img, 2, img.height - 2), want) << name;
+  }
+}
+
 TEST(FrameRenderer, MsaaAboveTheDriversMaximumIsRejected) {
   auto r = FrameRenderer::create(64, 180);
   ASSERT_FALSE(r.ok());

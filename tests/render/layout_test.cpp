@@ -150,6 +150,16 @@ TEST(FrameLayout, NoTextOverlapsAnotherOrTheRobotAtAnySizeAndCamera) {
           bool panel = false;
           for (const DrawnText& t : texts) panel = panel || t.kind == "plot title";
           if (s.plots && !panel && anim.notes().empty()) fail("the plot panel is missing and no note says why");
+          // What matters is kept: from 640x360 on the panel, and in every view an axis label and
+          // tick labels.
+          if (w >= 640 && !panel) fail("no plot panel");
+          int axis = 0, ticks = 0;
+          for (const DrawnText& t : texts) {
+            axis += t.kind == "axis label";
+            ticks += t.kind == "tick label";
+          }
+          if (axis < 2) fail("fewer than two axis labels");
+          if (ticks < 6) fail("fewer than six tick labels");
         }
       }
     }
