@@ -234,7 +234,7 @@ Animation::Animation(AnimationInput input, const RenderSettings& settings)
       if (cv.azimuth_deg || cv.elevation_deg) vs->planar_view = planar && std::abs(vs->spec.elevation_deg) > 89.5;
     }
     // Room for tick labels and axis labels outside the grid.
-    vs->margins = {3.6f * t, 3.0f * t, 1.2f * t, 3.0f * t};
+    vs->margins = {4.6f * t, 3.0f * t, 1.2f * t, 3.4f * t};
     views_.push_back(std::move(vs));
   }
   // Follow: the tip, smoothed (first order, 0.4 s), frame by frame.
@@ -459,7 +459,7 @@ void Animation::decorate(ViewState& vs, const Camera& cam, const CoverageMask& r
   };
   const std::vector<double> xs = range(g.x0, g.x1, g.step), ys = range(g.y0, g.y1, g.step);
   const std::vector<double> zs = range(g.z, g.z_top, g.z_step);
-  const double mark = 0.25 * g.step;
+  const double mark = 0.5 * t / std::max(cam.pixels_per_mm(), 1e-6);  // tick marks half a text height long
 
   // Floor grid, x ticks on its lower-on-screen y edge, y ticks on its lower (else left) x edge.
   if (floor) {

@@ -157,7 +157,8 @@ Rect TextLayout::box_at(const Anchor& a, float w, float h) {
 }
 
 bool TextLayout::fits(const Rect& box) const {
-  if (!bounds_.contains(box)) return false;
+  // 1.5 px inside the region: glyph quads may reach a pixel past the line box (descenders, padding).
+  if (!bounds_.grown(-1.5f).contains(box)) return false;
   const Rect padded = box.grown(gap_);
   for (const Rect& b : blocked_)
     if (padded.intersects(b)) return false;

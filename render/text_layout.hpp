@@ -104,7 +104,7 @@ struct LabelRequest {
 
 class TextLayout {
  public:
-  // Texts stay inside `bounds` and at least `gap` px from each other.
+  // Texts stay inside `bounds` (1.5 px in) and at least `gap` px from each other.
   TextLayout(const TextMetrics& metrics, const Rect& bounds, float gap = 2.0f);
   // Nothing is placed over r (a plot area, another region's text).
   void block(const Rect& r) { blocked_.push_back(r); }

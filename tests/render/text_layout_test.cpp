@@ -77,7 +77,7 @@ TEST(TextLayout, MovesThenShrinksThenDrops) {
   EXPECT_EQ(a->px, 13);
   // Room for only a smaller one: [100, 100 + w) fits below w13 wide when shrunk.
   TextLayout narrow(m, {0, 0, w13 - 4, 100}, 2);
-  const TextItem* b = narrow.place({"axis label", 13, 9, {{0, 0, 0, 0}}, Color{}, TextKind::AxisLabel});
+  const TextItem* b = narrow.place({"axis label", 13, 9, {{2, 2, 0, 0}}, Color{}, TextKind::AxisLabel});
   ASSERT_TRUE(b);
   EXPECT_LT(b->px, 13);
   EXPECT_LE(b->box.x1, w13 - 4);
@@ -103,7 +103,7 @@ TEST(TextLayout, KeepsOffMaskedPixelsAndShortensTitles) {
   EXPECT_GT(t->box.x0, 115);
   // A title too long for its width is cut with "..." to fit.
   TextLayout strip(m, {0, 0, 300, 30}, 2);
-  const TextItem* title = strip.place({"a very long title that cannot fit the strip", 13, 13, {{0, 0, 0, 0}}, Color{},
+  const TextItem* title = strip.place({"a very long title that cannot fit the strip", 13, 13, {{2, 2, 0, 0}}, Color{},
                                         TextKind::Title, false, 120});
   ASSERT_TRUE(title);
   EXPECT_LE(title->box.width(), 120);
