@@ -2,7 +2,10 @@
 // -> RGBA->YUV420 -> x264 -> MP4), drawing and encoding on separate threads.
 //   build/release/tests/bench/render_bench --benchmark_min_time=2
 // The scene is a three-segment robot (6 links each) swinging for 120 frames with a 1 kHz simulated
-// tip path, ghost, backbone and the plot panel; PNG writing is excluded (key_frames = 0).
+// tip path, ghost, backbone and the plot panel, with everything a frame has by default: the layout
+// pass (computed once for a still camera), ground shadows of the robot and paths, mitred ribbons
+// for the trails, the target ring; PNG writing is excluded (key_frames = 0). Compare with another
+// build in one run, alternating: A B A B (the machine is shared).
 // The CPU column is the whole process (llvmpipe's and x264's threads included) and cpu_ms is its
 // CPU time per frame: on a machine shared with other work the wall-clock fps is noisy, the CPU
 // cost much less so (two cores: wall fps is at best 2000 / cpu_ms).
