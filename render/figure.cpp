@@ -86,6 +86,15 @@ void settle(Range& r, bool log, bool pad = true) {
   }
 }
 
+// Room at both ends of a y range of an area `h` px tall for a tick label centred on its tick
+// (0.6 text heights), so the extreme ticks' labels do not reach past the area.
+void pad_for_labels(Range& r, float h, float t) {
+  const double k = std::min(0.3, 0.6 * t / std::max(1.0, static_cast<double>(h) - 1.2 * t));
+  const double span = r.span();
+  r.lo -= k * span;
+  r.hi += k * span;
+}
+
 std::string log_tick_text(int e) {
   static const char* plain[] = {"0.01", "0.1", "1", "10", "100", "1000"};
   if (e >= -2 && e <= 3) return plain[e + 2];
@@ -237,9 +246,10 @@ void draw_axes(Figure& fig, int index, const PlotSpec& spec, const std::vector<d
   // Tick labels: y right-aligned left of the area, x centred under it; a label that does not fit
   // is dropped (its grid line stays).
   if (opt.y_ticks)
-    for (double v : yticks)
+    for (double v : yticks) {
       layout.place({axis_tick_text(v, ax.log_y, yticks), t, 0, {{a.x0 - 0.35f * t, ax.py(v), 1.0f, 0.5f}}, th.muted,
                     TextKind::TickLabel});
+    }
   if (opt.x_ticks)
     for (std::size_t i = 0; i < xticks.size(); ++i) {
       std::string s = tick_text(xticks[i], xticks.size() > 1 ? xticks[1] - xticks[0] : 1.0);
@@ -327,14 +337,21 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
   if (!(hi > lo) || target < 1) return out;
   const double raw = (hi - lo) / target;
   const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  double step = 10 * p;
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * p >= raw) {
-      step = m * p;
+  // The 1-2-5 steps from the first at least `raw`, smaller ones while fewer than two ticks fit.
+  const double steps[] = {10 * p, 5 * p, 2 * p, p, 0.5 * p, 0.2 * p, 0.1 * p};
+  int first = 0;
+  for (int k = 3; k >= 0; --k)
+    if (steps[k] >= raw) {
+      first = k;
       break;
     }
-  for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + step * 1e-9; v += step)
-    out.push_back(std::abs(v) < step * 1e-9 ? 0.0 : v);
+  for (int k = first; k < 7; ++k) {
+    const double step = steps[k];
+    out.clear();
+    for (double v = std::ceil(lo / step - 1e-9) * step; v <= hi + step * 1e-9; v += step)
+      out.push_back(std::abs(v) < step * 1e-9 ? 0.0 : v);
+    if (out.size() >= 2) break;
+  }
   return out;
 }
 
@@ -393,6 +410,7 @@ Figure layout_plot(const PlotSpec& spec, float W, float H, const FigureStyle& st
   settle(xr, false, !spec.time_axis);
   const float bottom = m + t + 0.5f * t + t + 0.3f * t;
   const float guess_h = H - top - bottom;
+  pad_for_labels(yr, guess_h, t);
   const int ytarget = std::clamp(static_cast<int>(guess_h / (2.6f * t)), 2, 7);
   std::vector<double> yticks = axis_ticks(yr, log, ytarget);
   auto tick_col_width = [&](const std::vector<double>& ticks, bool lg) {
@@ -420,6 +438,7 @@ Figure layout_plot(const PlotSpec& spec, float W, float H, const FigureStyle& st
   if (zoom) {
     Range late = data_range_y(spec, false, t_mid);
     settle(late, false);
+    pad_for_labels(late, guess_h, t);
     const std::vector<double> lt = nice_ticks(late.lo, late.hi, ytarget);
     const float gap = 1.2f * t + tick_col_width(lt, false);
     const float main_w = std::round((area.width() - gap) * 0.6f);
@@ -516,6 +535,7 @@ Figure layout_panel(const std::vector<const PlotSpec*>& plots, double t0, double
         logs[i] = uses_log(*plots[i]);
         yrs[i] = data_range_y(*plots[i], logs[i]);
         settle(yrs[i], logs[i]);
+        pad_for_labels(yrs[i], cell - header - gap, t);
         yticks[i] = axis_ticks(yrs[i], logs[i], ytarget);
         for (double v : yticks[i])
           tick_w = std::max(tick_w, std::ceil(metrics.width(axis_tick_text(v, logs[i], yticks[i]), t)));

@@ -632,9 +632,12 @@ Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
       glDisable(GL_CULL_FACE);
       glEnable(GL_BLEND);
       glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+      // Lines test depth against the meshes but write none: among themselves the later one is on
+      // top (a tracked trail over the IK's along the same path, a shadow over the grid), so two
+      // nearly coincident ribbons cannot fight and speckle.
+      glDepthMask(GL_FALSE);
       m.draw_view_lines(v);
       glUseProgram(m.mesh_prog.get());
-      glDepthMask(GL_FALSE);
       m.draw_view_meshes(v, true);  // both faces: the far side shows through the ghost
       glDepthMask(GL_TRUE);
     }

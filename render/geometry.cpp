@@ -241,10 +241,9 @@ void stroke_view_lines(const View& v, std::vector<LineVertex>& verts) {
     for (std::size_t li = 0; li < v.scene.lines.size(); ++li) {
       const Polyline& line = v.scene.lines[li];
       const float hw = line.width_px * 0.5f;
-      // Lines win the depth test against the surface they lie on, and a later line wins over an
-      // earlier one along the same path (a trail over the desired path: thinned differently,
-      // their depths would otherwise fight and speckle): 16 more 24-bit depth steps per line.
-      const float bias = 2e-5f + 2e-6f * static_cast<float>(li);
+      // Lines win the depth test against the surface they lie on (among themselves the GL pass
+      // draws them in order without writing depth: the later one is on top).
+      const float bias = 2e-5f;
       const float rgba[4] = {line.color.r, line.color.g, line.color.b, line.color.a};
       float phase = 0;
       // Runs of points in front of the eye (a segment with an end behind it is not drawn).

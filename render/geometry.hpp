@@ -77,8 +77,8 @@ void thin_polyline(std::vector<ScreenPoint>& pts, float tol, float ztol);
 void emit_polyline(const std::vector<ScreenPoint>& pts, float hw, float W, float H, const float rgba[4], float bias,
                    std::vector<LineVertex>& verts);
 
-// Every polyline of the view (projected, thinned, dashed, in order) as triangles; a later line
-// wins depth ties with an earlier one along the same path.
+// Every polyline of the view (projected, thinned, dashed, in order) as triangles, depth biased to
+// win against the surface a line lies on.
 void stroke_view_lines(const View& v, std::vector<LineVertex>& verts);
 
 }  // namespace softik::render
