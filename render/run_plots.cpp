@@ -293,7 +293,10 @@ std::vector<std::pair<std::string, std::shared_ptr<const Figure>>> plot_figures(
   style.transparent = transparent;
   std::vector<std::pair<std::string, std::shared_ptr<const Figure>>> out;
   for (const PlotSpec& p : run_plots(in, th)) {
-    Figure f = layout_plot(p, static_cast<float>(s.plot_width), static_cast<float>(s.plot_height), style);
+    // Paths at equal scales get a squarer figure (a wide one would leave them a small patch).
+    const float w = p.equal_aspect ? std::min(static_cast<float>(s.plot_width), 1.5f * s.plot_height)
+                                   : static_cast<float>(s.plot_width);
+    Figure f = layout_plot(p, w, static_cast<float>(s.plot_height), style);
     if (!transparent && !f.fills.empty()) f.fills.front().fill = bg;
     f.background = transparent ? Color{0, 0, 0, 0} : bg;
     out.emplace_back(p.stem, std::make_shared<const Figure>(std::move(f)));
