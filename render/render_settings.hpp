@@ -3,6 +3,7 @@
 // overrides of `softik render`. Sizes in pixels, rates in frames per second, angles in degrees,
 // lengths in mm in the robot's base frame. Every field's in-class default is the scene default.
 #include <Eigen/Core>
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -49,6 +50,9 @@ struct RenderSettings {
   std::string title;                 // the frames' title; "" = the scene's title
   int crf = 20;              // x264 constant rate factor (0..51, lower is better)
   std::string preset = "veryfast";  // x264 preset
+  // Regions ignored by golden-frame comparisons (--golden), e.g. the time text: {x, y, w, h} in
+  // pixels of the frame, top-left origin.
+  std::vector<std::array<int, 4>> golden_mask;
 };
 
 // InvalidInput naming the field when a size, rate or count is out of range (odd or absurd sizes),
