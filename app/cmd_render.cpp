@@ -8,6 +8,7 @@
 #include "app/pipeline.hpp"
 #include "app/progress.hpp"
 #include "app/render_options.hpp"
+#include "app/scene_budget.hpp"
 
 namespace softik::app {
 namespace {
@@ -27,6 +28,7 @@ int run_render(const RenderArgs& args) {
   options.stop_after = Stage::Render;
   options.output = args.output;
   options.golden = args.golden;
+  options.cost_option = fps_option(args.render.fps);
   Result<RunResult> run = run_with_progress(scene, options);
   if (!run.ok()) return report_error(run.error());
   // Summary on stderr, the folder on stdout (scripts read it).
@@ -36,6 +38,7 @@ int run_render(const RenderArgs& args) {
   std::cerr << "softik render: " << m.frames << " frames " << m.width << "x" << m.height << " @ "
             << m.fps << " fps, " << m.msaa << "x MSAA in " << stage_seconds(r, "render") << " s ("
             << m.renderer << ")\n";
+  for (const auto& n : m.notes) std::cerr << "softik render: note: " << n << "\n";
   std::cout << r.folder.string() << "\n";
   return static_cast<int>(run_exit_code(r));
 }

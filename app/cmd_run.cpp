@@ -8,6 +8,7 @@
 #include "app/pipeline.hpp"
 #include "app/progress.hpp"
 #include "app/render_options.hpp"
+#include "app/scene_budget.hpp"
 
 namespace softik::app {
 namespace {
@@ -29,10 +30,13 @@ int run_scene(const RunArgs& args) {
   options.output = args.out;
   options.render = !args.no_render;
   options.golden = args.golden;
+  options.cost_option = fps_option(args.render.fps);
   Result<RunResult> run = run_with_progress(scene, options);
   if (!run.ok()) return report_error(run.error());
   // The page on stdout; the verdict decides the exit code.
   const RunResult& r = run.value();
+  if (r.render)
+    for (const auto& n : r.render->notes) std::cerr << "softik run: note: " << n << "\n";
   if (r.golden) std::cerr << r.golden->console;
   const std::filesystem::path dir =
       args.out.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(args.out);

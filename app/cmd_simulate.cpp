@@ -22,8 +22,12 @@ int run_simulate(const SimulateArgs& args) {
   Result<Scene> loaded = load_scene_argument(args.scene);
   if (!loaded.ok()) return report_error(loaded.error());
   Scene& scene = loaded.value();
-  scene.has_dynamics = true;  // without a [dynamics] table: the published defaults
   PipelineOptions options;
+  if (!scene.has_dynamics) {
+    // Without a [dynamics] table: the published defaults (a cost the scene's own check did not count).
+    scene.has_dynamics = true;
+    options.cost_option = "`simulate`'s default [dynamics]";
+  }
   options.stop_after = Stage::Simulation;
   options.output = args.output;
   options.commit_failed_simulation = true;

@@ -10,6 +10,8 @@
 
 #include "app/commands.hpp"
 #include "app/output_dir.hpp"
+#include "app/pipeline.hpp"
+#include "app/scene_budget.hpp"
 #include "app/scene_loader.hpp"
 #include "core/kinematics.hpp"
 #include "core/workspace.hpp"
@@ -32,15 +34,6 @@ struct WorkspaceArgs {
 };
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-std::string utc_now_iso() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 // The rest posture's link nodes per segment (mm).
 std::vector<std::vector<Eigen::Vector3d>> rest_posture(const core::RobotModel& m) {
@@ -156,7 +149,7 @@ int run_workspace(const WorkspaceArgs& args) {
   if (args.samples > 0) options.samples = args.samples;
   options.threads = args.threads;
   const fs::path target = args.output.empty() ? fs::path("out") / (scene.name + "-workspace") : fs::path(args.output);
-  Result<StagedDir> dir = StagedDir::create(target);
+  Result<StagedDir> dir = StagedDir::create(target, scene_input_paths(scene));
   if (!dir.ok()) return report_error(dir.error());
 
   // Sample and measure

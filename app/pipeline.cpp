@@ -7,12 +7,13 @@
 #include <ctime>
 
 #include "app/output_dir.hpp"
+#include "app/scene_budget.hpp"
 #include "app/scene_loader.hpp"
 #include "core/enum_names.hpp"
-#include "core/kinematics.hpp"
 #include "render/animation.hpp"
 #include "render/media/file_writer.hpp"
 #include "render/movie.hpp"
+#include "render/video_probe.hpp"
 #include "report/html_report.hpp"
 #include "report/ik_writer.hpp"
 #include "report/sim_writer.hpp"
@@ -41,17 +42,11 @@ Status write_data(const fs::path& dir, RunResult& run, const std::string& name, 
   return Status::success();
 }
 
-std::string utc_now_iso() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
-// Everything that can be bad input in the options, before any work.
-Status check_options(const Scene& scene, const PipelineOptions& o, bool rendering) {
+// Everything that can be bad input in the options and the run's size, before any work: render
+// settings, golden options, the run's cost against the limits (docs/limits.md), the renderer's
+// support of [render] msaa, and the output folder (which must not hold the run's own inputs).
+Status check_options(const Scene& scene, const PipelineOptions& o, bool simulating, bool rendering,
+                     const fs::path& target, const std::vector<fs::path>& inputs) {
   if (rendering)
     if (Status s = render::validate(scene.render); !s.ok()) return s;
   if (o.golden.enabled()) {
@@ -61,7 +56,11 @@ Status check_options(const Scene& scene, const PipelineOptions& o, bool renderin
       return invalid_input("--golden compares the key frames (or, with --png, every frame), but "
                            "render.key_frames is 0");
   }
-  return check_golden_options(o.golden);
+  if (Status s = check_golden_options(o.golden); !s.ok()) return s;
+  if (Status s = check_run_cost(scene, simulating, rendering, o.cost_option); !s.ok()) return s;
+  if (rendering)
+    if (Status s = check_render_support(scene); !s.ok()) return s;
+  return check_run_output(target, inputs, o.golden);
 }
 
 // [stages] --------------------------------------------------------------------------------------
@@ -98,34 +97,6 @@ Status stage_simulate(const Scene& scene, RunResult& run, const fs::path& dir) {
   });
 }
 
-// What the renderer draws, out of the run (the simulation's SI state becomes postures).
-render::AnimationInput animation_input(const Scene& scene, const RunResult& run) {
-  render::AnimationInput in;
-  in.scene_name = scene.name;
-  in.title = scene.title;
-  in.robot = scene.robot;
-  in.path_t_s = run.trajectory.t_s;
-  in.path_mm = run.trajectory.p_mm;
-  for (const core::IkPoint& p : run.ik.points) {
-    in.ik_t_s.push_back(p.t_s);
-    in.ik_q.push_back(p.q);
-    in.ik_tip_mm.push_back(p.tip_mm);
-    in.ik_error_mm.push_back(p.error_mm);
-  }
-  if (run.sim && run.sim->size() > 0) {
-    const core::SimLog& log = *run.sim;
-    const std::size_t n = std::min(log.t_s.size(), log.q.size());
-    for (std::size_t i = 0; i < n; ++i) {
-      in.sim_t_s.push_back(log.t_s[i]);
-      in.sim_q.push_back(core::from_dynamics_state(scene.robot, log.q[i]));
-      in.sim_tip_mm.push_back(i < log.tip_mm.size() ? log.tip_mm[i] : Eigen::Vector3d::Zero());
-      in.sim_target_mm.push_back(i < log.target_mm.size() ? log.target_mm[i] : Eigen::Vector3d::Zero());
-      in.sim_pressure_pa.push_back(i < log.u_pa.size() ? Eigen::VectorXd(log.u_pa[i]) : Eigen::VectorXd());
-    }
-  }
-  return in;
-}
-
 // video.mp4, poster.png, keyframes/, plots/ (and frames/).
 Status stage_render(const Scene& scene, const PipelineOptions& o, RunResult& run, const fs::path& dir) {
   render::ProgressFn progress;
@@ -133,9 +104,18 @@ Status stage_render(const Scene& scene, const PipelineOptions& o, RunResult& run
     progress = [&o](int done, int total) {
       o.progress("render", static_cast<std::size_t>(done), static_cast<std::size_t>(total));
     };
-  Result<media::RenderSummary> r = timed(run, "render", [&] {
-    const render::Animation animation(animation_input(scene, run), scene.render);
-    return render::render_movie(animation, scene.render, dir, progress, &run.files);
+  Result<media::RenderSummary> r = timed(run, "render", [&]() -> Result<media::RenderSummary> {
+    const render::Animation animation(
+        render::animation_input(scene.name, scene.title, scene.robot, scene.ik, run.trajectory, run.ik,
+                                run.sim ? &*run.sim : nullptr),
+        scene.render);
+    media::Manifest written;
+    Result<media::RenderSummary> out = render::render_movie(animation, scene.render, dir, progress, &written);
+    if (!out.ok()) return out;
+    // The files must be what the render claims (a stream, every frame): never a PASS otherwise.
+    if (Status s = render::verify_movie_outputs(dir, out.value(), written); !s.ok()) return s.error();
+    for (const media::OutputFile& f : written.files()) run.files.add(f.path, f.kind);
+    return out;
   });
   if (!r.ok()) return r.error();
   run.render = std::move(r).value();
@@ -202,6 +182,9 @@ Status stage_report(const Scene& scene, RunResult& run, const fs::path& dir) {
   in.trajectory = &run.trajectory;
   in.ik = &run.ik;
   in.sim = run.sim ? &*run.sim : nullptr;
+  in.robot = &scene.robot;
+  in.ik_options = &scene.ik;
+  in.render_settings = &scene.render;
   in.render = run.render ? &*run.render : nullptr;
   in.files = &run.files;
   report::RunMetrics& m = in.metrics;
@@ -233,15 +216,17 @@ Result<RunResult> run_pipeline(const Scene& scene, const PipelineOptions& o) {
   const bool simulating = o.stop_after >= Stage::Simulation && o.simulate && scene.has_dynamics;
   const bool rendering = o.stop_after >= Stage::Render && o.render;
   RunResult run;
-  // Bad input first: options, then the path (an expression may fail at a sample).
-  if (Status s = check_options(scene, o, rendering); !s.ok()) return s.error();
+  // Bad input first: options, the run's size and the output folder, then the path (an
+  // expression may fail at a sample).
+  const fs::path target = o.output.empty() ? fs::path("out") / scene.name : o.output;
+  const std::vector<fs::path> inputs = run_input_paths(scene, o.golden);
+  if (Status s = check_options(scene, o, simulating, rendering, target, inputs); !s.ok()) return s.error();
   Result<core::Trajectory> path = core::sample_trajectory(scene.trajectory);
   if (!path.ok()) return path.error();
   run.trajectory = std::move(path).value();
 
   // The staged output folder replaces the target only when complete.
-  const fs::path target = o.output.empty() ? fs::path("out") / scene.name : o.output;
-  Result<StagedDir> staged = StagedDir::create(target);
+  Result<StagedDir> staged = StagedDir::create(target, inputs);
   if (!staged.ok()) return staged.error();
   const fs::path& dir = staged.value().path();
   run.folder = staged.value().target();
@@ -265,6 +250,15 @@ Result<RunResult> run_pipeline(const Scene& scene, const PipelineOptions& o) {
     if (Status s = stage_report(scene, run, dir); !s.ok()) return s.error();
   if (Status s = staged.value().commit(); !s.ok()) return s.error();
   return run;
+}
+
+std::string utc_now_iso() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
 }
 
 double stage_seconds(const RunResult& run, std::string_view stage) {

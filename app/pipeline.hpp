@@ -50,6 +50,9 @@ struct PipelineOptions {
   // still commits its folder (ik.*, the partial sim.csv, sim.json saying "failed") when it stops
   // after the simulation: `softik simulate` keeps the evidence.
   bool commit_failed_simulation = false;
+  // What on the command line changed the run's cost since the scene's own check at load
+  // ("--fps 60", "`simulate`'s default [dynamics]"; "" = nothing), for check_run_cost's messages.
+  std::string cost_option;
   ProgressFn progress;           // null: no progress
 };
 
@@ -79,6 +82,9 @@ struct RunResult {
 // Runtime (exit 3, e.g. no GL context, a failed simulation); the staged folder is then discarded
 // (except with commit_failed_simulation, see above).
 Result<RunResult> run_pipeline(const Scene& scene, const PipelineOptions& options);
+
+// The current UTC time in ISO 8601 ("2024-05-01T12:00:00Z"), for the pages' headers.
+std::string utc_now_iso();
 
 // The wall time of a stage ("render"), s; 0 when it did not run.
 double stage_seconds(const RunResult& run, std::string_view stage);

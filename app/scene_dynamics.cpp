@@ -16,7 +16,9 @@ const TableSchema<Scene>& dynamics_table() {
     TableSchema<Scene> t("dynamics");
     t.number("rate_hz", [](auto& s) -> auto& { return s.simulation.rate_hz; }, "Hz",
              Range::closed(1.0, 1e6),
-             "control and integration rate; one sim.csv row per control step (paper exp. 2: 250 Hz)");
+             "control and integration rate; one sim.csv row per control step (paper exp. 2: 250 Hz). The "
+             "steps, `(duration_s + hold_s) * rate_hz`, must fit the memory budget: about 5 million for "
+             "one segment in the default 4 GiB ([docs/limits.md](../docs/limits.md))");
     t.integer("substeps", [](auto& s) -> auto& { return s.simulation.substeps; }, 1, 1000,
               "integrator steps per control step (the control is held over the step)");
     t.number("hold_s", [](auto& s) -> auto& { return s.simulation.hold_s; }, "s",
@@ -28,11 +30,11 @@ const TableSchema<Scene>& dynamics_table() {
     t.number("line_density_kg_per_m",
              [](auto& s) -> auto& { return s.simulation.dynamics.line_density_kg_per_m; }, "kg/m",
              Range::positive(),
-             "backbone line density m0/l0 per unit rest length (0.0173 / 0.0644); segment mass = "
-             "density x L");
+             "backbone line density m0/l0 at rest per unit rest length (0.017 / 0.064); segment mass = "
+             "density x L (the code's convention scales it by 1 / (1 + eps), docs/MATH.md)");
     t.number("radius_m", [](auto& s) -> auto& { return s.simulation.dynamics.radius_m; }, "m",
              Range::non_negative(),
-             "cross-section radius; each slice is a thin disc, inertia dm r^2/4 (I + t t^T)");
+             "cross-section radius; slice inertia dm r^2/(4 l) (I + t t^T) (the code's; docs/MATH.md)");
     t.number("payload_kg", [](auto& s) -> auto& { return s.simulation.dynamics.payload_kg; }, "kg",
              Range::non_negative(), "point mass at the robot's tip");
     t.step([](TomlSection&, Scene& s, const Scene&) {
@@ -67,7 +69,7 @@ const TableSchema<Scene>& dynamics_table() {
               "Gauss-Legendre points per segment for M, C, G");
     t.number("newton_tolerance", [](auto& s) -> auto& { return s.simulation.integrator.tolerance; }, "",
              Range::closed(1e-15, 1e-2),
-             "implicit midpoint Newton stop: every velocity update <= tol (1 + abs(v))");
+             "trapezoidal Newton stop: the estimated error of every end velocity <= tol (1 + abs(v))");
     t.integer("newton_max_iterations",
               [](auto& s) -> auto& { return s.simulation.integrator.max_iterations; }, 1, 1000,
               "per step; exceeding it ends the run as a step failure (exit 3)");
@@ -81,7 +83,7 @@ const TableSchema<Scene>& controller_table() {
     TableSchema<Scene> t("controller");
     t.choice("mode", [](auto& s) -> auto& { return s.simulation.controller.mode; },
              core::kControllerModeNames,
-             "`model`: `tau = M(q)[qdd_d + kv (qd_d - qd) + kp (q_d - q)] + K(q_d) + G(q_d)` (paper "
+             "`model`: `tau = M(q)[qdd_d + kv (qd_d - qd) + kp (q_d - q)] + K(q_d) q_d + G(q_d)` (paper "
              "Eq. controller1 with the stable signs, MATH.md section 9); `pd`: the same without M "
              "(the 3D experiment's form, paper gains kp = 0.16, kv = 0); `replay`: open loop (paper "
              "experiment 1): the commands of a `model` closed loop on the nominal robot (no "
@@ -96,14 +98,20 @@ const TableSchema<Scene>& controller_table() {
     t.boolean("reference_rates", [](auto& s) -> auto& { return s.simulation.controller.reference_rates; },
               "feed `qd_d` (and `qdd_d`) forward from central differences of the IK track; the "
               "paper sets both to 0 (\"slow paths\")");
+    // core's default (the full feedforward) where it is defined: with the reference's rates.
+    t.step([](TomlSection&, Scene& s, const Scene&) {
+      core::ControllerParams& k = s.simulation.controller;
+      if (!k.reference_rates) k.feedforward = core::Feedforward::Static;
+    });
     t.choice("feedforward", [](auto& s) -> auto& { return s.simulation.controller.feedforward; },
              core::kFeedforwardNames,
-             "what the law feeds forward besides `M(q) qdd_d`: `static` is `K(q_d) + G(q_d)` (the "
-             "paper's law); `full` adds the reference motion's Coriolis and damping forces "
-             "`C(q_d, qd_d) qd_d + R qd_d` (and, in `pd` mode, `M(q) qdd_d`), i.e. the model's "
-             "whole inverse dynamics along the reference. Needs `reference_rates = true`. On the "
-             "paper's Experiment 2 circle (1 Hz) it takes the steady tracking error from 4.9 mm to "
-             "0.10 mm")
+             "what the law feeds forward besides `M(q) qdd_d`: `static` is `K(q_d) q_d + G(q_d)` (the "
+             "paper's law); `full` adds the reference motion's Coriolis, damping and creep forces "
+             "`C(q_d, qd_d) qd_d + R qd_d - Klm lam_d` (and, in `pd` mode, `M(q) qdd_d`), i.e. the "
+             "model's whole inverse dynamics along the reference. Needs `reference_rates = true` (an "
+             "error otherwise). On the paper's Experiment 2 circle (1 Hz) it takes the steady "
+             "tracking error from 2.2 mm to 0.21 mm")
+        .default_doc("`\"full\"` with `reference_rates`, else `\"static\"`")
         .then([](TomlSection& t, Scene& s, const Scene&) {
           const core::ControllerParams& k = s.simulation.controller;
           if (k.feedforward == core::Feedforward::Full && !k.reference_rates)
@@ -141,8 +149,8 @@ const TableSchema<Scene>& actuator_table() {
              "not stated)");
     t.number("alpha_bending", [](auto& s) -> auto& { return s.simulation.actuator.alpha_bending; },
              "J m/Pa", Range::positive(),
-             "`a_k`: rows `-a_k cos gamma_i` and `a_k sin gamma_i` (the printed paper's second `cos` "
-             "row is the misprint MATH.md corrects; paper alpha_2 = 7.91e-7)");
+             "`a_k`: rows `a_k sin gamma_i` and `-a_k cos gamma_i` (the authors' code's; bellow i "
+             "bends toward gamma_i - 90 deg; planar: `a_k cos gamma_i`; paper alpha_2 = 7.91e-7)");
     t.interval("pressure_kpa", [](auto& s) -> auto& { return s.simulation.actuator.pressure_min_pa; },
                [](auto& s) -> auto& { return s.simulation.actuator.pressure_max_pa; }, "kPa",
                Range::closed(-1e4, 1e4), "regulator range", Conversion::Kilo)

@@ -6,9 +6,12 @@
 #include <sstream>
 #include <system_error>
 
+#include "app/scene_budget.hpp"
 #include "app/scene_schema.hpp"
 #include "app/toml_reader.hpp"
+#include "app/toml_prescan.hpp"
 #include "assets/assets.hpp"
+#include "render/media/input_file.hpp"
 
 namespace softik::app {
 namespace fs = std::filesystem;
@@ -16,10 +19,13 @@ namespace {
 
 constexpr const char* kDefaultSceneAsset = "scenes/default.toml";
 constexpr const char* kDefaultSceneName = "<default>";
+constexpr media::InputKind kSceneFileKind{
+    "scene file", "a .toml scene file, or \"default\" for the built-in scene"};
 
 bool simulated(const Scene& s) { return s.has_dynamics; }
 
 Scene parse_scene(std::string_view text, const std::string& file) {
+  if (Status s = prescan_toml(text, file); !s.ok()) throw SceneError(s.error().message);
   const toml::table doc = parse_toml(text, file);
   auto ctx = std::make_shared<TomlContext>();
   ctx->file = file;
@@ -28,6 +34,7 @@ Scene parse_scene(std::string_view text, const std::string& file) {
   scene.source = file;
   for (const SceneTable& table : scene_tables()) table.read(root, scene);
   check_unknown_keys(*ctx, doc);
+  check_run_cost_at_load(root, scene);
   return scene;
 }
 
@@ -48,6 +55,7 @@ const std::vector<SceneTable>& scene_tables() {
       table_entry(controller_table(), {.written = simulated}),
       table_entry(actuator_table(), {.written = simulated}),
       table_entry(render_table()),
+      table_entry(render_camera_table(), {.written = render_camera_written, .shorthand = true}),
       table_entry(checks_table(), {.omit_if_empty = true}),
       table_entry(published_table(), {.omit_if_empty = true}),
       table_entry(workspace_table()),
@@ -64,18 +72,9 @@ Result<Scene> load_scene_text(std::string_view text, const std::string& file) {
 }
 
 Result<Scene> load_scene_file(const fs::path& file) {
-  std::error_code ec;
-  if (!fs::exists(file, ec))
-    return invalid_input(file.string() + ": scene file not found (expected a .toml scene file, "
-                                         "or \"default\" for the built-in scene)");
-  if (fs::is_directory(file, ec))
-    return invalid_input(file.string() + ": is a folder (expected a .toml scene file)");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return invalid_input(file.string() + ": cannot read the scene file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) return invalid_input(file.string() + ": cannot read the scene file");
-  return load_scene_text(text.str(), file.string());
+  Result<std::string> text = media::read_input_file(file, media::kMaxSceneFileBytes, kSceneFileKind);
+  if (!text.ok()) return text.error();
+  return load_scene_text(text.value(), file.string());
 }
 
 Result<Scene> load_default_scene() {

@@ -124,7 +124,9 @@ SceneTable table_entry(const TableSchema<Scene>& table, TableOptions o) {
       return;
     }
     TomlSection owner = schema_detail::section_at(root, parent);
-    TomlSection section = owner.section(key);
+    const bool plain = o.shorthand && owner.has(key) && !owner.is_table(key);
+    TomlSection section = plain ? TomlSection(std::make_shared<TomlContext>(), nullptr, owner.key_path(key), {})
+                                : owner.section(key);
     if (o.required && !section.present()) owner.fail(key, "is missing", o.missing);
     if (o.on_present) o.on_present(scene, section.present());
     schema->read(section, scene, scene);

@@ -121,6 +121,10 @@ class TableSchema {
   template <class Get, class V, std::size_t N>
   TableSchema& choice(const char* name, Get get, const core::EnumName<V> (&names)[N],
                       const char* doc);
+  // The same with names known at run time (their `name` strings must outlive the schema).
+  template <class Get, class V>
+  TableSchema& choice(const char* name, Get get, std::vector<core::EnumName<V>> names,
+                      const char* doc);
   // [lo, hi] with lo <= hi into two fields.
   template <class GetLo, class GetHi>
   TableSchema& interval(const char* name, GetLo lo, GetHi hi, const char* unit, Range range,
@@ -134,6 +138,10 @@ class TableSchema {
   template <class Get>
   TableSchema& vector3(const char* name, Get get, const char* type, const char* unit,
                        const char* doc, bool planar_xy = false, bool write_xy = false);
+  // An optional [x, y, z] into a std::optional<Eigen::Vector3d>: absent stays nullopt (and is
+  // not written); [x, y] is read with z = 0. README default "not set".
+  template <class Get>
+  TableSchema& optional_vector3(const char* name, Get get, const char* unit, const char* doc);
   // A non-zero [x, y, z], normalised on load.
   template <class Get>
   TableSchema& direction(const char* name, Get get, const char* doc);
@@ -152,6 +160,9 @@ class TableSchema {
   TableSchema& default_doc(const char* text);
   TableSchema& selects_case();
   TableSchema& range_doc(const char* text);
+  // The key may instead be a table of the same name, read by its own TableSchema (e.g. `[render]
+  // camera = "iso"` or a [render.camera] table): when it is a table, this key is not read here.
+  TableSchema& or_table(const char* type);
 
   // A step between keys: sets defaults that depend on keys read before (or on the robot).
   TableSchema& step(std::function<void(TomlSection&, T&, const Scene&)> fn);
@@ -197,6 +208,9 @@ struct TableOptions {
   std::function<bool(const Scene&)> written;           // null: always written
   bool omit_if_empty = false;                          // not written when no key is
   std::function<void(Scene&, bool present)> on_present;  // told whether the table was there
+  // The parent's key may instead hold a plain value (the shorthand its own key reads, see
+  // TableSchema::or_table): then the table reads as absent.
+  bool shorthand = false;
 };
 
 // A table of Scene fields.
@@ -223,6 +237,8 @@ const TableSchema<Scene>& dynamics_table();                // app/scene_dynamics
 const TableSchema<Scene>& controller_table();              // app/scene_dynamics.cpp
 const TableSchema<Scene>& actuator_table();                // app/scene_dynamics.cpp
 const TableSchema<Scene>& render_table();                  // app/scene_render.cpp
+const TableSchema<Scene>& render_camera_table();           // app/scene_render.cpp
+bool render_camera_written(const Scene& scene);  // [render.camera] changes the preset's view
 const TableSchema<Scene>& checks_table();                  // app/scene_checks.cpp
 const TableSchema<Scene>& published_table();               // app/scene_checks.cpp
 const TableSchema<Scene>& workspace_table();               // app/scene_workspace.cpp

@@ -1,6 +1,8 @@
 #pragma once
 // Template definitions of app/scene_schema.hpp (include that header, not this one).
 // Sections: [helpers] [keys] [modifiers] [read, write, doc] [arrays of tables]
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <tuple>
@@ -21,6 +23,14 @@ toml::table& table_at(toml::table& root, const std::string& path);
 std::string describe_range(const Range& r);
 std::string describe_integers(long long min, long long max);
 toml::array array_of(std::span<const double> values);
+
+// A direction normalised on load, left as written when it is a unit vector to rounding (4 ulp),
+// so that the resolved scene loads back to the same numbers (found by tests/fuzz: renormalising
+// (0, 0.70710678118654746, 0.70710678118654746) moved both components by 1 ulp every round).
+inline Eigen::Vector3d unit_direction(const Eigen::Vector3d& v) {
+  const double n = v.norm();
+  return std::abs(n - 1.0) <= 4 * std::numeric_limits<double>::epsilon() ? v : Eigen::Vector3d(v / n);
+}
 
 template <class V>
 std::string names_text(const std::vector<core::EnumName<V>>& names) {
@@ -182,8 +192,14 @@ template <class T>
 template <class Get, class V, std::size_t N>
 TableSchema<T>& TableSchema<T>::choice(const char* name, Get get,
                                        const core::EnumName<V> (&names_in)[N], const char* doc) {
+  return choice(name, get, std::vector<core::EnumName<V>>(names_in, names_in + N), doc);
+}
+
+template <class T>
+template <class Get, class V>
+TableSchema<T>& TableSchema<T>::choice(const char* name, Get get, std::vector<core::EnumName<V>> names,
+                                       const char* doc) {
   KeySpec<T>& k = add(name, "string", "", doc);
-  const std::vector<core::EnumName<V>> names(names_in, names_in + N);
   const std::string key = name;
   std::vector<std::string> options;
   for (const auto& n : names) options.emplace_back(n.name);
@@ -292,6 +308,33 @@ TableSchema<T>& TableSchema<T>::vector3(const char* name, Get get, const char* t
 
 template <class T>
 template <class Get>
+TableSchema<T>& TableSchema<T>::optional_vector3(const char* name, Get get, const char* unit,
+                                                 const char* doc) {
+  KeySpec<T>& k = add(name, "[x, y, z]", unit, doc);
+  const std::string key = name;
+  k.read = [=](TomlSection& t, T& v, const Scene&) {
+    if (!t.has(key)) return;
+    const Eigen::VectorXd r = t.vector(key, Eigen::Vector3d::Zero(), 3, 2);
+    get(v) = Eigen::Vector3d(r[0], r[1], r[2]);
+  };
+  k.write = [=](const T& v, const Scene&, toml::table& out) {
+    if (const auto& f = get(v)) {
+      const double values[3] = {f->x(), f->y(), f->z()};
+      out.insert_or_assign(key, schema_detail::array_of(values));
+    }
+  };
+  k.show = [=](const T& v, const Scene&) {
+    const auto& f = get(v);
+    if (!f) return std::string("not set");
+    const double values[3] = {f->x(), f->y(), f->z()};
+    return "`" + show_numbers(values) + "`";
+  };
+  k.range_text = [](const T&, const Scene&) { return std::string("finite; [x, y] means z = 0"); };
+  return *this;
+}
+
+template <class T>
+template <class Get>
 TableSchema<T>& TableSchema<T>::direction(const char* name, Get get, const char* doc) {
   vector3(name, get, "[x, y, z]", "", doc);
   KeySpec<T>& k = last();
@@ -301,7 +344,7 @@ TableSchema<T>& TableSchema<T>::direction(const char* name, Get get, const char*
     const Eigen::VectorXd r = t.vector(key, Eigen::Vector3d(f), 3);
     if (!(r.norm() > 1e-12))
       t.fail(key, "is the zero vector", "a non-zero [x, y, z] (normalised on load)");
-    f = Eigen::Vector3d(r[0], r[1], r[2]).normalized();
+    f = schema_detail::unit_direction(Eigen::Vector3d(r[0], r[1], r[2]));
   };
   k.range_text = [](const T&, const Scene&) { return std::string("non-zero, normalised on load"); };
   return *this;
@@ -399,6 +442,17 @@ TableSchema<T>& TableSchema<T>::selects_case() {
 template <class T>
 TableSchema<T>& TableSchema<T>::range_doc(const char* text) {
   last().range_doc = text;
+  return *this;
+}
+
+template <class T>
+TableSchema<T>& TableSchema<T>::or_table(const char* type) {
+  KeySpec<T>& k = last();
+  k.type = type;
+  const std::string key = k.name;
+  k.read = [key, read = std::move(k.read)](TomlSection& t, T& v, const Scene& scene) {
+    if (!t.is_table(key)) read(t, v, scene);
+  };
   return *this;
 }
 

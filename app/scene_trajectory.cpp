@@ -10,8 +10,10 @@
 #include <string>
 #include <vector>
 
+#include "app/scene_budget.hpp"
 #include "app/scene_schema.hpp"
 #include "core/trajectory.hpp"
+#include "render/media/input_file.hpp"
 
 namespace softik::app {
 namespace {
@@ -25,8 +27,10 @@ using core::TrajectorySpec;
 // Errors name the CSV file and line.
 std::vector<Eigen::Vector3d> read_waypoints(TomlSection& t, const std::string& key, const fs::path& file,
                                             bool planar) {
-  std::ifstream in(file);
-  if (!in) t.fail(key, "cannot read \"" + file.string() + "\"", "a readable CSV file relative to the scene file");
+  Result<std::string> text = media::read_input_file(
+      file, media::kMaxWaypointFileBytes, {"waypoint file", "a CSV file (header x,y,z) relative to the scene file"});
+  if (!text.ok()) t.fail(key, text.error().message, "");
+  std::istringstream in{std::string(media::strip_utf8_bom(text.value()))};
   const std::string where = file.string();
   const auto csv_error = [&](int line, const std::string& what) -> void {
     throw SceneError(where + ":" + std::to_string(line) + ": " + t.key_path(key) + ": " + what);
@@ -127,23 +131,21 @@ bool rose_circle_helix(const Scene& s, const Scene& c) {
   return rose(s, c) || s.trajectory.kind == TrajectoryKind::Circle || s.trajectory.kind == TrajectoryKind::Helix;
 }
 
-// An expression key must parse and evaluate; planar robots have no z.
+// An expression key must parse and be finite at every sample of t; planar robots have no z.
 void check_expression_key(TomlSection& t, const std::string& key, const std::string& expression,
-                          bool planar) {
+                          const TrajectorySpec& spec, bool planar) {
   if (planar && key == "z" && t.has("z") && expression != "0")
     t.fail("z", "is given for a planar robot", "no z (planar paths lie in the X-Y plane)");
   const Status st = core::check_expression(expression);
   if (!st.ok()) t.fail(key, st.error().message, "a muparser expression in t, e.g. \"175 + 50*cos(t)\"");
+  const Status samples = core::check_expression_samples(expression, spec.t_min, spec.t_max, spec.points);
+  if (!samples.ok()) t.fail(key, samples.error().message, "a finite number at every sample of t");
 }
 
 // Resolves the waypoint file against the scene's folder and reads it.
 void load_waypoints(TomlSection& t, Scene& scene, const Scene&) {
   TrajectorySpec& s = scene.trajectory;
-  fs::path file(s.waypoints_file);
-  if (file.is_relative()) {
-    const bool embedded = scene.source.empty() || scene.source.front() == '<';
-    file = (embedded ? fs::current_path() : fs::path(scene.source).parent_path()) / file;
-  }
+  const fs::path file = resolve_scene_path(scene.source, s.waypoints_file);
   std::error_code ec;
   if (!fs::exists(file, ec))
     t.fail("file", "\"" + file.string() + "\" does not exist", "a CSV file (header x,y,z) relative to the scene file");
@@ -186,7 +188,10 @@ const TableSchema<Scene>& trajectory_table() {
                    "a multiple of 4: the authors' flower has four equal petals");
         });
     t.number("duration_s", [](auto& s) -> auto& { return s.trajectory.duration_s; }, "s",
-             Range::non_negative(), "time of the last sample");
+             Range::non_negative(),
+             "time of the last sample; a render may have at most 216,000 frames (`1 + floor((duration_s "
+             "+ hold_s) * fps)`, 2 hours at 30 fps), and the whole run must fit the memory budget "
+             "([docs/limits.md](../docs/limits.md))");
 
     // flower, circle, helix
     t.vector3("centre_mm", [](auto& s) -> auto& { return s.trajectory.centre_mm; }, "[x, y, z]", "mm",
@@ -236,7 +241,7 @@ const TableSchema<Scene>& trajectory_table() {
                "robots: no `z` other than `\"0\"`")
           .when(expression)
           .then([name, member](TomlSection& t, Scene& s, const Scene&) {
-            check_expression_key(t, name, s.trajectory.*member, s.robot.planar());
+            check_expression_key(t, name, s.trajectory.*member, s.trajectory, s.robot.planar());
           });
       if (name == "z") t.write_when([](const Scene& s, const Scene&) { return !s.robot.planar(); });
     }

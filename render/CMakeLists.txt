@@ -1,9 +1,21 @@
-# render: draw lists (no GL), the GL pass (OSMesa) and the MP4 writer; images and PNG files come
-# from the media library beneath (render/media, its own target).
+# render: the CPU side (draw lists, cameras, layout, the plot generator and its SVG back end, run
+# data, settings; no GL: softik_render_cpu) and the GL pass (OSMesa), the MP4 writer and probe
+# (softik_render). Images and PNG files come from the media library beneath (render/media, its
+# own target).
+set(_render_gl_sources frame_renderer.cpp gl_context.cpp movie.cpp video_encoder.cpp video_probe.cpp
+    figure_draw.cpp)
 file(GLOB _render_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(softik_render STATIC ${_render_sources})
+set(_render_cpu_sources ${_render_sources})
+foreach(_f ${_render_gl_sources})
+  list(REMOVE_ITEM _render_cpu_sources ${CMAKE_CURRENT_SOURCE_DIR}/${_f})
+endforeach()
+add_library(softik_render_cpu STATIC ${_render_cpu_sources})
+target_include_directories(softik_render_cpu PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(softik_render_cpu PUBLIC softik_media softik_core softik_assets PRIVATE PkgConfig::IMGUI)
+list(TRANSFORM _render_gl_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+add_library(softik_render STATIC ${_render_gl_sources})
 target_include_directories(softik_render PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(softik_render PUBLIC softik_media softik_core softik_assets
+target_link_libraries(softik_render PUBLIC softik_render_cpu softik_media softik_core softik_assets
   PRIVATE PkgConfig::OSMESA PkgConfig::IMGUI PkgConfig::LIBAV Threads::Threads)
 
 # Dear ImGui's OpenGL3 backend, compiled from the source Debian ships with libimgui-dev (the

@@ -20,10 +20,11 @@ namespace softik::render {
 using ProgressFn = std::function<void(int done, int total)>;
 
 // Renders `animation` with `settings` into `dir` (which must exist): video.mp4, poster.png,
-// keyframes/, plots/ and, with settings.png_frames, frames/. When `files` is given, every file
-// written is added to it (relative to dir, with its kind) once the render succeeded. Runtime
-// error (exit 3) when no GL context can be created, libx264 is missing or a file cannot be
-// written; InvalidInput for settings that fail validate().
+// keyframes/, plots/ (every plot as .svg and .png) and, with settings.png_frames, frames/. With
+// background = "transparent" the PNGs have alpha and the video shows the theme's background.
+// When `files` is given, every file written is added to it (relative to dir, with its kind) once
+// the render succeeded. Runtime error (exit 3) when no GL context can be created, libx264 is
+// missing or a file cannot be written; InvalidInput for settings that fail validate().
 Result<media::RenderSummary> render_movie(const Animation& animation, const RenderSettings& settings,
                                           const std::filesystem::path& dir,
                                           const ProgressFn& progress = {},

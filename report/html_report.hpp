@@ -12,6 +12,7 @@
 #include "core/trajectory.hpp"
 #include "render/media/manifest.hpp"
 #include "render/media/render_summary.hpp"
+#include "render/render_settings.hpp"
 #include "report/checks.hpp"
 #include "report/metrics.hpp"
 
@@ -28,6 +29,10 @@ struct RunReportInput {
   const core::Trajectory* trajectory = nullptr;
   const core::IkTrack* ik = nullptr;
   const core::SimLog* sim = nullptr;
+  // For the plots (the same figures as plots/*.svg; null: what the fields above say, defaults)
+  const core::RobotModel* robot = nullptr;
+  const core::IkOptions* ik_options = nullptr;
+  const render::RenderSettings* render_settings = nullptr;
   const media::RenderSummary* render = nullptr;  // null: not rendered
   // The files the run wrote before the report (the page links its data files and media from it;
   // null: none).

@@ -13,7 +13,7 @@ enum class FileKind {
   Poster,    // poster.png
   KeyFrame,  // keyframes/frame_NNNNN.png
   Frame,     // frames/frame_NNNNN.png (every frame, with [render] png_frames or --png)
-  Plot,      // plots/<name>.png (still plots at report size)
+  Plot,      // plots/<name>.svg and plots/<name>.png (still plots at report size)
   Evidence,  // golden-diff/...: a golden-frame comparison's page, JSON and images
   Report,    // index.html, report.css, summary.json
 };

@@ -3,6 +3,7 @@
 // the one render result, made by render::render_movie and read by the app (console line, golden
 // provenance) and the report (page header, video line).
 #include <string>
+#include <vector>
 
 namespace softik::media {
 
@@ -12,6 +13,7 @@ struct RenderSummary {
   int width = 0, height = 0;  // frame size, pixels
   int fps = 0;           // frames per second
   int msaa = 0;          // samples per pixel the renderer used
+  std::vector<std::string> notes;  // what the frames leave out (render::Animation::notes), one line each
 };
 
 }  // namespace softik::media

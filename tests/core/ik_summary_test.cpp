@@ -4,29 +4,12 @@
 #include <cmath>
 
 #include "core/ik_summary.hpp"
+#include "core/three_point_track.hpp"
 
 namespace softik::core {
 namespace {
 
-IkTrack three_point_track() {
-  IkTrack t;
-  t.solver = IkSolverKind::Sqp;
-  const double errors[] = {1.0, 2.0, 3.0};
-  const double us[] = {1000.0, 2000.0, 3000.0};
-  for (int i = 0; i < 3; ++i) {
-    IkPoint p;
-    p.t_s = i;
-    p.error_mm = errors[i];
-    p.solve_us = us[i];
-    p.iterations = 10 * (i + 1);
-    p.converged = i != 2;
-    p.secondary_met = i == 0;
-    p.secondary_error = i * 0.1;
-    p.q = Eigen::VectorXd::Zero(3);
-    t.points.push_back(p);
-  }
-  return t;
-}
+using testing::three_point_track;
 
 TEST(IkSummary, MatchesHandComputedMeansMediansAndMaxima) {
   IkOptions options;

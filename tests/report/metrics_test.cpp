@@ -4,30 +4,13 @@
 #include <cmath>
 
 #include "core/ik_summary.hpp"
+#include "core/three_point_track.hpp"
 #include "report/metrics.hpp"
 
 namespace softik::report {
 namespace {
 
-core::IkTrack three_point_track() {
-  core::IkTrack t;
-  t.solver = core::IkSolverKind::Sqp;
-  const double errors[] = {1.0, 2.0, 3.0};
-  const double us[] = {1000.0, 2000.0, 3000.0};
-  for (int i = 0; i < 3; ++i) {
-    core::IkPoint p;
-    p.t_s = i;
-    p.error_mm = errors[i];
-    p.solve_us = us[i];
-    p.iterations = 10 * (i + 1);
-    p.converged = i != 2;
-    p.secondary_met = i == 0;
-    p.secondary_error = i * 0.1;
-    p.q = Eigen::VectorXd::Zero(3);
-    t.points.push_back(p);
-  }
-  return t;
-}
+using testing::three_point_track;
 
 TEST(Checks, ThresholdsPassAndFailOnTheRightSide) {
   RunMetrics m;
