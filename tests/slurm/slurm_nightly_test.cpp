@@ -58,7 +58,8 @@ void write_scenes(const fs::path& dir, bool slow_b = false) {
                                            : scene("b", "kind = \"circle\"\npoints = 12\nduration_s = 0.5\n", checks));
   std::ofstream(dir / "c.toml") << scene("c", "kind = \"line\"\npoints = 10\nduration_s = 0.5\n", checks);
   std::ofstream(dir / "d.toml") << scene(
-      "d", "kind = \"circle\"\npoints = 20\nduration_s = 1.0\nradius_mm = 15.0\n",
+      // on the dome the tip reaches at rest length (the authors' actuator barely extends)
+      "d", "kind = \"circle\"\npoints = 20\nduration_s = 1.0\nradius_mm = 15.0\ncentre_mm = [0.0, 0.0, 62.01]\n",
       "[dynamics]\nrate_hz = 250.0\nstart = \"reference\"\n[controller]\nmode = \"model\"\nkp = 400.0\nkv = 40.0\n"
       "reference_rates = true\nfeedforward = \"full\"\n[actuator]\nkind = \"bellows\"\n" +
           checks + "max_tracking_error_pct = 5.0\n[published]\nsource = \"made up for this test\"\nmean_ik_error_mm = 8.41e-6\n");
