@@ -499,11 +499,14 @@ int SqpStages::run(char stage, Eigen::VectorXd& x, int max_evaluations) {
                                 : c_.get();
   SOFTIK_CHECK(opt != nullptr, "stage " << stage << " is not set up for these options");
   const Layout& L = w_.layout;
-  // Bounds; phi within 2 pi of the start (never a stall at +-pi)
+  // Bounds; phi free (never a stall at +-pi), except in stage P: the static pressures are periodic
+  // in phi (the bellows' asymmetry, sin(3 phi)), and a free phi lets SLSQP wind it by tens of
+  // radians per point into a worse minimum; there phi stays within pi of the start.
   for (int k = 0; k < L.m; ++k) {
     const bool phi = L.is_phi[static_cast<std::size_t>(k)];
-    lo_[static_cast<std::size_t>(k)] = phi ? -HUGE_VAL : L.lo[k];
-    hi_[static_cast<std::size_t>(k)] = phi ? HUGE_VAL : L.hi[k];
+    const double span = stage == 'P' ? M_PI : HUGE_VAL;
+    lo_[static_cast<std::size_t>(k)] = phi ? x[k] - span : L.lo[k];
+    hi_[static_cast<std::size_t>(k)] = phi ? x[k] + span : L.hi[k];
   }
   nlopt_set_lower_bounds(opt, lo_.data());
   nlopt_set_upper_bounds(opt, hi_.data());

@@ -1,8 +1,8 @@
 #pragma once
 // Static pressures of a posture: the bellow pressures that hold it at rest in the dynamic model,
-// u = H^+ (K(s) + G(s)) (Pa), with s = to_dynamics_state(model, q) (core/kinematics.hpp), K the
-// elastic and G the gravity generalized forces of core/dynamics.hpp (PccDynamics) and H the input
-// map of core/actuator.hpp. The IK's min_pressure secondary task minimises |u|.
+// u = H^+ (K(s) s + G(s)) (Pa), with s = to_dynamics_state(model, q) (core/kinematics.hpp), K s
+// the elastic and G the gravity generalized forces of core/dynamics.hpp (PccDynamics) and H the
+// input map of core/actuator.hpp. The IK's min_pressure secondary task minimises |u|.
 #include <Eigen/Core>
 
 #include "core/actuator.hpp"
@@ -31,7 +31,7 @@ class StaticPressureModel {
   const RobotModel& model_;
   PccDynamics dynamics_;
   Eigen::MatrixXd pinv_;
-  DynamicsTerms terms_;
+  DynamicsData terms_;
   Eigen::VectorXd state_, rate_, force_, u_;
 };
 
