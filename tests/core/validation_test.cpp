@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "core/measured.hpp"
 #include "core/simulation.hpp"
 
 namespace softik::core {
@@ -88,7 +89,22 @@ OpenLoopFigures open_loop(double rate_hz, bool creep, MassConvention mc) {
     sum2 += e2;
     worst = std::max(worst, std::sqrt(e2));
   }
-  return {std::sqrt(sum2 / static_cast<double>(log.size())), worst};
+  const OpenLoopFigures inline_figures{std::sqrt(sum2 / static_cast<double>(log.size())), worst};
+  // core/measured.hpp's comparison (what scenes' [compare] uses) gives the same figures.
+  MeasuredRecord rec;
+  for (const auto& r : rows) {
+    rec.t_s.push_back(r[0]);
+    rec.value.emplace_back(r[4], r[5]);
+  }
+  const PccDynamics dyn(actuator(), cfg.dynamics);
+  const Result<MeasuredComparison> cmp = compare_with_measured(log, dyn, MeasuredSpec{}, rec);
+  EXPECT_TRUE(cmp.ok());
+  if (cmp.ok()) {
+    EXPECT_EQ(cmp.value().t_s.size(), log.size());
+    EXPECT_NEAR(cmp.value().rms_error, inline_figures.rms, 1e-12);
+    EXPECT_NEAR(cmp.value().max_error, inline_figures.max, 1e-12);
+  }
+  return inline_figures;
 }
 
 double oscillation(double rate_hz, bool creep, MassConvention mc) {
@@ -112,7 +128,59 @@ double oscillation(double rate_hz, bool creep, MassConvention mc) {
     const double e = beta - interpolate(rows, log.t_s[i], 1);
     sum2 += e * e;
   }
-  return std::sqrt(sum2 / static_cast<double>(log.size()));
+  const double inline_rms = std::sqrt(sum2 / static_cast<double>(log.size()));
+  MeasuredRecord rec;
+  for (const auto& r : rows) {
+    rec.t_s.push_back(r[0]);
+    rec.value.emplace_back(r[1], 0.0);
+  }
+  MeasuredSpec spec;
+  spec.quantity = MeasuredQuantity::BendingAngle;
+  spec.offsets[0] = 0.0;
+  const PccDynamics dyn(actuator(), cfg.dynamics);
+  const Result<MeasuredComparison> cmp = compare_with_measured(log, dyn, spec, rec);
+  EXPECT_TRUE(cmp.ok());
+  if (cmp.ok()) EXPECT_NEAR(cmp.value().rms_error, inline_rms, 1e-12);
+  return inline_rms;
+}
+
+// compare_with_measured on numbers worked by hand: two rows, a record of three.
+TEST(MeasuredComparison, MapsToTheSensorFrameInterpolatesAndAverages) {
+  SimLog log;
+  log.t_s = {0.5, 1.5, 9.0};  // the last row lies outside the record and is left out
+  log.q = StateRows{Eigen::Vector3d(0.0, 1.0, 2.0), Eigen::Vector3d(0.1, -1.0, 0.0),
+                    Eigen::Vector3d(0.0, 0.0, 0.0)};
+  MeasuredRecord rec;
+  rec.t_s = {0.0, 1.0, 2.0};
+  rec.value = {Eigen::Vector2d(1.0, 1.0), Eigen::Vector2d(3.0, 1.0), Eigen::Vector2d(3.0, -1.0)};
+  const PccDynamics dyn(actuator(), DynamicsParams{});
+  MeasuredSpec spec;
+  spec.rotation_rad = M_PI / 2;  // Rx(90 deg) [0, ky, -kx] = [0, kx, ky]
+  spec.offsets[0] = 1.0;
+  spec.offsets[1] = 0.0;
+  const Result<MeasuredComparison> r = compare_with_measured(log, dyn, spec, rec);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r.value().t_s.size(), 2u);
+  // t = 0.5: simulated (1, 2), measured (2, 1) - (1, 0) = (1, 1): error 1.
+  // t = 1.5: simulated (-1, 0), measured (3, 0) - (1, 0) = (2, 0): error 3.
+  EXPECT_NEAR(r.value().simulated[0][0], 1.0, 1e-15);
+  EXPECT_NEAR(r.value().simulated[0][1], 2.0, 1e-15);
+  EXPECT_NEAR(r.value().measured[1][0], 2.0, 1e-15);
+  EXPECT_NEAR(r.value().rms_error, std::sqrt((1.0 + 9.0) / 2.0), 1e-14);
+  EXPECT_NEAR(r.value().max_error, 3.0, 1e-14);
+  // Bending angle: l0 (1 + eps) ky in degrees at psi = 90 deg.
+  spec.quantity = MeasuredQuantity::BendingAngle;
+  spec.offsets[0] = 0.0;
+  const Result<MeasuredComparison> b = compare_with_measured(log, dyn, spec, rec);
+  ASSERT_TRUE(b.ok());
+  EXPECT_NEAR(b.value().simulated[0][0], 0.064 * 2.0 * 180.0 / M_PI, 1e-12);
+  EXPECT_NEAR(b.value().measured[0][0], 2.0, 1e-15);
+  // Bad input
+  rec.t_s = {0.0, 0.0, 2.0};
+  EXPECT_FALSE(compare_with_measured(log, dyn, spec, rec).ok());
+  spec.segment = 1;
+  rec.t_s = {0.0, 1.0, 2.0};
+  EXPECT_FALSE(compare_with_measured(log, dyn, spec, rec).ok());
 }
 
 TEST(Validation, OpenLoopCurvatureIsNoWorseThanTheAuthorsModel) {
