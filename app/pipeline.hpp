@@ -42,6 +42,7 @@ struct RunArtifacts {
   core::Trajectory trajectory;
   core::IkTrack ik;
   std::optional<core::SimLog> sim;
+  std::optional<core::MeasuredComparison> measured;  // [compare]: the simulation against the record
   RenderSummary render;
   GoldenCheck golden;
   std::vector<std::pair<std::string, double>> stage_seconds;  // ("ik", 0.12), ...

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/ik_solver.hpp"
+#include "core/measured.hpp"
 #include "core/model.hpp"
 #include "core/simulation.hpp"
 #include "core/trajectory.hpp"
@@ -20,9 +21,20 @@ struct Scene {
   std::string description;
   core::RobotModel robot;
   core::TrajectorySpec trajectory;
+  // false only in [controller] mode = "pressures" without a [trajectory] table: no IK runs.
+  bool has_trajectory = true;
   core::IkOptions ik;
   bool has_dynamics = false;  // a [dynamics] table was present: simulate after IK
   core::SimulationConfig simulation;
+  std::string pressures_file;  // [controller] file (mode = "pressures"), as written
+  // [compare]: the simulation against a measured record (core/measured.hpp).
+  struct MeasuredCompare {
+    bool present = false;
+    std::string file, time_column;
+    std::vector<std::string> columns;  // 2 (curvature) or 1 (bending angle)
+    core::MeasuredSpec spec;
+    core::MeasuredRecord record;
+  } compare;
   render::RenderSettings render;
   report::Checks checks;
   core::WorkspaceOptions workspace;  // [workspace]: softik workspace

@@ -34,6 +34,7 @@ void load_checks_section(TomlSection& root, Scene& scene) {
     read_optional(checks, "min_secondary_met_pct", c.min_secondary_met_pct, Range::closed(0.0, 100.0));
     read_optional(checks, "max_saturation_pct", c.max_saturation_pct, Range::closed(0.0, 100.0));
     read_optional(checks, "max_ms_per_point", c.max_ms_per_point, Range::positive());
+    read_optional(checks, "max_rms_error_vs_measured", c.max_rms_error_vs_measured, Range::non_negative());
   }
   // [published]
   TomlSection pub = root.section("published");
@@ -45,6 +46,7 @@ void load_checks_section(TomlSection& root, Scene& scene) {
     read_optional(pub, "max_tracking_error_pct", c.published.max_tracking_error_pct, Range::non_negative());
     read_optional(pub, "max_tracking_error_mm", c.published.max_tracking_error_mm, Range::non_negative());
     read_optional(pub, "max_path_error_mm", c.published.max_path_error_mm, Range::non_negative());
+    read_optional(pub, "rms_error_vs_measured", c.published.rms_error_vs_measured, Range::non_negative());
   }
 }
 
@@ -61,6 +63,7 @@ void write_checks_section(const Scene& scene, toml::table& root) {
   write_optional(checks, "min_secondary_met_pct", c.min_secondary_met_pct);
   write_optional(checks, "max_saturation_pct", c.max_saturation_pct);
   write_optional(checks, "max_ms_per_point", c.max_ms_per_point);
+  write_optional(checks, "max_rms_error_vs_measured", c.max_rms_error_vs_measured);
   if (!checks.empty()) root.insert_or_assign("checks", std::move(checks));
   if (c.published.any() || !c.published.source.empty()) {
     toml::table pub;
@@ -71,6 +74,7 @@ void write_checks_section(const Scene& scene, toml::table& root) {
     write_optional(pub, "max_tracking_error_pct", c.published.max_tracking_error_pct);
     write_optional(pub, "max_tracking_error_mm", c.published.max_tracking_error_mm);
     write_optional(pub, "max_path_error_mm", c.published.max_path_error_mm);
+    write_optional(pub, "rms_error_vs_measured", c.published.rms_error_vs_measured);
     root.insert_or_assign("published", std::move(pub));
   }
 }

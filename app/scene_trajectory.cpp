@@ -125,6 +125,7 @@ std::vector<Eigen::Vector3d> read_waypoints(TomlSection& t, const std::string& k
 
 void load_trajectory_section(TomlSection& root, Scene& scene) {
   TomlSection t = root.section("trajectory");
+  scene.has_trajectory = t.present();  // load_dynamics_sections: required unless mode = "pressures"
   core::TrajectorySpec& s = scene.trajectory;
   const bool planar = scene.robot.planar();
   s.kind = kind_of(t.choice("kind", "flower", kKinds));
@@ -206,6 +207,7 @@ void load_trajectory_section(TomlSection& root, Scene& scene) {
 }
 
 void write_trajectory_section(const Scene& scene, toml::table& root) {
+  if (!scene.has_trajectory) return;
   const core::TrajectorySpec& s = scene.trajectory;
   const bool planar = scene.robot.planar();
   const auto vec = [planar](const Eigen::Vector3d& v) {

@@ -18,6 +18,7 @@ void set_progress_callback(Options& options, Callback callback) {
 }  // namespace
 
 Status stage_ik(const Scene& scene, RunArtifacts& run) {
+  if (!scene.has_trajectory) return Status::success();  // open-loop pressures: nothing to solve
   const auto start = std::chrono::steady_clock::now();
   // Desired path
   Result<core::Trajectory> path = core::sample_trajectory(scene.trajectory);

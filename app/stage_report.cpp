@@ -37,6 +37,7 @@ Status stage_report(const Scene& scene, const RunArtifacts& run, const std::file
   in.trajectory = &run.trajectory;
   in.ik = &run.ik;
   in.sim = run.sim ? &*run.sim : nullptr;
+  in.measured = run.measured ? &*run.measured : nullptr;
   const RenderSummary& r = run.render;
   in.render = {r.done, r.renderer, r.frames, r.width, r.height, r.fps, r.msaa, r.video, r.poster,
                r.plots, r.key_frames};
@@ -48,6 +49,11 @@ Status stage_report(const Scene& scene, const RunArtifacts& run, const std::file
     // Tracking % refer to the robot's maximum length, as sim.json's
     m.tracking = report::tracking_metrics(*run.sim, run.sim->max_length_mm);
     m.pressure = report::pressure_metrics(*run.sim);
+  }
+  if (run.measured) {
+    const bool curvature = run.measured->components == 2;
+    m.measured = {true, curvature ? "curvature" : "bending angle", run.measured->unit,
+                  static_cast<int>(run.measured->t_s.size()), run.measured->rms_error, run.measured->max_error};
   }
   m.stage_seconds = run.stage_seconds;
   for (const auto& st : run.stage_seconds) m.total_seconds += st.second;

@@ -3,6 +3,7 @@
 
 #include "app/output_dir.hpp"
 #include "app/pipeline.hpp"
+#include "core/measured.hpp"
 #include "report/sim_writer.hpp"
 
 namespace softik::app {
@@ -17,6 +18,13 @@ Status stage_simulate(const Scene& scene, RunArtifacts& run) {
       "simulate", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   // Numerical trouble: the partial log stays in run.sim (write_sim_outputs marks it failed).
   if (run.sim->failed) return runtime_error("simulate: " + run.sim->failure);
+  if (scene.compare.present) {
+    const core::PccDynamics dyn(scene.robot, scene.simulation.dynamics);
+    Result<core::MeasuredComparison> cmp =
+        core::compare_with_measured(*run.sim, dyn, scene.compare.spec, scene.compare.record);
+    if (!cmp.ok()) return invalid_input(scene.source + ": compare: " + cmp.error().message);
+    run.measured = std::move(cmp).value();
+  }
   return Status::success();
 }
 

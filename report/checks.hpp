@@ -16,9 +16,11 @@ struct Published {
   std::optional<double> max_tracking_error_pct; // closed-loop tracking error bound, %
   std::optional<double> max_tracking_error_mm;  // tracking error bound, mm (the experiments)
   std::optional<double> max_path_error_mm;      // bound on the distance between the paths, mm
+  std::optional<double> rms_error_vs_measured;  // the model's RMS error against the measured
+                                                // record ([compare]), in its unit (1/m or deg)
   bool any() const {
     return mean_ik_error_mm || mean_ik_error_pct || ms_per_point || max_tracking_error_pct ||
-           max_tracking_error_mm || max_path_error_mm;
+           max_tracking_error_mm || max_path_error_mm || rms_error_vs_measured;
   }
 };
 
@@ -38,6 +40,8 @@ struct Checks {
   std::optional<double> min_secondary_met_pct;   // points meeting the secondary task >= this, %
   std::optional<double> max_saturation_pct;      // pressure samples at the limit <= this, %
   std::optional<double> max_ms_per_point;        // mean IK time per point <= this, ms
+  std::optional<double> max_rms_error_vs_measured;  // RMS error against [compare]'s record <= this
+                                                    // (1/m for curvature, deg for bending angle)
   Published published;                           // [published], report only
 };
 

@@ -117,6 +117,29 @@ void add_error_plots(const RunReportInput& in, std::vector<Figure>& out) {
   }
 }
 
+// The simulation against the measured record, one plot per compared component.
+void add_measured_plots(const RunReportInput& in, std::vector<Figure>& out) {
+  if (!in.measured || in.measured->t_s.empty()) return;
+  const core::MeasuredComparison& c = *in.measured;
+  const bool curvature = c.components == 2;
+  for (int k = 0; k < c.components; ++k) {
+    PlotSpec spec;
+    spec.title = curvature ? std::string("Curvature ") + (k == 0 ? "x" : "y") + " in the sensor frame, measured vs simulated"
+                           : std::string("Bending angle, measured vs simulated");
+    spec.x_label = "t (s)";
+    spec.y_label = (curvature ? std::string(k == 0 ? "kx" : "ky") : std::string("angle")) + " (" + c.unit + ")";
+    PlotSeries m{"measured", c.t_s, {}, "#555555", false};
+    PlotSeries sim{"simulated", c.t_s, {}, series_color(1), false};
+    for (std::size_t i = 0; i < c.t_s.size(); ++i) {
+      m.y.push_back(c.measured[i][k]);
+      sim.y.push_back(c.simulated[i][k]);
+    }
+    spec.series.push_back(std::move(m));
+    spec.series.push_back(std::move(sim));
+    out.push_back({std::string("plot-measured-") + std::to_string(k + 1), spec.title, svg_plot(spec)});
+  }
+}
+
 // Bellow pressures against time.
 void add_pressure_plot(const RunReportInput& in, std::vector<Figure>& out) {
   if (!in.sim || !in.metrics.pressure.present) return;
@@ -218,6 +241,12 @@ data tracking_rows(const RunMetrics& m) {
   t.push_back(row({{"k", "% refer to"}, {"v", "maximum length " + fmt(tr.reference_mm) + " mm"}}));
   t.push_back(row({{"k", "numerical warnings"}, {"v", std::to_string(tr.warnings)}}));
   if (tr.failed) t.push_back(row({{"k", "failure"}, {"v", tr.failure}}));
+  if (m.measured.present) {
+    const auto& me = m.measured;
+    t.push_back(row({{"k", "RMS error vs measured " + me.quantity},
+                     {"v", fmt(me.rms_error) + " " + me.unit + " (max " + fmt(me.max_error) + " " + me.unit + ", " +
+                               std::to_string(me.samples) + " samples)"}}));
+  }
   return t;
 }
 
@@ -345,6 +374,7 @@ Result<std::string> render_run_report(const RunReportInput& in, const std::vecto
   if (in.ik) add_parameter_plots(in, figures);
   add_error_plots(in, figures);
   add_pressure_plot(in, figures);
+  add_measured_plots(in, figures);
   data figs = list();
   for (const auto& f : figures) figs.push_back(row({{"id", f.id}, {"caption", f.caption}, {"svg", f.svg}}));
   d.set("figures", figs);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/ik_solver.hpp"
+#include "core/measured.hpp"
 #include "core/simulation.hpp"
 #include "core/status.hpp"
 #include "core/trajectory.hpp"
@@ -35,6 +36,7 @@ struct RunReportInput {
   const core::Trajectory* trajectory = nullptr;
   const core::IkTrack* ik = nullptr;
   const core::SimLog* sim = nullptr;
+  const core::MeasuredComparison* measured = nullptr;  // [compare]: simulated vs measured
   RenderInfo render;
   std::string visual_regression_html;        // a golden-frame comparison's section ("" = none);
                                              // made by report::visual_regression_html, inserted raw

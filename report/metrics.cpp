@@ -175,6 +175,8 @@ std::vector<PublishedComparison> compare_with_published(const Published& p, cons
   add("max tracking error (2nd half)", p.max_tracking_error_pct, tr, m.tracking.steady_max_error_pct, "%");
   add("max tracking error (2nd half)", p.max_tracking_error_mm, tr, m.tracking.steady_max_error_mm, "mm");
   add("max path error (2nd half)", p.max_path_error_mm, tr, m.tracking.steady_max_path_error_mm, "mm");
+  add("RMS error vs measured", p.rms_error_vs_measured, m.measured.present, m.measured.rms_error,
+      m.measured.present ? m.measured.unit.c_str() : "");
   return out;
 }
 
@@ -216,12 +218,14 @@ CheckReport evaluate_checks(const Checks& c, const RunMetrics& m) {
   add("max_saturation_pct", "pressure saturation", c.max_saturation_pct, true,
       when(pressures, m.pressure.saturated_pct), "%");
   add("max_ms_per_point", "IK time per point", c.max_ms_per_point, true, when(ik, m.ik.mean_solve_ms), "ms");
+  add("max_rms_error_vs_measured", "RMS error vs measured", c.max_rms_error_vs_measured, true,
+      when(m.measured.present, m.measured.rms_error), m.measured.present ? m.measured.unit.c_str() : "");
   // A failed simulation fails the run whatever the thresholds say
   if (sim && m.tracking.failed) {
     r.passed = false;
     r.notes.push_back("simulation failed: " + m.tracking.failure);
   }
-  if (!ik) {
+  if (!ik && !sim) {  // an open-loop pressure run needs no IK
     r.passed = false;
     r.notes.push_back("the IK produced no points");
   }
@@ -277,6 +281,12 @@ std::string run_summary_json(const RunSummary& s) {
                    {"max_kpa", m.pressure.max_kpa},
                    {"limit_kpa", m.pressure.limit_kpa},
                    {"saturated_pct", m.pressure.saturated_pct}};
+  j["measured"] = {{"present", m.measured.present},
+                   {"quantity", m.measured.quantity},
+                   {"unit", m.measured.unit},
+                   {"samples", m.measured.samples},
+                   {"rms_error", m.measured.rms_error},
+                   {"max_error", m.measured.max_error}};
   json stages = json::array();
   for (const auto& [name, sec] : m.stage_seconds) stages.push_back({{"stage", name}, {"seconds", sec}});
   j["stages"] = stages;
@@ -294,7 +304,8 @@ std::string run_summary_json(const RunSummary& s) {
                     {"ms_per_point", opt(s.published.ms_per_point)},
                     {"max_tracking_error_pct", opt(s.published.max_tracking_error_pct)},
                     {"max_tracking_error_mm", opt(s.published.max_tracking_error_mm)},
-                    {"max_path_error_mm", opt(s.published.max_path_error_mm)}};
+                    {"max_path_error_mm", opt(s.published.max_path_error_mm)},
+                    {"rms_error_vs_measured", opt(s.published.rms_error_vs_measured)}};
   // Non-finite numbers have no JSON form: dump() writes them as null
   return j.dump(2) + "\n";
 }
@@ -358,6 +369,15 @@ Result<RunSummary> parse_run_summary(std::string_view text) {
     m.pressure.max_kpa = num(pr, "max_kpa");
     m.pressure.limit_kpa = num(pr, "limit_kpa");
     m.pressure.saturated_pct = num(pr, "saturated_pct");
+    if (j.contains("measured")) {
+      const json& me = j.at("measured");
+      m.measured.present = me.value("present", false);
+      m.measured.quantity = me.value("quantity", "");
+      m.measured.unit = me.value("unit", "");
+      m.measured.samples = me.value("samples", 0);
+      m.measured.rms_error = num(me, "rms_error");
+      m.measured.max_error = num(me, "max_error");
+    }
     for (const auto& st : j.at("stages"))
       m.stage_seconds.emplace_back(st.at("stage").get<std::string>(), num(st, "seconds"));
     m.total_seconds = num(j, "total_seconds");
@@ -385,6 +405,7 @@ Result<RunSummary> parse_run_summary(std::string_view text) {
       s.published.max_tracking_error_pct = opt_from(p, "max_tracking_error_pct");
       if (p.contains("max_tracking_error_mm")) s.published.max_tracking_error_mm = opt_from(p, "max_tracking_error_mm");
       s.published.max_path_error_mm = opt_from(p, "max_path_error_mm");
+      s.published.rms_error_vs_measured = opt_from(p, "rms_error_vs_measured");
     }
     return s;
   } catch (const std::exception& e) {

@@ -67,10 +67,21 @@ struct PressureMetrics {
   double saturated_pct = 0.0;       // % of pressure samples with |u| >= 99.9 % of the limit
 };
 
+// The simulation against a measured record ([compare], core/measured.hpp).
+struct MeasuredMetrics {
+  bool present = false;
+  std::string quantity;    // "curvature" | "bending angle"
+  std::string unit;        // "1/m" | "deg"
+  int samples = 0;         // simulated rows compared
+  double rms_error = 0.0;  // RMS of the error norm, unit
+  double max_error = 0.0;
+};
+
 struct RunMetrics {
   IkMetrics ik;
   TrackingMetrics tracking;
   PressureMetrics pressure;
+  MeasuredMetrics measured;
   std::vector<std::pair<std::string, double>> stage_seconds;  // ("ik", 0.12), ...
   double total_seconds = 0.0;                                  // sum of stage_seconds
   double robot_length_mm = 0.0;  // summed rest length of the segments (what IK error % refer to)
