@@ -11,6 +11,8 @@
 #include <numbers>
 #include <string>
 
+#include <unistd.h>
+
 namespace softik::app {
 namespace {
 
@@ -304,6 +306,90 @@ TEST(SceneLoader, FileErrorsNameTheFilePath) {
   ASSERT_FALSE(r.ok());
   EXPECT_TRUE(starts_with(r.error().message, file.string() + ":4:9: robot.links:"))
       << r.error().message;
+}
+
+}  // namespace
+}  // namespace softik::app
+
+namespace softik::app {
+namespace {
+
+// The validation scenes' keys: open-loop pressures without a trajectory, initial states, creep,
+// the mass convention and [compare], against the files in a scratch folder.
+struct PressureScene : ::testing::Test {
+  std::filesystem::path dir;
+  void SetUp() override {
+    dir = std::filesystem::temp_directory_path() / ("softik-pressures-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / "p.csv") << "t_s,u1_pa,u2_pa,u3_pa,kx_per_m,ky_per_m\n0,1000,0,0,0.5,0.1\n1,2000,0,0,0.7,0.2\n";
+    std::ofstream(dir / "bad.csv") << "t_s,u1_pa,u2_pa,u3_pa\n0,1,2,3\n1,1,x,3\n";
+  }
+  void TearDown() override { std::filesystem::remove_all(dir); }
+  Result<Scene> load(const std::string& extra) {
+    const std::filesystem::path f = dir / "s.toml";
+    std::ofstream(f) << kBase3d << "[dynamics]\n" << extra;
+    return load_scene_file(f);
+  }
+};
+
+TEST_F(PressureScene, KeysReachTheSimulationConfigAndTheTrajectoryIsOptional) {
+  Result<Scene> r = load(
+      "creep = false\ncreep_decay = [1.0, 2.0]\ncreep_coupling = [3.0, 4.0]\ncreep_gain = [5.0, 6.0]\n"
+      "mass_convention = \"conserving\"\ninitial_state = [0.0, 1.0, 2.0]\ninitial_creep = [0, 0, 1e-4]\n"
+      "[controller]\nmode = \"pressures\"\nfile = \"p.csv\"\n"
+      "[compare]\nfile = \"p.csv\"\nsensor_offsets = [0.36, 0.1]\nsensor_rotation_rad = -0.5\n"
+      "[checks]\nmax_rms_error_vs_measured = 0.37\n[published]\nrms_error_vs_measured = 0.37\n");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  const Scene& s = r.value();
+  EXPECT_FALSE(s.has_trajectory);
+  const core::SimulationConfig& c = s.simulation;
+  EXPECT_EQ(c.controller.mode, core::ControllerMode::Pressures);
+  ASSERT_EQ(c.pressures.t_s.size(), 2u);
+  EXPECT_EQ(c.pressures.u_pa[1][0], 2000.0);
+  EXPECT_FALSE(c.dynamics.creep);
+  EXPECT_EQ(c.dynamics.creep_decay[1], 2.0);
+  EXPECT_EQ(c.dynamics.creep_coupling[0], 3.0);
+  EXPECT_EQ(c.dynamics.creep_gain[1], 6.0);
+  EXPECT_EQ(c.dynamics.mass_convention, core::MassConvention::Conserving);
+  ASSERT_EQ(c.initial_state.size(), 3);
+  EXPECT_EQ(c.initial_state[2], 2.0);
+  EXPECT_EQ(c.initial_creep[2], 1e-4);
+  EXPECT_EQ(c.initial_rates.size(), 0);
+  ASSERT_TRUE(s.compare.present);
+  EXPECT_EQ(s.compare.record.value[1][0], 0.7);
+  EXPECT_EQ(s.compare.spec.offsets[0], 0.36);
+  EXPECT_EQ(s.compare.spec.rotation_rad, -0.5);
+  EXPECT_EQ(*s.checks.max_rms_error_vs_measured, 0.37);
+  EXPECT_EQ(*s.checks.published.rms_error_vs_measured, 0.37);
+  // The resolved scene loads back to the same values (no [trajectory] written).
+  const std::string resolved = resolved_scene_toml(s);
+  EXPECT_EQ(resolved.find("[trajectory]"), std::string::npos);
+  std::ofstream(dir / "r.toml") << resolved;
+  Result<Scene> back = load_scene_file(dir / "r.toml");
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  EXPECT_EQ(back.value().simulation.initial_state, c.initial_state);
+  EXPECT_EQ(back.value().compare.spec.rotation_rad, -0.5);
+  EXPECT_FALSE(back.value().has_trajectory);
+}
+
+TEST_F(PressureScene, BadInputNamesTheKeyOrTheCsvLine) {
+  auto error = [&](const std::string& extra) {
+    Result<Scene> r = load(extra);
+    EXPECT_FALSE(r.ok()) << extra;
+    return r.ok() ? std::string() : r.error().message;
+  };
+  EXPECT_NE(error("initial_state = [0.0, 1.0]\n").find("dynamics.initial_state"), std::string::npos);
+  EXPECT_NE(error("[controller]\nmode = \"pressures\"\n").find("controller.file"), std::string::npos);
+  EXPECT_NE(error("[controller]\nmode = \"pressures\"\nfile = \"bad.csv\"\n").find("bad.csv:3"), std::string::npos);
+  EXPECT_NE(error("[controller]\nmode = \"pressures\"\nfile = \"none.csv\"\n").find("does not exist"), std::string::npos);
+  const std::string col = error("[compare]\nfile = \"p.csv\"\nkx_column = \"kappa\"\n");
+  EXPECT_NE(col.find("compare.kx_column"), std::string::npos) << col;
+  EXPECT_NE(col.find("no column \"kappa\""), std::string::npos) << col;
+  EXPECT_NE(error("[compare]\nfile = \"p.csv\"\nbending_direction_deg = 90\n").find("unknown"), std::string::npos);
+  // A closed-loop mode still needs its trajectory: the default one is used, IK runs.
+  Result<Scene> closed = load("");
+  ASSERT_TRUE(closed.ok());
+  EXPECT_TRUE(closed.value().has_trajectory);
 }
 
 }  // namespace
