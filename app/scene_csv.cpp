@@ -8,9 +8,7 @@
 namespace softik::app {
 namespace fs = std::filesystem;
 
-namespace {
-
-std::vector<std::string> split(const std::string& line) {
+std::vector<std::string> split_csv_line(const std::string& line) {
   std::vector<std::string> cells;
   std::stringstream ss(line);
   std::string cell;
@@ -21,8 +19,6 @@ std::vector<std::string> split(const std::string& line) {
   if (!line.empty() && line.back() == ',') cells.push_back("");
   return cells;
 }
-
-}  // namespace
 
 std::size_t NumericCsv::column(TomlSection& t, std::string_view key, const std::string& name) const {
   for (std::size_t i = 0; i < header.size(); ++i)
@@ -56,7 +52,7 @@ NumericCsv read_numeric_csv(TomlSection& t, std::string_view key, const std::str
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.find_first_not_of(" \t") == std::string::npos) continue;
-    std::vector<std::string> cells = split(line);
+    std::vector<std::string> cells = split_csv_line(line);
     if (csv.header.empty()) {
       for (const std::string& c : cells)
         if (c.empty()) csv_error(number, "header has an empty column name");

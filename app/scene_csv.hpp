@@ -18,6 +18,9 @@ struct NumericCsv {
   std::size_t column(TomlSection& t, std::string_view key, const std::string& name) const;
 };
 
+// The comma-separated cells of one line, trimmed of blanks (a trailing comma adds an empty cell).
+std::vector<std::string> split_csv_line(const std::string& line);
+
 // Reads the file named by string key `key` of t (required).
 NumericCsv read_numeric_csv(TomlSection& t, std::string_view key, const std::string& scene_source);
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "app/scene_csv.hpp"
 #include "app/scene_sections.hpp"
 #include "core/trajectory.hpp"
 
@@ -76,15 +77,7 @@ std::vector<Eigen::Vector3d> read_waypoints(TomlSection& t, const std::string& k
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.find_first_not_of(" \t") == std::string::npos) continue;
-    // Split on commas
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) {
-      const auto b = cell.find_first_not_of(" \t"), e = cell.find_last_not_of(" \t");
-      cells.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
-    }
-    if (!line.empty() && line.back() == ',') cells.push_back("");
+    const std::vector<std::string> cells = split_csv_line(line);
     if (!header) {
       std::string h;
       for (std::size_t i = 0; i < cells.size(); ++i) h += (i ? "," : "") + cells[i];
