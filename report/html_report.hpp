@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/ik_solver.hpp"
+#include "core/measured.hpp"
 #include "core/simulation.hpp"
 #include "core/status.hpp"
 #include "core/trajectory.hpp"
@@ -41,6 +42,7 @@ struct RunReportInput {
   const core::RobotModel* robot = nullptr;
   const core::IkOptions* ik_options = nullptr;
   const render::RenderSettings* render_settings = nullptr;
+  const core::MeasuredComparison* measured = nullptr;  // [compare]: simulated vs measured
   RenderInfo render;
   std::string visual_regression_html;        // a golden-frame comparison's section ("" = none);
                                              // made by report::visual_regression_html, inserted raw
