@@ -9,7 +9,9 @@
 #include "app/output_dir.hpp"
 #include "app/scene_budget.hpp"
 #include "app/scene_loader.hpp"
+#include "core/dynamics.hpp"
 #include "core/enum_names.hpp"
+#include "core/measured.hpp"
 #include "render/animation.hpp"
 #include "render/media/file_writer.hpp"
 #include "render/movie.hpp"
@@ -67,13 +69,16 @@ Status check_options(const Scene& scene, const PipelineOptions& o, bool simulati
 
 // IK along the path; ik.csv and ik.json.
 Status stage_ik(const Scene& scene, const PipelineOptions& o, RunResult& run, const fs::path& dir) {
-  core::IkOptions options = scene.ik;
-  if (o.progress)
-    options.on_progress = [&o](std::size_t done, std::size_t total) { o.progress("ik", done, total); };
-  run.ik = timed(run, "ik", [&] { return core::solve_track(scene.robot, options, run.trajectory); });
-  if (run.ik.points.size() != run.trajectory.size())
-    return runtime_error("ik: solver returned " + std::to_string(run.ik.points.size()) +
-                         " points for a trajectory of " + std::to_string(run.trajectory.size()));
+  // Open-loop pressures without a [trajectory]: nothing to solve (ik.* are written empty).
+  if (scene.has_trajectory) {
+    core::IkOptions options = scene.ik;
+    if (o.progress)
+      options.on_progress = [&o](std::size_t done, std::size_t total) { o.progress("ik", done, total); };
+    run.ik = timed(run, "ik", [&] { return core::solve_track(scene.robot, options, run.trajectory); });
+    if (run.ik.points.size() != run.trajectory.size())
+      return runtime_error("ik: solver returned " + std::to_string(run.ik.points.size()) +
+                           " points for a trajectory of " + std::to_string(run.trajectory.size()));
+  }
   run.ik_summary = core::summarize(run.ik, scene.ik);
   return timed(run, "write ik", [&]() -> Status {
     report::IkRunInfo info{scene.name, scene.title, core::name_of(scene.ik.secondary)};
@@ -89,6 +94,14 @@ Status stage_simulate(const Scene& scene, RunResult& run, const fs::path& dir) {
   if (!log.ok()) return log.error();
   run.sim = std::move(log).value();
   run.sim_summary = core::summarize(*run.sim, scene.simulation);
+  // [compare]: the simulation against the measured record (of a run that did not fail).
+  if (scene.compare.present && !run.sim_summary->failed) {
+    const core::PccDynamics dyn(scene.robot, scene.simulation.dynamics);
+    Result<core::MeasuredComparison> cmp =
+        core::compare_with_measured(*run.sim, dyn, scene.compare.spec, scene.compare.record);
+    if (!cmp.ok()) return invalid_input(scene.source + ": compare: " + cmp.error().message);
+    run.measured = std::move(cmp).value();
+  }
   return timed(run, "write sim", [&]() -> Status {
     if (Status s = write_data(dir, run, "sim.csv", report::sim_csv(*run.sim, *run.sim_summary)); !s.ok())
       return s;
@@ -185,11 +198,17 @@ Status stage_report(const Scene& scene, RunResult& run, const fs::path& dir) {
   in.robot = &scene.robot;
   in.ik_options = &scene.ik;
   in.render_settings = &scene.render;
+  in.measured = run.measured ? &*run.measured : nullptr;
   in.render = run.render ? &*run.render : nullptr;
   in.files = &run.files;
   report::RunMetrics& m = in.metrics;
   m.ik = run.ik_summary;
   m.sim = run.sim_summary;
+  if (run.measured) {
+    const core::MeasuredComparison& c = *run.measured;
+    m.measured = {true, c.components == 2 ? "curvature" : "bending angle", c.unit,
+                  static_cast<int>(c.t_s.size()), c.rms_error, c.max_error};
+  }
   for (const StageTime& t : run.stage_times) {
     m.stage_seconds.emplace_back(t.stage, t.seconds);
     m.total_seconds += t.seconds;
@@ -221,9 +240,11 @@ Result<RunResult> run_pipeline(const Scene& scene, const PipelineOptions& o) {
   const fs::path target = o.output.empty() ? fs::path("out") / scene.name : o.output;
   const std::vector<fs::path> inputs = run_input_paths(scene, o.golden);
   if (Status s = check_options(scene, o, simulating, rendering, target, inputs); !s.ok()) return s.error();
-  Result<core::Trajectory> path = core::sample_trajectory(scene.trajectory);
-  if (!path.ok()) return path.error();
-  run.trajectory = std::move(path).value();
+  if (scene.has_trajectory) {
+    Result<core::Trajectory> path = core::sample_trajectory(scene.trajectory);
+    if (!path.ok()) return path.error();
+    run.trajectory = std::move(path).value();
+  }
 
   // The staged output folder replaces the target only when complete.
   Result<StagedDir> staged = StagedDir::create(target, inputs);

@@ -23,6 +23,7 @@
 #include "app/scene.hpp"
 #include "core/ik_solver.hpp"
 #include "core/ik_summary.hpp"
+#include "core/measured.hpp"
 #include "core/sim_summary.hpp"
 #include "core/simulation.hpp"
 #include "core/status.hpp"
@@ -70,6 +71,7 @@ struct RunResult {
   core::IkSummary ik_summary;
   std::optional<core::SimLog> sim;  // when simulated
   std::optional<core::SimSummary> sim_summary;
+  std::optional<core::MeasuredComparison> measured;  // [compare]: the simulation against the record
   std::optional<media::RenderSummary> render;  // when rendered
   std::optional<GoldenOutcome> golden;         // with --golden / --update-golden
   std::optional<report::CheckReport> verdict;  // with the report: [checks], golden frames

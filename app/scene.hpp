@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/ik_solver.hpp"
+#include "core/measured.hpp"
 #include "core/model.hpp"
 #include "core/simulation.hpp"
 #include "core/trajectory.hpp"
@@ -20,9 +21,24 @@ struct Scene {
   std::string description;
   core::RobotModel robot;
   core::TrajectorySpec trajectory;
+  // false only in [controller] mode = "pressures" without a [trajectory] table: no IK runs.
+  bool has_trajectory = true;
   core::IkOptions ik;
   bool has_dynamics = false;  // a [dynamics] table was present: simulate after IK
   core::SimulationConfig simulation;
+  std::string pressures_file;  // [controller] file (mode = "pressures"), as written
+  // [compare]: the simulation against a measured record (core/measured.hpp).
+  struct MeasuredCompare {
+    bool present = false;
+    std::string file;                  // as written
+    int segment = 1;                   // 1-based, as written (spec.segment is 0-based)
+    std::string time_column = "t_s";
+    std::string kx_column = "kx_per_m", ky_column = "ky_per_m";  // curvature
+    std::string angle_column = "bending_deg";                    // bending angle
+    std::vector<double> sensor_offsets;  // 2 (curvature) or 1 (bending angle); spec.offsets
+    core::MeasuredSpec spec;
+    core::MeasuredRecord record;
+  } compare;
   render::RenderSettings render;
   report::Checks checks;
   core::WorkspaceOptions workspace;  // [workspace]: softik workspace

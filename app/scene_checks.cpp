@@ -43,6 +43,11 @@ const TableSchema<Scene>& checks_table() {
                       "(|u| >= 99.9 % of 100 kPa)");
     t.optional_number("max_ms_per_point", [](auto& s) -> auto& { return s.checks.max_ms_per_point; },
                       "ms", Range::positive(), "the mean IK solve time per point is at most this");
+    t.optional_number("max_rms_error_vs_measured",
+                      [](auto& s) -> auto& { return s.checks.max_rms_error_vs_measured; }, "1/m or deg",
+                      Range::non_negative(),
+                      "the RMS error of the simulation against `[compare]`'s measured record is at most "
+                      "this (its unit: 1/m for curvature, deg for bending angle)");
     return t;
   }();
   return table;
@@ -78,6 +83,11 @@ const TableSchema<Scene>& published_table() {
                       "published bound on the distance between the desired and the followed path "
                       "(Experiment 1: 3, read off a top view of both paths); compared with our path "
                       "error over the second half of the run");
+    t.optional_number("rms_error_vs_measured",
+                      [](auto& s) -> auto& { return s.checks.published.rms_error_vs_measured; },
+                      "1/m or deg", Range::non_negative(),
+                      "the published model's RMS error against the same measured record (the model "
+                      "authors' validations: 0.37 1/m open loop, 0.33 deg free oscillation)");
     return t;
   }();
   return table;

@@ -80,6 +80,23 @@ std::vector<Block> blocks() {
       out.push_back({"trajectory.waypoints", t.path, pick(paths, {"waypoints"}), Keys::Specific, paths});
       continue;
     }
+    if (t.path == "controller" || t.path == "compare") {
+      // The keys of one case only (`file` of mode = "pressures", the columns of a quantity).
+      std::vector<Context> cases;
+      for (int k = 0; k < 2; ++k) {
+        Context c{"", robot_scene(3)};
+        if (t.path == "controller") {
+          c.label = k == 0 ? "closed loop" : "pressures";
+          if (k == 1) c.scene.simulation.controller.mode = core::ControllerMode::Pressures;
+        } else {
+          c.label = k == 0 ? "curvature" : "bending_angle";
+          if (k == 1) c.scene.compare.spec.quantity = core::MeasuredQuantity::BendingAngle;
+        }
+        cases.push_back(std::move(c));
+      }
+      out.push_back({t.path, t.path, cases, Keys::All, {}});
+      continue;
+    }
     out.push_back({t.path.empty() ? "top" : t.path, t.path,
                    t.path.empty() ? pick(robot_contexts(), {"3D"}) : robot_contexts(), Keys::All, {}});
   }

@@ -142,6 +142,12 @@ class TableSchema {
   // not written); [x, y] is read with z = 0. README default "not set".
   template <class Get>
   TableSchema& optional_vector3(const char* name, Get get, const char* unit, const char* doc);
+  // Exactly length(value, scene) numbers into a std::vector<double> or Eigen::VectorXd; absent
+  // keeps the field (e.g. empty: "not set"), an empty field is not written.
+  template <class Get>
+  TableSchema& vector_of(const char* name, Get get, const char* type, const char* unit,
+                         std::function<std::size_t(const T&, const Scene&)> length, Range range,
+                         const char* doc);
   // A non-zero [x, y, z], normalised on load.
   template <class Get>
   TableSchema& direction(const char* name, Get get, const char* doc);
@@ -236,6 +242,7 @@ const TableSchema<Scene>& trajectory_table();              // app/scene_trajecto
 const TableSchema<Scene>& dynamics_table();                // app/scene_dynamics.cpp
 const TableSchema<Scene>& controller_table();              // app/scene_dynamics.cpp
 const TableSchema<Scene>& actuator_table();                // app/scene_dynamics.cpp
+const TableSchema<Scene>& compare_table();                 // app/scene_dynamics.cpp
 const TableSchema<Scene>& render_table();                  // app/scene_render.cpp
 const TableSchema<Scene>& render_camera_table();           // app/scene_render.cpp
 bool render_camera_written(const Scene& scene);  // [render.camera] changes the preset's view

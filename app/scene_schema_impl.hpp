@@ -335,6 +335,40 @@ TableSchema<T>& TableSchema<T>::optional_vector3(const char* name, Get get, cons
 
 template <class T>
 template <class Get>
+TableSchema<T>& TableSchema<T>::vector_of(const char* name, Get get, const char* type,
+                                          const char* unit,
+                                          std::function<std::size_t(const T&, const Scene&)> length,
+                                          Range range, const char* doc) {
+  KeySpec<T>& k = add(name, type, unit, doc);
+  const std::string key = name;
+  k.read = [=](TomlSection& t, T& v, const Scene& scene) {
+    if (!t.has(key)) return;
+    const std::size_t n = length(v, scene);
+    const std::vector<double> r = t.numbers(key, {}, n, n, range);
+    auto& f = get(v);
+    f.resize(static_cast<decltype(f.size())>(r.size()));
+    for (std::size_t i = 0; i < r.size(); ++i) f[static_cast<decltype(f.size())>(i)] = r[i];
+  };
+  k.write = [=](const T& v, const Scene&, toml::table& out) {
+    const auto& f = get(v);
+    if (f.size() == 0) return;
+    std::vector<double> values(f.data(), f.data() + f.size());
+    out.insert_or_assign(key, schema_detail::array_of(values));
+  };
+  k.show = [=](const T& v, const Scene&) {
+    const auto& f = get(v);
+    if (f.size() == 0) return std::string("not set");
+    std::vector<double> values(f.data(), f.data() + f.size());
+    return "`" + show_numbers(values) + "`";
+  };
+  k.range_text = [=](const T& v, const Scene& scene) {
+    return std::to_string(length(v, scene)) + " numbers, each " + schema_detail::describe_range(range);
+  };
+  return *this;
+}
+
+template <class T>
+template <class Get>
 TableSchema<T>& TableSchema<T>::direction(const char* name, Get get, const char* doc) {
   vector3(name, get, "[x, y, z]", "", doc);
   KeySpec<T>& k = last();
@@ -475,7 +509,8 @@ void TableSchema<T>::read(TomlSection& section, T& value, const Scene& scene, bo
     }
     const KeySpec<T>& k = e.key;
     if (k.applies && !k.applies(value, scene)) continue;
-    if (doc_only && k.required) continue;
+    // Required keys are required of a table that is there (an absent optional table has none).
+    if ((doc_only || !section.present()) && k.required) continue;
     k.read(section, value, scene);
     if (doc_only) continue;
     for (const auto& fn : k.then) fn(section, value, scene);

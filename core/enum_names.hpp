@@ -8,7 +8,9 @@
 
 #include "core/actuator.hpp"
 #include "core/controller.hpp"
+#include "core/dynamics_params.hpp"
 #include "core/ik_solver.hpp"
+#include "core/measured.hpp"
 #include "core/model.hpp"
 #include "core/trajectory.hpp"
 
@@ -37,11 +39,18 @@ inline constexpr EnumName<TrajectoryKind> kTrajectoryKindNames[] = {
 inline constexpr EnumName<FlowerStyle> kFlowerStyleNames[] = {{FlowerStyle::Rose, "rose"},
                                                               {FlowerStyle::Authors, "authors"}};
 inline constexpr EnumName<ControllerMode> kControllerModeNames[] = {
-    {ControllerMode::Model, "model"}, {ControllerMode::Pd, "pd"}, {ControllerMode::Replay, "replay"}};
+    {ControllerMode::Model, "model"},
+    {ControllerMode::Pd, "pd"},
+    {ControllerMode::Replay, "replay"},
+    {ControllerMode::Pressures, "pressures"}};
 inline constexpr EnumName<Feedforward> kFeedforwardNames[] = {{Feedforward::Static, "static"},
                                                               {Feedforward::Full, "full"}};
 inline constexpr EnumName<ActuationKind> kActuationKindNames[] = {
     {ActuationKind::Bellows, "bellows"}, {ActuationKind::Direct, "direct"}};
+inline constexpr EnumName<MassConvention> kMassConventionNames[] = {
+    {MassConvention::Code, "code"}, {MassConvention::Conserving, "conserving"}};
+inline constexpr EnumName<MeasuredQuantity> kMeasuredQuantityNames[] = {
+    {MeasuredQuantity::Curvature, "curvature"}, {MeasuredQuantity::BendingAngle, "bending_angle"}};
 
 // The table of an enum, found by overload on the enum type: enum_names(IkSolverKind{}).
 inline std::span<const EnumName<Convention>> enum_names(Convention) { return kConventionNames; }
@@ -53,6 +62,10 @@ inline std::span<const EnumName<FlowerStyle>> enum_names(FlowerStyle) { return k
 inline std::span<const EnumName<ControllerMode>> enum_names(ControllerMode) { return kControllerModeNames; }
 inline std::span<const EnumName<Feedforward>> enum_names(Feedforward) { return kFeedforwardNames; }
 inline std::span<const EnumName<ActuationKind>> enum_names(ActuationKind) { return kActuationKindNames; }
+inline std::span<const EnumName<MassConvention>> enum_names(MassConvention) { return kMassConventionNames; }
+inline std::span<const EnumName<MeasuredQuantity>> enum_names(MeasuredQuantity) {
+  return kMeasuredQuantityNames;
+}
 
 // The name of a value ("?" for a value missing from its table, which a test rules out).
 template <class E>

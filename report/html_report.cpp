@@ -11,8 +11,10 @@
 
 #include "assets/assets.hpp"
 #include "core/enum_names.hpp"
+#include "render/figure.hpp"
 #include "render/figure_svg.hpp"
 #include "render/media/file_writer.hpp"
+#include "render/palette.hpp"
 #include "render/run_plots.hpp"
 #include "report/svg_plot.hpp"
 
@@ -67,6 +69,41 @@ std::vector<PageFigure> run_figures(const RunReportInput& in) {
   return out;
 }
 
+// The simulation against the measured record ([compare]), one plot per compared component, in the
+// look of plots/ (render::layout_plot, the scene's theme): measured in the desired path's colour,
+// simulated in the tracked one's.
+void add_measured_figures(const RunReportInput& in, std::vector<PageFigure>& out) {
+  if (!in.measured || in.measured->t_s.empty()) return;
+  const core::MeasuredComparison& c = *in.measured;
+  const render::RenderSettings settings = in.render_settings ? *in.render_settings : render::RenderSettings{};
+  const render::Theme& theme = render::theme_or_light(settings.theme);
+  render::FigureStyle style;
+  style.theme = &theme;
+  const bool curvature = c.components == 2;
+  for (int k = 0; k < c.components; ++k) {
+    render::PlotSpec spec;
+    spec.stem = "measured_" + std::to_string(k + 1);
+    spec.title = curvature ? std::string("Curvature ") + (k == 0 ? "x" : "y") + " in the sensor frame, measured vs simulated"
+                           : std::string("Bending angle, measured vs simulated");
+    spec.y_label = curvature ? std::string(k == 0 ? "kx" : "ky") : std::string("angle");
+    spec.y_unit = c.unit;
+    spec.in_panel = false;
+    spec.steady_zoom = false;
+    render::Series measured{"measured", theme.role(render::Role::Desired), c.t_s, {}};
+    render::Series simulated{"simulated", theme.role(render::Role::Tracked), c.t_s, {}};
+    for (std::size_t i = 0; i < c.t_s.size(); ++i) {
+      measured.y.push_back(c.measured[i][k]);
+      simulated.y.push_back(c.simulated[i][k]);
+    }
+    spec.series.push_back(std::move(measured));
+    spec.series.push_back(std::move(simulated));
+    const render::Figure fig = render::layout_plot(spec, static_cast<float>(settings.plot_width),
+                                                   static_cast<float>(settings.plot_height), style);
+    const std::string id = "plot-measured-" + std::to_string(k + 1);
+    out.push_back({id, spec.title, render::figure_svg(fig, id)});
+  }
+}
+
 // [tables] ----------------------------------------------------------------------------------
 
 data ik_rows(const core::IkSummary& ik_summary) {
@@ -90,7 +127,7 @@ data ik_rows(const core::IkSummary& ik_summary) {
   return ik;
 }
 
-data tracking_rows(const core::SimSummary& tr) {
+data tracking_rows(const core::SimSummary& tr, const MeasuredMetrics& measured) {
   data t = list();
   t.push_back(row({{"k", "control steps"}, {"v", std::to_string(tr.steps)}}));
   t.push_back(row({{"k", "simulated time"}, {"v", fmt(tr.simulated_s) + " s"}}));
@@ -105,6 +142,12 @@ data tracking_rows(const core::SimSummary& tr) {
   t.push_back(row({{"k", "% refer to"}, {"v", "maximum length " + fmt(tr.reference_mm) + " mm"}}));
   t.push_back(row({{"k", "numerical warnings"}, {"v", std::to_string(tr.warnings)}}));
   if (tr.failed) t.push_back(row({{"k", "failure"}, {"v", tr.failure}}));
+  if (measured.present) {
+    const MeasuredMetrics& me = measured;
+    t.push_back(row({{"k", "RMS error vs measured " + me.quantity},
+                     {"v", fmt(me.rms_error) + " " + me.unit + " (max " + fmt(me.max_error) + " " + me.unit + ", " +
+                               std::to_string(me.samples) + " samples)"}}));
+  }
   return t;
 }
 
@@ -235,7 +278,8 @@ Result<std::string> render_run_report(const RunReportInput& in) {
   d.set("render_notes", rnotes);
   d.set("has_render_plots", !rplots.list_value().empty());
   // Plots
-  const std::vector<PageFigure> figures = run_figures(in);
+  std::vector<PageFigure> figures = run_figures(in);
+  add_measured_figures(in, figures);
   data figs = list();
   for (const auto& f : figures) figs.push_back(row({{"id", f.id}, {"caption", f.caption}, {"svg", f.svg}}));
   d.set("figures", figs);
@@ -244,7 +288,7 @@ Result<std::string> render_run_report(const RunReportInput& in) {
   const core::SimSummary& sim = in.metrics.sim ? *in.metrics.sim : no_sim;
   d.set("ik_rows", ik_rows(in.metrics.ik));
   d.set("has_tracking", in.metrics.sim.has_value());
-  d.set("tracking_rows", tracking_rows(sim));
+  d.set("tracking_rows", tracking_rows(sim, in.metrics.measured));
   d.set("has_pressure", sim.pressure.present);
   d.set("pressure_rows", pressure_rows(sim.pressure));
   data warnings = list();

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/ik_solver.hpp"
+#include "core/measured.hpp"
 #include "core/simulation.hpp"
 #include "core/status.hpp"
 #include "core/trajectory.hpp"
@@ -33,6 +34,7 @@ struct RunReportInput {
   const core::RobotModel* robot = nullptr;
   const core::IkOptions* ik_options = nullptr;
   const render::RenderSettings* render_settings = nullptr;
+  const core::MeasuredComparison* measured = nullptr;  // [compare]: simulated vs measured
   const media::RenderSummary* render = nullptr;  // null: not rendered
   // The files the run wrote before the report (the page links its data files and media from it;
   // null: none).

@@ -15,10 +15,21 @@
 
 namespace softik::report {
 
+// The simulation against a measured record ([compare], core/measured.hpp).
+struct MeasuredMetrics {
+  bool present = false;
+  std::string quantity;    // "curvature" | "bending angle"
+  std::string unit;        // "1/m" | "deg"
+  int samples = 0;         // simulated rows compared
+  double rms_error = 0.0;  // RMS of the error norm, unit
+  double max_error = 0.0;
+};
+
 // The stage summaries of a run and its timings: what the verdict, summary.json and the page read.
 struct RunMetrics {
   core::IkSummary ik;
   std::optional<core::SimSummary> sim;  // when the run simulated
+  MeasuredMetrics measured;             // with [compare]
   std::vector<std::pair<std::string, double>> stage_seconds;  // ("ik", 0.12), ... in run order
   double total_seconds = 0.0;                                  // sum of stage_seconds
   double robot_length_mm = 0.0;  // summed rest length of the segments (what IK error % refer to)

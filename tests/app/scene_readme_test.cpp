@@ -76,6 +76,8 @@ TEST(EnumNames, EveryValueRoundTrips) {
   check(core::kConventionNames);
   check(core::kIkSolverNames);
   check(core::kGlobalSearchNames);
+  check(core::kMassConventionNames);
+  check(core::kMeasuredQuantityNames);
   check(core::kSecondaryTaskNames);
   check(core::kTrajectoryKindNames);
   check(core::kFlowerStyleNames);
