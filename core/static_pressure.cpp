@@ -1,4 +1,4 @@
-// Static pressures through the dynamics' public interface (evaluate_parts: K and G only).
+// Static pressures through the dynamics' public interface (evaluate with kForcesOnly: K q and G).
 #include "core/static_pressure.hpp"
 
 #include "core/kinematics.hpp"
@@ -8,14 +8,15 @@ namespace softik::core {
 StaticPressureModel::StaticPressureModel(const RobotModel& model, const StaticPressureSpec& spec)
     : model_(model),
       dynamics_(model, spec.dynamics),
-      pinv_(pressure_pseudo_inverse(input_map(spec.actuator, model.segment_count(), model.planar()))) {
+      pinv_(pressure_pseudo_inverse(input_map(spec.actuator, model.segment_count(), model.planar()))),
+      data_(dynamics_) {
   rate_ = Eigen::VectorXd::Zero(dynamics_.dof());
 }
 
 const Eigen::VectorXd& StaticPressureModel::evaluate(const Configuration& q) {
   state_ = to_dynamics_state(model_, q);
-  dynamics_.evaluate_parts(state_, rate_, PccDynamics::kForcesOnly, terms_);
-  force_ = terms_.K + terms_.G;
+  dynamics_.evaluate(state_, rate_, PccDynamics::kForcesOnly, data_);
+  force_ = data_.Kq + data_.G;
   u_.noalias() = pinv_ * force_;
   return u_;
 }

@@ -31,7 +31,7 @@ class StaticPressureModel {
   const RobotModel& model_;
   PccDynamics dynamics_;
   Eigen::MatrixXd pinv_;
-  DynamicsTerms terms_;
+  DynamicsData data_;  // G and Kq of the posture (one per model: PccDynamics' Data)
   Eigen::VectorXd state_, rate_, force_, u_;
 };
 
