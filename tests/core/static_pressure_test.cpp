@@ -39,12 +39,13 @@ TEST(StaticPressure, PressuresHoldThePostureAtRestInTheDynamicModel) {
         rng.uniform(-3, 3);
     const Eigen::VectorXd u = model.evaluate(q);
     ASSERT_EQ(u.size(), 6);
-    // At rest (qd = qdd = 0) the equation of motion is K + G = H u
-    DynamicsTerms terms;
+    // At rest (qd = qdd = 0) the equation of motion is K + G = H u (K q and G from the generic
+    // sweeps, the reference the model's one-segment kernel is tested against)
+    DynamicsData terms(dyn);
     const Eigen::VectorXd s = to_dynamics_state(m, q);
-    dyn.evaluate(s, Eigen::VectorXd::Zero(s.size()), false, terms);
-    const Eigen::VectorXd residual = H * u - (terms.K + terms.G);
-    EXPECT_LE(residual.norm(), 1e-9 * (terms.K + terms.G).norm()) << trial;
+    dyn.evaluate_generic(s, Eigen::VectorXd::Zero(s.size()), 0u, terms);
+    const Eigen::VectorXd residual = H * u - (terms.Kq + terms.G);
+    EXPECT_LE(residual.norm(), 1e-9 * (terms.Kq + terms.G).norm()) << trial;
   }
 }
 
