@@ -39,11 +39,10 @@ TEST(StaticPressure, PressuresHoldThePostureAtRestInTheDynamicModel) {
         rng.uniform(-3, 3);
     const Eigen::VectorXd u = model.evaluate(q);
     ASSERT_EQ(u.size(), 6);
-    // At rest (qd = qdd = 0) the equation of motion is K + G = H u (K q and G from the generic
-    // sweeps, the reference the model's one-segment kernel is tested against)
+    // At rest (qd = qdd = 0, no creep) the equation of motion is K q + G = H u
     DynamicsData terms(dyn);
     const Eigen::VectorXd s = to_dynamics_state(m, q);
-    dyn.evaluate_generic(s, Eigen::VectorXd::Zero(s.size()), 0u, terms);
+    dyn.evaluate(s, Eigen::VectorXd::Zero(s.size()), PccDynamics::kForcesOnly, terms);
     const Eigen::VectorXd residual = H * u - (terms.Kq + terms.G);
     EXPECT_LE(residual.norm(), 1e-9 * (terms.Kq + terms.G).norm()) << trial;
   }
