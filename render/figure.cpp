@@ -45,12 +45,34 @@ bool uses_log(const PlotSpec& spec) {
   return !negative && r.valid() && r.span() > 2.0;
 }
 
-// Range of the axis values of the series' points with x in [xa, xb].
+// How far (decades) a log axis reaches below a series' 10th percentile: round-off residues (an
+// IK error of 1e-30 mm among 1e-15 ones) would otherwise stretch the axis over 15 decades of
+// nothing. Values below the axis leave it at the bottom edge, as exact zeros do.
+constexpr double kLogFloorDecades = 3.0;
+
+// Range of the axis values of the series' points with x in [xa, xb]. On a log axis the low end is,
+// per series, max(its smallest value, its 10th percentile - kLogFloorDecades).
 Range data_range_y(const PlotSpec& spec, bool log, double xa = -HUGE_VAL, double xb = HUGE_VAL) {
   Range r;
-  for (const Series& s : spec.series)
+  std::vector<double> v;
+  for (const Series& s : spec.series) {
+    v.clear();
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i)
-      if (s.x[i] >= xa && s.x[i] <= xb) r.add(axis_value(s.y[i], log));
+      if (s.x[i] >= xa && s.x[i] <= xb) {
+        const double a = axis_value(s.y[i], log);
+        if (std::isfinite(a)) v.push_back(a);
+      }
+    if (v.empty()) continue;
+    if (!log) {
+      for (double a : v) r.add(a);
+      continue;
+    }
+    auto p10 = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 10);
+    std::nth_element(v.begin(), p10, v.end());
+    const double floor = *p10 - kLogFloorDecades;
+    r.add(std::max(*std::min_element(v.begin(), v.end()), floor));
+    r.add(*std::max_element(v.begin(), v.end()));
+  }
   return r;
 }
 
@@ -555,7 +577,15 @@ Figure layout_panel(const std::vector<const PlotSpec*>& plots, double t0, double
           for (std::size_t i = 0; i < n && seg.empty(); ++i)
             for (const Series& s : plots[i]->series)
               if (s.in_segment_legend) seg.push_back({s.label, s.color, s.dash, s.width});
-        place_row(fig, layout, seg, x0, y, t, th);
+        // Too narrow for "seg 1 ... seg N": "seg 1", "2", ... "N" (a legend missing its last
+        // segments would leave colours unexplained; still too wide: from the panel's left edge,
+        // then down to 3/4 of the text size).
+        if (seg.size() > 1 && row_width(metrics, seg, t) > W - m - x0)
+          for (std::size_t k = 1; k < seg.size(); ++k) seg[k].label = std::to_string(k + 1);
+        const float seg_x = row_width(metrics, seg, t) > W - m - x0 ? m : x0;
+        const float seg_t = std::max(0.75f * t, std::min(t, t * (W - m - seg_x) / row_width(metrics, seg, t)));
+        if (place_row(fig, layout, seg, seg_x, y + 0.5f * (t - seg_t), seg_t, th) < static_cast<int>(seg.size()))
+          fig.notes.push_back("plot panel: the segment legend does not fit");
         y += legend_h;
       }
       for (std::size_t i = 0; i < n; ++i) {

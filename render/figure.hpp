@@ -17,7 +17,8 @@ namespace softik::render {
 // [spec] ---------------------------------------------------------------------------------------
 enum class YScale {
   Linear,
-  Log,   // log10; values <= 0 are drawn on the bottom edge
+  Log,   // log10; values <= 0, and those over 3 decades under their series' 10th percentile
+         // (round-off residues), are drawn on the bottom edge
   Auto,  // Log when the positive values span more than two decades, else Linear
 };
 

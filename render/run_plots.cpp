@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "core/kinematics.hpp"
@@ -239,11 +240,29 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
     out.push_back(std::move(ta));
   }
 
-  for (int plane = 0; plane < (planar ? 1 : 2); ++plane) {
+  // A path in a horizontal plane (the flower at z = 60 mm, no simulation) has nothing to show in
+  // x-z but a line: the x-y plot says the height instead.
+  std::vector<const std::vector<Eigen::Vector3d>*> paths{&in.path_mm, &in.ik_tip_mm};
+  if (sim) paths.push_back(&in.sim_tip_mm);
+  double z_lo = HUGE_VAL, z_hi = -HUGE_VAL, xy_span = 0;
+  for (const auto* pts : paths)
+    for (const auto& q : *pts) {
+      z_lo = std::min(z_lo, q.z());
+      z_hi = std::max(z_hi, q.z());
+      xy_span = std::max({xy_span, std::abs(q.x() - pts->front().x()), std::abs(q.y() - pts->front().y())});
+    }
+  const bool flat_z = !planar && z_lo <= z_hi && z_hi - z_lo <= 1e-6 * std::max(1.0, xy_span);
+
+  for (int plane = 0; plane < (planar || flat_z ? 1 : 2); ++plane) {
     const int ax = 0, ay = plane == 0 ? 1 : 2;
     PlotSpec p;
     p.stem = plane == 0 ? "path_xy" : "path_xz";
     p.title = plane == 0 ? "Tip path, x-y plane" : "Tip path, x-z plane";
+    if (flat_z) {
+      char z[32];
+      std::snprintf(z, sizeof z, "%.4g", 0.5 * (z_lo + z_hi));
+      p.title += std::string(" (z = ") + z + " mm throughout)";
+    }
     p.x_label = "x";
     p.x_unit = "mm";
     p.y_label = plane == 0 ? "y" : "z";

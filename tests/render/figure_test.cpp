@@ -99,6 +99,41 @@ TEST(Figure, ErrorsSpanningDecadesGetALogAxisAndEveryPointInside) {
   EXPECT_FALSE(layout_plot(p, 960, 360, {}).axes[0].log_y);
 }
 
+// An IK error at round-off (~1e-14 mm) with exact zeros and a few residues near 1e-30 (what the
+// flower's ik.csv holds): the axis spans the bulk and a few decades under it, not 17 decades.
+TEST(Figure, RoundOffResiduesDoNotStretchALogAxis) {
+  PlotSpec p;
+  p.stem = "tip_error";
+  p.y_label = "error";
+  p.y_unit = "mm";
+  p.y_scale = YScale::Log;
+  Series ik{"IK", Color::rgb(213, 94, 0), {}, {}};
+  for (int i = 0; i < 1000; ++i) {
+    ik.x.push_back(i * 0.01);
+    ik.y.push_back(i % 15 == 0 ? 0.0 : i % 97 == 0 ? 3e-31 : 1e-14 * (1 + i % 7));
+  }
+  Series tr = ik;  // a tracking error at 0.1 .. 1 mm, ten times the samples
+  tr.label = "tracking";
+  tr.x.clear();
+  tr.y.clear();
+  for (int i = 0; i < 10000; ++i) {
+    tr.x.push_back(i * 0.001);
+    tr.y.push_back(0.1 + 0.9 * (i % 10) / 9.0);
+  }
+  p.series = {ik};
+  const Axes a = layout_plot(p, 960, 360, {}).axes.at(0);
+  EXPECT_TRUE(a.log_y);
+  EXPECT_LE(a.y0, -14);        // the bulk is inside
+  EXPECT_GE(a.y0, -18);        // 10th percentile 1e-14 less three decades, on a whole decade
+  EXPECT_GE(a.y1, std::log10(7e-14));
+  // The floor is per series: the tracking error's many samples do not push the IK out.
+  p.series = {ik, tr};
+  const Axes b = layout_plot(p, 960, 360, {}).axes.at(0);
+  EXPECT_LE(b.y0, -14);
+  EXPECT_GE(b.y0, -18);
+  EXPECT_GE(b.y1, 0);
+}
+
 TEST(Figure, AStartTransientGetsASteadyStateZoomPanel) {
   PlotSpec p;
   p.stem = "pressure";
@@ -175,6 +210,24 @@ TEST(Figure, ThePanelStacksWhatFitsAndSaysWhatItLeavesOut) {
   EXPECT_LT(small.axes.size(), 5u);
   ASSERT_FALSE(small.notes.empty());
   expect_no_overlap(small);
+}
+
+// A panel too narrow for "seg 1 ... seg 4" numbers the segments rather than leaving the last out
+// (the 320x180 golden frames showed "seg 1" over four colours).
+TEST(Figure, ANarrowPanelKeepsEverySegmentInItsLegend) {
+  PlotSpec p = theta_spec();
+  for (Series& s : p.series) s.in_segment_legend = true;
+  const std::vector<const PlotSpec*> ptrs{&p};
+  const Figure wide = layout_panel(ptrs, 0, 10, 512, 300, {14});
+  for (int k = 1; k <= 4; ++k) EXPECT_TRUE(find(wide, "seg " + std::to_string(k))) << k;
+  const Figure narrow = layout_panel(ptrs, 0, 10, 150, 120, {9});
+  ASSERT_EQ(narrow.axes.size(), 1u);
+  std::vector<std::string> legend;
+  for (const TextItem& i : narrow.texts)
+    if (i.kind == TextKind::Legend) legend.push_back(i.text);
+  EXPECT_EQ(legend, (std::vector<std::string>{"seg 1", "2", "3", "4"}));
+  EXPECT_TRUE(narrow.notes.empty());
+  expect_no_overlap(narrow);
 }
 
 TEST(FigureSvg, OnePathPerLineEscapedTextsAndTurnedYLabel) {

@@ -71,6 +71,14 @@ TEST(RunPlots, ThePlotSetOfEachKindOfRun) {
             (std::vector<std::string>{"theta", "phi", "tip_error", "length", "path_xy", "path_xz"}));
   EXPECT_EQ(stems(run_plots(testing::test_input_with_sim(), th)),
             (std::vector<std::string>{"theta", "phi", "tip_error", "length", "pressure", "path_xy", "path_xz"}));
+  // A path in a horizontal plane without a simulation: no x-z plot (a line), the height in the x-y title.
+  AnimationInput flat = testing::test_input();
+  for (auto* pts : {&flat.path_mm, &flat.ik_tip_mm}) {
+    for (std::size_t i = 0; i < pts->size(); ++i) (*pts)[i].z() = 60.0 + (i % 2 ? 1e-12 : 0.0);
+  }
+  const auto fs = run_plots(flat, th);
+  EXPECT_EQ(stems(fs), (std::vector<std::string>{"theta", "phi", "tip_error", "length", "path_xy"}));
+  EXPECT_NE(fs.back().title.find("z = 60 mm throughout"), std::string::npos) << fs.back().title;
   AnimationInput planar = testing::planar_input();
   planar.secondary = core::SecondaryTask::TipAngle;
   planar.secondary_angle_rad = 0.5;
