@@ -10,6 +10,7 @@
 
 #include "app/commands.hpp"
 #include "app/output_dir.hpp"
+#include "app/scene_budget.hpp"
 #include "app/scene_loader.hpp"
 #include "core/kinematics.hpp"
 #include "core/workspace.hpp"
@@ -155,7 +156,7 @@ int run_workspace(const WorkspaceArgs& args) {
   if (args.samples > 0) options.samples = args.samples;
   options.threads = args.threads;
   const fs::path target = args.output.empty() ? fs::path("out") / (scene.name + "-workspace") : fs::path(args.output);
-  Result<StagedDir> dir = StagedDir::create(target);
+  Result<StagedDir> dir = StagedDir::create(target, scene_input_paths(scene));
   if (!dir.ok()) return report_error(dir.error());
 
   // Sample and measure
