@@ -150,7 +150,10 @@ TEST(HtmlReport, FailBadgeAndMetricsShown) {
   EXPECT_NE(h.find("1e-06 mm"), std::string::npos);                                 // ours
   EXPECT_NE(h.find("id=\"plot-pressure\""), std::string::npos);
   EXPECT_NE(h.find("id=\"plot-theta\""), std::string::npos);
-  EXPECT_NE(h.find("id=\"plot-path-xz\""), std::string::npos);
+  EXPECT_NE(h.find("id=\"plot-path-xy\""), std::string::npos);
+  // Every tip stays at z = 60 mm: no x-z plot (a line), the x-y one says the height.
+  EXPECT_EQ(h.find("id=\"plot-path-xz\""), std::string::npos);
+  EXPECT_NE(h.find("z = 60 mm throughout"), std::string::npos);
 }
 
 TEST(SafePath, RejectsEscapesAndOddCharacters) {
