@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "app/scene_budget.hpp"
+#include "app/scene_csv.hpp"
 #include "app/scene_sections.hpp"
 #include "core/trajectory.hpp"
 #include "render/input_file.hpp"
@@ -80,15 +81,7 @@ std::vector<Eigen::Vector3d> read_waypoints(TomlSection& t, const std::string& k
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.find_first_not_of(" \t") == std::string::npos) continue;
-    // Split on commas
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) {
-      const auto b = cell.find_first_not_of(" \t"), e = cell.find_last_not_of(" \t");
-      cells.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
-    }
-    if (!line.empty() && line.back() == ',') cells.push_back("");
+    const std::vector<std::string> cells = split_csv_line(line);
     if (!header) {
       std::string h;
       for (std::size_t i = 0; i < cells.size(); ++i) h += (i ? "," : "") + cells[i];
@@ -129,6 +122,7 @@ std::vector<Eigen::Vector3d> read_waypoints(TomlSection& t, const std::string& k
 
 void load_trajectory_section(TomlSection& root, Scene& scene) {
   TomlSection t = root.section("trajectory");
+  scene.has_trajectory = t.present();  // load_dynamics_sections: required unless mode = "pressures"
   core::TrajectorySpec& s = scene.trajectory;
   const bool planar = scene.robot.planar();
   s.kind = kind_of(t.choice("kind", "flower", kKinds));
@@ -207,6 +201,7 @@ void load_trajectory_section(TomlSection& root, Scene& scene) {
 }
 
 void write_trajectory_section(const Scene& scene, toml::table& root) {
+  if (!scene.has_trajectory) return;
   const core::TrajectorySpec& s = scene.trajectory;
   const bool planar = scene.robot.planar();
   const auto vec = [planar](const Eigen::Vector3d& v) {
