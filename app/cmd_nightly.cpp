@@ -33,6 +33,7 @@
 #include "report/metrics.hpp"
 #include "report/nightly.hpp"
 #include "report/nightly_page.hpp"
+#include "report/verdict_line.hpp"
 #include "softik/version.hpp"
 
 extern char** environ;
@@ -308,8 +309,11 @@ report::NightlyRun collect_run(const SceneJob& job, const NightLayout& night, in
       if (r.status == "visual")
         r.message = std::to_string(r.golden.failing) + " of " + std::to_string(r.golden.images) +
                     " golden frames differ from " + golden_dir;
-      else if (r.status == "fail")
-        r.message = visual ? "checks failed; golden frames differ" : "checks failed";
+      else if (r.status == "fail") {
+        // Names each failing check, the golden frames' among them
+        const std::string what = report::failed_checks(s.checks);
+        r.message = !what.empty() ? "checks failed: " + what : visual ? "checks failed; golden frames differ" : "checks failed";
+      }
       return r;
     }
     r.status = "error";

@@ -11,6 +11,7 @@
 #include "app/scene_budget.hpp"
 #include "app/scene_loader.hpp"
 #include "report/metrics.hpp"
+#include "report/verdict_line.hpp"
 
 namespace softik::app {
 namespace {
@@ -84,7 +85,8 @@ int run_scene(const RunOptions& opt) {
   if (auto s = staged.commit(); !s.ok()) return report_error(s.error());
   std::cout << (dir / "index.html").string() << std::endl;
   if (!summary.value().passed) {
-    std::cerr << "softik: run " << scene.name << ": checks failed (see the report)\n";
+    const std::string what = report::failed_checks(summary.value().checks);  // names each failing check
+    std::cerr << "softik: run " << scene.name << ": checks failed: " << (what.empty() ? "see the report" : what) << "\n";
     return static_cast<int>(ExitCode::NotConverged);
   }
   return 0;

@@ -99,6 +99,22 @@ std::vector<std::string> staging_folders(const fs::path& dir) {
   return found;
 }
 
+// A scene failing its checks: the row's message names the check (issue 13).
+TEST(CliNightly, AFailingRowNamesItsFailingCheck) {
+  const fs::path dir = scratch("nightly-failing-check");
+  fs::create_directories(dir / "scenes");
+  std::string text = tiny_scene("strict", 8);
+  text.replace(text.find("max_ik_error_mm = 1e-3"), 22, "max_ik_error_mm = 1e-30");  // out of reach
+  std::ofstream(dir / "scenes/strict.toml") << text;
+  EXPECT_EQ(sh(nightly(dir / "scenes", dir / "out", "--night n1")), 1) << read(dir / "out.err");
+  const auto runs = runs_of(dir / "out");
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0]["status"], "fail");
+  const std::string message = runs[0]["message"].get<std::string>();
+  EXPECT_EQ(message.rfind("checks failed: ", 0), 0u) << message;
+  EXPECT_NE(message.find("(max_ik_error_mm)"), std::string::npos) << message;
+}
+
 TEST(CliNightly, BrokenSceneFailsAloneAndTheOthersComplete) {
   const fs::path dir = scratch("nightly-broken");
   const fs::path scenes = scene_folder(dir, true);

@@ -191,6 +191,11 @@ TEST(CliRun, FailingCheckExits1AndStillWritesAFailReport) {
   EXPECT_EQ(r.code, 1) << read(dir / "err.txt");
   const std::string html = read(dir / "out/index.html");
   EXPECT_NE(html.find("class=\"badge fail\" id=\"badge\">FAIL"), std::string::npos);
+  // The console line names the failing check, its key, value and rule (issue 13)
+  const std::string err = read(dir / "err.txt");
+  EXPECT_NE(err.find("softik: run fail: checks failed: "), std::string::npos) << err;
+  EXPECT_NE(err.find("(max_ms_per_point)"), std::string::npos) << err;
+  EXPECT_NE(err.find("expected <= 1e-09 ms"), std::string::npos) << err;
 }
 
 TEST(CliRun, BadSceneExits2AndCreatesNothing) {
