@@ -9,6 +9,7 @@
 #include "app/progress.hpp"
 #include "app/render_options.hpp"
 #include "app/scene_budget.hpp"
+#include "report/verdict_line.hpp"
 
 namespace softik::app {
 namespace {
@@ -42,7 +43,11 @@ int run_scene(const RunArgs& args) {
       args.out.empty() ? std::filesystem::path("out") / scene.name : std::filesystem::path(args.out);
   std::cout << (dir / "index.html").string() << std::endl;
   const ExitCode code = run_exit_code(r);
-  if (code != ExitCode::Ok) std::cerr << "softik: run " << scene.name << ": checks failed (see the report)\n";
+  if (code != ExitCode::Ok) {
+    // Names each failing check (the golden frames' among them)
+    const std::string what = r.verdict ? report::failed_checks(*r.verdict) : "";
+    std::cerr << "softik: run " << scene.name << ": checks failed: " << (what.empty() ? "see the report" : what) << "\n";
+  }
   return static_cast<int>(code);
 }
 
