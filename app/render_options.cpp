@@ -3,6 +3,8 @@
 #include <iostream>
 #include <regex>
 
+#include "report/metrics.hpp"
+
 namespace softik::app {
 namespace fs = std::filesystem;
 
@@ -12,6 +14,9 @@ void add_render_overrides(CLI::App& cmd, RenderOverrides& o) {
   cmd.add_flag("--png", o.png, "Also write every frame as DIR/frames/frame_00000.png");
   cmd.add_option("--camera", o.camera, "Camera preset: auto|iso|top|front|side|plane");
   cmd.add_option("--second-camera", o.second_camera, "A second view side by side: none|iso|top|front|side|plane");
+  cmd.add_option("--dpi", o.dpi,
+                 "plots/*.png resolution, 96..384 dots per inch for the plots' size in points at 96 dpi "
+                 "(sets [render] plot_scale = DPI / 96; default: the scene's, 96)");
 }
 
 Status apply_render_overrides(const RenderOverrides& o, render::RenderSettings& s) {
@@ -27,6 +32,11 @@ Status apply_render_overrides(const RenderOverrides& o, render::RenderSettings& 
     if (*o.fps < 1 || *o.fps > 240)
       return invalid_input("--fps " + std::to_string(*o.fps) + ": expected 1..240 frames per second");
     s.fps = *o.fps;
+  }
+  if (o.dpi) {
+    if (!(*o.dpi >= 96 && *o.dpi <= 384))
+      return invalid_input("--dpi " + report::format_number(*o.dpi) + ": expected 96..384 dots per inch");
+    s.plot_scale = *o.dpi / 96.0;
   }
   if (o.png) s.png_frames = true;
   if (!o.camera.empty()) s.camera = o.camera;

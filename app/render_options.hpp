@@ -19,6 +19,7 @@ struct RenderOverrides {
   bool png = false;                // also every frame as frames/frame_NNNNN.png
   std::string camera;              // "" = the scene's
   std::string second_camera;       // "" = the scene's, "none" = off
+  std::optional<double> dpi;       // plots/*.png at DPI dots per inch (96 = plot_scale 1); nullopt = the scene's
 };
 
 // Adds the options above to `cmd`.

@@ -251,7 +251,7 @@ std::string resolved_scene_toml(const Scene& scene) {
 
   std::ostringstream os;
   os << "# Resolved scene " << scene.source << " (every default filled in)\n";
-  os << toml::toml_formatter(root) << "\n";
+  os << format_toml(root) << "\n";
   return os.str();
 }
 

@@ -1,7 +1,16 @@
 #include "app/toml_reader.hpp"
 
+#include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <cmath>
 #include <sstream>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <vector>
+
+#include "render/render_settings.hpp"
 
 namespace softik::app {
 namespace {
@@ -287,17 +296,107 @@ toml::table parse_toml(std::string_view text, const std::string& file) {
   }
 }
 
+namespace {
+
+bool is_float_token(std::string_view t) {
+  if (t.find_first_not_of("0123456789.eE+-") != std::string_view::npos) return false;
+  return t.find_first_of(".eE") != std::string_view::npos;
+}
+
+// The shortest text that reads back to `v`, still a TOML float (a '.' or an exponent).
+std::string shortest_float(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  std::string s(buf, r.ptr);
+  if (s.find_first_of(".eEin") == std::string::npos) s += ".0";
+  return s;
+}
+
+}  // namespace
+
+std::string format_toml(const toml::table& root) {
+  std::ostringstream os;
+  os << toml::toml_formatter(root);
+  const std::string in = os.str();
+  const std::size_t n = in.size();
+  std::string out;
+  out.reserve(n);
+  std::size_t i = 0;
+  while (i < n) {
+    const char c = in[i];
+    if (c == '"' || c == '\'') {  // a string, copied through to its closing quote
+      const bool triple = in.compare(i, 3, std::string(3, c)) == 0;
+      std::size_t j = i + (triple ? 3 : 1);
+      while (j < n) {
+        if (c == '"' && in[j] == '\\') {
+          j += 2;
+          continue;
+        }
+        if (triple ? in.compare(j, 3, std::string(3, c)) == 0 : in[j] == c) break;
+        if (!triple && in[j] == '\n') break;
+        ++j;
+      }
+      j = std::min(n, j + (triple ? 3 : 1));
+      out.append(in, i, j - i);
+      i = j;
+      continue;
+    }
+    if (c == '#') {  // a comment, to the end of its line
+      const std::size_t j = std::min(n, in.find('\n', i));
+      out.append(in, i, j - i);
+      i = j;
+      continue;
+    }
+    const bool starts = (i == 0 || std::string_view(" \t\n=[,{").find(in[i - 1]) != std::string_view::npos) &&
+                        (std::isdigit(static_cast<unsigned char>(c)) ||
+                         ((c == '-' || c == '+') && i + 1 < n && std::isdigit(static_cast<unsigned char>(in[i + 1]))));
+    if (starts) {
+      std::size_t j = i + 1;
+      while (j < n && (std::isalnum(static_cast<unsigned char>(in[j])) || std::string_view("._+-:").find(in[j]) != std::string_view::npos))
+        ++j;
+      const std::string_view token(in.data() + i, j - i);
+      double v = 0;
+      const char* first = token.data() + (token.front() == '+' ? 1 : 0);
+      const auto r = std::from_chars(first, token.data() + token.size(), v);
+      if (is_float_token(token) && r.ec == std::errc() && r.ptr == token.data() + token.size() && std::isfinite(v))
+        out += shortest_float(v);
+      else
+        out.append(token);
+      i = j;
+      continue;
+    }
+    out += c;
+    ++i;
+  }
+  return out;
+}
+
 TomlSection root_section(std::shared_ptr<TomlContext> ctx, const toml::table& root) {
   return TomlSection(std::move(ctx), &root, "", root.source());
 }
 
 namespace {
 
+// The key the readers asked for in the table at `path` that is nearest to `key` (edit distance),
+// "" when none is near: for "did you mean".
+std::string nearest_known_key(const TomlContext& ctx, const std::string& path, const std::string& key) {
+  const std::string prefix = path.empty() ? "" : path + ".";
+  std::vector<std::string> names;
+  for (const std::string& k : ctx.known) {
+    if (k.size() <= prefix.size() || k.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string rest = k.substr(prefix.size());
+    if (rest.find_first_of(".[") == std::string::npos) names.push_back(rest);
+  }
+  return render::nearest_name(key, names);
+}
+
 void walk_unknown(const TomlContext& ctx, const toml::table& t, const std::string& path) {
   for (const auto& [k, v] : t) {
     const std::string p = path.empty() ? std::string(k.str()) : path + "." + std::string(k.str());
     if (!ctx.known.count(p)) {
       std::string msg = place(ctx.file, v.source()) + ": " + p + ": unknown key";
+      if (const std::string near = nearest_known_key(ctx, path, std::string(k.str())); !near.empty())
+        msg += " (did you mean \"" + near + "\"?)";
       throw SceneError(msg + " (see scenes/README.md for the scene format)");
     }
     if (const toml::table* sub = v.as_table()) {

@@ -102,6 +102,10 @@ class TomlSection {
 // Parses text as TOML; syntax errors become SceneError naming file:line:col.
 toml::table parse_toml(std::string_view text, const std::string& file);
 
+// `root` as TOML text (toml++'s formatter) with every float written as the shortest text that
+// reads back to the same double: 64.4, not 64.400000000000006.
+std::string format_toml(const toml::table& root);
+
 // Root section of a parsed document.
 TomlSection root_section(std::shared_ptr<TomlContext> ctx, const toml::table& root);
 

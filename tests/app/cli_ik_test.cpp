@@ -383,6 +383,49 @@ TEST(CliCheck, DefaultSceneNeedsNoFile) {
   expect_same_scene(builtin.value(), resolved.value());
 }
 
+// Issue 13: numbers as written (shortest round trip), "did you mean" for keys and options, and a
+// bare `softik` that lists the subcommands under the name `softik`.
+TEST(CliCheck, ResolvedNumbersAreTheShortestThatReadBackExactly) {
+  const fs::path dir = test_dir("check-numbers");
+  std::string text = kTwoSegmentScene;
+  text.replace(text.find("length_mm = 60.0"), 16, "length_mm = 64.4");
+  write(dir / "scene.toml", text);
+  const CliRun r = softik("check scene.toml", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("length_mm = 64.4\n"), std::string::npos) << r.out;
+  // 0.1 + 0.2 style residues: no float token of 17 significant digits is left where a shorter
+  // one reads back to the same double (the reload below compares every value exactly)
+  EXPECT_EQ(r.out.find("64.400000000000006"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("000000000"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("999999999"), std::string::npos) << r.out;
+  write(dir / "resolved.toml", r.out);
+  Result<Scene> original = load_scene_file(dir / "scene.toml");
+  Result<Scene> resolved = load_scene_file(dir / "resolved.toml");
+  ASSERT_TRUE(original.ok() && resolved.ok());
+  expect_same_scene(original.value(), resolved.value());
+  EXPECT_EQ(original.value().robot.segments[0].length_mm, resolved.value().robot.segments[0].length_mm);
+}
+
+TEST(CliCheck, AMisspelledKeyOrOptionSuggestsTheNearestOne) {
+  const fs::path dir = test_dir("check-typo");
+  std::string text = kTwoSegmentScene;
+  text.replace(text.find("links = 5"), 9, "linkz = 5");
+  write(dir / "scene.toml", text);
+  const CliRun r = softik("check scene.toml", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("robot.linkz: unknown key (did you mean \"links\"?)"), std::string::npos) << r.err;
+  const CliRun o = softik("run --gloden g", dir);
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.err.find("unknown option --gloden (did you mean --golden?)"), std::string::npos) << o.err;
+  const CliRun bare = softik("", dir);
+  EXPECT_EQ(bare.code, 2);
+  for (const char* sub : {"ik", "check", "simulate", "render", "run", "nightly", "diff", "workspace"})
+    EXPECT_NE(bare.out.find(std::string("\n  ") + sub + " "), std::string::npos) << sub << "\n" << bare.out;
+  EXPECT_NE(bare.out.find("Usage: softik "), std::string::npos) << bare.out;
+  const CliRun help = softik("run --help", dir);
+  EXPECT_NE(help.out.find("Usage: softik run "), std::string::npos) << help.out;
+}
+
 TEST(CliCheck, InvalidSceneExitsTwo) {
   const fs::path dir = test_dir("check-bad");
   write(dir / "scene.toml", "name = \"x\"\n[robot]\nlinks = -1\n");

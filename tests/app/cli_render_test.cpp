@@ -26,7 +26,7 @@ std::string read(const fs::path& file) { return test::read_file(file); }
 TEST(CliRender, BadSizesAndCamerasExitWith2AndCreateNoFolder) {
   const fs::path dir = test_dir("bad");
   for (const std::string args : {"--size 321x180", "--size 320x181", "--size 0x0", "--size 100000x100000",
-                                 "--size big", "--camera fisheye", "--fps 0"}) {
+                                 "--size big", "--camera fisheye", "--fps 0", "--dpi 20", "--dpi 1000"}) {
     const CliRun r = softik("render " + args + " -o out", dir);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
     EXPECT_NE(r.err.find("softik: error:"), std::string::npos) << args << "\n" << r.err;
@@ -35,6 +35,20 @@ TEST(CliRender, BadSizesAndCamerasExitWith2AndCreateNoFolder) {
   const CliRun odd = softik("render --size 321x180 -o out", dir);
   EXPECT_NE(odd.err.find("321x180"), std::string::npos) << odd.err;
   EXPECT_NE(odd.err.find("even"), std::string::npos) << odd.err;
+}
+
+// --dpi D: plots/*.png at D / 96 times the plot's size in pixels (the PNG header's width and height)
+TEST(CliRender, DpiScalesThePlotPngs) {
+  const fs::path dir = test_dir("dpi");
+  const CliRun r = softik("render --size 320x180 --fps 1 --dpi 192 -o out", dir);
+  ASSERT_TRUE(r.code == 0 || r.code == 1) << r.err;
+  std::ifstream png(dir / "out/plots/theta.png", std::ios::binary);
+  unsigned char h[24] = {};
+  png.read(reinterpret_cast<char*>(h), 24);
+  ASSERT_TRUE(png) << "no PNG header";
+  auto be32 = [&](int o) { return (h[o] << 24) | (h[o + 1] << 16) | (h[o + 2] << 8) | h[o + 3]; };
+  EXPECT_EQ(be32(16), 2 * 960);  // [render] plot_width's default, times 192 / 96
+  EXPECT_EQ(be32(20), 2 * 360);
 }
 
 TEST(CliRender, DefaultSceneGivesPlayableMp4PosterPlotsAndOnePngPerFrame) {
