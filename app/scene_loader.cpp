@@ -99,7 +99,7 @@ std::string resolved_scene_toml(const Scene& scene) {
   for (const SceneTable& table : scene_tables()) table.write(scene, root);
   std::ostringstream os;
   os << "# Resolved scene " << scene.source << " (every default filled in)\n";
-  os << toml::toml_formatter(root) << "\n";
+  os << format_toml(root) << "\n";
   return os.str();
 }
 
