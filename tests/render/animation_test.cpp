@@ -41,7 +41,8 @@ TEST(Animation, OrbitTurnsTheAzimuthAtItsRate) {
   s.view.orbit_deg_per_s = 90;
   const Animation a(testing::test_input(1.0), s);
   auto azimuth = [&](int f) {
-    const Camera& c = a.frame(f).views[0].camera;
+    const FrameDrawList frame = a.frame(f);  // by value: a reference into a.frame(f) would dangle
+    const Camera& c = frame.views[0].camera;
     const Eigen::Vector3d d = c.eye - c.target;
     return std::atan2(d.y(), d.x()) * 180 / std::numbers::pi;
   };
@@ -86,7 +87,8 @@ TEST(Animation, TargetRingTrackedColourShadowsAndTheSecondaryArrow) {
   EXPECT_TRUE(arrow);
   EXPECT_GE(shadows, 3);  // two segments, the trails (and the desired path's)
   s.shadow = false;
-  for (const Polyline& l : Animation(in, s).frame(4).views[0].scene.lines) EXPECT_FALSE(l.color == th.shadow);
+  const FrameDrawList no_shadow = Animation(in, s).frame(4);  // kept: the loop reads into it
+  for (const Polyline& l : no_shadow.views[0].scene.lines) EXPECT_FALSE(l.color == th.shadow);
 }
 
 TEST(Animation, ATooSmallFrameHasNoPanelAndSaysSo) {
