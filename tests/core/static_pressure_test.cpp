@@ -17,9 +17,6 @@
 namespace softik::core {
 namespace {
 
-bool sanitized() { return std::getenv("SOFTIK_SANITIZED") != nullptr; }
-int scaled(int n) { return sanitized() ? std::max(10, n / 8) : n; }
-
 // Two of the authors' actuators (64.4 mm) in the range their bellows reach under 0 to 100 kPa in
 // the authors' model (0.09 mm of extension, about 60 deg of bending); the default limits
 // (dL +-6.44 mm, theta up to 140 deg) would ask for static pressures of 10 to 20 MPa.
@@ -59,7 +56,9 @@ TEST(StaticPressure, PressuresHoldThePostureAtRestInTheDynamicModel) {
 TEST(StaticPressure, MinPressureLowersThePressureNormAgainstNoneAndKeepsThePosition) {
   const RobotModel m = two_segments();
   // A smooth reachable path (postures in bounds), 3 position equations for 6 unknowns
-  const test_paths::PosturePath gen = test_paths::smooth_posture_path(m, scaled(60), 9, 1.0);
+  // 60 points under the sanitizers too: on their 10-point path 5 were lower, and "more than half"
+  // is a statement about the path, not about the build
+  const test_paths::PosturePath gen = test_paths::smooth_posture_path(m, 60, 9, 1.0);
   IkOptions none;
   none.static_pressure = StaticPressureSpec{};
   IkOptions minp = none;
@@ -88,8 +87,7 @@ TEST(StaticPressure, MinPressureLowersThePressureNormAgainstNoneAndKeepsThePosit
   // Stage P is poorly scaled for this actuator (0.1 mm of extension costs ~300 kPa, a radian of
   // bending ~100 kPa; x is in fractions of L and rad) and at some points stays at the extension
   // bound the position stage left it on; with the old, 250x softer elongation it won at 57 of 60.
-  // At least 40 % of the points (34 of 60 at full length; 5 of 10 on the sanitizers' shorter path).
-  EXPECT_GE(5 * lower, 2 * static_cast<int>(a.points.size())) << lower << " of " << a.points.size();
+  EXPECT_GT(lower, static_cast<int>(a.points.size()) / 2) << lower << " of " << a.points.size();
 }
 
 TEST(StaticPressure, MinPressureNeedsTheStaticModelWithBellows) {
