@@ -89,6 +89,26 @@ std::vector<double> unwrapped_phi_deg(const std::vector<double>& phi, const std:
   return out;
 }
 
+void align_turns_deg(std::vector<double>& y, const std::vector<double>& t, const std::vector<double>& ref_y,
+                     const std::vector<double>& ref_t) {
+  std::size_t i = 0;
+  while (i < std::min(y.size(), t.size()) && !(std::isfinite(y[i]) && std::isfinite(t[i]))) ++i;
+  if (i >= std::min(y.size(), t.size())) return;
+  const std::size_t n = std::min(ref_y.size(), ref_t.size());
+  std::size_t j = 0;  // the first finite reference sample at or after t[i] (else the last finite one)
+  std::size_t last = n;
+  for (; j < n; ++j) {
+    if (!std::isfinite(ref_y[j])) continue;
+    last = j;
+    if (ref_t[j] >= t[i]) break;
+  }
+  if (j >= n) j = last;
+  if (j >= n) return;
+  const double shift = 360.0 * std::round((ref_y[j] - y[i]) / 360.0);
+  if (shift != 0)
+    for (double& v : y) v += shift;
+}
+
 std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
   std::vector<PlotSpec> out;
   const bool sim = in.has_sim();
@@ -141,6 +161,10 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
     per_segment(phi, [&](const auto& qs, int k) {
       return unwrapped_phi_deg(column(qs, 3 * k + 2, 1.0), column(qs, 3 * k + 1, 1.0));
     });
+    // Unwrapped separately, the tracked and the IK phi could start whole turns apart.
+    if (sim_q)
+      for (int k = 0; k < segs; ++k)
+        align_turns_deg(phi.series[2 * k].y, phi.series[2 * k].x, phi.series[2 * k + 1].y, phi.series[2 * k + 1].x);
     out.push_back(std::move(phi));
   }
 

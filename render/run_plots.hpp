@@ -37,4 +37,11 @@ Color background_of(const RenderSettings& settings, bool* transparent = nullptr)
 // near (within 20 deg), from the one nearer to the first value shown (the curve stays in range).
 std::vector<double> unwrapped_phi_deg(const std::vector<double>& phi_rad, const std::vector<double>& theta_rad);
 
+// Shifts y (deg, sampled at t) by the whole number of turns (360 deg) that brings its first finite
+// value nearest to the reference series (ref_y at ref_t, the first finite sample at or after that
+// time), so two angle curves unwrapped separately (the tracked and the IK phi) share one branch.
+// Unchanged when either has no finite value.
+void align_turns_deg(std::vector<double>& y, const std::vector<double>& t, const std::vector<double>& ref_y,
+                     const std::vector<double>& ref_t);
+
 }  // namespace softik::render

@@ -59,6 +59,31 @@ TEST(UnwrappedPhi, GapsWhereThetaPassesThroughZeroAndNoLineAcrossTheFlip) {
   EXPECT_NEAR(std::fmod(out.back() + 720, 360), 0, 1e-9);
 }
 
+TEST(AlignTurns, TheTrackedPhiJoinsTheIkBranchByWholeTurns) {
+  // IK phi unwrapped from 350 deg upward; the tracked one (same motion, wrapped differently) starts at
+  // -8 deg, a turn below: shifted by +360 it lies on the IK curve within the tracking lag.
+  std::vector<double> ref_t, ref_y, t, y;
+  for (int i = 0; i < 50; ++i) {
+    ref_t.push_back(0.1 * i);
+    ref_y.push_back(350.0 + 2.0 * i);
+    t.push_back(0.05 + 0.1 * i);
+    y.push_back(-8.0 + 2.0 * i);
+  }
+  ref_y[0] = NAN;  // the first reference sample undefined (theta ~ 0): the next one is used
+  y[0] = NAN;
+  align_turns_deg(y, t, ref_y, ref_t);
+  EXPECT_TRUE(std::isnan(y[0]));
+  EXPECT_NEAR(y[1], 354.0, 1e-12);
+  EXPECT_NEAR(y[49], 450.0, 1e-12);
+  // Already on the branch: unchanged; no finite reference: unchanged.
+  std::vector<double> same = {352.0, 354.0};
+  align_turns_deg(same, {0.1, 0.2}, ref_y, ref_t);
+  EXPECT_EQ(same[0], 352.0);
+  std::vector<double> none(3, NAN);
+  align_turns_deg(same, {0.1, 0.2}, none, {0.0, 0.1, 0.2});
+  EXPECT_EQ(same[1], 354.0);
+}
+
 std::vector<std::string> stems(const std::vector<PlotSpec>& ps) {
   std::vector<std::string> out;
   for (const auto& p : ps) out.push_back(p.stem);
