@@ -210,8 +210,4 @@ Status StagedDir::commit() {
   return Status::success();
 }
 
-Status write_file_atomic(const fs::path& file, std::string_view content) {
-  return media::write_file_atomic(file, content);
-}
-
 }  // namespace softik::app

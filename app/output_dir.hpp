@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/status.hpp"
+#include "render/media/file_writer.hpp"
 
 namespace softik::app {
 
@@ -58,7 +59,8 @@ class StagedDir {
   bool committed_ = false;
 };
 
-// Writes `content` to `file` via a temporary sibling and rename (never a half file).
-Status write_file_atomic(const std::filesystem::path& file, std::string_view content);
+// Writes a file via a temporary sibling and rename (never a half file): the media layer's one
+// writer, named here so the commands that write next to a StagedDir need not spell the layer.
+using media::write_file_atomic;
 
 }  // namespace softik::app

@@ -1,3 +1,8 @@
+// The strict TOML reader under the scene schema: typed getters with ranges (TomlSection), places
+// (file:line) in every message, unknown keys with the nearest known one, and the resolved-scene
+// writer's shortest round-trip floats.
+// Sections: [formatting and places] [typed getters] [tables] [parse] [resolved-scene writer]
+// [unknown keys]
 #include "app/toml_reader.hpp"
 
 #include <algorithm>
@@ -14,6 +19,8 @@
 
 namespace softik::app {
 namespace {
+
+// [formatting and places] --------------------------------------------------------------------------
 
 std::string format_number(double v) {
   std::ostringstream os;
@@ -121,6 +128,8 @@ void TomlSection::fail_at(const toml::source_region& where, const std::string& k
   if (!expected.empty()) msg += " (expected " + expected + ")";
   throw SceneError(msg);
 }
+
+// [typed getters] ----------------------------------------------------------------------------------
 
 double TomlSection::number(std::string_view key, double def, Range range) {
   mark(key);
@@ -263,6 +272,8 @@ std::vector<std::vector<double>> TomlSection::number_rows(std::string_view key, 
   return rows;
 }
 
+// [tables] -----------------------------------------------------------------------------------------
+
 TomlSection TomlSection::section(std::string_view key) {
   const toml::node* n = get(key);
   if (n && !n->is_table()) fail(key, std::string("is ") + type_name(*n), "a table");
@@ -286,6 +297,8 @@ std::vector<TomlSection> TomlSection::sections(std::string_view key) {
   return out;
 }
 
+// [parse] ------------------------------------------------------------------------------------------
+
 toml::table parse_toml(std::string_view text, const std::string& file) {
   try {
     return toml::parse(text, file);
@@ -297,6 +310,8 @@ toml::table parse_toml(std::string_view text, const std::string& file) {
 }
 
 namespace {
+
+// [resolved-scene writer] --------------------------------------------------------------------------
 
 bool is_float_token(std::string_view t) {
   if (t.find_first_not_of("0123456789.eE+-") != std::string_view::npos) return false;
@@ -379,6 +394,8 @@ namespace {
 
 // The key the readers asked for in the table at `path` that is nearest to `key` (edit distance),
 // "" when none is near: for "did you mean".
+// [unknown keys] -----------------------------------------------------------------------------------
+
 std::string nearest_known_key(const TomlContext& ctx, const std::string& path, const std::string& key) {
   const std::string prefix = path.empty() ? "" : path + ".";
   std::vector<std::string> names;

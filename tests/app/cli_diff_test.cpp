@@ -1,5 +1,7 @@
 // `softik diff` through the real binary (exit codes, output folder, messages) and the golden
 // update/compare function of render/run.
+// Sections: [helpers] (images, folders, the binary) [exit codes and evidence] [masks, approve,
+// junit, provenance] [golden update/compare] [browser]
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -18,6 +20,8 @@ namespace softik::app {
 namespace {
 namespace fs = std::filesystem;
 using media::Image;
+
+// [helpers] ----------------------------------------------------------------------------------------
 
 Image filled(int w, int h, std::uint8_t v) {
   Image im;
@@ -61,6 +65,8 @@ CliRun softik(const std::string& args) {
 }
 
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+// [exit codes and evidence] ------------------------------------------------------------------------
 
 TEST(CliDiff, IdenticalFilesExitZero) {
   const fs::path d = fresh_dir("cli_same");
@@ -152,6 +158,8 @@ TEST(CliDiff, ExistingForeignFolderIsNotReplaced) {
   EXPECT_EQ(r.rc, 2) << r.out;
   EXPECT_TRUE(fs::exists(d / "mine/keep.txt"));
 }
+
+// [masks, approve, junit, provenance] --------------------------------------------------------------
 
 std::string read_text(const fs::path& f) {
   std::ifstream in(f, std::ios::binary);
@@ -281,6 +289,8 @@ TEST(CliDiff, NoProvenanceLinesUnlessBothSidesHaveOne) {
 
 // apply_golden ----------------------------------------------------------------------------------
 
+// [golden update/compare] --------------------------------------------------------------------------
+
 TEST(Golden, UpdateThenCompareDetectsAPlantedRegression) {
   const fs::path d = fresh_dir("golden_apply");
   fs::create_directories(d / "frames");
@@ -356,6 +366,8 @@ namespace {
 // visual-regression strip in headless Chromium at 1280 and 420 px, through every view; the Nu
 // checker on both. Also: the run's page and diff.json name the run's real folder, never the
 // staging folder it was written in, and a [render] golden_mask turns the planted change into a pass.
+// [browser] ----------------------------------------------------------------------------------------
+
 TEST(CliDiffBrowser, DiffPageAndRunStripFitValidateAndNameRealPaths) {
   std::string why;
   const fs::path deps = softik::test::browser_deps(&why);

@@ -1,6 +1,7 @@
 // End to end through the built binary (SOFTIK_BINARY): `softik ik` writes ik.csv / ik.json whose
 // rows agree with forward kinematics recomputed here, exit codes follow the documented contract,
 // bad input never creates or destroys an output folder, and `softik check` round-trips.
+// Sections: [helpers] (CSV reader, two-segment robot) [ik outputs] [bad input] [softik check]
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -28,6 +29,8 @@ using test::softik;
 fs::path test_dir(const std::string& name) { return test::scratch_dir("app-ik/cli", name); }
 std::string read(const fs::path& file) { return test::read_file(file); }
 void write(const fs::path& file, const std::string& text) { test::write_file(file, text); }
+
+// [helpers] ----------------------------------------------------------------------------------------
 
 std::vector<std::string> split(const std::string& line, char sep) {
   std::vector<std::string> cells;
@@ -102,6 +105,8 @@ const std::vector<std::string> kExpectedHeader = {
     "solve_us",
     "s1_dL", "s1_theta", "s1_phi", "s1_length", "s1_chord_length",
     "s2_dL", "s2_theta", "s2_phi", "s2_length", "s2_chord_length"};
+
+// [ik outputs] -------------------------------------------------------------------------------------
 
 TEST(CliIk, CsvRowsAgreeWithForwardKinematicsAndTheSummary) {
   const fs::path dir = test_dir("fk");
@@ -235,6 +240,8 @@ TEST(CliIk, UnreachableTargetGivesExitCodeOneAndIsFlagged) {
   EXPECT_EQ(json["converged"], 0);
 }
 
+// [bad input] --------------------------------------------------------------------------------------
+
 // ---- bad input: exit 2, a message naming the place, and no output folder ----
 
 struct BadCase {
@@ -314,6 +321,8 @@ TEST(CliIk, RefusesToOverwriteAFolderSoftikDidNotWrite) {
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_EQ(read(dir / "mine" / "notes.txt"), "keep");
 }
+
+// [softik check] -----------------------------------------------------------------------------------
 
 // ---- softik check ----
 

@@ -2,6 +2,8 @@
 // merge into the same result as one run (and bad merges are refused or reported), a regression
 // fails with --fail-on-regression, golden frames give a visual-regression state, and SIGTERM or
 // a timeout leaves no child running and no staging folder behind.
+// Sections: [helpers] (scratch folders, scene folders, nightly/merge runners) [runs and history]
+// [merge] [regressions and golden frames] [arguments] [signals and timeouts] [browser]
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -21,6 +23,8 @@ extern char** environ;
 
 namespace {
 namespace fs = std::filesystem;
+
+// [helpers] ----------------------------------------------------------------------------------------
 
 fs::path scratch(const std::string& name) {
   const fs::path d = fs::path(SOFTIK_TEST_TMP) / "h-report" / name;
@@ -100,6 +104,8 @@ std::vector<std::string> staging_folders(const fs::path& dir) {
 }
 
 // A scene failing its checks: the row's message names the check (issue 13).
+// [runs and history] -------------------------------------------------------------------------------
+
 TEST(CliNightly, AFailingRowNamesItsFailingCheck) {
   const fs::path dir = scratch("nightly-failing-check");
   fs::create_directories(dir / "scenes");
@@ -209,6 +215,8 @@ TEST(CliNightly, ShardsMergedEqualOneRun) {
 }
 
 // Issue 15 item 3: a merge never deletes or overwrites its inputs.
+// [merge] ------------------------------------------------------------------------------------------
+
 TEST(CliNightlyMerge, OutEqualToOrInsideAnInputIsRefusedAndTheShardsStayIntact) {
   const fs::path dir = scratch("nightly-merge-self");
   const fs::path scenes = scene_folder(dir, false);
@@ -273,6 +281,8 @@ TEST(CliNightlyMerge, ChecksNightsShardSetAndSceneListAndReportsAMissingShard) {
 
 // A history planted before tonight: five fast nights and two slow ones (run time), so that a
 // slow tonight is the third slow night in a row.
+// [regressions and golden frames] ------------------------------------------------------------------
+
 void plant_slow_history(const fs::path& out, const std::vector<std::string>& scenes) {
   fs::create_directories(out);
   std::ofstream(out / ".softik-nightly") << "planted\n";
@@ -342,6 +352,8 @@ TEST(CliNightly, GoldenFramesGiveAVisualRegressionRowWithTheDiffPage) {
   EXPECT_NE(read(out / "junit.xml").find("type=\"visual regression\""), std::string::npos);
 }
 
+// [arguments] --------------------------------------------------------------------------------------
+
 TEST(CliNightly, InvalidArgumentsExit2) {
   const fs::path dir = scratch("nightly-invalid");
   EXPECT_EQ(sh(kSoftik + " nightly " + q(dir / "missing") + " -o " + q(dir / "o") + " 2>/dev/null"), 2);
@@ -354,6 +366,8 @@ TEST(CliNightly, InvalidArgumentsExit2) {
 }
 
 // Children of `parent` (from /proc/<pid>/stat), not yet reaped zombies included.
+// [signals and timeouts] ---------------------------------------------------------------------------
+
 std::vector<pid_t> children_of(pid_t parent) {
   std::vector<pid_t> kids;
   for (const auto& e : fs::directory_iterator("/proc")) {
@@ -447,6 +461,8 @@ namespace {
 
 // The nightly page, a history page and a golden diff page in headless Chromium at 1280 and 420 px:
 // no sideways scrolling, every image loaded, no console errors; and valid HTML for the Nu checker.
+// [browser] ----------------------------------------------------------------------------------------
+
 TEST(CliNightlyBrowser, PagesFitBothWidthsLoadEveryImageAndValidate) {
   std::string why;
   const fs::path deps = softik::test::browser_deps(&why);
