@@ -126,7 +126,8 @@ std::string merge(const std::vector<std::pair<std::string, std::string>>& by_lab
                   bool mark_subset) {
   std::vector<std::pair<std::string, std::string>> groups;  // text -> labels, in order
   for (const auto& [label, text] : by_label) {
-    auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == text; });
+    // (Debian 12's clang 14, the fuzz build's compiler, cannot capture a structured binding.)
+    auto it = std::find_if(groups.begin(), groups.end(), [&t = text](const auto& g) { return g.first == t; });
     if (it == groups.end()) groups.push_back({text, label});
     else it->second += ", " + label;
   }

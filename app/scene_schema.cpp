@@ -117,7 +117,10 @@ SceneTable table_entry(const TableSchema<Scene>& table, TableOptions o) {
   SceneTable t;
   t.path = table.path();
   const TableSchema<Scene>* schema = &table;
-  const auto [parent, key] = split_path(t.path);
+  // Named copies, not a structured binding: Debian 12's clang 14 (the fuzz build) cannot capture one.
+  const auto parts = split_path(t.path);
+  const auto parent = parts.first;
+  const auto key = parts.second;
   t.read = [schema, o, parent, key](TomlSection& root, Scene& scene) {
     if (schema->path().empty()) {
       schema->read(root, scene, scene);

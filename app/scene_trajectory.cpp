@@ -226,7 +226,9 @@ const TableSchema<Scene>& trajectory_table() {
         .when(expression);
     const std::pair<const char*, std::string TrajectorySpec::*> exprs[] = {
         {"x", &TrajectorySpec::x_expr}, {"y", &TrajectorySpec::y_expr}, {"z", &TrajectorySpec::z_expr}};
-    for (const auto& [key, member] : exprs) {
+    for (const auto& expr : exprs) {  // (no structured binding: clang 14 cannot capture one)
+      const char* key = expr.first;
+      const auto member = expr.second;
       const std::string name = key;
       t.string(key, [member](auto& s) -> auto& { return s.trajectory.*member; },
                "an expression in t (and the constant pi), mm, e.g. `\"175 + 50*cos(t)\"`; it must "
