@@ -120,7 +120,7 @@ Status stage_render(const Scene& scene, const PipelineOptions& o, RunResult& run
   Result<media::RenderSummary> r = timed(run, "render", [&]() -> Result<media::RenderSummary> {
     const render::Animation animation(
         render::animation_input(scene.name, scene.title, scene.robot, scene.ik, run.trajectory, run.ik,
-                                run.sim ? &*run.sim : nullptr),
+                                run.sim ? &*run.sim : nullptr, run.sim_summary ? &*run.sim_summary : nullptr),
         scene.render);
     media::Manifest written;
     Result<media::RenderSummary> out = render::render_movie(animation, scene.render, dir, progress, &written);

@@ -1,13 +1,15 @@
 // Core records -> AnimationInput.
 #include "render/run_data.hpp"
 
+#include <cmath>
+
 #include "core/kinematics.hpp"
 
 namespace softik::render {
 
 AnimationInput animation_input(const std::string& scene_name, const std::string& title, const core::RobotModel& robot,
                                const core::IkOptions& ik_options, const core::Trajectory& trajectory,
-                               const core::IkTrack& ik, const core::SimLog* sim) {
+                               const core::IkTrack& ik, const core::SimLog* sim, const core::SimSummary* sim_summary) {
   AnimationInput in;
   in.scene_name = scene_name;
   in.title = title;
@@ -31,7 +33,7 @@ AnimationInput animation_input(const std::string& scene_name, const std::string&
       in.sim_t_s.push_back(sim->t_s[i]);
       if (postures) in.sim_q.push_back(core::from_dynamics_state(robot, sim->q[i]));
       in.sim_tip_mm.push_back(i < sim->tip_mm.size() ? sim->tip_mm[i] : Eigen::Vector3d::Zero());
-      in.sim_target_mm.push_back(i < sim->target_mm.size() ? sim->target_mm[i] : Eigen::Vector3d::Zero());
+      in.sim_error_mm.push_back(sim_summary && i < sim_summary->error_mm.size() ? sim_summary->error_mm[i] : NAN);
       in.sim_pressure_pa.push_back(i < sim->u_pa.size() ? Eigen::VectorXd(sim->u_pa[i]) : Eigen::VectorXd());
     }
   }

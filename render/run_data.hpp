@@ -10,6 +10,7 @@
 
 #include "core/ik_solver.hpp"
 #include "core/model.hpp"
+#include "core/sim_summary.hpp"
 #include "core/simulation.hpp"
 #include "core/trajectory.hpp"
 
@@ -34,12 +35,13 @@ struct AnimationInput {
   double secondary_angle_rad = 0.0;
   Eigen::Vector3d secondary_direction = Eigen::Vector3d::UnitZ();
   // Optional simulation (empty when none): posture (converted from the dynamics state; empty when
-  // the log has none), simulated tip, desired tip at that time, bellow pressures (Pa, may be empty
-  // vectors), all per sim_t_s.
+  // the log has none), simulated tip, the tracking error |tip - target| (mm: core::SimSummary's
+  // error_mm, computed once by the pipeline), bellow pressures (Pa, may be empty vectors), all per
+  // sim_t_s.
   std::vector<double> sim_t_s;
   std::vector<core::Configuration> sim_q;
   std::vector<Eigen::Vector3d> sim_tip_mm;
-  std::vector<Eigen::Vector3d> sim_target_mm;
+  std::vector<double> sim_error_mm;
   std::vector<Eigen::VectorXd> sim_pressure_pa;
   bool has_sim() const { return !sim_t_s.empty(); }
   bool has_secondary() const { return secondary != core::SecondaryTask::None; }
@@ -51,11 +53,12 @@ struct AnimationInput {
   std::function<Eigen::Vector3d(const core::Configuration&)> tip_tangent;
 };
 
-// The run's records as an AnimationInput (sim may be null). The simulation's dynamics state goes
-// through core::from_dynamics_state, so nothing here depends on its layout.
+// The run's records as an AnimationInput (sim and its summary may be null). The simulation's
+// dynamics state goes through core::from_dynamics_state, so nothing here depends on its layout;
+// the tracking error is the summary's (NaN per step without one).
 AnimationInput animation_input(const std::string& scene_name, const std::string& title, const core::RobotModel& robot,
                                const core::IkOptions& ik_options, const core::Trajectory& trajectory,
-                               const core::IkTrack& ik, const core::SimLog* sim);
+                               const core::IkTrack& ik, const core::SimLog* sim, const core::SimSummary* sim_summary);
 
 // The tip tangent of q (unit, base frame): in.tip_tangent, else core::tip_rotation's (3D: its z
 // column; planar: its x column).

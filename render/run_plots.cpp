@@ -177,11 +177,7 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
   err.y_scale = YScale::Log;
   err.series.push_back(series("IK", th.role(Role::Ik), in.ik_t_s, in.ik_error_mm));
   if (sim) {
-    std::vector<double> e;
-    for (std::size_t i = 0; i < in.sim_t_s.size(); ++i)
-      e.push_back(i < in.sim_tip_mm.size() && i < in.sim_target_mm.size() ? (in.sim_tip_mm[i] - in.sim_target_mm[i]).norm()
-                                                                          : NAN);
-    err.series.push_back(series("tracking", th.role(Role::Tracked), in.sim_t_s, std::move(e)));
+    err.series.push_back(series("tracking", th.role(Role::Tracked), in.sim_t_s, in.sim_error_mm));
   }
   out.push_back(std::move(err));
 

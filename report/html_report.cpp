@@ -59,7 +59,8 @@ std::vector<PageFigure> run_figures(const RunReportInput& in) {
   }
   const core::IkOptions options = in.ik_options ? *in.ik_options : core::IkOptions{};
   const render::AnimationInput data = render::animation_input(
-      in.name, in.title, robot, options, in.trajectory ? *in.trajectory : core::Trajectory{}, *in.ik, in.sim);
+      in.name, in.title, robot, options, in.trajectory ? *in.trajectory : core::Trajectory{}, *in.ik, in.sim,
+      in.metrics.sim ? &*in.metrics.sim : nullptr);
   const render::RenderSettings settings = in.render_settings ? *in.render_settings : render::RenderSettings{};
   for (const auto& [stem, fig] : render::plot_figures(data, settings)) {
     std::string id = "plot-" + stem;

@@ -82,7 +82,7 @@ softik::render::AnimationInput bench_input() {
     in.sim_t_s.push_back(t);
     in.sim_q.push_back(q);
     in.sim_tip_mm.push_back(fk(q).back());
-    in.sim_target_mm.push_back(fk(q_at(t)).back());
+    in.sim_error_mm.push_back((fk(q).back() - fk(q_at(t)).back()).norm());
     in.sim_pressure_pa.push_back(Eigen::Vector3d(2e4 + 1e4 * std::sin(t), 2e4, 2e4 - 1e4 * std::sin(t)));
   }
   in.link_nodes = fk;

@@ -5,9 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
+#include "core/sim_summary.hpp"
+#include "render/run_data.hpp"
 #include "test_scene.hpp"
 
 namespace softik::render {
@@ -82,6 +85,29 @@ TEST(AlignTurns, TheTrackedPhiJoinsTheIkBranchByWholeTurns) {
   std::vector<double> none(3, NAN);
   align_turns_deg(same, {0.1, 0.2}, none, {0.0, 0.1, 0.2});
   EXPECT_EQ(same[1], 354.0);
+}
+
+TEST(RunPlots, TheTrackingErrorIsTheSummarysPerStepError) {
+  // A three-step log: tip and target 3-4-5 apart, then on top of each other, then 1 mm in z.
+  core::SimLog log;
+  log.t_s = {0.0, 0.5, 1.0};
+  log.tip_mm = {{3, 4, 60}, {0, 0, 64}, {0, 0, 61}};
+  log.target_mm = {{0, 0, 60}, {0, 0, 64}, {0, 0, 60}};
+  log.max_length_mm = 70;
+  const core::SimSummary summary = core::summarize(log, core::SimulationConfig{});
+  ASSERT_EQ(summary.error_mm.size(), 3u);
+  const AnimationInput in = animation_input("s", "t", testing::test_input().robot, core::IkOptions{}, core::Trajectory{},
+                                            core::IkTrack{}, &log, &summary);
+  const auto plots = run_plots(in, theme_or_light("light"));
+  const auto it = std::find_if(plots.begin(), plots.end(), [](const PlotSpec& p) { return p.stem == "tip_error"; });
+  ASSERT_NE(it, plots.end());
+  ASSERT_EQ(it->series.size(), 2u);
+  EXPECT_EQ(it->series[1].label, "tracking");
+  EXPECT_EQ(it->series[1].y, (std::vector<double>{5.0, 0.0, 1.0}));
+  // Without a summary the error is unknown (NaN), not recomputed.
+  const AnimationInput bare = animation_input("s", "t", testing::test_input().robot, core::IkOptions{}, core::Trajectory{},
+                                              core::IkTrack{}, &log, nullptr);
+  EXPECT_TRUE(std::isnan(bare.sim_error_mm[0]));
 }
 
 std::vector<std::string> stems(const std::vector<PlotSpec>& ps) {

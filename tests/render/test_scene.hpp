@@ -59,7 +59,7 @@ inline AnimationInput test_input_with_sim(double seconds = 2.0) {
     in.sim_t_s.push_back(t);
     in.sim_q.push_back(q);
     in.sim_tip_mm.push_back(test_nodes(q).back());
-    in.sim_target_mm.push_back(test_nodes(qd).back());
+    in.sim_error_mm.push_back((test_nodes(q).back() - test_nodes(qd).back()).norm());
     const double kick = 40e3 * std::exp(-t / 0.05);
     in.sim_pressure_pa.push_back(Eigen::Vector3d(2e4 + 1e4 * std::sin(t) + kick, 2e4, 2e4 - 1e4 * std::sin(t)));
   }
@@ -112,7 +112,7 @@ inline AnimationInput planar_input(double seconds = 2.0) {
     in.sim_t_s.push_back(t);
     in.sim_q.push_back(q_at(t - 0.04));
     in.sim_tip_mm.push_back(planar_nodes(q_at(t - 0.04)).back());
-    in.sim_target_mm.push_back(planar_nodes(q_at(t)).back());
+    in.sim_error_mm.push_back((planar_nodes(q_at(t - 0.04)).back() - planar_nodes(q_at(t)).back()).norm());
   }
   in.link_nodes = planar_nodes;
   in.backbone = planar_nodes;
