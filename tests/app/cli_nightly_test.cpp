@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -440,10 +441,13 @@ TEST(CliNightlySignals, SigtermStopsEveryChildAndLeavesNoStagingFolder) {
 TEST(CliNightlySignals, ATimedOutRunIsKilledAndItsStagingFolderRemoved) {
   const fs::path dir = scratch("nightly-timeout");
   fs::create_directories(dir / "scenes");
-  std::ofstream(dir / "scenes/long.toml") << tiny_scene("long", 200, 120.0, 30);
+  // The long run needs minutes (18,000 frames and 600 s simulated); the short one about a second in a
+  // release build, several under the sanitizers on a loaded machine: the timeout sits between.
+  std::ofstream(dir / "scenes/long.toml") << tiny_scene("long", 200, 600.0, 30);
   std::ofstream(dir / "scenes/short.toml") << tiny_scene("short", 8);
   const fs::path out = dir / "out";
-  EXPECT_EQ(sh(nightly(dir / "scenes", out, "--night n1 --timeout 2")), 1) << read(out.string() + ".err");
+  const std::string timeout = std::getenv("SOFTIK_SANITIZED") ? "15" : "5";
+  EXPECT_EQ(sh(nightly(dir / "scenes", out, "--night n1 --timeout " + timeout)), 1) << read(out.string() + ".err");
   std::map<std::string, nlohmann::json> by;
   for (const auto& r : runs_of(out)) by[r["scene"]] = r;
   EXPECT_EQ(by["long"]["status"], "error");
