@@ -210,6 +210,9 @@ std::vector<fs::path> scene_input_paths(const Scene& scene) {
   if (!scene.source.empty() && scene.source.front() != '<') paths.emplace_back(scene.source);
   if (scene.trajectory.kind == core::TrajectoryKind::Waypoints && !scene.trajectory.waypoints_file.empty())
     paths.push_back(resolve_scene_path(scene.source, scene.trajectory.waypoints_file));
+  if (!scene.pressures_file.empty()) paths.push_back(resolve_scene_path(scene.source, scene.pressures_file));
+  if (scene.compare.present && !scene.compare.file.empty())
+    paths.push_back(resolve_scene_path(scene.source, scene.compare.file));
   return paths;
 }
 

@@ -336,6 +336,22 @@ std::vector<Row> rows() {
                "deleted the scene file (item 5)"});
   r.push_back({"out-holds-the-waypoints", {{"out/.softik-output", "written by softik\n"}, {"out/w.csv", kCsv}, {"w.toml", waypoint_scene("out/w.csv")}}, "",
                "ik w.toml -o out", 2, {"out/w.csv lies inside the output folder out"}, "deleted the waypoint file (item 5)"});
+  // A pressure schedule ([controller] file) and a measured record ([compare] file) are inputs too.
+  const std::string pcsv = "t_s,u1_pa,u2_pa,u3_pa,kx_per_m,ky_per_m\n0,0,0,0,0,0\n0.5,1000,0,0,0.1,0\n1,0,0,0,0,0\n";
+  const std::string pressures_scene = [](const std::string& pfile, const std::string& cfile) {
+    std::string t = "name = \"p\"\n[robot]\ndimension = 3\nlinks = 4\n[[robot.segments]]\nlength_mm = 64.0\n"
+                    "[dynamics]\nrate_hz = 25.0\n[controller]\nmode = \"pressures\"\nfile = \"" + pfile + "\"\n";
+    if (!cfile.empty())
+      t += "[compare]\nfile = \"" + cfile + "\"\nquantity = \"curvature\"\n";
+    return t;
+  }("out/p.csv", "");
+  r.push_back({"out-holds-the-pressure-schedule", {{"out/.softik-output", "written by softik\n"}, {"out/p.csv", pcsv}, {"p.toml", pressures_scene}}, "",
+               "simulate p.toml -o out", 2, {"out/p.csv lies inside the output folder out"}, "deleted it (item 5; the key is newer than bfece07, which refuses it as unknown)"});
+  std::string compare_scene = pressures_scene;
+  compare_scene.replace(compare_scene.find("out/p.csv"), 9, "p.csv");
+  compare_scene += "[compare]\nfile = \"out/m.csv\"\nquantity = \"curvature\"\n";
+  r.push_back({"out-holds-the-measured-record", {{"out/.softik-output", "written by softik\n"}, {"out/m.csv", pcsv}, {"p.csv", pcsv}, {"p.toml", compare_scene}}, "",
+               "simulate p.toml -o out", 2, {"out/m.csv lies inside the output folder out"}, "deleted it (item 5; the key is newer than bfece07, which refuses it as unknown)"});
   r.push_back({"out-holds-the-golden-folder", {{"B.toml", B}, {"out/.softik-output", "written by softik\n"}, {"out/golden/frame_00000.png", png}}, "",
                "run B.toml -o out --golden out/golden --size 320x180", 2, {"out/golden lies inside the output folder out"},
                "deleted the golden frames (item 5)"});
