@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <ctime>
 
 #include "app/output_dir.hpp"
@@ -19,6 +20,7 @@
 #include "report/html_report.hpp"
 #include "report/ik_writer.hpp"
 #include "report/sim_writer.hpp"
+#include "render/run_data.hpp"
 #include "softik/version.hpp"
 
 namespace softik::app {
@@ -87,6 +89,57 @@ Status stage_ik(const Scene& scene, const PipelineOptions& o, RunResult& run, co
   });
 }
 
+// The path against the workspace: the robot's workspace sampled once (targets outside it, the
+// outline for [render] workspace) and the dexterity of every IK posture. Nothing is written: the
+// render and the report show it, summary.json keeps its summary.
+void stage_workspace(const Scene& scene, bool sample, bool outline, RunResult& run) {
+  render::WorkspaceOverlay& view = run.workspace_overlay;
+  report::WorkspaceMetrics& m = run.workspace_metrics;
+  view.min_condition = scene.checks.min_condition.value_or(0.0);
+  view.in_panel = scene.render.workspace || scene.checks.min_condition.has_value();
+  if (sample) {
+    timed(run, "workspace", [&] {
+      run.workspace = core::compute_workspace(scene.robot, run_workspace_options(scene));
+      const std::vector<core::Reach> reach = core::reach_of(*run.workspace, run.trajectory.p_mm);
+      m.present = true;
+      m.samples = run.workspace->samples;
+      m.cell_mm = run.workspace->options.voxel_mm;
+      m.targets = static_cast<int>(reach.size());
+      view.tolerance_mm = m.cell_mm;
+      // A target the IK reached is reachable whatever the sampling says: its solution witnesses
+      // it (the rim of a many-segment workspace, every variable near a bound, is sparsely sampled).
+      for (std::size_t i = 0; i < reach.size(); ++i) {
+        const bool reached = i < run.ik.points.size() && run.ik.points[i].converged;
+        const bool outside = !reach[i].inside && !reached;
+        view.target_outside.push_back(outside);
+        m.sampled_outside += !reach[i].inside;
+        if (!outside) continue;
+        ++m.outside;
+        m.max_outside_mm = std::max(m.max_outside_mm, reach[i].distance_mm);
+      }
+      if (!run.workspace->warnings.empty()) m.warning = run.workspace->warnings.front();
+      if (outline) view.outline = render::workspace_outline(*run.workspace);
+      return 0;
+    });
+  }
+  if (run.ik.points.empty()) return;
+  std::vector<core::Configuration> postures;
+  postures.reserve(run.ik.points.size());
+  for (const core::IkPoint& p : run.ik.points) postures.push_back(p.q);
+  const std::vector<core::Dexterity> raw = core::dexterity_along(scene.robot, postures);
+  const std::vector<core::Dexterity> scaled =
+      core::dexterity_along(scene.robot, postures, core::DexterityScale::Strain);
+  m.dexterity = true;
+  m.min_manipulability = m.min_inverse_condition = HUGE_VAL;
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    view.manipulability.push_back(raw[i].manipulability);
+    view.inverse_condition.push_back(scaled[i].inverse_condition);
+    m.min_manipulability = std::min(m.min_manipulability, raw[i].manipulability);
+    m.min_inverse_condition = std::min(m.min_inverse_condition, scaled[i].inverse_condition);
+    if (scaled[i].inverse_condition < view.min_condition) ++m.near_singular;
+  }
+}
+
 // The closed loop tracking the IK postures; sim.csv and sim.json (also of a failed run).
 Status stage_simulate(const Scene& scene, RunResult& run, const fs::path& dir) {
   Result<core::SimLog> log =
@@ -118,10 +171,10 @@ Status stage_render(const Scene& scene, const PipelineOptions& o, RunResult& run
       o.progress("render", static_cast<std::size_t>(done), static_cast<std::size_t>(total));
     };
   Result<media::RenderSummary> r = timed(run, "render", [&]() -> Result<media::RenderSummary> {
-    const render::Animation animation(
-        render::animation_input(scene.name, scene.title, scene.robot, scene.ik, run.trajectory, run.ik,
-                                run.sim ? &*run.sim : nullptr),
-        scene.render);
+    render::AnimationInput input = render::animation_input(scene.name, scene.title, scene.robot, scene.ik,
+                                                           run.trajectory, run.ik, run.sim ? &*run.sim : nullptr);
+    input.workspace = run.workspace_overlay;
+    const render::Animation animation(std::move(input), scene.render);
     media::Manifest written;
     Result<media::RenderSummary> out = render::render_movie(animation, scene.render, dir, progress, &written);
     if (!out.ok()) return out;
@@ -199,6 +252,7 @@ Status stage_report(const Scene& scene, RunResult& run, const fs::path& dir) {
   in.ik_options = &scene.ik;
   in.render_settings = &scene.render;
   in.measured = run.measured ? &*run.measured : nullptr;
+  in.workspace = &run.workspace_overlay;
   in.render = run.render ? &*run.render : nullptr;
   in.files = &run.files;
   report::RunMetrics& m = in.metrics;
@@ -209,6 +263,7 @@ Status stage_report(const Scene& scene, RunResult& run, const fs::path& dir) {
     m.measured = {true, c.components == 2 ? "curvature" : "bending angle", c.unit,
                   static_cast<int>(c.t_s.size()), c.rms_error, c.max_error};
   }
+  m.workspace = run.workspace_metrics;
   for (const StageTime& t : run.stage_times) {
     m.stage_seconds.emplace_back(t.stage, t.seconds);
     m.total_seconds += t.seconds;
@@ -254,6 +309,11 @@ Result<RunResult> run_pipeline(const Scene& scene, const PipelineOptions& o) {
 
   // Stages
   if (Status s = stage_ik(scene, o, run, dir); !s.ok()) return s.error();
+  const bool reporting = o.stop_after == Stage::Report;
+  if (rendering || reporting) {
+    const bool outline = rendering && scene.render.workspace;
+    stage_workspace(scene, scene.has_trajectory && (outline || reporting), outline, run);
+  }
   if (simulating) {
     if (Status s = stage_simulate(scene, run, dir); !s.ok()) return s.error();
     if (run.sim_summary->failed) {
@@ -271,6 +331,19 @@ Result<RunResult> run_pipeline(const Scene& scene, const PipelineOptions& o) {
     if (Status s = stage_report(scene, run, dir); !s.ok()) return s.error();
   if (Status s = staged.value().commit(); !s.ok()) return s.error();
   return run;
+}
+
+core::WorkspaceOptions run_workspace_options(const Scene& scene) {
+  core::WorkspaceOptions w = scene.workspace;
+  w.samples = std::min(w.samples, kRunWorkspaceSamples);
+  double reach_mm = 0.0;
+  for (const core::SegmentSpec& seg : scene.robot.segments)
+    reach_mm += seg.length_mm + std::max(0.0, seg.extension_max_mm);
+  w.voxel_mm = std::max(w.voxel_mm, reach_mm / 100.0);
+  w.rows = 0;
+  w.threads = 0;
+  w.max_voxels = 0;
+  return w;
 }
 
 std::string utc_now_iso() {

@@ -2,7 +2,8 @@
 // One run of a scene, top to bottom, in one function (MuJoCo's mj_step for a whole run):
 //
 //   check the options -> sample the path -> create the staged output folder
-//     -> IK (ik.csv, ik.json) -> simulation (sim.csv, sim.json) -> render (video.mp4, PNGs)
+//     -> IK (ik.csv, ik.json) -> the path against the workspace (in memory)
+//     -> simulation (sim.csv, sim.json) -> render (video.mp4, PNGs)
 //     -> golden frames (golden-diff/) -> report (index.html, report.css, summary.json) -> commit
 //
 // run_pipeline() is the only sequence of stages: `softik ik`, `simulate`, `render` and `run` are
@@ -28,8 +29,10 @@
 #include "core/simulation.hpp"
 #include "core/status.hpp"
 #include "core/trajectory.hpp"
+#include "core/workspace.hpp"
 #include "render/media/manifest.hpp"
 #include "render/media/render_summary.hpp"
+#include "render/run_data.hpp"
 #include "report/metrics.hpp"
 
 namespace softik::app {
@@ -72,6 +75,12 @@ struct RunResult {
   std::optional<core::SimLog> sim;  // when simulated
   std::optional<core::SimSummary> sim_summary;
   std::optional<core::MeasuredComparison> measured;  // [compare]: the simulation against the record
+  // The path against the robot's sampled workspace (stage "workspace", run_workspace_options):
+  // sampled when the run renders with [render] workspace = true or writes the report; dexterity
+  // along the IK track whenever the run renders or reports.
+  std::optional<core::Workspace> workspace;
+  render::WorkspaceOverlay workspace_overlay;  // outline, targets outside, dexterity per IK point
+  report::WorkspaceMetrics workspace_metrics;  // its summary (report, summary.json, [checks])
   std::optional<media::RenderSummary> render;  // when rendered
   std::optional<GoldenOutcome> golden;         // with --golden / --update-golden
   std::optional<report::CheckReport> verdict;  // with the report: [checks], golden frames
@@ -84,6 +93,12 @@ struct RunResult {
 // Runtime (exit 3, e.g. no GL context, a failed simulation); the staged folder is then discarded
 // (except with commit_failed_simulation, see above).
 Result<RunResult> run_pipeline(const Scene& scene, const PipelineOptions& options);
+
+// How a run samples the workspace: the scene's [workspace] with at most kRunWorkspaceSamples
+// samples, cells no finer than 1/100 of the robot's longest reach (so every cell holds enough
+// samples), no rows and no voxel cross-check: about 0.1 s of CPU for one segment.
+inline constexpr std::int64_t kRunWorkspaceSamples = 200'000;
+core::WorkspaceOptions run_workspace_options(const Scene& scene);
 
 // The current UTC time in ISO 8601 ("2024-05-01T12:00:00Z"), for the pages' headers.
 std::string utc_now_iso();

@@ -48,6 +48,13 @@ const TableSchema<Scene>& checks_table() {
                       Range::non_negative(),
                       "the RMS error of the simulation against `[compare]`'s measured record is at most "
                       "this (its unit: 1/m for curvature, deg for bending angle)");
+    // The path against the workspace: near-singular postures (issue 17).
+    t.optional_number("min_condition", [](auto& s) -> auto& { return s.checks.min_condition; }, "",
+                      Range::closed(0.0, 1.0),
+                      "every IK posture's inverse condition number sigma_min / sigma_max is at least "
+                      "this (0: singular, 1: isotropic), of the Jacobian in dimensionless variables: "
+                      "the extension as strain dL / L, the angles in rad (see \"The path against the "
+                      "workspace\" below); points below it are marked in the plots");
     return t;
   }();
   return table;

@@ -83,6 +83,10 @@ const TableSchema<Scene>& render_table() {
               "tip paths drawn up to the current time (false: whole paths)");
     t.boolean("shadow", [](auto& s) -> auto& { return s.render.shadow; },
               "3D views: the robot's and the paths' shadow on the floor grid (a depth cue)");
+    t.boolean("workspace", [](auto& s) -> auto& { return s.render.workspace; },
+              "draw the robot's sampled workspace (`softik workspace`, 200 000 samples; 3D: two "
+              "meridians and horizontal circles, planar: the region's contour) translucent behind the "
+              "robot in every view, and the manipulability along the path in the plot panel");
     t.integer("key_frames", [](auto& s) -> auto& { return s.render.key_frames; }, 0, 32,
               "stills spread evenly (first and last included) into `keyframes/`");
     t.integer("plot_width", [](auto& s) -> auto& { return s.render.plot_width; }, 64, 4096,

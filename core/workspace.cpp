@@ -253,14 +253,22 @@ std::vector<Reach> reach_of(const Workspace& ws, const std::vector<Eigen::Vector
   return out;
 }
 
-std::vector<Dexterity> dexterity_along(const RobotModel& model, const std::vector<Configuration>& postures) {
+std::vector<Dexterity> dexterity_along(const RobotModel& model, const std::vector<Configuration>& postures,
+                                       DexterityScale scale) {
   const WorkspaceKernel kernel(model);
   WorkspaceKernel::Scratch scratch = kernel.make_scratch();
   std::vector<Dexterity> out;
   out.reserve(postures.size());
   for (const Configuration& q : postures) {
     SOFTIK_CHECK_SIZE(q.size(), kVarsPerSegment * model.segment_count());
-    out.push_back(kernel.evaluate(q.data(), scratch).dexterity);
+    if (scale == DexterityScale::Raw) {
+      out.push_back(kernel.evaluate(q.data(), scratch).dexterity);
+      continue;
+    }
+    kernel.evaluate(q.data(), scratch, true);
+    Eigen::Matrix3Xd& j = scratch.jacobian;  // planar: rows x, y, 0
+    for (int k = 0; k < model.segment_count(); ++k) j.col(kVarsPerSegment * k) *= model.segments[k].length_mm;
+    out.push_back(dexterity_from_gram(j * j.transpose(), model.planar(), std::numeric_limits<double>::quiet_NaN()));
   }
   return out;
 }

@@ -105,6 +105,14 @@ std::vector<Reach> reach_of(const Workspace& ws, const std::vector<Eigen::Vector
                             std::optional<double> tolerance_mm = {});
 
 // Dexterity along postures (e.g. an IK track's solutions), by the same kernel as the sampler.
-std::vector<Dexterity> dexterity_along(const RobotModel& model, const std::vector<Configuration>& postures);
+//   Raw:    J in q's units (mm per mm for dL, mm per rad for theta and phi), as the sampler's
+//           workspace.csv; its inverse condition mixes units (one 3D segment: at most ~0.035).
+//   Strain: each segment's dL column times its rest length L (the variable is the strain dL / L),
+//           so every column is mm per unit of a dimensionless variable (strain, rad) and the
+//           inverse condition compares like with like (one 3D segment: about theta / 2 when
+//           slightly bent, 0 straight). The rank, and so every singular posture, is unchanged.
+enum class DexterityScale { Raw, Strain };
+std::vector<Dexterity> dexterity_along(const RobotModel& model, const std::vector<Configuration>& postures,
+                                       DexterityScale scale = DexterityScale::Raw);
 
 }  // namespace softik::core

@@ -148,6 +148,9 @@ Animation::Animation(AnimationInput input, const RenderSettings& settings)
     }
   }
   if (!any_nodes) b.extend(planar ? Eigen::Vector3d(total, 0, 0) : Eigen::Vector3d(0, 0, total));
+  // [render] workspace: the outline is in view too.
+  for (const auto& line : in_.workspace.outline)
+    for (const auto& p : line) b.extend(p);
   floor_z_ = b.lo.z() > -1e-9 ? 0.0 : b.lo.z();  // the floor under the base, or under the lowest point
   // Room for the link radius around the nodes.
   b.extend(b.lo - Eigen::Vector3d::Constant(link_radius_ * 1.3));
@@ -158,6 +161,13 @@ Animation::Animation(AnimationInput input, const RenderSettings& settings)
   }
   bounds_ = b;
   grid_ = grid_spec();
+
+  // The workspace's outline: thin translucent lines, the same in every view and frame.
+  for (const auto& line : in_.workspace.outline) {
+    Polyline pl{{}, theme_->muted.with_alpha(0.35f), 1.2f * theme_->line_scale, 0};
+    for (const auto& p : line) pl.points.push_back(f3(p));
+    if (pl.points.size() >= 2) outline_.push_back(std::move(pl));
+  }
 
   // Plots: the panel (one figure for every frame) and the stills.
   plots_ = run_plots(in_, *theme_);
@@ -676,6 +686,8 @@ FrameDrawList Animation::frame(int frame) const {
       vs = &moving;
     }
     v.scene.lines = vs->lines;
+    // The workspace's outline, behind everything the frame adds.
+    v.scene.lines.insert(v.scene.lines.end(), outline_.begin(), outline_.end());
     // Shadows on the floor (robot, trails), after the grid so they win its depth ties.
     if (vs->floor && settings_.shadow) {
       for (const Polyline* tr : {&ik_trail, &sim_trail}) {

@@ -41,6 +41,8 @@ struct RenderSettings {
   bool plots = true;         // the plot panel on the right of every frame
   bool trail = true;         // tip paths drawn only up to the current time (else whole paths)
   bool shadow = true;        // 3D views: the robot's and the paths' shadow on the floor grid
+  bool workspace = false;    // the sampled workspace's outline behind the robot in every view,
+                             // and the manipulability in the plot panel (app/pipeline.cpp)
   int key_frames = 4;        // still frames written to keyframes/ (0..32)
   int plot_width = 960;      // still plots (plots/*.svg, *.png) in plot pixels
   int plot_height = 360;

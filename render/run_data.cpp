@@ -38,6 +38,30 @@ AnimationInput animation_input(const std::string& scene_name, const std::string&
   return in;
 }
 
+std::vector<std::vector<Eigen::Vector3d>> workspace_outline(const core::Workspace& ws) {
+  std::vector<std::vector<Eigen::Vector3d>> out;
+  auto add = [&](const std::vector<std::vector<Eigen::Vector2d>>& contours, auto&& to3) {
+    for (const auto& c : contours) {
+      if (c.size() < 2) continue;
+      std::vector<Eigen::Vector3d>& line = out.emplace_back();
+      line.reserve(c.size());
+      for (const Eigen::Vector2d& p : c) line.push_back(to3(p));  // closed already
+    }
+  };
+  if (ws.planar()) {
+    add(core::boundary_contours(ws.region), [](const Eigen::Vector2d& p) { return Eigen::Vector3d(p.x(), p.y(), 0); });
+    return out;
+  }
+  // Two meridians (the mirrored profile in the x-z and the y-z plane) and the horizontal slices.
+  const auto meridian = core::boundary_contours(core::mirrored_profile(ws.region));
+  add(meridian, [](const Eigen::Vector2d& p) { return Eigen::Vector3d(p.x(), 0, p.y()); });
+  add(meridian, [](const Eigen::Vector2d& p) { return Eigen::Vector3d(0, p.x(), p.y()); });
+  for (double z : ws.slice_heights_mm)
+    add(core::boundary_contours(core::horizontal_slice(ws.region, z)),
+        [z](const Eigen::Vector2d& p) { return Eigen::Vector3d(p.x(), p.y(), z); });
+  return out;
+}
+
 Eigen::Vector3d tip_tangent(const AnimationInput& in, const core::Configuration& q) {
   if (in.tip_tangent) return in.tip_tangent(q);
   const Eigen::Matrix3d r = core::tip_rotation(in.robot, q);

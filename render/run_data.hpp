@@ -12,8 +12,28 @@
 #include "core/model.hpp"
 #include "core/simulation.hpp"
 #include "core/trajectory.hpp"
+#include "core/workspace.hpp"
 
 namespace softik::render {
+
+// The trajectory seen against the robot's sampled workspace (app/pipeline.cpp's workspace stage,
+// core/workspace.hpp); every part may be empty (not computed, or not asked for).
+struct WorkspaceOverlay {
+  // The workspace's boundary as polylines (mm, base frame), drawn translucent behind the robot in
+  // every view ([render] workspace = true): 3D: the x-z and y-z meridians and horizontal circles of
+  // the revolved (r, z) profile; planar: the X-Y region's contours (z = 0).
+  std::vector<std::vector<Eigen::Vector3d>> outline;
+  // Per path sample (path_mm): the target lies farther than `tolerance_mm` from every sampled tip.
+  std::vector<bool> target_outside;
+  double tolerance_mm = 0.0;
+  // Per IK point: manipulability sqrt(det(J J^T)) of the raw position Jacobian (as workspace.csv)
+  // and the inverse condition of the strain-scaled one (core::DexterityScale::Strain), in [0, 1].
+  std::vector<double> manipulability;
+  std::vector<double> inverse_condition;
+  double min_condition = 0.0;  // [checks] min_condition: points below it are marked (0: none)
+  bool in_panel = false;       // the manipulability in the frames' plot panel
+  bool has_dexterity() const { return !manipulability.empty(); }
+};
 
 struct AnimationInput {
   std::string scene_name;
@@ -49,6 +69,8 @@ struct AnimationInput {
   std::function<std::vector<Eigen::Vector3d>(const core::Configuration&)> backbone;
   // Tip tangent of a posture (unit, base frame); empty: from core::tip_rotation.
   std::function<Eigen::Vector3d(const core::Configuration&)> tip_tangent;
+  // The workspace's outline, targets outside it, dexterity along the IK track (empty: none).
+  WorkspaceOverlay workspace;
 };
 
 // The run's records as an AnimationInput (sim may be null). The simulation's dynamics state goes
@@ -56,6 +78,9 @@ struct AnimationInput {
 AnimationInput animation_input(const std::string& scene_name, const std::string& title, const core::RobotModel& robot,
                                const core::IkOptions& ik_options, const core::Trajectory& trajectory,
                                const core::IkTrack& ik, const core::SimLog* sim);
+
+// The outline WorkspaceOverlay::outline describes, from a sampled workspace's region.
+std::vector<std::vector<Eigen::Vector3d>> workspace_outline(const core::Workspace& ws);
 
 // The tip tangent of q (unit, base frame): in.tip_tangent, else core::tip_rotation's (3D: its z
 // column; planar: its x column).

@@ -14,6 +14,9 @@ namespace softik::render {
 namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
+// Marks of points that need a look (near-singular postures, targets outside the workspace):
+// Okabe & Ito's vermillion.
+const Color kWarn = Color::rgb(213, 94, 0);
 
 Series series(std::string label, Color color, std::vector<double> x, std::vector<double> y, float dash = 0,
               float width = 1.6f) {
@@ -161,6 +164,48 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
   }
   out.push_back(std::move(err));
 
+  // Dexterity along the IK track (the workspace stage, app/pipeline.cpp): the manipulability, and
+  // the strain-scaled inverse condition; points below [checks] min_condition marked on both.
+  if (const WorkspaceOverlay& w = in.workspace; w.has_dexterity() && w.manipulability.size() == in.ik_t_s.size()) {
+    const bool marks = w.min_condition > 0 && w.inverse_condition.size() == w.manipulability.size();
+    auto near_singular = [&](const std::vector<double>& v) {
+      std::vector<double> out(v.size(), NAN);
+      for (std::size_t i = 0; i < v.size(); ++i)
+        if (w.inverse_condition[i] < w.min_condition) out[i] = v[i];
+      return out;
+    };
+    char below[64];
+    std::snprintf(below, sizeof below, "condition < %g", w.min_condition);
+    PlotSpec man;
+    man.stem = "manipulability";
+    man.title = "Manipulability √det(J Jᵀ) of the IK postures";
+    man.short_title = "manipulability";
+    man.y_label = "w";
+    man.y_unit = in.robot.planar() ? "mm²" : "mm³";
+    man.in_panel = w.in_panel;
+    man.steady_zoom = false;
+    man.series.push_back(series("IK", ink, in.ik_t_s, w.manipulability));
+    const bool any_below = marks && std::any_of(w.inverse_condition.begin(), w.inverse_condition.end(),
+                                                [&](double c) { return c < w.min_condition; });
+    if (any_below) man.series.push_back(series(below, kWarn, in.ik_t_s, near_singular(w.manipulability), 0, 4.0f));
+    out.push_back(std::move(man));
+    if (w.inverse_condition.size() == w.manipulability.size()) {
+      PlotSpec cond;
+      cond.stem = "condition";
+      cond.title = "Inverse condition σmin/σmax of the strain-scaled Jacobian (0: singular)";
+      cond.short_title = "inverse condition";
+      cond.y_label = "1/κ";
+      cond.in_panel = false;
+      cond.steady_zoom = false;
+      cond.series.push_back(series("IK", ink, in.ik_t_s, w.inverse_condition));
+      if (any_below) cond.series.push_back(series(below, kWarn, in.ik_t_s, near_singular(w.inverse_condition), 0, 4.0f));
+      if (marks)
+        cond.series.push_back(series("min_condition", ink, {in.ik_t_s.front(), in.ik_t_s.back()},
+                                     {w.min_condition, w.min_condition}, 5.0f, 1.2f));
+      out.push_back(std::move(cond));
+    }
+  }
+
   if (in.has_secondary()) {
     PlotSpec sec;
     sec.stem = "secondary_error";
@@ -283,6 +328,15 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
     project(in.ik_tip_mm, ik.x, ik.y);
     if (!d.x.empty()) p.series.push_back(std::move(d));
     if (!ik.x.empty()) p.series.push_back(std::move(ik));
+    // Targets outside the sampled workspace (the workspace stage), over the desired path.
+    if (const auto& out_mask = in.workspace.target_outside; out_mask.size() == in.path_mm.size()) {
+      Series o = series("outside workspace", kWarn, {}, {}, 0, 4.0f);
+      for (std::size_t i = 0; i < in.path_mm.size(); ++i) {
+        o.x.push_back(out_mask[i] ? in.path_mm[i][ax] : NAN);
+        o.y.push_back(out_mask[i] ? in.path_mm[i][ay] : NAN);
+      }
+      if (std::find(out_mask.begin(), out_mask.end(), true) != out_mask.end()) p.series.push_back(std::move(o));
+    }
     if (sim) {
       Series tr = series("tracked", th.role(Role::Tracked), {}, {});
       project(in.sim_tip_mm, tr.x, tr.y);

@@ -42,6 +42,9 @@ struct Checks {
   std::optional<double> max_ms_per_point;        // mean IK time per point <= this, ms
   std::optional<double> max_rms_error_vs_measured;  // RMS error against [compare]'s record <= this
                                                     // (1/m for curvature, deg for bending angle)
+  std::optional<double> min_condition;           // the smallest inverse condition of the
+                                                 // strain-scaled Jacobian along the IK track
+                                                 // >= this (in [0, 1]; 0: singular)
   Published published;                           // [published], report only
 };
 

@@ -58,8 +58,9 @@ std::vector<PageFigure> run_figures(const RunReportInput& in) {
     for (std::size_t k = 0; k < in.segment_lengths_mm.size(); ++k) robot.segments[k].length_mm = in.segment_lengths_mm[k];
   }
   const core::IkOptions options = in.ik_options ? *in.ik_options : core::IkOptions{};
-  const render::AnimationInput data = render::animation_input(
+  render::AnimationInput data = render::animation_input(
       in.name, in.title, robot, options, in.trajectory ? *in.trajectory : core::Trajectory{}, *in.ik, in.sim);
+  if (in.workspace) data.workspace = *in.workspace;
   const render::RenderSettings settings = in.render_settings ? *in.render_settings : render::RenderSettings{};
   for (const auto& [stem, fig] : render::plot_figures(data, settings)) {
     std::string id = "plot-" + stem;
@@ -210,6 +211,27 @@ RunSummary make_run_summary(const RunReportInput& in) {
   return s;
 }
 
+// The IK table's rows on the path against the sampled workspace (issue 17).
+void add_workspace_rows(const WorkspaceMetrics& w, data& rows) {
+  if (w.present) {
+    std::string v = std::to_string(w.outside) + " of " + std::to_string(w.targets);
+    if (w.outside > 0) v += " (farthest " + fmt(w.max_outside_mm) + " mm away)";
+    v += "; outside = farther than " + fmt(w.cell_mm) + " mm from every one of " + std::to_string(w.samples) +
+         " sampled tips, and not reached by the IK";
+    if (w.sampled_outside > w.outside)
+      v += " (" + std::to_string(w.sampled_outside - w.outside) +
+           " more lie outside the sampled set but the IK reached them: the sampling misses there)";
+    if (!w.warning.empty()) v += "; sampling: " + w.warning;
+    rows.push_back(row({{"k", "targets outside the sampled workspace"}, {"v", v}}));
+  }
+  if (w.dexterity) {
+    rows.push_back(row({{"k", "min manipulability √det(J Jᵀ)"}, {"v", fmt(w.min_manipulability)}}));
+    std::string v = fmt(w.min_inverse_condition) + " (strain-scaled J; 0: singular)";
+    if (w.near_singular > 0) v += "; " + std::to_string(w.near_singular) + " points below min_condition";
+    rows.push_back(row({{"k", "min inverse condition"}, {"v", v}}));
+  }
+}
+
 // [render] ----------------------------------------------------------------------------------
 
 Result<std::string> render_run_report(const RunReportInput& in) {
@@ -286,7 +308,9 @@ Result<std::string> render_run_report(const RunReportInput& in) {
   // Metrics tables
   const core::SimSummary no_sim;
   const core::SimSummary& sim = in.metrics.sim ? *in.metrics.sim : no_sim;
-  d.set("ik_rows", ik_rows(in.metrics.ik));
+  data ik_table = ik_rows(in.metrics.ik);
+  add_workspace_rows(in.metrics.workspace, ik_table);
+  d.set("ik_rows", ik_table);
   d.set("has_tracking", in.metrics.sim.has_value());
   d.set("tracking_rows", tracking_rows(sim, in.metrics.measured));
   d.set("has_pressure", sim.pressure.present);

@@ -14,6 +14,7 @@
 #include "render/media/manifest.hpp"
 #include "render/media/render_summary.hpp"
 #include "render/render_settings.hpp"
+#include "render/run_data.hpp"
 #include "report/checks.hpp"
 #include "report/metrics.hpp"
 
@@ -35,6 +36,9 @@ struct RunReportInput {
   const core::IkOptions* ik_options = nullptr;
   const render::RenderSettings* render_settings = nullptr;
   const core::MeasuredComparison* measured = nullptr;  // [compare]: simulated vs measured
+  // The path against the sampled workspace: dexterity plots, targets outside marked on the path
+  // plots (null: none; the numbers are in metrics.workspace)
+  const render::WorkspaceOverlay* workspace = nullptr;
   const media::RenderSummary* render = nullptr;  // null: not rendered
   // The files the run wrote before the report (the page links its data files and media from it;
   // null: none).

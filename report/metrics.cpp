@@ -84,6 +84,8 @@ CheckReport evaluate_checks(const Checks& c, const RunMetrics& m) {
   add("max_ms_per_point", "IK time per point", c.max_ms_per_point, true, when(ik, m.ik.mean_solve_ms), "ms");
   add("max_rms_error_vs_measured", "RMS error vs measured", c.max_rms_error_vs_measured, true,
       when(m.measured.present, m.measured.rms_error), m.measured.present ? m.measured.unit.c_str() : "");
+  add("min_condition", "inverse condition along the path (min)", c.min_condition, false,
+      when(m.workspace.dexterity, m.workspace.min_inverse_condition), "");
   // A failed simulation fails the run whatever the thresholds say
   if (sim && t.failed) {
     r.passed = false;
@@ -154,6 +156,19 @@ std::string run_summary_json(const RunSummary& s) {
                    {"samples", m.measured.samples},
                    {"rms_error", m.measured.rms_error},
                    {"max_error", m.measured.max_error}};
+  const WorkspaceMetrics& w = m.workspace;
+  j["workspace"] = {{"present", w.present},
+                    {"samples", w.samples},
+                    {"cell_mm", w.cell_mm},
+                    {"targets", w.targets},
+                    {"outside", w.outside},
+                    {"max_outside_mm", w.max_outside_mm},
+                    {"sampled_outside", w.sampled_outside},
+                    {"warning", w.warning},
+                    {"dexterity", w.dexterity},
+                    {"min_manipulability", w.min_manipulability},
+                    {"min_inverse_condition", w.min_inverse_condition},
+                    {"near_singular", w.near_singular}};
   json stages = json::array();
   for (const auto& [name, sec] : m.stage_seconds) stages.push_back({{"stage", name}, {"seconds", sec}});
   j["stages"] = stages;
@@ -245,6 +260,22 @@ Result<RunSummary> parse_run_summary(std::string_view text) {
       m.measured.samples = me.value("samples", 0);
       m.measured.rms_error = num(me, "rms_error");
       m.measured.max_error = num(me, "max_error");
+    }
+    if (j.contains("workspace")) {
+      const json& wj = j.at("workspace");
+      WorkspaceMetrics& w = m.workspace;
+      w.present = wj.value("present", false);
+      w.samples = wj.value("samples", std::int64_t{0});
+      w.cell_mm = num(wj, "cell_mm");
+      w.targets = wj.value("targets", 0);
+      w.outside = wj.value("outside", 0);
+      w.max_outside_mm = num(wj, "max_outside_mm");
+      w.sampled_outside = wj.value("sampled_outside", 0);
+      w.warning = wj.value("warning", "");
+      w.dexterity = wj.value("dexterity", false);
+      w.min_manipulability = num(wj, "min_manipulability");
+      w.min_inverse_condition = num(wj, "min_inverse_condition");
+      w.near_singular = wj.value("near_singular", 0);
     }
     for (const auto& st : j.at("stages"))
       m.stage_seconds.emplace_back(st.at("stage").get<std::string>(), num(st, "seconds"));

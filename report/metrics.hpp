@@ -2,6 +2,7 @@
 // The pass/fail verdict of a scene's [checks] against a run's stage summaries (core::IkSummary,
 // core::SimSummary, computed once by the pipeline), the paper's numbers beside ours, and the run
 // summary (summary.json) that nightly reports read back. Pure functions of the run's data: no I/O.
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -25,11 +26,30 @@ struct MeasuredMetrics {
   double max_error = 0.0;
 };
 
+// The trajectory against the robot's sampled workspace (the pipeline's workspace stage).
+struct WorkspaceMetrics {
+  bool present = false;        // the workspace was sampled (targets checked)
+  std::int64_t samples = 0;    // configurations sampled
+  double cell_mm = 0.0;        // its grid's cell; a target is outside when farther than this
+                               // from every sampled tip
+  int targets = 0;             // path samples checked
+  int outside = 0;             // of them outside the sampled workspace and not reached by the IK
+  double max_outside_mm = 0.0; // the farthest one's distance from the sampled workspace
+  int sampled_outside = 0;     // outside the sampled workspace, reached by the IK or not (the
+                               // difference: the sampling's misses near the rim)
+  std::string warning;         // the sampling's first warning (too few samples per cell), or empty
+  bool dexterity = false;      // manipulability and condition along the IK track
+  double min_manipulability = 0.0;     // over the IK points (raw J, as workspace.csv)
+  double min_inverse_condition = 0.0;  // over the IK points (strain-scaled J)
+  int near_singular = 0;       // IK points below [checks] min_condition (0 without it)
+};
+
 // The stage summaries of a run and its timings: what the verdict, summary.json and the page read.
 struct RunMetrics {
   core::IkSummary ik;
   std::optional<core::SimSummary> sim;  // when the run simulated
   MeasuredMetrics measured;             // with [compare]
+  WorkspaceMetrics workspace;           // the path against the sampled workspace
   std::vector<std::pair<std::string, double>> stage_seconds;  // ("ik", 0.12), ... in run order
   double total_seconds = 0.0;                                  // sum of stage_seconds
   double robot_length_mm = 0.0;  // summed rest length of the segments (what IK error % refer to)

@@ -4,17 +4,20 @@
 // Kernel/*: one thread, the hot loop alone (sequence point -> configuration -> FK + position
 // Jacobian + manipulability + inverse condition). Sampler/*/threads:T: core::compute_workspace
 // with 1,000,000 samples (grids, voxels, statistics; rows = 0), T worker threads.
+// RunStage/*: what `softik run` adds for the path against the workspace (stage "workspace").
 // Command/default: `softik workspace` on the built-in scene end to end (process start, images,
 // CSV, report), the binary found beside this one (../../app/softik).
 #include <benchmark/benchmark.h>
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <numbers>
 #include <string>
 
+#include "app/pipeline.hpp"
 #include "core/workspace.hpp"
 
 namespace softik::core {
@@ -86,6 +89,38 @@ void sampler(benchmark::State& state, const RobotModel& m) {
 void BM_Sampler_OneSegment3d(benchmark::State& state) { sampler(state, one_segment_3d()); }
 void BM_Sampler_FourPlanar(benchmark::State& state) { sampler(state, four_planar()); }
 
+// What a run adds for the path against the workspace (app/pipeline.cpp, stage "workspace"): the
+// workspace sampled with app::run_workspace_options (200,000 samples, coarse cells, no rows, no
+// voxels), 2 threads, then the reach of 300 targets and the dexterity of 300 postures.
+void run_stage(benchmark::State& state, const RobotModel& m) {
+  app::Scene scene;
+  scene.robot = m;
+  const WorkspaceOptions o = app::run_workspace_options(scene);
+  std::vector<Eigen::Vector3d> targets;
+  std::vector<Configuration> postures;
+  for (int i = 0; i < 300; ++i) {
+    Configuration q = Configuration::Zero(3 * m.segment_count());
+    for (int k = 0; k < m.segment_count(); ++k) {
+      q[3 * k + 1] = 0.3 + 0.3 * std::sin(0.05 * i + k);
+      q[3 * k + 2] = 0.02 * i;
+    }
+    postures.push_back(q);
+    targets.emplace_back(20.0 * std::cos(0.02 * i), 20.0 * std::sin(0.02 * i), 60.0);
+  }
+  for (auto _ : state) {
+    const Workspace ws = compute_workspace(m, o);
+    const std::vector<Reach> r = reach_of(ws, targets);
+    const std::vector<Dexterity> d = dexterity_along(m, postures, DexterityScale::Strain);
+    benchmark::DoNotOptimize(r.data());
+    benchmark::DoNotOptimize(d.data());
+  }
+  state.SetItemsProcessed(state.iterations() * o.samples);
+}
+
+void BM_RunStage_OneSegment3d(benchmark::State& state) { run_stage(state, one_segment_3d()); }
+void BM_RunStage_TwoSegments3d(benchmark::State& state) { run_stage(state, two_segments_3d()); }
+void BM_RunStage_FourPlanar(benchmark::State& state) { run_stage(state, four_planar()); }
+
 void BM_Command_Default(benchmark::State& state) {
   char self[4096];
   const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
@@ -110,6 +145,9 @@ BENCHMARK(BM_Kernel_FourPlanar);
 BENCHMARK(BM_Kernel_TwoSegments3d);
 BENCHMARK(BM_Sampler_OneSegment3d)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Sampler_FourPlanar)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RunStage_OneSegment3d)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RunStage_TwoSegments3d)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RunStage_FourPlanar)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Command_Default)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include "render/animation.hpp"
 #include "render/frame_renderer.hpp"
+#include "render/run_data.hpp"
 #include "test_scene.hpp"
 
 namespace softik::render {
@@ -90,11 +91,31 @@ struct Case {
   std::vector<std::string> cameras;
 };
 
+// [render] workspace = true: the sampled workspace's outline (of the input's robot model) in the
+// views, which it widens, and the manipulability in the panel.
+AnimationInput with_workspace(AnimationInput in) {
+  core::WorkspaceOptions o;
+  o.samples = 40000;
+  o.voxel_mm = 2.0;
+  o.rows = 0;
+  o.max_voxels = 0;
+  in.workspace.outline = workspace_outline(core::compute_workspace(in.robot, o));
+  for (std::size_t i = 0; i < in.ik_t_s.size(); ++i) {
+    in.workspace.manipulability.push_back(1000.0 + 100.0 * std::sin(static_cast<double>(i)));
+    in.workspace.inverse_condition.push_back(0.3 + 0.2 * std::sin(static_cast<double>(i)));
+  }
+  in.workspace.min_condition = 0.2;
+  in.workspace.in_panel = true;
+  return in;
+}
+
 std::vector<Case> cases() {
   return {
       {"3d-ik", testing::test_input(2.0), {"auto", "iso", "top", "front", "side", "plane"}},
       {"3d-sim", testing::test_input_with_sim(2.0), {"iso", "front"}},
       {"planar-sim", testing::planar_input(2.0), {"auto", "plane", "iso", "front"}},
+      {"3d-workspace", with_workspace(testing::test_input_with_sim(2.0)), {"iso", "top", "front"}},
+      {"planar-workspace", with_workspace(testing::planar_input(2.0)), {"plane", "iso"}},
   };
 }
 

@@ -88,6 +88,46 @@ TEST(Summary, JsonRoundTripKeepsMetricsAndVerdict) {
   EXPECT_FALSE(parse_run_summary(run_summary_json(s)).value().metrics.sim.has_value());
 }
 
+// The path against the workspace (issue 17): min_condition compares the smallest inverse
+// condition, fails "not measured" without dexterity, and summary.json keeps the counts.
+TEST(Summary, MinConditionAndWorkspaceCountsRoundTrip) {
+  RunSummary s;
+  s.scene = "ws";
+  s.metrics.ik = core::summarize(three_point_track(), core::IkOptions{});
+  Checks c;
+  c.min_condition = 0.1;
+  EXPECT_FALSE(evaluate_checks(c, s.metrics).passed);  // not measured
+  EXPECT_FALSE(evaluate_checks(c, s.metrics).outcomes.at(0).value.has_value());
+  WorkspaceMetrics& w = s.metrics.workspace;
+  w.present = w.dexterity = true;
+  w.samples = 200000;
+  w.cell_mm = 1.0;
+  w.targets = 42;
+  w.outside = 17;
+  w.sampled_outside = 19;
+  w.max_outside_mm = 9.8;
+  w.min_inverse_condition = 0.125;
+  w.near_singular = 3;
+  w.warning = "sparse";
+  s.checks = evaluate_checks(c, s.metrics);
+  EXPECT_TRUE(s.checks.passed);
+  EXPECT_DOUBLE_EQ(*s.checks.outcomes.at(0).value, 0.125);
+  c.min_condition = 0.13;
+  EXPECT_FALSE(evaluate_checks(c, s.metrics).passed);
+  auto back = parse_run_summary(run_summary_json(s));
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  const WorkspaceMetrics& b = back.value().metrics.workspace;
+  EXPECT_TRUE(b.present && b.dexterity);
+  EXPECT_EQ(b.samples, 200000);
+  EXPECT_EQ(b.targets, 42);
+  EXPECT_EQ(b.outside, 17);
+  EXPECT_EQ(b.sampled_outside, 19);
+  EXPECT_DOUBLE_EQ(b.max_outside_mm, 9.8);
+  EXPECT_DOUBLE_EQ(b.min_inverse_condition, 0.125);
+  EXPECT_EQ(b.near_singular, 3);
+  EXPECT_EQ(b.warning, "sparse");
+}
+
 TEST(Summary, MalformedJsonIsInvalidInput) {
   auto r = parse_run_summary("{\"scene\": ");
   ASSERT_FALSE(r.ok());
