@@ -1,6 +1,8 @@
 // Core records -> AnimationInput.
 #include "render/run_data.hpp"
 
+#include <cmath>
+
 #include "core/kinematics.hpp"
 
 namespace softik::render {
@@ -38,14 +40,43 @@ AnimationInput animation_input(const std::string& scene_name, const std::string&
   return in;
 }
 
+namespace {
+
+// Ramer-Douglas-Peucker: keeps[i] for the points of c[a..b] that stay farther than tol from the
+// chords (a and b kept).
+void simplify(const std::vector<Eigen::Vector2d>& c, std::size_t a, std::size_t b, double tol, std::vector<char>& keep) {
+  if (b <= a + 1) return;
+  const Eigen::Vector2d d = c[b] - c[a];
+  const double len = d.norm();
+  std::size_t far = a;
+  double worst = -1;
+  for (std::size_t i = a + 1; i < b; ++i) {
+    const Eigen::Vector2d v = c[i] - c[a];
+    const double dist = len > 0 ? std::abs(d.x() * v.y() - d.y() * v.x()) / len : v.norm();
+    if (dist > worst) worst = dist, far = i;
+  }
+  if (worst <= tol) return;
+  keep[far] = 1;
+  simplify(c, a, far, tol, keep);
+  simplify(c, far, b, tol, keep);
+}
+
+}  // namespace
+
 std::vector<std::vector<Eigen::Vector3d>> workspace_outline(const core::Workspace& ws) {
   std::vector<std::vector<Eigen::Vector3d>> out;
+  // Marching squares gives a vertex per cell edge crossed: simplified to a quarter cell, the
+  // frames stroke a few times fewer points.
+  const double tol = 0.25 * ws.options.voxel_mm;
   auto add = [&](const std::vector<std::vector<Eigen::Vector2d>>& contours, auto&& to3) {
     for (const auto& c : contours) {
       if (c.size() < 2) continue;
+      std::vector<char> keep(c.size(), 0);
+      keep.front() = keep.back() = 1;  // closed already: first == last
+      simplify(c, 0, c.size() - 1, tol, keep);
       std::vector<Eigen::Vector3d>& line = out.emplace_back();
-      line.reserve(c.size());
-      for (const Eigen::Vector2d& p : c) line.push_back(to3(p));  // closed already
+      for (std::size_t i = 0; i < c.size(); ++i)
+        if (keep[i]) line.push_back(to3(c[i]));
     }
   };
   if (ws.planar()) {
