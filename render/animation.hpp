@@ -88,7 +88,7 @@ class Animation {
   std::vector<std::unique_ptr<ViewState>> views_;
   std::vector<View> views0_;
   std::vector<Eigen::Vector3d> follow_target_;  // per frame, with [render.camera] follow
-  std::vector<Polyline> outline_;  // the workspace's outline (AnimationInput::workspace)
+  std::vector<Polyline> outline_;  // the workspace's outline and the targets outside it
   std::vector<PlotSpec> plots_;
   std::shared_ptr<const Figure> panel_;
   std::vector<Still> stills_;

@@ -253,6 +253,11 @@ TEST(RunWorkspace, TheOutlineLiesOnTheClosedFormBoundaryAndIsDrawnInEveryCamera)
     in.ik_tip_mm.push_back(core::tip_position(scene.robot, q));
     in.ik_error_mm.push_back(0);
   }
+  in.path_t_s = in.ik_t_s;
+  in.path_mm = in.ik_tip_mm;
+  in.path_mm[3].z() += 20;  // planted outside: marked over the desired path
+  in.path_mm[4].z() += 20;
+  in.workspace.target_outside = {false, false, false, true, true};
   in.workspace.outline = outline;
   render::RenderSettings s;
   s.width = 640;
@@ -271,6 +276,12 @@ TEST(RunWorkspace, TheOutlineLiesOnTheClosedFormBoundaryAndIsDrawnInEveryCamera)
           l.points.front().isApprox(outline[0].front().cast<float>()))
         ++found;
     EXPECT_EQ(found, 1);
+    int marked = 0;
+    for (const render::Polyline& l : v.scene.lines)
+      if (l.points.size() == 2 && l.points[0].isApprox(in.path_mm[3].cast<float>()) &&
+          l.points[1].isApprox(in.path_mm[4].cast<float>()))
+        ++marked;
+    EXPECT_EQ(marked, 1);
     // The camera frames the whole outline: every point projects inside the view
     for (const auto& line : outline)
       for (const Eigen::Vector3d& p : line) {
