@@ -168,9 +168,9 @@ Animation::Animation(AnimationInput input, const RenderSettings& settings)
     for (const auto& p : line) pl.points.push_back(f3(p));
     if (pl.points.size() >= 2) outline_.push_back(std::move(pl));
   }
-  // With the outline: the targets outside it, as vermillion runs over the desired path.
+  // With the outline: the targets outside it, as runs in ink over the desired path.
   if (!outline_.empty() && in_.workspace.target_outside.size() == in_.path_mm.size()) {
-    Polyline run{{}, Color::rgb(213, 94, 0), 3.0f * theme_->line_scale, 0};
+    Polyline run{{}, theme_->ink, 3.0f * theme_->line_scale, 0};
     auto flush = [&] {
       if (run.points.size() == 1) run.points.push_back(run.points.front());  // a dot
       if (!run.points.empty()) outline_.push_back(run);

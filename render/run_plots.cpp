@@ -14,8 +14,8 @@ namespace softik::render {
 namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
-// Marks of points that need a look (near-singular postures, targets outside the workspace):
-// Okabe & Ito's vermillion.
+// Marks of near-singular postures on the dexterity plots (drawn in ink there): Okabe & Ito's
+// vermillion. Targets outside the workspace go in ink over the path plots (the IK is vermillion).
 const Color kWarn = Color::rgb(213, 94, 0);
 
 Series series(std::string label, Color color, std::vector<double> x, std::vector<double> y, float dash = 0,
@@ -330,7 +330,7 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
     if (!ik.x.empty()) p.series.push_back(std::move(ik));
     // Targets outside the sampled workspace (the workspace stage), over the desired path.
     if (const auto& out_mask = in.workspace.target_outside; out_mask.size() == in.path_mm.size()) {
-      Series o = series("outside workspace", kWarn, {}, {}, 0, 4.0f);
+      Series o = series("outside workspace", ink, {}, {}, 0, 3.0f);  // not the IK's vermillion
       for (std::size_t i = 0; i < in.path_mm.size(); ++i) {
         o.x.push_back(out_mask[i] ? in.path_mm[i][ax] : NAN);
         o.y.push_back(out_mask[i] ? in.path_mm[i][ay] : NAN);
