@@ -115,7 +115,12 @@ void stage_workspace(const Scene& scene, bool sample, bool outline, RunResult& r
         m.sampled_outside += !reach[i].inside;
         if (!outside) continue;
         ++m.outside;
-        m.max_outside_mm = std::max(m.max_outside_mm, reach[i].distance_mm);
+        // How far: at most the distance to the nearest sampled tip, and at most the IK's error
+        // (its solution's tip is reachable too, and nearer where the sampling is sparse).
+        double d = reach[i].distance_mm;
+        if (i < run.ik.points.size() && std::isfinite(run.ik.points[i].error_mm))
+          d = std::min(d, run.ik.points[i].error_mm);
+        m.max_outside_mm = std::max(m.max_outside_mm, d);
       }
       if (!run.workspace->warnings.empty()) m.warning = run.workspace->warnings.front();
       if (outline) view.outline = render::workspace_outline(*run.workspace);

@@ -215,7 +215,7 @@ RunSummary make_run_summary(const RunReportInput& in) {
 void add_workspace_rows(const WorkspaceMetrics& w, data& rows) {
   if (w.present) {
     std::string v = std::to_string(w.outside) + " of " + std::to_string(w.targets);
-    if (w.outside > 0) v += " (farthest " + fmt(w.max_outside_mm) + " mm away)";
+    if (w.outside > 0) v += " (the farthest at most " + fmt(w.max_outside_mm) + " mm from a reachable tip)";
     v += "; outside = farther than " + fmt(w.cell_mm) + " mm from every one of " + std::to_string(w.samples) +
          " sampled tips, and not reached by the IK";
     if (w.sampled_outside > w.outside)

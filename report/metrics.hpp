@@ -34,7 +34,8 @@ struct WorkspaceMetrics {
                                // from every sampled tip
   int targets = 0;             // path samples checked
   int outside = 0;             // of them outside the sampled workspace and not reached by the IK
-  double max_outside_mm = 0.0; // the farthest one's distance from the sampled workspace
+  double max_outside_mm = 0.0; // the farthest one's distance from reachable tips: an upper bound,
+                               // the smaller of its distance to the sampled tips and its IK error
   int sampled_outside = 0;     // outside the sampled workspace, reached by the IK or not (the
                                // difference: the sampling's misses near the rim)
   std::string warning;         // the sampling's first warning (too few samples per cell), or empty
