@@ -2,6 +2,7 @@
 // A scene: one trajectory run, as loaded from TOML (scenes/README.md is the schema).
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "core/ik_solver.hpp"
 #include "core/measured.hpp"
@@ -14,6 +15,13 @@
 
 namespace softik::app {
 
+// One [[obstacles]] table as written: the core shape, and a box's rotation as the file gives it
+// (degrees about x, then y, then z, extrinsic: shape.rotation = Rz Ry Rx).
+struct SceneObstacle {
+  core::Obstacle shape;
+  Eigen::Vector3d rotation_deg = Eigen::Vector3d::Zero();  // box only
+};
+
 struct Scene {
   std::string source;       // the file it came from, or "<default>" for the embedded scene
   std::string name;         // [a-z0-9-]+, names output folders
@@ -23,6 +31,8 @@ struct Scene {
   core::TrajectorySpec trajectory;
   // false only in [controller] mode = "pressures" without a [trajectory] table: no IK runs.
   bool has_trajectory = true;
+  // [[obstacles]] as written; ik.obstacles holds their shapes (set by the [ik] table's reader).
+  std::vector<SceneObstacle> obstacles;
   core::IkOptions ik;
   bool has_dynamics = false;  // a [dynamics] table was present: simulate after IK
   core::SimulationConfig simulation;

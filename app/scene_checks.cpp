@@ -48,6 +48,10 @@ const TableSchema<Scene>& checks_table() {
                       Range::non_negative(),
                       "the RMS error of the simulation against `[compare]`'s measured record is at most "
                       "this (its unit: 1/m for curvature, deg for bending angle)");
+    t.optional_number("min_clearance_mm", [](auto& s) -> auto& { return s.checks.min_clearance_mm; },
+                      "mm", Range::closed(-1e6, 1e6),
+                      "the smallest gap between the body and the `[[obstacles]]` over the path is at "
+                      "least this (fails, not measured, without obstacles)");
     return t;
   }();
   return table;

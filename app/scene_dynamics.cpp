@@ -286,6 +286,15 @@ const TableSchema<Scene>& actuator_table() {
     t.number("delay_s", [](auto& s) -> auto& { return s.simulation.actuator.delay_s; }, "s",
              Range::closed(0.0, 60.0),
              "regulator dead time, rounded to control steps (the paper's valves lag 100-150 ms)");
+    // [ik.secondary] kind = "min_pressure" minimises this actuator's static pressures.
+    t.step([](TomlSection& a, Scene& s, const Scene&) {
+      if (s.ik.secondary != core::SecondaryTask::MinPressure) return;
+      if (s.simulation.actuator.kind != core::ActuationKind::Bellows)
+        a.fail("kind", std::string("is \"") + core::name_of(s.simulation.actuator.kind) +
+                           "\" with [ik.secondary] kind = \"min_pressure\"",
+               "\"bellows\" (min_pressure minimises the bellows' static pressures)");
+      s.ik.static_pressure = core::StaticPressureSpec{s.simulation.dynamics, s.simulation.actuator};
+    });
     return t;
   }();
   return table;

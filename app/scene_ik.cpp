@@ -24,6 +24,29 @@ const TableSchema<Scene>& ik_table() {
               "the paper's raw rigid-link model (L + dL is the chord sum)");
     t.integer("max_iterations", [](auto& s) -> auto& { return s.ik.max_iterations; }, 1, 100000,
               "per trajectory point");
+    // The global fallback and the obstacles (issue 11; core/ik_global.hpp, core/clearance.hpp).
+    t.choice("global", [](auto& s) -> auto& { return s.ik.global; }, core::kGlobalSearchNames,
+             "the global fallback: `auto` searches further only where the local solve misses the "
+             "target, collides or stays on a straight (singular) start; `always` at every point; "
+             "`off`: the paper's local method alone");
+    t.integer("restarts", [](auto& s) -> auto& { return s.ik.restarts; }, 0, 1000,
+              "the fallback's budget of extra starts per point");
+    t.integer("restart_solutions", [](auto& s) -> auto& { return s.ik.restart_solutions; }, 1, 1000,
+              "the fallback stops once this many starts reach the target (the one nearest the "
+              "previous posture wins)");
+    t.number("clearance_mm", [](auto& s) -> auto& { return s.ik.clearance_mm; }, "mm",
+             Range::non_negative(),
+             "the smallest gap allowed between the body (`[robot] radius_mm`) and every "
+             "`[[obstacles]]` solid; a hard constraint");
+    t.step([](TomlSection& ik, Scene& s, const Scene&) {
+      s.ik.obstacles.clear();
+      for (const SceneObstacle& o : s.obstacles) s.ik.obstacles.push_back(o.shape);
+      if (!s.ik.obstacles.empty() && s.ik.solver != core::IkSolverKind::Sqp)
+        ik.fail("solver",
+                std::string("is \"") + core::name_of(s.ik.solver) + "\" with " +
+                    std::to_string(s.ik.obstacles.size()) + " [[obstacles]]",
+                "\"sqp\" (the clearance is an SLSQP constraint)");
+    });
     return t;
   }();
   return table;
@@ -33,7 +56,9 @@ const TableSchema<Scene>& ik_secondary_table() {
   static const TableSchema<Scene> table = [] {
     TableSchema<Scene> t("ik.secondary");
     t.choice("kind", [](auto& s) -> auto& { return s.ik.secondary; }, core::kSecondaryTaskNames,
-             "the lower-priority task: `tip_angle` for planar robots, `tip_direction` for 3D ones")
+             "the lower-priority task: `tip_angle` for planar robots, `tip_direction` for 3D ones; "
+             "`min_pressure` (3D, `[actuator]` bellows): the posture whose static pressures "
+             "`u = H^+ (K + G)` have the smallest norm")
         .then([](TomlSection& sec, Scene& s, const Scene&) {
           const core::SecondaryTask kind = s.ik.secondary;
           if (kind == core::SecondaryTask::TipAngle && !s.robot.planar())
@@ -42,6 +67,12 @@ const TableSchema<Scene>& ik_secondary_table() {
           if (kind == core::SecondaryTask::TipDirection && s.robot.planar())
             sec.fail("kind", "is \"tip_direction\" on a planar robot",
                      "\"tip_angle\" or \"none\" for dimension = 2 (tip_direction needs dimension = 3)");
+        })
+        .then([](TomlSection& sec, Scene& s, const Scene&) {
+          if (s.ik.secondary == core::SecondaryTask::MinPressure && s.robot.planar())
+            sec.fail("kind", "is \"min_pressure\" on a planar robot",
+                     "\"tip_angle\" or \"none\" for dimension = 2 (min_pressure needs a 3D robot "
+                     "with bellows)");
         });
     t.number("angle_deg", [](auto& s) -> auto& { return s.ik.secondary_angle_rad; }, "deg",
              Range::closed(-360.0, 360.0),

@@ -46,6 +46,8 @@ const std::vector<SceneTable>& scene_tables() {
       table_entry(robot_table(),
                   {.required = true, .missing = "a [robot] table with at least one [[robot.segments]]"}),
       array_entry(segment_table(), [](auto& s) -> auto& { return s.robot.segments; }, 1, 100),
+      // Before [ik]: the solver must suit them, and [ik] hands their shapes to the IK.
+      obstacles_entry(),
       table_entry(ik_table()),
       table_entry(ik_secondary_table()),
       // Optional only in [controller] mode = "pressures" (the controller table says so).

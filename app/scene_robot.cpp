@@ -65,6 +65,10 @@ const TableSchema<Scene>& robot_table() {
              core::kConventionNames,
              "`pcc`: torsion-free PCC chaining; `paper`: the authors' MATLAB chaining (MATH.md "
              "section 5)");
+    t.number("radius_mm", [](auto& s) -> auto& { return s.robot.radius_mm; }, "mm",
+             Range::non_negative(),
+             "the body's radius: every link is a capsule of this radius for `[[obstacles]]` "
+             "(0: a line)");
     return t;
   }();
   return table;

@@ -236,6 +236,8 @@ const std::vector<SceneTable>& scene_tables();
 const TableSchema<Scene>& top_level_table();               // app/scene_robot.cpp
 const TableSchema<Scene>& robot_table();                   // app/scene_robot.cpp
 const TableSchema<core::SegmentSpec>& segment_table();     // app/scene_robot.cpp
+const TableSchema<SceneObstacle>& obstacle_table();        // app/scene_obstacles.cpp
+SceneTable obstacles_entry();  // [[obstacles]]; its README rows list every kind's keys
 const TableSchema<Scene>& ik_table();                      // app/scene_ik.cpp
 const TableSchema<Scene>& ik_secondary_table();            // app/scene_ik.cpp
 const TableSchema<Scene>& trajectory_table();              // app/scene_trajectory.cpp

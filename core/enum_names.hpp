@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "core/actuator.hpp"
+#include "core/collision.hpp"
 #include "core/controller.hpp"
 #include "core/dynamics_params.hpp"
 #include "core/ik_solver.hpp"
@@ -31,7 +32,16 @@ inline constexpr EnumName<GlobalSearch> kGlobalSearchNames[] = {
 inline constexpr EnumName<SecondaryTask> kSecondaryTaskNames[] = {
     {SecondaryTask::None, "none"},
     {SecondaryTask::TipAngle, "tip_angle"},
-    {SecondaryTask::TipDirection, "tip_direction"}};
+    {SecondaryTask::TipDirection, "tip_direction"},
+    {SecondaryTask::MinPressure, "min_pressure"}};
+inline constexpr EnumName<IkReason> kIkReasonNames[] = {{IkReason::Converged, "converged"},
+                                                        {IkReason::OutsideWorkspace, "outside_workspace"},
+                                                        {IkReason::Blocked, "blocked"},
+                                                        {IkReason::IterationLimit, "iteration_limit"}};
+inline constexpr EnumName<ObstacleKind> kObstacleKindNames[] = {{ObstacleKind::Sphere, "sphere"},
+                                                                {ObstacleKind::Capsule, "capsule"},
+                                                                {ObstacleKind::Box, "box"},
+                                                                {ObstacleKind::Plane, "plane"}};
 inline constexpr EnumName<TrajectoryKind> kTrajectoryKindNames[] = {
     {TrajectoryKind::Flower, "flower"},         {TrajectoryKind::Circle, "circle"},
     {TrajectoryKind::Helix, "helix"},           {TrajectoryKind::Line, "line"},
@@ -57,6 +67,8 @@ inline std::span<const EnumName<Convention>> enum_names(Convention) { return kCo
 inline std::span<const EnumName<IkSolverKind>> enum_names(IkSolverKind) { return kIkSolverNames; }
 inline std::span<const EnumName<GlobalSearch>> enum_names(GlobalSearch) { return kGlobalSearchNames; }
 inline std::span<const EnumName<SecondaryTask>> enum_names(SecondaryTask) { return kSecondaryTaskNames; }
+inline std::span<const EnumName<IkReason>> enum_names(IkReason) { return kIkReasonNames; }
+inline std::span<const EnumName<ObstacleKind>> enum_names(ObstacleKind) { return kObstacleKindNames; }
 inline std::span<const EnumName<TrajectoryKind>> enum_names(TrajectoryKind) { return kTrajectoryKindNames; }
 inline std::span<const EnumName<FlowerStyle>> enum_names(FlowerStyle) { return kFlowerStyleNames; }
 inline std::span<const EnumName<ControllerMode>> enum_names(ControllerMode) { return kControllerModeNames; }

@@ -42,6 +42,7 @@ struct Checks {
   std::optional<double> max_ms_per_point;        // mean IK time per point <= this, ms
   std::optional<double> max_rms_error_vs_measured;  // RMS error against [compare]'s record <= this
                                                     // (1/m for curvature, deg for bending angle)
+  std::optional<double> min_clearance_mm;        // smallest gap body-obstacles over the path >= this, mm
   Published published;                           // [published], report only
 };
 

@@ -84,6 +84,11 @@ TEST(EnumNames, EveryValueRoundTrips) {
   check(core::kControllerModeNames);
   check(core::kFeedforwardNames);
   check(core::kActuationKindNames);
+  check(core::kIkReasonNames);
+  check(core::kObstacleKindNames);
+  // core's own to_string() of the IK's enums say the same names
+  for (const auto& n : core::kIkReasonNames) EXPECT_STREQ(core::to_string(n.value), n.name);
+  for (const auto& n : core::kObstacleKindNames) EXPECT_STREQ(core::to_string(n.value), n.name);
   EXPECT_EQ(std::size(core::kTrajectoryKindNames), 6u);  // Flower .. Waypoints
   EXPECT_FALSE(core::value_of<core::IkSolverKind>("newton").has_value());
 }
