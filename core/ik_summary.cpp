@@ -11,6 +11,9 @@ IkSummary summarize(const IkTrack& track, const IkOptions& options) {
   IkSummary s;
   s.solver = track.solver;
   s.has_secondary = options.secondary != SecondaryTask::None;
+  s.global = options.global;
+  s.has_obstacles = !options.obstacles.empty();
+  s.clearance_mm = options.clearance_mm;
   s.points = static_cast<int>(track.points.size());
   if (s.points == 0) return s;
   // Sums over points
@@ -29,6 +32,17 @@ IkSummary summarize(const IkTrack& track, const IkOptions& options) {
     s.secondary_met += p.secondary_met ? 1 : 0;
     s.max_secondary_error_deg =
         std::max(s.max_secondary_error_deg, std::abs(p.secondary_error) * 180.0 / std::numbers::pi);
+    s.fallback_points += p.restarts > 0 ? 1 : 0;
+    s.restarts_total += p.restarts;
+    if (!p.converged) {
+      s.unconverged.push_back(static_cast<int>(&p - track.points.data()));
+      s.outside_workspace += p.reason == IkReason::OutsideWorkspace ? 1 : 0;
+      s.blocked += p.reason == IkReason::Blocked ? 1 : 0;
+      s.iteration_limit += p.reason == IkReason::IterationLimit ? 1 : 0;
+    }
+    // NaN (no obstacles) never wins: !(x >= min) holds for the first finite x only
+    if (s.has_obstacles && std::isfinite(p.clearance_mm) && !(p.clearance_mm >= s.min_clearance_mm))
+      s.min_clearance_mm = p.clearance_mm;
   }
   const double n = s.points;
   s.converged_pct = 100.0 * s.converged / n;

@@ -1,6 +1,9 @@
 #pragma once
 // The figures of a solved IK track, computed once and formatted by ik.json, summary.json and the
 // report page (Ceres' Solver::Summary). Errors in mm, times in ms (per point) and s (total).
+#include <limits>
+#include <vector>
+
 #include "core/ik_solver.hpp"
 
 namespace softik::core {
@@ -22,6 +25,18 @@ struct IkSummary {
   int secondary_met = 0;           // points meeting it (every point when there is none)
   double secondary_met_pct = 0.0;  // 100 * secondary_met / points
   double max_secondary_error_deg = 0.0;
+  // The global fallback and the obstacles (issue 11).
+  GlobalSearch global = GlobalSearch::Auto;  // options.global
+  int fallback_points = 0;         // points the fallback searched (IkPoint::restarts > 0)
+  long long restarts_total = 0;    // sum of IkPoint::restarts
+  int outside_workspace = 0;       // unconverged points by IkPoint::reason
+  int blocked = 0;
+  int iteration_limit = 0;
+  std::vector<int> unconverged;    // indices of the points that did not converge, in path order
+  bool has_obstacles = false;      // options.obstacles is not empty
+  double clearance_mm = 0.0;       // options.clearance_mm, the required gap
+  // Smallest IkPoint::clearance_mm over the path (mm); NaN without obstacles or points.
+  double min_clearance_mm = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Summarises `track`, solved with `options`. An empty track gives zeros.

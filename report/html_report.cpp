@@ -127,6 +127,52 @@ data ik_rows(const core::IkSummary& ik_summary) {
   return ik;
 }
 
+// The global fallback and the obstacles (issue 11): rows appended to the IK table.
+void add_ik_search_rows(data& ik, const core::IkSummary& m) {
+  ik.push_back(row({{"k", "global fallback"},
+                    {"v", std::string(core::name_of(m.global)) + ": " + std::to_string(m.fallback_points) +
+                              " points searched, " + std::to_string(m.restarts_total) + " extra starts"}}));
+  if (m.converged < m.points)
+    ik.push_back(row({{"k", "not converged, by reason"},
+                      {"v", std::to_string(m.outside_workspace) + " outside the workspace, " +
+                                std::to_string(m.blocked) + " blocked by an obstacle, " +
+                                std::to_string(m.iteration_limit) + " at the iteration limit"}}));
+  if (m.has_obstacles)
+    ik.push_back(row({{"k", "min clearance to the obstacles"},
+                      {"v", fmt(m.min_clearance_mm) + " mm (required " + fmt(m.clearance_mm) + " mm)"}}));
+}
+
+// What a reason means, for the list of unconverged points.
+const char* reason_text(core::IkReason r) {
+  switch (r) {
+    case core::IkReason::OutsideWorkspace: return "outside the workspace";
+    case core::IkReason::Blocked: return "blocked by an obstacle";
+    case core::IkReason::IterationLimit: return "iteration limit";
+    case core::IkReason::Converged: break;
+  }
+  return "converged";
+}
+
+// The points that did not converge (IkSummary::unconverged), the first kMaxListed of them.
+constexpr std::size_t kMaxListedUnconverged = 100;
+data unconverged_rows(const core::IkSummary& m, const core::IkTrack* track) {
+  data t = list();
+  if (!track) return t;
+  for (std::size_t k = 0; k < m.unconverged.size() && k < kMaxListedUnconverged; ++k) {
+    const std::size_t i = static_cast<std::size_t>(m.unconverged[k]);
+    if (i >= track->points.size()) break;
+    const core::IkPoint& p = track->points[i];
+    t.push_back(row({{"index", std::to_string(i)},
+                     {"t", fmt(p.t_s)},
+                     {"target", "(" + fmt(p.target_mm.x()) + ", " + fmt(p.target_mm.y()) + ", " +
+                                    fmt(p.target_mm.z()) + ")"},
+                     {"error", fmt(p.error_mm)},
+                     {"reason", reason_text(p.reason)},
+                     {"reason_key", core::name_of(p.reason)}}));
+  }
+  return t;
+}
+
 data tracking_rows(const core::SimSummary& tr, const MeasuredMetrics& measured) {
   data t = list();
   t.push_back(row({{"k", "control steps"}, {"v", std::to_string(tr.steps)}}));
@@ -286,7 +332,16 @@ Result<std::string> render_run_report(const RunReportInput& in) {
   // Metrics tables
   const core::SimSummary no_sim;
   const core::SimSummary& sim = in.metrics.sim ? *in.metrics.sim : no_sim;
-  d.set("ik_rows", ik_rows(in.metrics.ik));
+  data ik_table = ik_rows(in.metrics.ik);
+  add_ik_search_rows(ik_table, in.metrics.ik);
+  d.set("ik_rows", ik_table);
+  // The points that did not converge, listed (issue 11)
+  const std::size_t unconverged = in.metrics.ik.unconverged.size();
+  d.set("has_unconverged", unconverged > 0 && in.ik != nullptr);
+  d.set("unconverged", unconverged_rows(in.metrics.ik, in.ik));
+  d.set("unconverged_count", std::to_string(unconverged));
+  d.set("unconverged_more", unconverged > kMaxListedUnconverged);
+  d.set("unconverged_shown", std::to_string(std::min(unconverged, kMaxListedUnconverged)));
   d.set("has_tracking", in.metrics.sim.has_value());
   d.set("tracking_rows", tracking_rows(sim, in.metrics.measured));
   d.set("has_pressure", sim.pressure.present);

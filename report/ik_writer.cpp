@@ -3,6 +3,7 @@
 #include <nlopt.h>
 
 #include <Eigen/Core>
+#include <cmath>
 #include <sstream>
 #include <string_view>
 #include <nlohmann/json.hpp>
@@ -17,7 +18,7 @@ namespace softik::report {
 std::vector<std::string> ik_csv_columns(int segments) {
   std::vector<std::string> c = {"index", "t",        "x_d",       "y_d",        "z_d", "x",
                                 "y",     "z",        "error_mm",  "converged",  "iterations",
-                                "solve_us"};
+                                "solve_us", "restarts", "clearance_mm", "reason"};
   for (int k = 1; k <= segments; ++k) {
     for (std::string_view name : {"dL", "theta", "phi", "length", "chord_length"}) {
       std::ostringstream col;  // (not "s" + std::to_string(k): a GCC 12 -Wrestrict false positive)
@@ -56,6 +57,12 @@ std::string ik_csv(const core::RobotModel& model, const core::IkTrack& track) {
     append_int(out, p.iterations);
     out += ',';
     append_number(out, p.solve_us);
+    out += ',';
+    append_int(out, p.restarts);
+    out += ',';
+    if (std::isfinite(p.clearance_mm)) append_number(out, p.clearance_mm);  // empty: no obstacles
+    out += ',';
+    out += core::name_of(p.reason);
     for (int k = 0; k < segments; ++k) {
       const bool has_q = p.q.size() >= core::kVarsPerSegment * (k + 1);
       const double dL = has_q ? p.q[core::kVarsPerSegment * k] : 0.0;
@@ -94,6 +101,16 @@ std::string ik_json(const core::RobotModel& model, const core::IkSummary& s,
   j["mean_solve_us"] = s.mean_solve_ms * 1e3;
   j["median_solve_us"] = s.median_solve_ms * 1e3;
   j["secondary"] = {{"kind", info.secondary}, {"met", s.secondary_met}};
+  // The global fallback and the obstacles (issue 11)
+  j["global"] = core::name_of(s.global);
+  j["fallback_points"] = s.fallback_points;
+  j["restarts_total"] = s.restarts_total;
+  j["reasons"] = {{"outside_workspace", s.outside_workspace},
+                  {"blocked", s.blocked},
+                  {"iteration_limit", s.iteration_limit}};
+  j["min_clearance_mm"] = std::isfinite(s.min_clearance_mm) ? nlohmann::ordered_json(s.min_clearance_mm)
+                                                           : nlohmann::ordered_json(nullptr);
+  j["clearance_mm"] = s.clearance_mm;
   j["versions"] = {
       {"softik", softik::kVersion},
       {"git_revision", softik::kGitRevision},

@@ -17,8 +17,11 @@ struct IkRunInfo {
   std::string secondary = "none";  // "none" | "tip_angle" | "tip_direction"
 };
 
-// ik.csv column names for a robot with `segments` segments: the 12 leading columns
-// index,t,x_d,y_d,z_d,x,y,z,error_mm,converged,iterations,solve_us, then per segment k = 1..N
+// ik.csv column names for a robot with `segments` segments: the 15 leading columns
+// index,t,x_d,y_d,z_d,x,y,z,error_mm,converged,iterations,solve_us,restarts,clearance_mm,reason
+// (restarts: the global fallback's extra starts; clearance_mm: the smallest gap between the body
+// and the obstacles, empty without [[obstacles]]; reason: converged | outside_workspace | blocked
+// | iteration_limit), then per segment k = 1..N
 // s{k}_dL,s{k}_theta,s{k}_phi,s{k}_length,s{k}_chord_length, then secondary_met,secondary_error.
 std::vector<std::string> ik_csv_columns(int segments);
 
@@ -28,7 +31,9 @@ std::vector<std::string> ik_csv_columns(int segments);
 std::string ik_csv(const core::RobotModel& model, const core::IkTrack& track);
 
 // ik.json text (pretty-printed) of the track's summary: points, converged, mean/max error (mm),
-// mean/median solve time (us), solver, secondary task and met count, scene name/title, versions
+// mean/median solve time (us), solver, secondary task and met count, the global fallback (mode,
+// points that needed it, total restarts), the unconverged points by reason, the smallest
+// clearance (mm, null without obstacles) and the required one, scene name/title, versions
 // (softik, git revision, Eigen, NLopt).
 std::string ik_json(const core::RobotModel& model, const core::IkSummary& summary,
                     const IkRunInfo& info);

@@ -84,6 +84,8 @@ CheckReport evaluate_checks(const Checks& c, const RunMetrics& m) {
   add("max_ms_per_point", "IK time per point", c.max_ms_per_point, true, when(ik, m.ik.mean_solve_ms), "ms");
   add("max_rms_error_vs_measured", "RMS error vs measured", c.max_rms_error_vs_measured, true,
       when(m.measured.present, m.measured.rms_error), m.measured.present ? m.measured.unit.c_str() : "");
+  add("min_clearance_mm", "min clearance to the obstacles", c.min_clearance_mm, false,
+      when(ik && m.ik.has_obstacles, m.ik.min_clearance_mm), "mm");
   // A failed simulation fails the run whatever the thresholds say
   if (sim && t.failed) {
     r.passed = false;
@@ -121,7 +123,16 @@ std::string run_summary_json(const RunSummary& s) {
              {"has_secondary", m.ik.has_secondary},
              {"secondary_met", m.ik.secondary_met},
              {"secondary_met_pct", m.ik.secondary_met_pct},
-             {"max_secondary_error_deg", m.ik.max_secondary_error_deg}};
+             {"max_secondary_error_deg", m.ik.max_secondary_error_deg},
+             {"global", core::name_of(m.ik.global)},
+             {"fallback_points", m.ik.fallback_points},
+             {"restarts_total", m.ik.restarts_total},
+             {"outside_workspace", m.ik.outside_workspace},
+             {"blocked", m.ik.blocked},
+             {"iteration_limit", m.ik.iteration_limit},
+             {"has_obstacles", m.ik.has_obstacles},
+             {"clearance_mm", m.ik.clearance_mm},
+             {"min_clearance_mm", m.ik.min_clearance_mm}};
   // Without a simulation the tracking and pressure objects say present = false, with zeros.
   const core::SimSummary& t = m.sim ? *m.sim : core::SimSummary{};
   j["tracking"] = {{"present", m.sim.has_value()},
@@ -209,6 +220,15 @@ Result<RunSummary> parse_run_summary(std::string_view text) {
     m.ik.secondary_met = ik.value("secondary_met", 0);
     m.ik.secondary_met_pct = num(ik, "secondary_met_pct");
     m.ik.max_secondary_error_deg = num(ik, "max_secondary_error_deg");
+    m.ik.global = core::value_of<core::GlobalSearch>(ik.value("global", "")).value_or(core::GlobalSearch::Auto);
+    m.ik.fallback_points = ik.value("fallback_points", 0);
+    m.ik.restarts_total = ik.value("restarts_total", 0LL);
+    m.ik.outside_workspace = ik.value("outside_workspace", 0);
+    m.ik.blocked = ik.value("blocked", 0);
+    m.ik.iteration_limit = ik.value("iteration_limit", 0);
+    m.ik.has_obstacles = ik.value("has_obstacles", false);
+    m.ik.clearance_mm = ik.contains("clearance_mm") ? num(ik, "clearance_mm") : 0.0;
+    m.ik.min_clearance_mm = num(ik, "min_clearance_mm");  // null (no obstacles): NaN
     const json& tr = j.at("tracking");
     if (tr.value("present", false)) {
       core::SimSummary& t = m.sim.emplace();

@@ -37,15 +37,24 @@ std::vector<std::string> split(const std::string& line, char sep) {
   return cells;
 }
 
-// ik.csv as header + rows of numbers.
+// ik.csv as header + rows of numbers (NaN for an empty or text cell, kept in `text`).
 struct Csv {
   std::vector<std::string> header;
   std::vector<std::vector<double>> rows;
-  double at(std::size_t row, const std::string& column) const {
+  std::vector<std::vector<std::string>> text;
+  std::size_t column(const std::string& name) const {
     for (std::size_t i = 0; i < header.size(); ++i)
-      if (header[i] == column) return rows.at(row).at(i);
-    ADD_FAILURE() << "no column " << column;
-    return NAN;
+      if (header[i] == name) return i;
+    ADD_FAILURE() << "no column " << name;
+    return header.size();
+  }
+  double at(std::size_t row, const std::string& name) const {
+    const std::size_t i = column(name);
+    return i < header.size() ? rows.at(row).at(i) : NAN;
+  }
+  std::string cell(std::size_t row, const std::string& name) const {
+    const std::size_t i = column(name);
+    return i < header.size() ? text.at(row).at(i) : std::string();
   }
 };
 
@@ -55,10 +64,17 @@ Csv read_csv(const fs::path& file) {
   std::string line;
   if (std::getline(in, line)) csv.header = split(line, ',');
   while (std::getline(in, line)) {
+    std::vector<std::string> cells = split(line, ',');
+    if (!line.empty() && line.back() == ',') cells.emplace_back();  // a trailing empty cell
     std::vector<double> row;
-    for (const std::string& c : split(line, ',')) row.push_back(std::stod(c));
+    for (const std::string& c : cells) {
+      char* end = nullptr;
+      const double v = std::strtod(c.c_str(), &end);
+      row.push_back(!c.empty() && end == c.c_str() + c.size() ? v : NAN);
+    }
     EXPECT_EQ(row.size(), csv.header.size()) << line;
     csv.rows.push_back(row);
+    csv.text.push_back(std::move(cells));
   }
   return csv;
 }
@@ -99,7 +115,7 @@ core::RobotModel two_segment_robot() {
 
 const std::vector<std::string> kExpectedHeader = {
     "index", "t", "x_d", "y_d", "z_d", "x", "y", "z", "error_mm", "converged", "iterations",
-    "solve_us",
+    "solve_us", "restarts", "clearance_mm", "reason",
     "s1_dL", "s1_theta", "s1_phi", "s1_length", "s1_chord_length",
     "s2_dL", "s2_theta", "s2_phi", "s2_length", "s2_chord_length"};
 
@@ -151,6 +167,10 @@ TEST(CliIk, CsvRowsAgreeWithForwardKinematicsAndTheSummary) {
     EXPECT_LE(csv.at(i, "error_mm"), 1e-9) << "row " << i;
     EXPECT_EQ(csv.at(i, "converged"), 1.0);
     EXPECT_GE(csv.at(i, "solve_us"), 0.0);
+    // Every point converges locally: no fallback, no obstacles (an empty cell), reason converged.
+    EXPECT_EQ(csv.at(i, "restarts"), 0.0) << "row " << i;
+    EXPECT_EQ(csv.cell(i, "clearance_mm"), "") << "row " << i;
+    EXPECT_EQ(csv.cell(i, "reason"), "converged") << "row " << i;
   }
 
   const auto json = nlohmann::json::parse(read(dir / "result" / "ik.json"));
@@ -162,6 +182,13 @@ TEST(CliIk, CsvRowsAgreeWithForwardKinematicsAndTheSummary) {
   EXPECT_LE(json["max_error_mm"].get<double>(), 1e-9);
   EXPECT_LE(json["mean_error_mm"].get<double>(), json["max_error_mm"].get<double>());
   EXPECT_GE(json["median_solve_us"].get<double>(), 0.0);
+  EXPECT_EQ(json["global"], "auto");
+  EXPECT_EQ(json["fallback_points"], 0);
+  EXPECT_EQ(json["restarts_total"], 0);
+  EXPECT_EQ(json["reasons"]["outside_workspace"], 0);
+  EXPECT_EQ(json["reasons"]["blocked"], 0);
+  EXPECT_EQ(json["reasons"]["iteration_limit"], 0);
+  EXPECT_TRUE(json["min_clearance_mm"].is_null());
   EXPECT_TRUE(json["versions"].contains("softik"));
   EXPECT_TRUE(json["versions"].contains("git_revision"));
   EXPECT_TRUE(json["versions"].contains("eigen"));
