@@ -17,6 +17,7 @@
 
 #include "core/kinematics.hpp"
 #include "core/status.hpp"
+#include "render/geometry.hpp"
 
 namespace softik::render {
 
@@ -148,10 +149,34 @@ Animation::Animation(AnimationInput input, const RenderSettings& settings)
     }
   }
   if (!any_nodes) b.extend(planar ? Eigen::Vector3d(total, 0, 0) : Eigen::Vector3d(0, 0, total));
+  // The solid obstacles in full (a plane is a half-space: it shows where the rest is).
+  for (const core::Obstacle& o : in_.obstacles) {
+    const Eigen::Vector3d r = Eigen::Vector3d::Constant(o.radius_mm);
+    switch (o.kind) {
+      case core::ObstacleKind::Sphere:
+        b.extend(o.center_mm - r);
+        b.extend(o.center_mm + r);
+        break;
+      case core::ObstacleKind::Capsule:
+        for (const Eigen::Vector3d& e : {o.a_mm, o.b_mm}) {
+          b.extend(e - r);
+          b.extend(e + r);
+        }
+        break;
+      case core::ObstacleKind::Box:
+        for (int k = 0; k < 8; ++k)
+          b.extend(o.center_mm + 0.5 * o.rotation *
+                                     Eigen::Vector3d(k & 1 ? o.size_mm.x() : -o.size_mm.x(), k & 2 ? o.size_mm.y() : -o.size_mm.y(),
+                                                     k & 4 ? o.size_mm.z() : -o.size_mm.z()));
+        break;
+      case core::ObstacleKind::Plane: break;
+    }
+  }
   floor_z_ = b.lo.z() > -1e-9 ? 0.0 : b.lo.z();  // the floor under the base, or under the lowest point
   // Room for the link radius around the nodes.
-  b.extend(b.lo - Eigen::Vector3d::Constant(link_radius_ * 1.3));
-  b.extend(b.hi + Eigen::Vector3d::Constant(link_radius_ * 1.3));
+  const double margin = std::max(1.3 * link_radius_, robot.radius_mm);  // a body radius may be larger
+  b.extend(b.lo - Eigen::Vector3d::Constant(margin));
+  b.extend(b.hi + Eigen::Vector3d::Constant(margin));
   if (planar) {
     b.lo.z() = -0.5;
     b.hi.z() = 0.5;
@@ -345,7 +370,8 @@ CoverageMask Animation::robot_mask(const View& v, const Camera& cam, int first, 
                      static_cast<float>(std::max(ra, rb) + 1.0));
   };
   auto add_posture = [&](const std::vector<Eigen::Vector3d>& nodes) {
-    for (std::size_t i = 1; i < nodes.size(); ++i) add(nodes[i - 1], nodes[i], 1.3 * link_radius_);
+    for (std::size_t i = 1; i < nodes.size(); ++i)
+      add(nodes[i - 1], nodes[i], std::max(1.3 * link_radius_, in_.robot.radius_mm));
   };
   const Eigen::Vector3d axis = in_.robot.planar() ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
   add(-axis * 0.8 * link_radius_, Eigen::Vector3d::Zero(), 2.6 * link_radius_);
@@ -604,12 +630,14 @@ void Animation::add_robot(SceneDrawList& scene, const core::Configuration& q, fl
   }
   for (int k = 0; k < robot.segment_count(); ++k) {
     const Color c = ghost ? segment_color(k).with_alpha(alpha) : segment_color(k);
-    const float r = link_radius_ * (1.0f - 0.08f * std::min(k, 5));
+    // A body with a radius (for [[obstacles]]) is drawn as the IK sees it: capsules of that radius.
+    const bool body = robot.radius_mm > 0.0;
+    const float r = body ? static_cast<float>(robot.radius_mm) : link_radius_ * (1.0f - 0.08f * std::min(k, 5));
     for (int j = 0; j < n; ++j) {
       const std::size_t a = static_cast<std::size_t>(k * n + j);
       if (a + 1 >= nodes.size()) break;
       scene.cylinders.push_back({f3(nodes[a]), f3(nodes[a + 1]), r, c});
-      if (!ghost) scene.spheres.push_back({f3(nodes[a + 1]), r * 1.3f, c.scaled(0.7f)});
+      if (!ghost) scene.spheres.push_back({f3(nodes[a + 1]), body ? r : r * 1.3f, c.scaled(0.7f)});
     }
   }
   if (!ghost && settings_.backbone) {
@@ -617,6 +645,39 @@ void Animation::add_robot(SceneDrawList& scene, const core::Configuration& q, fl
     Polyline bb{{}, theme_->name == "dark" ? Color::rgb(235, 235, 235) : Color::rgb(30, 30, 30), 1.5f, 0};
     for (const auto& p : pts) bb.points.push_back(f3(p));
     if (bb.points.size() >= 2) scene.lines.push_back(std::move(bb));
+  }
+}
+
+// Spheres, capsules (a cylinder between two balls), boxes; a plane as a thin slab on its obstacle
+// side over the workspace's extent. Translucent, so the robot shows through from every camera.
+void Animation::add_obstacles(SceneDrawList& scene) const {
+  const Color c = Color::rgb(196, 92, 64, 0.38f);
+  for (const core::Obstacle& o : in_.obstacles) {
+    const float r = static_cast<float>(o.radius_mm);
+    switch (o.kind) {
+      case core::ObstacleKind::Sphere: scene.spheres.push_back({f3(o.center_mm), r, c}); break;
+      case core::ObstacleKind::Capsule:
+        scene.cylinders.push_back({f3(o.a_mm), f3(o.b_mm), r, c});
+        scene.spheres.push_back({f3(o.a_mm), r, c});
+        scene.spheres.push_back({f3(o.b_mm), r, c});
+        break;
+      case core::ObstacleKind::Box:
+        scene.boxes.push_back({f3(o.center_mm), o.rotation.cast<float>(), (0.5 * o.size_mm).cast<float>(), c});
+        break;
+      case core::ObstacleKind::Plane: {
+        // The point of the plane nearest the workspace's centre, a slab 1 % of the extent thick.
+        const Eigen::Vector3d n = o.normal.normalized();
+        const Eigen::Vector3d center = bounds_.center() - n * n.dot(bounds_.center() - o.point_mm);
+        const double extent = std::max(1.0, 0.5 * (bounds_.hi - bounds_.lo).norm());
+        const double thick = 0.01 * extent;
+        Eigen::Matrix3f axes = frame_from_axis(n.cast<float>());
+        scene.boxes.push_back({f3(center - 0.5 * thick * n), axes,
+                               Eigen::Vector3f(static_cast<float>(extent), static_cast<float>(extent),
+                                               static_cast<float>(0.5 * thick)),
+                               c});
+        break;
+      }
+    }
   }
 }
 
@@ -686,6 +747,7 @@ FrameDrawList Animation::frame(int frame) const {
       }
       add_shadow(v.scene, nd, v.camera);
     }
+    add_obstacles(v.scene);
     add_robot(v.scene, q, 1.0f);
     if (sim && settings_.ghost && !in_.ik_q.empty()) add_robot(v.scene, in_.ik_q[nearest_index(in_.ik_t_s, t)], 0.3f);
     if (ik_trail.points.size() >= 2) v.scene.lines.push_back(ik_trail);

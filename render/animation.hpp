@@ -62,6 +62,8 @@ class Animation {
  private:
   struct ViewState;
   void add_robot(SceneDrawList& scene, const core::Configuration& q, float alpha) const;
+  // The obstacles, shaded and translucent (the same in every view and frame).
+  void add_obstacles(SceneDrawList& scene) const;
   void add_shadow(SceneDrawList& scene, const std::vector<Eigen::Vector3d>& nodes, const Camera& cam) const;
   // The grid, axes, tick and axis labels, caption and legend of a view seen by `cam`, avoiding
   // `robot` (the robot's screen region, frame pixels).

@@ -29,6 +29,14 @@ struct Sphere {
   Color color;
 };
 
+// A shaded box (mm): its centre, axes (columns, unit) and half edge lengths along them.
+struct Box {
+  Eigen::Vector3f center;
+  Eigen::Matrix3f axes = Eigen::Matrix3f::Identity();
+  Eigen::Vector3f half_size = Eigen::Vector3f::Ones();
+  Color color;
+};
+
 // A polyline of constant pixel width, one ribbon with mitred joins; dashed when dash_px > 0.
 struct Polyline {
   std::vector<Eigen::Vector3f> points;
@@ -49,6 +57,7 @@ struct Marker {
 struct SceneDrawList {
   std::vector<Cylinder> cylinders;
   std::vector<Sphere> spheres;
+  std::vector<Box> boxes;  // obstacles ([[obstacles]] boxes and planes' slabs)
   std::vector<Polyline> lines;
   std::vector<Marker> markers;
 };

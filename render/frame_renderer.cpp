@@ -168,6 +168,7 @@ struct FrameRenderer::Impl {
     GLsizei count = 0;
   };
   std::vector<Mesh> cylinders, spheres;
+  std::vector<Mesh> boxes;  // one level: the unit cube
   GlVertexArray vao_line;
   GlBuffer vbo_inst, vbo_line;
   // Framebuffers for the current size: the multisampled pair covers only the 3D views' bounding
@@ -335,6 +336,13 @@ struct FrameRenderer::Impl {
       sph.push_back({z, mesh_level(s.radius * px_per_mm(z)),
                      make_instance(Eigen::Matrix3f::Identity(), Eigen::Vector3f::Constant(s.radius), s.center, s.color)});
     }
+    std::vector<Placed> bxs;
+    for (const auto& b : v.scene.boxes) {
+      if ((b.color.a < 1.0f) != translucent) continue;
+      bxs.push_back({depth(b.center), 0, make_instance(b.axes, b.half_size, b.center, b.color)});
+    }
+    if (translucent)
+      std::stable_sort(bxs.begin(), bxs.end(), [](const Placed& a, const Placed& b) { return a.depth < b.depth; });
     for (auto* xs : {&cyl, &sph}) {
       if (translucent)
         std::stable_sort(xs->begin(), xs->end(), [](const Placed& a, const Placed& b) { return a.depth < b.depth; });
@@ -343,6 +351,7 @@ struct FrameRenderer::Impl {
     }
     draw_meshes(cyl, cylinders);
     draw_meshes(sph, spheres);
+    draw_meshes(bxs, boxes);
   }
 
   void draw_view_lines(const View& v) {
@@ -512,6 +521,7 @@ Result<std::unique_ptr<FrameRenderer>> FrameRenderer::create(int msaa, int text_
     m.cylinders.push_back(make_mesh(cylinder_mesh(sides)));
     m.spheres.push_back(make_mesh(sphere_mesh(sides)));
   }
+  m.boxes.push_back(make_mesh(box_mesh()));
   m.vao_line.reset(gen_vertex_array());
   glBindVertexArray(m.vao_line.get());
   m.vbo_line.reset(gen_buffer());

@@ -70,6 +70,25 @@ std::vector<MeshVertex> sphere_mesh(int slices) {
   return v;
 }
 
+// Unit cube [-1, 1]^3, two triangles per face, counter-clockwise seen from outside.
+std::vector<MeshVertex> box_mesh() {
+  std::vector<MeshVertex> v;
+  for (int axis = 0; axis < 3; ++axis)
+    for (float side : {-1.0f, 1.0f}) {
+      const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+      auto corner = [&](float a, float b) {
+        MeshVertex m{};
+        m.p[axis] = side;
+        m.p[u] = a * side;  // mirrored on the far side: the winding stays outward
+        m.p[w] = b;
+        m.n[axis] = side;
+        return m;
+      };
+      const MeshVertex q[4] = {corner(-1, -1), corner(1, -1), corner(1, 1), corner(-1, 1)};
+      for (int k : {0, 1, 2, 0, 2, 3}) v.push_back(q[k]);
+    }
+  return v;
+}
 
 Instance make_instance(const Eigen::Matrix3f& r, const Eigen::Vector3f& s, const Eigen::Vector3f& o, const Color& c) {
   Instance in{};
@@ -130,6 +149,12 @@ PixelRect geometry_rect(const View& v) {
     add_ball(c.b, c.radius);
   }
   for (const auto& sp : v.scene.spheres) add_ball(sp.center, sp.radius);
+  for (const auto& bx : v.scene.boxes)
+    for (int k = 0; k < 8; ++k)
+      add(bx.center + bx.axes * Eigen::Vector3f(k & 1 ? bx.half_size.x() : -bx.half_size.x(),
+                                                k & 2 ? bx.half_size.y() : -bx.half_size.y(),
+                                                k & 4 ? bx.half_size.z() : -bx.half_size.z()),
+          2.0f);
   for (const auto& line : v.scene.lines)
     for (std::size_t i = 1; i < line.points.size(); ++i) {
       // Segments with an end behind the eye are not drawn (draw_view_lines skips them).

@@ -32,6 +32,9 @@ std::vector<MeshVertex> cylinder_mesh(int sides);
 // Unit sphere (latitude-longitude, straddled), slices / 2 stacks.
 std::vector<MeshVertex> sphere_mesh(int slices);
 
+// Unit cube [-1, 1]^3 with face normals (12 triangles).
+std::vector<MeshVertex> box_mesh();
+
 // Per-instance data: rotation columns, scale, offset, colour.
 struct Instance {
   float ax[3], ay[3], az[3], scale[3], offset[3], color[4];

@@ -20,7 +20,10 @@ AnimationInput animation_input(const std::string& scene_name, const std::string&
     in.ik_tip_mm.push_back(p.tip_mm);
     in.ik_error_mm.push_back(p.error_mm);
     in.ik_secondary_error_rad.push_back(p.secondary_error);
+    in.ik_clearance_mm.push_back(p.clearance_mm);
   }
+  in.obstacles = ik_options.obstacles;
+  in.clearance_mm = ik_options.clearance_mm;
   in.secondary = ik_options.secondary;
   in.secondary_angle_rad = ik_options.secondary_angle_rad;
   in.secondary_direction = ik_options.secondary_direction;

@@ -41,6 +41,12 @@ struct AnimationInput {
   std::vector<Eigen::Vector3d> sim_tip_mm;
   std::vector<Eigen::Vector3d> sim_target_mm;
   std::vector<Eigen::VectorXd> sim_pressure_pa;
+  // [[obstacles]] (the IK's), the required gap (mm) and the IK's smallest gap per point (mm,
+  // NaN without obstacles); the robot's body radius is robot.radius_mm.
+  std::vector<core::Obstacle> obstacles;
+  double clearance_mm = 0.0;
+  std::vector<double> ik_clearance_mm;
+  bool has_obstacles() const { return !obstacles.empty(); }
   bool has_sim() const { return !sim_t_s.empty(); }
   bool has_secondary() const { return secondary != core::SecondaryTask::None; }
   // Geometry of a posture (mm); empty: core::link_nodes and core::backbone_points (24 samples

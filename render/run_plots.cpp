@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "core/clearance.hpp"
 #include "core/kinematics.hpp"
 
 namespace softik::render {
@@ -179,6 +180,31 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
       sec.series.push_back(series("tracked", th.role(Role::Tracked), in.sim_t_s, std::move(s)));
     }
     out.push_back(std::move(sec));
+  }
+
+  // The smallest gap between the body and the obstacles, with the required one as a line.
+  if (in.has_obstacles()) {
+    PlotSpec cl;
+    cl.stem = "clearance";
+    cl.title = "Clearance: the smallest gap between the body and the obstacles";
+    cl.short_title = "clearance";
+    cl.y_label = "gap";
+    cl.y_unit = "mm";
+    cl.steady_zoom = false;
+    if (sim_q) {
+      std::vector<double> g;
+      g.reserve(in.sim_q.size());
+      for (const auto& q : in.sim_q) g.push_back(core::min_clearance_mm(in.robot, in.obstacles, in.clearance_mm, q));
+      cl.series.push_back(series("tracked", th.role(Role::Tracked), in.sim_t_s, std::move(g)));
+    }
+    cl.series.push_back(series("IK", th.role(Role::Ik), in.ik_t_s, in.ik_clearance_mm));
+    std::vector<double> ts = in.ik_t_s;
+    if (sim) ts.insert(ts.end(), in.sim_t_s.begin(), in.sim_t_s.end());
+    if (!ts.empty()) {
+      const auto [lo, hi] = std::minmax_element(ts.begin(), ts.end());
+      cl.series.push_back(series("required", th.muted, {*lo, *hi}, {in.clearance_mm, in.clearance_mm}, 5.0f));
+    }
+    out.push_back(std::move(cl));
   }
 
   PlotSpec len;

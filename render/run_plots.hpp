@@ -16,7 +16,8 @@
 namespace softik::render {
 
 // In the panel's order of priority (the panel leaves plots out from the end): theta, phi (3D), tip
-// error, secondary error (with a task), arc length, pressure (with bellows); then the plots only in
+// error, secondary error (with a task), clearance (with obstacles), arc length, pressure (with
+// bellows); then the plots only in
 // plots/ and the report: tip angle (planar), the tip path in x-y and, for 3D robots, x-z.
 std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& theme);
 

@@ -1,0 +1,171 @@
+// Obstacles in the pictures (issue 11): the box mesh is the closed outward cube, a translucent
+// obstacle lets what is inside show through, every view of every frame draws the obstacles, and
+// the plot panel gains the clearance with the required gap as a line (only with obstacles).
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "render/animation.hpp"
+#include "render/frame_renderer.hpp"
+#include "render/geometry.hpp"
+#include "render/run_plots.hpp"
+#include "test_scene.hpp"
+
+namespace softik::render {
+namespace {
+
+using testing::small_settings;
+using testing::test_input;
+
+// Signed volume by the divergence theorem: positive for a closed mesh wound outward.
+double signed_volume(const std::vector<MeshVertex>& v) {
+  double sum = 0;
+  for (std::size_t i = 0; i + 2 < v.size(); i += 3) {
+    const Eigen::Vector3d a(v[i].p[0], v[i].p[1], v[i].p[2]), b(v[i + 1].p[0], v[i + 1].p[1], v[i + 1].p[2]),
+        c(v[i + 2].p[0], v[i + 2].p[1], v[i + 2].p[2]);
+    sum += a.dot(b.cross(c)) / 6.0;
+  }
+  return sum;
+}
+
+TEST(ObstacleGeometry, TheBoxMeshIsTheClosedOutwardCube) {
+  const std::vector<MeshVertex> v = box_mesh();
+  ASSERT_EQ(v.size(), 36u);
+  EXPECT_NEAR(signed_volume(v), 8.0, 1e-12);  // [-1, 1]^3
+  for (std::size_t i = 0; i < v.size(); i += 3) {
+    const Eigen::Vector3d a(v[i].p[0], v[i].p[1], v[i].p[2]), b(v[i + 1].p[0], v[i + 1].p[1], v[i + 1].p[2]),
+        c(v[i + 2].p[0], v[i + 2].p[1], v[i + 2].p[2]);
+    const Eigen::Vector3d face = (b - a).cross(c - a).normalized();
+    const Eigen::Vector3d n(v[i].n[0], v[i].n[1], v[i].n[2]);
+    EXPECT_NEAR(face.dot(n), 1.0, 1e-12) << "triangle " << i / 3;  // wound counter-clockwise outside
+    EXPECT_NEAR(a.dot(n), 1.0, 1e-12) << "on its face";
+  }
+}
+
+AnimationInput with_obstacles() {
+  AnimationInput in = test_input(1.0);
+  in.obstacles = {core::Obstacle::sphere({25, 0, 30}, 6.0), core::Obstacle::capsule({-20, -10, 10}, {-20, 10, 10}, 3.0),
+                  core::Obstacle::box({0, 25, 20}, {8, 6, 10}), core::Obstacle::plane({0, 0, -2}, {0, 0, 1})};
+  in.clearance_mm = 1.5;
+  for (std::size_t i = 0; i < in.ik_t_s.size(); ++i) in.ik_clearance_mm.push_back(3.0 + std::sin(in.ik_t_s[i]));
+  return in;
+}
+
+TEST(ObstacleFrames, EveryViewDrawsTheObstaclesTranslucent) {
+  RenderSettings s = small_settings();
+  s.camera = "iso";
+  s.second_camera = "top";
+  const AnimationInput in = with_obstacles();
+  const Animation anim(in, s);
+  for (int frame : {0, anim.frame_count() - 1}) {
+    const FrameDrawList f = anim.frame(frame);
+    ASSERT_EQ(f.views.size(), 2u);
+    for (const View& v : f.views) {
+      int spheres = 0, capsule_bodies = 0;
+      for (const Sphere& sp : v.scene.spheres)
+        if (sp.color.a < 1.0f && (sp.center.cast<double>() - in.obstacles[0].center_mm).norm() < 1e-5 &&
+            std::abs(sp.radius - 6.0f) < 1e-6f)
+          ++spheres;
+      for (const Cylinder& c : v.scene.cylinders)
+        if (c.color.a < 1.0f && (c.a.cast<double>() - in.obstacles[1].a_mm).norm() < 1e-5 &&
+            (c.b.cast<double>() - in.obstacles[1].b_mm).norm() < 1e-5 && std::abs(c.radius - 3.0f) < 1e-6f)
+          ++capsule_bodies;
+      EXPECT_EQ(spheres, 1) << "frame " << frame;
+      EXPECT_EQ(capsule_bodies, 1) << "frame " << frame;
+      ASSERT_EQ(v.scene.boxes.size(), 2u);  // the box and the plane's slab
+      const Box& box = v.scene.boxes[0];
+      EXPECT_LT((box.center.cast<double>() - Eigen::Vector3d(0, 25, 20)).norm(), 1e-5);
+      EXPECT_LT((box.half_size.cast<double>() - Eigen::Vector3d(4, 3, 5)).norm(), 1e-6);
+      EXPECT_LT(box.color.a, 1.0f);
+      // The slab lies under the plane z = -2, its top face on it, its normal along z.
+      const Box& slab = v.scene.boxes[1];
+      EXPECT_NEAR(std::abs(slab.axes.col(2).z()), 1.0, 1e-6);
+      EXPECT_NEAR(slab.center.z() + slab.half_size.z(), -2.0, 1e-4);
+      EXPECT_GT(slab.half_size.x(), 20.0f);
+      // The obstacles are inside the view's pixels (the cameras frame them).
+      const Eigen::Vector3d p = v.camera.project(in.obstacles[2].center_mm);
+      EXPECT_GE(p.x(), 0);
+      EXPECT_LE(p.x(), v.width);
+      EXPECT_GE(p.y(), 0);
+      EXPECT_LE(p.y(), v.height);
+    }
+  }
+}
+
+TEST(ObstaclePlots, ClearanceWithTheRequiredGapOnlyWithObstacles) {
+  const Theme& th = theme_or_light("light");
+  auto find = [](const std::vector<PlotSpec>& plots) -> const PlotSpec* {
+    for (const PlotSpec& p : plots)
+      if (p.stem == "clearance") return &p;
+    return nullptr;
+  };
+  EXPECT_EQ(find(run_plots(test_input(1.0), th)), nullptr);
+  const AnimationInput in = with_obstacles();
+  const std::vector<PlotSpec> plots = run_plots(in, th);
+  const PlotSpec* cl = find(plots);
+  ASSERT_NE(cl, nullptr);
+  EXPECT_TRUE(cl->in_panel);
+  EXPECT_TRUE(cl->time_axis);
+  EXPECT_EQ(cl->y_unit, "mm");
+  const Series* ik = nullptr;
+  const Series* required = nullptr;
+  for (const Series& s : cl->series) {
+    if (s.label == "IK") ik = &s;
+    if (s.label == "required") required = &s;
+  }
+  ASSERT_NE(ik, nullptr);
+  ASSERT_NE(required, nullptr);
+  EXPECT_EQ(ik->y, in.ik_clearance_mm);
+  ASSERT_EQ(required->y.size(), 2u);
+  EXPECT_EQ(required->y[0], 1.5);
+  EXPECT_EQ(required->y[1], 1.5);
+  EXPECT_EQ(required->x.front(), in.ik_t_s.front());
+  EXPECT_EQ(required->x.back(), in.ik_t_s.back());
+  EXPECT_GT(required->dash, 0.0f);
+  // In the frames' panel too.
+  const Animation anim(in, small_settings());
+  EXPECT_FALSE(anim.frame(0).figures.empty());
+}
+
+std::array<int, 3> pixel(const Image& img, int x, int y) {
+  const std::size_t i = 4 * (static_cast<std::size_t>(y) * img.width + x);
+  return {img.rgba[i], img.rgba[i + 1], img.rgba[i + 2]};
+}
+
+TEST(ObstacleRender, ATranslucentBoxShowsWhatIsInsideIt) {
+  auto r = FrameRenderer::create(4, 120);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  FrameRenderer& renderer = *r.value();
+  Bounds b;
+  b.extend({-30, -30, -30});
+  b.extend({30, 30, 30});
+  View v;
+  v.width = 200;
+  v.height = 120;
+  v.camera = make_camera("front", b, 200, 120).value();
+  // An opaque red ball inside a translucent blue box 3x its size.
+  v.scene.spheres.push_back({Eigen::Vector3f::Zero(), 5.0f, Color::rgb(230, 20, 20)});
+  v.scene.boxes.push_back({Eigen::Vector3f::Zero(), Eigen::Matrix3f::Identity(), Eigen::Vector3f::Constant(15.0f),
+                           Color::rgb(20, 40, 230, 0.4f)});
+  FrameDrawList f;
+  f.width = 200;
+  f.height = 120;
+  f.views.push_back(v);
+  Image img;
+  ASSERT_TRUE(renderer.render(f, img).ok());
+  const Eigen::Vector3d c = v.camera.project(Eigen::Vector3d::Zero());
+  const double mm = v.camera.pixels_per_mm();
+  const auto centre = pixel(img, static_cast<int>(c.x()), static_cast<int>(c.y()));
+  EXPECT_GT(centre[0], centre[2]) << "the red ball shows through the box";
+  EXPECT_GT(centre[2], 30) << "and is tinted by it";
+  const auto in_box = pixel(img, static_cast<int>(c.x() + 10 * mm), static_cast<int>(c.y()));
+  EXPECT_GT(in_box[2], in_box[0]) << "the box tints the background blue";
+  EXPECT_LT(in_box[0], 240) << "but is not opaque background";
+  EXPECT_GT(in_box[0], 60) << "nor opaque blue";
+  const auto outside = pixel(img, static_cast<int>(c.x() + 22 * mm), static_cast<int>(c.y()));
+  EXPECT_EQ(outside, (std::array<int, 3>{250, 250, 248}));
+}
+
+}  // namespace
+}  // namespace softik::render
