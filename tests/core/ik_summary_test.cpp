@@ -44,5 +44,36 @@ TEST(IkSummary, MedianOfAnEvenCountAndTheEmptyTrack) {
   EXPECT_EQ(empty.mean_error_mm, 0.0);
 }
 
+// The fallback and obstacle figures: counts by reason, restarts, the smallest clearance (NaN
+// without obstacles, whatever the points say).
+TEST(IkSummary, FallbackReasonsAndClearance) {
+  IkTrack t = three_point_track();  // point 2 does not converge
+  t.points[0].restarts = 0;
+  t.points[1].restarts = 12;
+  t.points[2].restarts = 3;
+  t.points[2].reason = IkReason::Blocked;
+  t.points[1].reason = IkReason::OutsideWorkspace;  // converged: counted only where not converged
+  t.points[0].clearance_mm = 4.0;
+  t.points[1].clearance_mm = 1.25;
+  t.points[2].clearance_mm = 2.0;
+  IkOptions options;
+  options.global = GlobalSearch::Always;
+  const IkSummary free = summarize(t, options);
+  EXPECT_EQ(free.global, GlobalSearch::Always);
+  EXPECT_EQ(free.fallback_points, 2);
+  EXPECT_EQ(free.restarts_total, 15);
+  EXPECT_EQ(free.unconverged, std::vector<int>{2});
+  EXPECT_EQ(free.blocked, 1);
+  EXPECT_EQ(free.outside_workspace + free.iteration_limit, 0);
+  EXPECT_FALSE(free.has_obstacles);
+  EXPECT_TRUE(std::isnan(free.min_clearance_mm));
+  options.obstacles = {Obstacle::sphere({40, 0, 50}, 10.0)};
+  options.clearance_mm = 1.0;
+  const IkSummary blocked = summarize(t, options);
+  EXPECT_TRUE(blocked.has_obstacles);
+  EXPECT_EQ(blocked.clearance_mm, 1.0);
+  EXPECT_EQ(blocked.min_clearance_mm, 1.25);
+}
+
 }  // namespace
 }  // namespace softik::core
