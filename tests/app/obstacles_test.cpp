@@ -375,5 +375,49 @@ TEST(CliObstacles, MinClearanceCheckPassesOrFailsOnTheMeasuredGap) {
     if (o["key"] == "min_clearance_mm") EXPECT_TRUE(o["value"].is_null());
 }
 
+TEST(CliObstacles, BadObstacleIsExitTwoNamingTheTableAndNothingIsWritten) {
+  const fs::path dir = test_dir("bad");
+  test::write_file(dir / "bad.toml", kBase3d +
+                                         "[[obstacles]]\nkind = \"sphere\"\ncenter_mm = [40, 0, 50]\nradius_mm = 10\n"
+                                         "[[obstacles]]\nkind = \"box\"\ncenter_mm = [0, 0, 5]\nsize_mm = [20, 20, 20]\n"
+                                         "[trajectory]\nkind = \"circle\"\npoints = 10\n");
+  const CliRun r = softik("ik bad.toml -o out", dir);
+  EXPECT_EQ(r.code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("bad.toml:12:13: obstacles[1].center_mm: the robot's base (the origin) is inside it"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+// min_pressure through the app: the static model comes from the scene, every point is reached.
+TEST(CliObstacles, MinPressureRunsEndToEnd) {
+  const fs::path dir = test_dir("min-pressure");
+  test::write_file(dir / "scene.toml", R"toml(name = "min-pressure"
+[robot]
+dimension = 3
+[[robot.segments]]
+length_mm = 64.4
+[[robot.segments]]
+length_mm = 64.4
+[ik.secondary]
+kind = "min_pressure"
+[trajectory]
+kind = "circle"
+points = 8
+centre_mm = [0, 0, 110]
+radius_mm = 15
+)toml");
+  const CliRun r = softik("ik scene.toml -o out", dir);
+  ASSERT_EQ(r.code, 0) << r.out << r.err;
+  const Csv csv = read_csv(dir / "out" / "ik.csv");
+  ASSERT_EQ(csv.rows.size(), 8u);
+  for (std::size_t i = 0; i < csv.rows.size(); ++i) {
+    EXPECT_EQ(csv.cell(i, "converged"), "1") << i;
+    EXPECT_LE(csv.at(i, "error_mm"), 1e-9) << i;
+  }
+  const auto json = nlohmann::json::parse(test::read_file(dir / "out" / "ik.json"));
+  EXPECT_EQ(json["secondary"]["kind"], "min_pressure");
+}
+
 }  // namespace
 }  // namespace softik::app
