@@ -15,7 +15,7 @@
 
 namespace softik::report {
 
-std::vector<std::string> ik_csv_columns(int segments) {
+std::vector<std::string> ik_csv_columns(int segments, int static_pressures) {
   std::vector<std::string> c = {"index", "t",        "x_d",       "y_d",        "z_d", "x",
                                 "y",     "z",        "error_mm",  "converged",  "iterations",
                                 "solve_us", "restarts", "clearance_mm", "reason"};
@@ -28,6 +28,11 @@ std::vector<std::string> ik_csv_columns(int segments) {
   }
   c.push_back("secondary_met");
   c.push_back("secondary_error");
+  for (int j = 1; j <= static_pressures; ++j) {
+    std::ostringstream col;
+    col << 'u' << j << "_static_kpa";
+    c.push_back(col.str());
+  }
   return c;
 }
 
@@ -35,7 +40,9 @@ std::string ik_csv(const core::RobotModel& model, const core::IkTrack& track) {
   std::string out;
   const int segments = model.segment_count();
   // Header
-  const auto columns = ik_csv_columns(segments);
+  // Static pressures (min_pressure): as many columns as the first point has.
+  const int pressures = track.points.empty() ? 0 : static_cast<int>(track.points.front().static_pressure_pa.size());
+  const auto columns = ik_csv_columns(segments, pressures);
   for (std::size_t i = 0; i < columns.size(); ++i) {
     if (i) out += ',';
     out += columns[i];
@@ -77,6 +84,10 @@ std::string ik_csv(const core::RobotModel& model, const core::IkTrack& track) {
     }
     out += p.secondary_met ? ",1," : ",0,";
     append_number(out, p.secondary_error);
+    for (int j = 0; j < pressures; ++j) {
+      out += ',';
+      if (j < p.static_pressure_pa.size()) append_number(out, p.static_pressure_pa[j] * 1e-3);
+    }
     out += '\n';
   }
   return out;

@@ -23,7 +23,9 @@ struct IkRunInfo {
 // and the obstacles, empty without [[obstacles]]; reason: converged | outside_workspace | blocked
 // | iteration_limit), then per segment k = 1..N
 // s{k}_dL,s{k}_theta,s{k}_phi,s{k}_length,s{k}_chord_length, then secondary_met,secondary_error.
-std::vector<std::string> ik_csv_columns(int segments);
+// With static_pressures > 0 (the track has IkPoint::static_pressure_pa, min_pressure) they end
+// with u1_static_kpa .. u{m}_static_kpa, the bellow pressures that hold the posture at rest.
+std::vector<std::string> ik_csv_columns(int segments, int static_pressures = 0);
 
 // ik.csv text: header line, then one line per point. Units s, mm, rad, us; s{k}_length is the
 // compensated arc length (core::arc_length_mm), s{k}_chord_length the link chord sum; planar

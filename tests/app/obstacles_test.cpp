@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -18,6 +19,7 @@
 #include "app/scene_loader.hpp"
 #include "cli_support.hpp"
 #include "core/kinematics.hpp"
+#include "core/static_pressure.hpp"
 #include "report/metrics.hpp"
 
 namespace softik::app {
@@ -417,6 +419,34 @@ radius_mm = 15
   }
   const auto json = nlohmann::json::parse(test::read_file(dir / "out" / "ik.json"));
   EXPECT_EQ(json["secondary"]["kind"], "min_pressure");
+  // The static pressures beside the postures: 3 bellows x 2 segments, in kPa, what the scene's
+  // static model gives at the written posture; kind = "none" writes no such columns. (Lower than
+  // none's is core's claim, tested there on its own path: on this circle, which needs mm of
+  // contraction, it is not; see /work/notes/ikapp.md.)
+  const Result<Scene> scene = load_scene_file(dir / "scene.toml");
+  ASSERT_TRUE(scene.ok());
+  ASSERT_TRUE(scene.value().ik.static_pressure.has_value());
+  core::StaticPressureModel model(scene.value().robot, *scene.value().ik.static_pressure);
+  std::string none = test::read_file(dir / "scene.toml");
+  none.replace(none.find("\"min_pressure\""), 14, "\"none\"");
+  test::write_file(dir / "none.toml", none);
+  ASSERT_EQ(softik("ik none.toml -o none", dir).code, 0);
+  const Csv plain = read_csv(dir / "none" / "ik.csv");
+  ASSERT_EQ(plain.rows.size(), csv.rows.size());
+  auto posture = [](const Csv& c, std::size_t i) {
+    core::Configuration q(6);
+    for (int k = 0; k < 2; ++k)
+      for (int j = 0; j < 3; ++j)
+        q[3 * k + j] = c.at(i, "s" + std::to_string(k + 1) + "_" + (j == 0 ? "dL" : j == 1 ? "theta" : "phi"));
+    return q;
+  };
+  for (std::size_t i = 0; i < csv.rows.size(); ++i) {
+    const Eigen::VectorXd u = model.evaluate(posture(csv, i));
+    ASSERT_EQ(u.size(), 6);
+    for (int j = 0; j < 6; ++j)
+      EXPECT_NEAR(csv.at(i, "u" + std::to_string(j + 1) + "_static_kpa"), u[j] * 1e-3, 1e-9 * (1 + std::abs(u[j]))) << i;
+  }
+  EXPECT_EQ(std::find(plain.header.begin(), plain.header.end(), "u1_static_kpa"), plain.header.end());
 }
 
 }  // namespace
