@@ -18,6 +18,7 @@
 
 #include "app/scene_loader.hpp"
 #include "cli_support.hpp"
+#include "scene_text.hpp"
 #include "core/kinematics.hpp"
 #include "core/static_pressure.hpp"
 #include "report/metrics.hpp"
@@ -35,21 +36,9 @@ const std::string kBase3d =
     "[[robot.segments]]\n"     // line 4
     "length_mm = 64.4\n";      // line 5
 
-std::string load_error(const std::string& text) {
-  Result<Scene> r = load_scene_text(text, "t.toml");
-  EXPECT_FALSE(r.ok()) << "expected an error for:\n" << text;
-  if (r.ok()) return "";
-  EXPECT_EQ(r.error().kind, ErrorKind::InvalidInput);
-  return r.error().message;
-}
-
-Scene load_ok(const std::string& text) {
-  Result<Scene> r = load_scene_text(text, "t.toml");
-  EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
-  return r.ok() ? r.value() : Scene{};
-}
-
-bool starts_with(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
+using test::load_error;
+using test::load_ok;
+using test::starts_with;
 
 // [keys] ----------------------------------------------------------------------------------------
 

@@ -13,6 +13,8 @@
 
 #include <unistd.h>
 
+#include "scene_text.hpp"
+
 namespace softik::app {
 namespace {
 
@@ -26,25 +28,9 @@ const std::string kBase3d =
     "[[robot.segments]]\n"          // line 4
     "length_mm = 64.4\n";           // line 5
 
-// Loads text that must fail; returns the message.
-std::string load_error(const std::string& text) {
-  Result<Scene> r = load_scene_text(text, "t.toml");
-  EXPECT_FALSE(r.ok()) << "expected an error for:\n" << text;
-  if (r.ok()) return "";
-  EXPECT_EQ(r.error().kind, ErrorKind::InvalidInput);
-  EXPECT_EQ(r.error().kind, ErrorKind::InvalidInput);
-  return r.error().message;
-}
-
-Scene load_ok(const std::string& text) {
-  Result<Scene> r = load_scene_text(text, "t.toml");
-  EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
-  return r.ok() ? r.value() : Scene{};
-}
-
-bool starts_with(const std::string& s, const std::string& prefix) {
-  return s.rfind(prefix, 0) == 0;
-}
+using test::load_error;
+using test::load_ok;
+using test::starts_with;
 
 TEST(SceneLoader, EveryOwnedKeyReachesTheSceneInInternalUnits) {
   const Scene s = load_ok(

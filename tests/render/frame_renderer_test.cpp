@@ -90,6 +90,38 @@ TEST_F(FrameRendererTest, SphereCoversItsProjectedCentreAndNotTheCorners) {
   EXPECT_EQ(pixel(img, 1, 99), (std::array<int, 3>{250, 250, 248}));
 }
 
+TEST_F(FrameRendererTest, ATranslucentBoxShowsWhatIsInsideIt) {
+  // An obstacle (issue 11): translucent, the robot inside it shows through.
+  Bounds b;
+  b.extend({-30, -30, -30});
+  b.extend({30, 30, 30});
+  View v;
+  v.width = 200;
+  v.height = 120;
+  v.camera = make_camera("front", b, 200, 120).value();
+  // An opaque red ball inside a translucent blue box 3x its size.
+  v.scene.spheres.push_back({Eigen::Vector3f::Zero(), 5.0f, Color::rgb(230, 20, 20)});
+  v.scene.boxes.push_back({Eigen::Vector3f::Zero(), Eigen::Matrix3f::Identity(), Eigen::Vector3f::Constant(15.0f),
+                           Color::rgb(20, 40, 230, 0.4f)});
+  FrameDrawList f;
+  f.width = 200;
+  f.height = 120;
+  f.views.push_back(v);
+  Image img;
+  ASSERT_TRUE(renderer_->render(f, img).ok());
+  const Eigen::Vector3d c = v.camera.project(Eigen::Vector3d::Zero());
+  const double mm = v.camera.pixels_per_mm();
+  const auto centre = pixel(img, static_cast<int>(c.x()), static_cast<int>(c.y()));
+  EXPECT_GT(centre[0], centre[2]) << "the red ball shows through the box";
+  EXPECT_GT(centre[2], 30) << "and is tinted by it";
+  const auto in_box = pixel(img, static_cast<int>(c.x() + 10 * mm), static_cast<int>(c.y()));
+  EXPECT_GT(in_box[2], in_box[0]) << "the box tints the background blue";
+  EXPECT_LT(in_box[0], 240) << "but is not opaque background";
+  EXPECT_GT(in_box[0], 60) << "nor opaque blue";
+  const auto outside = pixel(img, static_cast<int>(c.x() + 22 * mm), static_cast<int>(c.y()));
+  EXPECT_EQ(outside, (std::array<int, 3>{250, 250, 248}));
+}
+
 TEST_F(FrameRendererTest, EverySegmentsLinksAppearWhereTheirNodesProject) {
   const RenderSettings s = small_settings();
   const Animation anim(test_input(), s);

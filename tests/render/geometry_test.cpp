@@ -52,6 +52,21 @@ TEST(Geometry, MeshesAreClosedOutwardAndStraddleTheCircle) {
   }
 }
 
+// The obstacles' box (issue 11): the cube [-1, 1]^3, every face outward.
+TEST(Geometry, TheBoxMeshIsTheClosedOutwardCube) {
+  const std::vector<MeshVertex> v = box_mesh();
+  ASSERT_EQ(v.size(), 36u);
+  EXPECT_NEAR(volume(v), 8.0, 1e-12);  // [-1, 1]^3
+  for (std::size_t i = 0; i < v.size(); i += 3) {
+    const Eigen::Vector3d a(v[i].p[0], v[i].p[1], v[i].p[2]), b(v[i + 1].p[0], v[i + 1].p[1], v[i + 1].p[2]),
+        c(v[i + 2].p[0], v[i + 2].p[1], v[i + 2].p[2]);
+    const Eigen::Vector3d face = (b - a).cross(c - a).normalized();
+    const Eigen::Vector3d n(v[i].n[0], v[i].n[1], v[i].n[2]);
+    EXPECT_NEAR(face.dot(n), 1.0, 1e-12) << "triangle " << i / 3;  // wound counter-clockwise outside
+    EXPECT_NEAR(a.dot(n), 1.0, 1e-12) << "on its face";
+  }
+}
+
 // Area of the triangles (px^2, from NDC of a W x H view), overlaps counted twice.
 double area(const std::vector<LineVertex>& v, float W, float H) {
   double sum = 0;

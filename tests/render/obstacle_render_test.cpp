@@ -1,14 +1,12 @@
-// Obstacles in the pictures (issue 11): the box mesh is the closed outward cube, a translucent
-// obstacle lets what is inside show through, every view of every frame draws the obstacles, and
-// the plot panel gains the clearance with the required gap as a line (only with obstacles).
+// Obstacles in the pictures (issue 11): every view of every frame draws the obstacles translucent
+// (the box mesh and translucency: geometry_test, frame_renderer_test), and the plot panel gains the
+// clearance with the required gap as a line (only with obstacles).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
 
 #include "render/animation.hpp"
-#include "render/frame_renderer.hpp"
-#include "render/geometry.hpp"
 #include "render/run_plots.hpp"
 #include "test_scene.hpp"
 
@@ -17,31 +15,6 @@ namespace {
 
 using testing::small_settings;
 using testing::test_input;
-
-// Signed volume by the divergence theorem: positive for a closed mesh wound outward.
-double signed_volume(const std::vector<MeshVertex>& v) {
-  double sum = 0;
-  for (std::size_t i = 0; i + 2 < v.size(); i += 3) {
-    const Eigen::Vector3d a(v[i].p[0], v[i].p[1], v[i].p[2]), b(v[i + 1].p[0], v[i + 1].p[1], v[i + 1].p[2]),
-        c(v[i + 2].p[0], v[i + 2].p[1], v[i + 2].p[2]);
-    sum += a.dot(b.cross(c)) / 6.0;
-  }
-  return sum;
-}
-
-TEST(ObstacleGeometry, TheBoxMeshIsTheClosedOutwardCube) {
-  const std::vector<MeshVertex> v = box_mesh();
-  ASSERT_EQ(v.size(), 36u);
-  EXPECT_NEAR(signed_volume(v), 8.0, 1e-12);  // [-1, 1]^3
-  for (std::size_t i = 0; i < v.size(); i += 3) {
-    const Eigen::Vector3d a(v[i].p[0], v[i].p[1], v[i].p[2]), b(v[i + 1].p[0], v[i + 1].p[1], v[i + 1].p[2]),
-        c(v[i + 2].p[0], v[i + 2].p[1], v[i + 2].p[2]);
-    const Eigen::Vector3d face = (b - a).cross(c - a).normalized();
-    const Eigen::Vector3d n(v[i].n[0], v[i].n[1], v[i].n[2]);
-    EXPECT_NEAR(face.dot(n), 1.0, 1e-12) << "triangle " << i / 3;  // wound counter-clockwise outside
-    EXPECT_NEAR(a.dot(n), 1.0, 1e-12) << "on its face";
-  }
-}
 
 AnimationInput with_obstacles() {
   AnimationInput in = test_input(1.0);
@@ -126,45 +99,6 @@ TEST(ObstaclePlots, ClearanceWithTheRequiredGapOnlyWithObstacles) {
   // In the frames' panel too.
   const Animation anim(in, small_settings());
   EXPECT_FALSE(anim.frame(0).figures.empty());
-}
-
-std::array<int, 3> pixel(const Image& img, int x, int y) {
-  const std::size_t i = 4 * (static_cast<std::size_t>(y) * img.width + x);
-  return {img.rgba[i], img.rgba[i + 1], img.rgba[i + 2]};
-}
-
-TEST(ObstacleRender, ATranslucentBoxShowsWhatIsInsideIt) {
-  auto r = FrameRenderer::create(4, 120);
-  ASSERT_TRUE(r.ok()) << r.error().message;
-  FrameRenderer& renderer = *r.value();
-  Bounds b;
-  b.extend({-30, -30, -30});
-  b.extend({30, 30, 30});
-  View v;
-  v.width = 200;
-  v.height = 120;
-  v.camera = make_camera("front", b, 200, 120).value();
-  // An opaque red ball inside a translucent blue box 3x its size.
-  v.scene.spheres.push_back({Eigen::Vector3f::Zero(), 5.0f, Color::rgb(230, 20, 20)});
-  v.scene.boxes.push_back({Eigen::Vector3f::Zero(), Eigen::Matrix3f::Identity(), Eigen::Vector3f::Constant(15.0f),
-                           Color::rgb(20, 40, 230, 0.4f)});
-  FrameDrawList f;
-  f.width = 200;
-  f.height = 120;
-  f.views.push_back(v);
-  Image img;
-  ASSERT_TRUE(renderer.render(f, img).ok());
-  const Eigen::Vector3d c = v.camera.project(Eigen::Vector3d::Zero());
-  const double mm = v.camera.pixels_per_mm();
-  const auto centre = pixel(img, static_cast<int>(c.x()), static_cast<int>(c.y()));
-  EXPECT_GT(centre[0], centre[2]) << "the red ball shows through the box";
-  EXPECT_GT(centre[2], 30) << "and is tinted by it";
-  const auto in_box = pixel(img, static_cast<int>(c.x() + 10 * mm), static_cast<int>(c.y()));
-  EXPECT_GT(in_box[2], in_box[0]) << "the box tints the background blue";
-  EXPECT_LT(in_box[0], 240) << "but is not opaque background";
-  EXPECT_GT(in_box[0], 60) << "nor opaque blue";
-  const auto outside = pixel(img, static_cast<int>(c.x() + 22 * mm), static_cast<int>(c.y()));
-  EXPECT_EQ(outside, (std::array<int, 3>{250, 250, 248}));
 }
 
 }  // namespace
