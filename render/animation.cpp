@@ -665,11 +665,12 @@ void Animation::add_obstacles(SceneDrawList& scene) const {
         scene.boxes.push_back({f3(o.center_mm), o.rotation.cast<float>(), (0.5 * o.size_mm).cast<float>(), c});
         break;
       case core::ObstacleKind::Plane: {
-        // The point of the plane nearest the workspace's centre, a slab 1 % of the extent thick.
+        // The point of the plane nearest the workspace's centre, a slab 6 % of the extent thick on
+        // the obstacle side (a planar robot's view sees it edge on: a band below the line).
         const Eigen::Vector3d n = o.normal.normalized();
         const Eigen::Vector3d center = bounds_.center() - n * n.dot(bounds_.center() - o.point_mm);
         const double extent = std::max(1.0, 0.5 * (bounds_.hi - bounds_.lo).norm());
-        const double thick = 0.01 * extent;
+        const double thick = 0.06 * extent;
         Eigen::Matrix3f axes = frame_from_axis(n.cast<float>());
         scene.boxes.push_back({f3(center - 0.5 * thick * n), axes,
                                Eigen::Vector3f(static_cast<float>(extent), static_cast<float>(extent),
