@@ -128,7 +128,8 @@ data ik_rows(const core::IkSummary& ik_summary) {
 }
 
 // The global fallback and the obstacles (issue 11): rows appended to the IK table.
-void add_ik_search_rows(data& ik, const core::IkSummary& m) {
+void add_ik_search_rows(data& ik, const core::IkSummary& m, const core::IkOptions* options,
+                        const core::RobotModel* robot) {
   ik.push_back(row({{"k", "global fallback"},
                     {"v", std::string(core::name_of(m.global)) + ": " + std::to_string(m.fallback_points) +
                               " points searched, " + std::to_string(m.restarts_total) + " extra starts"}}));
@@ -137,6 +138,18 @@ void add_ik_search_rows(data& ik, const core::IkSummary& m) {
                       {"v", std::to_string(m.outside_workspace) + " outside the workspace, " +
                                 std::to_string(m.blocked) + " blocked by an obstacle, " +
                                 std::to_string(m.iteration_limit) + " at the iteration limit"}}));
+  if (options && !options->obstacles.empty()) {
+    int count[4] = {0, 0, 0, 0};
+    for (const core::Obstacle& o : options->obstacles) ++count[static_cast<int>(o.kind)];
+    std::string text;
+    for (const auto& kind : core::kObstacleKindNames) {
+      const int n = count[static_cast<int>(kind.value)];
+      const std::string plural = kind.value == core::ObstacleKind::Box ? "es" : "s";
+      if (n) text += (text.empty() ? "" : ", ") + std::to_string(n) + " " + kind.name + (n > 1 ? plural : "");
+    }
+    if (robot) text += "; body radius " + fmt(robot->radius_mm) + " mm";
+    ik.push_back(row({{"k", "obstacles"}, {"v", text}}));
+  }
   if (m.has_obstacles)
     ik.push_back(row({{"k", "min clearance to the obstacles"},
                       {"v", fmt(m.min_clearance_mm) + " mm (required " + fmt(m.clearance_mm) + " mm)"}}));
@@ -162,10 +175,11 @@ data unconverged_rows(const core::IkSummary& m, const core::IkTrack* track) {
     const std::size_t i = static_cast<std::size_t>(m.unconverged[k]);
     if (i >= track->points.size()) break;
     const core::IkPoint& p = track->points[i];
+    std::string target = "(";  // appended piecewise (GCC 12's -Wrestrict misfires on "(" + ...)
+    for (int c = 0; c < 3; ++c) target.append(fmt(p.target_mm[c])).append(c < 2 ? ", " : ")");
     t.push_back(row({{"index", std::to_string(i)},
                      {"t", fmt(p.t_s)},
-                     {"target", "(" + fmt(p.target_mm.x()) + ", " + fmt(p.target_mm.y()) + ", " +
-                                    fmt(p.target_mm.z()) + ")"},
+                     {"target", target},
                      {"error", fmt(p.error_mm)},
                      {"reason", reason_text(p.reason)},
                      {"reason_key", core::name_of(p.reason)}}));
@@ -333,7 +347,7 @@ Result<std::string> render_run_report(const RunReportInput& in) {
   const core::SimSummary no_sim;
   const core::SimSummary& sim = in.metrics.sim ? *in.metrics.sim : no_sim;
   data ik_table = ik_rows(in.metrics.ik);
-  add_ik_search_rows(ik_table, in.metrics.ik);
+  add_ik_search_rows(ik_table, in.metrics.ik, in.ik_options, in.robot);
   d.set("ik_rows", ik_table);
   // The points that did not converge, listed (issue 11)
   const std::size_t unconverged = in.metrics.ik.unconverged.size();

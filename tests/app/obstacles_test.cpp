@@ -356,6 +356,13 @@ TEST(CliObstacles, MinClearanceCheckPassesOrFailsOnTheMeasuredGap) {
     EXPECT_NEAR(o["value"].get<double>(), min_gap, 1e-9);
   }
   EXPECT_TRUE(found);
+  // The page's IK table says what the obstacles were and the gap the IK kept.
+  const std::string html = test::read_file(dir / "out" / "index.html");
+  const auto ik_table = html.find("id=\"ik-metrics\"");
+  ASSERT_NE(ik_table, std::string::npos);
+  const std::string ik_rows = html.substr(ik_table, html.find("</table>", ik_table) - ik_table);
+  EXPECT_NE(ik_rows.find("1 sphere; body radius 6.5 mm"), std::string::npos) << ik_rows;
+  EXPECT_NE(ik_rows.find(report::format_number(min_gap) + " mm (required 2 mm)"), std::string::npos) << ik_rows;
   // Without obstacles the check is not measured, and fails.
   test::write_file(dir / "free.toml", "name = \"free\"\n[robot]\n[[robot.segments]]\nlength_mm = 64.4\n"
                                       "[trajectory]\nkind = \"circle\"\npoints = 10\n[checks]\nmin_clearance_mm = 1\n");
