@@ -21,7 +21,9 @@ AnimationInput animation_input(const std::string& scene_name, const std::string&
     in.ik_error_mm.push_back(p.error_mm);
     in.ik_secondary_error_rad.push_back(p.secondary_error);
     in.ik_clearance_mm.push_back(p.clearance_mm);
+    if (p.static_pressure_pa.size() > 0) in.ik_static_pressure_pa.push_back(p.static_pressure_pa);
   }
+  if (in.ik_static_pressure_pa.size() != in.ik_t_s.size()) in.ik_static_pressure_pa.clear();
   in.obstacles = ik_options.obstacles;
   in.clearance_mm = ik_options.clearance_mm;
   in.secondary = ik_options.secondary;

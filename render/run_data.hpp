@@ -47,6 +47,8 @@ struct AnimationInput {
   double clearance_mm = 0.0;
   std::vector<double> ik_clearance_mm;
   bool has_obstacles() const { return !obstacles.empty(); }
+  // Static bellow pressures (Pa) per IK point (min_pressure: IkPoint::static_pressure_pa; else empty).
+  std::vector<Eigen::VectorXd> ik_static_pressure_pa;
   bool has_sim() const { return !sim_t_s.empty(); }
   bool has_secondary() const { return secondary != core::SecondaryTask::None; }
   // Geometry of a posture (mm); empty: core::link_nodes and core::backbone_points (24 samples

@@ -241,6 +241,29 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
     out.push_back(std::move(pr));
   }
 
+  // The static pressures that hold the IK's postures at rest (min_pressure), beside the simulated
+  // ones of "pressure": the same colours and dashes per bellow.
+  int static_channels = 0;
+  for (const auto& u : in.ik_static_pressure_pa) static_channels = std::max(static_channels, static_cast<int>(u.size()));
+  if (static_channels > 0) {
+    PlotSpec sp;
+    sp.stem = "static_pressure";
+    sp.title = "Static bellow pressures u = H⁺(K + G) at the IK postures";
+    sp.short_title = "static pressure";
+    sp.y_label = "p";
+    sp.y_unit = "kPa";
+    sp.in_panel = false;
+    const bool per_seg = static_channels == 3 * segs;
+    static const float dashes[] = {0.0f, 5.0f, 1.8f};
+    for (int c = 0; c < static_channels; ++c) {
+      std::vector<double> v;
+      for (const auto& u : in.ik_static_pressure_pa) v.push_back(c < u.size() ? u[c] / 1000.0 : NAN);
+      const Color col = per_seg ? segment_color(c / 3) : segment_color(c);
+      sp.series.push_back(series("p" + std::to_string(c + 1), col, in.ik_t_s, std::move(v), per_seg ? dashes[c % 3] : 0));
+    }
+    out.push_back(std::move(sp));
+  }
+
   if (planar) {
     PlotSpec ta;
     ta.stem = "tip_angle";

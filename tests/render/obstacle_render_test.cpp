@@ -101,5 +101,32 @@ TEST(ObstaclePlots, ClearanceWithTheRequiredGapOnlyWithObstacles) {
   EXPECT_FALSE(anim.frame(0).figures.empty());
 }
 
+// min_pressure's static pressures: a plot of their own (plots/ and the report), in kPa.
+TEST(ObstaclePlots, StaticPressuresOnlyWhenTheIkHasThem) {
+  const Theme& th = theme_or_light("light");
+  auto find = [](const std::vector<PlotSpec>& plots) -> const PlotSpec* {
+    for (const PlotSpec& p : plots)
+      if (p.stem == "static_pressure") return &p;
+    return nullptr;
+  };
+  AnimationInput in = test_input(1.0);
+  EXPECT_EQ(find(run_plots(in, th)), nullptr);
+  for (std::size_t i = 0; i < in.ik_t_s.size(); ++i) {
+    Eigen::VectorXd u(6);
+    for (int c = 0; c < 6; ++c) u[c] = 1000.0 * (c + 1) + 10.0 * static_cast<double>(i);
+    in.ik_static_pressure_pa.push_back(u);
+  }
+  const std::vector<PlotSpec> plots = run_plots(in, th);
+  const PlotSpec* sp = find(plots);
+  ASSERT_NE(sp, nullptr);
+  EXPECT_FALSE(sp->in_panel);
+  ASSERT_EQ(sp->series.size(), 6u);
+  for (int c = 0; c < 6; ++c) {
+    ASSERT_EQ(sp->series[c].y.size(), in.ik_t_s.size());
+    EXPECT_DOUBLE_EQ(sp->series[c].y[3], (1000.0 * (c + 1) + 30.0) / 1000.0);
+    EXPECT_EQ(sp->series[c].x, in.ik_t_s);
+  }
+}
+
 }  // namespace
 }  // namespace softik::render
