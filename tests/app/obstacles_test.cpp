@@ -275,6 +275,18 @@ TEST(CliObstacles, ClearanceColumnIsTheIndependentSphereCapsuleGap) {
   EXPECT_EQ(json["reasons"]["blocked"], 0);
 }
 
+// The scene as checked in passes its own [checks] (error, convergence, clearance >= 1.999 mm).
+TEST(CliObstacles, TheObstacleScenePassesItsChecks) {
+  const fs::path dir = test_dir("scene-run");
+  const fs::path scene = fs::path(SOFTIK_SOURCE_DIR) / "scenes/obstacle-sphere-2seg.toml";
+  const CliRun r = softik("run '" + scene.string() + "' -o out --no-render", dir);
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  const auto summary = nlohmann::json::parse(test::read_file(dir / "out" / "summary.json"));
+  EXPECT_TRUE(summary["passed"].get<bool>());
+  EXPECT_EQ(summary["checks"]["outcomes"].size(), 3u);
+  EXPECT_GE(summary["ik"]["min_clearance_mm"].get<double>(), 2.0 - 1e-6);
+}
+
 // One target far outside the workspace between reachable ones.
 const std::string kUnreachableScene = R"toml(name = "unreachable"
 [robot]
