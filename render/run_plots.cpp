@@ -48,6 +48,31 @@ double arc_length(const AnimationInput& in, const core::Configuration& q, int k)
   return in.robot.segments[k].length_mm + q[3 * k];
 }
 
+// Bellow pressures (Pa in, kPa out) per sample: three bellows per segment get the segment's colour,
+// solid / dashed / dotted; other counts one colour each.
+PlotSpec pressure_plot(std::string stem, std::string title, std::string short_title, const std::vector<double>& t_s,
+                       const std::vector<Eigen::VectorXd>& pressures_pa, int segs) {
+  PlotSpec pr;
+  pr.stem = std::move(stem);
+  pr.title = std::move(title);
+  pr.short_title = std::move(short_title);
+  pr.y_label.assign(1, 'p');  // (not = "p": GCC 12 -Wrestrict misfires here)
+  pr.y_unit = "kPa";
+  int channels = 0;
+  for (const auto& u : pressures_pa) channels = std::max(channels, static_cast<int>(u.size()));
+  const bool per_seg = channels == 3 * segs;
+  static const float dashes[] = {0.0f, 5.0f, 1.8f};
+  for (int c = 0; c < channels; ++c) {
+    std::vector<double> v;
+    for (const auto& u : pressures_pa) v.push_back(c < u.size() ? u[c] / 1000.0 : NAN);
+    const Color col = per_seg ? segment_color(c / 3) : segment_color(c);
+    std::string label = std::to_string(c + 1);
+    label.insert(label.begin(), 'p');  // (not "p" + ...: a GCC 12 -Wrestrict false positive once inlined)
+    pr.series.push_back(series(std::move(label), col, t_s, std::move(v), per_seg ? dashes[c % 3] : 0));
+  }
+  return pr;
+}
+
 }  // namespace
 
 std::vector<double> unwrapped_phi_deg(const std::vector<double>& phi, const std::vector<double>& theta) {
@@ -222,46 +247,16 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
 
   int channels = 0;
   for (const auto& u : in.sim_pressure_pa) channels = std::max(channels, static_cast<int>(u.size()));
-  if (sim && channels > 0) {
-    PlotSpec pr;
-    pr.stem = "pressure";
-    pr.title = "Bellow pressures";
-    pr.short_title = "pressure";
-    pr.y_label = "p";
-    pr.y_unit = "kPa";
-    // Three bellows per segment: the segment's colour, solid / dashed / dotted.
-    const bool per_seg = channels == 3 * segs;
-    static const float dashes[] = {0.0f, 5.0f, 1.8f};
-    for (int c = 0; c < channels; ++c) {
-      std::vector<double> v;
-      for (const auto& u : in.sim_pressure_pa) v.push_back(c < u.size() ? u[c] / 1000.0 : NAN);
-      const Color col = per_seg ? segment_color(c / 3) : segment_color(c);
-      pr.series.push_back(series("p" + std::to_string(c + 1), col, in.sim_t_s, std::move(v), per_seg ? dashes[c % 3] : 0));
-    }
-    out.push_back(std::move(pr));
-  }
+  if (sim && channels > 0)
+    out.push_back(pressure_plot("pressure", "Bellow pressures", "pressure", in.sim_t_s, in.sim_pressure_pa, segs));
 
   // The static pressures that hold the IK's postures at rest (min_pressure), beside the simulated
   // ones of "pressure": the same colours and dashes per bellow.
-  int static_channels = 0;
-  for (const auto& u : in.ik_static_pressure_pa) static_channels = std::max(static_channels, static_cast<int>(u.size()));
-  if (static_channels > 0) {
-    PlotSpec sp;
-    sp.stem = "static_pressure";
-    sp.title = "Static bellow pressures u = H⁺(K + G) at the IK postures";
-    sp.short_title = "static pressure";
-    sp.y_label = "p";
-    sp.y_unit = "kPa";
+  if (!in.ik_static_pressure_pa.empty()) {
+    PlotSpec sp = pressure_plot("static_pressure", "Static bellow pressures u = H⁺(K + G) at the IK postures",
+                                "static pressure", in.ik_t_s, in.ik_static_pressure_pa, segs);
     sp.in_panel = false;
-    const bool per_seg = static_channels == 3 * segs;
-    static const float dashes[] = {0.0f, 5.0f, 1.8f};
-    for (int c = 0; c < static_channels; ++c) {
-      std::vector<double> v;
-      for (const auto& u : in.ik_static_pressure_pa) v.push_back(c < u.size() ? u[c] / 1000.0 : NAN);
-      const Color col = per_seg ? segment_color(c / 3) : segment_color(c);
-      sp.series.push_back(series("p" + std::to_string(c + 1), col, in.ik_t_s, std::move(v), per_seg ? dashes[c % 3] : 0));
-    }
-    out.push_back(std::move(sp));
+    if (!sp.series.empty()) out.push_back(std::move(sp));
   }
 
   if (planar) {
