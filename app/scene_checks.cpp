@@ -55,6 +55,10 @@ const TableSchema<Scene>& checks_table() {
                       "this (0: singular, 1: isotropic), of the Jacobian in dimensionless variables: "
                       "the extension as strain dL / L, the angles in rad (see \"The path against the "
                       "workspace\" below); points below it are marked in the plots");
+    t.optional_number("min_clearance_mm", [](auto& s) -> auto& { return s.checks.min_clearance_mm; },
+                      "mm", Range::closed(-1e6, 1e6),
+                      "the smallest gap between the body and the `[[obstacles]]` over the path is at "
+                      "least this (fails, not measured, without obstacles)");
     return t;
   }();
   return table;

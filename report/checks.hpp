@@ -45,6 +45,7 @@ struct Checks {
   std::optional<double> min_condition;           // the smallest inverse condition of the
                                                  // strain-scaled Jacobian along the IK track
                                                  // >= this (in [0, 1]; 0: singular)
+  std::optional<double> min_clearance_mm;        // smallest gap body-obstacles over the path >= this, mm
   Published published;                           // [published], report only
 };
 

@@ -3,6 +3,7 @@
 #include <nlopt.h>
 
 #include <Eigen/Core>
+#include <cmath>
 #include <sstream>
 #include <string_view>
 #include <nlohmann/json.hpp>
@@ -14,10 +15,10 @@
 
 namespace softik::report {
 
-std::vector<std::string> ik_csv_columns(int segments) {
+std::vector<std::string> ik_csv_columns(int segments, int static_pressures) {
   std::vector<std::string> c = {"index", "t",        "x_d",       "y_d",        "z_d", "x",
                                 "y",     "z",        "error_mm",  "converged",  "iterations",
-                                "solve_us"};
+                                "solve_us", "restarts", "clearance_mm", "reason"};
   for (int k = 1; k <= segments; ++k) {
     for (std::string_view name : {"dL", "theta", "phi", "length", "chord_length"}) {
       std::ostringstream col;  // (not "s" + std::to_string(k): a GCC 12 -Wrestrict false positive)
@@ -27,6 +28,11 @@ std::vector<std::string> ik_csv_columns(int segments) {
   }
   c.push_back("secondary_met");
   c.push_back("secondary_error");
+  for (int j = 1; j <= static_pressures; ++j) {
+    std::ostringstream col;
+    col << 'u' << j << "_static_kpa";
+    c.push_back(col.str());
+  }
   return c;
 }
 
@@ -34,7 +40,9 @@ std::string ik_csv(const core::RobotModel& model, const core::IkTrack& track) {
   std::string out;
   const int segments = model.segment_count();
   // Header
-  const auto columns = ik_csv_columns(segments);
+  // Static pressures (min_pressure): as many columns as the first point has.
+  const int pressures = track.points.empty() ? 0 : static_cast<int>(track.points.front().static_pressure_pa.size());
+  const auto columns = ik_csv_columns(segments, pressures);
   for (std::size_t i = 0; i < columns.size(); ++i) {
     if (i) out += ',';
     out += columns[i];
@@ -56,6 +64,12 @@ std::string ik_csv(const core::RobotModel& model, const core::IkTrack& track) {
     append_int(out, p.iterations);
     out += ',';
     append_number(out, p.solve_us);
+    out += ',';
+    append_int(out, p.restarts);
+    out += ',';
+    if (std::isfinite(p.clearance_mm)) append_number(out, p.clearance_mm);  // empty: no obstacles
+    out += ',';
+    out += core::name_of(p.reason);
     for (int k = 0; k < segments; ++k) {
       const bool has_q = p.q.size() >= core::kVarsPerSegment * (k + 1);
       const double dL = has_q ? p.q[core::kVarsPerSegment * k] : 0.0;
@@ -70,6 +84,10 @@ std::string ik_csv(const core::RobotModel& model, const core::IkTrack& track) {
     }
     out += p.secondary_met ? ",1," : ",0,";
     append_number(out, p.secondary_error);
+    for (int j = 0; j < pressures; ++j) {
+      out += ',';
+      if (j < p.static_pressure_pa.size()) append_number(out, p.static_pressure_pa[j] * 1e-3);
+    }
     out += '\n';
   }
   return out;
@@ -94,6 +112,16 @@ std::string ik_json(const core::RobotModel& model, const core::IkSummary& s,
   j["mean_solve_us"] = s.mean_solve_ms * 1e3;
   j["median_solve_us"] = s.median_solve_ms * 1e3;
   j["secondary"] = {{"kind", info.secondary}, {"met", s.secondary_met}};
+  // The global fallback and the obstacles (issue 11)
+  j["global"] = core::name_of(s.global);
+  j["fallback_points"] = s.fallback_points;
+  j["restarts_total"] = s.restarts_total;
+  j["reasons"] = {{"outside_workspace", s.outside_workspace},
+                  {"blocked", s.blocked},
+                  {"iteration_limit", s.iteration_limit}};
+  j["min_clearance_mm"] = std::isfinite(s.min_clearance_mm) ? nlohmann::ordered_json(s.min_clearance_mm)
+                                                           : nlohmann::ordered_json(nullptr);
+  j["clearance_mm"] = s.clearance_mm;
   j["versions"] = {
       {"softik", softik::kVersion},
       {"git_revision", softik::kGitRevision},
