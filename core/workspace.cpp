@@ -79,7 +79,10 @@ struct Partial {
 
 std::int64_t workspace_region_cells(const RobotModel& model, double voxel_mm) {
   const double n = std::ceil(2.0 * reach_bound(model) / voxel_mm) + 2;
-  return static_cast<std::int64_t>(model.planar() ? n * n : (n / 2 + 1) * n);
+  const double cells = model.planar() ? n * n : (n / 2 + 1) * n;
+  // Saturated, not cast: a huge reach (an extension bound of 1e63 mm) or a NaN would overflow.
+  constexpr auto kMax = std::numeric_limits<std::int64_t>::max();
+  return cells < 9.0e18 ? static_cast<std::int64_t>(cells) : kMax;
 }
 
 std::vector<double> slice_heights(double z_lo, double z_hi, double spacing_mm) {

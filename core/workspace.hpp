@@ -84,7 +84,8 @@ struct Workspace {
 Workspace compute_workspace(const RobotModel& model, const WorkspaceOptions& options);
 
 // Cells of the 2D grid compute_workspace counts in for this robot and cell size (the loader
-// bounds it: each cell costs about 20 bytes per thread).
+// bounds it: each cell costs about 20 bytes per thread); saturates at INT64_MAX for a reach too large
+// to count (and for NaN).
 std::int64_t workspace_region_cells(const RobotModel& model, double voxel_mm);
 
 // Heights of the horizontal slices: multiples of `spacing_mm` inside (z_lo, z_hi); spacing 0

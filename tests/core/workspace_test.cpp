@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <numbers>
 
 #include "core/kinematics.hpp"
@@ -92,6 +93,18 @@ double distance_to_polylines(const Eigen::Vector2d& p, const std::vector<std::ve
 const Workspace& default_one_segment() {
   static const Workspace ws = compute_workspace(one_segment(3), WorkspaceOptions{});
   return ws;
+}
+
+TEST(Workspace, RegionCellsCountTheGridAndSaturateForAHugeReach) {
+  // One 3D segment reaching at most 64.4 + 6.44 mm: n = ceil(2 * reach / 1) + 2 cells a side,
+  // half of them (plus one) across the radius.
+  RobotModel m = one_segment(3);
+  const double n = std::ceil(2.0 * (64.4 + 6.44)) + 2;
+  EXPECT_NEAR(static_cast<double>(workspace_region_cells(m, 1.0)), (n / 2 + 1) * n, 2.0 * n);
+  // The fuzzer's scene: an extension bound of 8.9e63 mm (the old cast was undefined behaviour).
+  m.segments[0].extension_max_mm = 8.9e63;
+  EXPECT_EQ(workspace_region_cells(m, 1.0), std::numeric_limits<std::int64_t>::max());
+  EXPECT_EQ(workspace_region_cells(one_segment(2), std::nan("")), std::numeric_limits<std::int64_t>::max());
 }
 
 TEST(Workspace, OneSegmentVolumeAtTheDefaultsIsTheRevolvedRegionTo2Percent) {
