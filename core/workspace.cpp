@@ -153,6 +153,10 @@ Workspace compute_workspace(const RobotModel& model, const WorkspaceOptions& opt
     for (std::int64_t b; (b = next_block.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
       const std::int64_t end = std::min(options.samples, (b + 1) * kBlock);
       LowDiscrepancySequence::Cursor cursor(sequence, static_cast<std::uint64_t>(b * kBlock));
+      // The block's sums in locals, stored once: neighbouring blocks' entries share a cache line,
+      // and writing them per sample from two threads made the second thread worthless (false
+      // sharing). Same additions in the same order: the sums are bitwise what they were.
+      double sum_manip = 0.0, sum_cond = 0.0;
       for (std::int64_t n = b * kBlock; n < end; ++n) {
         cursor.next(u.data());
         kernel.configuration(u.data(), q.data());
@@ -171,14 +175,15 @@ Workspace compute_workspace(const RobotModel& model, const WorkspaceOptions& opt
         const auto k = static_cast<std::size_t>(n);
         part.manip.add(s.dexterity.manipulability);
         part.cond.add(s.dexterity.inverse_condition);
-        block_sum[static_cast<std::size_t>(b)][0] += s.dexterity.manipulability;
-        block_sum[static_cast<std::size_t>(b)][1] += s.dexterity.inverse_condition;
+        sum_manip += s.dexterity.manipulability;
+        sum_cond += s.dexterity.inverse_condition;
         if (k < kept) {
           manip[k] = w;
           cond[k] = c;
         }
         if (n < keep) ws.rows[k] = {Eigen::Map<const Eigen::VectorXd>(q.data(), vars), s};
       }
+      block_sum[static_cast<std::size_t>(b)] = {sum_manip, sum_cond};
     }
   };
   {
