@@ -331,7 +331,12 @@ std::string shortest_float(double v) {
 
 std::string format_toml(const toml::table& root) {
   std::ostringstream os;
-  os << toml::toml_formatter(root);
+  // Basic ("...") strings only: toml++ 3.3 writes a string holding a newline as a multi-line
+  // literal string (three single quotes) even when it also holds three single quotes, which then
+  // end it early (found by the scene fuzzer: such a title did not load back).
+  constexpr auto flags = toml::toml_formatter::default_flags & ~toml::format_flags::allow_literal_strings &
+                         ~toml::format_flags::allow_multi_line_strings & ~toml::format_flags::allow_real_tabs_in_strings;
+  os << toml::toml_formatter(root, flags);
   const std::string in = os.str();
   const std::size_t n = in.size();
   std::string out;

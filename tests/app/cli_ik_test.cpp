@@ -442,6 +442,23 @@ TEST(CliCheck, ResolvedNumbersAreTheShortestThatReadBackExactly) {
   EXPECT_EQ(original.value().robot.segments[0].length_mm, resolved.value().robot.segments[0].length_mm);
 }
 
+TEST(CliCheck, AStringWithQuotesTabsAndNewlinesReadsBackTheSame) {
+  // The scene fuzzer's find: a title holding three single quotes and a newline was written as a
+  // multi-line literal string that those quotes ended early, so the resolved scene did not load.
+  const fs::path dir = test_dir("check-strings");
+  const std::string title = R"(a '''b''' \"c\" \t\\ d\ne)";  // as written in TOML: escapes
+  write(dir / "scene.toml", "name = \"strings\"\ntitle = \"" + title + "\"\n" + kTwoSegmentScene.substr(kTwoSegmentScene.find("[robot]")));
+  const CliRun r = softik("check scene.toml", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  write(dir / "resolved.toml", r.out);
+  Result<Scene> original = load_scene_file(dir / "scene.toml");
+  Result<Scene> resolved = load_scene_file(dir / "resolved.toml");
+  ASSERT_TRUE(original.ok()) << original.error().message;
+  ASSERT_TRUE(resolved.ok()) << resolved.error().message << "\n" << r.out;
+  EXPECT_EQ(original.value().title, "a '''b''' \"c\" \t\\ d\ne");
+  EXPECT_EQ(resolved.value().title, original.value().title);
+}
+
 TEST(CliCheck, AMisspelledKeyOrOptionSuggestsTheNearestOne) {
   const fs::path dir = test_dir("check-typo");
   std::string text = kTwoSegmentScene;
