@@ -73,7 +73,7 @@ Status check_options(const Scene& scene, const PipelineOptions& o, bool simulati
 Status stage_ik(const Scene& scene, const PipelineOptions& o, RunResult& run, const fs::path& dir) {
   // Open-loop pressures without a [trajectory]: nothing to solve (ik.* are written empty).
   if (scene.has_trajectory) {
-    core::IkOptions options = scene.ik;
+    core::IkConfig options = scene.ik;
     if (o.progress)
       options.on_progress = [&o](std::size_t done, std::size_t total) { o.progress("ik", done, total); };
     run.ik = timed(run, "ik", [&] { return core::solve_track(scene.robot, options, run.trajectory); });

@@ -18,7 +18,7 @@ void add_render_overrides(CLI::App& cmd, RenderOverrides& o) {
                  "(sets [render] plot_scale = DPI / 96; default: the scene's, 96)");
 }
 
-Status apply_render_overrides(const RenderOverrides& o, render::RenderSettings& s) {
+Status apply_render_overrides(const RenderOverrides& o, render::RenderConfig& s) {
   if (!o.size.empty()) {
     static const std::regex re(R"(^\s*(\d{1,6})\s*[xX]\s*(\d{1,6})\s*$)");
     std::smatch m;

@@ -24,7 +24,7 @@ struct RenderOverrides {
 void add_render_overrides(CLI::App& cmd, RenderOverrides& o);
 
 // Applies the overrides to `s` and validates the result (InvalidInput naming the option).
-Status apply_render_overrides(const RenderOverrides& o, render::RenderSettings& s);
+Status apply_render_overrides(const RenderOverrides& o, render::RenderConfig& s);
 
 // The SCENE argument's scene with the overrides applied (`softik render`, `softik run`).
 Result<Scene> load_scene_with_overrides(const std::string& argument, const RenderOverrides& o);

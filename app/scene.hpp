@@ -28,12 +28,12 @@ struct Scene {
   std::string title;
   std::string description;
   core::RobotModel robot;
-  core::TrajectorySpec trajectory;
+  core::TrajectoryConfig trajectory;
   // false only in [controller] mode = "pressures" without a [trajectory] table: no IK runs.
   bool has_trajectory = true;
   // [[obstacles]] as written; ik.obstacles holds their shapes (set by the [ik] table's reader).
   std::vector<SceneObstacle> obstacles;
-  core::IkOptions ik;
+  core::IkConfig ik;
   bool has_dynamics = false;  // a [dynamics] table was present: simulate after IK
   core::SimulationConfig simulation;
   std::string pressures_file;  // [controller] file (mode = "pressures"), as written
@@ -49,8 +49,8 @@ struct Scene {
     core::MeasuredSpec spec;
     core::MeasuredRecord record;
   } compare;
-  render::RenderSettings render;
-  report::Checks checks;
+  render::RenderConfig render;
+  report::ChecksConfig checks;
   core::WorkspaceOptions workspace;  // [workspace]: softik workspace
 };
 

@@ -55,7 +55,7 @@ double point_bytes(const Scene& scene) {
 std::optional<Problem> first_problem(const Scene& scene, bool simulate, bool render,
                                      const std::string& option) {
   const RunCost c = estimate_run_cost(scene, simulate, render);
-  const core::TrajectorySpec& t = scene.trajectory;
+  const core::TrajectoryConfig& t = scene.trajectory;
   const std::string hold = simulate && scene.simulation.hold_s > 0
                                ? " + dynamics.hold_s = " + number(scene.simulation.hold_s) + " s"
                                : "";
@@ -103,7 +103,7 @@ std::string allowed_samples(int max) {
 
 RunCost estimate_run_cost(const Scene& scene, bool simulate, bool render) {
   RunCost c;
-  const core::TrajectorySpec& t = scene.trajectory;
+  const core::TrajectoryConfig& t = scene.trajectory;
   const bool keep_waypoints = t.kind == core::TrajectoryKind::Waypoints &&
                               (t.points <= 0 || t.points == static_cast<int>(t.waypoints_mm.size()));
   c.points = keep_waypoints ? static_cast<double>(t.waypoints_mm.size()) : std::max(1, t.points);

@@ -24,7 +24,7 @@ bool pressures_mode(const Scene& s, const Scene&) {
 // [controller] file: columns t_s, u1_pa .. u<inputs>_pa (others ignored), rows in time order; the
 // mode needs [dynamics] and bellows.
 void load_pressures(TomlSection& ctl, Scene& scene, const Scene&) {
-  const core::ActuatorParams& a = scene.simulation.actuator;
+  const core::ActuatorConfig& a = scene.simulation.actuator;
   if (!scene.has_dynamics)
     ctl.fail("mode", "is \"pressures\", but the scene has no [dynamics] table", "a [dynamics] table");
   if (a.kind != core::ActuationKind::Bellows)
@@ -223,7 +223,7 @@ const TableSchema<Scene>& controller_table() {
               "paper sets both to 0 (\"slow paths\")");
     // core's default (the full feedforward) where it is defined: with the reference's rates.
     t.step([](TomlSection&, Scene& s, const Scene&) {
-      core::ControllerParams& k = s.simulation.controller;
+      core::ControllerConfig& k = s.simulation.controller;
       if (!k.reference_rates) k.feedforward = core::Feedforward::Static;
     });
     t.choice("feedforward", [](auto& s) -> auto& { return s.simulation.controller.feedforward; },
@@ -236,7 +236,7 @@ const TableSchema<Scene>& controller_table() {
              "tracking error from 2.2 mm to 0.21 mm")
         .default_doc("`\"full\"` with `reference_rates`, else `\"static\"`")
         .then([](TomlSection& t, Scene& s, const Scene&) {
-          const core::ControllerParams& k = s.simulation.controller;
+          const core::ControllerConfig& k = s.simulation.controller;
           if (k.feedforward == core::Feedforward::Full && !k.reference_rates)
             t.fail("feedforward",
                    "\"full\" feeds the reference's rates forward, but reference_rates is false",
@@ -279,7 +279,7 @@ const TableSchema<Scene>& actuator_table() {
                Range::closed(-1e4, 1e4), "regulator range", Conversion::Kilo)
         .range_doc("[-1e4, 1e4], min < max")
         .then([](TomlSection& t, Scene& s, const Scene&) {
-          const core::ActuatorParams& a = s.simulation.actuator;
+          const core::ActuatorConfig& a = s.simulation.actuator;
           if (!(a.pressure_max_pa > a.pressure_min_pa))
             t.fail("pressure_kpa", "empty pressure range", "[min, max] with min < max");
         });

@@ -33,7 +33,7 @@ bool camera_view_set(const Scene& scene) {
 }
 
 // yuv420p H.264 needs even sizes.
-template <int render::RenderSettings::*Field>
+template <int render::RenderConfig::*Field>
 void require_even(TomlSection& t, const char* key, const Scene& s) {
   const int v = s.render.*Field;
   if (v % 2 != 0)
@@ -48,12 +48,12 @@ const TableSchema<Scene>& render_table() {
     t.integer("width", [](auto& s) -> auto& { return s.render.width; }, 16, 7680,
               "frame width, even (overridden by `--size WxH`)", "px")
         .then([](TomlSection& t, Scene& s, const Scene&) {
-          require_even<&render::RenderSettings::width>(t, "width", s);
+          require_even<&render::RenderConfig::width>(t, "width", s);
         });
     t.integer("height", [](auto& s) -> auto& { return s.render.height; }, 16, 4320,
               "frame height, even (yuv420p H.264 needs even sizes)", "px")
         .then([](TomlSection& t, Scene& s, const Scene&) {
-          require_even<&render::RenderSettings::height>(t, "height", s);
+          require_even<&render::RenderConfig::height>(t, "height", s);
         });
     t.integer("fps", [](auto& s) -> auto& { return s.render.fps; }, 1, 240,
               "frame i shows time t0 + i/fps; the frames cover the whole run (`--fps`)", "frames/s");

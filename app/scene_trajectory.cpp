@@ -22,7 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 using core::FlowerStyle;
 using core::TrajectoryKind;
-using core::TrajectorySpec;
+using core::TrajectoryConfig;
 
 // Reads a waypoint CSV: a header `x,y,z` (planar: `x,y`), then one row of numbers per point (mm).
 // Errors name the CSV file and line.
@@ -83,9 +83,9 @@ std::vector<Eigen::Vector3d> read_waypoints(TomlSection& t, const std::string& k
   return pts;
 }
 
-// The defaults that depend on the kind (and flower style); the rest are TrajectorySpec's
+// The defaults that depend on the kind (and flower style); the rest are TrajectoryConfig's
 // in-class defaults (a rose flower's).
-void apply_kind_defaults(TrajectorySpec& s) {
+void apply_kind_defaults(TrajectoryConfig& s) {
   switch (s.kind) {
     case TrajectoryKind::Flower:
       if (s.flower_style == FlowerStyle::Authors) {
@@ -126,7 +126,7 @@ bool rose_circle_helix(const Scene& s, const Scene& c) {
 
 // An expression key must parse and be finite at every sample of t; planar robots have no z.
 void check_expression_key(TomlSection& t, const std::string& key, const std::string& expression,
-                          const TrajectorySpec& spec, bool planar) {
+                          const TrajectoryConfig& spec, bool planar) {
   if (planar && key == "z" && t.has("z") && expression != "0")
     t.fail("z", "is given for a planar robot", "no z (planar paths lie in the X-Y plane)");
   const Status st = core::check_expression(expression);
@@ -137,7 +137,7 @@ void check_expression_key(TomlSection& t, const std::string& key, const std::str
 
 // Resolves the waypoint file against the scene's folder and reads it.
 void load_waypoints(TomlSection& t, Scene& scene, const Scene&) {
-  TrajectorySpec& s = scene.trajectory;
+  TrajectoryConfig& s = scene.trajectory;
   const fs::path file = resolve_scene_path(scene.source, s.waypoints_file);
   std::error_code ec;
   if (!fs::exists(file, ec))
@@ -224,8 +224,8 @@ const TableSchema<Scene>& trajectory_table() {
                [](auto& s) -> auto& { return s.trajectory.t_max; }, "(parameter)", Range{},
                "range of the parameter t, sampled uniformly")
         .when(expression);
-    const std::pair<const char*, std::string TrajectorySpec::*> exprs[] = {
-        {"x", &TrajectorySpec::x_expr}, {"y", &TrajectorySpec::y_expr}, {"z", &TrajectorySpec::z_expr}};
+    const std::pair<const char*, std::string TrajectoryConfig::*> exprs[] = {
+        {"x", &TrajectoryConfig::x_expr}, {"y", &TrajectoryConfig::y_expr}, {"z", &TrajectoryConfig::z_expr}};
     for (const auto& expr : exprs) {  // (no structured binding: clang 14 cannot capture one)
       const char* key = expr.first;
       const auto member = expr.second;

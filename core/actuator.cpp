@@ -11,7 +11,7 @@
 
 namespace softik::core {
 
-Eigen::MatrixXd input_map(const ActuatorParams& p, int segments, bool planar) {
+Eigen::MatrixXd input_map(const ActuatorConfig& p, int segments, bool planar) {
   const int vps = planar ? 2 : 3;
   const int m = p.bellows;
   Eigen::MatrixXd H = Eigen::MatrixXd::Zero(vps * segments, m * segments);
@@ -34,7 +34,7 @@ Eigen::MatrixXd pressure_pseudo_inverse(const Eigen::MatrixXd& H) {
   return H.completeOrthogonalDecomposition().pseudoInverse();
 }
 
-int saturate_pressures(const ActuatorParams& p, Eigen::VectorXd& u) {
+int saturate_pressures(const ActuatorConfig& p, Eigen::VectorXd& u) {
   int clamped = 0;
   for (Eigen::Index i = 0; i < u.size(); ++i) {
     const double c = std::clamp(u[i], p.pressure_min_pa, p.pressure_max_pa);

@@ -12,7 +12,7 @@ namespace softik::core {
 
 enum class ActuationKind { Bellows, Direct };
 
-struct ActuatorParams {
+struct ActuatorConfig {
   ActuationKind kind = ActuationKind::Bellows;  // scene default: Bellows in 3D, Direct in 2D
   int bellows = 3;                // m per segment, bellow i at gamma_i = (i-1) 2 pi / m
   double alpha_elongation = 2.34e-7;  // a_e, (J per unit strain) / Pa
@@ -28,13 +28,13 @@ struct ActuatorParams {
 // sin(3 phi) = 1: the stiffness asymmetry peaks along the bellows). Planar robots: [a_e ...],
 // [a_k cos gamma_i ...], the bellows turned by 90 deg so that bellow 1 bends toward +k and two
 // bellows face the plane's two sides.
-Eigen::MatrixXd input_map(const ActuatorParams& params, int segments, bool planar);
+Eigen::MatrixXd input_map(const ActuatorConfig& params, int segments, bool planar);
 
 // Least-squares pressures u = H^+ tau (Pa) before saturation; `pinv` from pressure_pseudo_inverse.
 Eigen::MatrixXd pressure_pseudo_inverse(const Eigen::MatrixXd& H);
 
 // Clamps u to [pressure_min_pa, pressure_max_pa]; returns how many entries were clamped.
-int saturate_pressures(const ActuatorParams& params, Eigen::VectorXd& u);
+int saturate_pressures(const ActuatorConfig& params, Eigen::VectorXd& u);
 
 // Pressures recorded against time (a replayed experiment): rows t_s[i] (s, increasing) of
 // u_pa[i] (Pa, one column per bellow of every segment, H's column order). at() interpolates

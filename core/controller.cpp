@@ -72,7 +72,7 @@ void Reference::at(double t, Eigen::VectorXd& q, Eigen::VectorXd& qd, Eigen::Vec
   }
 }
 
-void reference_feedforward(const ControllerParams& c, const PccDynamics& dyn,
+void reference_feedforward(const ControllerConfig& c, const PccDynamics& dyn,
                            const Eigen::VectorXd& qr, const Eigen::VectorXd& qdr,
                            const Eigen::VectorXd& lam_d, DynamicsData& data, Eigen::VectorXd& ff) {
   const Eigen::Index n = qr.size();
@@ -111,7 +111,7 @@ const Eigen::VectorXd& ReferenceCreep::at(double t, const Eigen::VectorXd& qdr) 
 // Plain loops instead of Eigen expressions and a dynamic-size product: no temporaries and no
 // thread-local scratch vector; the sums run in the order Eigen's column-major matrix-vector
 // product uses (each row: 0 + M(r,0) a_0 + M(r,1) a_1 + ...), so tau is the same to the bit.
-void control_law(const ControllerParams& c, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+void control_law(const ControllerConfig& c, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                  const Eigen::VectorXd& qr, const Eigen::VectorXd& qdr, const Eigen::VectorXd& qddr,
                  const Eigen::MatrixXd& M_q, const Eigen::VectorXd& ff_r, Eigen::VectorXd& tau) {
   const Eigen::Index n = q.size();

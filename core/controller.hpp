@@ -29,7 +29,7 @@ enum class Feedforward {
 // Defaults serve users: the full feedforward with the reference's rates (a 1 Hz, 20 mm circle of
 // the one-segment robot is tracked within 1 % of its length, ClosedLoop.DefaultsTrackA1HzCircle);
 // the paper's law (static feedforward, no rates, its gains) is the paper scenes' explicit choice.
-struct ControllerParams {
+struct ControllerConfig {
   ControllerMode mode = ControllerMode::Model;
   double kp = 400.0;  // 1/s^2 (Model) or generalized stiffness (Pd); paper 4-segment: 1000
   double kv = 40.0;   // 1/s (Model) or generalized damping (Pd); paper 4-segment: 5
@@ -61,7 +61,7 @@ class Reference {
 // The feedforward taken from the reference alone (see Feedforward): K(q_d) q_d + G(q_d), plus
 // C(q_d, qd_d) qd_d + R qd_d - Klm lam_d when c.feedforward is Full (lam_d: the reference's creep
 // states, ReferenceCreep). `data` is reused between calls.
-void reference_feedforward(const ControllerParams& c, const PccDynamics& dyn,
+void reference_feedforward(const ControllerConfig& c, const PccDynamics& dyn,
                            const Eigen::VectorXd& qr, const Eigen::VectorXd& qdr,
                            const Eigen::VectorXd& lam_d, DynamicsData& data, Eigen::VectorXd& ff);
 
@@ -84,7 +84,7 @@ class ReferenceCreep {
 // The control law at state (q, qd) with reference (qr, qdr, qddr); M_q is M(q) and ff_r the
 // reference's feedforward (reference_feedforward). Writes tau (size dof); no allocation when tau
 // already has that size.
-void control_law(const ControllerParams& c, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+void control_law(const ControllerConfig& c, const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                  const Eigen::VectorXd& qr, const Eigen::VectorXd& qdr, const Eigen::VectorXd& qddr,
                  const Eigen::MatrixXd& M_q, const Eigen::VectorXd& ff_r, Eigen::VectorXd& tau);
 

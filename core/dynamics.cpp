@@ -38,7 +38,7 @@ DynamicsData::DynamicsData(const PccDynamics& model) {
   s.tw.resize(n);
 }
 
-PccDynamics::PccDynamics(const RobotModel& model, const DynamicsParams& params) : params_(params) {
+PccDynamics::PccDynamics(const RobotModel& model, const DynamicsConfig& params) : params_(params) {
   segments_ = model.segment_count();
   planar_ = model.planar();
   vps_ = planar_ ? 2 : 3;

@@ -63,13 +63,13 @@ struct DynamicsData {
 
 class PccDynamics {
  public:
-  PccDynamics(const RobotModel& model, const DynamicsParams& params);
+  PccDynamics(const RobotModel& model, const DynamicsConfig& params);
 
   int dof() const { return n_; }
   int segments() const { return segments_; }
   int vars_per_segment() const { return vps_; }
   bool planar() const { return planar_; }
-  const DynamicsParams& params() const { return params_; }
+  const DynamicsConfig& params() const { return params_; }
   double rest_length_m(int segment) const { return l0_[segment]; }
 
   // Parts of DynamicsData that evaluate fills besides G, Kq and the energies (always, unless
@@ -119,7 +119,7 @@ class PccDynamics {
   friend struct DynamicsData;
   int n_ = 0, segments_ = 0, vps_ = 3;
   bool planar_ = false;
-  DynamicsParams params_;
+  DynamicsConfig params_;
   std::vector<double> l0_, mass_;        // rest length (m) and mass at rest (kg) per segment
   std::vector<double> nodes_, weights_;  // Gauss-Legendre on [0, 1]
   double c_rot_ = 0.0;                   // r0^2 / 4

@@ -21,7 +21,7 @@ enum class MassConvention {
   Conserving,
 };
 
-struct DynamicsParams {
+struct DynamicsConfig {
   double line_density_kg_per_m = 0.017 / 0.064;  // m0 / l0 at rest (the validation scripts')
   double radius_m = 0.013;                       // cross-section radius r0 (slice inertia)
   double payload_kg = 0.0;                       // point mass at the robot's tip
@@ -53,7 +53,7 @@ struct DynamicsParams {
 
 // Newton settings of the implicit integrator (core/integrator.hpp), kept here so that
 // core/simulation.hpp need not include Eigen's solvers.
-struct IntegratorOptions {
+struct IntegratorConfig {
   // Newton stops when the estimated error of the step's end velocity v1_j is
   // <= tolerance (1 + |v1_j|) for all j (core/integrator.hpp).
   double tolerance = 1e-10;

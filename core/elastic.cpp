@@ -38,7 +38,7 @@ void tanh_stiffness(double x, const std::array<double, 3>& c, double& k, double*
   *energy = 0.5 * c[0] * x * x - c[1] * b;
 }
 
-void secant_elastic_force(const DynamicsParams& p, double l0, double eps, double kx, double ky,
+void secant_elastic_force(const DynamicsConfig& p, double l0, double eps, double kx, double ky,
                           int vps, double* F, double* energy, double* jacobian) {
   if (vps == 2) ky = 0.0;
   // Elongation: F_eps = k_e(e) eps, e = l0 eps; dF_eps/deps = k_e + l0 eps k_e'(e).

@@ -18,7 +18,7 @@ namespace softik::core {
 // Segment of rest length l0 (m) at (eps, kx, ky), vps = 2 (planar, ky ignored) or 3: writes the
 // force F (vps entries) and, when given, the energy U_e (J) and the Jacobian dF/dq (vps x vps,
 // row-major).
-void secant_elastic_force(const DynamicsParams& p, double l0, double eps, double kx, double ky,
+void secant_elastic_force(const DynamicsConfig& p, double l0, double eps, double kx, double ky,
                           int vps, double* F, double* energy, double* jacobian);
 
 // k(x) = c0 + c1 (tanh^2(c2 x) - 1), its derivative k'(x) when dk is given, and when energy is

@@ -205,7 +205,7 @@ double posture_distance(const Layout& L, const Eigen::VectorXd& a, const Eigen::
 
 SearchOutcome global_search(Workspace& w, SqpStages& sqp, const Eigen::VectorXd& x_previous,
                             const Eigen::VectorXd& x_local) {
-  const IkOptions& o = w.options;
+  const IkConfig& o = w.options;
   const double tol = o.tolerance_mm;
   const int polish = std::max(20, o.max_iterations / 4);
   const int explore = std::max(10, o.max_iterations / 8);  // per method and start

@@ -13,7 +13,7 @@
 //   3. the points of a low-discrepancy sequence over the bounds (phi within pi of the previous).
 // Among the collision-free postures that reach the target it returns the one nearest the previous
 // posture (posture_distance); when none does, the one closest to the target (ties: the nearest).
-// It stops after IkOptions::restarts starts, or once restart_solutions starts have reached the
+// It stops after IkConfig::restarts starts, or once restart_solutions starts have reached the
 // target (the pull makes starts in one basin agree), or, while none has, after a quarter of the
 // budget once restart_solutions starts agree on the closest distance. Starts explore on a
 // quarter of the iteration budget; the closest posture of an unreachable target is polished on

@@ -85,7 +85,7 @@ void canonicalise(const RobotModel& model, const Layout& layout, Configuration* 
 // ---------------------------------------------------------------------------------------------
 // [Workspace]
 
-Workspace::Workspace(const RobotModel& m, const IkOptions& o) : model(m), options(o), layout(m) {
+Workspace::Workspace(const RobotModel& m, const IkConfig& o) : model(m), options(o), layout(m) {
   secondary = (o.secondary == SecondaryTask::TipAngle && m.planar()) ||
               (o.secondary == SecondaryTask::TipDirection && !m.planar());
   sec_rows = !secondary ? 0 : (m.planar() ? 1 : 3);

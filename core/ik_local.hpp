@@ -56,7 +56,7 @@ inline constexpr double kClearanceMarginMm = 1e-7;
 
 struct Workspace {
   const RobotModel& model;
-  const IkOptions& options;
+  const IkConfig& options;
   Layout layout;
   bool secondary = false;     // a residual secondary task (tip angle / tip direction)
   bool min_pressure = false;  // the min_pressure task (stage P)
@@ -97,7 +97,7 @@ struct Workspace {
 
   int evaluations = 0;
 
-  Workspace(const RobotModel& m, const IkOptions& o);
+  Workspace(const RobotModel& m, const IkConfig& o);
 
   // Evaluates residuals and Jacobians at x (cached by value).
   void evaluate(const double* x);

@@ -37,7 +37,7 @@ bool straight(const Layout& L, const Eigen::VectorXd& x, int i) { return std::ab
 // file grew a fallback. constrained (with obstacles): the stages keep the clearance and every
 // Newton polish is undone when it collides; otherwise the obstacles are ignored.
 int local_solve(Workspace& w, SqpStages* sqp, Eigen::VectorXd& x, int polish_iterations, bool constrained) {
-  const IkOptions& options = w.options;
+  const IkConfig& options = w.options;
   int iterations = 0;
   const double tol = options.tolerance_mm;
   const bool pos_done = w.pos_error <= tol && (!w.body || !constrained || w.collision_free(x));
@@ -76,7 +76,7 @@ int local_solve(Workspace& w, SqpStages* sqp, Eigen::VectorXd& x, int polish_ite
 // yields as little as possible) and P (min_pressure). Each is kept only if the position stays
 // within the tolerance and the body collision-free.
 int secondary_stages(Workspace& w, SqpStages& sqp, Eigen::VectorXd& x, int polish_iterations, bool run_b) {
-  const IkOptions& options = w.options;
+  const IkConfig& options = w.options;
   const double tol = options.tolerance_mm;
   int iterations = 0;
   w.evaluate(x.data());
@@ -133,7 +133,7 @@ Configuration rest_posture(const RobotModel& model) {
 // ---------------------------------------------------------------------------------------------
 // [Track]
 
-IkTrack solve_track(const RobotModel& model, const IkOptions& options, const Trajectory& path,
+IkTrack solve_track(const RobotModel& model, const IkConfig& options, const Trajectory& path,
                     const Configuration& initial) {
   SOFTIK_CHECK(validate_ik(model, options).ok(), validate_ik(model, options).error().message);
   SOFTIK_CHECK_SIZE(path.t_s.size(), path.p_mm.size());
@@ -281,7 +281,7 @@ const char* to_string(IkReason reason) {
   return "unknown";
 }
 
-Status validate_ik(const RobotModel& model, const IkOptions& o) {
+Status validate_ik(const RobotModel& model, const IkConfig& o) {
   if (model.segment_count() < 1) return invalid_input("robot.segments: at least one segment is needed");
   if (o.solver == IkSolverKind::Analytic && model.segment_count() != 1)
     return invalid_input("ik.solver: \"analytic\" is the closed form of one segment, the robot has " +

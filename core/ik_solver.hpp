@@ -20,7 +20,7 @@ namespace softik::core {
 
 enum class IkSolverKind { Sqp, Dls, Analytic };
 // MinPressure: among the postures reaching the target, the one with the smallest static
-// pressures |u|, u = H^+ (K + G) (needs IkOptions::static_pressure with bellows).
+// pressures |u|, u = H^+ (K + G) (needs IkConfig::static_pressure with bellows).
 enum class SecondaryTask { None, TipAngle, TipDirection, MinPressure };
 
 // When the global fallback runs: Auto, when the local solve does not reach the target (or
@@ -35,7 +35,7 @@ enum class GlobalSearch { Auto, Always, Off };
 // IterationLimit: the solver stopped elsewhere (iteration limit, stall).
 enum class IkReason { Converged, OutsideWorkspace, Blocked, IterationLimit };
 
-struct IkOptions {
+struct IkConfig {
   IkSolverKind solver = IkSolverKind::Sqp;
   double tolerance_mm = 1e-9;  // a point converges when |p_d - FK(q)| <= tolerance_mm
   int max_iterations = 200;
@@ -97,7 +97,7 @@ struct IkTrack {
 // Solves every trajectory point, warm-started from the previous solution (the first from
 // `initial`, or the straight rest posture when it is empty). Never throws for unreachable
 // targets: they come back as the closest reachable posture with converged = false.
-IkTrack solve_track(const RobotModel& model, const IkOptions& options, const Trajectory& path,
+IkTrack solve_track(const RobotModel& model, const IkConfig& options, const Trajectory& path,
                     const Configuration& initial = Configuration());
 
 const char* to_string(IkSolverKind kind);
@@ -109,7 +109,7 @@ const char* to_string(IkReason reason);    // "converged" | "outside_workspace" 
 // tolerances > 0; restarts >= 0, restart_solutions >= 1; obstacles need sqp, clearance_mm and
 // the body radius >= 0, valid obstacles outside the base (validate_obstacles). InvalidInput
 // naming the key (ik.*, robot.radius_mm, obstacles[i]).
-Status validate_ik(const RobotModel& model, const IkOptions& options);
+Status validate_ik(const RobotModel& model, const IkConfig& options);
 
 // Closed-form IK of one segment (MATH.md section 4) for a tip target in mm (planar: X-Y). phi is
 // chosen within pi of phi_near (unwrapped, continuous along a path); on the base axis phi =

@@ -7,7 +7,7 @@
 
 namespace softik::core {
 
-IkSummary summarize(const IkTrack& track, const IkOptions& options) {
+IkSummary summarize(const IkTrack& track, const IkConfig& options) {
   IkSummary s;
   s.solver = track.solver;
   s.has_secondary = options.secondary != SecondaryTask::None;

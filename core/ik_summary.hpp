@@ -40,6 +40,6 @@ struct IkSummary {
 };
 
 // Summarises `track`, solved with `options`. An empty track gives zeros.
-IkSummary summarize(const IkTrack& track, const IkOptions& options);
+IkSummary summarize(const IkTrack& track, const IkConfig& options);
 
 }  // namespace softik::core

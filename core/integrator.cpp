@@ -25,7 +25,7 @@ bool all_finite(const Eigen::VectorXd& v) {
 
 }  // namespace
 
-Trapezoidal::Trapezoidal(const PccDynamics& dynamics, IntegratorOptions options)
+Trapezoidal::Trapezoidal(const PccDynamics& dynamics, IntegratorConfig options)
     : dyn_(dynamics), opt_(options), end_(dynamics), data_(dynamics) {
   const int n = dyn_.dof();
   for (Eigen::VectorXd* v : {&f0_, &a0_, &creep_c_, &creep_dv_, &lam1_, &q1_, &v1_, &w_,

@@ -52,7 +52,7 @@ struct StepResult {
 
 class Trapezoidal {
  public:
-  Trapezoidal(const PccDynamics& dynamics, IntegratorOptions options = {});
+  Trapezoidal(const PccDynamics& dynamics, IntegratorConfig options = {});
 
   // Advances (q, qd, lam) by h (s) in place; lam (size dof, the creep states) is left as it is
   // when the model's creep is off. On failure (no convergence, non-finite values) the state is
@@ -87,7 +87,7 @@ class Trapezoidal {
   double dissipation_power(const Eigen::VectorXd& v, const Eigen::VectorXd& lam) const;
 
   const PccDynamics& dyn_;
-  IntegratorOptions opt_;
+  IntegratorConfig opt_;
   DynamicsData end_;   // at the last step's end (or the fresh start)
   DynamicsData data_;  // at the current Newton iterate
   SmallLlt llt_;       // of end_.M

@@ -32,10 +32,10 @@ struct SimulationConfig {
   // schedule's times plus hold_s and needs no IK track (one, when given, supplies targets drawn
   // for comparison).
   PressureSchedule pressures;
-  DynamicsParams dynamics;
-  ControllerParams controller;
-  ActuatorParams actuator;  // the loader picks Direct for planar robots unless the scene says
-  IntegratorOptions integrator;
+  DynamicsConfig dynamics;
+  ControllerConfig controller;
+  ActuatorConfig actuator;  // the loader picks Direct for planar robots unless the scene says
+  IntegratorConfig integrator;
 };
 
 // One row per control step.

@@ -14,8 +14,8 @@ namespace softik::core {
 // The dynamic model and the actuator the static pressures come from (the scene's [dynamics] and
 // [actuator] tables; the actuator must be bellows).
 struct StaticPressureSpec {
-  DynamicsParams dynamics;
-  ActuatorParams actuator;
+  DynamicsConfig dynamics;
+  ActuatorConfig actuator;
 };
 
 // Model (PccDynamics, H^+) built once; evaluate() reuses its buffers.

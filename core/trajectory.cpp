@@ -25,7 +25,7 @@ void plane_basis(const Eigen::Vector3d& normal, Eigen::Vector3d* e1, Eigen::Vect
   *e2 = n.cross(*e1);
 }
 
-Status check_common(const TrajectorySpec& spec) {
+Status check_common(const TrajectoryConfig& spec) {
   if (spec.kind != TrajectoryKind::Waypoints && spec.points < 1) return invalid_input("trajectory.points: must be >= 1, got " + std::to_string(spec.points));
   if (!(spec.duration_s >= 0.0) || !std::isfinite(spec.duration_s))
     return invalid_input("trajectory.duration_s: must be a finite number >= 0");
@@ -41,12 +41,12 @@ double expression_parameter(double t_min, double t_max, int i, int count) {
 }
 
 // Fills t_s for `count` samples spread over the duration.
-void fill_times(const TrajectorySpec& spec, int count, Trajectory* out) {
+void fill_times(const TrajectoryConfig& spec, int count, Trajectory* out) {
   out->t_s.resize(static_cast<std::size_t>(count));
   for (int i = 0; i < count; ++i) out->t_s[static_cast<std::size_t>(i)] = spec.duration_s * fraction(i, count);
 }
 
-Result<Trajectory> sample_rose(const TrajectorySpec& spec) {
+Result<Trajectory> sample_rose(const TrajectoryConfig& spec) {
   if (spec.petals < 1) return invalid_input("trajectory.petals: must be >= 1");
   // r = a cos(k u): k petals for odd k over u in [0, pi], 2k petals for even count over [0, 2 pi]
   const bool even = spec.petals % 2 == 0;
@@ -66,7 +66,7 @@ Result<Trajectory> sample_rose(const TrajectorySpec& spec) {
   return tr;
 }
 
-Result<Trajectory> sample_authors_flower(const TrajectorySpec& spec) {
+Result<Trajectory> sample_authors_flower(const TrajectoryConfig& spec) {
   if (spec.points % 4 != 0 || spec.points < 8)
     return invalid_input("trajectory.points: the authors' flower has four equal petals: expected a multiple of 4 (>= 8), got " +
                          std::to_string(spec.points));
@@ -95,7 +95,7 @@ Result<Trajectory> sample_authors_flower(const TrajectorySpec& spec) {
   return tr;
 }
 
-Result<Trajectory> sample_circle_or_helix(const TrajectorySpec& spec, bool helix) {
+Result<Trajectory> sample_circle_or_helix(const TrajectoryConfig& spec, bool helix) {
   Eigen::Vector3d e1, e2;
   plane_basis(spec.normal, &e1, &e2);
   const Eigen::Vector3d n = spec.normal.normalized();
@@ -113,7 +113,7 @@ Result<Trajectory> sample_circle_or_helix(const TrajectorySpec& spec, bool helix
   return tr;
 }
 
-Result<Trajectory> sample_line(const TrajectorySpec& spec) {
+Result<Trajectory> sample_line(const TrajectoryConfig& spec) {
   Trajectory tr;
   fill_times(spec, spec.points, &tr);
   tr.p_mm.reserve(static_cast<std::size_t>(spec.points));
@@ -148,7 +148,7 @@ class Expression {
   mu::Parser parser_;
 };
 
-Result<Trajectory> sample_expression(const TrajectorySpec& spec) {
+Result<Trajectory> sample_expression(const TrajectoryConfig& spec) {
   if (!std::isfinite(spec.t_min) || !std::isfinite(spec.t_max))
     return invalid_input("trajectory.t: must be finite");
   double t = spec.t_min;
@@ -180,7 +180,7 @@ Result<Trajectory> sample_expression(const TrajectorySpec& spec) {
   return tr;
 }
 
-Result<Trajectory> sample_waypoints(const TrajectorySpec& spec) {
+Result<Trajectory> sample_waypoints(const TrajectoryConfig& spec) {
   const auto& w = spec.waypoints_mm;
   if (w.empty()) return invalid_input("trajectory.file: no waypoints");
   for (const Eigen::Vector3d& p : w)
@@ -243,7 +243,7 @@ Status check_expression_samples(const std::string& expression, double t_min, dou
   return Status::success();
 }
 
-Result<Trajectory> sample_trajectory(const TrajectorySpec& spec) {
+Result<Trajectory> sample_trajectory(const TrajectoryConfig& spec) {
   if (Status s = check_common(spec); !s.ok()) return s.error();
   switch (spec.kind) {
     case TrajectoryKind::Flower:

@@ -24,7 +24,7 @@ enum class FlowerStyle { Rose, Authors };
 // What a scene's [trajectory] table says (fields per kind; see scenes/README.md).
 // The loader (app/scene_trajectory.cpp) fills it; waypoint files are read by the loader, so core
 // never does I/O.
-struct TrajectorySpec {
+struct TrajectoryConfig {
   TrajectoryKind kind = TrajectoryKind::Flower;
   int points = 1150;
   double duration_s = 10.0;
@@ -70,7 +70,7 @@ struct TrajectorySpec {
 
 // Samples the path. Errors (e.g. an expression that does not parse, or that evaluates to NaN or
 // infinity) are InvalidInput naming the key (e.g. "trajectory.x: ...").
-Result<Trajectory> sample_trajectory(const TrajectorySpec& spec);
+Result<Trajectory> sample_trajectory(const TrajectoryConfig& spec);
 
 // Checks that a muparser expression in t parses and evaluates (at t = 0) to a finite number.
 // The message names no key (the loader prefixes its place).

@@ -76,7 +76,7 @@ std::size_t nearest_index(const std::vector<double>& t_s, double t) {
 }
 
 // [SECTION] frame layout and construction -------------------------------------------------------
-FrameLayout frame_layout(const RenderSettings& s) {
+FrameLayout frame_layout(const RenderConfig& s) {
   FrameLayout l;
   l.text_px = std::clamp(std::round(s.height / 52.0f), 11.0f, 40.0f);
   l.title_px = std::round(1.45f * l.text_px);
@@ -104,7 +104,7 @@ struct Animation::ViewState {
 
 Animation::~Animation() = default;
 
-Animation::Animation(AnimationInput input, const RenderSettings& settings)
+Animation::Animation(AnimationInput input, const RenderConfig& settings)
     : in_(std::move(input)), settings_(settings) {
   const auto& robot = in_.robot;
   const bool planar = robot.planar();

@@ -24,12 +24,12 @@ struct FrameLayout {
   float text_px = 13;   // tick labels, legends, captions
   float title_px = 20;  // the frame's title
 };
-FrameLayout frame_layout(const RenderSettings& settings);
+FrameLayout frame_layout(const RenderConfig& settings);
 
 class Animation {
  public:
   // settings must be valid (validate()). Cameras are framed on the whole run's workspace.
-  Animation(AnimationInput input, const RenderSettings& settings);
+  Animation(AnimationInput input, const RenderConfig& settings);
 
   int frame_count() const { return frames_; }
   double frame_time(int frame) const;      // s
@@ -77,7 +77,7 @@ class Animation {
   GridSpec grid_spec() const;
 
   AnimationInput in_;
-  RenderSettings settings_;
+  RenderConfig settings_;
   const Theme* theme_ = nullptr;
   Color background_;
   FrameLayout layout_;

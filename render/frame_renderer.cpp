@@ -542,7 +542,7 @@ Result<std::unique_ptr<FrameRenderer>> FrameRenderer::create(int msaa, int text_
   ImGuiIO& io = ImGui::GetIO();
   io.IniFilename = nullptr;
   io.LogFilename = nullptr;
-  RenderSettings sized;
+  RenderConfig sized;
   sized.height = std::max(16, text_height);
   const FrameLayout lay = frame_layout(sized);
   m.ensure_fonts({static_cast<int>(lay.text_px), static_cast<int>(std::round(1.1f * lay.text_px)),

@@ -129,7 +129,7 @@ std::vector<int> key_frame_indices(int frames, int count) {
 
 int poster_frame_index(int frames) { return frames <= 1 ? 0 : (3 * (frames - 1)) / 4; }
 
-Result<media::RenderSummary> render_movie(const Animation& anim, const RenderSettings& s,
+Result<media::RenderSummary> render_movie(const Animation& anim, const RenderConfig& s,
                                           const std::filesystem::path& dir, const ProgressFn& progress,
                                           media::Manifest* files) {
   if (Status v = validate(s); !v.ok()) return v.error();
@@ -139,7 +139,7 @@ Result<media::RenderSummary> render_movie(const Animation& anim, const RenderSet
   return render_movie(*renderer.value(), anim, s, dir, progress, true, files);
 }
 
-Result<media::RenderSummary> render_movie(FrameRenderer& gl, const Animation& anim, const RenderSettings& s,
+Result<media::RenderSummary> render_movie(FrameRenderer& gl, const Animation& anim, const RenderConfig& s,
                                           const std::filesystem::path& dir, const ProgressFn& progress,
                                           bool stills, media::Manifest* files) {
   if (Status v = validate(s); !v.ok()) return v.error();

@@ -25,7 +25,7 @@ using ProgressFn = std::function<void(int done, int total)>;
 // When `files` is given, every file written is added to it (relative to dir, with its kind) once
 // the render succeeded. Runtime error (exit 3) when no GL context can be created, libx264 is
 // missing or a file cannot be written; InvalidInput for settings that fail validate().
-Result<media::RenderSummary> render_movie(const Animation& animation, const RenderSettings& settings,
+Result<media::RenderSummary> render_movie(const Animation& animation, const RenderConfig& settings,
                                           const std::filesystem::path& dir,
                                           const ProgressFn& progress = {},
                                           media::Manifest* files = nullptr);
@@ -34,7 +34,7 @@ class FrameRenderer;
 // The same with a renderer made earlier (created with settings.msaa; reused by benchmarks).
 // With stills = false, no plots/ are rendered.
 Result<media::RenderSummary> render_movie(FrameRenderer& renderer, const Animation& animation,
-                                          const RenderSettings& settings,
+                                          const RenderConfig& settings,
                                           const std::filesystem::path& dir,
                                           const ProgressFn& progress = {}, bool stills = true,
                                           media::Manifest* files = nullptr);

@@ -58,7 +58,7 @@ std::string nearest_name(const std::string& name, const std::vector<std::string>
   return best;
 }
 
-Status validate(const RenderSettings& s) {
+Status validate(const RenderConfig& s) {
   auto size_error = [&](const char* what) {
     return invalid_input("render size " + std::to_string(s.width) + "x" + std::to_string(s.height) +
                          ": " + what + " (expected even width 16..7680 and even height 16..4320, e.g. 1280x720)");

@@ -27,7 +27,7 @@ struct CameraView {
   bool moving() const { return follow || orbit_deg_per_s != 0.0; }
 };
 
-struct RenderSettings {
+struct RenderConfig {
   int width = 1280;          // even, 16..7680
   int height = 720;          // even, 16..4320
   int fps = 30;              // 1..240
@@ -59,7 +59,7 @@ struct RenderSettings {
 
 // InvalidInput naming the field when a size, rate or count is out of range (odd or absurd sizes),
 // or a name is unknown (with the nearest valid one: "did you mean").
-Status validate(const RenderSettings& settings);
+Status validate(const RenderConfig& settings);
 
 // The valid name nearest to `name` (edit distance at most 2 + a third of its length), or "".
 std::string nearest_name(const std::string& name, const std::vector<std::string>& names);

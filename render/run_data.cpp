@@ -8,7 +8,7 @@
 namespace softik::render {
 
 AnimationInput animation_input(const std::string& scene_name, const std::string& title, const core::RobotModel& robot,
-                               const core::IkOptions& ik_options, const core::Trajectory& trajectory,
+                               const core::IkConfig& ik_options, const core::Trajectory& trajectory,
                                const core::IkTrack& ik, const core::SimLog* sim, const core::SimSummary* sim_summary) {
   AnimationInput in;
   in.scene_name = scene_name;

@@ -87,7 +87,7 @@ struct AnimationInput {
 // dynamics state goes through core::from_dynamics_state, so nothing here depends on its layout;
 // the tracking error is the summary's (NaN per step without one).
 AnimationInput animation_input(const std::string& scene_name, const std::string& title, const core::RobotModel& robot,
-                               const core::IkOptions& ik_options, const core::Trajectory& trajectory,
+                               const core::IkConfig& ik_options, const core::Trajectory& trajectory,
                                const core::IkTrack& ik, const core::SimLog* sim, const core::SimSummary* sim_summary);
 
 // The outline WorkspaceOverlay::outline describes, from a sampled workspace's region.

@@ -411,7 +411,7 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
   return out;
 }
 
-Color background_of(const RenderSettings& s, bool* transparent) {
+Color background_of(const RenderConfig& s, bool* transparent) {
   const Theme& th = theme_or_light(s.theme);
   if (transparent) *transparent = s.background == "transparent";
   Color c = th.background;
@@ -420,7 +420,7 @@ Color background_of(const RenderSettings& s, bool* transparent) {
 }
 
 std::vector<std::pair<std::string, std::shared_ptr<const Figure>>> plot_figures(const AnimationInput& in,
-                                                                                  const RenderSettings& s) {
+                                                                                  const RenderConfig& s) {
   const Theme& th = theme_or_light(s.theme);
   FigureStyle style;
   style.theme = &th;

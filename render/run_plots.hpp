@@ -24,11 +24,11 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& theme);
 // Every plot of run_plots laid out standalone at settings.plot_width x plot_height (figure pixels)
 // in settings' theme: (stem, figure), what plots/*.svg hold and the report shows.
 std::vector<std::pair<std::string, std::shared_ptr<const Figure>>> plot_figures(const AnimationInput& in,
-                                                                                  const RenderSettings& settings);
+                                                                                  const RenderConfig& settings);
 
 // The theme and background of settings: the theme's colour, or the #rrggbb given; `transparent`
 // for background = "transparent".
-Color background_of(const RenderSettings& settings, bool* transparent = nullptr);
+Color background_of(const RenderConfig& settings, bool* transparent = nullptr);
 
 // phi per sample (rad in, deg out) unwrapped continuously (jumps by multiples of 360 deg removed),
 // NaN where phi is undefined: |theta| below 0.25 deg (or 0.2 % of the largest |theta|), and at the

@@ -8,7 +8,7 @@
 namespace softik::report {
 
 // The paper's published numbers for a scene ([published] table). All optional.
-struct Published {
+struct PublishedConfig {
   std::string source;                           // e.g. "Keyvanara et al. 2023, Fig. 4"
   std::optional<double> mean_ik_error_mm;       // mean |p_d - FK(q)| over the path, mm
   std::optional<double> mean_ik_error_pct;      // the same as % of the workspace (paper's wording)
@@ -26,7 +26,7 @@ struct Published {
 
 // Pass/fail thresholds. An absent threshold is not checked. A threshold on a quantity the run did
 // not measure (e.g. tracking without [dynamics]) fails with "not measured".
-struct Checks {
+struct ChecksConfig {
   std::optional<double> max_ik_error_mm;         // every point's IK error <= this, mm
   std::optional<double> min_converged_pct;       // converged points >= this, % of points
   std::optional<double> max_tracking_error_pct;  // max closed-loop tip error <= this, % (of the
@@ -46,7 +46,7 @@ struct Checks {
                                                  // strain-scaled Jacobian along the IK track
                                                  // >= this (in [0, 1]; 0: singular)
   std::optional<double> min_clearance_mm;        // smallest gap body-obstacles over the path >= this, mm
-  Published published;                           // [published], report only
+  PublishedConfig published;                           // [published], report only
 };
 
 }  // namespace softik::report

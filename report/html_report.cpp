@@ -57,12 +57,12 @@ std::vector<PageFigure> run_figures(const RunReportInput& in) {
     robot.segments.resize(in.segment_lengths_mm.size());
     for (std::size_t k = 0; k < in.segment_lengths_mm.size(); ++k) robot.segments[k].length_mm = in.segment_lengths_mm[k];
   }
-  const core::IkOptions options = in.ik_options ? *in.ik_options : core::IkOptions{};
+  const core::IkConfig options = in.ik_options ? *in.ik_options : core::IkConfig{};
   render::AnimationInput data = render::animation_input(
       in.name, in.title, robot, options, in.trajectory ? *in.trajectory : core::Trajectory{}, *in.ik, in.sim,
       in.metrics.sim ? &*in.metrics.sim : nullptr);
   if (in.workspace) data.workspace = *in.workspace;
-  const render::RenderSettings settings = in.render_settings ? *in.render_settings : render::RenderSettings{};
+  const render::RenderConfig settings = in.render_settings ? *in.render_settings : render::RenderConfig{};
   for (const auto& [stem, fig] : render::plot_figures(data, settings)) {
     std::string id = "plot-" + stem;
     std::replace(id.begin(), id.end(), '_', '-');
@@ -77,7 +77,7 @@ std::vector<PageFigure> run_figures(const RunReportInput& in) {
 void add_measured_figures(const RunReportInput& in, std::vector<PageFigure>& out) {
   if (!in.measured || in.measured->t_s.empty()) return;
   const core::MeasuredComparison& c = *in.measured;
-  const render::RenderSettings settings = in.render_settings ? *in.render_settings : render::RenderSettings{};
+  const render::RenderConfig settings = in.render_settings ? *in.render_settings : render::RenderConfig{};
   const render::Theme& theme = render::theme_or_light(settings.theme);
   render::FigureStyle style;
   style.theme = &theme;
@@ -130,7 +130,7 @@ data ik_rows(const core::IkSummary& ik_summary) {
 }
 
 // The global fallback and the obstacles (issue 11): rows appended to the IK table.
-void add_ik_search_rows(data& ik, const core::IkSummary& m, const core::IkOptions* options,
+void add_ik_search_rows(data& ik, const core::IkSummary& m, const core::IkConfig* options,
                         const core::RobotModel* robot) {
   ik.push_back(row({{"k", "global fallback"},
                     {"v", std::string(core::name_of(m.global)) + ": " + std::to_string(m.fallback_points) +
@@ -223,7 +223,7 @@ data pressure_rows(const core::PressureSummary& p) {
 }
 
 // Ours beside the paper's, for every published number.
-data published_rows(const Published& pub, const RunMetrics& m) {
+data published_rows(const PublishedConfig& pub, const RunMetrics& m) {
   data t = list();
   for (const PublishedComparison& c : compare_with_published(pub, m))
     t.push_back(row({{"k", c.quantity},

@@ -26,15 +26,15 @@ struct RunReportInput {
   std::string resolved_toml;                 // the resolved scene, shown verbatim (escaped)
   int dimension = 3;                         // 2: planar (X-Y), no phi plot
   std::vector<double> segment_lengths_mm;    // rest length per segment
-  Checks checks;
+  ChecksConfig checks;
   // Stage records (null when a stage did not run)
   const core::Trajectory* trajectory = nullptr;
   const core::IkTrack* ik = nullptr;
   const core::SimLog* sim = nullptr;
   // For the plots (the same figures as plots/*.svg; null: what the fields above say, defaults)
   const core::RobotModel* robot = nullptr;
-  const core::IkOptions* ik_options = nullptr;
-  const render::RenderSettings* render_settings = nullptr;
+  const core::IkConfig* ik_options = nullptr;
+  const render::RenderConfig* render_settings = nullptr;
   const core::MeasuredComparison* measured = nullptr;  // [compare]: simulated vs measured
   // The path against the sampled workspace: dexterity plots, targets outside marked on the path
   // plots (null: none; the numbers are in metrics.workspace)

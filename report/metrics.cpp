@@ -23,7 +23,7 @@ std::optional<double> opt_from(const json& j, const char* key) {
 
 }  // namespace
 
-std::vector<PublishedComparison> compare_with_published(const Published& p, const RunMetrics& m) {
+std::vector<PublishedComparison> compare_with_published(const PublishedConfig& p, const RunMetrics& m) {
   std::vector<PublishedComparison> out;
   auto add = [&](const char* what, const std::optional<double>& paper, bool measured, double ours,
                  const char* unit) {
@@ -43,7 +43,7 @@ std::vector<PublishedComparison> compare_with_published(const Published& p, cons
   return out;
 }
 
-CheckReport evaluate_checks(const Checks& c, const RunMetrics& m) {
+CheckReport evaluate_checks(const ChecksConfig& c, const RunMetrics& m) {
   CheckReport r;
   const bool sim = m.sim.has_value();
   const core::SimSummary& t = m.sim ? *m.sim : core::SimSummary{};

@@ -69,7 +69,7 @@ struct CheckOutcome {
 
 struct CheckReport {
   bool passed = true;                 // every outcome passed and the simulation did not fail
-  std::vector<CheckOutcome> outcomes; // in the order of report::Checks' fields
+  std::vector<CheckOutcome> outcomes; // in the order of report::ChecksConfig's fields
   std::vector<std::string> notes;     // e.g. "simulation failed: ..."
 };
 
@@ -81,10 +81,10 @@ struct PublishedComparison {
   std::optional<double> ours;
   std::string unit;      // "mm", "%", "ms"
 };
-std::vector<PublishedComparison> compare_with_published(const Published& published, const RunMetrics& metrics);
+std::vector<PublishedComparison> compare_with_published(const PublishedConfig& published, const RunMetrics& metrics);
 
 // Compares metrics to thresholds. A failed simulation fails the run even without checks.
-CheckReport evaluate_checks(const Checks& checks, const RunMetrics& metrics);
+CheckReport evaluate_checks(const ChecksConfig& checks, const RunMetrics& metrics);
 
 // What nightly needs of a finished run (written as summary.json beside index.html).
 struct RunSummary {
@@ -96,7 +96,7 @@ struct RunSummary {
   bool passed = false;
   RunMetrics metrics;
   CheckReport checks;
-  Published published;
+  PublishedConfig published;
   std::string poster;       // relative path of the poster image, or empty
 };
 

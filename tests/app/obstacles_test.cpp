@@ -44,7 +44,7 @@ using test::starts_with;
 
 TEST(ObstacleKeys, DefaultsAreTheCoreOnes) {
   const Scene s = load_ok(kBase3d);
-  const core::IkOptions core_defaults;
+  const core::IkConfig core_defaults;
   EXPECT_EQ(s.ik.global, core_defaults.global);
   EXPECT_EQ(s.ik.restarts, core_defaults.restarts);
   EXPECT_EQ(s.ik.restart_solutions, core_defaults.restart_solutions);
@@ -55,7 +55,7 @@ TEST(ObstacleKeys, DefaultsAreTheCoreOnes) {
   EXPECT_FALSE(s.ik.static_pressure.has_value());
 }
 
-TEST(ObstacleKeys, EveryKindReachesTheIkOptions) {
+TEST(ObstacleKeys, EveryKindReachesTheIkConfig) {
   std::string text = kBase3d;
   text.insert(text.find("[[robot.segments]]"), "radius_mm = 4.5\n");
   const Scene s = load_ok(text +

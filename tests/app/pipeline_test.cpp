@@ -109,7 +109,7 @@ TEST(Pipeline, SimCsvErrorColumnIsTheSummarysPerStepError) {
   EXPECT_EQ(static_cast<int>(row), s.steps);
 }
 
-TEST(Pipeline, BadRenderSettingsAreRejectedBeforeTheFolderIsTouched) {
+TEST(Pipeline, BadRenderConfigIsRejectedBeforeTheFolderIsTouched) {
   const fs::path dir = test::scratch_dir("pipeline", "bad") / "out";
   Scene scene = default_scene();
   scene.render.width = 321;

@@ -33,12 +33,12 @@ Scene default_scene() {
 // up its axis from z0 to z1 (mm), n points, no simulation.
 Scene axis_line_scene(double z0, double z1, int n) {
   Scene s = default_scene();
-  s.trajectory = core::TrajectorySpec{};
+  s.trajectory = core::TrajectoryConfig{};
   s.trajectory.kind = core::TrajectoryKind::Line;
   s.trajectory.points = n;
   s.trajectory.start_mm = {0, 0, z0};
   s.trajectory.end_mm = {0, 0, z1};
-  s.checks = report::Checks{};
+  s.checks = report::ChecksConfig{};
   return s;
 }
 
@@ -117,7 +117,7 @@ TEST(RunWorkspace, TargetsPastTheReachAreOutsideAtTheirDistanceAndTheOthersInsid
 
 TEST(RunWorkspace, TheDefaultFlowerIsInsideAndItsDexterityIsTheFiniteDifferenceJacobians) {
   Scene scene = default_scene();
-  scene.checks = report::Checks{};
+  scene.checks = report::ChecksConfig{};
   Result<RunResult> run = report_only(scene, "flower");
   ASSERT_TRUE(run.ok()) << run.error().message;
   const RunResult& r = run.value();
@@ -145,7 +145,7 @@ TEST(RunWorkspace, TheDefaultFlowerIsInsideAndItsDexterityIsTheFiniteDifferenceJ
 
 TEST(RunWorkspace, MinConditionPassesAtTheMinimumAndFailsAboveIt) {
   Scene scene = default_scene();
-  scene.checks = report::Checks{};
+  scene.checks = report::ChecksConfig{};
   scene.checks.min_condition = 0.0;
   Result<RunResult> first = report_only(scene, "cond-pass");
   ASSERT_TRUE(first.ok()) << first.error().message;
@@ -259,7 +259,7 @@ TEST(RunWorkspace, TheOutlineLiesOnTheClosedFormBoundaryAndIsDrawnInEveryCamera)
   in.path_mm[4].z() += 20;
   in.workspace.target_outside = {false, false, false, true, true};
   in.workspace.outline = outline;
-  render::RenderSettings s;
+  render::RenderConfig s;
   s.width = 640;
   s.height = 360;
   s.fps = 4;

@@ -46,14 +46,14 @@ TEST(SceneReadme, EveryTableHasOneBlock) {
 }
 
 // A table's row for a key shows the default the loader resolves: the helix's pitch (declared by
-// TrajectorySpec's in-class default) and a planar robot's gravity (set by a step).
+// TrajectoryConfig's in-class default) and a planar robot's gravity (set by a step).
 TEST(SceneReadme, DefaultsAreWhatTheLoaderResolves) {
   Result<Scene> helix = load_scene_text(
       "name = \"h\"\n[robot]\n[[robot.segments]]\nlength_mm = 64.4\n[trajectory]\nkind = \"helix\"\n", "h.toml");
   ASSERT_TRUE(helix.ok()) << helix.error().message;
-  EXPECT_EQ(helix.value().trajectory.pitch_mm, core::TrajectorySpec{}.pitch_mm);
+  EXPECT_EQ(helix.value().trajectory.pitch_mm, core::TrajectoryConfig{}.pitch_mm);
   const std::string circle = scene_doc_table("trajectory.circle").value();
-  EXPECT_NE(circle.find("| `pitch_mm` | number | mm per turn | `" + show_number(core::TrajectorySpec{}.pitch_mm) +
+  EXPECT_NE(circle.find("| `pitch_mm` | number | mm per turn | `" + show_number(core::TrajectoryConfig{}.pitch_mm) +
                         "` (helix only) |"),
             std::string::npos)
       << circle;

@@ -24,8 +24,8 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 
 struct Case {
   RobotModel robot;
-  TrajectorySpec path;
-  IkOptions ik;
+  TrajectoryConfig path;
+  IkConfig ik;
   std::optional<Trajectory> points;  // a fixed path instead of `path`
 };
 

@@ -98,7 +98,7 @@ double process_cpu_ms() {
 }
 
 void BM_RenderPipeline(benchmark::State& state) {
-  softik::render::RenderSettings s;
+  softik::render::RenderConfig s;
   s.width = static_cast<int>(state.range(0));
   s.height = static_cast<int>(state.range(1));
   s.msaa = static_cast<int>(state.range(2));
@@ -138,7 +138,7 @@ BENCHMARK(BM_RenderPipeline)
 
 // The GL part alone (draw, resolve, readback into one reused image), no encoding.
 void BM_DrawReadback(benchmark::State& state) {
-  softik::render::RenderSettings s;
+  softik::render::RenderConfig s;
   s.width = static_cast<int>(state.range(0));
   s.height = static_cast<int>(state.range(1));
   s.msaa = static_cast<int>(state.range(2));

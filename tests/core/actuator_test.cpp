@@ -11,7 +11,7 @@ namespace softik::core {
 namespace {
 
 TEST(InputMap, HasTheCodesRowsAndFullRank) {
-  const ActuatorParams a;
+  const ActuatorConfig a;
   EXPECT_EQ(a.alpha_bending, 1.6e-8);
   const Eigen::MatrixXd H = input_map(a, 1, false);
   ASSERT_EQ(H.rows(), 3);
@@ -33,7 +33,7 @@ TEST(InputMap, HasTheCodesRowsAndFullRank) {
   // Four segments: block diagonal, rank 12.
   EXPECT_EQ(Eigen::FullPivLU<Eigen::MatrixXd>(input_map(a, 4, false)).rank(), 12);
   // Planar robots with two bellows: one on each side of the bending plane.
-  ActuatorParams two = a;
+  ActuatorConfig two = a;
   two.bellows = 2;
   const Eigen::MatrixXd P = input_map(two, 2, true);
   EXPECT_EQ(Eigen::FullPivLU<Eigen::MatrixXd>(P).rank(), 4);

@@ -106,8 +106,8 @@ RobotModel authors_robot() {
   return m;
 }
 
-DynamicsParams authors_params(int quadrature = 8) {
-  DynamicsParams p;  // the defaults are the code's values; spelled out here for the record
+DynamicsConfig authors_params(int quadrature = 8) {
+  DynamicsConfig p;  // the defaults are the code's values; spelled out here for the record
   p.line_density_kg_per_m = 0.017 / 0.064;
   p.radius_m = 0.013;
   p.mass_convention = MassConvention::Code;
@@ -176,7 +176,7 @@ TEST(AuthorsParity, LagrangianTermsCreepAndInputMapMatchTheCode) {
   const double code_H[9] = {2.34e-07, 2.34e-07, 2.34e-07, 0, 1.3856406460551019e-08,
                             -1.3856406460551014e-08, -1.6000000000000001e-08,
                             7.9999999999999972e-09, 8.0000000000000071e-09};
-  const Eigen::MatrixXd H = input_map(ActuatorParams{}, 1, false);
+  const Eigen::MatrixXd H = input_map(ActuatorConfig{}, 1, false);
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c)
       EXPECT_NEAR(H(r, c), code_H[3 * r + c], 1e-12 * 2.34e-7) << r << ", " << c;

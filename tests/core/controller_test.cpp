@@ -37,7 +37,7 @@ TEST(Reference, InterpolatesLinearlyAndClampsOutsideItsSpan) {
 }
 
 TEST(ControlLaw, AtTheReferenceAtRestItIsTheStaticFeedforward) {
-  ControllerParams c;
+  ControllerConfig c;
   c.reference_rates = false;
   c.feedforward = Feedforward::Static;
   Eigen::VectorXd q = Eigen::Vector3d(0.02, 3, -1), z = Eigen::VectorXd::Zero(3), tau;
@@ -69,7 +69,7 @@ TEST(ControlLaw, EqualsTheLawsEigenExpressionsToTheBit) {
   for (ControllerMode mode : {ControllerMode::Model, ControllerMode::Pd}) {
     for (bool rates : {false, true}) {
       for (Feedforward f : {Feedforward::Static, Feedforward::Full}) {
-        ControllerParams c;
+        ControllerConfig c;
         c.mode = mode;
         c.kp = 1000.0 / 3.0;
         c.kv = 5.1;
@@ -97,12 +97,12 @@ TEST(Feedforward, IsTheReferencesInverseDynamics) {
   // Static: K(q_d) q_d + G(q_d); full: + C(q_d, qd_d) qd_d + R qd_d - Klm lam_d.
   RobotModel m;
   m.segments.assign(1, SegmentSpec{});
-  PccDynamics dyn(m, DynamicsParams{});
+  PccDynamics dyn(m, DynamicsConfig{});
   DynamicsData d(dyn), ref(dyn);
   const Eigen::VectorXd qr = Eigen::Vector3d(0.01, 8.0, -3.0), qdr = Eigen::Vector3d(0.2, -20.0, 15.0);
   const Eigen::VectorXd lam = Eigen::Vector3d(1e-3, -2e-3, 4e-3);
   dyn.evaluate(qr, qdr, PccDynamics::kCoriolis, ref);
-  ControllerParams c;
+  ControllerConfig c;
   Eigen::VectorXd ff;
   c.feedforward = Feedforward::Static;
   reference_feedforward(c, dyn, qr, qdr, lam, d, ff);
@@ -120,7 +120,7 @@ TEST(ReferenceCreep, FollowsTheCreepEquationOfTheReferenceMotion) {
   // to the trapezoid's second order.
   RobotModel m;
   m.segments.assign(1, SegmentSpec{});
-  PccDynamics dyn(m, DynamicsParams{});
+  PccDynamics dyn(m, DynamicsConfig{});
   ReferenceCreep rc(dyn);
   const Eigen::VectorXd v = Eigen::Vector3d(0.1, 5.0, -3.0);
   const double h = 1e-3;
@@ -136,11 +136,11 @@ TEST(ReferenceCreep, FollowsTheCreepEquationOfTheReferenceMotion) {
 TEST(ClosedLoop, ModelBasedPdConvergesToAConstantReference) {
   RobotModel m;
   m.segments.assign(1, SegmentSpec{});
-  PccDynamics dyn(m, DynamicsParams{});
+  PccDynamics dyn(m, DynamicsConfig{});
   Trapezoidal integ(dyn);
   // The paper's 4-segment gains: the slowest closed-loop pole is the strain's,
   // s^2 + (kv + R/M) s + kp (the Model law leaves the damping R uncompensated at rest), ~ -2.3 1/s.
-  ControllerParams c;
+  ControllerConfig c;
   c.kp = 1000;
   c.kv = 5;
   const Eigen::VectorXd qr = Eigen::Vector3d(0.03, 10.0, -6.0), z = Eigen::VectorXd::Zero(3);
@@ -175,7 +175,7 @@ IkTrack circle_track(const RobotModel& m, double T, int points) {
 }
 
 TEST(ClosedLoop, DefaultsTrackA1HzCircleWithinOnePercentOfTheLength) {
-  // ControllerParams' defaults (full feedforward with the reference's rates, kp 400, kv 40) on
+  // ControllerConfig' defaults (full feedforward with the reference's rates, kp 400, kv 40) on
   // the default model (the authors', creep on) at the default 1 kHz, three bellows: a 1 Hz
   // circle of 20 mm radius, started at rest on the reference, stays within 1 % of the robot's
   // maximum length (70.84 mm) once the start transient is over (the second loop), with no

@@ -21,8 +21,8 @@ RobotModel robot(int segments, bool planar) {
   return m;
 }
 
-DynamicsParams conserving() {
-  DynamicsParams p;
+DynamicsConfig conserving() {
+  DynamicsConfig p;
   p.mass_convention = MassConvention::Conserving;
   return p;
 }
@@ -51,7 +51,7 @@ TEST(PccDynamics, StraightSegmentMassMatrixMatchesClosedFormInBothConventions) {
   const double l0 = 0.0644, r = 0.013, eps = 0.05;
   const double m0 = 0.017 / 0.064 * l0;
   for (MassConvention mc : {MassConvention::Code, MassConvention::Conserving}) {
-    DynamicsParams p;
+    DynamicsConfig p;
     p.mass_convention = mc;
     PccDynamics dyn(robot(1, false), p);
     DynamicsData d(dyn);
@@ -81,7 +81,7 @@ TEST(PccDynamics, MassMatrixIsSymmetricPositiveDefinite) {
   for (MassConvention mc : {MassConvention::Code, MassConvention::Conserving}) {
     for (bool planar : {false, true}) {
       for (int segs : {1, 2, 4}) {
-        DynamicsParams p;
+        DynamicsConfig p;
         p.mass_convention = mc;
         PccDynamics dyn(robot(segs, planar), p);
         for (unsigned seed = 1; seed <= 5; ++seed) {
@@ -119,10 +119,10 @@ TEST(PccDynamics, CoriolisForceIsTheLagrangianOneWithTheDensityFrozen) {
     for (int segs : {1, 3}) {
       const RobotModel m = robot(segs, planar);
       PccDynamics cons(m, conserving());
-      DynamicsParams flat = conserving();
+      DynamicsConfig flat = conserving();
       flat.radius_m = 0.0;
       PccDynamics trans(m, flat);
-      PccDynamics code(m, DynamicsParams{});
+      PccDynamics code(m, DynamicsConfig{});
       const int n = cons.dof(), vps = cons.vars_per_segment();
       const Eigen::VectorXd q = random_state(n, vps, 11 + segs);
       const Eigen::VectorXd qd = random_state(n, vps, 12 + segs, 40.0);
@@ -152,19 +152,19 @@ TEST(PccDynamics, CoriolisForceIsTheLagrangianOneWithTheDensityFrozen) {
 }
 
 TEST(PccDynamics, GravityForceIsTheGradientOfItsEnergyWhenMassIsConserved) {
-  DynamicsParams p = conserving();
+  DynamicsConfig p = conserving();
   p.payload_kg = 0.01;
   p.gravity_mps2 = Eigen::Vector3d(1.0, -2.0, -9.81);
   for (bool planar : {false, true}) {
     PccDynamics dyn(robot(3, planar), p);
     PccDynamics code(robot(3, planar), [&] {
-      DynamicsParams c = p;
+      DynamicsConfig c = p;
       c.mass_convention = MassConvention::Code;
       c.payload_kg = 0.0;
       return c;
     }());
     PccDynamics cons_np(robot(3, planar), [&] {
-      DynamicsParams c = p;
+      DynamicsConfig c = p;
       c.payload_kg = 0.0;
       return c;
     }());
@@ -200,7 +200,7 @@ TEST(PccDynamics, PartialEvaluationsMatchTheFullTerms) {
   // for; kForcesOnly leaves the energies NaN.
   for (bool planar : {false, true}) {
     for (int segs : {1, 3}) {
-      DynamicsParams p;
+      DynamicsConfig p;
       p.payload_kg = 0.01;
       PccDynamics dyn(robot(segs, planar), p);
       const int n = dyn.dof();
@@ -239,7 +239,7 @@ TEST(PccDynamics, OneSegmentKernelMatchesTheGenericSweep) {
   for (MassConvention mc : {MassConvention::Code, MassConvention::Conserving}) {
     for (double payload : {0.0, 0.02}) {
       for (int quadrature : {4, 3, 6, 8}) {
-        DynamicsParams p;
+        DynamicsConfig p;
         p.mass_convention = mc;
         p.payload_kg = payload;
         p.quadrature_points = quadrature;
@@ -292,13 +292,13 @@ TEST(PccDynamics, PlanarSweepAgreesWithTheSpatialSweepAtZeroSideCurvature) {
   // agree with the 3D sweep of a spatial robot with ky = 0 and the planar robot's gravity in its
   // local frame, to rounding.
   for (MassConvention mc : {MassConvention::Code, MassConvention::Conserving}) {
-    DynamicsParams p;
+    DynamicsConfig p;
     p.mass_convention = mc;
     p.payload_kg = 0.01;
     p.gravity_mps2 = Eigen::Vector3d(1.0, -2.0, -9.81);  // world; in-plane parts act
     const int segs = 3;
     PccDynamics planar(robot(segs, true), p);
-    DynamicsParams p3 = p;
+    DynamicsConfig p3 = p;
     // Planar local frame: x = world Y, y = world Z, z = world X.
     p3.gravity_mps2 = Eigen::Vector3d(p.gravity_mps2.y(), p.gravity_mps2.z(), p.gravity_mps2.x());
     PccDynamics spatial(robot(segs, false), p3);
@@ -345,7 +345,7 @@ TEST(PccDynamics, PlanarSweepAgreesWithTheSpatialSweepAtZeroSideCurvature) {
 TEST(PccDynamics, TipOfTheDynamicBackboneIsTheCircularArc) {
   // One segment: tip = (l/theta)[cos phi (1 - cos theta), sin phi (1 - cos theta), sin theta] with
   // l = l0 (1 + eps) and theta = l0 |kappa| (curvature per rest length).
-  PccDynamics dyn(robot(1, false), DynamicsParams{});
+  PccDynamics dyn(robot(1, false), DynamicsConfig{});
   const double l0 = 0.0644, eps = 0.05, theta = 1.2, phi = 0.7;
   const double l = l0 * (1 + eps);
   Eigen::VectorXd q(3);
@@ -355,7 +355,7 @@ TEST(PccDynamics, TipOfTheDynamicBackboneIsTheCircularArc) {
   EXPECT_NEAR(p[1], l / theta * std::sin(phi) * (1 - std::cos(theta)), 1e-15);
   EXPECT_NEAR(p[2], l / theta * std::sin(theta), 1e-15);
   // Planar: base tangent +X, positive k bends toward +Y.
-  PccDynamics planar(robot(1, true), DynamicsParams{});
+  PccDynamics planar(robot(1, true), DynamicsConfig{});
   Eigen::VectorXd qp(2);
   qp << eps, theta / l0;
   const Eigen::Vector3d pp = planar.tip_position_m(qp);
@@ -365,7 +365,7 @@ TEST(PccDynamics, TipOfTheDynamicBackboneIsTheCircularArc) {
 }
 
 TEST(PccDynamics, CreepDiagonalsAndStorage) {
-  DynamicsParams p;
+  DynamicsConfig p;
   PccDynamics dyn(robot(2, false), p);
   const Eigen::VectorXd g1 = dyn.creep_decay(), g2 = dyn.creep_coupling(), k = dyn.creep_gain();
   const double e1[6] = {321, 26.356, 26.356, 321, 26.356, 26.356};

@@ -16,7 +16,7 @@ namespace {
 constexpr double kL0 = 0.064;
 
 // The code's formulas, written out independently (Model.m, nonlinearStiffnessMat with one link).
-Eigen::Vector3d code_force(const DynamicsParams& p, double eps, double kx, double ky) {
+Eigen::Vector3d code_force(const DynamicsConfig& p, double eps, double kx, double ky) {
   const double e = kL0 * eps, beta = kL0 * std::hypot(kx, ky), phi = std::atan2(ky, kx);
   const auto& a = p.elongation;
   const auto& b = p.bending;
@@ -29,7 +29,7 @@ Eigen::Vector3d code_force(const DynamicsParams& p, double eps, double kx, doubl
 }
 
 TEST(SecantElastic, IsTheCodesFormAcrossTheLobes) {
-  const DynamicsParams p;
+  const DynamicsConfig p;
   for (double phi_deg : {-90.0, -30.0, 0.0, 30.0, 90.0, 150.0, 200.0}) {
     for (double beta : {1e-4, 0.3, 1.2, 2.5}) {
       for (double eps : {-0.08, 0.0, 0.05}) {
@@ -54,7 +54,7 @@ TEST(SecantElastic, IsTheCodesFormAcrossTheLobes) {
 
 TEST(SecantElastic, IsLinearNearRestWithThePublishedSmallStrainStiffness) {
   // tanh^2 ~ 0 near rest: F_eps = (a1 - a2) eps (no l0 factor), F_k = l0 (a4 - a5) kappa.
-  DynamicsParams p;
+  DynamicsConfig p;
   p.asymmetry = 0.0;
   double F[3];
   secant_elastic_force(p, kL0, 1e-6, 1e-4, -2e-4, 3, F, nullptr, nullptr);
@@ -67,7 +67,7 @@ TEST(SecantElastic, IsLinearNearRestWithThePublishedSmallStrainStiffness) {
 }
 
 TEST(SecantElastic, JacobianMatchesFiniteDifferences) {
-  const DynamicsParams p;  // with the asymmetry
+  const DynamicsConfig p;  // with the asymmetry
   const double states[][3] = {{0.02, 12.0, -9.0}, {-0.06, -30.0, 4.0}, {0.01, 1e-3, 2e-3}, {0.0, 0.0, 25.0}};
   for (const auto& q : states) {
     double J[9], F[3];
@@ -98,7 +98,7 @@ TEST(SecantElastic, JacobianMatchesFiniteDifferences) {
 TEST(SecantElastic, WithoutTheAsymmetryItIsTheGradientOfItsEnergy) {
   // F_eps depends on eps alone and F_kappa is radial: F = dU/dq with
   // U = I_e(l0 eps)/l0^2 + I_b(l0 |kappa|)/l0, even with the tanh stiffening.
-  DynamicsParams p;
+  DynamicsConfig p;
   p.asymmetry = 0.0;
   const double states[][3] = {{0.03, 10.0, -5.0}, {-0.07, -25.0, 30.0}, {0.001, 0.1, 0.2}};
   for (const auto& q : states) {
@@ -117,7 +117,7 @@ TEST(SecantElastic, WithoutTheAsymmetryItIsTheGradientOfItsEnergy) {
   }
   // With it, the secant force has a curl (it is not a gradient): the work around a small loop
   // in the curvature plane does not vanish.
-  DynamicsParams a;
+  DynamicsConfig a;
   const double r = 20.0, loop = 2.0;
   double work = 0.0;
   const int steps = 4000;
@@ -136,7 +136,7 @@ TEST(SecantElastic, EnergyIntegralsMatchQuadratureOfTheirStiffnessesDownToTinySt
   // Gauss-Legendre sum of k(s) s, from strains where the closed form cancels (ln cosh y ~ y^2/2
   // from |y| + ln(...) - ln 2) to large ones: relative 1e-13; and U_e's scaling
   // I_e(l0 eps)/l0^2 + I_b(l0 |kappa|)/l0.
-  const DynamicsParams p;
+  const DynamicsConfig p;
   std::vector<double> nodes, weights;
   gauss_legendre_01(8, nodes, weights);
   auto quad = [&](const std::array<double, 3>& c, double x) {
@@ -162,7 +162,7 @@ TEST(SecantElastic, EnergyIntegralsMatchQuadratureOfTheirStiffnessesDownToTinySt
     const double expect = quad(p.bending, beta);
     EXPECT_NEAR(u, expect, 1e-13 * std::abs(expect)) << "bending beta = " << beta << " rad";
   }
-  DynamicsParams sym;
+  DynamicsConfig sym;
   sym.asymmetry = 0.0;
   double F[3], u;
   secant_elastic_force(sym, kL0, 0.05, 0.0, 0.6 / kL0, 3, F, &u, nullptr);

@@ -27,8 +27,8 @@ constexpr double kDeg = kPi / 180.0;
 bool sanitized() { return std::getenv("SOFTIK_SANITIZED") != nullptr; }
 int scaled(int n) { return sanitized() ? std::max(10, n / 8) : n; }
 
-IkOptions options(IkSolverKind solver, GlobalSearch global) {
-  IkOptions o;
+IkConfig options(IkSolverKind solver, GlobalSearch global) {
+  IkConfig o;
   o.solver = solver;
   o.global = global;
   return o;
@@ -270,7 +270,7 @@ TEST(IkGlobal, WithoutTheFallbackTriggeredAutoReturnsTheLocalSolvesPosturesBitwi
   {
     RobotModel m;
     m.segments.assign(1, SegmentSpec{});
-    TrajectorySpec spec;
+    TrajectoryConfig spec;
     spec.points = scaled(300);
     cases.push_back({m, sample_trajectory(spec).value(), SecondaryTask::None});
   }
@@ -290,7 +290,7 @@ TEST(IkGlobal, WithoutTheFallbackTriggeredAutoReturnsTheLocalSolvesPosturesBitwi
   int compared = 0;
   for (const Case& c : cases)
     for (IkSolverKind solver : {IkSolverKind::Sqp, IkSolverKind::Dls}) {
-      IkOptions off = options(solver, GlobalSearch::Off), autom = options(solver, GlobalSearch::Auto);
+      IkConfig off = options(solver, GlobalSearch::Off), autom = options(solver, GlobalSearch::Auto);
       off.secondary = autom.secondary = c.secondary;
       const IkTrack a = solve_track(c.robot, off, c.path);
       const IkTrack b = solve_track(c.robot, autom, c.path);
@@ -327,7 +327,7 @@ TEST(IkGlobal, AlwaysReachesEveryPointAndNeverMovesFartherThanTheLocalSolve) {
 TEST(IkGlobal, ValidationRejectsANegativeBudget) {
   RobotModel m;
   m.segments.assign(2, SegmentSpec{});
-  IkOptions o;
+  IkConfig o;
   o.restarts = -1;
   EXPECT_FALSE(validate_ik(m, o).ok());
   o.restarts = 0;

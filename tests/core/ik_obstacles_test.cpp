@@ -53,13 +53,13 @@ Trajectory loop_behind(int points) {
 
 TEST(IkObstacles, ReturnedPosturesNeverViolateTheClearanceAndReachableTargetsAreReached) {
   const RobotModel m = two_segments(6.5);
-  IkOptions o;
+  IkConfig o;
   o.obstacles = {Obstacle::sphere({40, 0, 50}, 10.0)};
   o.clearance_mm = 2.0;
   const Trajectory path = loop_behind(scaled(120));
   // Without the obstacle the solver walks through it: the test has teeth
   {
-    IkOptions free = o;
+    IkConfig free = o;
     free.obstacles.clear();
     int violating = 0;
     for (const IkPoint& p : solve_track(m, free, path).points)
@@ -89,7 +89,7 @@ TEST(IkObstacles, TargetInsideAnObstacleIsBlockedAtTheClosestCollisionFreePostur
   const RobotModel m = two_segments(4.0);
   const Eigen::Vector3d centre(30, 20, 90);
   const double R = 12.0, c = 1.5;
-  IkOptions o;
+  IkConfig o;
   o.obstacles = {Obstacle::sphere(centre, R)};
   o.clearance_mm = c;
   Trajectory path;
@@ -147,12 +147,12 @@ TEST(IkObstacles, EveryKindConstrainsAPlanarAndASpatialRobot) {
     cases.push_back({m, {Obstacle::sphere({90, 20, 0}, 8.0), Obstacle::plane({0, -25, 0}, {0, 1, 0})}, path});
   }
   for (const Case& c : cases) {
-    IkOptions o;
+    IkConfig o;
     o.obstacles = c.obstacles;
     o.clearance_mm = 1.0;
     // Without them the obstacles would be hit
     int violating = 0;
-    for (const IkPoint& p : solve_track(c.robot, IkOptions{}, c.path).points)
+    for (const IkPoint& p : solve_track(c.robot, IkConfig{}, c.path).points)
       violating += min_clearance_mm(c.robot, c.obstacles, o.clearance_mm, p.q) < o.clearance_mm;
     EXPECT_GT(violating, 0);
     const IkTrack track = solve_track(c.robot, o, c.path);
@@ -170,7 +170,7 @@ TEST(IkObstacles, EveryKindConstrainsAPlanarAndASpatialRobot) {
 
 TEST(IkObstacles, AnObstacleHoldingTheBaseOrANonSqpSolverIsInvalidInput) {
   const RobotModel m = two_segments(2.0);
-  IkOptions o;
+  IkConfig o;
   o.obstacles = {Obstacle::sphere({40, 0, 50}, 10.0), Obstacle::sphere({0, 0, 3}, 5.0)};
   const Status s = validate_ik(m, o);
   ASSERT_FALSE(s.ok());
@@ -193,7 +193,7 @@ TEST(IkObstacles, WithoutObstaclesTheClearanceIsNotANumber) {
   Trajectory one;
   one.t_s = {0.0};
   one.p_mm = {{20, 0, 100}};
-  const IkPoint p = solve_track(two_segments(0.0), IkOptions{}, one).points[0];
+  const IkPoint p = solve_track(two_segments(0.0), IkConfig{}, one).points[0];
   EXPECT_TRUE(std::isnan(p.clearance_mm));
   EXPECT_TRUE(p.converged);
   EXPECT_EQ(p.reason, IkReason::Converged);

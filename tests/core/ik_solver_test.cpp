@@ -102,15 +102,15 @@ Trajectory random_walk_path(const RobotModel& m, int points, std::mt19937& rng, 
   return path;
 }
 
-IkOptions options_for(IkSolverKind solver) {
-  IkOptions o;
+IkConfig options_for(IkSolverKind solver) {
+  IkConfig o;
   o.solver = solver;
   return o;
 }
 
 TEST(IkSolver, SingleSegmentIkEqualsClosedFormForEverySolver) {
   const RobotModel m = single_segment();
-  TrajectorySpec spec;  // the rose flower, 25 mm at z = 60
+  TrajectoryConfig spec;  // the rose flower, 25 mm at z = 60
   spec.points = scaled(400);
   const Trajectory path = sample_trajectory(spec).value();
   for (IkSolverKind solver : {IkSolverKind::Sqp, IkSolverKind::Dls, IkSolverKind::Analytic}) {
@@ -220,7 +220,7 @@ TEST(IkSolver, TipAngleHoldsWhereRedundancyAllows) {
   }
   ASSERT_GT(path.size(), 20u);
   for (IkSolverKind solver : {IkSolverKind::Sqp, IkSolverKind::Dls}) {
-    IkOptions o = options_for(solver);
+    IkConfig o = options_for(solver);
     o.secondary = SecondaryTask::TipAngle;
     o.secondary_angle_rad = 30 * kDeg;
     const IkTrack track = solve_track(m, o, path);
@@ -239,7 +239,7 @@ TEST(IkSolver, TipAngleYieldsToPositionWhereInfeasible) {
   std::mt19937 rng(6);
   const Trajectory path = random_walk_path(m, scaled(80), rng, 0.02);
   for (IkSolverKind solver : {IkSolverKind::Sqp, IkSolverKind::Dls}) {
-    IkOptions o = options_for(solver);
+    IkConfig o = options_for(solver);
     o.secondary = SecondaryTask::TipAngle;
     o.secondary_angle_rad = 150 * kDeg;
     const IkTrack track = solve_track(m, o, path);
@@ -268,7 +268,7 @@ TEST(IkSolver, TipDirectionHoldsOnSShapedPostures) {
     path.p_mm.push_back(tip_position(m, q));
   }
   for (IkSolverKind solver : {IkSolverKind::Sqp, IkSolverKind::Dls}) {
-    IkOptions o = options_for(solver);
+    IkConfig o = options_for(solver);
     o.secondary = SecondaryTask::TipDirection;
     o.secondary_direction = Eigen::Vector3d::UnitZ();
     const IkTrack track = solve_track(m, o, path);
@@ -302,7 +302,7 @@ TEST(IkSolver, UnreachableTargetGivesClosestPostureFlaggedAndFinite) {
 
 TEST(IkSolver, PathCirclingTheBaseAxisDoesNotStall) {
   const RobotModel m = single_segment();
-  TrajectorySpec spec;
+  TrajectoryConfig spec;
   spec.kind = TrajectoryKind::Circle;
   spec.centre_mm = {0, 0, 60};
   spec.radius_mm = 20;
@@ -351,10 +351,10 @@ TEST(IkSolver, ThetaZeroStartDoesNotTrapAndAxisCrossingsSolve) {
 
 TEST(IkSolver, ProgressIsReportedAtMostAboutAHundredTimes) {
   const RobotModel m = single_segment();
-  TrajectorySpec spec;
+  TrajectoryConfig spec;
   spec.points = scaled(1150);
   const Trajectory path = sample_trajectory(spec).value();
-  IkOptions o = options_for(IkSolverKind::Dls);
+  IkConfig o = options_for(IkSolverKind::Dls);
   int calls = 0;
   std::size_t last = 0, last_total = 0;
   o.on_progress = [&](std::size_t done, std::size_t total) {
@@ -371,7 +371,7 @@ TEST(IkSolver, ProgressIsReportedAtMostAboutAHundredTimes) {
 }
 
 TEST(IkSolver, ValidationRejectsMismatchedOptions) {
-  IkOptions o;
+  IkConfig o;
   o.solver = IkSolverKind::Analytic;
   EXPECT_FALSE(validate_ik(multi_segment(2, 3, Convention::Pcc, 90), o).ok());
   EXPECT_TRUE(validate_ik(single_segment(), o).ok());

@@ -12,7 +12,7 @@ namespace {
 using testing::three_point_track;
 
 TEST(IkSummary, MatchesHandComputedMeansMediansAndMaxima) {
-  IkOptions options;
+  IkConfig options;
   options.secondary = SecondaryTask::TipDirection;
   const IkSummary m = summarize(three_point_track(), options);
   EXPECT_EQ(m.points, 3);
@@ -37,9 +37,9 @@ TEST(IkSummary, MatchesHandComputedMeansMediansAndMaxima) {
 TEST(IkSummary, MedianOfAnEvenCountAndTheEmptyTrack) {
   IkTrack t = three_point_track();
   t.points.pop_back();  // 1000 and 2000 us
-  EXPECT_NEAR(summarize(t, IkOptions{}).median_solve_ms, 1.5, 1e-12);
-  EXPECT_FALSE(summarize(t, IkOptions{}).has_secondary);
-  const IkSummary empty = summarize(IkTrack{}, IkOptions{});
+  EXPECT_NEAR(summarize(t, IkConfig{}).median_solve_ms, 1.5, 1e-12);
+  EXPECT_FALSE(summarize(t, IkConfig{}).has_secondary);
+  const IkSummary empty = summarize(IkTrack{}, IkConfig{});
   EXPECT_EQ(empty.points, 0);
   EXPECT_EQ(empty.mean_error_mm, 0.0);
 }
@@ -56,7 +56,7 @@ TEST(IkSummary, FallbackReasonsAndClearance) {
   t.points[0].clearance_mm = 4.0;
   t.points[1].clearance_mm = 1.25;
   t.points[2].clearance_mm = 2.0;
-  IkOptions options;
+  IkConfig options;
   options.global = GlobalSearch::Always;
   const IkSummary free = summarize(t, options);
   EXPECT_EQ(free.global, GlobalSearch::Always);

@@ -34,8 +34,8 @@ Eigen::VectorXd random_state(int n, int vps, unsigned seed, double kscale = 15.0
 
 // A conservative model: mass conserved (Lagrangian), no asymmetry (the secant force is then the
 // gradient of U_e, tanh stiffening and all), no damping, no creep.
-DynamicsParams conservative() {
-  DynamicsParams p;
+DynamicsConfig conservative() {
+  DynamicsConfig p;
   p.mass_convention = MassConvention::Conserving;
   p.asymmetry = 0.0;
   p.damping_elongation = p.damping_bending = 0.0;
@@ -108,8 +108,8 @@ TEST(Integrator, StorageBalanceWithDampingAndCreep) {
   // - lam^T Klm G2^-1 G1 lam: the creep states only dissipate. The step's work and dissipation
   // (trapezoidal sums) close the balance to the integrator's order, and with tau = 0 the storage
   // never rises above where it was.
-  DynamicsParams p = conservative();
-  const DynamicsParams published;
+  DynamicsConfig p = conservative();
+  const DynamicsConfig published;
   p.damping_elongation = published.damping_elongation;
   p.damping_bending = published.damping_bending;
   p.creep = true;
@@ -153,7 +153,7 @@ TEST(Integrator, CreepStatesFollowTheirLinearEquation) {
   // With the creep's gain 0 it exerts no force, so a robot at rest without gravity or input stays
   // at rest (qd = 0) and lam' = -G1 lam: lam(t) = lam0 exp(-g1 t), each step multiplying by the
   // trapezoid's (1 + z/2)/(1 - z/2), z = -g1 h.
-  DynamicsParams p;
+  DynamicsConfig p;
   p.creep_gain = {0.0, 0.0};  // the creep does not push back: the robot stays at rest
   p.gravity_mps2.setZero();
   PccDynamics dyn(robot(1, false), p);
@@ -172,7 +172,7 @@ TEST(Integrator, CreepStatesFollowTheirLinearEquation) {
 }
 
 TEST(Integrator, CreepOffLeavesItsStatesAndAddsNoForce) {
-  DynamicsParams on, off;
+  DynamicsConfig on, off;
   off.creep = false;
   PccDynamics a(robot(1, false), on), b(robot(1, false), off);
   Trapezoidal ia(a), ib(b);
@@ -188,10 +188,10 @@ TEST(Integrator, CreepOffLeavesItsStatesAndAddsNoForce) {
 }
 
 TEST(Integrator, EqualPressuresWithoutGravityExtendStraightToTheElongationBalance) {
-  DynamicsParams p;
+  DynamicsConfig p;
   p.gravity_mps2.setZero();
   PccDynamics dyn(robot(1, false), p);
-  ActuatorParams a;
+  ActuatorConfig a;
   const double pressure = 60e3;
   const Eigen::VectorXd tau = input_map(a, 1, false) * Eigen::VectorXd::Constant(3, pressure);
   // Independent balance: k_e(l0 eps) eps = 3 a_e P, by bisection.
@@ -216,12 +216,12 @@ TEST(Integrator, ConstantPressureEquilibriumSolvesTheStaticBalance) {
   // must solve K(q) q + G(q) = H u (creep vanishes at rest), found here by Newton with a
   // finite-difference Jacobian.
   for (MassConvention mc : {MassConvention::Code, MassConvention::Conserving}) {
-    DynamicsParams p;
+    DynamicsConfig p;
     p.mass_convention = mc;
     p.gravity_mps2 = Eigen::Vector3d(-9.81, 0, 0);
     PccDynamics dyn(robot(1, false), p);
     DynamicsData d(dyn);
-    ActuatorParams a;
+    ActuatorConfig a;
     const Eigen::Vector3d u(80e3, 10e3, -20e3);
     const Eigen::VectorXd tau = input_map(a, 1, false) * u;
     auto residual = [&](const Eigen::VectorXd& q) {
@@ -254,8 +254,8 @@ TEST(Integrator, StepsOfTheSameStateGiveTheSameBits) {
   // Deterministic: a fresh integrator from the same state reproduces every bit; the
   // continued run (reusing the last step's end) equals the restarted one to rounding of the
   // Newton tolerance.
-  PccDynamics dyn(robot(1, false), DynamicsParams{});
-  const Eigen::VectorXd tau = input_map(ActuatorParams{}, 1, false) * Eigen::Vector3d(30e3, 5e3, 12e3);
+  PccDynamics dyn(robot(1, false), DynamicsConfig{});
+  const Eigen::VectorXd tau = input_map(ActuatorConfig{}, 1, false) * Eigen::Vector3d(30e3, 5e3, 12e3);
   auto run = [&]() {
     Trapezoidal integ(dyn);
     Eigen::VectorXd q = Eigen::Vector3d(0.01, 3.0, -2.0), qd = Eigen::VectorXd::Zero(3), lam = qd;

@@ -55,7 +55,7 @@ TEST(StateConversion, KinematicTipEqualsTheDynamicBackboneTip) {
   // Compensated PCC kinematics and the dynamics' arc chain describe the same robot.
   for (bool planar : {false, true}) {
     const RobotModel m = robot(4, planar);
-    PccDynamics dyn(m, DynamicsParams{});  // the dynamics' backbone in its own coordinates
+    PccDynamics dyn(m, DynamicsConfig{});  // the dynamics' backbone in its own coordinates
     Eigen::VectorXd s(dyn.dof());
     for (int j = 0; j < dyn.dof(); ++j)
       s[j] = (j % dyn.vars_per_segment() == 0) ? 0.01 * (j + 1) : 3.0 * std::sin(1.7 * j + 0.3);

@@ -59,9 +59,9 @@ TEST(StaticPressure, MinPressureLowersThePressureNormAgainstNoneAndKeepsThePosit
   // 60 points under the sanitizers too: on their 10-point path 5 were lower, and "more than half"
   // is a statement about the path, not about the build
   const test_paths::PosturePath gen = test_paths::smooth_posture_path(m, 60, 9, 1.0);
-  IkOptions none;
+  IkConfig none;
   none.static_pressure = StaticPressureSpec{};
-  IkOptions minp = none;
+  IkConfig minp = none;
   minp.secondary = SecondaryTask::MinPressure;
   ASSERT_TRUE(validate_ik(m, minp).ok());
   const IkTrack a = solve_track(m, none, gen.path);
@@ -92,7 +92,7 @@ TEST(StaticPressure, MinPressureLowersThePressureNormAgainstNoneAndKeepsThePosit
 
 TEST(StaticPressure, MinPressureNeedsTheStaticModelWithBellows) {
   const RobotModel m = two_segments();
-  IkOptions o;
+  IkConfig o;
   o.secondary = SecondaryTask::MinPressure;
   EXPECT_FALSE(validate_ik(m, o).ok());
   o.static_pressure = StaticPressureSpec{};

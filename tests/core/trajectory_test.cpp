@@ -12,7 +12,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 TEST(Trajectory, CirclePointsLieAtTheRadiusInTheirPlane) {
-  TrajectorySpec s;
+  TrajectoryConfig s;
   s.kind = TrajectoryKind::Circle;
   s.points = 101;
   s.duration_s = 4.0;
@@ -36,7 +36,7 @@ TEST(Trajectory, CirclePointsLieAtTheRadiusInTheirPlane) {
 }
 
 TEST(Trajectory, TiltedCircleStaysOrthogonalToItsNormal) {
-  TrajectorySpec s;
+  TrajectoryConfig s;
   s.kind = TrajectoryKind::Circle;
   s.points = 37;
   s.normal = Eigen::Vector3d(1, 1, 1);
@@ -51,7 +51,7 @@ TEST(Trajectory, TiltedCircleStaysOrthogonalToItsNormal) {
 }
 
 TEST(Trajectory, HelixRisesByPitchPerTurn) {
-  TrajectorySpec s;
+  TrajectoryConfig s;
   s.kind = TrajectoryKind::Helix;
   s.points = 201;
   s.turns = 2;
@@ -67,7 +67,7 @@ TEST(Trajectory, HelixRisesByPitchPerTurn) {
 }
 
 TEST(Trajectory, LineIsUniform) {
-  TrajectorySpec s;
+  TrajectoryConfig s;
   s.kind = TrajectoryKind::Line;
   s.points = 11;
   s.start_mm = {0, 0, 60};
@@ -79,7 +79,7 @@ TEST(Trajectory, LineIsUniform) {
 }
 
 TEST(Trajectory, RoseHasFourPetalsOfTheRadius) {
-  TrajectorySpec s;  // defaults: rose, 4 petals, radius 25 at z = 60
+  TrajectoryConfig s;  // defaults: rose, 4 petals, radius 25 at z = 60
   s.points = 1601;
   const auto r = sample_trajectory(s);
   ASSERT_TRUE(r.ok());
@@ -99,7 +99,7 @@ TEST(Trajectory, RoseHasFourPetalsOfTheRadius) {
 }
 
 TEST(Trajectory, AuthorsFlowerHasFourPetalsThroughTheCentre) {
-  TrajectorySpec s;
+  TrajectoryConfig s;
   s.flower_style = FlowerStyle::Authors;
   s.points = 1000;
   s.centre_mm = {100, 100, 100};
@@ -135,7 +135,7 @@ TEST(Trajectory, AuthorsFlowerHasFourPetalsThroughTheCentre) {
 }
 
 TEST(Trajectory, AuthorsFlowerNeedsFourEqualPetals) {
-  TrajectorySpec s;
+  TrajectoryConfig s;
   s.flower_style = FlowerStyle::Authors;
   s.points = 1001;
   const auto r = sample_trajectory(s);
@@ -145,7 +145,7 @@ TEST(Trajectory, AuthorsFlowerNeedsFourEqualPetals) {
 }
 
 TEST(Trajectory, ExpressionEvaluatesTheFormula) {
-  TrajectorySpec s;
+  TrajectoryConfig s;
   s.kind = TrajectoryKind::Expression;
   s.points = 50;
   s.t_min = 0;
@@ -162,7 +162,7 @@ TEST(Trajectory, ExpressionEvaluatesTheFormula) {
 }
 
 TEST(Trajectory, BadExpressionIsInvalidInputNamingTheKey) {
-  TrajectorySpec s;
+  TrajectoryConfig s;
   s.kind = TrajectoryKind::Expression;
   s.points = 5;
   s.y_expr = "3 + foo(t)";
@@ -181,7 +181,7 @@ TEST(Trajectory, BadExpressionIsInvalidInputNamingTheKey) {
 }
 
 TEST(Trajectory, WaypointsAreKeptOrResampledByArcLength) {
-  TrajectorySpec s;
+  TrajectoryConfig s;
   s.kind = TrajectoryKind::Waypoints;
   s.points = 0;
   s.duration_s = 2.0;
@@ -201,7 +201,7 @@ TEST(Trajectory, WaypointsAreKeptOrResampledByArcLength) {
 }
 
 TEST(Trajectory, SamplingIsDeterministic) {
-  TrajectorySpec s;
+  TrajectoryConfig s;
   s.points = 300;
   const auto a = sample_trajectory(s), b = sample_trajectory(s);
   ASSERT_TRUE(a.ok() && b.ok());

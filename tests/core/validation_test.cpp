@@ -153,7 +153,7 @@ TEST(MeasuredComparison, MapsToTheSensorFrameInterpolatesAndAverages) {
   MeasuredRecord rec;
   rec.t_s = {0.0, 1.0, 2.0};
   rec.value = {Eigen::Vector2d(1.0, 1.0), Eigen::Vector2d(3.0, 1.0), Eigen::Vector2d(3.0, -1.0)};
-  const PccDynamics dyn(actuator(), DynamicsParams{});
+  const PccDynamics dyn(actuator(), DynamicsConfig{});
   MeasuredSpec spec;
   spec.rotation_rad = M_PI / 2;  // Rx(90 deg) [0, ky, -kx] = [0, kx, ky]
   spec.offsets[0] = 1.0;

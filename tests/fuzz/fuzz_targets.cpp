@@ -68,7 +68,7 @@ const char* waypoints_target(const std::uint8_t* data, std::size_t size) {
 
 const char* expression_target(const std::uint8_t* data, std::size_t size) {
   if (size < 3) return nullptr;
-  core::TrajectorySpec spec;
+  core::TrajectoryConfig spec;
   spec.kind = core::TrajectoryKind::Expression;
   spec.points = 1 + data[0] % 64;
   spec.t_min = static_cast<double>(static_cast<std::int8_t>(data[1]));

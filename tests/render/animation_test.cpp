@@ -21,7 +21,7 @@ bool inside(const View& v, const Eigen::Vector3d& p) {
 }
 
 TEST(Animation, FollowKeepsTheTipInFrameWhereAStillCameraLosesIt) {
-  RenderSettings s = small_settings();
+  RenderConfig s = small_settings();
   s.view.zoom = 4;
   const AnimationInput in = testing::test_input(2.0);
   const Animation still(in, s);
@@ -37,7 +37,7 @@ TEST(Animation, FollowKeepsTheTipInFrameWhereAStillCameraLosesIt) {
 }
 
 TEST(Animation, OrbitTurnsTheAzimuthAtItsRate) {
-  RenderSettings s = small_settings();
+  RenderConfig s = small_settings();
   s.view.orbit_deg_per_s = 90;
   const Animation a(testing::test_input(1.0), s);
   auto azimuth = [&](int f) {
@@ -51,7 +51,7 @@ TEST(Animation, OrbitTurnsTheAzimuthAtItsRate) {
 }
 
 TEST(Animation, TargetRingTrackedColourShadowsAndTheSecondaryArrow) {
-  RenderSettings s = small_settings();
+  RenderConfig s = small_settings();
   AnimationInput in = testing::test_input_with_sim(1.0);
   in.secondary = core::SecondaryTask::TipDirection;
   in.secondary_direction = Eigen::Vector3d(1, 0, 0);
@@ -92,7 +92,7 @@ TEST(Animation, TargetRingTrackedColourShadowsAndTheSecondaryArrow) {
 }
 
 TEST(Animation, ATooSmallFrameHasNoPanelAndSaysSo) {
-  RenderSettings s = small_settings();
+  RenderConfig s = small_settings();
   s.width = 160;
   s.height = 90;
   const Animation a(testing::test_input_with_sim(1.0), s);

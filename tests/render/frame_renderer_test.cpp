@@ -123,7 +123,7 @@ TEST_F(FrameRendererTest, ATranslucentBoxShowsWhatIsInsideIt) {
 }
 
 TEST_F(FrameRendererTest, EverySegmentsLinksAppearWhereTheirNodesProject) {
-  const RenderSettings s = small_settings();
+  const RenderConfig s = small_settings();
   const Animation anim(test_input(), s);
   for (int frame : {0, 5}) {
     Image img;
@@ -162,7 +162,7 @@ TEST_F(FrameRendererTest, SameFrameTwiceGivesByteIdenticalPng) {
 
 TEST_F(FrameRendererTest, CopiedPlotPanelGivesTheSamePixelsAsDrawingIt) {
   // Big enough for the four plots of the panel to be drawn; the cursor moves from frame to frame.
-  RenderSettings s = small_settings();
+  RenderConfig s = small_settings();
   s.width = 640;
   s.height = 360;
   const Animation anim(test_input(), s);
@@ -185,7 +185,7 @@ TEST_F(FrameRendererTest, CopiedPlotPanelGivesTheSamePixelsAsDrawingIt) {
 }
 
 TEST_F(FrameRendererTest, TransparentBackgroundLeavesAlphaZeroWhereNothingIsDrawn) {
-  RenderSettings s = small_settings();
+  RenderConfig s = small_settings();
   s.background = "transparent";
   const Animation anim(test_input(), s);
   Image img;
@@ -215,7 +215,7 @@ TEST_F(FrameRendererTest, TransparentBackgroundLeavesAlphaZeroWhereNothingIsDraw
 }
 
 TEST_F(FrameRendererTest, ThemesChangeTheBackgroundAndTheInk) {
-  RenderSettings s = small_settings();
+  RenderConfig s = small_settings();
   for (const char* name : {"light", "dark", "paper"}) {
     s.theme = name;
     Image img;

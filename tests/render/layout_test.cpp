@@ -132,7 +132,7 @@ TEST(FrameLayout, NoTextOverlapsAnotherOrTheRobotAtAnySizeAndCamera) {
     gl.set_record_text(true);
     for (const Case& c : cases()) {
       for (const std::string& camera : c.cameras) {
-        RenderSettings s;
+        RenderConfig s;
         s.width = w;
         s.height = h;
         s.fps = 5;

@@ -27,7 +27,7 @@ TEST(Movie, KeyFramesSpreadEvenlyIncludingFirstAndLast) {
 
 TEST(Movie, WritesVideoPosterKeyFramesPlotsAndEveryFrame) {
   const auto dir = testing::scratch("movie_all");
-  RenderSettings s = testing::small_settings();
+  RenderConfig s = testing::small_settings();
   s.png_frames = true;
   const Animation anim(testing::test_input(1.0), s);
   ASSERT_EQ(anim.frame_count(), 11);  // 0, 0.1, ..., 1.0 s at 10 fps
@@ -76,7 +76,7 @@ TEST(Movie, WritesVideoPosterKeyFramesPlotsAndEveryFrame) {
   EXPECT_EQ(plot.value().width, s.plot_width);
   EXPECT_EQ(plot.value().height, s.plot_height);
   // plot_scale: the same plot at twice the pixels.
-  RenderSettings s2 = s;
+  RenderConfig s2 = s;
   s2.plot_scale = 2;
   const auto dir2 = testing::scratch("movie_scale2");
   ASSERT_TRUE(render_movie(Animation(testing::test_input(), s2), s2, dir2).ok());
@@ -88,7 +88,7 @@ TEST(Movie, WritesVideoPosterKeyFramesPlotsAndEveryFrame) {
 }
 
 TEST(Movie, RenderingTheSameSceneTwiceGivesByteIdenticalPngs) {
-  RenderSettings s = testing::small_settings();
+  RenderConfig s = testing::small_settings();
   s.png_frames = true;
   const Animation anim(testing::test_input(0.5), s);
   const auto a = testing::scratch("movie_det_a"), b = testing::scratch("movie_det_b");
@@ -105,7 +105,7 @@ TEST(Movie, RenderingTheSameSceneTwiceGivesByteIdenticalPngs) {
 
 TEST(Movie, InvalidSettingsAreRejectedBeforeAnyFileIsWritten) {
   const auto dir = testing::scratch("movie_bad");
-  RenderSettings s = testing::small_settings();
+  RenderConfig s = testing::small_settings();
   s.width = 321;
   const Animation anim(testing::test_input(0.3), testing::small_settings());
   auto out = render_movie(anim, s, dir);

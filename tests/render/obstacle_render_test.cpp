@@ -26,7 +26,7 @@ AnimationInput with_obstacles() {
 }
 
 TEST(ObstacleFrames, EveryViewDrawsTheObstaclesTranslucent) {
-  RenderSettings s = small_settings();
+  RenderConfig s = small_settings();
   s.camera = "iso";
   s.second_camera = "top";
   const AnimationInput in = with_obstacles();

@@ -96,7 +96,7 @@ TEST(RunPlots, TheTrackingErrorIsTheSummarysPerStepError) {
   log.max_length_mm = 70;
   const core::SimSummary summary = core::summarize(log, core::SimulationConfig{});
   ASSERT_EQ(summary.error_mm.size(), 3u);
-  const AnimationInput in = animation_input("s", "t", testing::test_input().robot, core::IkOptions{}, core::Trajectory{},
+  const AnimationInput in = animation_input("s", "t", testing::test_input().robot, core::IkConfig{}, core::Trajectory{},
                                             core::IkTrack{}, &log, &summary);
   const auto plots = run_plots(in, theme_or_light("light"));
   const auto it = std::find_if(plots.begin(), plots.end(), [](const PlotSpec& p) { return p.stem == "tip_error"; });
@@ -105,7 +105,7 @@ TEST(RunPlots, TheTrackingErrorIsTheSummarysPerStepError) {
   EXPECT_EQ(it->series[1].label, "tracking");
   EXPECT_EQ(it->series[1].y, (std::vector<double>{5.0, 0.0, 1.0}));
   // Without a summary the error is unknown (NaN), not recomputed.
-  const AnimationInput bare = animation_input("s", "t", testing::test_input().robot, core::IkOptions{}, core::Trajectory{},
+  const AnimationInput bare = animation_input("s", "t", testing::test_input().robot, core::IkConfig{}, core::Trajectory{},
                                               core::IkTrack{}, &log, nullptr);
   EXPECT_TRUE(std::isnan(bare.sim_error_mm[0]));
 }

@@ -119,8 +119,8 @@ inline AnimationInput planar_input(double seconds = 2.0) {
   return in;
 }
 
-inline RenderSettings small_settings() {
-  RenderSettings s;
+inline RenderConfig small_settings() {
+  RenderConfig s;
   s.width = 320;
   s.height = 180;
   s.fps = 10;

@@ -158,9 +158,9 @@ TEST(VideoEncoder, MissingEncoderIsARuntimeErrorAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(dir / "none.mp4"));
 }
 
-TEST(RenderSettings, OddZeroAndAbsurdSizesGetAClearError) {
+TEST(RenderConfig, OddZeroAndAbsurdSizesGetAClearError) {
   for (auto [w, h] : std::vector<std::pair<int, int>>{{321, 180}, {320, 181}, {0, 0}, {100000, 100000}, {-2, 180}}) {
-    RenderSettings s;
+    RenderConfig s;
     s.width = w;
     s.height = h;
     const Status st = validate(s);
@@ -169,7 +169,7 @@ TEST(RenderSettings, OddZeroAndAbsurdSizesGetAClearError) {
     EXPECT_NE(st.error().message.find(std::to_string(w) + "x" + std::to_string(h)), std::string::npos) << st.error().message;
     EXPECT_NE(st.error().message.find("even"), std::string::npos) << st.error().message;
   }
-  RenderSettings ok;
+  RenderConfig ok;
   ok.width = 1920;
   ok.height = 1080;
   EXPECT_TRUE(validate(ok).ok());

@@ -72,7 +72,7 @@ void make_synthetic(Synthetic& s, bool with_sim) {
   in.ik = &s.ik;
   in.sim = with_sim ? &s.sim : nullptr;
   in.files = &s.files;
-  in.metrics.ik = core::summarize(s.ik, core::IkOptions{});
+  in.metrics.ik = core::summarize(s.ik, core::IkConfig{});
   if (with_sim) {
     s.sim.max_length_mm = 64.4;
     in.metrics.sim = core::summarize(s.sim, core::SimulationConfig{});

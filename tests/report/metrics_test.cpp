@@ -14,8 +14,8 @@ using testing::three_point_track;
 
 TEST(Checks, ThresholdsPassAndFailOnTheRightSide) {
   RunMetrics m;
-  m.ik = core::summarize(three_point_track(), core::IkOptions{});
-  Checks c;
+  m.ik = core::summarize(three_point_track(), core::IkConfig{});
+  ChecksConfig c;
   c.max_ik_error_mm = 3.0;      // max 3: passes (<=)
   c.min_converged_pct = 70.0;   // 66.7 %: fails
   CheckReport r = evaluate_checks(c, m);
@@ -29,8 +29,8 @@ TEST(Checks, ThresholdsPassAndFailOnTheRightSide) {
 
 TEST(Checks, TrackingThresholdWithoutSimulationFailsAsNotMeasured) {
   RunMetrics m;
-  m.ik = core::summarize(three_point_track(), core::IkOptions{});
-  Checks c;
+  m.ik = core::summarize(three_point_track(), core::IkConfig{});
+  ChecksConfig c;
   c.max_tracking_error_pct = 2.5;
   const CheckReport r = evaluate_checks(c, m);
   ASSERT_EQ(r.outcomes.size(), 1u);
@@ -40,11 +40,11 @@ TEST(Checks, TrackingThresholdWithoutSimulationFailsAsNotMeasured) {
 
 TEST(Checks, FailedSimulationFailsEvenWithoutThresholds) {
   RunMetrics m;
-  m.ik = core::summarize(three_point_track(), core::IkOptions{});
+  m.ik = core::summarize(three_point_track(), core::IkConfig{});
   m.sim.emplace();
   m.sim->failed = true;
   m.sim->failure = "NaN at t = 1 s";
-  const CheckReport r = evaluate_checks(Checks{}, m);
+  const CheckReport r = evaluate_checks(ChecksConfig{}, m);
   EXPECT_FALSE(r.passed);
   ASSERT_EQ(r.notes.size(), 1u);
   EXPECT_NE(r.notes[0].find("NaN"), std::string::npos);
@@ -54,7 +54,7 @@ TEST(Summary, JsonRoundTripKeepsMetricsAndVerdict) {
   RunSummary s;
   s.scene = "fig4";
   s.title = "t \"quoted\" <b>";
-  core::IkOptions secondary;
+  core::IkConfig secondary;
   secondary.secondary = core::SecondaryTask::TipDirection;
   s.metrics.ik = core::summarize(three_point_track(), secondary);
   s.metrics.stage_seconds = {{"ik", 0.25}, {"render", 1.5}};
@@ -63,7 +63,7 @@ TEST(Summary, JsonRoundTripKeepsMetricsAndVerdict) {
   s.metrics.sim->steady_max_error_pct = 0.75;
   s.metrics.sim->pressure.present = true;
   s.metrics.sim->pressure.bellows = 3;
-  Checks c;
+  ChecksConfig c;
   c.max_ik_error_mm = 1.0;
   s.checks = evaluate_checks(c, s.metrics);
   s.passed = s.checks.passed;
@@ -93,8 +93,8 @@ TEST(Summary, JsonRoundTripKeepsMetricsAndVerdict) {
 TEST(Summary, MinConditionAndWorkspaceCountsRoundTrip) {
   RunSummary s;
   s.scene = "ws";
-  s.metrics.ik = core::summarize(three_point_track(), core::IkOptions{});
-  Checks c;
+  s.metrics.ik = core::summarize(three_point_track(), core::IkConfig{});
+  ChecksConfig c;
   c.min_condition = 0.1;
   EXPECT_FALSE(evaluate_checks(c, s.metrics).passed);  // not measured
   EXPECT_FALSE(evaluate_checks(c, s.metrics).outcomes.at(0).value.has_value());

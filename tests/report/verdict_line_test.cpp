@@ -13,7 +13,7 @@ TEST(VerdictLine, NamesEveryFailingCheckWithValueAndRuleAndNothingWhenPassed) {
   m.ik.secondary_met = 15;
   m.ik.secondary_met_pct = 15;
   m.ik.max_error_mm = 1e-12;
-  Checks c;
+  ChecksConfig c;
   c.min_secondary_met_pct = 100;
   c.max_ik_error_mm = 1e-9;     // passes: not named
   c.max_tracking_error_pct = 2;  // no simulation: not measured
@@ -27,7 +27,7 @@ TEST(VerdictLine, NamesEveryFailingCheckWithValueAndRuleAndNothingWhenPassed) {
   EXPECT_NE(line.find("not measured"), std::string::npos) << line;
   EXPECT_EQ(line.find("max_ik_error_mm"), std::string::npos) << line;
 
-  Checks ok;
+  ChecksConfig ok;
   ok.max_ik_error_mm = 1e-9;
   EXPECT_EQ(failed_checks_line("x", evaluate_checks(ok, m)), "");
 }
