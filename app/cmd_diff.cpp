@@ -27,11 +27,14 @@ struct DiffArgs {
 
 // "x,y,w,h" with w, h > 0 (pixels).
 Result<report::DiffOptions::Rect> parse_mask(const std::string& text) {
-  static const std::regex re(R"(^\s*(-?\d{1,6})\s*,\s*(-?\d{1,6})\s*,\s*(\d{1,6})\s*,\s*(\d{1,6})\s*$)");
+  static const std::regex re(
+      R"(^\s*(-?\d{1,6})\s*,\s*(-?\d{1,6})\s*,\s*(\d{1,6})\s*,\s*(\d{1,6})\s*$)");
   std::smatch m;
   if (!std::regex_match(text, m, re) || std::stoi(m[3]) == 0 || std::stoi(m[4]) == 0)
-    return invalid_input("--mask \"" + text + "\": expected x,y,w,h in pixels with w, h > 0, e.g. 0,0,200,24");
-  return report::DiffOptions::Rect{std::stoi(m[1]), std::stoi(m[2]), std::stoi(m[3]), std::stoi(m[4])};
+    return invalid_input("--mask \"" + text +
+                         "\": expected x,y,w,h in pixels with w, h > 0, e.g. 0,0,200,24");
+  return report::DiffOptions::Rect{std::stoi(m[1]), std::stoi(m[2]), std::stoi(m[3]),
+                                   std::stoi(m[4])};
 }
 
 // Compares, writes the evidence folder atomically, prints the verdict; returns the exit code.
@@ -47,28 +50,30 @@ int run_diff(const DiffArgs& args_in) {
   const report::DiffLimits limits{args.max_diff_pixels, args.max_diff_ratio};
 
   // Compare (diff PNGs and copies go straight into the staging folder).
-  Result<report::DiffReport> r =
-      report::compare_images(args.expected, args.actual, args.options, limits, staged.value().path());
+  Result<report::DiffReport> r = report::compare_images(args.expected, args.actual, args.options,
+                                                        limits, staged.value().path());
   if (!r.ok()) return report_error(r.error());
   if (Status s = report::write_diff_report(r.value(), staged.value().path()); !s.ok())
     return report_error(s.error());
   if (Status s = staged.value().commit(); !s.ok()) return report_error(s.error());
   if (!args.junit.empty())
-    if (Status s = write_file_atomic(args.junit, report::diff_report_junit(r.value())); !s.ok()) return report_error(s.error());
+    if (Status s = write_file_atomic(args.junit, report::diff_report_junit(r.value())); !s.ok())
+      return report_error(s.error());
 
   // --approve: the failing actual images become the expected ones
   if (args.approve && !r.value().passed()) {
     auto copied = report::approve_failing(r.value());
     if (!copied.ok()) return report_error(copied.error());
-    std::cerr << report::diff_report_text(r.value()) << "approved " << copied.value().size() << " images into "
-              << args.expected << ":";
+    std::cerr << report::diff_report_text(r.value()) << "approved " << copied.value().size()
+              << " images into " << args.expected << ":";
     for (const auto& n : copied.value()) std::cerr << " " << n;
     std::cerr << "\n";
     for (const auto& e : r.value().images)
       if (e.verdict == report::Verdict::Missing)
         std::cerr << "not approved: " << e.name << " is missing from " << args.actual
                   << " (delete it from " << args.expected << " by hand if that is intended)\n";
-    std::cerr << "diff page (before approval): " << (staged.value().target() / "index.html").string() << "\n";
+    std::cerr << "diff page (before approval): "
+              << (staged.value().target() / "index.html").string() << "\n";
     return 0;
   }
 
@@ -116,8 +121,9 @@ void add_diff_command(CLI::App& app, int& exit_code) {
                   "x,y,w,h: ignore this rectangle (pixels, repeatable), e.g. the time text")
       ->allow_extra_args(false);
   cmd->add_option("--junit", args->junit, "also write a JUnit XML file (one testcase per image)");
-  cmd->add_flag("--approve", args->approve,
-                "copy the failing actual images over the expected ones (only those; exit 0 once done)");
+  cmd->add_flag(
+      "--approve", args->approve,
+      "copy the failing actual images over the expected ones (only those; exit 0 once done)");
   cmd->add_flag("-q,--quiet", args->quiet, "print nothing when everything passes");
   cmd->callback([args, &exit_code] { exit_code = run_diff(*args); });
 }

@@ -36,7 +36,8 @@ int run_ik(const IkArgs& args) {
 void add_ik_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<IkArgs>();
   auto* cmd = app.add_subcommand(
-      "ik", "Solve inverse kinematics along the scene's trajectory; write DIR/ik.csv and DIR/ik.json");
+      "ik",
+      "Solve inverse kinematics along the scene's trajectory; write DIR/ik.csv and DIR/ik.json");
   cmd->add_option("SCENE", args->scene,
                   "Scene file (.toml), or \"default\" / nothing for the built-in scene");
   cmd->add_option("-o,--out,--output", args->output, "Output folder (default: out/<scene name>)");

@@ -70,7 +70,8 @@ struct SceneJob {
 std::string utc_now_iso_ms() {
   const auto now = std::chrono::system_clock::now();
   const std::time_t t = std::chrono::system_clock::to_time_t(now);
-  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+  const auto ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
   std::tm tm{};
   gmtime_r(&t, &tm);
   char buf[40];
@@ -94,8 +95,10 @@ std::string run_name(const std::string& text) {
   std::string name;
   for (char c : text) {
     const unsigned char u = static_cast<unsigned char>(c);
-    if (std::isalnum(u)) name += static_cast<char>(std::tolower(u));
-    else if (!name.empty() && name.back() != '-') name += '-';
+    if (std::isalnum(u))
+      name += static_cast<char>(std::tolower(u));
+    else if (!name.empty() && name.back() != '-')
+      name += '-';
   }
   while (!name.empty() && name.back() == '-') name.pop_back();
   return name.empty() ? "scene" : name;
@@ -154,9 +157,11 @@ bool parse_shard(const std::string& text, int* k, int* n) {
 Status check_out(const fs::path& out) {
   std::error_code ec;
   if (fs::exists(out, ec)) {
-    if (!fs::is_directory(out, ec)) return invalid_input(out.string() + ": exists and is not a folder");
+    if (!fs::is_directory(out, ec))
+      return invalid_input(out.string() + ": exists and is not a folder");
     if (!fs::is_empty(out, ec) && !fs::exists(out / kNightlyMarker, ec))
-      return invalid_input(out.string() + ": exists, is not empty and is not a softik nightly folder (no " +
+      return invalid_input(out.string() +
+                           ": exists, is not empty and is not a softik nightly folder (no " +
                            kNightlyMarker + "); refusing to write into it");
   }
   return Status::success();
@@ -200,7 +205,8 @@ class SignalForwarding {
   SignalForwarding& operator=(const SignalForwarding&) = delete;
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
 struct Child {
@@ -213,7 +219,8 @@ struct Child {
 // Starts `softik run SCENE -o DIR [--golden G]` in a new process group, with stdout and stderr
 // into `log` and SIGINT / SIGTERM at their defaults (even when the nightly was started with
 // them ignored).
-Result<pid_t> spawn_run(const std::vector<std::string>& args, const fs::path& log, const std::string& what) {
+Result<pid_t> spawn_run(const std::vector<std::string>& args, const fs::path& log,
+                        const std::string& what) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
@@ -229,7 +236,8 @@ Result<pid_t> spawn_run(const std::vector<std::string>& args, const fs::path& lo
   sigemptyset(&none);
   posix_spawnattr_setsigdefault(&attr, &defaults);
   posix_spawnattr_setsigmask(&attr, &none);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
+  posix_spawnattr_setflags(&attr,
+                           POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETSIGMASK);
   std::vector<std::string> argv_text = args;
   std::vector<char*> argv;
   for (auto& a : argv_text) argv.push_back(a.data());
@@ -238,7 +246,8 @@ Result<pid_t> spawn_run(const std::vector<std::string>& args, const fs::path& lo
   const int rc = posix_spawn(&pid, "/proc/self/exe", &actions, &attr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attr);
-  if (rc != 0) return runtime_error("cannot start softik run for " + what + ": " + std::strerror(rc));
+  if (rc != 0)
+    return runtime_error("cannot start softik run for " + what + ": " + std::strerror(rc));
   return pid;
 }
 
@@ -267,15 +276,17 @@ struct NightLayout {
 };
 
 // What a finished child produced.
-report::NightlyRun collect_run(const SceneJob& job, const NightLayout& night, int wait_status, bool timed_out,
-                               double seconds, const std::string& golden_dir) {
+report::NightlyRun collect_run(const SceneJob& job, const NightLayout& night, int wait_status,
+                               bool timed_out, double seconds, const std::string& golden_dir) {
   report::NightlyRun r;
   r.scene = job.name;
   r.source = job.file.string();
   r.seconds = seconds;
   r.log = night.rel("logs/" + job.name + ".log");
-  if (WIFEXITED(wait_status)) r.exit_code = WEXITSTATUS(wait_status);
-  else if (WIFSIGNALED(wait_status)) r.exit_code = -WTERMSIG(wait_status);
+  if (WIFEXITED(wait_status))
+    r.exit_code = WEXITSTATUS(wait_status);
+  else if (WIFSIGNALED(wait_status))
+    r.exit_code = -WTERMSIG(wait_status);
   const std::string run_dir = "runs/" + job.name;
   // Only a run that exited 0 or 1 wrote this night's report
   if (!timed_out && (r.exit_code == 0 || r.exit_code == 1)) {
@@ -284,7 +295,8 @@ report::NightlyRun collect_run(const SceneJob& job, const NightLayout& night, in
       const auto& s = summary.value();
       r.title = s.title;
       r.report = night.rel(run_dir + "/index.html");
-      if (!s.poster.empty() && report::is_safe_relative_path(s.poster)) r.poster = night.rel(run_dir + "/" + s.poster);
+      if (!s.poster.empty() && report::is_safe_relative_path(s.poster))
+        r.poster = night.rel(run_dir + "/" + s.poster);
       r.metrics = report::key_metrics(s);
       r.paper = report::published_comparison(s);
       bool other_failed = false;
@@ -296,23 +308,29 @@ report::NightlyRun collect_run(const SceneJob& job, const NightLayout& night, in
           if (std::sscanf(o.unit.c_str(), "of %d", &r.golden.images) != 1) r.golden.images = 0;
           r.golden.golden_dir = golden_dir;
           r.golden.diff_page = night.rel(run_dir + "/golden-diff/index.html");
-          if (!o.passed && !fs::exists(night.path(run_dir + "/golden-diff/index.html"))) r.golden.diff_page.clear();
+          if (!o.passed && !fs::exists(night.path(run_dir + "/golden-diff/index.html")))
+            r.golden.diff_page.clear();
         } else if (!o.passed) {
           other_failed = true;
         }
       }
       other_failed = other_failed || !s.checks.notes.empty();
       const bool visual = r.golden.compared && r.golden.failing > 0;
-      if (s.passed) r.status = "pass";
-      else if (visual && !other_failed) r.status = "visual";
-      else r.status = "fail";
+      if (s.passed)
+        r.status = "pass";
+      else if (visual && !other_failed)
+        r.status = "visual";
+      else
+        r.status = "fail";
       if (r.status == "visual")
         r.message = std::to_string(r.golden.failing) + " of " + std::to_string(r.golden.images) +
                     " golden frames differ from " + golden_dir;
       else if (r.status == "fail") {
         // Names each failing check, the golden frames' among them
         const std::string what = report::failed_checks(s.checks);
-        r.message = !what.empty() ? "checks failed: " + what : visual ? "checks failed; golden frames differ" : "checks failed";
+        r.message = !what.empty() ? "checks failed: " + what
+                    : visual      ? "checks failed; golden frames differ"
+                                  : "checks failed";
       }
       return r;
     }
@@ -321,16 +339,21 @@ report::NightlyRun collect_run(const SceneJob& job, const NightLayout& night, in
     return r;
   }
   r.status = "error";
-  if (timed_out) r.message = "timed out after " + report::format_number(seconds) + " s (killed)";
-  else if (r.exit_code < 0) r.message = std::string("killed by signal ") + std::to_string(-r.exit_code) + " (" + strsignal(-r.exit_code) + ")";
-  else r.message = "exit " + std::to_string(r.exit_code) + ": " + last_line(night.path("logs/" + job.name + ".log"));
+  if (timed_out)
+    r.message = "timed out after " + report::format_number(seconds) + " s (killed)";
+  else if (r.exit_code < 0)
+    r.message = std::string("killed by signal ") + std::to_string(-r.exit_code) + " (" +
+                strsignal(-r.exit_code) + ")";
+  else
+    r.message = "exit " + std::to_string(r.exit_code) + ": " +
+                last_line(night.path("logs/" + job.name + ".log"));
   return r;
 }
 
 // Sends `sig` to every child's process group, waits up to `grace` for them, then SIGKILLs the
 // rest; reaps all of them and removes their staging folders.
-void stop_children(std::vector<Child>& running, const std::vector<SceneJob>& scenes, const NightLayout& night,
-                   int sig, std::chrono::milliseconds grace) {
+void stop_children(std::vector<Child>& running, const std::vector<SceneJob>& scenes,
+                   const NightLayout& night, int sig, std::chrono::milliseconds grace) {
   for (const auto& c : running) ::kill(-c.pid, sig);
   const auto deadline = std::chrono::steady_clock::now() + grace;
   while (!running.empty()) {
@@ -355,8 +378,9 @@ void stop_children(std::vector<Child>& running, const std::vector<SceneJob>& sce
 // Runs every job, at most `jobs` at a time; results in job order. On SIGINT / SIGTERM every
 // child gets the signal, is reaped and its staging folder removed; then returns the signal
 // number in *interrupted (results are then incomplete).
-Result<std::vector<report::NightlyRun>> run_all(const std::vector<SceneJob>& scenes, const NightLayout& night,
-                                                const NightlyOptions& opt, int jobs, int* interrupted) {
+Result<std::vector<report::NightlyRun>> run_all(const std::vector<SceneJob>& scenes,
+                                                const NightLayout& night, const NightlyOptions& opt,
+                                                int jobs, int* interrupted) {
   std::vector<report::NightlyRun> results(scenes.size());
   std::vector<Child> running;
   std::size_t next = 0;
@@ -371,11 +395,14 @@ Result<std::vector<report::NightlyRun>> run_all(const std::vector<SceneJob>& sce
     // Start children up to the limit
     while (next < scenes.size() && static_cast<int>(running.size()) < jobs) {
       const auto& job = scenes[next];
-      std::vector<std::string> args = {"softik", "run", job.file.string(), "-o", night.path("runs/" + job.name).string()};
-      if (!opt.golden.empty() && !job.scene_name.empty() && fs::is_directory(fs::path(opt.golden) / job.scene_name)) {
+      std::vector<std::string> args = {"softik", "run", job.file.string(), "-o",
+                                       night.path("runs/" + job.name).string()};
+      if (!opt.golden.empty() && !job.scene_name.empty() &&
+          fs::is_directory(fs::path(opt.golden) / job.scene_name)) {
         args.insert(args.end(), {"--golden", (fs::path(opt.golden) / job.scene_name).string()});
         if (opt.golden_max_diff_pixels)
-          args.insert(args.end(), {"--golden-max-diff-pixels", std::to_string(*opt.golden_max_diff_pixels)});
+          args.insert(args.end(),
+                      {"--golden-max-diff-pixels", std::to_string(*opt.golden_max_diff_pixels)});
       }
       auto pid = spawn_run(args, night.path("logs/" + job.name + ".log"), job.file.string());
       if (!pid.ok()) {
@@ -390,19 +417,24 @@ Result<std::vector<report::NightlyRun>> run_all(const std::vector<SceneJob>& sce
     for (auto it = running.begin(); it != running.end();) {
       int status = 0;
       const pid_t done = ::waitpid(it->pid, &status, WNOHANG);
-      const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->start).count();
+      const double sec =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - it->start).count();
       if (done == it->pid) {
         const SceneJob& job = scenes[it->index];
         ::kill(-it->pid, SIGKILL);  // grandchildren, if any
-        if (it->timed_out || !WIFEXITED(status)) remove_staging_of(night.path("runs/" + job.name), it->pid);
+        if (it->timed_out || !WIFEXITED(status))
+          remove_staging_of(night.path("runs/" + job.name), it->pid);
         std::string golden;
-        if (!opt.golden.empty() && !job.scene_name.empty()) golden = (fs::path(opt.golden) / job.scene_name).string();
+        if (!opt.golden.empty() && !job.scene_name.empty())
+          golden = (fs::path(opt.golden) / job.scene_name).string();
         results[it->index] = collect_run(job, night, status, it->timed_out, sec, golden);
-        if (!opt.golden.empty() && results[it->index].status == "pass" && !results[it->index].golden.compared) {
+        if (!opt.golden.empty() && results[it->index].status == "pass" &&
+            !results[it->index].golden.compared) {
           // --golden without this scene's golden folder: a visual regression (nothing to compare)
           results[it->index].status = "visual";
-          results[it->index].message = "no golden frames " + (golden.empty() ? opt.golden + "/<name>" : golden) +
-                                       " (make them with softik run SCENE --golden DIR/<name> --update-golden)";
+          results[it->index].message =
+              "no golden frames " + (golden.empty() ? opt.golden + "/<name>" : golden) +
+              " (make them with softik run SCENE --golden DIR/<name> --update-golden)";
         }
         it = running.erase(it);
         reaped = true;
@@ -422,14 +454,16 @@ Result<std::vector<report::NightlyRun>> run_all(const std::vector<SceneJob>& sce
 // [results] ---------------------------------------------------------------------------------
 
 // Night folders to keep: the last `keep` nights of the history (in file order) plus tonight.
-std::set<std::string> nights_to_keep(const std::vector<report::HistoryEntry>& history, const std::string& tonight, int keep) {
+std::set<std::string> nights_to_keep(const std::vector<report::HistoryEntry>& history,
+                                     const std::string& tonight, int keep) {
   std::vector<std::string> order;
   for (const auto& e : history)
     if (std::find(order.begin(), order.end(), e.night) == order.end()) order.push_back(e.night);
   std::erase(order, tonight);
   order.push_back(tonight);
   std::set<std::string> folders;
-  for (std::size_t i = order.size() > static_cast<std::size_t>(keep) ? order.size() - keep : 0; i < order.size(); ++i)
+  for (std::size_t i = order.size() > static_cast<std::size_t>(keep) ? order.size() - keep : 0;
+       i < order.size(); ++i)
     folders.insert(report::night_folder(order[i]));
   return folders;
 }
@@ -441,8 +475,10 @@ std::set<std::string> prune_nights(const fs::path& out, const std::set<std::stri
   for (const auto& e : fs::directory_iterator(out / "nights", ec)) {
     const std::string name = e.path().filename().string();
     if (!e.is_directory()) continue;
-    if (!keep.count(name) && fs::exists(e.path() / kNightMarker)) fs::remove_all(e.path(), ec);
-    else left.insert(name);
+    if (!keep.count(name) && fs::exists(e.path() / kNightMarker))
+      fs::remove_all(e.path(), ec);
+    else
+      left.insert(name);
   }
   return left;
 }
@@ -451,9 +487,12 @@ std::set<std::string> prune_nights(const fs::path& out, const std::set<std::stri
 Status write_nightly(report::NightlyResult& result, const fs::path& out, int keep) {
   const fs::path history_file = out / "history.jsonl";
   report::detect_regressions(result, report::read_history(history_file));
-  if (auto s = write_file_atomic(out / "nightly.json", report::nightly_json(result)); !s.ok()) return s;
-  if (auto s = write_file_atomic(out / "junit.xml", report::nightly_junit(result)); !s.ok()) return s;
-  if (auto s = report::append_history(history_file, report::history_entries(result)); !s.ok()) return s;
+  if (auto s = write_file_atomic(out / "nightly.json", report::nightly_json(result)); !s.ok())
+    return s;
+  if (auto s = write_file_atomic(out / "junit.xml", report::nightly_junit(result)); !s.ok())
+    return s;
+  if (auto s = report::append_history(history_file, report::history_entries(result)); !s.ok())
+    return s;
   const auto history = report::read_history(history_file);
   const auto kept = prune_nights(out, nights_to_keep(history, result.night, keep));
   auto html = report::render_nightly_index(result, history);
@@ -465,26 +504,31 @@ Status write_nightly(report::NightlyResult& result, const fs::path& out, int kee
     fs::create_directories((out / p.path).parent_path(), ec);
     if (auto s = write_file_atomic(out / p.path, p.html); !s.ok()) return s;
   }
-  if (auto s = write_file_atomic(out / "report.css", report::report_stylesheet()); !s.ok()) return s;
-  if (auto s = write_file_atomic(out / "nightly.css", report::nightly_stylesheet()); !s.ok()) return s;
+  if (auto s = write_file_atomic(out / "report.css", report::report_stylesheet()); !s.ok())
+    return s;
+  if (auto s = write_file_atomic(out / "nightly.css", report::nightly_stylesheet()); !s.ok())
+    return s;
   return write_file_atomic(out / "index.html", html.value());
 }
 
 int finish(report::NightlyResult& result, const fs::path& out, int keep) {
   if (auto s = write_nightly(result, out, keep); !s.ok()) return report_error(s.error());
   for (const auto& r : result.runs) {
-    if (r.status != "pass") std::cerr << "softik: nightly: " << r.scene << ": " << r.status << ": " << r.message << "\n";
-    for (const auto& g : r.regressions) std::cerr << "softik: nightly: " << r.scene << ": regression: " << g.text << "\n";
+    if (r.status != "pass")
+      std::cerr << "softik: nightly: " << r.scene << ": " << r.status << ": " << r.message << "\n";
+    for (const auto& g : r.regressions)
+      std::cerr << "softik: nightly: " << r.scene << ": regression: " << g.text << "\n";
   }
-  std::cerr << "softik: nightly: " << (result.runs.size() - result.failed()) << " of " << result.runs.size()
-            << " passed, " << result.regressions() << " regressions, in " << report::format_number(result.seconds)
-            << " s\n";
+  std::cerr << "softik: nightly: " << (result.runs.size() - result.failed()) << " of "
+            << result.runs.size() << " passed, " << result.regressions() << " regressions, in "
+            << report::format_number(result.seconds) << " s\n";
   std::cout << (out / "index.html").string() << std::endl;
   return result.exit_code();
 }
 
 Status check_common(const NightlyOptions& opt) {
-  if (opt.keep < 1) return invalid_input("--keep " + std::to_string(opt.keep) + ": expected at least 1 night");
+  if (opt.keep < 1)
+    return invalid_input("--keep " + std::to_string(opt.keep) + ": expected at least 1 night");
   return Status::success();
 }
 
@@ -496,11 +540,13 @@ int run_nightly(const NightlyOptions& opt) {
   if (!opt.shard.empty() && !parse_shard(opt.shard, &shard_k, &shard_n))
     return report_error(invalid_input("--shard " + opt.shard + ": expected K/N with 1 <= K <= N"));
   if (!opt.night.empty() && !report::is_valid_night_label(opt.night))
-    return report_error(invalid_input("--night " + opt.night + ": expected 1..64 characters of [A-Za-z0-9._:+-], "
+    return report_error(invalid_input("--night " + opt.night +
+                                      ": expected 1..64 characters of [A-Za-z0-9._:+-], "
                                       "starting with a letter or digit"));
   std::error_code ec;
   if (!opt.golden.empty() && !fs::is_directory(opt.golden, ec))
-    return report_error(invalid_input("--golden " + opt.golden + ": no such folder (it holds one folder of golden "
+    return report_error(invalid_input("--golden " + opt.golden +
+                                      ": no such folder (it holds one folder of golden "
                                       "frames per scene name)"));
   auto scenes_r = collect_scenes(opt.paths);
   if (!scenes_r.ok()) return report_error(scenes_r.error());
@@ -528,13 +574,15 @@ int run_nightly(const NightlyOptions& opt) {
   if (!runs.ok()) return report_error(runs.error());
   if (interrupted != 0) {
     // Nothing of an interrupted night is recorded; die of the same signal, as a shell expects
-    std::cerr << "softik: nightly: " << strsignal(interrupted) << ": children stopped, night not recorded\n";
+    std::cerr << "softik: nightly: " << strsignal(interrupted)
+              << ": children stopped, night not recorded\n";
     std::signal(interrupted, SIG_DFL);
     std::raise(interrupted);
     return 128 + interrupted;
   }
   result.runs = std::move(runs).value();
-  std::sort(result.runs.begin(), result.runs.end(), [](const auto& a, const auto& b) { return a.scene < b.scene; });
+  std::sort(result.runs.begin(), result.runs.end(),
+            [](const auto& a, const auto& b) { return a.scene < b.scene; });
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return finish(result, out, opt.keep);
 }
@@ -545,12 +593,15 @@ int run_nightly(const NightlyOptions& opt) {
 Status replace_tree(const fs::path& from, const fs::path& to) {
   std::error_code ec;
   if (fs::exists(to, ec)) {
-    if (!fs::exists(to / kOutputMarker, ec)) return invalid_input(to.string() + ": exists and was not written by softik");
+    if (!fs::exists(to / kOutputMarker, ec))
+      return invalid_input(to.string() + ": exists and was not written by softik");
     fs::remove_all(to, ec);
   }
   fs::create_directories(to.parent_path(), ec);
   fs::copy(from, to, fs::copy_options::recursive, ec);
-  if (ec) return runtime_error("cannot copy " + from.string() + " to " + to.string() + ": " + ec.message());
+  if (ec)
+    return runtime_error("cannot copy " + from.string() + " to " + to.string() + ": " +
+                         ec.message());
   return Status::success();
 }
 
@@ -573,7 +624,8 @@ int merge_nightly(const NightlyOptions& opt) {
   std::vector<std::string> paths = opt.paths;
   std::string out_text = opt.out;
   if (out_text.empty()) {
-    if (paths.empty()) return report_error(invalid_input("nightly --merge: expected OUT SHARD_DIRS..."));
+    if (paths.empty())
+      return report_error(invalid_input("nightly --merge: expected OUT SHARD_DIRS..."));
     out_text = paths.front();
     paths.erase(paths.begin());
   }
@@ -582,15 +634,18 @@ int merge_nightly(const NightlyOptions& opt) {
   // Inputs are only ever read: OUT may not be one of them, lie inside one or hold one
   for (std::size_t i = 0; i < paths.size(); ++i) {
     if (is_within(out, paths[i]))
-      return report_error(invalid_input("nightly --merge: OUT " + out_text + " is " +
-                                        (is_within(paths[i], out) ? "the shard folder " : "inside the shard folder ") +
-                                        paths[i] + "; merge into a folder of its own"));
+      return report_error(invalid_input(
+          "nightly --merge: OUT " + out_text + " is " +
+          (is_within(paths[i], out) ? "the shard folder " : "inside the shard folder ") + paths[i] +
+          "; merge into a folder of its own"));
     if (is_within(paths[i], out))
-      return report_error(invalid_input("nightly --merge: shard folder " + paths[i] + " lies inside OUT " + out_text +
+      return report_error(invalid_input("nightly --merge: shard folder " + paths[i] +
+                                        " lies inside OUT " + out_text +
                                         "; merge into a folder of its own"));
     for (std::size_t j = 0; j < i; ++j)
       if (is_within(paths[i], paths[j]) && is_within(paths[j], paths[i]))
-        return report_error(invalid_input("nightly --merge: shard folder " + paths[i] + " is given twice"));
+        return report_error(
+            invalid_input("nightly --merge: shard folder " + paths[i] + " is given twice"));
   }
   // Read and check every shard first: bad input changes nothing
   std::vector<report::NightlyResult> shards;
@@ -600,40 +655,48 @@ int merge_nightly(const NightlyOptions& opt) {
   for (const auto& p : paths) {
     const fs::path file = fs::path(p) / "nightly.json";
     std::error_code ec;
-    if (!fs::is_regular_file(file, ec)) return report_error(invalid_input(file.string() + ": no such file (not a nightly folder)"));
+    if (!fs::is_regular_file(file, ec))
+      return report_error(invalid_input(file.string() + ": no such file (not a nightly folder)"));
     auto r = report::parse_nightly_json(read_text(file));
     if (!r.ok()) return report_error(invalid_input(file.string() + ": " + r.error().message));
     const report::NightlyResult& s = r.value();
     if (s.scenes.empty())
-      return report_error(invalid_input(file.string() + ": no scene list (written by an older softik); run the shards again"));
+      return report_error(invalid_input(
+          file.string() + ": no scene list (written by an older softik); run the shards again"));
     if (!shards.empty()) {
       const report::NightlyResult& first = shards.front();
       if (s.night != first.night)
-        return report_error(invalid_input("nightly --merge: shards of different nights: " + first.night + " (" +
-                                          paths.front() + ") and " + s.night + " (" + p + "); give every shard the same --night"));
+        return report_error(invalid_input(
+            "nightly --merge: shards of different nights: " + first.night + " (" + paths.front() +
+            ") and " + s.night + " (" + p + "); give every shard the same --night"));
       auto same_list = [](const auto& a, const auto& b) {
-        return std::equal(a.begin(), a.end(), b.begin(), b.end(),
-                          [](const auto& x, const auto& y) { return x.source == y.source && x.name == y.name; });
+        return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const auto& x, const auto& y) {
+          return x.source == y.source && x.name == y.name;
+        });
       };
       if (!same_list(s.scenes, first.scenes))
-        return report_error(invalid_input("nightly --merge: " + p + " was run on a different scene list (" +
-                                          std::to_string(s.scenes.size()) + " scenes) than " + paths.front() + " (" +
-                                          std::to_string(first.scenes.size()) + " scenes)"));
+        return report_error(
+            invalid_input("nightly --merge: " + p + " was run on a different scene list (" +
+                          std::to_string(s.scenes.size()) + " scenes) than " + paths.front() +
+                          " (" + std::to_string(first.scenes.size()) + " scenes)"));
     }
     int k = 1, n = 1;
     if (!s.shard.empty() && !parse_shard(s.shard, &k, &n))
       return report_error(invalid_input(file.string() + ": shard \"" + s.shard + "\" is not K/N"));
     if (shard_n == 0) shard_n = n;
     if (n != shard_n)
-      return report_error(invalid_input("nightly --merge: " + p + " is shard " + std::to_string(k) + "/" + std::to_string(n) +
-                                        ", the others are of " + std::to_string(shard_n)));
+      return report_error(invalid_input("nightly --merge: " + p + " is shard " + std::to_string(k) +
+                                        "/" + std::to_string(n) + ", the others are of " +
+                                        std::to_string(shard_n)));
     if (shard_of_k.count(k))
-      return report_error(invalid_input("nightly --merge: " + p + " and " + paths[shard_of_k[k]] + " are both shard " +
-                                        std::to_string(k) + "/" + std::to_string(n)));
+      return report_error(invalid_input("nightly --merge: " + p + " and " + paths[shard_of_k[k]] +
+                                        " are both shard " + std::to_string(k) + "/" +
+                                        std::to_string(n)));
     shard_of_k[k] = shards.size();
     for (const auto& run : s.runs)
       if (!seen.insert(run.scene).second)
-        return report_error(invalid_input(file.string() + ": scene " + run.scene + " is in more than one shard"));
+        return report_error(
+            invalid_input(file.string() + ": scene " + run.scene + " is in more than one shard"));
     shards.push_back(std::move(r).value());
   }
   const report::NightlyResult& first = shards.front();
@@ -649,13 +712,14 @@ int merge_nightly(const NightlyOptions& opt) {
     const fs::path dir = paths[i];
     merged.seconds = std::max(merged.seconds, shards[i].seconds);
     if (shards[i].revision != merged.revision)
-      merged.notes.push_back("shard " + shards[i].shard + " was built from revision " + shards[i].revision + ", not " +
-                             merged.revision);
+      merged.notes.push_back("shard " + shards[i].shard + " was built from revision " +
+                             shards[i].revision + ", not " + merged.revision);
     for (const auto& run : shards[i].runs) {
       std::error_code ec;
       const std::string run_dir = "nights/" + shards[i].folder + "/runs/" + run.scene;
       if (!run.report.empty() && fs::is_directory(dir / run_dir, ec))
-        if (auto s = replace_tree(dir / run_dir, out / run_dir); !s.ok()) return report_error(s.error());
+        if (auto s = replace_tree(dir / run_dir, out / run_dir); !s.ok())
+          return report_error(s.error());
       if (!run.log.empty() && fs::is_regular_file(dir / run.log, ec)) {
         fs::create_directories((out / run.log).parent_path(), ec);
         fs::copy_file(dir / run.log, out / run.log, fs::copy_options::overwrite_existing, ec);
@@ -679,7 +743,8 @@ int merge_nightly(const NightlyOptions& opt) {
       merged.runs.push_back(std::move(run));
     }
   }
-  std::sort(merged.runs.begin(), merged.runs.end(), [](const auto& a, const auto& b) { return a.scene < b.scene; });
+  std::sort(merged.runs.begin(), merged.runs.end(),
+            [](const auto& a, const auto& b) { return a.scene < b.scene; });
   return finish(merged, out, opt.keep);
 }
 
@@ -690,24 +755,34 @@ int merge_nightly(const NightlyOptions& opt) {
 void add_nightly_command(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<NightlyOptions>();
   auto* cmd = app.add_subcommand(
-      "nightly", "run many scenes in parallel and write a nightly index with trends, regressions and junit.xml "
-                 "(exit 0 all pass, 1 any failed or, with --fail-on-regression, regressed, 2 invalid input)");
-  cmd->add_option("paths", opt->paths, "scene files and folders (searched for *.toml); with --merge: OUT SHARD_DIRS...");
-  cmd->add_option("-o,--out,--output", opt->out, "nightly folder (index.html, nightly.json, junit.xml, history.jsonl, nights/)");
-  cmd->add_option("-j,--jobs", opt->jobs, "scenes run at once (default: number of cores)")->check(CLI::Range(1, 256));
-  cmd->add_option("--shard", opt->shard, "run only slice K of N of the sorted scene list (index % N == K-1)");
-  cmd->add_option("--night", opt->night, "night label in the history (default: the UTC start time)");
+      "nightly",
+      "run many scenes in parallel and write a nightly index with trends, regressions and junit.xml "
+      "(exit 0 all pass, 1 any failed or, with --fail-on-regression, regressed, 2 invalid input)");
+  cmd->add_option("paths", opt->paths,
+                  "scene files and folders (searched for *.toml); with --merge: OUT SHARD_DIRS...");
+  cmd->add_option("-o,--out,--output", opt->out,
+                  "nightly folder (index.html, nightly.json, junit.xml, history.jsonl, nights/)");
+  cmd->add_option("-j,--jobs", opt->jobs, "scenes run at once (default: number of cores)")
+      ->check(CLI::Range(1, 256));
+  cmd->add_option("--shard", opt->shard,
+                  "run only slice K of N of the sorted scene list (index % N == K-1)");
+  cmd->add_option("--night", opt->night,
+                  "night label in the history (default: the UTC start time)");
   cmd->add_option("--timeout", opt->timeout_s, "seconds before a scene's run is killed")
       ->check(positive_number("a number of seconds"));
-  cmd->add_option("--keep", opt->keep, "nights whose run folders are kept in nights/ (older ones are pruned)")
+  cmd->add_option("--keep", opt->keep,
+                  "nights whose run folders are kept in nights/ (older ones are pruned)")
       ->capture_default_str();
-  cmd->add_option("--golden", opt->golden, "compare each scene's frames with DIR/<scene name>/ (softik run --golden)");
+  cmd->add_option("--golden", opt->golden,
+                  "compare each scene's frames with DIR/<scene name>/ (softik run --golden)");
   cmd->add_option("--golden-max-diff-pixels", opt->golden_max_diff_pixels,
                   "a golden frame passes with at most N differing pixels (default 0)")
       ->check(non_negative_count("a pixel count"));
   cmd->add_flag("--fail-on-regression", opt->fail_on_regression, "exit 1 when a metric regressed");
-  cmd->add_flag("--merge", opt->merge, "combine shard folders: softik nightly --merge OUT SHARD_DIRS...");
-  cmd->callback([opt, &exit_code] { exit_code = opt->merge ? merge_nightly(*opt) : run_nightly(*opt); });
+  cmd->add_flag("--merge", opt->merge,
+                "combine shard folders: softik nightly --merge OUT SHARD_DIRS...");
+  cmd->callback(
+      [opt, &exit_code] { exit_code = opt->merge ? merge_nightly(*opt) : run_nightly(*opt); });
 }
 
 }  // namespace softik::app

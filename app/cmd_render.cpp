@@ -48,8 +48,10 @@ int run_render(const RenderArgs& args) {
 void add_render_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<RenderArgs>();
   auto* cmd = app.add_subcommand(
-      "render", "Solve (and simulate), then render DIR/video.mp4, poster.png, plots/*.png, keyframes/*.png");
-  cmd->add_option("SCENE", args->scene, "Scene file (.toml), or \"default\" / nothing for the built-in scene");
+      "render",
+      "Solve (and simulate), then render DIR/video.mp4, poster.png, plots/*.png, keyframes/*.png");
+  cmd->add_option("SCENE", args->scene,
+                  "Scene file (.toml), or \"default\" / nothing for the built-in scene");
   cmd->add_option("-o,--out,--output", args->output, "Output folder (default: out/<scene name>)");
   add_render_overrides(*cmd, args->render);
   add_golden_options(*cmd, args->golden);

@@ -24,7 +24,8 @@ int run_simulate(const SimulateArgs& args) {
   Scene& scene = loaded.value();
   PipelineOptions options;
   if (!scene.has_dynamics) {
-    // Without a [dynamics] table: the published defaults (a cost the scene's own check did not count).
+    // Without a [dynamics] table: the published defaults (a cost the scene's own check did not
+    // count).
     scene.has_dynamics = true;
     options.cost_option = "`simulate`'s default [dynamics]";
   }
@@ -40,7 +41,8 @@ int run_simulate(const SimulateArgs& args) {
             << s.rms_error_pct << " %), max " << s.max_error_mm << " mm (" << s.max_error_pct
             << " %); second half: max " << s.steady_max_error_mm << " mm, path error max "
             << s.steady_max_path_error_mm << " mm; " << s.real_time_factor << "x real time\n";
-  for (const std::string& w : r.sim->warnings) std::cerr << "softik simulate: warning: " << w << "\n";
+  for (const std::string& w : r.sim->warnings)
+    std::cerr << "softik simulate: warning: " << w << "\n";
   std::cout << r.folder.string() << "\n";
   if (s.failed) return report_error(runtime_error("simulate: " + s.failure));
   return static_cast<int>(run_exit_code(r));

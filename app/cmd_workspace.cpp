@@ -33,7 +33,9 @@ struct WorkspaceArgs {
   int threads = 0;           // 0: every core
 };
 
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 // The rest posture's link nodes per segment (mm).
 std::vector<std::vector<Eigen::Vector3d>> rest_posture(const core::RobotModel& m) {
@@ -58,7 +60,8 @@ Status write_images(const core::Workspace& ws, const Scene& scene, const fs::pat
   const auto robot = rest_posture(ws.robot);
   std::error_code ec;
   fs::create_directories(dir / "slices", ec);
-  if (ec) return runtime_error((dir / "slices").string() + ": cannot create (" + ec.message() + ")");
+  if (ec)
+    return runtime_error((dir / "slices").string() + ": cannot create (" + ec.message() + ")");
 
   // The slices' inputs (each drawn on the pool below)
   struct Slice {
@@ -76,8 +79,12 @@ Status write_images(const core::Workspace& ws, const Scene& scene, const fs::pat
     }
     slices.push_back(std::move(s));
   } else {
-    Slice s{"slices/xz.png", "x-z plane through the base axis (y = 0)", core::mirrored_profile(ws.region),
-            "x (mm)", "z (mm)", {}};
+    Slice s{"slices/xz.png",
+            "x-z plane through the base axis (y = 0)",
+            core::mirrored_profile(ws.region),
+            "x (mm)",
+            "z (mm)",
+            {}};
     for (const auto& seg : robot) {
       s.robot.emplace_back();
       for (const auto& p : seg) s.robot.back().emplace_back(p.x(), p.z());
@@ -86,7 +93,8 @@ Status write_images(const core::Workspace& ws, const Scene& scene, const fs::pat
     for (double z : ws.slice_heights_mm) {
       char caption[64];
       std::snprintf(caption, sizeof caption, "horizontal slice z = %g mm", z);
-      slices.push_back({height_name(z), caption, core::horizontal_slice(ws.region, z), "x (mm)", "y (mm)", {}});
+      slices.push_back(
+          {height_name(z), caption, core::horizontal_slice(ws.region, z), "x (mm)", "y (mm)", {}});
     }
   }
 
@@ -103,8 +111,8 @@ Status write_images(const core::Workspace& ws, const Scene& scene, const fs::pat
     render::CloudImageInput c;
     c.title = scene.title.empty() ? scene.name : scene.title;
     char sub[160];
-    std::snprintf(sub, sizeof sub, "reachable workspace: %zu of %lld samples, robot at rest", points.size(),
-                  static_cast<long long>(ws.samples));
+    std::snprintf(sub, sizeof sub, "reachable workspace: %zu of %lld samples, robot at rest",
+                  points.size(), static_cast<long long>(ws.samples));
     c.subtitle = sub;
     c.planar = ws.planar();
     c.points = points;
@@ -125,7 +133,8 @@ Status write_images(const core::Workspace& ws, const Scene& scene, const fs::pat
     si.value_max = vmax;
     si.value_label = "best manipulability";
     si.robot = s.robot;
-    if (Status st = media::write_png(dir / s.file, render::render_slice_image(si, 900, 760)); !st.ok()) {
+    if (Status st = media::write_png(dir / s.file, render::render_slice_image(si, 900, 760));
+        !st.ok()) {
       slice_status = st;
       break;
     }
@@ -134,8 +143,10 @@ Status write_images(const core::Workspace& ws, const Scene& scene, const fs::pat
   Status cloud_status = cloud.get();
   if (!cloud_status.ok()) return cloud_status;
   if (!slice_status.ok()) return slice_status;
-  in.cloud = {"workspace.png", ws.planar() ? "Reachable tips in the X-Y plane, coloured by manipulability; the robot at rest"
-                                           : "Reachable tips coloured by manipulability; the robot at rest inside"};
+  in.cloud = {"workspace.png",
+              ws.planar()
+                  ? "Reachable tips in the X-Y plane, coloured by manipulability; the robot at rest"
+                  : "Reachable tips coloured by manipulability; the robot at rest inside"};
   return Status::success();
 }
 
@@ -148,7 +159,8 @@ int run_workspace(const WorkspaceArgs& args) {
   core::WorkspaceOptions options = scene.workspace;
   if (args.samples > 0) options.samples = args.samples;
   options.threads = args.threads;
-  const fs::path target = args.output.empty() ? fs::path("out") / (scene.name + "-workspace") : fs::path(args.output);
+  const fs::path target =
+      args.output.empty() ? fs::path("out") / (scene.name + "-workspace") : fs::path(args.output);
   Result<StagedDir> dir = StagedDir::create(target, scene_input_paths(scene));
   if (!dir.ok()) return report_error(dir.error());
 
@@ -204,11 +216,15 @@ void add_workspace_command(CLI::App& app, int& exit_code) {
       "workspace",
       "Sample the reachable workspace and dexterity; write DIR/workspace.json, workspace.csv, workspace.png, "
       "slices/*.png and index.html");
-  cmd->add_option("SCENE", args->scene, "Scene file (.toml), or \"default\" / nothing for the built-in scene");
-  cmd->add_option("-o,--out,--output", args->output, "Output folder (default: out/<scene name>-workspace)");
-  cmd->add_option("--samples", args->samples, "Configurations to sample (default: [workspace] samples)")
+  cmd->add_option("SCENE", args->scene,
+                  "Scene file (.toml), or \"default\" / nothing for the built-in scene");
+  cmd->add_option("-o,--out,--output", args->output,
+                  "Output folder (default: out/<scene name>-workspace)");
+  cmd->add_option("--samples", args->samples,
+                  "Configurations to sample (default: [workspace] samples)")
       ->check(CLI::Range(std::int64_t{1000}, std::int64_t{100'000'000}));
-  cmd->add_option("--threads", args->threads, "Worker threads (default: every core; results do not depend on it)")
+  cmd->add_option("--threads", args->threads,
+                  "Worker threads (default: every core; results do not depend on it)")
       ->check(CLI::Range(1, 256));
   cmd->callback([args, &exit_code] { exit_code = run_workspace(*args); });
 }

@@ -10,14 +10,14 @@
 
 namespace softik::app {
 
-void add_ik_command(CLI::App& app, int& exit_code);        // cmd_ik.cpp
-void add_check_command(CLI::App& app, int& exit_code);     // cmd_check.cpp
-void add_simulate_command(CLI::App& app, int& exit_code);  // cmd_simulate.cpp
-void add_render_command(CLI::App& app, int& exit_code);    // cmd_render.cpp
-void add_run_command(CLI::App& app, int& exit_code);       // cmd_run.cpp
-void add_nightly_command(CLI::App& app, int& exit_code);   // cmd_nightly.cpp
-void add_diff_command(CLI::App& app, int& exit_code);      // cmd_diff.cpp
-void add_workspace_command(CLI::App& app, int& exit_code); // cmd_workspace.cpp
+void add_ik_command(CLI::App& app, int& exit_code);         // cmd_ik.cpp
+void add_check_command(CLI::App& app, int& exit_code);      // cmd_check.cpp
+void add_simulate_command(CLI::App& app, int& exit_code);   // cmd_simulate.cpp
+void add_render_command(CLI::App& app, int& exit_code);     // cmd_render.cpp
+void add_run_command(CLI::App& app, int& exit_code);        // cmd_run.cpp
+void add_nightly_command(CLI::App& app, int& exit_code);    // cmd_nightly.cpp
+void add_diff_command(CLI::App& app, int& exit_code);       // cmd_diff.cpp
+void add_workspace_command(CLI::App& app, int& exit_code);  // cmd_workspace.cpp
 
 // Prints "softik: error: <message>" to stderr (control characters escaped) and returns the
 // error's exit code.

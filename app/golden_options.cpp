@@ -11,10 +11,11 @@ namespace softik::app {
 namespace fs = std::filesystem;
 
 void add_golden_options(CLI::App& cmd, GoldenOptions& o) {
-  auto* golden = cmd.add_option("--golden", o.dir,
-                                "compare the rendered key frames (every frame with --png) against this "
-                                "golden folder (the report gains a visual-regression section; exit 1 on "
-                                "a regression)");
+  auto* golden =
+      cmd.add_option("--golden", o.dir,
+                     "compare the rendered key frames (every frame with --png) against this "
+                     "golden folder (the report gains a visual-regression section; exit 1 on "
+                     "a regression)");
   cmd.add_flag("--update-golden", o.update,
                "write the rendered frames and provenance.json into the --golden folder instead "
                "of comparing (replaces it)")
@@ -48,22 +49,26 @@ Result<GoldenOutcome> update_golden(const GoldenOptions& o, const fs::path& fram
   for (const auto& e : fs::directory_iterator(frames_dir, ec))
     if (e.is_regular_file() && e.path().extension() == ".png") pngs.push_back(e.path());
   if (ec) return runtime_error(frames_dir.string() + ": cannot list: " + ec.message());
-  if (pngs.empty()) return runtime_error("golden update: " + frames_dir.string() + " holds no PNG frames");
+  if (pngs.empty())
+    return runtime_error("golden update: " + frames_dir.string() + " holds no PNG frames");
   std::sort(pngs.begin(), pngs.end());
 
   Result<StagedDir> staged = StagedDir::create(o.dir);
   if (!staged.ok()) return staged.error();
   for (const fs::path& p : pngs) {
-    fs::copy_file(p, staged.value().path() / p.filename(), fs::copy_options::overwrite_existing, ec);
+    fs::copy_file(p, staged.value().path() / p.filename(), fs::copy_options::overwrite_existing,
+                  ec);
     if (ec) return runtime_error("golden update: cannot copy " + p.string() + ": " + ec.message());
   }
-  if (Status s = report::write_provenance(staged.value().path(), render_provenance(render)); !s.ok())
+  if (Status s = report::write_provenance(staged.value().path(), render_provenance(render));
+      !s.ok())
     return s.error();
   if (Status s = staged.value().commit(); !s.ok()) return s.error();
 
   GoldenOutcome g;
   g.mode = GoldenOutcome::Mode::Updated;
-  g.console = "golden frames updated: " + std::to_string(pngs.size()) + " frames into " + o.dir + "\n";
+  g.console =
+      "golden frames updated: " + std::to_string(pngs.size()) + " frames into " + o.dir + "\n";
   return g;
 }
 

@@ -24,12 +24,13 @@
 namespace softik::app {
 
 struct GoldenOptions {
-  std::string dir;               // --golden DIR ("" = no golden check)
-  bool update = false;           // --update-golden: write DIR from this run's frames
-  double threshold = 0.1;        // --golden-threshold (YIQ, as `softik diff --threshold`)
+  std::string dir;         // --golden DIR ("" = no golden check)
+  bool update = false;     // --update-golden: write DIR from this run's frames
+  double threshold = 0.1;  // --golden-threshold (YIQ, as `softik diff --threshold`)
   std::optional<std::int64_t> max_diff_pixels;  // --golden-max-diff-pixels (default 0)
   std::optional<double> max_diff_ratio;         // --golden-max-diff-ratio
-  std::vector<report::DiffOptions::Rect> masks; // the scene's [render] golden_mask (ignored regions)
+  std::vector<report::DiffOptions::Rect>
+      masks;  // the scene's [render] golden_mask (ignored regions)
   bool enabled() const { return !dir.empty(); }
 };
 
@@ -43,10 +44,10 @@ Status check_golden_options(const GoldenOptions& options);
 
 struct GoldenOutcome {
   enum class Mode { Off, Compared, Updated } mode = Mode::Off;
-  report::DiffReport report;      // when Compared
+  report::DiffReport report;          // when Compared
   ExitCode exit_code = ExitCode::Ok;  // NotConverged (1) when a frame is over the limits
-  std::string console;            // lines for the terminal (verdict, failures, provenance, page)
-  std::string html_fragment;      // report::visual_regression_html(...) for the run's report
+  std::string console;              // lines for the terminal (verdict, failures, provenance, page)
+  std::string html_fragment;        // report::visual_regression_html(...) for the run's report
   std::filesystem::path diff_page;  // <diff_dir>/index.html when Compared
 };
 
@@ -54,8 +55,8 @@ struct GoldenOutcome {
 // and softik version.
 report::Provenance render_provenance(const media::RenderSummary& render);
 
-// Off when options.dir is empty. Update: replaces options.dir (atomically, via StagedDir; it must be
-// empty, new or softik-written) with the *.png files of frames_dir and a provenance.json from
+// Off when options.dir is empty. Update: replaces options.dir (atomically, via StagedDir; it must
+// be empty, new or softik-written) with the *.png files of frames_dir and a provenance.json from
 // `render`. Compare: compares options.dir against frames_dir (matched by name; missing and extra
 // frames fail), writes the diff page, diff.json and failing images' evidence into diff_dir
 // (created; normally a subfolder of the run's staging folder, e.g. "golden-diff"), and fills the

@@ -27,22 +27,25 @@ void suggest_options(const CLI::App& app, int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a.rfind("--", 0) != 0 || a.size() < 3) continue;
-    const std::string name = a.substr(2, a.find('=') == std::string::npos ? std::string::npos : a.find('=') - 2);
+    const std::string name =
+        a.substr(2, a.find('=') == std::string::npos ? std::string::npos : a.find('=') - 2);
     if (std::find(names.begin(), names.end(), name) != names.end()) continue;
     const std::string near = softik::render::nearest_name(name, names);
     if (!near.empty())
-      std::cerr << "softik " << sub->get_name() << ": unknown option --" << name << " (did you mean --" << near << "?)\n";
+      std::cerr << "softik " << sub->get_name() << ": unknown option --" << name
+                << " (did you mean --" << near << "?)\n";
   }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"softik: inverse kinematics, closed-loop simulation, off-screen rendering and "
-               "reports for soft robots",
-               "softik"};  // usage lines say `softik`, not the binary's path
-  app.set_version_flag("--version", std::string("softik ") + softik::kVersion + " (" +
-                                        softik::kGitRevision + ")");
+  CLI::App app{
+      "softik: inverse kinematics, closed-loop simulation, off-screen rendering and "
+      "reports for soft robots",
+      "softik"};  // usage lines say `softik`, not the binary's path
+  app.set_version_flag(
+      "--version", std::string("softik ") + softik::kVersion + " (" + softik::kGitRevision + ")");
   app.require_subcommand(1);
   int exit_code = 0;
   softik::app::add_ik_command(app, exit_code);

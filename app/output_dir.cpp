@@ -48,7 +48,8 @@ bool is_softik_staging(const fs::path& dir, long pid) {
   if (fs::symlink_status(dir, ec).type() != fs::file_type::directory) return false;
   const fs::path marker = dir / kStagingMarker;
   const fs::file_type marker_type = fs::symlink_status(marker, ec).type();
-  if (marker_type == fs::file_type::regular && read_small_file(marker) == staging_marker_text(pid)) return true;
+  if (marker_type == fs::file_type::regular && read_small_file(marker) == staging_marker_text(pid))
+    return true;
   int entries = 0;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     ++entries;
@@ -62,7 +63,8 @@ bool is_softik_staging(const fs::path& dir, long pid) {
 // Writes the staging marker in one write() (a kill leaves no marker, an empty one or all of it).
 bool write_staging_marker(const fs::path& dir, long pid) {
   const std::string text = staging_marker_text(pid);
-  const int fd = ::open((dir / kStagingMarker).c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  const int fd =
+      ::open((dir / kStagingMarker).c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) return false;
   const bool ok = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
   return ::close(fd) == 0 && ok;
@@ -106,7 +108,8 @@ Status check_output_target(const fs::path& target_in, const std::vector<fs::path
   const fs::path target = normal_target(target_in);
   const std::string name = "output folder " + target_in.string();
   if (target.empty() || target == "." || target == ".." || target == "/")
-    return invalid_input(name + ": refusing to replace this folder (name a new or softik-written folder)");
+    return invalid_input(name +
+                         ": refusing to replace this folder (name a new or softik-written folder)");
   const fs::file_status link = fs::symlink_status(target, ec);
   if (fs::is_symlink(link)) {
     const fs::path to = fs::read_symlink(target, ec);
@@ -128,8 +131,7 @@ Status check_output_target(const fs::path& target_in, const std::vector<fs::path
     if (up == up.parent_path()) break;
   }
   if (fs::exists(link)) {
-    if (!fs::is_directory(link))
-      return invalid_input(name + ": exists and is not a folder");
+    if (!fs::is_directory(link)) return invalid_input(name + ": exists and is not a folder");
     const bool empty = fs::is_empty(target, ec);
     const bool ours = fs::exists(target / kOutputMarker, ec);
     if (!empty && !ours)
@@ -148,7 +150,8 @@ StagedDir::StagedDir(fs::path target, fs::path staging)
     : target_(std::move(target)), staging_(std::move(staging)) {}
 
 StagedDir::StagedDir(StagedDir&& other) noexcept
-    : target_(std::move(other.target_)), staging_(std::move(other.staging_)),
+    : target_(std::move(other.target_)),
+      staging_(std::move(other.staging_)),
       committed_(other.committed_) {
   other.committed_ = true;  // the moved-from object owns nothing
 }
@@ -159,14 +162,16 @@ StagedDir::~StagedDir() {
   fs::remove_all(staging_, ec);
 }
 
-Result<StagedDir> StagedDir::create(const fs::path& target_in, const std::vector<fs::path>& inputs) {
+Result<StagedDir> StagedDir::create(const fs::path& target_in,
+                                    const std::vector<fs::path>& inputs) {
   if (Status s = check_output_target(target_in, inputs); !s.ok()) return s.error();
   std::error_code ec;
   const fs::path target = normal_target(target_in);
   const fs::path parent = parent_of(target);
   fs::create_directories(parent, ec);
-  if (ec) return runtime_error("output folder " + target.string() + ": cannot create " +
-                               parent.string() + ": " + ec.message());
+  if (ec)
+    return runtime_error("output folder " + target.string() + ": cannot create " + parent.string() +
+                         ": " + ec.message());
   remove_stale_staging(target);
   const long pid = static_cast<long>(::getpid());
   fs::path staging = parent / (target.filename().string() + ".partial-" + std::to_string(pid));
@@ -178,14 +183,16 @@ Result<StagedDir> StagedDir::create(const fs::path& target_in, const std::vector
     fs::remove_all(staging, ec);
   }
   fs::create_directory(staging, ec);
-  if (ec) return runtime_error("output folder " + target.string() + ": cannot create " +
-                               staging.string() + ": " + ec.message());
+  if (ec)
+    return runtime_error("output folder " + target.string() + ": cannot create " +
+                         staging.string() + ": " + ec.message());
   // The staging marker first: a run killed from here on leaves a folder the next run removes.
   if (!write_staging_marker(staging, pid)) {
     const int error = errno;
     fs::remove_all(staging, ec);
     return runtime_error("output folder " + target.string() + ": cannot write " +
-                         (staging / kStagingMarker).string() + ": " + std::generic_category().message(error));
+                         (staging / kStagingMarker).string() + ": " +
+                         std::generic_category().message(error));
   }
   std::ofstream(staging / kOutputMarker) << "written by softik\n";
   return StagedDir(target, staging);
@@ -198,13 +205,14 @@ Status StagedDir::commit() {
   if (fs::exists(target_, ec)) {
     // Swap the finished folder and the old one in one step, then remove the old one.
     if (::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) != 0)
-      return runtime_error("output folder " + target_.string() + ": cannot replace: " +
-                           std::generic_category().message(errno));
+      return runtime_error("output folder " + target_.string() +
+                           ": cannot replace: " + std::generic_category().message(errno));
     fs::remove_all(staging_, ec);
   } else {
     fs::rename(staging_, target_, ec);
-    if (ec) return runtime_error("output folder " + target_.string() + ": cannot move " +
-                                 staging_.string() + " into place: " + ec.message());
+    if (ec)
+      return runtime_error("output folder " + target_.string() + ": cannot move " +
+                           staging_.string() + " into place: " + ec.message());
   }
   committed_ = true;
   return Status::success();

@@ -16,11 +16,11 @@
 #include "render/animation.hpp"
 #include "render/media/file_writer.hpp"
 #include "render/movie.hpp"
+#include "render/run_data.hpp"
 #include "render/video_probe.hpp"
 #include "report/html_report.hpp"
 #include "report/ik_writer.hpp"
 #include "report/sim_writer.hpp"
-#include "render/run_data.hpp"
 #include "softik/version.hpp"
 
 namespace softik::app {
@@ -40,7 +40,8 @@ auto timed(RunResult& run, const char* name, F&& stage) {
 }
 
 // Writes a data file of the run atomically and records it.
-Status write_data(const fs::path& dir, RunResult& run, const std::string& name, std::string_view text) {
+Status write_data(const fs::path& dir, RunResult& run, const std::string& name,
+                  std::string_view text) {
   if (Status s = media::write_file_atomic(dir / name, text); !s.ok()) return s;
   run.files.add(name, media::FileKind::Data);
   return Status::success();
@@ -57,8 +58,9 @@ Status check_options(const Scene& scene, const PipelineOptions& o, bool simulati
     if (!rendering)
       return invalid_input("--golden needs the frames: it cannot be combined with --no-render");
     if (scene.render.key_frames == 0 && !scene.render.png_frames)
-      return invalid_input("--golden compares the key frames (or, with --png, every frame), but "
-                           "render.key_frames is 0");
+      return invalid_input(
+          "--golden compares the key frames (or, with --png, every frame), but "
+          "render.key_frames is 0");
   }
   if (Status s = check_golden_options(o.golden); !s.ok()) return s;
   if (Status s = check_run_cost(scene, simulating, rendering, o.cost_option); !s.ok()) return s;
@@ -75,8 +77,11 @@ Status stage_ik(const Scene& scene, const PipelineOptions& o, RunResult& run, co
   if (scene.has_trajectory) {
     core::IkConfig options = scene.ik;
     if (o.progress)
-      options.on_progress = [&o](std::size_t done, std::size_t total) { o.progress("ik", done, total); };
-    run.ik = timed(run, "ik", [&] { return core::solve_track(scene.robot, options, run.trajectory); });
+      options.on_progress = [&o](std::size_t done, std::size_t total) {
+        o.progress("ik", done, total);
+      };
+    run.ik =
+        timed(run, "ik", [&] { return core::solve_track(scene.robot, options, run.trajectory); });
     if (run.ik.points.size() != run.trajectory.size())
       return runtime_error("ik: solver returned " + std::to_string(run.ik.points.size()) +
                            " points for a trajectory of " + std::to_string(run.trajectory.size()));
@@ -84,7 +89,8 @@ Status stage_ik(const Scene& scene, const PipelineOptions& o, RunResult& run, co
   run.ik_summary = core::summarize(run.ik, scene.ik);
   return timed(run, "write ik", [&]() -> Status {
     report::IkRunInfo info{scene.name, scene.title, core::name_of(scene.ik.secondary)};
-    if (Status s = write_data(dir, run, "ik.csv", report::ik_csv(scene.robot, run.ik)); !s.ok()) return s;
+    if (Status s = write_data(dir, run, "ik.csv", report::ik_csv(scene.robot, run.ik)); !s.ok())
+      return s;
     return write_data(dir, run, "ik.json", report::ik_json(scene.robot, run.ik_summary, info));
   });
 }
@@ -161,31 +167,36 @@ Status stage_simulate(const Scene& scene, RunResult& run, const fs::path& dir) {
     run.measured = std::move(cmp).value();
   }
   return timed(run, "write sim", [&]() -> Status {
-    if (Status s = write_data(dir, run, "sim.csv", report::sim_csv(*run.sim, *run.sim_summary)); !s.ok())
+    if (Status s = write_data(dir, run, "sim.csv", report::sim_csv(*run.sim, *run.sim_summary));
+        !s.ok())
       return s;
-    return write_data(dir, run, "sim.json",
-                      report::sim_json(*run.sim, *run.sim_summary, scene.simulation, scene.name, scene.title));
+    return write_data(
+        dir, run, "sim.json",
+        report::sim_json(*run.sim, *run.sim_summary, scene.simulation, scene.name, scene.title));
   });
 }
 
 // video.mp4, poster.png, keyframes/, plots/ (and frames/).
-Status stage_render(const Scene& scene, const PipelineOptions& o, RunResult& run, const fs::path& dir) {
+Status stage_render(const Scene& scene, const PipelineOptions& o, RunResult& run,
+                    const fs::path& dir) {
   render::ProgressFn progress;
   if (o.progress)
     progress = [&o](int done, int total) {
       o.progress("render", static_cast<std::size_t>(done), static_cast<std::size_t>(total));
     };
   Result<media::RenderSummary> r = timed(run, "render", [&]() -> Result<media::RenderSummary> {
-    render::AnimationInput input =
-        render::animation_input(scene.name, scene.title, scene.robot, scene.ik, run.trajectory, run.ik,
-                                run.sim ? &*run.sim : nullptr, run.sim_summary ? &*run.sim_summary : nullptr);
+    render::AnimationInput input = render::animation_input(
+        scene.name, scene.title, scene.robot, scene.ik, run.trajectory, run.ik,
+        run.sim ? &*run.sim : nullptr, run.sim_summary ? &*run.sim_summary : nullptr);
     input.workspace = run.workspace_overlay;
     const render::Animation animation(std::move(input), scene.render);
     media::Manifest written;
-    Result<media::RenderSummary> out = render::render_movie(animation, scene.render, dir, progress, &written);
+    Result<media::RenderSummary> out =
+        render::render_movie(animation, scene.render, dir, progress, &written);
     if (!out.ok()) return out;
     // The files must be what the render claims (a stream, every frame): never a PASS otherwise.
-    if (Status s = render::verify_movie_outputs(dir, out.value(), written); !s.ok()) return s.error();
+    if (Status s = render::verify_movie_outputs(dir, out.value(), written); !s.ok())
+      return s.error();
     for (const media::OutputFile& f : written.files()) run.files.add(f.path, f.kind);
     return out;
   });
@@ -196,8 +207,8 @@ Status stage_render(const Scene& scene, const PipelineOptions& o, RunResult& run
 
 // Compares (or updates) the golden frames: every frame when they were written, else the key
 // frames; the scene's [render] golden_mask regions are ignored.
-Status stage_golden(const Scene& scene, const PipelineOptions& o, RunResult& run, const fs::path& dir,
-                    const fs::path& target) {
+Status stage_golden(const Scene& scene, const PipelineOptions& o, RunResult& run,
+                    const fs::path& dir, const fs::path& target) {
   if (!o.golden.enabled()) return Status::success();
   const std::string frames = run.files.contains(media::FileKind::Frame)
                                  ? run.files.folder(media::FileKind::Frame)
@@ -221,7 +232,8 @@ Status stage_golden(const Scene& scene, const PipelineOptions& o, RunResult& run
 // [report] --------------------------------------------------------------------------------------
 
 // The verdict: the scene's [checks] against the summaries, and the golden frames as one more row.
-report::CheckReport verdict_of(const Scene& scene, const RunResult& run, const report::RunMetrics& m) {
+report::CheckReport verdict_of(const Scene& scene, const RunResult& run,
+                               const report::RunMetrics& m) {
   report::CheckReport verdict = report::evaluate_checks(scene.checks, m);
   if (run.golden && run.golden->mode == GoldenOutcome::Mode::Compared) {
     const report::DiffReport& d = run.golden->report;
@@ -266,8 +278,9 @@ Status stage_report(const Scene& scene, RunResult& run, const fs::path& dir) {
   m.sim = run.sim_summary;
   if (run.measured) {
     const core::MeasuredComparison& c = *run.measured;
-    m.measured = {true, c.components == 2 ? "curvature" : "bending angle", c.unit,
-                  static_cast<int>(c.t_s.size()), c.rms_error, c.max_error};
+    m.measured = {true,        c.components == 2 ? "curvature" : "bending angle",
+                  c.unit,      static_cast<int>(c.t_s.size()),
+                  c.rms_error, c.max_error};
   }
   m.workspace = run.workspace_metrics;
   for (const StageTime& t : run.stage_times) {
@@ -300,7 +313,8 @@ Result<RunResult> run_pipeline(const Scene& scene, const PipelineOptions& o) {
   // expression may fail at a sample).
   const fs::path target = o.output.empty() ? fs::path("out") / scene.name : o.output;
   const std::vector<fs::path> inputs = run_input_paths(scene, o.golden);
-  if (Status s = check_options(scene, o, simulating, rendering, target, inputs); !s.ok()) return s.error();
+  if (Status s = check_options(scene, o, simulating, rendering, target, inputs); !s.ok())
+    return s.error();
   if (scene.has_trajectory) {
     Result<core::Trajectory> path = core::sample_trajectory(scene.trajectory);
     if (!path.ok()) return path.error();

@@ -46,10 +46,11 @@ using ProgressFn = std::function<void(std::string_view stage, std::size_t done, 
 
 struct PipelineOptions {
   Stage stop_after = Stage::Report;
-  std::filesystem::path output;  // the folder the run replaces when complete ("" = out/<scene name>)
-  bool simulate = true;          // simulate when the scene has [dynamics] (and the run goes that far)
-  bool render = true;            // render when the run goes that far (false: `run --no-render`)
-  GoldenOptions golden;          // compare or update golden frames after the render
+  std::filesystem::path
+      output;            // the folder the run replaces when complete ("" = out/<scene name>)
+  bool simulate = true;  // simulate when the scene has [dynamics] (and the run goes that far)
+  bool render = true;    // render when the run goes that far (false: `run --no-render`)
+  GoldenOptions golden;  // compare or update golden frames after the render
   // A simulation that ends early (NaN, divergence) is a runtime failure; with this set the run
   // still commits its folder (ik.*, the partial sim.csv, sim.json saying "failed") when it stops
   // after the simulation: `softik simulate` keeps the evidence.
@@ -57,7 +58,7 @@ struct PipelineOptions {
   // What on the command line changed the run's cost since the scene's own check at load
   // ("--fps 60", "`simulate`'s default [dynamics]"; "" = nothing), for check_run_cost's messages.
   std::string cost_option;
-  ProgressFn progress;           // null: no progress
+  ProgressFn progress;  // null: no progress
 };
 
 // One stage's wall time, in the order run.

@@ -12,12 +12,13 @@
 namespace softik::app {
 
 struct RenderOverrides {
-  std::string size;                // "1280x720"; "" = the scene's
-  std::optional<int> fps;          // nullopt = the scene's
-  bool png = false;                // also every frame as frames/frame_NNNNN.png
-  std::string camera;              // "" = the scene's
-  std::string second_camera;       // "" = the scene's, "none" = off
-  std::optional<double> dpi;       // plots/*.png at DPI dots per inch (96 = plot_scale 1); nullopt = the scene's
+  std::string size;           // "1280x720"; "" = the scene's
+  std::optional<int> fps;     // nullopt = the scene's
+  bool png = false;           // also every frame as frames/frame_NNNNN.png
+  std::string camera;         // "" = the scene's
+  std::string second_camera;  // "" = the scene's, "none" = off
+  std::optional<double>
+      dpi;  // plots/*.png at DPI dots per inch (96 = plot_scale 1); nullopt = the scene's
 };
 
 // Adds the options above to `cmd`.

@@ -23,8 +23,8 @@ struct SceneObstacle {
 };
 
 struct Scene {
-  std::string source;       // the file it came from, or "<default>" for the embedded scene
-  std::string name;         // [a-z0-9-]+, names output folders
+  std::string source;  // the file it came from, or "<default>" for the embedded scene
+  std::string name;    // [a-z0-9-]+, names output folders
   std::string title;
   std::string description;
   core::RobotModel robot;
@@ -40,8 +40,8 @@ struct Scene {
   // [compare]: the simulation against a measured record (core/measured.hpp).
   struct MeasuredCompare {
     bool present = false;
-    std::string file;                  // as written
-    int segment = 1;                   // 1-based, as written (spec.segment is 0-based)
+    std::string file;  // as written
+    int segment = 1;   // 1-based, as written (spec.segment is 0-based)
     std::string time_column = "t_s";
     std::string kx_column = "kx_per_m", ky_column = "ky_per_m";  // curvature
     std::string angle_column = "bending_deg";                    // bending angle

@@ -72,17 +72,20 @@ std::optional<Problem> first_problem(const Scene& scene, bool simulate, bool ren
   }
   const double budget = static_cast<double>(memory_budget_bytes());
   if (!(c.memory_bytes <= budget)) {
-    const double steps_part = c.steps * step_bytes(scene), points_part = c.points * point_bytes(scene);
-    const std::string expected = "a run within the " + gib(budget) +
-                                 " memory budget (docs/limits.md; SOFTIK_MEMORY_BUDGET_MIB sets it)";
+    const double steps_part = c.steps * step_bytes(scene),
+                 points_part = c.points * point_bytes(scene);
+    const std::string expected =
+        "a run within the " + gib(budget) +
+        " memory budget (docs/limits.md; SOFTIK_MEMORY_BUDGET_MIB sets it)";
     if (steps_part >= points_part)
-      return Problem{"dynamics.rate_hz",
-                     "is " + number(scene.simulation.rate_hz) + " Hz over trajectory.duration_s = " +
-                         number(t.duration_s) + " s" + hold + ": " + count(c.steps) +
-                         " simulation steps" + by + ", about " + gib(c.memory_bytes),
-                     expected + ": at most " +
-                         count(std::floor((budget - kBaseBytes - points_part) / step_bytes(scene))) +
-                         " steps for this robot; lower rate_hz, duration_s or hold_s"};
+      return Problem{
+          "dynamics.rate_hz",
+          "is " + number(scene.simulation.rate_hz) +
+              " Hz over trajectory.duration_s = " + number(t.duration_s) + " s" + hold + ": " +
+              count(c.steps) + " simulation steps" + by + ", about " + gib(c.memory_bytes),
+          expected + ": at most " +
+              count(std::floor((budget - kBaseBytes - points_part) / step_bytes(scene))) +
+              " steps for this robot; lower rate_hz, duration_s or hold_s"};
     return Problem{"trajectory.points",
                    "is " + count(c.points) + " points" + by + ", about " + gib(c.memory_bytes),
                    expected + ": at most " +
@@ -95,7 +98,8 @@ std::optional<Problem> first_problem(const Scene& scene, bool simulate, bool ren
 // "1, 2 or 4": the sample counts [render] msaa allows up to `max`.
 std::string allowed_samples(int max) {
   std::string out = "1";
-  for (int n = 2; n <= std::min(max, 8); n *= 2) out += (2 * n > std::min(max, 8) ? " or " : ", ") + std::to_string(n);
+  for (int n = 2; n <= std::min(max, 8); n *= 2)
+    out += (2 * n > std::min(max, 8) ? " or " : ", ") + std::to_string(n);
   return out;
 }
 
@@ -104,8 +108,9 @@ std::string allowed_samples(int max) {
 RunCost estimate_run_cost(const Scene& scene, bool simulate, bool render) {
   RunCost c;
   const core::TrajectoryConfig& t = scene.trajectory;
-  const bool keep_waypoints = t.kind == core::TrajectoryKind::Waypoints &&
-                              (t.points <= 0 || t.points == static_cast<int>(t.waypoints_mm.size()));
+  const bool keep_waypoints =
+      t.kind == core::TrajectoryKind::Waypoints &&
+      (t.points <= 0 || t.points == static_cast<int>(t.waypoints_mm.size()));
   c.points = keep_waypoints ? static_cast<double>(t.waypoints_mm.size()) : std::max(1, t.points);
   c.span_s = t.duration_s + (simulate ? scene.simulation.hold_s : 0.0);
   if (simulate) c.steps = std::round(c.span_s * scene.simulation.rate_hz) + 1.0;
@@ -208,9 +213,11 @@ Status check_run_output(const fs::path& target, const std::vector<fs::path>& inp
 std::vector<fs::path> scene_input_paths(const Scene& scene) {
   std::vector<fs::path> paths;
   if (!scene.source.empty() && scene.source.front() != '<') paths.emplace_back(scene.source);
-  if (scene.trajectory.kind == core::TrajectoryKind::Waypoints && !scene.trajectory.waypoints_file.empty())
+  if (scene.trajectory.kind == core::TrajectoryKind::Waypoints &&
+      !scene.trajectory.waypoints_file.empty())
     paths.push_back(resolve_scene_path(scene.source, scene.trajectory.waypoints_file));
-  if (!scene.pressures_file.empty()) paths.push_back(resolve_scene_path(scene.source, scene.pressures_file));
+  if (!scene.pressures_file.empty())
+    paths.push_back(resolve_scene_path(scene.source, scene.pressures_file));
   if (scene.compare.present && !scene.compare.file.empty())
     paths.push_back(resolve_scene_path(scene.source, scene.compare.file));
   return paths;

@@ -38,11 +38,11 @@ inline constexpr double kStepBytesPerSegment = 420.0;  // plus 8 bytes per bello
 
 // The counts and memory of a run of `scene`, with or without the simulation and the render.
 struct RunCost {
-  double span_s = 0.0;             // simulated / rendered time: duration_s (+ hold_s with dynamics)
-  double points = 0.0;             // trajectory samples
-  double steps = 0.0;              // simulation rows (0 without simulation)
-  double frames = 0.0;             // video frames (0 without render)
-  double memory_bytes = 0.0;       // estimated peak
+  double span_s = 0.0;        // simulated / rendered time: duration_s (+ hold_s with dynamics)
+  double points = 0.0;        // trajectory samples
+  double steps = 0.0;         // simulation rows (0 without simulation)
+  double frames = 0.0;        // video frames (0 without render)
+  double memory_bytes = 0.0;  // estimated peak
 };
 RunCost estimate_run_cost(const Scene& scene, bool simulate, bool render);
 
@@ -52,7 +52,8 @@ std::uint64_t memory_budget_bytes();
 // Checks a scene's run against the limits (after the command line changed it): InvalidInput
 // naming the scene file and the keys (and `option`, e.g. "--fps 60", when the command line made
 // the difference).
-Status check_run_cost(const Scene& scene, bool simulate, bool render, const std::string& option = "");
+Status check_run_cost(const Scene& scene, bool simulate, bool render,
+                      const std::string& option = "");
 
 // The same at load time, for the run the scene describes (simulation when it has [dynamics],
 // render): throws SceneError at the place of the key that decides (file:line:col).
@@ -85,6 +86,7 @@ std::vector<std::filesystem::path> run_input_paths(const Scene& scene, const Gol
 // check_output_target(target, inputs), and with --update-golden, that the output folder does not
 // lie inside the golden folder the update replaces.
 Status check_run_output(const std::filesystem::path& target,
-                        const std::vector<std::filesystem::path>& inputs, const GoldenOptions& golden);
+                        const std::vector<std::filesystem::path>& inputs,
+                        const GoldenOptions& golden);
 
 }  // namespace softik::app

@@ -22,7 +22,8 @@ std::vector<std::string> split_csv_line(const std::string& line) {
   return cells;
 }
 
-std::size_t NumericCsv::column(TomlSection& t, std::string_view key, const std::string& name) const {
+std::size_t NumericCsv::column(TomlSection& t, std::string_view key,
+                               const std::string& name) const {
   for (std::size_t i = 0; i < header.size(); ++i)
     if (header[i] == name) return i;
   std::string have;
@@ -38,14 +39,16 @@ NumericCsv read_numeric_csv(TomlSection& t, std::string_view key, const std::str
   csv.path = file;
   std::error_code ec;
   if (!fs::exists(file, ec))
-    t.fail(key, "\"" + file.string() + "\" does not exist", "a CSV file relative to the scene file");
+    t.fail(key, "\"" + file.string() + "\" does not exist",
+           "a CSV file relative to the scene file");
   // Regular files of bounded size only (docs/limits.md), as the waypoint reader.
-  Result<std::string> text =
-      media::read_input_file(file, media::kMaxWaypointFileBytes, {"CSV file", "a CSV file relative to the scene file"});
+  Result<std::string> text = media::read_input_file(
+      file, media::kMaxWaypointFileBytes, {"CSV file", "a CSV file relative to the scene file"});
   if (!text.ok()) t.fail(key, text.error().message, "");
   std::istringstream in{std::string(media::strip_utf8_bom(text.value()))};
   const auto csv_error = [&](int line, const std::string& what) {
-    throw SceneError(file.string() + ":" + std::to_string(line) + ": " + t.key_path(key) + ": " + what);
+    throw SceneError(file.string() + ":" + std::to_string(line) + ": " + t.key_path(key) + ": " +
+                     what);
   };
   std::string line;
   int number = 0;
@@ -75,7 +78,8 @@ NumericCsv read_numeric_csv(TomlSection& t, std::string_view key, const std::str
         }
       }
       if (!ok || used != cells[c].size() || !std::isfinite(row[c]))
-        csv_error(number, "value \"" + cells[c] + "\" in column " + csv.header[c] + " is not a finite number");
+        csv_error(number, "value \"" + cells[c] + "\" in column " + csv.header[c] +
+                              " is not a finite number");
     }
     csv.rows.push_back(std::move(row));
   }

@@ -8,8 +8,8 @@
 
 #include "app/scene_budget.hpp"
 #include "app/scene_schema.hpp"
-#include "app/toml_reader.hpp"
 #include "app/toml_prescan.hpp"
+#include "app/toml_reader.hpp"
 #include "assets/assets.hpp"
 #include "render/media/input_file.hpp"
 
@@ -43,9 +43,11 @@ Scene parse_scene(std::string_view text, const std::string& file) {
 const std::vector<SceneTable>& scene_tables() {
   static const std::vector<SceneTable> tables = {
       table_entry(top_level_table()),
-      table_entry(robot_table(),
-                  {.required = true, .missing = "a [robot] table with at least one [[robot.segments]]"}),
-      array_entry(segment_table(), [](auto& s) -> auto& { return s.robot.segments; }, 1, 100),
+      table_entry(
+          robot_table(),
+          {.required = true, .missing = "a [robot] table with at least one [[robot.segments]]"}),
+      array_entry(
+          segment_table(), [](auto& s) -> auto& { return s.robot.segments; }, 1, 100),
       // Before [ik]: the solver must suit them, and [ik] hands their shapes to the IK.
       obstacles_entry(),
       table_entry(ik_table()),
@@ -60,8 +62,9 @@ const std::vector<SceneTable>& scene_tables() {
       // The actuator before the controller: a pressure schedule has a column per bellow.
       table_entry(actuator_table(), {.written = simulated}),
       table_entry(controller_table(), {.written = simulated}),
-      table_entry(compare_table(), {.written = [](const Scene& s) { return s.compare.present; },
-                                    .on_present = [](Scene& s, bool present) { s.compare.present = present; }}),
+      table_entry(compare_table(),
+                  {.written = [](const Scene& s) { return s.compare.present; },
+                   .on_present = [](Scene& s, bool present) { s.compare.present = present; }}),
       table_entry(render_table()),
       table_entry(render_camera_table(), {.written = render_camera_written, .shorthand = true}),
       table_entry(checks_table(), {.omit_if_empty = true}),
@@ -80,7 +83,8 @@ Result<Scene> load_scene_text(std::string_view text, const std::string& file) {
 }
 
 Result<Scene> load_scene_file(const fs::path& file) {
-  Result<std::string> text = media::read_input_file(file, media::kMaxSceneFileBytes, kSceneFileKind);
+  Result<std::string> text =
+      media::read_input_file(file, media::kMaxSceneFileBytes, kSceneFileKind);
   if (!text.ok()) return text.error();
   return load_scene_text(text.value(), file.string());
 }

@@ -9,7 +9,8 @@
 
 namespace softik::app {
 
-// Loads and validates a scene file. Errors are InvalidInput with `file:line:col: key: what (expected)`.
+// Loads and validates a scene file. Errors are InvalidInput with `file:line:col: key: what
+// (expected)`.
 Result<Scene> load_scene_file(const std::filesystem::path& file);
 
 // Loads a scene from TOML text; `file` is the name used in messages and for resolving relative

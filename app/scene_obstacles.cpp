@@ -26,17 +26,21 @@ auto kinds(std::initializer_list<ObstacleKind> list) {
 auto required(const char* key, const char* expected) {
   return [key, expected](TomlSection& t, SceneObstacle& o, const Scene&) {
     if (!t.has(key))
-      t.fail(key, std::string("is missing for kind = \"") + core::name_of(o.shape.kind) + "\"", expected);
+      t.fail(key, std::string("is missing for kind = \"") + core::name_of(o.shape.kind) + "\"",
+             expected);
   };
 }
 
 // The key that places the obstacle (named when the base is inside it).
 const char* placing_key(ObstacleKind kind) {
   switch (kind) {
-    case ObstacleKind::Capsule: return "a_mm";
-    case ObstacleKind::Plane: return "point_mm";
+    case ObstacleKind::Capsule:
+      return "a_mm";
+    case ObstacleKind::Plane:
+      return "point_mm";
     case ObstacleKind::Sphere:
-    case ObstacleKind::Box: break;
+    case ObstacleKind::Box:
+      break;
   }
   return "center_mm";
 }
@@ -47,35 +51,42 @@ const TableSchema<SceneObstacle>& obstacle_table() {
   static const TableSchema<SceneObstacle> table = [] {
     using K = ObstacleKind;
     TableSchema<SceneObstacle> t("obstacles");
-    t.choice("kind", [](auto& o) -> auto& { return o.shape.kind; }, core::kObstacleKindNames,
-             "`sphere`, `capsule` (a segment swept by a ball), `box` or `plane` (a half-space: the "
-             "robot stays on the side `normal` points to)")
+    t.choice(
+         "kind", [](auto& o) -> auto& { return o.shape.kind; }, core::kObstacleKindNames,
+         "`sphere`, `capsule` (a segment swept by a ball), `box` or `plane` (a half-space: the "
+         "robot stays on the side `normal` points to)")
         .default_doc("required")
         .then([](TomlSection& t, SceneObstacle&, const Scene&) {
-          if (!t.has("kind")) t.fail("kind", "is missing", "\"sphere\", \"capsule\", \"box\" or \"plane\"");
+          if (!t.has("kind"))
+            t.fail("kind", "is missing", "\"sphere\", \"capsule\", \"box\" or \"plane\"");
         });
-    t.vector3("center_mm", [](auto& o) -> auto& { return o.shape.center_mm; }, "[x, y, z]", "mm",
-              "`sphere`, `box`: the centre", /*planar_xy=*/true)
+    t.vector3(
+         "center_mm", [](auto& o) -> auto& { return o.shape.center_mm; }, "[x, y, z]", "mm",
+         "`sphere`, `box`: the centre", /*planar_xy=*/true)
         .when(kinds({K::Sphere, K::Box}))
         .default_doc("required")
         .then(required("center_mm", "[x, y, z] in mm"));
-    t.number_required("radius_mm", [](auto& o) -> auto& { return o.shape.radius_mm; }, "mm",
-                      Range::positive(), "`sphere`, `capsule`: the radius")
+    t.number_required(
+         "radius_mm", [](auto& o) -> auto& { return o.shape.radius_mm; }, "mm", Range::positive(),
+         "`sphere`, `capsule`: the radius")
         .when(kinds({K::Sphere, K::Capsule}));
-    t.vector3("a_mm", [](auto& o) -> auto& { return o.shape.a_mm; }, "[x, y, z]", "mm",
-              "`capsule`: one end of its axis", true)
+    t.vector3(
+         "a_mm", [](auto& o) -> auto& { return o.shape.a_mm; }, "[x, y, z]", "mm",
+         "`capsule`: one end of its axis", true)
         .when(kinds({K::Capsule}))
         .default_doc("required")
         .then(required("a_mm", "[x, y, z] in mm"));
-    t.vector3("b_mm", [](auto& o) -> auto& { return o.shape.b_mm; }, "[x, y, z]", "mm",
-              "`capsule`: the other end of its axis", true)
+    t.vector3(
+         "b_mm", [](auto& o) -> auto& { return o.shape.b_mm; }, "[x, y, z]", "mm",
+         "`capsule`: the other end of its axis", true)
         .when(kinds({K::Capsule}))
         .default_doc("required")
         .then(required("b_mm", "[x, y, z] in mm"));
-    t.vector3("size_mm", [](auto& o) -> auto& { return o.shape.size_mm; }, "[x, y, z]", "mm",
-              "`box`: the full edge lengths along its own axes; a planar robot's `[x, y]` gets the "
-              "larger of the two as its depth along z",
-              true)
+    t.vector3(
+         "size_mm", [](auto& o) -> auto& { return o.shape.size_mm; }, "[x, y, z]", "mm",
+         "`box`: the full edge lengths along its own axes; a planar robot's `[x, y]` gets the "
+         "larger of the two as its depth along z",
+         true)
         .when(kinds({K::Box}))
         .default_doc("required")
         .range_doc("> 0 each")
@@ -86,17 +97,20 @@ const TableSchema<SceneObstacle>& obstacle_table() {
             size.z() = std::max(size.x(), size.y());
           if (!(size.minCoeff() > 0.0)) t.fail("size_mm", "has an edge <= 0", "every edge > 0 mm");
         });
-    t.vector3("rotation_deg", [](auto& o) -> auto& { return o.rotation_deg; }, "[rx, ry, rz]", "deg",
-              "`box`: its axes turned about the base's x, then y, then z (extrinsic; R = Rz Ry Rx)")
+    t.vector3(
+         "rotation_deg", [](auto& o) -> auto& { return o.rotation_deg; }, "[rx, ry, rz]", "deg",
+         "`box`: its axes turned about the base's x, then y, then z (extrinsic; R = Rz Ry Rx)")
         .when(kinds({K::Box}))
         .range_doc("finite");
-    t.vector3("point_mm", [](auto& o) -> auto& { return o.shape.point_mm; }, "[x, y, z]", "mm",
-              "`plane`: a point on it", true)
+    t.vector3(
+         "point_mm", [](auto& o) -> auto& { return o.shape.point_mm; }, "[x, y, z]", "mm",
+         "`plane`: a point on it", true)
         .when(kinds({K::Plane}))
         .default_doc("required")
         .then(required("point_mm", "[x, y, z] in mm"));
-    t.vector3("normal", [](auto& o) -> auto& { return o.shape.normal; }, "[x, y, z]", "",
-              "`plane`: toward the side the robot stays on", true)
+    t.vector3(
+         "normal", [](auto& o) -> auto& { return o.shape.normal; }, "[x, y, z]", "",
+         "`plane`: toward the side the robot stays on", true)
         .when(kinds({K::Plane}))
         .default_doc("required")
         .range_doc("non-zero, normalised on load; planar robots may write [x, y]")
@@ -130,8 +144,8 @@ const TableSchema<SceneObstacle>& obstacle_table() {
 }
 
 SceneTable obstacles_entry() {
-  SceneTable entry = array_entry(obstacle_table(), [](auto& s) -> auto& { return s.obstacles; }, 0,
-                                 kMaxObstacles);
+  SceneTable entry = array_entry(
+      obstacle_table(), [](auto& s) -> auto& { return s.obstacles; }, 0, kMaxObstacles);
   // The README lists the keys of every kind, each saying which kinds it belongs to.
   entry.doc = [](const Scene& context) {
     std::vector<DocRow> rows;
@@ -142,7 +156,8 @@ SceneTable obstacles_entry() {
       obstacle_table().read(empty, defaults, context, /*doc_only=*/true);
       for (DocRow& r : obstacle_table().doc(defaults, context)) {
         auto same = [&](const DocRow& d) { return d.key == r.key; };
-        if (std::find_if(rows.begin(), rows.end(), same) == rows.end()) rows.push_back(std::move(r));
+        if (std::find_if(rows.begin(), rows.end(), same) == rows.end())
+          rows.push_back(std::move(r));
       }
     }
     return rows;

@@ -23,7 +23,9 @@ Scene robot_scene(int dimension) {
   return s;
 }
 
-std::vector<Context> robot_contexts() { return {{"3D", robot_scene(3)}, {"planar", robot_scene(2)}}; }
+std::vector<Context> robot_contexts() {
+  return {{"3D", robot_scene(3)}, {"planar", robot_scene(2)}};
+}
 
 Context path_context(const char* label, core::TrajectoryKind kind,
                      core::FlowerStyle style = core::FlowerStyle::Rose) {
@@ -44,10 +46,12 @@ std::vector<Context> path_contexts() {
           path_context("waypoints", K::Waypoints)};
 }
 
-std::vector<Context> pick(const std::vector<Context>& all, std::initializer_list<const char*> labels) {
+std::vector<Context> pick(const std::vector<Context>& all,
+                          std::initializer_list<const char*> labels) {
   std::vector<Context> out;
   for (const Context& c : all)
-    if (std::find_if(labels.begin(), labels.end(), [&](const char* l) { return c.label == l; }) != labels.end())
+    if (std::find_if(labels.begin(), labels.end(), [&](const char* l) { return c.label == l; }) !=
+        labels.end())
       out.push_back(c);
   return out;
 }
@@ -73,11 +77,15 @@ std::vector<Block> blocks() {
   for (const SceneTable& t : scene_tables()) {
     if (t.path == "trajectory") {
       out.push_back({"trajectory", t.path, paths, Keys::Common, paths});
-      out.push_back({"trajectory.flower", t.path, pick(paths, {"rose", "authors"}), Keys::Specific, paths});
-      out.push_back({"trajectory.circle", t.path, pick(paths, {"circle", "helix"}), Keys::Specific, paths});
+      out.push_back(
+          {"trajectory.flower", t.path, pick(paths, {"rose", "authors"}), Keys::Specific, paths});
+      out.push_back(
+          {"trajectory.circle", t.path, pick(paths, {"circle", "helix"}), Keys::Specific, paths});
       out.push_back({"trajectory.line", t.path, pick(paths, {"line"}), Keys::Specific, paths});
-      out.push_back({"trajectory.expression", t.path, pick(paths, {"expression"}), Keys::Specific, paths});
-      out.push_back({"trajectory.waypoints", t.path, pick(paths, {"waypoints"}), Keys::Specific, paths});
+      out.push_back(
+          {"trajectory.expression", t.path, pick(paths, {"expression"}), Keys::Specific, paths});
+      out.push_back(
+          {"trajectory.waypoints", t.path, pick(paths, {"waypoints"}), Keys::Specific, paths});
       continue;
     }
     if (t.path == "controller" || t.path == "compare") {
@@ -97,8 +105,11 @@ std::vector<Block> blocks() {
       out.push_back({t.path, t.path, cases, Keys::All, {}});
       continue;
     }
-    out.push_back({t.path.empty() ? "top" : t.path, t.path,
-                   t.path.empty() ? pick(robot_contexts(), {"3D"}) : robot_contexts(), Keys::All, {}});
+    out.push_back({t.path.empty() ? "top" : t.path,
+                   t.path,
+                   t.path.empty() ? pick(robot_contexts(), {"3D"}) : robot_contexts(),
+                   Keys::All,
+                   {}});
   }
   return out;
 }
@@ -122,14 +133,17 @@ std::string cell(std::string text) {
 // One column's text over the contexts a key applies in: "x" when all agree, else
 // "3D: x; planar: y"; with mark_subset " (helix only)" when the key applies to some of the
 // block's scenes only.
-std::string merge(const std::vector<std::pair<std::string, std::string>>& by_label, std::size_t scenes,
-                  bool mark_subset) {
+std::string merge(const std::vector<std::pair<std::string, std::string>>& by_label,
+                  std::size_t scenes, bool mark_subset) {
   std::vector<std::pair<std::string, std::string>> groups;  // text -> labels, in order
   for (const auto& [label, text] : by_label) {
     // (Debian 12's clang 14, the fuzz build's compiler, cannot capture a structured binding.)
-    auto it = std::find_if(groups.begin(), groups.end(), [&t = text](const auto& g) { return g.first == t; });
-    if (it == groups.end()) groups.push_back({text, label});
-    else it->second += ", " + label;
+    auto it = std::find_if(groups.begin(), groups.end(),
+                           [&t = text](const auto& g) { return g.first == t; });
+    if (it == groups.end())
+      groups.push_back({text, label});
+    else
+      it->second += ", " + label;
   }
   if (groups.size() == 1)
     return by_label.size() == scenes || !mark_subset
@@ -149,7 +163,8 @@ std::string render_block(const Block& b) {
     std::string previous;
     for (const DocRow& r : table->doc(c.scene)) {
       if (std::find(order.begin(), order.end(), r.key) == order.end()) {
-        auto at = previous.empty() ? order.begin() : std::find(order.begin(), order.end(), previous) + 1;
+        auto at =
+            previous.empty() ? order.begin() : std::find(order.begin(), order.end(), previous) + 1;
         order.insert(at, r.key);
       }
       rows[r.key].push_back({c.label, r});
@@ -161,7 +176,8 @@ std::string render_block(const Block& b) {
   for (const Context& c : b.universe)
     for (const DocRow& r : table->doc(c.scene)) ++universe_count[r.key];
 
-  std::string out = "| key | type | unit | default | range / values | meaning |\n|---|---|---|---|---|---|\n";
+  std::string out =
+      "| key | type | unit | default | range / values | meaning |\n|---|---|---|---|---|---|\n";
   for (const std::string& key : order) {
     const auto& per = rows[key];
     const std::size_t everywhere = b.universe.size();
@@ -176,8 +192,8 @@ std::string render_block(const Block& b) {
     }
     const std::size_t scenes = first.selects_case ? 1 : b.contexts.size();
     out += "| `" + key + "` | " + cell(first.type) + " | " + cell(first.unit) + " | " +
-           cell(merge(defaults, scenes, true)) + " | " + cell(merge(ranges, scenes, false)) + " | " +
-           cell(first.doc) + " |\n";
+           cell(merge(defaults, scenes, true)) + " | " + cell(merge(ranges, scenes, false)) +
+           " | " + cell(first.doc) + " |\n";
   }
   return out;
 }
@@ -212,7 +228,8 @@ Result<std::string> regenerate_scene_readme(std::string_view readme) {
     const std::string id(readme.substr(open + kOpen.size(), id_end - open - kOpen.size()));
     const std::size_t close = readme.find(kClose, line_end);
     if (close == std::string_view::npos)
-      return invalid_input("scenes/README.md: schema block \"" + id + "\" has no " + std::string(kClose));
+      return invalid_input("scenes/README.md: schema block \"" + id + "\" has no " +
+                           std::string(kClose));
     Result<std::string> table = scene_doc_table(id);
     if (!table.ok()) return table.error();
     out += readme.substr(pos, line_end + 1 - pos);

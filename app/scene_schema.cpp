@@ -36,18 +36,24 @@ std::pair<std::string, std::string> split_path(const std::string& path) {
 
 double from_file(Conversion c, double v) {
   switch (c) {
-    case Conversion::Degrees: return v * kDegToRad;
-    case Conversion::Kilo: return v * 1e3;
-    case Conversion::None: break;
+    case Conversion::Degrees:
+      return v * kDegToRad;
+    case Conversion::Kilo:
+      return v * 1e3;
+    case Conversion::None:
+      break;
   }
   return v;
 }
 
 double to_file(Conversion c, double v) {
   switch (c) {
-    case Conversion::Degrees: return degrees_for_output(v);
-    case Conversion::Kilo: return v * 1e-3;
-    case Conversion::None: break;
+    case Conversion::Degrees:
+      return degrees_for_output(v);
+    case Conversion::Kilo:
+      return v * 1e-3;
+    case Conversion::None:
+      break;
   }
   return v;
 }
@@ -117,7 +123,8 @@ SceneTable table_entry(const TableSchema<Scene>& table, TableOptions o) {
   SceneTable t;
   t.path = table.path();
   const TableSchema<Scene>* schema = &table;
-  // Named copies, not a structured binding: Debian 12's clang 14 (the fuzz build) cannot capture one.
+  // Named copies, not a structured binding: Debian 12's clang 14 (the fuzz build) cannot capture
+  // one.
   const auto parts = split_path(t.path);
   const auto parent = parts.first;
   const auto key = parts.second;
@@ -128,8 +135,9 @@ SceneTable table_entry(const TableSchema<Scene>& table, TableOptions o) {
     }
     TomlSection owner = schema_detail::section_at(root, parent);
     const bool plain = o.shorthand && owner.has(key) && !owner.is_table(key);
-    TomlSection section = plain ? TomlSection(std::make_shared<TomlContext>(), nullptr, owner.key_path(key), {})
-                                : owner.section(key);
+    TomlSection section =
+        plain ? TomlSection(std::make_shared<TomlContext>(), nullptr, owner.key_path(key), {})
+              : owner.section(key);
     if (o.required && !section.present()) owner.fail(key, "is missing", o.missing);
     if (o.on_present) o.on_present(scene, section.present());
     schema->read(section, scene, scene);

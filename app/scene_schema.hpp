@@ -162,7 +162,8 @@ class TableSchema {
   TableSchema& write_when(std::function<bool(const T&, const Scene&)> written);
   TableSchema& then(std::function<void(TomlSection&, T&, const Scene&)> fn);
   TableSchema& range_by(std::function<Range(const T&, const Scene&)> range);  // numbers, intervals
-  TableSchema& integer_range_by(std::function<std::array<long long, 2>(const T&, const Scene&)> range);
+  TableSchema& integer_range_by(
+      std::function<std::array<long long, 2>(const T&, const Scene&)> range);
   TableSchema& default_doc(const char* text);
   TableSchema& selects_case();
   TableSchema& range_doc(const char* text);
@@ -191,8 +192,9 @@ class TableSchema {
   // range_by() can replace them after the declaration.
   std::vector<std::pair<std::size_t, std::shared_ptr<std::function<Range(const T&, const Scene&)>>>>
       number_ranges_;
-  std::vector<std::pair<std::size_t,
-                        std::shared_ptr<std::function<std::array<long long, 2>(const T&, const Scene&)>>>>
+  std::vector<
+      std::pair<std::size_t,
+                std::shared_ptr<std::function<std::array<long long, 2>(const T&, const Scene&)>>>>
       integer_ranges_;
 };
 
@@ -209,10 +211,10 @@ struct SceneTable {
 };
 
 struct TableOptions {
-  bool required = false;    // the table must be present
-  std::string missing;      // then: what the message expects, e.g. "a [robot] table with ..."
-  std::function<bool(const Scene&)> written;           // null: always written
-  bool omit_if_empty = false;                          // not written when no key is
+  bool required = false;  // the table must be present
+  std::string missing;    // then: what the message expects, e.g. "a [robot] table with ..."
+  std::function<bool(const Scene&)> written;             // null: always written
+  bool omit_if_empty = false;                            // not written when no key is
   std::function<void(Scene&, bool present)> on_present;  // told whether the table was there
   // The parent's key may instead hold a plain value (the shorthand its own key reads, see
   // TableSchema::or_table): then the table reads as absent.
@@ -233,24 +235,24 @@ SceneTable array_entry(const TableSchema<E>& element, Get get, int min_count, in
 const std::vector<SceneTable>& scene_tables();
 
 // The tables, each declared in the file of the stage that uses it.
-const TableSchema<Scene>& top_level_table();               // app/scene_robot.cpp
-const TableSchema<Scene>& robot_table();                   // app/scene_robot.cpp
-const TableSchema<core::SegmentSpec>& segment_table();     // app/scene_robot.cpp
-const TableSchema<SceneObstacle>& obstacle_table();        // app/scene_obstacles.cpp
-SceneTable obstacles_entry();  // [[obstacles]]; its README rows list every kind's keys
-const TableSchema<Scene>& ik_table();                      // app/scene_ik.cpp
-const TableSchema<Scene>& ik_secondary_table();            // app/scene_ik.cpp
-const TableSchema<Scene>& trajectory_table();              // app/scene_trajectory.cpp
-const TableSchema<Scene>& dynamics_table();                // app/scene_dynamics.cpp
-const TableSchema<Scene>& controller_table();              // app/scene_dynamics.cpp
-const TableSchema<Scene>& actuator_table();                // app/scene_dynamics.cpp
-const TableSchema<Scene>& compare_table();                 // app/scene_dynamics.cpp
-const TableSchema<Scene>& render_table();                  // app/scene_render.cpp
-const TableSchema<Scene>& render_camera_table();           // app/scene_render.cpp
-bool render_camera_written(const Scene& scene);  // [render.camera] changes the preset's view
-const TableSchema<Scene>& checks_table();                  // app/scene_checks.cpp
-const TableSchema<Scene>& published_table();               // app/scene_checks.cpp
-const TableSchema<Scene>& workspace_table();               // app/scene_workspace.cpp
+const TableSchema<Scene>& top_level_table();            // app/scene_robot.cpp
+const TableSchema<Scene>& robot_table();                // app/scene_robot.cpp
+const TableSchema<core::SegmentSpec>& segment_table();  // app/scene_robot.cpp
+const TableSchema<SceneObstacle>& obstacle_table();     // app/scene_obstacles.cpp
+SceneTable obstacles_entry();          // [[obstacles]]; its README rows list every kind's keys
+const TableSchema<Scene>& ik_table();  // app/scene_ik.cpp
+const TableSchema<Scene>& ik_secondary_table();   // app/scene_ik.cpp
+const TableSchema<Scene>& trajectory_table();     // app/scene_trajectory.cpp
+const TableSchema<Scene>& dynamics_table();       // app/scene_dynamics.cpp
+const TableSchema<Scene>& controller_table();     // app/scene_dynamics.cpp
+const TableSchema<Scene>& actuator_table();       // app/scene_dynamics.cpp
+const TableSchema<Scene>& compare_table();        // app/scene_dynamics.cpp
+const TableSchema<Scene>& render_table();         // app/scene_render.cpp
+const TableSchema<Scene>& render_camera_table();  // app/scene_render.cpp
+bool render_camera_written(const Scene& scene);   // [render.camera] changes the preset's view
+const TableSchema<Scene>& checks_table();         // app/scene_checks.cpp
+const TableSchema<Scene>& published_table();      // app/scene_checks.cpp
+const TableSchema<Scene>& workspace_table();      // app/scene_workspace.cpp
 
 }  // namespace softik::app
 

@@ -15,7 +15,8 @@ namespace softik::app {
 
 namespace schema_detail {
 
-// The section at a dotted path below root ("ik.secondary": root.section("ik").section("secondary")).
+// The section at a dotted path below root ("ik.secondary":
+// root.section("ik").section("secondary")).
 TomlSection section_at(TomlSection& root, const std::string& path);
 // The table at a dotted path below root, created when missing.
 toml::table& table_at(toml::table& root, const std::string& path);
@@ -29,7 +30,8 @@ toml::array array_of(std::span<const double> values);
 // (0, 0.70710678118654746, 0.70710678118654746) moved both components by 1 ulp every round).
 inline Eigen::Vector3d unit_direction(const Eigen::Vector3d& v) {
   const double n = v.norm();
-  return std::abs(n - 1.0) <= 4 * std::numeric_limits<double>::epsilon() ? v : Eigen::Vector3d(v / n);
+  return std::abs(n - 1.0) <= 4 * std::numeric_limits<double>::epsilon() ? v
+                                                                         : Eigen::Vector3d(v / n);
 }
 
 template <class V>
@@ -128,8 +130,10 @@ template <class Get>
 TableSchema<T>& TableSchema<T>::integer(const char* name, Get get, long long min, long long max,
                                         const char* doc, const char* unit) {
   KeySpec<T>& k = add(name, "integer", unit, doc);
-  auto range_fn = std::make_shared<schema_detail::IntRangeFn<T>>(
-      [min, max](const T&, const Scene&) { return std::array<long long, 2>{min, max}; });
+  auto range_fn =
+      std::make_shared<schema_detail::IntRangeFn<T>>([min, max](const T&, const Scene&) {
+        return std::array<long long, 2>{min, max};
+      });
   const std::string key = name;
   k.read = [=](TomlSection& t, T& v, const Scene& scene) {
     auto& f = get(v);
@@ -197,8 +201,8 @@ TableSchema<T>& TableSchema<T>::choice(const char* name, Get get,
 
 template <class T>
 template <class Get, class V>
-TableSchema<T>& TableSchema<T>::choice(const char* name, Get get, std::vector<core::EnumName<V>> names,
-                                       const char* doc) {
+TableSchema<T>& TableSchema<T>::choice(const char* name, Get get,
+                                       std::vector<core::EnumName<V>> names, const char* doc) {
   KeySpec<T>& k = add(name, "string", "", doc);
   const std::string key = name;
   std::vector<std::string> options;
@@ -228,8 +232,7 @@ TableSchema<T>& TableSchema<T>::interval(const char* name, GetLo lo, GetHi hi, c
       [range](const T&, const Scene&) { return range; });
   const std::string key = name;
   k.read = [=](TomlSection& t, T& v, const Scene& scene) {
-    const auto r =
-        t.interval(key, {to_file(c, lo(v)), to_file(c, hi(v))}, (*range_fn)(v, scene));
+    const auto r = t.interval(key, {to_file(c, lo(v)), to_file(c, hi(v))}, (*range_fn)(v, scene));
     lo(v) = from_file(c, r[0]);
     hi(v) = from_file(c, r[1]);
   };
@@ -362,7 +365,8 @@ TableSchema<T>& TableSchema<T>::vector_of(const char* name, Get get, const char*
     return "`" + show_numbers(values) + "`";
   };
   k.range_text = [=](const T& v, const Scene& scene) {
-    return std::to_string(length(v, scene)) + " numbers, each " + schema_detail::describe_range(range);
+    return std::to_string(length(v, scene)) + " numbers, each " +
+           schema_detail::describe_range(range);
   };
   return *this;
 }
@@ -399,7 +403,8 @@ TableSchema<T>& TableSchema<T>::integer_rows(const char* name, Get get, const ch
     rows.clear();
     for (const std::vector<double>& r : read) {
       Row row{};
-      for (std::size_t i = 0; i < row.size(); ++i) row[i] = static_cast<typename Row::value_type>(r[i]);
+      for (std::size_t i = 0; i < row.size(); ++i)
+        row[i] = static_cast<typename Row::value_type>(r[i]);
       rows.push_back(row);
     }
   };
@@ -421,7 +426,8 @@ TableSchema<T>& TableSchema<T>::integer_rows(const char* name, Get get, const ch
     return "`[" + out + "]`";
   };
   k.range_text = [=](const T&, const Scene&) {
-    return "at most " + std::to_string(max_rows) + " rows, each " + schema_detail::describe_range(range);
+    return "at most " + std::to_string(max_rows) + " rows, each " +
+           schema_detail::describe_range(range);
   };
   return *this;
 }
@@ -564,7 +570,8 @@ SceneTable array_entry(const TableSchema<E>& element, Get get, int min_count, in
     const std::string tables = "[[" + schema->path() + "]] table";
     if (static_cast<int>(sections.size()) < min_count)
       owner.fail(key, "is missing",
-                 (min_count == 1 ? std::string("at least one ") : "at least " + std::to_string(min_count) + " ") +
+                 (min_count == 1 ? std::string("at least one ")
+                                 : "at least " + std::to_string(min_count) + " ") +
                      tables + (min_count == 1 ? "" : "s"));
     if (static_cast<int>(sections.size()) > max_count)
       owner.fail(key, "has " + std::to_string(sections.size()) + " tables",

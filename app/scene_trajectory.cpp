@@ -21,15 +21,16 @@ namespace {
 
 namespace fs = std::filesystem;
 using core::FlowerStyle;
-using core::TrajectoryKind;
 using core::TrajectoryConfig;
+using core::TrajectoryKind;
 
 // Reads a waypoint CSV: a header `x,y,z` (planar: `x,y`), then one row of numbers per point (mm).
 // Errors name the CSV file and line.
-std::vector<Eigen::Vector3d> read_waypoints(TomlSection& t, const std::string& key, const fs::path& file,
-                                            bool planar) {
+std::vector<Eigen::Vector3d> read_waypoints(TomlSection& t, const std::string& key,
+                                            const fs::path& file, bool planar) {
   Result<std::string> text = media::read_input_file(
-      file, media::kMaxWaypointFileBytes, {"waypoint file", "a CSV file (header x,y,z) relative to the scene file"});
+      file, media::kMaxWaypointFileBytes,
+      {"waypoint file", "a CSV file (header x,y,z) relative to the scene file"});
   if (!text.ok()) t.fail(key, text.error().message, "");
   std::istringstream in{std::string(media::strip_utf8_bom(text.value()))};
   const std::string where = file.string();
@@ -78,7 +79,9 @@ std::vector<Eigen::Vector3d> read_waypoints(TomlSection& t, const std::string& k
     }
     pts.push_back(p);
   }
-  if (!header) csv_error(std::max(number, 1), "is empty (expected a header \"" + header_expected + "\" and rows)");
+  if (!header)
+    csv_error(std::max(number, 1),
+              "is empty (expected a header \"" + header_expected + "\" and rows)");
   if (pts.empty()) csv_error(number, "has no rows (expected at least one waypoint)");
   return pts;
 }
@@ -94,15 +97,20 @@ void apply_kind_defaults(TrajectoryConfig& s) {
         s.radius_mm = 30.0;
       }
       break;
-    case TrajectoryKind::Circle: s.radius_mm = 20.0; break;
+    case TrajectoryKind::Circle:
+      s.radius_mm = 20.0;
+      break;
     case TrajectoryKind::Helix:
       s.centre_mm = Eigen::Vector3d(0, 0, 55);
       s.radius_mm = 15.0;
       s.turns = 2.0;
       break;
-    case TrajectoryKind::Waypoints: s.points = 0; break;
+    case TrajectoryKind::Waypoints:
+      s.points = 0;
+      break;
     case TrajectoryKind::Line:
-    case TrajectoryKind::Expression: break;
+    case TrajectoryKind::Expression:
+      break;
   }
 }
 
@@ -115,13 +123,16 @@ Applies kinds(std::initializer_list<TrajectoryKind> list) {
   };
 }
 bool rose(const Scene& s, const Scene&) {
-  return s.trajectory.kind == TrajectoryKind::Flower && s.trajectory.flower_style == FlowerStyle::Rose;
+  return s.trajectory.kind == TrajectoryKind::Flower &&
+         s.trajectory.flower_style == FlowerStyle::Rose;
 }
 bool authors(const Scene& s, const Scene&) {
-  return s.trajectory.kind == TrajectoryKind::Flower && s.trajectory.flower_style == FlowerStyle::Authors;
+  return s.trajectory.kind == TrajectoryKind::Flower &&
+         s.trajectory.flower_style == FlowerStyle::Authors;
 }
 bool rose_circle_helix(const Scene& s, const Scene& c) {
-  return rose(s, c) || s.trajectory.kind == TrajectoryKind::Circle || s.trajectory.kind == TrajectoryKind::Helix;
+  return rose(s, c) || s.trajectory.kind == TrajectoryKind::Circle ||
+         s.trajectory.kind == TrajectoryKind::Helix;
 }
 
 // An expression key must parse and be finite at every sample of t; planar robots have no z.
@@ -130,8 +141,10 @@ void check_expression_key(TomlSection& t, const std::string& key, const std::str
   if (planar && key == "z" && t.has("z") && expression != "0")
     t.fail("z", "is given for a planar robot", "no z (planar paths lie in the X-Y plane)");
   const Status st = core::check_expression(expression);
-  if (!st.ok()) t.fail(key, st.error().message, "a muparser expression in t, e.g. \"175 + 50*cos(t)\"");
-  const Status samples = core::check_expression_samples(expression, spec.t_min, spec.t_max, spec.points);
+  if (!st.ok())
+    t.fail(key, st.error().message, "a muparser expression in t, e.g. \"175 + 50*cos(t)\"");
+  const Status samples =
+      core::check_expression_samples(expression, spec.t_min, spec.t_max, spec.points);
   if (!samples.ok()) t.fail(key, samples.error().message, "a finite number at every sample of t");
 }
 
@@ -141,7 +154,8 @@ void load_waypoints(TomlSection& t, Scene& scene, const Scene&) {
   const fs::path file = resolve_scene_path(scene.source, s.waypoints_file);
   std::error_code ec;
   if (!fs::exists(file, ec))
-    t.fail("file", "\"" + file.string() + "\" does not exist", "a CSV file (header x,y,z) relative to the scene file");
+    t.fail("file", "\"" + file.string() + "\" does not exist",
+           "a CSV file (header x,y,z) relative to the scene file");
   s.waypoints_mm = read_waypoints(t, "file", file, scene.robot.planar());
 }
 
@@ -151,89 +165,112 @@ const TableSchema<Scene>& trajectory_table() {
   static const TableSchema<Scene> table = [] {
     TableSchema<Scene> t("trajectory");
     const auto flower = kinds({TrajectoryKind::Flower});
-    const auto centred = kinds({TrajectoryKind::Flower, TrajectoryKind::Circle, TrajectoryKind::Helix});
+    const auto centred =
+        kinds({TrajectoryKind::Flower, TrajectoryKind::Circle, TrajectoryKind::Helix});
     const auto circular = kinds({TrajectoryKind::Circle, TrajectoryKind::Helix});
     const auto expression = kinds({TrajectoryKind::Expression});
     // Kind and sampling
-    t.choice("kind", [](auto& s) -> auto& { return s.trajectory.kind; }, core::kTrajectoryKindNames,
-             "the path's shape; each kind has its own keys (below)")
+    t.choice(
+         "kind", [](auto& s) -> auto& { return s.trajectory.kind; }, core::kTrajectoryKindNames,
+         "the path's shape; each kind has its own keys (below)")
         .selects_case();
-    t.choice("style", [](auto& s) -> auto& { return s.trajectory.flower_style; }, core::kFlowerStyleNames,
-             "`rose`: a rose curve r = a cos(k u) about `centre_mm` in the plane orthogonal to "
-             "`normal` (`petals` even: k = petals/2, u in [0, 2 pi]; odd: k = petals, u in [0, pi]); "
-             "the default is a four-petal flower at z = 60 mm that a 64.4 mm segment with dL in "
-             "[-6.44, 6.44] mm and theta in [0, 140] deg reaches everywhere (its centre is on the "
-             "base axis, so the path crosses theta = 0). `authors`: the three-segment flower of the "
-             "authors' MATLAB code (MATH.md section 10): four petals of points/4 samples each")
+    t.choice(
+         "style", [](auto& s) -> auto& { return s.trajectory.flower_style; },
+         core::kFlowerStyleNames,
+         "`rose`: a rose curve r = a cos(k u) about `centre_mm` in the plane orthogonal to "
+         "`normal` (`petals` even: k = petals/2, u in [0, 2 pi]; odd: k = petals, u in [0, pi]); "
+         "the default is a four-petal flower at z = 60 mm that a 64.4 mm segment with dL in "
+         "[-6.44, 6.44] mm and theta in [0, 140] deg reaches everywhere (its centre is on the "
+         "base axis, so the path crosses theta = 0). `authors`: the three-segment flower of the "
+         "authors' MATLAB code (MATH.md section 10): four petals of points/4 samples each")
         .when(flower)
         .selects_case();
     t.step([](TomlSection&, Scene& s, const Scene&) { apply_kind_defaults(s.trajectory); });
-    t.integer("points", [](auto& s) -> auto& { return s.trajectory.points; }, 1, 10000000,
-              "samples of the path; waypoints: `0` keeps the file's rows as they are, otherwise the "
-              "polyline is resampled uniformly by arc length (first and last row kept); the "
-              "authors' flower: a multiple of 4")
+    t.integer(
+         "points", [](auto& s) -> auto& { return s.trajectory.points; }, 1, 10000000,
+         "samples of the path; waypoints: `0` keeps the file's rows as they are, otherwise the "
+         "polyline is resampled uniformly by arc length (first and last row kept); the "
+         "authors' flower: a multiple of 4")
         .integer_range_by([](const Scene& s, const Scene&) {
-          return std::array<long long, 2>{s.trajectory.kind == TrajectoryKind::Waypoints ? 0 : 1, 10000000};
+          return std::array<long long, 2>{s.trajectory.kind == TrajectoryKind::Waypoints ? 0 : 1,
+                                          10000000};
         })
         .then([](TomlSection& t, Scene& s, const Scene& c) {
           if (authors(s, c) && s.trajectory.points % 4 != 0)
             t.fail("points", "is " + std::to_string(s.trajectory.points) + ", not a multiple of 4",
                    "a multiple of 4: the authors' flower has four equal petals");
         });
-    t.number("duration_s", [](auto& s) -> auto& { return s.trajectory.duration_s; }, "s",
-             Range::non_negative(),
-             "time of the last sample; a render may have at most 216,000 frames (`1 + floor((duration_s "
-             "+ hold_s) * fps)`, 2 hours at 30 fps), and the whole run must fit the memory budget "
-             "([docs/limits.md](../docs/limits.md))");
+    t.number(
+        "duration_s", [](auto& s) -> auto& { return s.trajectory.duration_s; }, "s",
+        Range::non_negative(),
+        "time of the last sample; a render may have at most 216,000 frames (`1 + floor((duration_s "
+        "+ hold_s) * fps)`, 2 hours at 30 fps), and the whole run must fit the memory budget "
+        "([docs/limits.md](../docs/limits.md))");
 
     // flower, circle, helix
-    t.vector3("centre_mm", [](auto& s) -> auto& { return s.trajectory.centre_mm; }, "[x, y, z]", "mm",
-              "centre of the flower or circle; of the helix's first circle", true, true)
+    t.vector3(
+         "centre_mm", [](auto& s) -> auto& { return s.trajectory.centre_mm; }, "[x, y, z]", "mm",
+         "centre of the flower or circle; of the helix's first circle", true, true)
         .when(centred);
-    t.number("radius_mm", [](auto& s) -> auto& { return s.trajectory.radius_mm; }, "mm",
-             Range::positive(), "circle radius; flower: the petal length a")
+    t.number(
+         "radius_mm", [](auto& s) -> auto& { return s.trajectory.radius_mm; }, "mm",
+         Range::positive(), "circle radius; flower: the petal length a")
         .when(centred);
-    t.number("depth_mm", [](auto& s) -> auto& { return s.trajectory.depth_mm; }, "mm",
-             Range::non_negative(), "the authors' flower depth b")
+    t.number(
+         "depth_mm", [](auto& s) -> auto& { return s.trajectory.depth_mm; }, "mm",
+         Range::non_negative(), "the authors' flower depth b")
         .when(authors);
-    t.integer("petals", [](auto& s) -> auto& { return s.trajectory.petals; }, 1, 64, "petals of the rose")
+    t.integer(
+         "petals", [](auto& s) -> auto& { return s.trajectory.petals; }, 1, 64,
+         "petals of the rose")
         .when(rose);
-    t.direction("normal", [](auto& s) -> auto& { return s.trajectory.normal; },
-                "normal of the path's plane (with z: u is measured from +x)")
+    t.direction(
+         "normal", [](auto& s) -> auto& { return s.trajectory.normal; },
+         "normal of the path's plane (with z: u is measured from +x)")
         .when(rose_circle_helix);
-    t.number("start_deg", [](auto& s) -> auto& { return s.trajectory.start_deg; }, "deg",
-             Range::closed(-360, 360), "start angle of the path parameter (the rose: its rotation about `normal`)")
+    t.number(
+         "start_deg", [](auto& s) -> auto& { return s.trajectory.start_deg; }, "deg",
+         Range::closed(-360, 360),
+         "start angle of the path parameter (the rose: its rotation about `normal`)")
         .when(rose_circle_helix);
-    t.number("turns", [](auto& s) -> auto& { return s.trajectory.turns; }, "", Range::positive(),
-             "turns of the circle or helix")
+    t.number(
+         "turns", [](auto& s) -> auto& { return s.trajectory.turns; }, "", Range::positive(),
+         "turns of the circle or helix")
         .when(circular);
-    t.number("pitch_mm", [](auto& s) -> auto& { return s.trajectory.pitch_mm; }, "mm per turn", Range{},
-             "rise along `normal` per turn (negative descends)")
+    t.number(
+         "pitch_mm", [](auto& s) -> auto& { return s.trajectory.pitch_mm; }, "mm per turn", Range{},
+         "rise along `normal` per turn (negative descends)")
         .when(kinds({TrajectoryKind::Helix}));
 
     // line
-    t.vector3("start_mm", [](auto& s) -> auto& { return s.trajectory.start_mm; }, "[x, y, z]", "mm",
-              "first point", true, true)
+    t.vector3(
+         "start_mm", [](auto& s) -> auto& { return s.trajectory.start_mm; }, "[x, y, z]", "mm",
+         "first point", true, true)
         .when(kinds({TrajectoryKind::Line}));
-    t.vector3("end_mm", [](auto& s) -> auto& { return s.trajectory.end_mm; }, "[x, y, z]", "mm",
-              "last point", true, true)
+    t.vector3(
+         "end_mm", [](auto& s) -> auto& { return s.trajectory.end_mm; }, "[x, y, z]", "mm",
+         "last point", true, true)
         .when(kinds({TrajectoryKind::Line}));
 
     // expression
-    t.interval("t", [](auto& s) -> auto& { return s.trajectory.t_min; },
-               [](auto& s) -> auto& { return s.trajectory.t_max; }, "(parameter)", Range{},
-               "range of the parameter t, sampled uniformly")
+    t.interval(
+         "t", [](auto& s) -> auto& { return s.trajectory.t_min; },
+         [](auto& s) -> auto& { return s.trajectory.t_max; }, "(parameter)", Range{},
+         "range of the parameter t, sampled uniformly")
         .when(expression);
     const std::pair<const char*, std::string TrajectoryConfig::*> exprs[] = {
-        {"x", &TrajectoryConfig::x_expr}, {"y", &TrajectoryConfig::y_expr}, {"z", &TrajectoryConfig::z_expr}};
+        {"x", &TrajectoryConfig::x_expr},
+        {"y", &TrajectoryConfig::y_expr},
+        {"z", &TrajectoryConfig::z_expr}};
     for (const auto& expr : exprs) {  // (no structured binding: clang 14 cannot capture one)
       const char* key = expr.first;
       const auto member = expr.second;
       const std::string name = key;
-      t.string(key, [member](auto& s) -> auto& { return s.trajectory.*member; },
-               "an expression in t (and the constant pi), mm, e.g. `\"175 + 50*cos(t)\"`; it must "
-               "evaluate to a finite number at every sample (else exit 2, naming the key); planar "
-               "robots: no `z` other than `\"0\"`")
+      t.string(
+           key, [member](auto& s) -> auto& { return s.trajectory.*member; },
+           "an expression in t (and the constant pi), mm, e.g. `\"175 + 50*cos(t)\"`; it must "
+           "evaluate to a finite number at every sample (else exit 2, naming the key); planar "
+           "robots: no `z` other than `\"0\"`")
           .when(expression)
           .then([name, member](TomlSection& t, Scene& s, const Scene&) {
             check_expression_key(t, name, s.trajectory.*member, s.trajectory, s.robot.planar());
@@ -242,11 +279,12 @@ const TableSchema<Scene>& trajectory_table() {
     }
 
     // waypoints
-    t.string_required("file", [](auto& s) -> auto& { return s.trajectory.waypoints_file; },
-                      "a CSV file relative to the scene file's folder (the current folder for the "
-                      "built-in scene): the header `x,y,z` (planar: `x,y`), then one row of finite "
-                      "numbers (mm) per waypoint; blank lines are skipped; a bad header or row is "
-                      "rejected as `path.csv:LINE: trajectory.file: ...` (exit 2)")
+    t.string_required(
+         "file", [](auto& s) -> auto& { return s.trajectory.waypoints_file; },
+         "a CSV file relative to the scene file's folder (the current folder for the "
+         "built-in scene): the header `x,y,z` (planar: `x,y`), then one row of finite "
+         "numbers (mm) per waypoint; blank lines are skipped; a bad header or row is "
+         "rejected as `path.csv:LINE: trajectory.file: ...` (exit 2)")
         .when(kinds({TrajectoryKind::Waypoints}))
         .range_doc("a path")
         .then(load_waypoints);

@@ -19,10 +19,14 @@ std::size_t utf8_sequence(std::string_view text, std::size_t i, std::uint32_t* c
   const unsigned char c = b(0);
   std::size_t n = 0;
   std::uint32_t v = 0, min = 0;
-  if (c >= 0xC2 && c <= 0xDF) n = 2, v = c & 0x1F, min = 0x80;
-  else if (c >= 0xE0 && c <= 0xEF) n = 3, v = c & 0x0F, min = 0x800;
-  else if (c >= 0xF0 && c <= 0xF4) n = 4, v = c & 0x07, min = 0x10000;
-  else return 0;
+  if (c >= 0xC2 && c <= 0xDF)
+    n = 2, v = c & 0x1F, min = 0x80;
+  else if (c >= 0xE0 && c <= 0xEF)
+    n = 3, v = c & 0x0F, min = 0x800;
+  else if (c >= 0xF0 && c <= 0xF4)
+    n = 4, v = c & 0x07, min = 0x10000;
+  else
+    return 0;
   if (i + n > text.size()) return 0;
   for (std::size_t k = 1; k < n; ++k) {
     if ((b(k) & 0xC0) != 0x80) return 0;
@@ -41,11 +45,16 @@ std::string escape_for_terminal(std::string_view text) {
   for (std::size_t i = 0; i < text.size();) {
     const unsigned char c = static_cast<unsigned char>(text[i]);
     if (c < 0x80) {
-      if (c == '\n') out += "\\n";
-      else if (c == '\r') out += "\\r";
-      else if (c == '\t') out += "\\t";
-      else if (c < 0x20 || c == 0x7F) append_hex(out, "\\x", c, 2);
-      else out += static_cast<char>(c);
+      if (c == '\n')
+        out += "\\n";
+      else if (c == '\r')
+        out += "\\r";
+      else if (c == '\t')
+        out += "\\t";
+      else if (c < 0x20 || c == 0x7F)
+        append_hex(out, "\\x", c, 2);
+      else
+        out += static_cast<char>(c);
       ++i;
       continue;
     }
@@ -56,9 +65,12 @@ std::string escape_for_terminal(std::string_view text) {
       ++i;
       continue;
     }
-    const bool control = cp <= 0x9F || (cp >= 0x202A && cp <= 0x202E) || (cp >= 0x2066 && cp <= 0x2069);
-    if (control) append_hex(out, "\\u", cp, 4);
-    else out.append(text.substr(i, n));
+    const bool control =
+        cp <= 0x9F || (cp >= 0x202A && cp <= 0x202E) || (cp >= 0x2066 && cp <= 0x2069);
+    if (control)
+      append_hex(out, "\\u", cp, 4);
+    else
+      out.append(text.substr(i, n));
     i += n;
   }
   return out;

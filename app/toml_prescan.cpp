@@ -144,7 +144,8 @@ class Scanner {
         // A run of 3 to 5 quotes closes a multi-line string ("""a""""" is a"").
         std::size_t run = 0;
         while (i_ + run < text_.size() && text_[i_ + run] == quote) ++run;
-        for (std::size_t k = 0; k < (run >= 3 ? std::min<std::size_t>(run, 5) : run); ++k) advance();
+        for (std::size_t k = 0; k < (run >= 3 ? std::min<std::size_t>(run, 5) : run); ++k)
+          advance();
         if (run >= 3) break;
         continue;
       }

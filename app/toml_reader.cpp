@@ -20,7 +20,8 @@
 namespace softik::app {
 namespace {
 
-// [formatting and places] --------------------------------------------------------------------------
+// [formatting and places]
+// --------------------------------------------------------------------------
 
 std::string format_number(double v) {
   std::ostringstream os;
@@ -38,16 +39,26 @@ std::string place(const std::string& file, const toml::source_region& where) {
 
 const char* type_name(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::date: return "a date";
-    case toml::node_type::time: return "a time";
-    case toml::node_type::date_time: return "a date-time";
-    default: return "nothing";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a float";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::date:
+      return "a date";
+    case toml::node_type::time:
+      return "a time";
+    case toml::node_type::date_time:
+      return "a date-time";
+    default:
+      return "nothing";
   }
 }
 
@@ -129,7 +140,8 @@ void TomlSection::fail_at(const toml::source_region& where, const std::string& k
   throw SceneError(msg);
 }
 
-// [typed getters] ----------------------------------------------------------------------------------
+// [typed getters]
+// ----------------------------------------------------------------------------------
 
 double TomlSection::number(std::string_view key, double def, Range range) {
   mark(key);
@@ -218,9 +230,9 @@ Eigen::VectorXd TomlSection::vector(std::string_view key, const Eigen::VectorXd&
   const toml::node* n = get(key);
   if (!n) return def;
   const std::string expected =
-      min_len == length ? "an array of " + std::to_string(length) + " numbers"
-                        : "an array of " + std::to_string(min_len) + " to " +
-                              std::to_string(length) + " numbers";
+      min_len == length
+          ? "an array of " + std::to_string(length) + " numbers"
+          : "an array of " + std::to_string(min_len) + " to " + std::to_string(length) + " numbers";
   auto a = n->as_array();
   if (!a) fail(key, std::string("is ") + type_name(*n), expected);
   const int size = static_cast<int>(a->size());
@@ -237,8 +249,8 @@ std::vector<double> TomlSection::numbers(std::string_view key, const std::vector
   mark(key);
   const toml::node* n = get(key);
   if (!n) return def;
-  const std::string expected = "an array of " + std::to_string(min_count) + " to " +
-                               std::to_string(max_count) + " numbers";
+  const std::string expected =
+      "an array of " + std::to_string(min_count) + " to " + std::to_string(max_count) + " numbers";
   auto a = n->as_array();
   if (!a) fail(key, std::string("is ") + type_name(*n), expected);
   if (a->size() < min_count || a->size() > max_count)
@@ -249,7 +261,8 @@ std::vector<double> TomlSection::numbers(std::string_view key, const std::vector
   return v;
 }
 
-std::vector<std::vector<double>> TomlSection::number_rows(std::string_view key, std::size_t row_length,
+std::vector<std::vector<double>> TomlSection::number_rows(std::string_view key,
+                                                          std::size_t row_length,
                                                           std::size_t max_rows, Range range) {
   mark(key);
   const toml::node* n = get(key);
@@ -262,9 +275,12 @@ std::vector<std::vector<double>> TomlSection::number_rows(std::string_view key, 
   std::vector<std::vector<double>> rows;
   for (const auto& e : *a) {
     auto row = e.as_array();
-    if (!row) fail_at(e.source(), key_path(key), std::string("has an element that is ") + type_name(e), expected);
+    if (!row)
+      fail_at(e.source(), key_path(key), std::string("has an element that is ") + type_name(e),
+              expected);
     if (row->size() != row_length)
-      fail_at(e.source(), key_path(key), "has an element of " + std::to_string(row->size()) + " numbers", expected);
+      fail_at(e.source(), key_path(key),
+              "has an element of " + std::to_string(row->size()) + " numbers", expected);
     std::vector<double> v;
     for (const auto& x : *row) v.push_back(as_number(*this, key, x, range));
     rows.push_back(std::move(v));
@@ -272,7 +288,8 @@ std::vector<std::vector<double>> TomlSection::number_rows(std::string_view key, 
   return rows;
 }
 
-// [tables] -----------------------------------------------------------------------------------------
+// [tables]
+// -----------------------------------------------------------------------------------------
 
 TomlSection TomlSection::section(std::string_view key) {
   const toml::node* n = get(key);
@@ -287,7 +304,8 @@ std::vector<TomlSection> TomlSection::sections(std::string_view key) {
   if (!n) return out;
   mark(key);
   auto a = n->as_array();
-  if (!a) fail(key, std::string("is ") + type_name(*n), "an array of tables ([[" + key_path(key) + "]])");
+  if (!a)
+    fail(key, std::string("is ") + type_name(*n), "an array of tables ([[" + key_path(key) + "]])");
   for (std::size_t i = 0; i < a->size(); ++i) {
     const toml::node& e = *a->get(i);
     const std::string p = key_path(key) + "[" + std::to_string(i) + "]";
@@ -297,7 +315,8 @@ std::vector<TomlSection> TomlSection::sections(std::string_view key) {
   return out;
 }
 
-// [parse] ------------------------------------------------------------------------------------------
+// [parse]
+// ------------------------------------------------------------------------------------------
 
 toml::table parse_toml(std::string_view text, const std::string& file) {
   try {
@@ -311,7 +330,8 @@ toml::table parse_toml(std::string_view text, const std::string& file) {
 
 namespace {
 
-// [resolved-scene writer] --------------------------------------------------------------------------
+// [resolved-scene writer]
+// --------------------------------------------------------------------------
 
 bool is_float_token(std::string_view t) {
   if (t.find_first_not_of("0123456789.eE+-") != std::string_view::npos) return false;
@@ -334,8 +354,10 @@ std::string format_toml(const toml::table& root) {
   // Basic ("...") strings only: toml++ 3.3 writes a string holding a newline as a multi-line
   // literal string (three single quotes) even when it also holds three single quotes, which then
   // end it early (found by the scene fuzzer: such a title did not load back).
-  constexpr auto flags = toml::toml_formatter::default_flags & ~toml::format_flags::allow_literal_strings &
-                         ~toml::format_flags::allow_multi_line_strings & ~toml::format_flags::allow_real_tabs_in_strings;
+  constexpr auto flags = toml::toml_formatter::default_flags &
+                         ~toml::format_flags::allow_literal_strings &
+                         ~toml::format_flags::allow_multi_line_strings &
+                         ~toml::format_flags::allow_real_tabs_in_strings;
   os << toml::toml_formatter(root, flags);
   const std::string in = os.str();
   const std::size_t n = in.size();
@@ -367,18 +389,22 @@ std::string format_toml(const toml::table& root) {
       i = j;
       continue;
     }
-    const bool starts = (i == 0 || std::string_view(" \t\n=[,{").find(in[i - 1]) != std::string_view::npos) &&
-                        (std::isdigit(static_cast<unsigned char>(c)) ||
-                         ((c == '-' || c == '+') && i + 1 < n && std::isdigit(static_cast<unsigned char>(in[i + 1]))));
+    const bool starts =
+        (i == 0 || std::string_view(" \t\n=[,{").find(in[i - 1]) != std::string_view::npos) &&
+        (std::isdigit(static_cast<unsigned char>(c)) ||
+         ((c == '-' || c == '+') && i + 1 < n &&
+          std::isdigit(static_cast<unsigned char>(in[i + 1]))));
     if (starts) {
       std::size_t j = i + 1;
-      while (j < n && (std::isalnum(static_cast<unsigned char>(in[j])) || std::string_view("._+-:").find(in[j]) != std::string_view::npos))
+      while (j < n && (std::isalnum(static_cast<unsigned char>(in[j])) ||
+                       std::string_view("._+-:").find(in[j]) != std::string_view::npos))
         ++j;
       const std::string_view token(in.data() + i, j - i);
       double v = 0;
       const char* first = token.data() + (token.front() == '+' ? 1 : 0);
       const auto r = std::from_chars(first, token.data() + token.size(), v);
-      if (is_float_token(token) && r.ec == std::errc() && r.ptr == token.data() + token.size() && std::isfinite(v))
+      if (is_float_token(token) && r.ec == std::errc() && r.ptr == token.data() + token.size() &&
+          std::isfinite(v))
         out += shortest_float(v);
       else
         out.append(token);
@@ -399,9 +425,11 @@ namespace {
 
 // The key the readers asked for in the table at `path` that is nearest to `key` (edit distance),
 // "" when none is near: for "did you mean".
-// [unknown keys] -----------------------------------------------------------------------------------
+// [unknown keys]
+// -----------------------------------------------------------------------------------
 
-std::string nearest_known_key(const TomlContext& ctx, const std::string& path, const std::string& key) {
+std::string nearest_known_key(const TomlContext& ctx, const std::string& path,
+                              const std::string& key) {
   const std::string prefix = path.empty() ? "" : path + ".";
   std::vector<std::string> names;
   for (const std::string& k : ctx.known) {
@@ -417,7 +445,8 @@ void walk_unknown(const TomlContext& ctx, const toml::table& t, const std::strin
     const std::string p = path.empty() ? std::string(k.str()) : path + "." + std::string(k.str());
     if (!ctx.known.count(p)) {
       std::string msg = place(ctx.file, v.source()) + ": " + p + ": unknown key";
-      if (const std::string near = nearest_known_key(ctx, path, std::string(k.str())); !near.empty())
+      if (const std::string near = nearest_known_key(ctx, path, std::string(k.str()));
+          !near.empty())
         msg += " (did you mean \"" + near + "\"?)";
       throw SceneError(msg + " (see scenes/README.md for the scene format)");
     }

@@ -30,14 +30,16 @@ struct Range {
   bool max_open = false;
   static Range closed(double lo, double hi) { return {lo, hi, false, false}; }
   static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
-  static Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
+  static Range non_negative() {
+    return {0.0, std::numeric_limits<double>::infinity(), false, false};
+  }
   bool contains(double v) const;
   std::string describe() const;  // e.g. "a number in [1, 1000]", "a number > 0"
 };
 
 struct TomlContext {
-  std::string file;                 // shown in messages
-  std::set<std::string> known;      // full key paths that were read (tables and values)
+  std::string file;             // shown in messages
+  std::set<std::string> known;  // full key paths that were read (tables and values)
 };
 
 // A view of one table (possibly absent) at a key path such as "robot.segments[1]".

@@ -14,12 +14,12 @@ enum class ActuationKind { Bellows, Direct };
 
 struct ActuatorConfig {
   ActuationKind kind = ActuationKind::Bellows;  // scene default: Bellows in 3D, Direct in 2D
-  int bellows = 3;                // m per segment, bellow i at gamma_i = (i-1) 2 pi / m
+  int bellows = 3;                    // m per segment, bellow i at gamma_i = (i-1) 2 pi / m
   double alpha_elongation = 2.34e-7;  // a_e, (J per unit strain) / Pa
   double alpha_bending = 1.6e-8;      // a_k, (J m) / Pa (the validation scripts' r1)
   double pressure_min_pa = -100e3;
   double pressure_max_pa = 100e3;
-  double delay_s = 0.0;           // regulator dead time (the paper's valves: 100-150 ms)
+  double delay_s = 0.0;  // regulator dead time (the paper's valves: 100-150 ms)
 };
 
 // Input map H (dof x m*segments), block diagonal; per segment the rows are the authors' code's

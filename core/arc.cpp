@@ -80,7 +80,7 @@ void segment_local(const RobotModel& model, int segment, double dL, double theta
   // Local rotation
   if (model.convention == Convention::Pcc) {
     out->R << 1.0 - cp * cp * v, -cp * sp * v, cp * st,  //
-        -cp * sp * v, 1.0 - sp * sp * v, sp * st,       //
+        -cp * sp * v, 1.0 - sp * sp * v, sp * st,        //
         -cp * st, -sp * st, ct;
   } else {
     out->R << cp * ct, -sp, cp * st,  //
@@ -96,17 +96,17 @@ void segment_local(const RobotModel& model, int segment, double dL, double theta
   if (model.convention == Convention::Pcc) {
     const double c2s = cp * cp - sp * sp, cs = cp * sp;
     out->dR_dtheta << -cp * cp * st, -cs * st, cp * ct,  //
-        -cs * st, -sp * sp * st, sp * ct,               //
+        -cs * st, -sp * sp * st, sp * ct,                //
         -cp * ct, -sp * ct, -st;
     out->dR_dphi << 2.0 * cs * v, -c2s * v, -sp * st,  //
-        -c2s * v, -2.0 * cs * v, cp * st,             //
+        -c2s * v, -2.0 * cs * v, cp * st,              //
         sp * st, -cp * st, 0.0;
   } else {
     out->dR_dtheta << -cp * st, 0.0, cp * ct,  //
-        -sp * st, 0.0, sp * ct,               //
+        -sp * st, 0.0, sp * ct,                //
         -ct, 0.0, -st;
     out->dR_dphi << -sp * ct, -cp, -sp * st,  //
-        cp * ct, -sp, cp * st,               //
+        cp * ct, -sp, cp * st,                //
         0.0, 0.0, 0.0;
   }
 }

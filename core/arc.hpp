@@ -31,14 +31,15 @@ struct SegmentLocal {
   Eigen::Vector3d p;
   Eigen::Matrix3d dR_dtheta, dR_dphi;
   Eigen::Vector3d dp_ddL, dp_dtheta, dp_dphi;
-  double arc_length_mm = 0.0;  // l
+  double arc_length_mm = 0.0;            // l
   double dl_ddL = 1.0, dl_dtheta = 0.0;  // derivatives of l (filled with the derivatives)
 };
 void segment_local(const RobotModel& model, int segment, double dL_mm, double theta_rad,
                    double phi_rad, bool with_derivatives, SegmentLocal* out);
 
 // Maps the internal spatial frame (base tangent +z, bending toward +x at phi = 0) to the planar
-// frame of MATH.md section 6 (base tangent +X, positive theta bends toward +Y): (x, y, z) -> (z, x, y).
+// frame of MATH.md section 6 (base tangent +X, positive theta bends toward +Y): (x, y, z) -> (z, x,
+// y).
 Eigen::Matrix3d planar_frame();
 
 }  // namespace softik::core

@@ -7,9 +7,11 @@
 
 namespace softik::core {
 
-BodyClearance::BodyClearance(const RobotModel& model, std::vector<Obstacle> obstacles, double mount_margin_mm,
-                             int nearest)
-    : obstacles_(std::move(obstacles)), links_(model.segment_count() * model.links), radius_(model.radius_mm) {
+BodyClearance::BodyClearance(const RobotModel& model, std::vector<Obstacle> obstacles,
+                             double mount_margin_mm, int nearest)
+    : obstacles_(std::move(obstacles)),
+      links_(model.segment_count() * model.links),
+      radius_(model.radius_mm) {
   nearest_ = std::clamp(nearest, 1, std::max(1, links_));
   for (const Obstacle& o : obstacles_)
     mounted_.push_back(signed_distance(o, Eigen::Vector3d::Zero()) <= radius_ + mount_margin_mm);
@@ -41,14 +43,18 @@ void BodyClearance::evaluate(const RobotModel& model, const Configuration& q, bo
     // Exact gaps in that order until no further link can be among the nearest
     int filled = 0;
     for (const auto& [bound, k] : order_) {
-      if (filled == nearest_ && bound >= rank_[static_cast<std::size_t>(nearest_ - 1)].gap_mm) break;
-      CapsuleGap g = capsule_gap(ob, p[static_cast<std::size_t>(start(k))], p[static_cast<std::size_t>(k + 1)], radius_);
-      if (filled == nearest_ && g.gap_mm >= rank_[static_cast<std::size_t>(nearest_ - 1)].gap_mm) continue;
+      if (filled == nearest_ && bound >= rank_[static_cast<std::size_t>(nearest_ - 1)].gap_mm)
+        break;
+      CapsuleGap g = capsule_gap(ob, p[static_cast<std::size_t>(start(k))],
+                                 p[static_cast<std::size_t>(k + 1)], radius_);
+      if (filled == nearest_ && g.gap_mm >= rank_[static_cast<std::size_t>(nearest_ - 1)].gap_mm)
+        continue;
       // Insert into the ranks, smallest first (the last rank drops out when they are full)
       int r = filled < nearest_ ? filled++ : nearest_ - 1;
       while (r > 0 && rank_[static_cast<std::size_t>(r - 1)].gap_mm > g.gap_mm) {
         rank_[static_cast<std::size_t>(r)] = rank_[static_cast<std::size_t>(r - 1)];
-        link_[static_cast<std::size_t>(o * nearest_ + r)] = link_[static_cast<std::size_t>(o * nearest_ + r - 1)];
+        link_[static_cast<std::size_t>(o * nearest_ + r)] =
+            link_[static_cast<std::size_t>(o * nearest_ + r - 1)];
         --r;
       }
       rank_[static_cast<std::size_t>(r)] = g;
@@ -63,13 +69,14 @@ void BodyClearance::evaluate(const RobotModel& model, const Configuration& q, bo
       const int k = link_[static_cast<std::size_t>(row)];
       const Eigen::Matrix3Xd& Ja = nodes_.jacobian(start(k));
       const Eigen::Matrix3Xd& Jb = nodes_.jacobian(k + 1);
-      for (int c = 0; c < grad_.cols(); ++c) grad_(row, c) = g.d_a.dot(Ja.col(c)) + g.d_b.dot(Jb.col(c));
+      for (int c = 0; c < grad_.cols(); ++c)
+        grad_(row, c) = g.d_a.dot(Ja.col(c)) + g.d_b.dot(Jb.col(c));
     }
   }
 }
 
-double min_clearance_mm(const RobotModel& model, const std::vector<Obstacle>& obstacles, double mount_margin_mm,
-                        const Configuration& q) {
+double min_clearance_mm(const RobotModel& model, const std::vector<Obstacle>& obstacles,
+                        double mount_margin_mm, const Configuration& q) {
   if (obstacles.empty()) return std::numeric_limits<double>::infinity();
   BodyClearance c(model, obstacles, mount_margin_mm, 1);
   c.evaluate(model, q, false);

@@ -27,7 +27,8 @@ class BodyClearance {
  public:
   // mount_margin_mm: the IK's clearance (see the mounting rule above); nearest >= 1 (clamped to
   // the link count).
-  BodyClearance(const RobotModel& model, std::vector<Obstacle> obstacles, double mount_margin_mm, int nearest = 2);
+  BodyClearance(const RobotModel& model, std::vector<Obstacle> obstacles, double mount_margin_mm,
+                int nearest = 2);
 
   int links() const { return links_; }
   int nearest() const { return nearest_; }
@@ -38,7 +39,7 @@ class BodyClearance {
   // The rows at q; with_gradient: also their gradient (rows x 3N, mm per mm / per rad).
   void evaluate(const RobotModel& model, const Configuration& q, bool with_gradient);
 
-  const Eigen::VectorXd& gaps() const { return gaps_; }       // mm, per row
+  const Eigen::VectorXd& gaps() const { return gaps_; }          // mm, per row
   const std::vector<int>& link_of_row() const { return link_; }  // the link each row measures
   const Eigen::MatrixXd& gradient() const { return grad_; }
   double min_gap_mm() const { return min_gap_; }

@@ -13,7 +13,8 @@ constexpr double kHuge = 1e300;
 
 // A unit vector orthogonal to v (v need not be unit; any unit vector when v = 0).
 Eigen::Vector3d any_orthogonal(const Eigen::Vector3d& v) {
-  const Eigen::Vector3d seed = std::abs(v.x()) < 0.9 * v.norm() ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d seed =
+      std::abs(v.x()) < 0.9 * v.norm() ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   const Eigen::Vector3d o = v.cross(seed);
   const double n = o.norm();
   return n > 0.0 ? Eigen::Vector3d(o / n) : Eigen::Vector3d::UnitX();
@@ -21,8 +22,9 @@ Eigen::Vector3d any_orthogonal(const Eigen::Vector3d& v) {
 
 // Closest parameters (s, t) of the segments p(s) = a + s (b - a) and q(t) = c + t (d - c),
 // s, t in [0, 1] (Ericson, Real-Time Collision Detection, 5.1.9).
-void closest_segment_parameters(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-                                const Eigen::Vector3d& d, double* s_out, double* t_out) {
+void closest_segment_parameters(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                const Eigen::Vector3d& c, const Eigen::Vector3d& d, double* s_out,
+                                double* t_out) {
   const Eigen::Vector3d d1 = b - a, d2 = d - c, r = a - c;
   const double aa = d1.squaredNorm(), ee = d2.squaredNorm(), f = d2.dot(r);
   constexpr double eps = 1e-300;
@@ -100,7 +102,8 @@ double box_signed_distance(const Obstacle& o, const Eigen::Vector3d& p, Eigen::V
 // faces tie the gradient is the convex combination of their normals that leaves t stationary
 // (Danskin). Outside, the squared distance is piecewise quadratic along the segment (exact
 // minimum), and the distance to a convex set being C1 there, the normal is the gradient.
-CapsuleGap box_gap(const Obstacle& o, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) {
+CapsuleGap box_gap(const Obstacle& o, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                   double r) {
   const Eigen::Vector3d d = b - a;
   const Eigen::Vector3d la = o.rotation.transpose() * (a - o.center_mm);
   const Eigen::Vector3d ld = o.rotation.transpose() * d;
@@ -218,7 +221,8 @@ Obstacle Obstacle::sphere(const Eigen::Vector3d& center_mm, double radius_mm) {
   return o;
 }
 
-Obstacle Obstacle::capsule(const Eigen::Vector3d& a_mm, const Eigen::Vector3d& b_mm, double radius_mm) {
+Obstacle Obstacle::capsule(const Eigen::Vector3d& a_mm, const Eigen::Vector3d& b_mm,
+                           double radius_mm) {
   Obstacle o;
   o.kind = ObstacleKind::Capsule;
   o.a_mm = a_mm;
@@ -248,10 +252,14 @@ Obstacle Obstacle::plane(const Eigen::Vector3d& point_mm, const Eigen::Vector3d&
 
 const char* to_string(ObstacleKind kind) {
   switch (kind) {
-    case ObstacleKind::Sphere: return "sphere";
-    case ObstacleKind::Capsule: return "capsule";
-    case ObstacleKind::Box: return "box";
-    case ObstacleKind::Plane: return "plane";
+    case ObstacleKind::Sphere:
+      return "sphere";
+    case ObstacleKind::Capsule:
+      return "capsule";
+    case ObstacleKind::Box:
+      return "box";
+    case ObstacleKind::Plane:
+      return "plane";
   }
   return "unknown";
 }
@@ -264,7 +272,8 @@ double signed_distance(const Obstacle& o, const Eigen::Vector3d& p, Eigen::Vecto
       if (gradient) *gradient = g.d_a + g.d_b;
       return g.gap_mm;
     }
-    case ObstacleKind::Box: return box_signed_distance(o, p, gradient);
+    case ObstacleKind::Box:
+      return box_signed_distance(o, p, gradient);
     case ObstacleKind::Plane:
       if (gradient) *gradient = o.normal;
       return o.normal.dot(p - o.point_mm);
@@ -272,7 +281,8 @@ double signed_distance(const Obstacle& o, const Eigen::Vector3d& p, Eigen::Vecto
   return 0.0;
 }
 
-CapsuleGap capsule_gap(const Obstacle& o, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) {
+CapsuleGap capsule_gap(const Obstacle& o, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                       double r) {
   const Eigen::Vector3d d = b - a;
   switch (o.kind) {
     case ObstacleKind::Sphere: {
@@ -285,7 +295,8 @@ CapsuleGap capsule_gap(const Obstacle& o, const Eigen::Vector3d& a, const Eigen:
       closest_segment_parameters(a, b, o.a_mm, o.b_mm, &s, &t);
       return ball_gap(a + s * d, o.a_mm + t * (o.b_mm - o.a_mm), s, r + o.radius_mm, d);
     }
-    case ObstacleKind::Box: return box_gap(o, a, b, r);
+    case ObstacleKind::Box:
+      return box_gap(o, a, b, r);
     case ObstacleKind::Plane: {
       // Linear along the segment: the lower end point (a on a tie)
       const double da = o.normal.dot(a - o.point_mm), db = o.normal.dot(b - o.point_mm);
@@ -307,23 +318,29 @@ Status validate_obstacles(const std::vector<Obstacle>& obstacles) {
     switch (o.kind) {
       case ObstacleKind::Sphere:
         if (!finite(o.center_mm)) return invalid_input(name + ": center_mm must be finite");
-        if (!(o.radius_mm > 0.0 && std::isfinite(o.radius_mm))) return invalid_input(name + ": radius_mm must be > 0");
+        if (!(o.radius_mm > 0.0 && std::isfinite(o.radius_mm)))
+          return invalid_input(name + ": radius_mm must be > 0");
         break;
       case ObstacleKind::Capsule:
-        if (!finite(o.a_mm) || !finite(o.b_mm)) return invalid_input(name + ": a_mm and b_mm must be finite");
-        if (!(o.radius_mm > 0.0 && std::isfinite(o.radius_mm))) return invalid_input(name + ": radius_mm must be > 0");
+        if (!finite(o.a_mm) || !finite(o.b_mm))
+          return invalid_input(name + ": a_mm and b_mm must be finite");
+        if (!(o.radius_mm > 0.0 && std::isfinite(o.radius_mm)))
+          return invalid_input(name + ": radius_mm must be > 0");
         break;
       case ObstacleKind::Box: {
         if (!finite(o.center_mm)) return invalid_input(name + ": center_mm must be finite");
-        if (!(o.size_mm.minCoeff() > 0.0) || !finite(o.size_mm)) return invalid_input(name + ": size_mm must be > 0 on every axis");
-        const double orth = (o.rotation.transpose() * o.rotation - Eigen::Matrix3d::Identity()).norm();
+        if (!(o.size_mm.minCoeff() > 0.0) || !finite(o.size_mm))
+          return invalid_input(name + ": size_mm must be > 0 on every axis");
+        const double orth =
+            (o.rotation.transpose() * o.rotation - Eigen::Matrix3d::Identity()).norm();
         if (!(orth < 1e-9) || !(o.rotation.determinant() > 0.0))
           return invalid_input(name + ": rotation must be a proper rotation matrix");
         break;
       }
       case ObstacleKind::Plane:
         if (!finite(o.point_mm)) return invalid_input(name + ": point_mm must be finite");
-        if (!(std::abs(o.normal.norm() - 1.0) < 1e-9)) return invalid_input(name + ": normal must be a non-zero vector");
+        if (!(std::abs(o.normal.norm() - 1.0) < 1e-9))
+          return invalid_input(name + ": normal must be a non-zero vector");
         break;
     }
     if (signed_distance(o, Eigen::Vector3d::Zero()) < 0.0)

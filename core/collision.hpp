@@ -23,16 +23,18 @@ enum class ObstacleKind { Sphere, Capsule, Box, Plane };
 struct Obstacle {
   ObstacleKind kind = ObstacleKind::Sphere;
   Eigen::Vector3d center_mm = Eigen::Vector3d::Zero();  // sphere, box
-  double radius_mm = 0.0;                                // sphere, capsule
-  Eigen::Vector3d a_mm = Eigen::Vector3d::Zero();        // capsule axis end points
+  double radius_mm = 0.0;                               // sphere, capsule
+  Eigen::Vector3d a_mm = Eigen::Vector3d::Zero();       // capsule axis end points
   Eigen::Vector3d b_mm = Eigen::Vector3d::Zero();
-  Eigen::Vector3d size_mm = Eigen::Vector3d::Zero();     // box: full edge lengths along its axes
-  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // box: its axes (columns) in the base frame
-  Eigen::Vector3d point_mm = Eigen::Vector3d::Zero();    // plane: a point on it
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();     // plane: unit, toward the free side
+  Eigen::Vector3d size_mm = Eigen::Vector3d::Zero();  // box: full edge lengths along its axes
+  Eigen::Matrix3d rotation =
+      Eigen::Matrix3d::Identity();                     // box: its axes (columns) in the base frame
+  Eigen::Vector3d point_mm = Eigen::Vector3d::Zero();  // plane: a point on it
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();   // plane: unit, toward the free side
 
   static Obstacle sphere(const Eigen::Vector3d& center_mm, double radius_mm);
-  static Obstacle capsule(const Eigen::Vector3d& a_mm, const Eigen::Vector3d& b_mm, double radius_mm);
+  static Obstacle capsule(const Eigen::Vector3d& a_mm, const Eigen::Vector3d& b_mm,
+                          double radius_mm);
   static Obstacle box(const Eigen::Vector3d& center_mm, const Eigen::Vector3d& size_mm,
                       const Eigen::Matrix3d& rotation = Eigen::Matrix3d::Identity());
   // normal need not be unit (it is normalised).
@@ -43,7 +45,8 @@ const char* to_string(ObstacleKind kind);
 
 // Signed distance (mm) from p to the obstacle's surface, and its gradient (the outward unit
 // normal; any unit vector where it is not unique, e.g. at a sphere's centre).
-double signed_distance(const Obstacle& o, const Eigen::Vector3d& p, Eigen::Vector3d* gradient = nullptr);
+double signed_distance(const Obstacle& o, const Eigen::Vector3d& p,
+                       Eigen::Vector3d* gradient = nullptr);
 
 // Signed gap between the capsule [a, b] of radius r (mm) and the obstacle (< 0: they overlap),
 // the closest segment parameter t in [0, 1], and the gradient w.r.t. a and b.

@@ -22,7 +22,8 @@ Reference::Reference(std::vector<double> t_s, std::vector<Eigen::VectorXd> q) : 
     const std::size_t b = (i + 1 == n) ? i : i + 1;
     if (b > a && t_[b] > t_[a]) {
       qd_.col(static_cast<Eigen::Index>(i)) =
-          (q_.col(static_cast<Eigen::Index>(b)) - q_.col(static_cast<Eigen::Index>(a))) / (t_[b] - t_[a]);
+          (q_.col(static_cast<Eigen::Index>(b)) - q_.col(static_cast<Eigen::Index>(a))) /
+          (t_[b] - t_[a]);
     }
   }
 }
@@ -102,7 +103,8 @@ const Eigen::VectorXd& ReferenceCreep::at(double t, const Eigen::VectorXd& qdr) 
   const Eigen::VectorXd& g1 = dyn_.creep_decay();
   const Eigen::VectorXd& g2 = dyn_.creep_coupling();
   for (int j = 0; j < n; ++j)
-    lam_[j] = ((1.0 - hh * g1[j]) * lam_[j] - hh * g2[j] * (qdr_last_[j] + qdr[j])) / (1.0 + hh * g1[j]);
+    lam_[j] =
+        ((1.0 - hh * g1[j]) * lam_[j] - hh * g2[j] * (qdr_last_[j] + qdr[j])) / (1.0 + hh * g1[j]);
   qdr_last_ = qdr;
   t_last_ = t;
   return lam_;

@@ -8,8 +8,9 @@
 namespace softik::core {
 
 enum class ControllerMode {
-  Model,      // tau = M(q)[qdd_d + kv (qd_d - qd) + kp (q_d - q)] + K(q_d) q_d + G(q_d)  (paper, stable signs)
-  Pd,         // tau = kv (qd_d - qd) + kp (q_d - q) + K(q_d) q_d + G(q_d)  (the 3D experiment: no M)
+  Model,  // tau = M(q)[qdd_d + kv (qd_d - qd) + kp (q_d - q)] + K(q_d) q_d + G(q_d)  (paper, stable
+          // signs)
+  Pd,     // tau = kv (qd_d - qd) + kp (q_d - q) + K(q_d) q_d + G(q_d)  (the 3D experiment: no M)
   Replay,     // open loop: replays the inputs a closed-loop Model run on the nominal robot computed
   Pressures,  // open loop: a recorded pressure schedule (SimulationConfig::pressures), no IK needed
 };

@@ -111,9 +111,8 @@ double PccDynamics::creep_energy(const Eigen::VectorXd& lam) const {
   return 0.5 * e;
 }
 
-void PccDynamics::evaluate_with(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                unsigned parts, DynamicsData& data, const Eigen::VectorXd* w,
-                                bool kernel) const {
+void PccDynamics::evaluate_with(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, unsigned parts,
+                                DynamicsData& data, const Eigen::VectorXd* w, bool kernel) const {
   SOFTIK_CHECK_SIZE(q.size(), n_);
   SOFTIK_CHECK_SIZE(data.G.size(), n_);
   if (parts & kCoriolis) SOFTIK_CHECK_SIZE(qd.size(), n_);

@@ -5,13 +5,13 @@
 // State per segment (SI): 3D q_i = [eps, kx, ky], planar q_i = [eps, k], eps = (l - l0)/l0 (l the
 // arc length, l0 the rest length) and the curvature per REST length, kx = cos(phi) theta / l0,
 // ky = sin(phi) theta / l0 (1/m; theta the segment's bending angle). The backbone is
-// core/dynamics_arc.hpp's arc; frames chain torsion-free (T_i = T_{i-1} [R_i | p_i], MATH.md section 5).
-// 3D robots: base frame = world (tangent +z). Planar robots: local z -> world +X, local x ->
-// world +Y (bending toward +Y is positive k), motion stays in z = 0.
-// M, C qd and G integrate the backbone's mass with Gauss-Legendre quadrature per segment in the
-// chosen MassConvention (core/dynamics_params.hpp), each slice a thin disc of the cross-section
-// radius (inertia dm rho (I + t t^T), t the tangent, rho = r0^2/4 or the code's r0^2/(4 l)), plus
-// an optional point payload at the tip:
+// core/dynamics_arc.hpp's arc; frames chain torsion-free (T_i = T_{i-1} [R_i | p_i], MATH.md
+// section 5). 3D robots: base frame = world (tangent +z). Planar robots: local z -> world +X, local
+// x -> world +Y (bending toward +Y is positive k), motion stays in z = 0. M, C qd and G integrate
+// the backbone's mass with Gauss-Legendre quadrature per segment in the chosen MassConvention
+// (core/dynamics_params.hpp), each slice a thin disc of the cross-section radius (inertia dm rho (I
+// + t t^T), t the tangent, rho = r0^2/4 or the code's r0^2/(4 l)), plus an optional point payload
+// at the tip:
 //   M = sum dm [Jv^T Jv + Jw^T I Jw],
 //   C qd = sum dm [Jv^T (dJv/dt qd) + Jw^T (I (dJw/dt qd) + w x (I w))],  w = Jw qd,
 //   G = -sum dm Jv^T g,
@@ -38,12 +38,12 @@ class PccDynamics;
 struct DynamicsData {
   explicit DynamicsData(const PccDynamics& model);
 
-  Eigen::MatrixXd M;    // inertia (n x n), symmetric positive definite [kMass]
-  Eigen::VectorXd Mw;   // M(q) w for the w passed [kMassTimes]
-  Eigen::VectorXd Cqd;  // Coriolis and centrifugal force C(q, qd) qd [kCoriolis]
-  Eigen::VectorXd G;    // gravity force (always)
-  Eigen::VectorXd Kq;   // elastic force K(q) q (unless kNoElastic)
-  Eigen::MatrixXd dKq;  // its Jacobian d(K(q) q)/dq, block diagonal [kElasticJacobian]
+  Eigen::MatrixXd M;            // inertia (n x n), symmetric positive definite [kMass]
+  Eigen::VectorXd Mw;           // M(q) w for the w passed [kMassTimes]
+  Eigen::VectorXd Cqd;          // Coriolis and centrifugal force C(q, qd) qd [kCoriolis]
+  Eigen::VectorXd G;            // gravity force (always)
+  Eigen::VectorXd Kq;           // elastic force K(q) q (unless kNoElastic)
+  Eigen::MatrixXd dKq;          // its Jacobian d(K(q) q)/dq, block diagonal [kElasticJacobian]
   double kinetic = 0.0;         // 1/2 qd^T M qd (J) [kMass with qd of size n]
   double gravity_energy = 0.0;  // V_g = -sum dm g . p (J), zero at the base height
   double elastic_energy = 0.0;  // U_e of core/elastic.hpp (J), zero at rest
@@ -149,8 +149,8 @@ class PccDynamics {
 
   // The sweeps behind evaluate (dynamics_sweep.cpp, dynamics_one_segment.cpp): M / M w / C qd /
   // G and V_g into data.
-  void sweep_spatial(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                     const Eigen::VectorXd* w, unsigned parts, DynamicsData& data) const;
+  void sweep_spatial(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd* w,
+                     unsigned parts, DynamicsData& data) const;
   void sweep_planar(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, const Eigen::VectorXd* w,
                     unsigned parts, DynamicsData& data) const;
   void sweep_one_segment(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,

@@ -2,10 +2,10 @@
 // robot (one bellows actuator), the common case and its simulation's hot loop.
 // Its points (and the payload's tip) are independent given q, so they are evaluated as the four
 // lanes of a GCC/Clang vector (two SSE2 operations each on baseline x86-64, one with AVX), with
-// arc_point's formulas (core/dynamics_arc.hpp) and the generic sweep's accumulation (dynamics_sweep.cpp)
-// written out for one segment (base frame = identity) and their time derivatives along qd by hand
-// instead of Dual numbers. Each lane keeps its own sums, added in lane order at the end:
-// deterministic, and equal to the generic sweep to rounding
+// arc_point's formulas (core/dynamics_arc.hpp) and the generic sweep's accumulation
+// (dynamics_sweep.cpp) written out for one segment (base frame = identity) and their time
+// derivatives along qd by hand instead of Dual numbers. Each lane keeps its own sums, added in lane
+// order at the end: deterministic, and equal to the generic sweep to rounding
 // (PccDynamics.OneSegmentKernelMatchesTheGenericSweep).
 // In the code's coordinates the arc's angle s |kappa| does not depend on the strain: u, the arc
 // functions, the rotation and the angular columns are functions of the curvature alone, and the
@@ -156,8 +156,7 @@ SOFTIK_KERNEL void one_segment_chunk(const V4& s, const V4& dm, const V4& rot, c
                        {stretch * jh[0][0], stretch * jh[0][1], stretch * jh[0][2]},
                        {stretch * jh[1][0], stretch * jh[1][1], stretch * jh[1][2]}};
   S.vg -= dm * (stretch * (g[0] * ph[0] + g[1] * ph[1] + g[2] * ph[2]));
-  for (int j = 0; j < 3; ++j)
-    S.G[j] -= dm * (g[0] * jv[j][0] + g[1] * jv[j][1] + g[2] * jv[j][2]);
+  for (int j = 0; j < 3; ++j) S.G[j] -= dm * (g[0] * jv[j][0] + g[1] * jv[j][1] + g[2] * jv[j][2]);
   if constexpr (WithW) {
     // Tangent and angular columns (jw_eps = 0).
     const V4 t[3] = {c * kx, c * ky, 1.0 - e.E2 * u};
@@ -337,8 +336,8 @@ void PccDynamics::sweep_one_segment(const Eigen::VectorXd& q, const Eigen::Vecto
   const double wv[3] = {want_mw ? (*w)[0] : 0.0, want_mw ? (*w)[1] : 0.0, want_mw ? (*w)[2] : 0.0};
   const double gv[3] = {gravity_local_[0], gravity_local_[1], gravity_local_[2]};
   const double u_max = lane_s_max_ * lane_s_max_ * (q[1] * q[1] + q[2] * q[2]);
-  const OneLanes in{lane_s_.size(),   lane_s_.data(),     lane_dm_.data(), lane_point_.data(),
-                    lane_rot_.data(), mass_scale(q[0]),   rot_scale(0, q[0]), wv};
+  const OneLanes in{lane_s_.size(),   lane_s_.data(),   lane_dm_.data(),    lane_point_.data(),
+                    lane_rot_.data(), mass_scale(q[0]), rot_scale(0, q[0]), wv};
   OneResult r;
   // M w alone in the lanes; with M asked for too, M times w afterwards.
   const int mass = want_m ? kMatrix : (want_mw ? kTimes : kNoMass);

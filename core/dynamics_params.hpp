@@ -22,9 +22,9 @@ enum class MassConvention {
 };
 
 struct DynamicsConfig {
-  double line_density_kg_per_m = 0.017 / 0.064;  // m0 / l0 at rest (the validation scripts')
-  double radius_m = 0.013;                       // cross-section radius r0 (slice inertia)
-  double payload_kg = 0.0;                       // point mass at the robot's tip
+  double line_density_kg_per_m = 0.017 / 0.064;   // m0 / l0 at rest (the validation scripts')
+  double radius_m = 0.013;                        // cross-section radius r0 (slice inertia)
+  double payload_kg = 0.0;                        // point mass at the robot's tip
   Eigen::Vector3d gravity_mps2{0.0, 0.0, -9.81};  // world frame (planar robots: only x, y act)
   MassConvention mass_convention = MassConvention::Code;
   // Secant elastic force per segment F = K(q) q, K = diag(k_e, l0 k_b, l0 k_b) (core/elastic.hpp):
@@ -45,7 +45,7 @@ struct DynamicsConfig {
   //   decay_b, coupling_b, decay_b, coupling_b) as Model.set installs them with Creep on, and
   //   (mu_e, mu_b) = gain. Off: no creep force (the states stay as they are).
   bool creep = true;
-  std::array<double, 2> creep_decay{321.0, 26.356};         // 1/s
+  std::array<double, 2> creep_decay{321.0, 26.356};        // 1/s
   std::array<double, 2> creep_coupling{0.522, 0.0018193};  // dimensionless (lam per q)
   std::array<double, 2> creep_gain{0.523, 0.0153};         // generalized force per unit lam
   int quadrature_points = 4;  // Gauss-Legendre points per segment for M, C, G (1..8)

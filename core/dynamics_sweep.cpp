@@ -173,7 +173,8 @@ void sweep2(const SweepModel& m, const Eigen::VectorXd& q, const Eigen::VectorXd
 }  // namespace
 
 void PccDynamics::sweep_spatial(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                const Eigen::VectorXd* w, unsigned parts, DynamicsData& data) const {
+                                const Eigen::VectorXd* w, unsigned parts,
+                                DynamicsData& data) const {
   const int n = n_;
   const bool want_m = (parts & kMass) != 0;
   const bool want_mw = (parts & kMassTimes) != 0;

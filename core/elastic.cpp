@@ -14,7 +14,7 @@ void tanh_stiffness(double x, const std::array<double, 3>& c, double& k, double*
   const double y = c[2] * x;
   const double ay = std::abs(y);
   const double em = std::expm1(-2.0 * ay);  // e^(-2|y|) - 1
-  const double tha = -em / (2.0 + em);       // tanh |y|
+  const double tha = -em / (2.0 + em);      // tanh |y|
   const double th = (y < 0.0) ? -tha : tha;
   k = c[0] + c[1] * (th * th - 1.0);
   if (dk) *dk = 2.0 * c[1] * c[2] * th * (1.0 - th * th);
@@ -28,8 +28,9 @@ void tanh_stiffness(double x, const std::array<double, 3>& c, double& k, double*
   if (ay < 0.1) {
     const double y2 = y * y;
     b = x * x *
-        (0.5 + y2 * (-0.25 + y2 * (1.0 / 9.0 + y2 * (-17.0 / 360.0 +
-                                                     y2 * (31.0 / 1575.0 - y2 * (7601.0 / 935550.0))))));
+        (0.5 +
+         y2 * (-0.25 + y2 * (1.0 / 9.0 + y2 * (-17.0 / 360.0 +
+                                               y2 * (31.0 / 1575.0 - y2 * (7601.0 / 935550.0))))));
   } else {
     // ln cosh y = |y| + ln(1 + e^(-2|y|)) - ln 2, the log of 2 + em in [1, 2] (no log1p needed).
     const double log_cosh = ay + std::log(2.0 + em) - std::numbers::ln2;

@@ -34,10 +34,11 @@ inline constexpr EnumName<SecondaryTask> kSecondaryTaskNames[] = {
     {SecondaryTask::TipAngle, "tip_angle"},
     {SecondaryTask::TipDirection, "tip_direction"},
     {SecondaryTask::MinPressure, "min_pressure"}};
-inline constexpr EnumName<IkReason> kIkReasonNames[] = {{IkReason::Converged, "converged"},
-                                                        {IkReason::OutsideWorkspace, "outside_workspace"},
-                                                        {IkReason::Blocked, "blocked"},
-                                                        {IkReason::IterationLimit, "iteration_limit"}};
+inline constexpr EnumName<IkReason> kIkReasonNames[] = {
+    {IkReason::Converged, "converged"},
+    {IkReason::OutsideWorkspace, "outside_workspace"},
+    {IkReason::Blocked, "blocked"},
+    {IkReason::IterationLimit, "iteration_limit"}};
 inline constexpr EnumName<ObstacleKind> kObstacleKindNames[] = {{ObstacleKind::Sphere, "sphere"},
                                                                 {ObstacleKind::Capsule, "capsule"},
                                                                 {ObstacleKind::Box, "box"},
@@ -65,16 +66,30 @@ inline constexpr EnumName<MeasuredQuantity> kMeasuredQuantityNames[] = {
 // The table of an enum, found by overload on the enum type: enum_names(IkSolverKind{}).
 inline std::span<const EnumName<Convention>> enum_names(Convention) { return kConventionNames; }
 inline std::span<const EnumName<IkSolverKind>> enum_names(IkSolverKind) { return kIkSolverNames; }
-inline std::span<const EnumName<GlobalSearch>> enum_names(GlobalSearch) { return kGlobalSearchNames; }
-inline std::span<const EnumName<SecondaryTask>> enum_names(SecondaryTask) { return kSecondaryTaskNames; }
+inline std::span<const EnumName<GlobalSearch>> enum_names(GlobalSearch) {
+  return kGlobalSearchNames;
+}
+inline std::span<const EnumName<SecondaryTask>> enum_names(SecondaryTask) {
+  return kSecondaryTaskNames;
+}
 inline std::span<const EnumName<IkReason>> enum_names(IkReason) { return kIkReasonNames; }
-inline std::span<const EnumName<ObstacleKind>> enum_names(ObstacleKind) { return kObstacleKindNames; }
-inline std::span<const EnumName<TrajectoryKind>> enum_names(TrajectoryKind) { return kTrajectoryKindNames; }
+inline std::span<const EnumName<ObstacleKind>> enum_names(ObstacleKind) {
+  return kObstacleKindNames;
+}
+inline std::span<const EnumName<TrajectoryKind>> enum_names(TrajectoryKind) {
+  return kTrajectoryKindNames;
+}
 inline std::span<const EnumName<FlowerStyle>> enum_names(FlowerStyle) { return kFlowerStyleNames; }
-inline std::span<const EnumName<ControllerMode>> enum_names(ControllerMode) { return kControllerModeNames; }
+inline std::span<const EnumName<ControllerMode>> enum_names(ControllerMode) {
+  return kControllerModeNames;
+}
 inline std::span<const EnumName<Feedforward>> enum_names(Feedforward) { return kFeedforwardNames; }
-inline std::span<const EnumName<ActuationKind>> enum_names(ActuationKind) { return kActuationKindNames; }
-inline std::span<const EnumName<MassConvention>> enum_names(MassConvention) { return kMassConventionNames; }
+inline std::span<const EnumName<ActuationKind>> enum_names(ActuationKind) {
+  return kActuationKindNames;
+}
+inline std::span<const EnumName<MassConvention>> enum_names(MassConvention) {
+  return kMassConventionNames;
+}
 inline std::span<const EnumName<MeasuredQuantity>> enum_names(MeasuredQuantity) {
   return kMeasuredQuantityNames;
 }

@@ -180,7 +180,8 @@ void pull_toward_previous(Workspace& w, SqpStages& sqp, Eigen::VectorXd& x, int 
 // Each phi within pi of the reference's (the same posture; an unwrapped phi stays continuous).
 void wrap_phi(const Layout& L, const Eigen::VectorXd& reference, Eigen::VectorXd& x) {
   for (int k = 0; k < L.m; ++k)
-    if (L.is_phi[static_cast<std::size_t>(k)]) x[k] += 2 * kPi * std::round((reference[k] - x[k]) / (2 * kPi));
+    if (L.is_phi[static_cast<std::size_t>(k)])
+      x[k] += 2 * kPi * std::round((reference[k] - x[k]) / (2 * kPi));
 }
 
 }  // namespace

@@ -34,15 +34,16 @@ void low_discrepancy_point(long k, int dim, double* out);
 namespace softik::core::ik_detail {
 
 // Weighted joint-space distance of two x: per segment (dL / L)^2 and the bending as a vector,
-// planar (theta_a - theta_b)^2, 3D |theta_a (cos phi_a, sin phi_a) - theta_b (cos phi_b, sin phi_b)|^2
-// (so a straight segment's phi, which moves nothing, costs nothing); the square root of the sum.
+// planar (theta_a - theta_b)^2, 3D |theta_a (cos phi_a, sin phi_a) - theta_b (cos phi_b, sin
+// phi_b)|^2 (so a straight segment's phi, which moves nothing, costs nothing); the square root of
+// the sum.
 double posture_distance(const Layout& layout, const Eigen::VectorXd& a, const Eigen::VectorXd& b);
 
 struct SearchOutcome {
-  Eigen::VectorXd x;       // the chosen posture (variables of the layout)
-  int restarts = 0;        // starts tried
-  int evaluations = 0;     // residual evaluations spent
-  bool local_kept = false; // the local solve's posture won
+  Eigen::VectorXd x;        // the chosen posture (variables of the layout)
+  int restarts = 0;         // starts tried
+  int evaluations = 0;      // residual evaluations spent
+  bool local_kept = false;  // the local solve's posture won
 };
 
 // x_previous: the previous point's posture (the reference of "nearest"); x_local: the local

@@ -78,7 +78,8 @@ void canonicalise(const RobotModel& model, const Layout& layout, Configuration* 
     if (!layout.signed_theta[static_cast<std::size_t>(i)] || (*q)[3 * i + 1] >= 0.0) continue;
     (*q)[3 * i + 1] = -(*q)[3 * i + 1];
     (*q)[3 * i + 2] += kPi;
-    if (model.convention == Convention::Paper && i + 1 < layout.segments) (*q)[3 * (i + 1) + 2] -= kPi;
+    if (model.convention == Convention::Paper && i + 1 < layout.segments)
+      (*q)[3 * (i + 1) + 2] -= kPi;
   }
 }
 
@@ -91,7 +92,8 @@ Workspace::Workspace(const RobotModel& m, const IkConfig& o) : model(m), options
   sec_rows = !secondary ? 0 : (m.planar() ? 1 : 3);
   if (secondary && !m.planar()) {
     dir_target = o.secondary_direction.normalized();
-    const Eigen::Vector3d seed = std::abs(dir_target.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+    const Eigen::Vector3d seed =
+        std::abs(dir_target.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
     b1 = (seed - seed.dot(dir_target) * dir_target).normalized();
     b2 = dir_target.cross(b1);
   }
@@ -124,14 +126,17 @@ Workspace::Workspace(const RobotModel& m, const IkConfig& o) : model(m), options
 
 void Workspace::evaluate(const double* x) {
   const int mm = layout.m;
-  if (have_eval && std::memcmp(x, x_eval.data(), sizeof(double) * static_cast<std::size_t>(mm)) == 0) return;
+  if (have_eval &&
+      std::memcmp(x, x_eval.data(), sizeof(double) * static_cast<std::size_t>(mm)) == 0)
+    return;
   std::memcpy(x_eval.data(), x, sizeof(double) * static_cast<std::size_t>(mm));
   have_eval = true;
   ++evaluations;
   layout.to_q(x, &q);
   jac.evaluate(model, q, secondary && !model.planar());
   const Eigen::Matrix3Xd& jp = jac.position();
-  for (int k = 0; k < mm; ++k) J1.col(k) = jp.col(layout.q_index[static_cast<std::size_t>(k)]) * layout.scale[k];
+  for (int k = 0; k < mm; ++k)
+    J1.col(k) = jp.col(layout.q_index[static_cast<std::size_t>(k)]) * layout.scale[k];
   e1 = target - jac.tip();
   if (model.planar()) {
     e1.z() = 0.0;
@@ -151,7 +156,8 @@ void Workspace::evaluate(const double* x) {
     sec_error = std::abs(e2.x());
   } else {
     const Eigen::Matrix3Xd& jd = jac.direction_jacobian();
-    for (int k = 0; k < mm; ++k) J2.col(k) = jd.col(layout.q_index[static_cast<std::size_t>(k)]) * layout.scale[k];
+    for (int k = 0; k < mm; ++k)
+      J2.col(k) = jd.col(layout.q_index[static_cast<std::size_t>(k)]) * layout.scale[k];
     const Eigen::Vector3d& d = jac.direction();
     e2 = dir_target - d;
     sec_error = std::atan2(d.cross(dir_target).norm(), d.dot(dir_target));
@@ -160,7 +166,8 @@ void Workspace::evaluate(const double* x) {
 
 void Workspace::evaluate_body(const double* x, bool with_gradient) {
   const int mm = layout.m;
-  const bool same = have_body && std::memcmp(x, x_body.data(), sizeof(double) * static_cast<std::size_t>(mm)) == 0;
+  const bool same = have_body && std::memcmp(x, x_body.data(),
+                                             sizeof(double) * static_cast<std::size_t>(mm)) == 0;
   if (same && (have_body_grad || !with_gradient)) return;
   std::memcpy(x_body.data(), x, sizeof(double) * static_cast<std::size_t>(mm));
   have_body = true;
@@ -169,7 +176,8 @@ void Workspace::evaluate_body(const double* x, bool with_gradient) {
   body->evaluate(model, q_body, with_gradient);
   if (!with_gradient) return;
   const Eigen::MatrixXd& g = body->gradient();
-  for (int k = 0; k < mm; ++k) body_grad.col(k) = g.col(layout.q_index[static_cast<std::size_t>(k)]) * layout.scale[k];
+  for (int k = 0; k < mm; ++k)
+    body_grad.col(k) = g.col(layout.q_index[static_cast<std::size_t>(k)]) * layout.scale[k];
 }
 
 double Workspace::min_gap(const Eigen::VectorXd& x) {
@@ -261,10 +269,12 @@ int refine(Workspace& w, Eigen::VectorXd& x, int max_iterations, bool use_second
     if (!pos_met) {
       accept = w.pos_error < pos;
     } else {
-      accept = w.pos_error <= std::max(pos, w.options.tolerance_mm) && (!use_secondary || w.sec_error < sec);
+      accept = w.pos_error <= std::max(pos, w.options.tolerance_mm) &&
+               (!use_secondary || w.sec_error < sec);
     }
     if (accept) {
-      const bool tiny = pos_met ? (sec - w.sec_error) <= 1e-3 * sec : (pos - w.pos_error) <= 1e-6 * pos;
+      const bool tiny =
+          pos_met ? (sec - w.sec_error) <= 1e-3 * sec : (pos - w.pos_error) <= 1e-6 * pos;
       stalls = tiny ? stalls + 1 : 0;
       x.swap(w.x_try);
       lambda2 = std::max(lambda2 * 0.1, 1e-14);
@@ -279,7 +289,8 @@ int refine(Workspace& w, Eigen::VectorXd& x, int max_iterations, bool use_second
   return iterations;
 }
 
-int refine_collision_free(Workspace& w, Eigen::VectorXd& x, int max_iterations, bool use_secondary) {
+int refine_collision_free(Workspace& w, Eigen::VectorXd& x, int max_iterations,
+                          bool use_secondary) {
   if (!w.body) return refine(w, x, max_iterations, use_secondary);
   const Eigen::VectorXd before = x;
   const int iterations = refine(w, x, max_iterations, use_secondary);
@@ -294,7 +305,8 @@ void reseed_straight_segments(Workspace& w, Eigen::VectorXd& x) {
   if (w.model.planar()) return;
   const Layout& L = w.layout;
   bool any_straight = false;
-  for (int i = 0; i < L.segments; ++i) any_straight = any_straight || std::abs(x[L.per * i + 1]) < 1e-6;
+  for (int i = 0; i < L.segments; ++i)
+    any_straight = any_straight || std::abs(x[L.per * i + 1]) < 1e-6;
   if (!any_straight) return;
   Configuration q(kVarsPerSegment * L.segments);
   L.to_q(x.data(), &q);
@@ -313,7 +325,8 @@ void reseed_straight_segments(Workspace& w, Eigen::VectorXd& x) {
         const double delta = phi - q[3 * i + 2];
         q[3 * i + 2] = phi;
         // Under the paper's chaining phi also twists the next frame: compensate
-        if (w.model.convention == Convention::Paper && i + 1 < L.segments) q[3 * (i + 1) + 2] -= delta;
+        if (w.model.convention == Convention::Paper && i + 1 < L.segments)
+          q[3 * (i + 1) + 2] -= delta;
         changed = true;
       }
     }
@@ -361,20 +374,23 @@ double objective_position(unsigned n, const double* x, double* grad, void* data)
 
 // Equality constraints: tip - target (rows), then the secondary rows when `with_secondary`.
 template <bool with_secondary>
-void constraint_position(unsigned rows, double* result, unsigned n, const double* x, double* grad, void* data) {
+void constraint_position(unsigned rows, double* result, unsigned n, const double* x, double* grad,
+                         void* data) {
   auto* w = static_cast<Workspace*>(data);
   w->evaluate(x);
   const int pr = w->layout.rows;
   for (int r = 0; r < pr; ++r) {
     result[r] = -w->e1[r];
     if (grad)
-      for (unsigned k = 0; k < n; ++k) grad[static_cast<unsigned>(r) * n + k] = w->J1(r, static_cast<int>(k));
+      for (unsigned k = 0; k < n; ++k)
+        grad[static_cast<unsigned>(r) * n + k] = w->J1(r, static_cast<int>(k));
   }
   if constexpr (with_secondary) {
     if (w->model.planar()) {
       result[pr] = -w->e2.x();
       if (grad)
-        for (unsigned k = 0; k < n; ++k) grad[static_cast<unsigned>(pr) * n + k] = w->J2(0, static_cast<int>(k));
+        for (unsigned k = 0; k < n; ++k)
+          grad[static_cast<unsigned>(pr) * n + k] = w->J2(0, static_cast<int>(k));
     } else {
       // Components of the tip direction orthogonal to the wanted one
       const Eigen::Vector3d& d = w->jac.direction();
@@ -391,14 +407,16 @@ void constraint_position(unsigned rows, double* result, unsigned n, const double
 }
 
 // Inequality constraints: clearance_goal - gap <= 0 for the nearest links of every obstacle.
-void constraint_clearance(unsigned rows, double* result, unsigned n, const double* x, double* grad, void* data) {
+void constraint_clearance(unsigned rows, double* result, unsigned n, const double* x, double* grad,
+                          void* data) {
   auto* w = static_cast<Workspace*>(data);
   w->evaluate_body(x, grad != nullptr);
   const Eigen::VectorXd& gaps = w->body->gaps();
   for (unsigned r = 0; r < rows; ++r) {
     result[r] = w->clearance_goal_mm - gaps[static_cast<int>(r)];
     if (grad)
-      for (unsigned k = 0; k < n; ++k) grad[r * n + k] = -w->body_grad(static_cast<int>(r), static_cast<int>(k));
+      for (unsigned k = 0; k < n; ++k)
+        grad[r * n + k] = -w->body_grad(static_cast<int>(r), static_cast<int>(k));
   }
 }
 
@@ -407,7 +425,9 @@ void constraint_clearance(unsigned rows, double* result, unsigned n, const doubl
 double objective_pressure(unsigned n, const double* x, double* grad, void* data) {
   auto* w = static_cast<Workspace*>(data);
   constexpr double kScale = 1e-3;  // 1/Pa -> 1/kPa
-  const auto value = [&](const Eigen::VectorXd& xv) { return 0.5 * (kScale * w->pressures(xv)).squaredNorm(); };
+  const auto value = [&](const Eigen::VectorXd& xv) {
+    return 0.5 * (kScale * w->pressures(xv)).squaredNorm();
+  };
   Eigen::VectorXd xv = Eigen::Map<const Eigen::VectorXd>(x, static_cast<int>(n));
   const double f = value(xv);
   if (grad) {
@@ -425,13 +445,13 @@ double objective_pressure(unsigned n, const double* x, double* grad, void* data)
   return f;
 }
 
-
 // An SLSQP stage minimising `objective` with the position rows as equality constraints (tol:
 // their tolerances), on the options' iteration budget.
 NloptHandle position_kept_stage(Workspace& w, nlopt_func objective, const double* tol) {
   NloptHandle h(nlopt_create(NLOPT_LD_SLSQP, static_cast<unsigned>(w.layout.m)));
   nlopt_set_min_objective(h.get(), objective, &w);
-  nlopt_add_equality_mconstraint(h.get(), static_cast<unsigned>(w.layout.rows), constraint_position<false>, &w, tol);
+  nlopt_add_equality_mconstraint(h.get(), static_cast<unsigned>(w.layout.rows),
+                                 constraint_position<false>, &w, tol);
   nlopt_set_maxeval(h.get(), w.options.max_iterations);
   return h;
 }
@@ -451,7 +471,8 @@ SqpStages::SqpStages(Workspace& w, bool with_obstacles) : w_(w) {
   std::vector<double> tol(pr + sec_rows, pos_tol);
   for (unsigned r = pr; r < pr + sec_rows; ++r) tol[r] = sec_tol;
   if (w.secondary)
-    nlopt_add_equality_mconstraint(a_.get(), pr + sec_rows, constraint_position<true>, &w, tol.data());
+    nlopt_add_equality_mconstraint(a_.get(), pr + sec_rows, constraint_position<true>, &w,
+                                   tol.data());
   else
     nlopt_add_equality_mconstraint(a_.get(), pr, constraint_position<false>, &w, tol.data());
   nlopt_set_stopval(a_.get(), HUGE_VAL);
@@ -483,9 +504,12 @@ SqpStages::SqpStages(Workspace& w, bool with_obstacles) : w_(w) {
   }
   // Obstacles: inequalities on the nearest links of every obstacle, in every stage
   if (w.body && with_obstacles) {
-    const std::vector<double> gap_tol(static_cast<std::size_t>(w.body->rows()), 0.1 * kClearanceMarginMm);
+    const std::vector<double> gap_tol(static_cast<std::size_t>(w.body->rows()),
+                                      0.1 * kClearanceMarginMm);
     for (nlopt_opt o : {a_.get(), b_.get(), c_.get(), p_.get(), m_.get()})
-      if (o) nlopt_add_inequality_mconstraint(o, static_cast<unsigned>(w.body->rows()), constraint_clearance, &w, gap_tol.data());
+      if (o)
+        nlopt_add_inequality_mconstraint(o, static_cast<unsigned>(w.body->rows()),
+                                         constraint_clearance, &w, gap_tol.data());
   }
   lo_.resize(n);
   hi_.resize(n);
@@ -493,10 +517,10 @@ SqpStages::SqpStages(Workspace& w, bool with_obstacles) : w_(w) {
 
 int SqpStages::run(char stage, Eigen::VectorXd& x, int max_evaluations) {
   nlopt_opt opt = stage == 'A'   ? a_.get()
-                 : stage == 'B' ? b_.get()
-                 : stage == 'P' ? p_.get()
-                 : stage == 'M' ? m_.get()
-                                : c_.get();
+                  : stage == 'B' ? b_.get()
+                  : stage == 'P' ? p_.get()
+                  : stage == 'M' ? m_.get()
+                                 : c_.get();
   SOFTIK_CHECK(opt != nullptr, "stage " << stage << " is not set up for these options");
   const Layout& L = w_.layout;
   // Bounds; phi free (never a stall at +-pi), except in stage P: the static pressures are periodic

@@ -30,9 +30,9 @@ namespace softik::core::ik_detail {
 // Variables of the optimisation and their bounds.
 struct Layout {
   int segments = 0;
-  int per = 3;   // variables per segment (planar: 2)
-  int m = 0;     // number of variables
-  int rows = 3;  // position residual rows (planar: 2)
+  int per = 3;                     // variables per segment (planar: 2)
+  int m = 0;                       // number of variables
+  int rows = 3;                    // position residual rows (planar: 2)
   std::vector<int> q_index;        // x_k -> q index
   Eigen::VectorXd scale;           // q[q_index[k]] = scale[k] * x[k]
   Eigen::VectorXd lo, hi;          // bounds of x (phi: +-inf)
@@ -64,7 +64,8 @@ struct Workspace {
 
   Eigen::Vector3d target = Eigen::Vector3d::Zero();
   Eigen::Vector3d dir_target = Eigen::Vector3d::UnitZ();
-  Eigen::Vector3d b1 = Eigen::Vector3d::UnitX(), b2 = Eigen::Vector3d::UnitY();  // span of dir_target's complement
+  Eigen::Vector3d b1 = Eigen::Vector3d::UnitX(),
+                  b2 = Eigen::Vector3d::UnitY();  // span of dir_target's complement
   Eigen::VectorXd x_prev;  // reference of the least-motion objective (stage A)
 
   // Evaluation cache
@@ -74,8 +75,9 @@ struct Workspace {
   bool have_eval = false;
   Eigen::Vector3d e1 = Eigen::Vector3d::Zero();  // target - tip (planar: z = 0)
   Eigen::Matrix3Xd J1;                           // d tip / d x (rows beyond `rows` are zero)
-  Eigen::Vector3d e2 = Eigen::Vector3d::Zero();  // secondary residual (planar: [alpha - sum theta, 0, 0])
-  Eigen::Matrix3Xd J2;                           // d (secondary quantity) / d x
+  Eigen::Vector3d e2 =
+      Eigen::Vector3d::Zero();  // secondary residual (planar: [alpha - sum theta, 0, 0])
+  Eigen::Matrix3Xd J2;          // d (secondary quantity) / d x
   double pos_error = 0.0, sec_error = 0.0;
 
   // Refine buffers
@@ -83,7 +85,8 @@ struct Workspace {
   Eigen::MatrixXd P;
   Eigen::Matrix3Xd J1f, J2P;
 
-  // Obstacles (null without): gaps of the nearest links and their gradient in x (rows x m), cached by x
+  // Obstacles (null without): gaps of the nearest links and their gradient in x (rows x m), cached
+  // by x
   std::unique_ptr<BodyClearance> body;
   double clearance_goal_mm = 0.0;  // options.clearance_mm + kClearanceMarginMm
   Configuration q_body;

@@ -31,12 +31,15 @@ constexpr double kPi = std::numbers::pi;
 
 // Segment i bent less than 1e-9 rad: the theta = 0 singularity, where phi and, for targets
 // along the tangent, theta have a vanishing gradient.
-bool straight(const Layout& L, const Eigen::VectorXd& x, int i) { return std::abs(x[L.per * i + 1]) < 1e-9; }
+bool straight(const Layout& L, const Eigen::VectorXd& x, int i) {
+  return std::abs(x[L.per * i + 1]) < 1e-9;
+}
 
 // The paper's local method from the warm start x (in place): the solver's stages as before this
 // file grew a fallback. constrained (with obstacles): the stages keep the clearance and every
 // Newton polish is undone when it collides; otherwise the obstacles are ignored.
-int local_solve(Workspace& w, SqpStages* sqp, Eigen::VectorXd& x, int polish_iterations, bool constrained) {
+int local_solve(Workspace& w, SqpStages* sqp, Eigen::VectorXd& x, int polish_iterations,
+                bool constrained) {
   const IkConfig& options = w.options;
   int iterations = 0;
   const double tol = options.tolerance_mm;
@@ -75,7 +78,8 @@ int local_solve(Workspace& w, SqpStages* sqp, Eigen::VectorXd& x, int polish_ite
 // Secondary stages on a posture that reaches the target: B (a residual task that is not met
 // yields as little as possible) and P (min_pressure). Each is kept only if the position stays
 // within the tolerance and the body collision-free.
-int secondary_stages(Workspace& w, SqpStages& sqp, Eigen::VectorXd& x, int polish_iterations, bool run_b) {
+int secondary_stages(Workspace& w, SqpStages& sqp, Eigen::VectorXd& x, int polish_iterations,
+                     bool run_b) {
   const IkConfig& options = w.options;
   const double tol = options.tolerance_mm;
   int iterations = 0;
@@ -113,7 +117,8 @@ bool distance_stationary(const Workspace& w, const Eigen::VectorXd& x) {
 IkReason classify(Workspace& w, const Eigen::VectorXd& x) {
   w.evaluate(x.data());
   if (w.pos_error <= w.options.tolerance_mm) return IkReason::Converged;
-  if (w.body && w.min_gap(x) <= w.options.clearance_mm + 1e3 * kClearanceMarginMm) return IkReason::Blocked;
+  if (w.body && w.min_gap(x) <= w.options.clearance_mm + 1e3 * kClearanceMarginMm)
+    return IkReason::Blocked;
   w.evaluate(x.data());
   return distance_stationary(w, x) ? IkReason::OutsideWorkspace : IkReason::IterationLimit;
 }
@@ -152,7 +157,8 @@ IkTrack solve_track(const RobotModel& model, const IkConfig& options, const Traj
   if (w.body) sqp_free = std::make_unique<SqpStages>(w, false);
 
   // Warm start: the given configuration or the straight rest posture, in bounds
-  Configuration q0 = initial.size() == kVarsPerSegment * model.segment_count() ? initial : rest_posture(model);
+  Configuration q0 =
+      initial.size() == kVarsPerSegment * model.segment_count() ? initial : rest_posture(model);
   Eigen::VectorXd x(L.m);
   L.to_x(q0, &x);
   L.clamp(&x);
@@ -200,7 +206,8 @@ IkTrack solve_track(const RobotModel& model, const IkConfig& options, const Traj
       reseed_straight_segments(w, x);
       w.x_prev = x;
       w.evaluate(x.data());
-      for (int s = 0; s < L.segments; ++s) straight_start[static_cast<std::size_t>(s)] = straight(L, x, s);
+      for (int s = 0; s < L.segments; ++s)
+        straight_start[static_cast<std::size_t>(s)] = straight(L, x, s);
       if (w.body && last_gap > options.clearance_mm + kNearMm) {
         Eigen::VectorXd x_free = x;
         iterations += local_solve(w, sqp_free.get(), x_free, polish_iterations, false);
@@ -214,14 +221,16 @@ IkTrack solve_track(const RobotModel& model, const IkConfig& options, const Traj
         iterations += local_solve(w, sqp.get(), x, polish_iterations, true);
       }
       // The local solve left a segment straight that started straight
-      for (int s = 0; s < L.segments; ++s) singular = singular || (straight_start[static_cast<std::size_t>(s)] && straight(L, x, s));
+      for (int s = 0; s < L.segments; ++s)
+        singular = singular || (straight_start[static_cast<std::size_t>(s)] && straight(L, x, s));
     }
 
     // Global fallback: when the local solve missed (or collides, or sat on the singularity)
     w.evaluate(x.data());
     const bool local_ok = w.pos_error <= options.tolerance_mm && (!w.body || w.collision_free(x));
-    const bool search = options.global == GlobalSearch::Always ||
-                        (options.global == GlobalSearch::Auto && !closed_form_done && (!local_ok || singular));
+    const bool search =
+        options.global == GlobalSearch::Always ||
+        (options.global == GlobalSearch::Auto && !closed_form_done && (!local_ok || singular));
     bool searched_elsewhere = false;
     if (search) {
       const SearchOutcome s = global_search(w, *sqp, x_last, x);
@@ -231,7 +240,8 @@ IkTrack solve_track(const RobotModel& model, const IkConfig& options, const Traj
       x = s.x;
       if (searched_elsewhere) iterations += secondary_stages(w, *sqp, x, polish_iterations, true);
     }
-    if (w.min_pressure && !searched_elsewhere) iterations += secondary_stages(w, *sqp, x, polish_iterations, false);
+    if (w.min_pressure && !searched_elsewhere)
+      iterations += secondary_stages(w, *sqp, x, polish_iterations, false);
     // A colliding posture is never returned: the previous one stays when nothing better is free
     const bool kept_previous = w.body && !w.collision_free(x) && w.collision_free(x_last);
     if (kept_previous) x = x_last;
@@ -256,10 +266,14 @@ IkTrack solve_track(const RobotModel& model, const IkConfig& options, const Traj
     pt.secondary_met = !w.secondary || w.sec_error <= options.secondary_tolerance_rad;
     if (w.body) pt.clearance_mm = last_gap = w.min_gap(x);
     if (w.pressure) pt.static_pressure_pa = w.pressures(x);
-    pt.reason = pt.converged ? IkReason::Converged : kept_previous ? IkReason::Blocked : classify(w, x);
+    pt.reason = pt.converged    ? IkReason::Converged
+                : kept_previous ? IkReason::Blocked
+                                : classify(w, x);
     w.evaluate(x.data());
-    pt.solve_us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
-    if (options.on_progress && ((i + 1) % report_every == 0 || i + 1 == total)) options.on_progress(i + 1, total);
+    pt.solve_us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
+    if (options.on_progress && ((i + 1) % report_every == 0 || i + 1 == total))
+      options.on_progress(i + 1, total);
   }
   return track;
 }
@@ -273,23 +287,31 @@ const char* to_string(GlobalSearch mode) { return name_of(mode); }
 
 const char* to_string(IkReason reason) {
   switch (reason) {
-    case IkReason::Converged: return "converged";
-    case IkReason::OutsideWorkspace: return "outside_workspace";
-    case IkReason::Blocked: return "blocked";
-    case IkReason::IterationLimit: return "iteration_limit";
+    case IkReason::Converged:
+      return "converged";
+    case IkReason::OutsideWorkspace:
+      return "outside_workspace";
+    case IkReason::Blocked:
+      return "blocked";
+    case IkReason::IterationLimit:
+      return "iteration_limit";
   }
   return "unknown";
 }
 
 Status validate_ik(const RobotModel& model, const IkConfig& o) {
-  if (model.segment_count() < 1) return invalid_input("robot.segments: at least one segment is needed");
+  if (model.segment_count() < 1)
+    return invalid_input("robot.segments: at least one segment is needed");
   if (o.solver == IkSolverKind::Analytic && model.segment_count() != 1)
-    return invalid_input("ik.solver: \"analytic\" is the closed form of one segment, the robot has " +
-                         std::to_string(model.segment_count()) + " (expected sqp or dls)");
+    return invalid_input(
+        "ik.solver: \"analytic\" is the closed form of one segment, the robot has " +
+        std::to_string(model.segment_count()) + " (expected sqp or dls)");
   if (o.secondary == SecondaryTask::TipAngle && !model.planar())
-    return invalid_input("ik.secondary.kind: tip_angle needs a planar robot (dimension = 2; expected tip_direction)");
+    return invalid_input(
+        "ik.secondary.kind: tip_angle needs a planar robot (dimension = 2; expected tip_direction)");
   if (o.secondary == SecondaryTask::TipDirection && model.planar())
-    return invalid_input("ik.secondary.kind: tip_direction needs a spatial robot (dimension = 3; expected tip_angle)");
+    return invalid_input(
+        "ik.secondary.kind: tip_direction needs a spatial robot (dimension = 3; expected tip_angle)");
   if (o.secondary == SecondaryTask::TipDirection && !(o.secondary_direction.norm() > 0.0))
     return invalid_input("ik.secondary.direction: must be a non-zero vector");
   if (!(o.tolerance_mm > 0.0)) return invalid_input("ik.tolerance_mm: must be > 0");
@@ -298,23 +320,29 @@ Status validate_ik(const RobotModel& model, const IkConfig& o) {
   if (o.restart_solutions < 1) return invalid_input("ik.restart_solutions: must be >= 1");
   if (o.secondary == SecondaryTask::MinPressure) {
     if (!o.static_pressure)
-      return invalid_input("ik.secondary.kind: min_pressure needs the static model ([dynamics] and [actuator] tables)");
+      return invalid_input(
+          "ik.secondary.kind: min_pressure needs the static model ([dynamics] and [actuator] tables)");
     if (o.static_pressure->actuator.kind != ActuationKind::Bellows)
-      return invalid_input("ik.secondary.kind: min_pressure needs bellows (actuator.kind = \"bellows\")");
+      return invalid_input(
+          "ik.secondary.kind: min_pressure needs bellows (actuator.kind = \"bellows\")");
   }
   if (!(model.radius_mm >= 0.0) || !std::isfinite(model.radius_mm))
     return invalid_input("robot.radius_mm: must be >= 0");
-  if (!(o.clearance_mm >= 0.0) || !std::isfinite(o.clearance_mm)) return invalid_input("ik.clearance_mm: must be >= 0");
+  if (!(o.clearance_mm >= 0.0) || !std::isfinite(o.clearance_mm))
+    return invalid_input("ik.clearance_mm: must be >= 0");
   if (!o.obstacles.empty()) {
     if (o.solver != IkSolverKind::Sqp)
-      return invalid_input(std::string("ik.solver: obstacles need \"sqp\" (the clearance is an SLSQP constraint), got \"") +
-                           to_string(o.solver) + "\"");
+      return invalid_input(
+          std::string(
+              "ik.solver: obstacles need \"sqp\" (the clearance is an SLSQP constraint), got \"") +
+          to_string(o.solver) + "\"");
     if (Status s = validate_obstacles(o.obstacles); !s.ok()) return s;
   }
   return Status::success();
 }
 
-bool closed_form_ik(const RobotModel& model, const Eigen::Vector3d& target, double phi_near, Configuration* q) {
+bool closed_form_ik(const RobotModel& model, const Eigen::Vector3d& target, double phi_near,
+                    Configuration* q) {
   SOFTIK_CHECK(model.segment_count() == 1, "expected 1 segment, got " << model.segment_count());
   const SegmentSpec& s = model.segments[0];
   *q = Configuration::Zero(3);
@@ -339,12 +367,13 @@ bool closed_form_ik(const RobotModel& model, const Eigen::Vector3d& target, doub
     }
   }
   // With compensation dL extends the arc; without it, L + dL is the chord sum l / c(theta, n)
-  const double dL = model.compensate_drift ? l - s.length_mm : l / drift_factor(theta, model.links) - s.length_mm;
+  const double dL =
+      model.compensate_drift ? l - s.length_mm : l / drift_factor(theta, model.links) - s.length_mm;
   (*q) << dL, theta, phi;
   const double eps = 1e-12;
-  return std::isfinite(dL) && l > 0.0 && dL >= s.extension_min_mm - eps && dL <= s.extension_max_mm + eps &&
-         theta >= s.bending_min_rad - eps && theta <= s.bending_max_rad + eps;
+  return std::isfinite(dL) && l > 0.0 && dL >= s.extension_min_mm - eps &&
+         dL <= s.extension_max_mm + eps && theta >= s.bending_min_rad - eps &&
+         theta <= s.bending_max_rad + eps;
 }
-
 
 }  // namespace softik::core

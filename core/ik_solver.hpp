@@ -78,11 +78,11 @@ struct IkPoint {
   bool converged = false;
   int iterations = 0;
   double solve_us = 0.0;
-  Configuration q;                // (dL, theta, phi) per segment
-  bool secondary_met = true;      // false when the redundancy could not satisfy the secondary task
-  double secondary_error = 0.0;   // rad (tip angle / direction error); min_pressure: 0
+  Configuration q;               // (dL, theta, phi) per segment
+  bool secondary_met = true;     // false when the redundancy could not satisfy the secondary task
+  double secondary_error = 0.0;  // rad (tip angle / direction error); min_pressure: 0
   IkReason reason = IkReason::IterationLimit;  // Converged iff converged
-  int restarts = 0;               // extra starts the global fallback took (0: the local solve alone)
+  int restarts = 0;  // extra starts the global fallback took (0: the local solve alone)
   // Smallest signed gap (mm) over all links and obstacles; NaN without obstacles.
   double clearance_mm = std::numeric_limits<double>::quiet_NaN();
   // Static pressures u = H^+ (K + G) at q (Pa, bellows x segments); empty without a static model.
@@ -102,7 +102,8 @@ IkTrack solve_track(const RobotModel& model, const IkConfig& options, const Traj
 
 const char* to_string(IkSolverKind kind);
 const char* to_string(GlobalSearch mode);  // "auto" | "always" | "off"
-const char* to_string(IkReason reason);    // "converged" | "outside_workspace" | "blocked" | "iteration_limit"
+const char* to_string(
+    IkReason reason);  // "converged" | "outside_workspace" | "blocked" | "iteration_limit"
 
 // Checks that the options fit the robot: analytic needs exactly one segment; tip_angle needs a
 // planar robot, tip_direction a spatial one, min_pressure a static model with bellows;

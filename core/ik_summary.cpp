@@ -53,7 +53,8 @@ IkSummary summarize(const IkTrack& track, const IkConfig& options) {
   s.total_solve_s = sum_us * 1e-6;
   std::sort(times_us.begin(), times_us.end());
   const std::size_t m = times_us.size();
-  s.median_solve_ms = 1e-3 * (m % 2 ? times_us[m / 2] : 0.5 * (times_us[m / 2 - 1] + times_us[m / 2]));
+  s.median_solve_ms =
+      1e-3 * (m % 2 ? times_us[m / 2] : 0.5 * (times_us[m / 2 - 1] + times_us[m / 2]));
   s.mean_iterations = sum_it / n;
   s.secondary_met_pct = 100.0 * s.secondary_met / n;
   return s;

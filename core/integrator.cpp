@@ -28,8 +28,8 @@ bool all_finite(const Eigen::VectorXd& v) {
 Trapezoidal::Trapezoidal(const PccDynamics& dynamics, IntegratorConfig options)
     : dyn_(dynamics), opt_(options), end_(dynamics), data_(dynamics) {
   const int n = dyn_.dof();
-  for (Eigen::VectorXd* v : {&f0_, &a0_, &creep_c_, &creep_dv_, &lam1_, &q1_, &v1_, &w_,
-                             &r_, &dv_, &rp_, &vp_, &tmp_, &guess_, &qk_, &kq0_, &dq_})
+  for (Eigen::VectorXd* v : {&f0_, &a0_, &creep_c_, &creep_dv_, &lam1_, &q1_, &v1_, &w_, &r_, &dv_,
+                             &rp_, &vp_, &tmp_, &guess_, &qk_, &kq0_, &dq_})
     v->setZero(n);
   W_.setZero(n, n);
 }
@@ -154,9 +154,9 @@ StepResult Trapezoidal::step(double h, const Eigen::VectorXd& tau0, const Eigen:
                              Eigen::VectorXd& q, Eigen::VectorXd& qd, Eigen::VectorXd& lam) {
   StepResult res;
   const int n = dyn_.dof();
-  SOFTIK_CHECK(q.size() == n && qd.size() == n && lam.size() == n && tau0.size() == n &&
-                   tau1.size() == n,
-               "state, creep and inputs of size " << n);
+  SOFTIK_CHECK(
+      q.size() == n && qd.size() == n && lam.size() == n && tau0.size() == n && tau1.size() == n,
+      "state, creep and inputs of size " << n);
   h_ = h;
   ++step_id_;  // K's linearization (residual) is only used within this step
   q0_ = &q;

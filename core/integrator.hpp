@@ -29,9 +29,9 @@
 // within tolerance (1 + |v1_j|) for every j; until theta is known, when |dv_j| is (the observed
 // rate trusted down to 1e-3). The predictor is the step of the model linearized at its start.
 // a0 comes from the last step's end: M(q1) there (evaluated once, with G, K q and the energies)
-// and the trapezoidal identity M1 a1 = 2/h M1 (v1 - v0 - h/2 a0), plus M1^-1 (tau0 - tau1). Later iterates of a step take K q from its
-// linearization at the iterate that built W while they stay close to it (residual).
-// Deterministic (plain loops, fixed order).
+// and the trapezoidal identity M1 a1 = 2/h M1 (v1 - v0 - h/2 a0), plus M1^-1 (tau0 - tau1). Later
+// iterates of a step take K q from its linearization at the iterate that built W while they stay
+// close to it (residual). Deterministic (plain loops, fixed order).
 #include <Eigen/Core>
 
 #include "core/dynamics.hpp"
@@ -74,7 +74,8 @@ class Trapezoidal {
  private:
   // F without the input at the state end_ describes (evaluated with C qd): Klm lam - C v - K q
   // - R v - G.
-  void internal_force(const Eigen::VectorXd& v, const Eigen::VectorXd& lam, Eigen::VectorXd& f) const;
+  void internal_force(const Eigen::VectorXd& v, const Eigen::VectorXd& lam,
+                      Eigen::VectorXd& f) const;
   // The creep states at the end of the step for the end velocity v1.
   void creep_end(const Eigen::VectorXd& v1, Eigen::VectorXd& lam1) const;
   // r(v1) into r; data_ holds the terms at (q1, v1). with_jacobian: dKq too.
@@ -88,9 +89,9 @@ class Trapezoidal {
 
   const PccDynamics& dyn_;
   IntegratorConfig opt_;
-  DynamicsData end_;   // at the last step's end (or the fresh start)
-  DynamicsData data_;  // at the current Newton iterate
-  SmallLlt llt_;       // of end_.M
+  DynamicsData end_;    // at the last step's end (or the fresh start)
+  DynamicsData data_;   // at the current Newton iterate
+  SmallLlt llt_;        // of end_.M
   Eigen::VectorXd f0_;  // internal_force at end_'s state
   Eigen::VectorXd q_last_, v_last_, lam_last_;
   bool have_last_ = false;

@@ -118,7 +118,8 @@ void NodeJacobian::evaluate(const RobotModel& model, const Configuration& q, boo
       Eigen::Matrix3Xd& J = jac_[node];
       J.setZero();
       J.col(3 * i) = base * (f * s.dl_ddL * shape);
-      J.col(3 * i + 1) = base * (f * s.dl_dtheta * shape + lf * f * Eigen::Vector3d(cp * a.dg, sp * a.dg, a.dh));
+      J.col(3 * i + 1) =
+          base * (f * s.dl_dtheta * shape + lf * f * Eigen::Vector3d(cp * a.dg, sp * a.dg, a.dh));
       J.col(3 * i + 2) = base * Eigen::Vector3d(-lf * sp * a.g, lf * cp * a.g, 0.0);
       for (int j = 0; j < i; ++j) {
         const auto sj = static_cast<std::size_t>(j);

@@ -28,8 +28,8 @@ class TipJacobian {
  private:
   std::vector<SegmentLocal> seg_;
   std::vector<Eigen::Matrix3d> base_rot_;  // R_{i-1}: rotation of segment i's base frame
-  std::vector<Eigen::Vector3d> rest_;      // r_i: segment i's base -> tip, in segment i's base frame
-  std::vector<Eigen::Vector3d> axis_;      // z_i: tip tangent in segment i's tip frame
+  std::vector<Eigen::Vector3d> rest_;  // r_i: segment i's base -> tip, in segment i's base frame
+  std::vector<Eigen::Vector3d> axis_;  // z_i: tip tangent in segment i's tip frame
   Eigen::Vector3d tip_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d dir_ = Eigen::Vector3d::UnitZ();
   Eigen::Matrix3Xd jp_, jd_;
@@ -50,9 +50,9 @@ class NodeJacobian {
 
  private:
   std::vector<SegmentLocal> seg_;
-  std::vector<Eigen::Matrix3d> base_rot_;      // segment i's base rotation (internal frame)
-  std::vector<Eigen::Vector3d> base_pos_;      // segment i's base position; [N] = the tip
-  std::vector<Eigen::Vector3d> nodes_;         // output frame
+  std::vector<Eigen::Matrix3d> base_rot_;  // segment i's base rotation (internal frame)
+  std::vector<Eigen::Vector3d> base_pos_;  // segment i's base position; [N] = the tip
+  std::vector<Eigen::Vector3d> nodes_;     // output frame
   std::vector<Eigen::Vector3d> nodes_internal_;
   std::vector<Eigen::Matrix3Xd> jac_;
 };

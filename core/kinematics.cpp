@@ -65,16 +65,20 @@ double chord_length_mm(const RobotModel& model, const Configuration& q, int segm
 Eigen::Vector3d tip_position(const RobotModel& model, const Configuration& q) {
   check_configuration(model, q);
   Eigen::Vector3d tip = Eigen::Vector3d::Zero();
-  walk_chain(model, q, [&](int, const Eigen::Vector3d& pos, const Eigen::Matrix3d&,
-                           const SegmentLocal&) { tip = pos; });
+  walk_chain(model, q,
+             [&](int, const Eigen::Vector3d& pos, const Eigen::Matrix3d&, const SegmentLocal&) {
+               tip = pos;
+             });
   return to_output_frame(model, tip);
 }
 
 Eigen::Matrix3d tip_rotation(const RobotModel& model, const Configuration& q) {
   check_configuration(model, q);
   Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
-  walk_chain(model, q, [&](int, const Eigen::Vector3d&, const Eigen::Matrix3d& rot,
-                           const SegmentLocal&) { r = rot; });
+  walk_chain(model, q,
+             [&](int, const Eigen::Vector3d&, const Eigen::Matrix3d& rot, const SegmentLocal&) {
+               r = rot;
+             });
   if (!model.planar()) return r;
   // Planar: M R M^T = Rz(sum theta); its x column is the tip tangent
   const Eigen::Matrix3d m = planar_frame();
@@ -87,34 +91,39 @@ std::vector<Eigen::Vector3d> link_nodes(const RobotModel& model, const Configura
   std::vector<Eigen::Vector3d> nodes;
   nodes.reserve(static_cast<std::size_t>(1 + model.segment_count() * n));
   nodes.push_back(Eigen::Vector3d::Zero());
-  walk_chain(model, q, [&](int i, const Eigen::Vector3d& pos, const Eigen::Matrix3d& rot,
-                           const SegmentLocal& s) {
-    if (i == model.segment_count()) return;
-    const double theta = q[3 * i + 1], phi = phi_of(model, q, i);
-    for (int k = 1; k <= n; ++k) {
-      const double f = static_cast<double>(k) / n;
-      nodes.push_back(to_output_frame(model, pos + rot * arc_point_local(s.arc_length_mm, theta, phi, f)));
-    }
-  });
+  walk_chain(
+      model, q,
+      [&](int i, const Eigen::Vector3d& pos, const Eigen::Matrix3d& rot, const SegmentLocal& s) {
+        if (i == model.segment_count()) return;
+        const double theta = q[3 * i + 1], phi = phi_of(model, q, i);
+        for (int k = 1; k <= n; ++k) {
+          const double f = static_cast<double>(k) / n;
+          nodes.push_back(
+              to_output_frame(model, pos + rot * arc_point_local(s.arc_length_mm, theta, phi, f)));
+        }
+      });
   return nodes;
 }
 
 std::vector<Eigen::Vector3d> backbone_points(const RobotModel& model, const Configuration& q,
                                              int samples_per_segment) {
   check_configuration(model, q);
-  SOFTIK_CHECK(samples_per_segment >= 1, "expected >= 1 sample per segment, got " << samples_per_segment);
+  SOFTIK_CHECK(samples_per_segment >= 1,
+               "expected >= 1 sample per segment, got " << samples_per_segment);
   std::vector<Eigen::Vector3d> pts;
   pts.reserve(static_cast<std::size_t>(1 + model.segment_count() * samples_per_segment));
   pts.push_back(Eigen::Vector3d::Zero());
-  walk_chain(model, q, [&](int i, const Eigen::Vector3d& pos, const Eigen::Matrix3d& rot,
-                           const SegmentLocal& s) {
-    if (i == model.segment_count()) return;
-    const double theta = q[3 * i + 1], phi = phi_of(model, q, i);
-    for (int k = 1; k <= samples_per_segment; ++k) {
-      const double f = static_cast<double>(k) / samples_per_segment;
-      pts.push_back(to_output_frame(model, pos + rot * arc_point_local(s.arc_length_mm, theta, phi, f)));
-    }
-  });
+  walk_chain(
+      model, q,
+      [&](int i, const Eigen::Vector3d& pos, const Eigen::Matrix3d& rot, const SegmentLocal& s) {
+        if (i == model.segment_count()) return;
+        const double theta = q[3 * i + 1], phi = phi_of(model, q, i);
+        for (int k = 1; k <= samples_per_segment; ++k) {
+          const double f = static_cast<double>(k) / samples_per_segment;
+          pts.push_back(
+              to_output_frame(model, pos + rot * arc_point_local(s.arc_length_mm, theta, phi, f)));
+        }
+      });
   return pts;
 }
 

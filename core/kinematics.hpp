@@ -1,7 +1,8 @@
 #pragma once
 // Forward kinematics of the rigid-link / PCC model (MATH.md sections 2-6).
 // Positions in mm in the robot's base frame; planar robots return z = 0.
-// Owner of the implementation: kinematics.cpp. Interface fixed early so render/ and dynamics can use it.
+// Owner of the implementation: kinematics.cpp. Interface fixed early so render/ and dynamics can
+// use it.
 #include <Eigen/Core>
 #include <vector>
 
@@ -36,12 +37,13 @@ std::vector<Eigen::Vector3d> link_nodes(const RobotModel& model, const Configura
 std::vector<Eigen::Vector3d> backbone_points(const RobotModel& model, const Configuration& q,
                                              int samples_per_segment);
 
-// Conversions to and from the dynamics state (MATH.md section 8), SI units (core/state_conversion.cpp):
-// 3D: per segment [eps, kx, ky] with eps = (l - L)/L, kx = cos(phi) theta / L, ky = sin(phi) theta / L
-// (L the rest length in metres: curvature per rest length, the authors' code's coordinates);
-// planar: per segment [eps, k], k = theta / L. l is the arc length.
+// Conversions to and from the dynamics state (MATH.md section 8), SI units
+// (core/state_conversion.cpp): 3D: per segment [eps, kx, ky] with eps = (l - L)/L, kx = cos(phi)
+// theta / L, ky = sin(phi) theta / L (L the rest length in metres: curvature per rest length, the
+// authors' code's coordinates); planar: per segment [eps, k], k = theta / L. l is the arc length.
 Eigen::VectorXd to_dynamics_state(const RobotModel& model, const Configuration& q);
-Configuration from_dynamics_state(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& state);
+Configuration from_dynamics_state(const RobotModel& model,
+                                  const Eigen::Ref<const Eigen::VectorXd>& state);
 
 // tip_position(model, from_dynamics_state(model, state)), to the bit, without the intermediate
 // configuration (no allocation) and without the last segment's rotation (the tip needs only its

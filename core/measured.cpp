@@ -29,7 +29,8 @@ Result<MeasuredComparison> compare_with_measured(const SimLog& log, const PccDyn
     return invalid_input("measured record: no rows");
   for (std::size_t i = 1; i < record.t_s.size(); ++i)
     if (!(record.t_s[i] > record.t_s[i - 1]))
-      return invalid_input("measured record: times do not increase at row " + std::to_string(i + 1));
+      return invalid_input("measured record: times do not increase at row " +
+                           std::to_string(i + 1));
   if (spec.segment < 0 || spec.segment >= dyn.segments())
     return invalid_input("measured comparison: segment " + std::to_string(spec.segment + 1) +
                          " does not exist (the robot has " + std::to_string(dyn.segments()) + ")");
@@ -72,7 +73,8 @@ Result<MeasuredComparison> compare_with_measured(const SimLog& log, const PccDyn
   }
   if (out.t_s.empty())
     return invalid_input("measured comparison: no simulated row lies within the record's span [" +
-                         std::to_string(record.t_s.front()) + ", " + std::to_string(record.t_s.back()) + "] s");
+                         std::to_string(record.t_s.front()) + ", " +
+                         std::to_string(record.t_s.back()) + "] s");
   out.rms_error = std::sqrt(sum2 / static_cast<double>(out.t_s.size()));
   return out;
 }

@@ -21,8 +21,8 @@ enum class MeasuredQuantity { Curvature, BendingAngle };
 
 struct MeasuredSpec {
   MeasuredQuantity quantity = MeasuredQuantity::Curvature;
-  int segment = 0;                 // which segment's state is compared (0-based)
-  double rotation_rad = -0.5;      // Curvature: the sensor frame's Rx angle
+  int segment = 0;                  // which segment's state is compared (0-based)
+  double rotation_rad = -0.5;       // Curvature: the sensor frame's Rx angle
   double offsets[2] = {0.36, 0.1};  // subtracted from the measured columns (1/m or deg)
   double bending_direction_rad = 1.5707963267948966;  // BendingAngle: psi
 };
@@ -35,14 +35,14 @@ struct MeasuredRecord {
 };
 
 struct MeasuredComparison {
-  int components = 0;                         // 2 (curvature) or 1 (bending angle)
-  std::string unit;                           // "1/m" or "deg"
-  std::vector<double> t_s;                    // the simulation's rows inside the record's span
-                                              // (and up to one record interval beyond its ends)
-  std::vector<Eigen::Vector2d> simulated;     // mapped to the sensor's frame
-  std::vector<Eigen::Vector2d> measured;      // offsets applied, interpolated to t_s
-  double rms_error = 0.0;                     // sqrt(mean |simulated - measured|^2)
-  double max_error = 0.0;                     // max |simulated - measured|
+  int components = 0;                      // 2 (curvature) or 1 (bending angle)
+  std::string unit;                        // "1/m" or "deg"
+  std::vector<double> t_s;                 // the simulation's rows inside the record's span
+                                           // (and up to one record interval beyond its ends)
+  std::vector<Eigen::Vector2d> simulated;  // mapped to the sensor's frame
+  std::vector<Eigen::Vector2d> measured;   // offsets applied, interpolated to t_s
+  double rms_error = 0.0;                  // sqrt(mean |simulated - measured|^2)
+  double max_error = 0.0;                  // max |simulated - measured|
 };
 
 // InvalidInput when the record is empty, its times do not increase, the segment does not exist

@@ -42,9 +42,9 @@ std::vector<Eigen::Vector3d> merge_collinear(const std::vector<Eigen::Vector3d>&
   const double tol = PolylineDistance::kMergeTolerance * (lo.allFinite() ? (hi - lo).norm() : 0.0);
   out.push_back(in[0]);
   first.push_back(0);
-  bool open = false;           // out.back() ends a run from out[size - 2] along u
+  bool open = false;  // out.back() ends a run from out[size - 2] along u
   Eigen::Vector3d u = Eigen::Vector3d::Zero();
-  double reach = 0.0;          // how far along u the run's end is
+  double reach = 0.0;  // how far along u the run's end is
   for (std::size_t i = 1; i < in.size(); ++i) {
     const Eigen::Vector3d& q = in[i];
     const Eigen::Vector3d& end = out.back();
@@ -77,13 +77,15 @@ PolylineDistance::PolylineDistance(std::vector<Eigen::Vector3d> points) {
   if (points.size() == 1) points.push_back(points.front());
   input_segments_ = points.size() > 1 ? points.size() - 1 : 0;
   pts_ = merge_collinear(points, first_);
-  if (pts_.size() == 1 && !points.empty()) pts_.push_back(pts_.front()), first_.push_back(points.size() - 1);
+  if (pts_.size() == 1 && !points.empty())
+    pts_.push_back(pts_.front()), first_.push_back(points.size() - 1);
   segments_ = pts_.size() > 1 ? pts_.size() - 1 : 0;
   SOFTIK_CHECK(segments_ < std::numeric_limits<std::uint32_t>::max() / 2,
                "expected fewer than 2^31 segments, got " << segments_);
   order_.reserve(segments_);
   for (std::size_t i = 0; i < segments_; ++i)
-    if (pts_[i].allFinite() && pts_[i + 1].allFinite()) order_.push_back(static_cast<std::uint32_t>(i));
+    if (pts_[i].allFinite() && pts_[i + 1].allFinite())
+      order_.push_back(static_cast<std::uint32_t>(i));
   if (order_.empty()) return;
   nodes_.reserve(2 * (order_.size() / kLeafSize + 1));
   build(0, static_cast<std::uint32_t>(order_.size()));  // the root is nodes_[0]
@@ -134,7 +136,8 @@ double PolylineDistance::operator()(const Eigen::Vector3d& p, std::size_t hint) 
   if (hint < input_segments_) {
     // The kept segment covering input segment `hint`: the last kept vertex at or before it.
     const auto it = std::upper_bound(first_.begin(), first_.end(), hint);
-    const std::size_t k = std::min<std::size_t>(static_cast<std::size_t>(it - first_.begin()) - 1, segments_ - 1);
+    const std::size_t k =
+        std::min<std::size_t>(static_cast<std::size_t>(it - first_.begin()) - 1, segments_ - 1);
     if (pts_[k].allFinite() && pts_[k + 1].allFinite()) best = segment_squared(p, k);
   }
   // Depth first, nearer child first; the depth of a median-split tree is about log2(n / leaf),
@@ -146,7 +149,8 @@ double PolylineDistance::operator()(const Eigen::Vector3d& p, std::size_t hint) 
     const Node& node = nodes_[stack[--top]];
     if (box_distance_squared(p, node.lo, node.hi) >= best) continue;
     if (node.left == 0) {
-      for (std::uint32_t k = node.begin; k < node.end; ++k) best = std::min(best, segment_squared(p, order_[k]));
+      for (std::uint32_t k = node.begin; k < node.end; ++k)
+        best = std::min(best, segment_squared(p, order_[k]));
       continue;
     }
     const double dl = box_distance_squared(p, nodes_[node.left].lo, nodes_[node.left].hi);

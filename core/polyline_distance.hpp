@@ -15,7 +15,8 @@
 // tree is balanced whatever the path's shape (a path that revisits a place, a long hold at one
 // point). A query walks the tree depth first, nearer child first, and skips every node whose box
 // is at least as far as the best distance found so far. Memory: the points (24 bytes each) plus
-// about 2 n / kLeafSize nodes of 64 bytes and n segment indices (4 bytes): ~70 bytes per kept point.
+// about 2 n / kLeafSize nodes of 64 bytes and n segment indices (4 bytes): ~70 bytes per kept
+// point.
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
@@ -43,8 +44,8 @@ class PolylineDistance {
  private:
   static constexpr int kLeafSize = 4;
   struct Node {
-    Eigen::Vector3d lo, hi;  // bounding box of the node's segments
-    std::uint32_t begin = 0, end = 0;  // range in order_ (leaves)
+    Eigen::Vector3d lo, hi;             // bounding box of the node's segments
+    std::uint32_t begin = 0, end = 0;   // range in order_ (leaves)
     std::uint32_t left = 0, right = 0;  // children (inner nodes); left == 0: a leaf
   };
   std::uint32_t build(std::uint32_t begin, std::uint32_t end);

@@ -70,8 +70,8 @@ SimSummary summarize(const SimLog& log, const SimulationConfig& cfg) {
   const double t_half = 0.5 * (log.t_s.front() + log.t_s[n - 1]);
   double steady_sq = 0.0, path_sq = 0.0;
   std::size_t steady_n = 0;
-  const PolylineDistance path_distance(
-      std::vector<Eigen::Vector3d>(log.target_mm.begin(), log.target_mm.begin() + static_cast<std::ptrdiff_t>(n)));
+  const PolylineDistance path_distance(std::vector<Eigen::Vector3d>(
+      log.target_mm.begin(), log.target_mm.begin() + static_cast<std::ptrdiff_t>(n)));
   for (std::size_t i = 0; i < n; ++i) {
     if (log.t_s[i] < t_half && i + 1 < n) continue;
     const double e = s.error_mm[i];

@@ -1,4 +1,5 @@
-// Closed-loop, open-loop replay and pressure-schedule simulations of the PCC model (see simulation.hpp).
+// Closed-loop, open-loop replay and pressure-schedule simulations of the PCC model (see
+// simulation.hpp).
 #include "core/simulation.hpp"
 
 #include <algorithm>
@@ -87,7 +88,7 @@ SimLog run(const RobotModel& model, const SimulationConfig& cfg, const IkTrack& 
   DelayLine delay(delay_steps, Eigen::VectorXd::Zero(inputs));
 
   for (const auto& s : model.segments) log.max_length_mm += s.length_mm + s.extension_max_mm;
-  log.mode = replay ? "replay"
+  log.mode = replay     ? "replay"
              : schedule ? "pressures"
                         : (cfg.controller.mode == ControllerMode::Pd ? "pd" : "model");
 
@@ -156,7 +157,8 @@ SimLog run(const RobotModel& model, const SimulationConfig& cfg, const IkTrack& 
       if (c > 0) ++log.saturated_steps;
     } else {
       if (replay) {
-        const std::size_t i = std::min<std::size_t>(static_cast<std::size_t>(k), replay->size() - 1);
+        const std::size_t i =
+            std::min<std::size_t>(static_cast<std::size_t>(k), replay->size() - 1);
         cmd = (*replay)[i];
       } else {
         const Eigen::VectorXd& lam_d = full_ff ? ref_creep.at(t, qdr) : no_creep;
@@ -232,7 +234,8 @@ SimLog run(const RobotModel& model, const SimulationConfig& cfg, const IkTrack& 
     }
     if (diverged) {
       std::ostringstream os;
-      os << "simulation diverged at t = " << (t + h) << " s (state non-finite or outside the model's range)";
+      os << "simulation diverged at t = " << (t + h)
+         << " s (state non-finite or outside the model's range)";
       log.failed = true;
       log.failure = os.str();
       break;
@@ -240,7 +243,8 @@ SimLog run(const RobotModel& model, const SimulationConfig& cfg, const IkTrack& 
   }
   if (check_fk && worst_fk > 1e-6) {
     std::ostringstream os;
-    os << "tip of the kinematic model differs from the dynamic backbone by up to " << worst_fk << " mm";
+    os << "tip of the kinematic model differs from the dynamic backbone by up to " << worst_fk
+       << " mm";
     log.warnings.push_back(os.str());
   }
   if (log.saturated_steps > 0) {
@@ -259,13 +263,16 @@ SimLog run(const RobotModel& model, const SimulationConfig& cfg, const IkTrack& 
 
 }  // namespace
 
-Result<SimLog> simulate(const RobotModel& model, const SimulationConfig& cfg, const IkTrack& track) {
+Result<SimLog> simulate(const RobotModel& model, const SimulationConfig& cfg,
+                        const IkTrack& track) {
   const bool schedule = cfg.controller.mode == ControllerMode::Pressures;
   if (track.points.empty() && !schedule) return invalid_input("simulation: the IK track is empty");
   if (!(cfg.rate_hz > 0) || cfg.substeps < 1)
     return invalid_input("simulation: rate_hz must be > 0 and substeps >= 1");
-  if (!schedule && cfg.controller.feedforward == Feedforward::Full && !cfg.controller.reference_rates)
-    return invalid_input("simulation: the full feedforward needs the reference's rates (reference_rates)");
+  if (!schedule && cfg.controller.feedforward == Feedforward::Full &&
+      !cfg.controller.reference_rates)
+    return invalid_input(
+        "simulation: the full feedforward needs the reference's rates (reference_rates)");
   for (const auto& p : track.points) {
     if (p.q.size() != kVarsPerSegment * model.segment_count())
       return invalid_input("simulation: IK posture size does not match the robot");
@@ -293,7 +300,8 @@ Result<SimLog> simulate(const RobotModel& model, const SimulationConfig& cfg, co
     if (!problem.empty()) return invalid_input("simulation: " + problem);
     return run(model, cfg, track, nullptr, nullptr);
   }
-  if (cfg.controller.mode != ControllerMode::Replay) return run(model, cfg, track, nullptr, nullptr);
+  if (cfg.controller.mode != ControllerMode::Replay)
+    return run(model, cfg, track, nullptr, nullptr);
   // Open-loop replay (paper Experiment 1): record the inputs of a closed loop on the nominal
   // robot (no regulator delay, no payload), then apply them without feedback to the scene's robot.
   SimulationConfig nominal = cfg;

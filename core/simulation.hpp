@@ -19,9 +19,9 @@ namespace softik::core {
 // Everything the scene's [dynamics], [controller] and [actuator] tables say; defaults are the
 // published values (MATH.md section 8).
 struct SimulationConfig {
-  double rate_hz = 1000.0;  // control / integration rate
-  int substeps = 1;         // integrator steps per control step (the control is held)
-  double hold_s = 0.0;      // simulated time after the track's (or schedule's) end
+  double rate_hz = 1000.0;          // control / integration rate
+  int substeps = 1;                 // integrator steps per control step (the control is held)
+  double hold_s = 0.0;              // simulated time after the track's (or schedule's) end
   bool start_at_reference = false;  // start at q_d(0) at rest; false: straight, unstretched (paper)
   // The state at the start (dynamics coordinates, SI, size dof: per segment [eps, kx, ky] or
   // [eps, k], curvatures per rest length in 1/m), its rates and the creep states; empty: at rest,
@@ -46,22 +46,22 @@ struct SimLog {
   StateRows q, qd, q_d;                    // dynamics state (SI), its rate, and the reference
   StateRows lam;                           // creep states (zero rows when creep is off)
   bool has_reference = true;               // false: no IK track (q_d = q, target = tip)
-  StateRows u_pa;                          // bellow pressures (Pa); rows of width 0 when fully actuated
-  std::vector<std::string> warnings;       // counted numerical warnings, shown in reports
-  bool failed = false;                     // NaN / divergence / step failure ended the run early
-  std::string failure;                     // message when failed
+  StateRows u_pa;                     // bellow pressures (Pa); rows of width 0 when fully actuated
+  std::vector<std::string> warnings;  // counted numerical warnings, shown in reports
+  bool failed = false;                // NaN / divergence / step failure ended the run early
+  std::string failure;                // message when failed
   std::size_t size() const { return t_s.size(); }
 
-  std::vector<double> energy_j;            // T + V_g + U_e + creep storage at each row (J)
-  std::vector<double> energy_balance_j;    // E - E_0 - (input work - dissipation) (J)
-  int bellows = 0;                         // u columns (0: fully actuated)
-  long saturation_count = 0;               // pressure entries clamped to the regulator range
-  long saturated_steps = 0;                // control steps with at least one clamped pressure
+  std::vector<double> energy_j;          // T + V_g + U_e + creep storage at each row (J)
+  std::vector<double> energy_balance_j;  // E - E_0 - (input work - dissipation) (J)
+  int bellows = 0;                       // u columns (0: fully actuated)
+  long saturation_count = 0;             // pressure entries clamped to the regulator range
+  long saturated_steps = 0;              // control steps with at least one clamped pressure
   long newton_iterations = 0;
-  long full_jacobian_steps = 0;            // steps that needed the slow-convergence fallback
-  double wall_s = 0.0;                     // wall time of the simulation loop
-  double max_length_mm = 0.0;              // sum of L + dL_max (the % base of the errors)
-  std::string mode;                        // "model", "pd", "replay", "pressures"
+  long full_jacobian_steps = 0;  // steps that needed the slow-convergence fallback
+  double wall_s = 0.0;           // wall time of the simulation loop
+  double max_length_mm = 0.0;    // sum of L + dL_max (the % base of the errors)
+  std::string mode;              // "model", "pd", "replay", "pressures"
 };
 
 // Simulates the robot following the IK track (times t_s, postures q) under cfg.controller from

@@ -60,7 +60,8 @@ Eigen::VectorXd to_dynamics_state(const RobotModel& model, const Configuration& 
   return s;
 }
 
-Configuration from_dynamics_state(const RobotModel& model, const Eigen::Ref<const Eigen::VectorXd>& state) {
+Configuration from_dynamics_state(const RobotModel& model,
+                                  const Eigen::Ref<const Eigen::VectorXd>& state) {
   const int segs = model.segment_count();
   const int vps = model.planar() ? 2 : 3;
   SOFTIK_CHECK_SIZE(state.size(), vps * segs);

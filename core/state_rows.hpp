@@ -29,20 +29,44 @@ class StateRows {
     const_iterator(const StateRows* rows, std::size_t i) : rows_(rows), i_(i) {}
     Row operator*() const { return (*rows_)[i_]; }
     Row operator[](difference_type d) const { return (*rows_)[i_ + static_cast<std::size_t>(d)]; }
-    const_iterator& operator++() { ++i_; return *this; }
-    const_iterator operator++(int) { const_iterator r = *this; ++i_; return r; }
-    const_iterator& operator--() { --i_; return *this; }
-    const_iterator operator--(int) { const_iterator r = *this; --i_; return r; }
-    const_iterator& operator+=(difference_type d) { i_ += static_cast<std::size_t>(d); return *this; }
-    const_iterator& operator-=(difference_type d) { i_ -= static_cast<std::size_t>(d); return *this; }
+    const_iterator& operator++() {
+      ++i_;
+      return *this;
+    }
+    const_iterator operator++(int) {
+      const_iterator r = *this;
+      ++i_;
+      return r;
+    }
+    const_iterator& operator--() {
+      --i_;
+      return *this;
+    }
+    const_iterator operator--(int) {
+      const_iterator r = *this;
+      --i_;
+      return r;
+    }
+    const_iterator& operator+=(difference_type d) {
+      i_ += static_cast<std::size_t>(d);
+      return *this;
+    }
+    const_iterator& operator-=(difference_type d) {
+      i_ -= static_cast<std::size_t>(d);
+      return *this;
+    }
     friend const_iterator operator+(const_iterator a, difference_type d) { return a += d; }
     friend const_iterator operator+(difference_type d, const_iterator a) { return a += d; }
     friend const_iterator operator-(const_iterator a, difference_type d) { return a -= d; }
     friend difference_type operator-(const const_iterator& a, const const_iterator& b) {
       return static_cast<difference_type>(a.i_) - static_cast<difference_type>(b.i_);
     }
-    friend bool operator==(const const_iterator& a, const const_iterator& b) { return a.i_ == b.i_; }
-    friend bool operator!=(const const_iterator& a, const const_iterator& b) { return a.i_ != b.i_; }
+    friend bool operator==(const const_iterator& a, const const_iterator& b) {
+      return a.i_ == b.i_;
+    }
+    friend bool operator!=(const const_iterator& a, const const_iterator& b) {
+      return a.i_ != b.i_;
+    }
     friend bool operator<(const const_iterator& a, const const_iterator& b) { return a.i_ < b.i_; }
 
    private:

@@ -8,7 +8,8 @@ namespace softik::core {
 StaticPressureModel::StaticPressureModel(const RobotModel& model, const StaticPressureSpec& spec)
     : model_(model),
       dynamics_(model, spec.dynamics),
-      pinv_(pressure_pseudo_inverse(input_map(spec.actuator, model.segment_count(), model.planar()))),
+      pinv_(
+          pressure_pseudo_inverse(input_map(spec.actuator, model.segment_count(), model.planar()))),
       terms_(dynamics_) {
   rate_ = Eigen::VectorXd::Zero(dynamics_.dof());
 }

@@ -19,7 +19,9 @@ struct Error {
   std::string message;
 };
 
-inline Error invalid_input(std::string message) { return {ErrorKind::InvalidInput, std::move(message)}; }
+inline Error invalid_input(std::string message) {
+  return {ErrorKind::InvalidInput, std::move(message)};
+}
 inline Error runtime_error(std::string message) { return {ErrorKind::Runtime, std::move(message)}; }
 
 // Success, or one Error.
@@ -41,7 +43,7 @@ template <class T>
 class [[nodiscard]] Result {
  public:
   Result(T value) : v_(std::move(value)) {}  // NOLINT
-  Result(Error e) : v_(std::move(e)) {}       // NOLINT
+  Result(Error e) : v_(std::move(e)) {}      // NOLINT
   bool ok() const { return v_.index() == 0; }
   const T& value() const& { return std::get<0>(v_); }
   T& value() & { return std::get<0>(v_); }
@@ -56,14 +58,13 @@ class [[nodiscard]] Result {
 }  // namespace softik
 
 // Programmer-error check: SOFTIK_CHECK(cond, "message"); throws std::logic_error.
-#define SOFTIK_CHECK(cond, msg)                                                        \
-  do {                                                                                 \
-    if (!(cond)) {                                                                     \
-      std::ostringstream softik_check_os_;                                             \
-      softik_check_os_ << __FILE__ << ":" << __LINE__ << ": check failed: " #cond ": " \
-                       << msg;                                                         \
-      throw std::logic_error(softik_check_os_.str());                                  \
-    }                                                                                  \
+#define SOFTIK_CHECK(cond, msg)                                                                \
+  do {                                                                                         \
+    if (!(cond)) {                                                                             \
+      std::ostringstream softik_check_os_;                                                     \
+      softik_check_os_ << __FILE__ << ":" << __LINE__ << ": check failed: " #cond ": " << msg; \
+      throw std::logic_error(softik_check_os_.str());                                          \
+    }                                                                                          \
   } while (0)
 
 // Size check with "expected N, got M".

@@ -1,8 +1,8 @@
 // Trajectory generators: one sampler per TrajectoryKind, deterministic, mm and s.
 #include "core/trajectory.hpp"
 
-#include <Eigen/Geometry>
 #include <muParser.h>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
@@ -20,13 +20,15 @@ double fraction(int i, int count) { return count > 1 ? static_cast<double>(i) / 
 // Orthonormal e1, e2 spanning the plane orthogonal to unit n (n = z gives x, y).
 void plane_basis(const Eigen::Vector3d& normal, Eigen::Vector3d* e1, Eigen::Vector3d* e2) {
   const Eigen::Vector3d n = normal.normalized();
-  const Eigen::Vector3d seed = std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d seed =
+      std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
   *e1 = (seed - seed.dot(n) * n).normalized();
   *e2 = n.cross(*e1);
 }
 
 Status check_common(const TrajectoryConfig& spec) {
-  if (spec.kind != TrajectoryKind::Waypoints && spec.points < 1) return invalid_input("trajectory.points: must be >= 1, got " + std::to_string(spec.points));
+  if (spec.kind != TrajectoryKind::Waypoints && spec.points < 1)
+    return invalid_input("trajectory.points: must be >= 1, got " + std::to_string(spec.points));
   if (!(spec.duration_s >= 0.0) || !std::isfinite(spec.duration_s))
     return invalid_input("trajectory.duration_s: must be a finite number >= 0");
   if (spec.kind != TrajectoryKind::Line && spec.kind != TrajectoryKind::Expression &&
@@ -43,7 +45,8 @@ double expression_parameter(double t_min, double t_max, int i, int count) {
 // Fills t_s for `count` samples spread over the duration.
 void fill_times(const TrajectoryConfig& spec, int count, Trajectory* out) {
   out->t_s.resize(static_cast<std::size_t>(count));
-  for (int i = 0; i < count; ++i) out->t_s[static_cast<std::size_t>(i)] = spec.duration_s * fraction(i, count);
+  for (int i = 0; i < count; ++i)
+    out->t_s[static_cast<std::size_t>(i)] = spec.duration_s * fraction(i, count);
 }
 
 Result<Trajectory> sample_rose(const TrajectoryConfig& spec) {
@@ -68,8 +71,9 @@ Result<Trajectory> sample_rose(const TrajectoryConfig& spec) {
 
 Result<Trajectory> sample_authors_flower(const TrajectoryConfig& spec) {
   if (spec.points % 4 != 0 || spec.points < 8)
-    return invalid_input("trajectory.points: the authors' flower has four equal petals: expected a multiple of 4 (>= 8), got " +
-                         std::to_string(spec.points));
+    return invalid_input(
+        "trajectory.points: the authors' flower has four equal petals: expected a multiple of 4 (>= 8), got " +
+        std::to_string(spec.points));
   const int per = spec.points / 4;
   const double a = spec.radius_mm, b = spec.depth_mm;
   const Eigen::Vector3d& c = spec.centre_mm;
@@ -84,10 +88,18 @@ Result<Trajectory> sample_authors_flower(const TrajectoryConfig& spec) {
       const double ct = std::cos(t), st = std::sin(t), act = std::abs(ct);
       Eigen::Vector3d p;
       switch (petal) {
-        case 0: p = {c.x() + a * ct, c.y() - b * act, c.z() + a * st * ct}; break;
-        case 1: p = {c.x() + a * ct * st, c.y() + a * ct, c.z() + b * act}; break;
-        case 2: p = {c.x() + a * ct * st, c.y() + a * ct, c.z() - b * act}; break;
-        default: p = {c.x() + a * ct, c.y() + b * act, c.z() + a * st * ct}; break;
+        case 0:
+          p = {c.x() + a * ct, c.y() - b * act, c.z() + a * st * ct};
+          break;
+        case 1:
+          p = {c.x() + a * ct * st, c.y() + a * ct, c.z() + b * act};
+          break;
+        case 2:
+          p = {c.x() + a * ct * st, c.y() + a * ct, c.z() - b * act};
+          break;
+        default:
+          p = {c.x() + a * ct, c.y() + b * act, c.z() + a * st * ct};
+          break;
       }
       tr.p_mm.push_back(p);
     }
@@ -159,7 +171,8 @@ Result<Trajectory> sample_expression(const TrajectoryConfig& spec) {
   for (int k = 0; k < 3; ++k) {
     std::string error;
     if (!exprs[k].first->set(*exprs[k].second, &error))
-      return invalid_input(std::string(keys[k]) + ": " + error + " in \"" + *exprs[k].second + "\"");
+      return invalid_input(std::string(keys[k]) + ": " + error + " in \"" + *exprs[k].second +
+                           "\"");
   }
   Trajectory tr;
   fill_times(spec, spec.points, &tr);
@@ -224,7 +237,8 @@ Status check_expression(const std::string& expression) {
   return Status::success();
 }
 
-Status check_expression_samples(const std::string& expression, double t_min, double t_max, int points) {
+Status check_expression_samples(const std::string& expression, double t_min, double t_max,
+                                int points) {
   double t = t_min;
   Expression e(&t);
   std::string error;
@@ -235,7 +249,8 @@ Status check_expression_samples(const std::string& expression, double t_min, dou
       const double v = e.eval();
       if (!std::isfinite(v))
         return invalid_input("evaluates to " + std::to_string(v) + " at t = " + std::to_string(t) +
-                             " (sample " + std::to_string(i) + " of " + std::to_string(points) + ")");
+                             " (sample " + std::to_string(i) + " of " + std::to_string(points) +
+                             ")");
     }
   } catch (const mu::Parser::exception_type& ex) {
     return invalid_input(ex.GetMsg());
@@ -247,12 +262,18 @@ Result<Trajectory> sample_trajectory(const TrajectoryConfig& spec) {
   if (Status s = check_common(spec); !s.ok()) return s.error();
   switch (spec.kind) {
     case TrajectoryKind::Flower:
-      return spec.flower_style == FlowerStyle::Authors ? sample_authors_flower(spec) : sample_rose(spec);
-    case TrajectoryKind::Circle: return sample_circle_or_helix(spec, false);
-    case TrajectoryKind::Helix: return sample_circle_or_helix(spec, true);
-    case TrajectoryKind::Line: return sample_line(spec);
-    case TrajectoryKind::Expression: return sample_expression(spec);
-    case TrajectoryKind::Waypoints: return sample_waypoints(spec);
+      return spec.flower_style == FlowerStyle::Authors ? sample_authors_flower(spec)
+                                                       : sample_rose(spec);
+    case TrajectoryKind::Circle:
+      return sample_circle_or_helix(spec, false);
+    case TrajectoryKind::Helix:
+      return sample_circle_or_helix(spec, true);
+    case TrajectoryKind::Line:
+      return sample_line(spec);
+    case TrajectoryKind::Expression:
+      return sample_expression(spec);
+    case TrajectoryKind::Waypoints:
+      return sample_waypoints(spec);
   }
   return invalid_input("trajectory.kind: unknown kind");
 }

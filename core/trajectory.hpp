@@ -35,7 +35,8 @@ struct TrajectoryConfig {
   // odd: k = petals, u in [0, pi]), in the plane through centre_mm spanned by two unit vectors
   // orthogonal to normal (normal = z: the x-y plane, u measured from +x), rotated by start_deg.
   // style authors: 4 petals of points/4 samples each (MATH.md section 10), c = centre_mm,
-  // a = radius_mm, b = depth_mm; defaults of the authors' code: c = (100, 100, 100), a = 30, b = 15.
+  // a = radius_mm, b = depth_mm; defaults of the authors' code: c = (100, 100, 100), a = 30, b
+  // = 15.
   FlowerStyle flower_style = FlowerStyle::Rose;
   int petals = 4;
   double depth_mm = 15.0;
@@ -79,6 +80,7 @@ Status check_expression(const std::string& expression);
 // Checks that the expression is finite at every sample sample_trajectory() takes, t = t_min +
 // (t_max - t_min) i / (points - 1), i = 0..points-1 (e.g. "sqrt(3-t)" is NaN past t = 3), so
 // that the loader can name the key's place; the message gives the first bad t.
-Status check_expression_samples(const std::string& expression, double t_min, double t_max, int points);
+Status check_expression_samples(const std::string& expression, double t_min, double t_max,
+                                int points);
 
 }  // namespace softik::core

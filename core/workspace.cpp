@@ -33,14 +33,16 @@ double reach_bound(const RobotModel& m) {
   double r = 0.0;
   for (const SegmentSpec& s : m.segments) {
     const double bend = std::max(std::abs(s.bending_min_rad), std::abs(s.bending_max_rad));
-    r += (s.length_mm + s.extension_max_mm) * (m.compensate_drift ? 1.0 : drift_factor(bend, m.links));
+    r += (s.length_mm + s.extension_max_mm) *
+         (m.compensate_drift ? 1.0 : drift_factor(bend, m.links));
   }
   return r;
 }
 
 // Percentiles of the values kept (the first kStatSamples samples); min, max and mean over all.
 struct Extremes {
-  double min = std::numeric_limits<double>::infinity(), max = -std::numeric_limits<double>::infinity();
+  double min = std::numeric_limits<double>::infinity(),
+         max = -std::numeric_limits<double>::infinity();
   void add(double v) { min = std::min(min, v), max = std::max(max, v); }
   void merge(const Extremes& o) { min = std::min(min, o.min), max = std::max(max, o.max); }
 };
@@ -115,8 +117,9 @@ Workspace compute_workspace(const RobotModel& model, const WorkspaceOptions& opt
   ws.robot = model;
   ws.options = options;
   ws.samples = options.samples;
-  ws.threads = options.threads > 0 ? options.threads
-                                   : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  ws.threads = options.threads > 0
+                   ? options.threads
+                   : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   ws.options.threads = ws.threads;
   ws.reach_bound_mm = reach_bound(model);
   const double h = options.voxel_mm;
@@ -148,7 +151,8 @@ Workspace compute_workspace(const RobotModel& model, const WorkspaceOptions& opt
   const auto worker = [&](Partial& part) {
     part.region = empty_region;
     WorkspaceKernel::Scratch scratch = kernel.make_scratch();
-    std::vector<double> u(static_cast<std::size_t>(sequence.dimension())), q(static_cast<std::size_t>(vars));
+    std::vector<double> u(static_cast<std::size_t>(sequence.dimension())),
+        q(static_cast<std::size_t>(vars));
     const bool planar = model.planar();
     for (std::int64_t b; (b = next_block.fetch_add(1, std::memory_order_relaxed)) < blocks;) {
       const std::int64_t end = std::min(options.samples, (b + 1) * kBlock);
@@ -188,7 +192,8 @@ Workspace compute_workspace(const RobotModel& model, const WorkspaceOptions& opt
   };
   {
     std::vector<std::thread> pool;
-    for (int t = 1; t < ws.threads; ++t) pool.emplace_back(worker, std::ref(partials[static_cast<std::size_t>(t)]));
+    for (int t = 1; t < ws.threads; ++t)
+      pool.emplace_back(worker, std::ref(partials[static_cast<std::size_t>(t)]));
     worker(partials[0]);
     for (std::thread& t : pool) t.join();
   }
@@ -214,9 +219,11 @@ Workspace compute_workspace(const RobotModel& model, const WorkspaceOptions& opt
     ws.area_mm2 = measure_area(ws.region).corrected;
     if (voxels) ws.voxel_measure = measure_volume(*voxels);
     ws.slice_heights_mm = slice_heights(ws.box_lo.z(), ws.box_hi.z(), options.slices_mm);
-    if (options.slices_mm > 0.0 && ws.slice_heights_mm.size() == static_cast<std::size_t>(kMaxSlices))
-      ws.warnings.push_back("slices_mm = " + std::to_string(options.slices_mm) + " mm: only the lowest " +
-                            std::to_string(kMaxSlices) + " horizontal slices are kept");
+    if (options.slices_mm > 0.0 &&
+        ws.slice_heights_mm.size() == static_cast<std::size_t>(kMaxSlices))
+      ws.warnings.push_back("slices_mm = " + std::to_string(options.slices_mm) +
+                            " mm: only the lowest " + std::to_string(kMaxSlices) +
+                            " horizontal slices are kept");
   }
   Extremes manip_all, cond_all;
   for (const Partial& p : partials) {
@@ -232,7 +239,8 @@ Workspace compute_workspace(const RobotModel& model, const WorkspaceOptions& opt
   if (density < 4.0) {
     std::ostringstream w;
     w.precision(3);
-    w << "undersampled: " << density << " samples per interior " << h << " mm cell (under 4): the set has "
+    w << "undersampled: " << density << " samples per interior " << h
+      << " mm cell (under 4): the set has "
       << "holes and its " << (model.planar() ? "area" : "volume")
       << " is a lower bound; raise samples or voxel_mm";
     ws.warnings.push_back(w.str());
@@ -261,7 +269,8 @@ std::vector<Reach> reach_of(const Workspace& ws, const std::vector<Eigen::Vector
   return out;
 }
 
-std::vector<Dexterity> dexterity_along(const RobotModel& model, const std::vector<Configuration>& postures,
+std::vector<Dexterity> dexterity_along(const RobotModel& model,
+                                       const std::vector<Configuration>& postures,
                                        DexterityScale scale) {
   const WorkspaceKernel kernel(model);
   WorkspaceKernel::Scratch scratch = kernel.make_scratch();
@@ -275,8 +284,10 @@ std::vector<Dexterity> dexterity_along(const RobotModel& model, const std::vecto
     }
     kernel.evaluate(q.data(), scratch, true);
     Eigen::Matrix3Xd& j = scratch.jacobian;  // planar: rows x, y, 0
-    for (int k = 0; k < model.segment_count(); ++k) j.col(kVarsPerSegment * k) *= model.segments[k].length_mm;
-    out.push_back(dexterity_from_gram(j * j.transpose(), model.planar(), std::numeric_limits<double>::quiet_NaN()));
+    for (int k = 0; k < model.segment_count(); ++k)
+      j.col(kVarsPerSegment * k) *= model.segments[k].length_mm;
+    out.push_back(dexterity_from_gram(j * j.transpose(), model.planar(),
+                                      std::numeric_limits<double>::quiet_NaN()));
   }
   return out;
 }

@@ -59,14 +59,15 @@ struct Workspace {
   double sampling_s = 0.0;          // wall time of the sampling pass
   double analysis_s = 0.0;          // wall time of the measures
   double samples_per_second = 0.0;  // samples / sampling_s
-  Eigen::Vector3d box_lo = Eigen::Vector3d::Zero(), box_hi = Eigen::Vector3d::Zero();  // of the tips
-  double reach_bound_mm = 0.0;      // a priori bound on |tip| (the grids' extent)
+  Eigen::Vector3d box_lo = Eigen::Vector3d::Zero(),
+                  box_hi = Eigen::Vector3d::Zero();  // of the tips
+  double reach_bound_mm = 0.0;                       // a priori bound on |tip| (the grids' extent)
 
   // 3D: the (r, z) profile (x = r from 0, y = z); planar: the X-Y plane.
   OccupancyGrid region;
-  CellMeasure region_measure;  // 3D: revolved volume (mm^3); planar: area (mm^2)
-  double volume_mm3 = 0.0;     // 3D: the corrected revolved volume
-  double area_mm2 = 0.0;       // planar: the corrected area; 3D: the profile's area
+  CellMeasure region_measure;                // 3D: revolved volume (mm^3); planar: area (mm^2)
+  double volume_mm3 = 0.0;                   // 3D: the corrected revolved volume
+  double area_mm2 = 0.0;                     // planar: the corrected area; 3D: the profile's area
   std::optional<CellMeasure> voxel_measure;  // 3D cross-check (nullopt: grid over max_voxels)
   std::vector<double> slice_heights_mm;      // 3D horizontal slices
 
@@ -84,8 +85,8 @@ struct Workspace {
 Workspace compute_workspace(const RobotModel& model, const WorkspaceOptions& options);
 
 // Cells of the 2D grid compute_workspace counts in for this robot and cell size (the loader
-// bounds it: each cell costs about 20 bytes per thread); saturates at INT64_MAX for a reach too large
-// to count (and for NaN).
+// bounds it: each cell costs about 20 bytes per thread); saturates at INT64_MAX for a reach too
+// large to count (and for NaN).
 std::int64_t workspace_region_cells(const RobotModel& model, double voxel_mm);
 
 // Heights of the horizontal slices: multiples of `spacing_mm` inside (z_lo, z_hi); spacing 0
@@ -101,7 +102,8 @@ struct Reach {
   bool inside = true;
   double distance_mm = 0.0;  // to the occupied cells (0 inside a cell)
 };
-Reach reach_of(const Workspace& ws, const Eigen::Vector3d& target_mm, std::optional<double> tolerance_mm = {});
+Reach reach_of(const Workspace& ws, const Eigen::Vector3d& target_mm,
+               std::optional<double> tolerance_mm = {});
 std::vector<Reach> reach_of(const Workspace& ws, const std::vector<Eigen::Vector3d>& targets_mm,
                             std::optional<double> tolerance_mm = {});
 
@@ -113,7 +115,8 @@ std::vector<Reach> reach_of(const Workspace& ws, const std::vector<Eigen::Vector
 //           inverse condition compares like with like (one 3D segment: about theta / 2 when
 //           slightly bent, 0 straight). The rank, and so every singular posture, is unchanged.
 enum class DexterityScale { Raw, Strain };
-std::vector<Dexterity> dexterity_along(const RobotModel& model, const std::vector<Configuration>& postures,
+std::vector<Dexterity> dexterity_along(const RobotModel& model,
+                                       const std::vector<Configuration>& postures,
                                        DexterityScale scale = DexterityScale::Raw);
 
 }  // namespace softik::core

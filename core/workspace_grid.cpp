@@ -15,7 +15,8 @@ namespace softik::core {
 
 // [2D grid] -----------------------------------------------------------------------------------
 
-OccupancyGrid OccupancyGrid::make(double x0, double y0, double cell_mm, int nx, int ny, bool axis_at_x0) {
+OccupancyGrid OccupancyGrid::make(double x0, double y0, double cell_mm, int nx, int ny,
+                                  bool axis_at_x0) {
   SOFTIK_CHECK(cell_mm > 0.0 && nx > 0 && ny > 0, "expected a positive cell size and counts, got "
                                                       << cell_mm << " mm, " << nx << " x " << ny);
   OccupancyGrid g;
@@ -33,8 +34,12 @@ bool OccupancyGrid::occupied(int i, int j) const {
   return inside_grid(i, j) && count[index(i, j)] > 0;
 }
 
-int OccupancyGrid::cell_x(double x) const { return static_cast<int>(std::floor((x - x0) / cell_mm)); }
-int OccupancyGrid::cell_y(double y) const { return static_cast<int>(std::floor((y - y0) / cell_mm)); }
+int OccupancyGrid::cell_x(double x) const {
+  return static_cast<int>(std::floor((x - x0) / cell_mm));
+}
+int OccupancyGrid::cell_y(double y) const {
+  return static_cast<int>(std::floor((y - y0) / cell_mm));
+}
 
 void OccupancyGrid::add(double x, double y, float manipulability, float inverse_condition) {
   const double inv = 1.0 / cell_mm;  // (the compiler hoists nothing across calls: one division)
@@ -171,7 +176,8 @@ void VoxelGrid::add_atomic(const Eigen::Vector3d& p) {
 CellMeasure measure_volume(const VoxelGrid& v) {
   CellMeasure m;
   const auto occ = [&](int i, int j, int k) {
-    return i >= 0 && j >= 0 && k >= 0 && i < v.nx && j < v.ny && k < v.nz && v.count[v.index(i, j, k)] > 0;
+    return i >= 0 && j >= 0 && k >= 0 && i < v.nx && j < v.ny && k < v.nz &&
+           v.count[v.index(i, j, k)] > 0;
   };
   std::vector<std::uint8_t> interior(v.count.size(), 0);
   double interior_sum = 0.0;
@@ -222,7 +228,8 @@ CellMeasure measure_volume(const VoxelGrid& v) {
 // [slices] ------------------------------------------------------------------------------------
 
 OccupancyGrid mirrored_profile(const OccupancyGrid& p) {
-  OccupancyGrid g = OccupancyGrid::make(p.x0 - p.nx * p.cell_mm, p.y0, p.cell_mm, 2 * p.nx, p.ny, false);
+  OccupancyGrid g =
+      OccupancyGrid::make(p.x0 - p.nx * p.cell_mm, p.y0, p.cell_mm, 2 * p.nx, p.ny, false);
   for (int j = 0; j < p.ny; ++j)
     for (int i = 0; i < p.nx; ++i) {
       const std::size_t src = p.index(i, j);
@@ -239,7 +246,8 @@ OccupancyGrid mirrored_profile(const OccupancyGrid& p) {
 OccupancyGrid horizontal_slice(const OccupancyGrid& p, double z_mm) {
   const double r_max = p.x0 + p.nx * p.cell_mm;
   const int n = 2 * static_cast<int>(std::ceil(r_max / p.cell_mm));
-  OccupancyGrid g = OccupancyGrid::make(-0.5 * n * p.cell_mm, -0.5 * n * p.cell_mm, p.cell_mm, n, n, false);
+  OccupancyGrid g =
+      OccupancyGrid::make(-0.5 * n * p.cell_mm, -0.5 * n * p.cell_mm, p.cell_mm, n, n, false);
   // The profile's reachable fraction, bilinear between cell centres (mirrored across the axis)
   const std::vector<double> f = reachable_fraction(p);
   const auto at = [&](int i, int j) {
@@ -268,8 +276,10 @@ OccupancyGrid horizontal_slice(const OccupancyGrid& p, double z_mm) {
           if (p.axis_at_x0 && ii < 0) ii = -1 - ii;
           if (!p.inside_grid(ii, j + dj)) continue;
           const std::size_t src = p.index(ii, j + dj);
-          g.best_manipulability[dst] = std::max(g.best_manipulability[dst], p.best_manipulability[src]);
-          g.best_inverse_condition[dst] = std::max(g.best_inverse_condition[dst], p.best_inverse_condition[src]);
+          g.best_manipulability[dst] =
+              std::max(g.best_manipulability[dst], p.best_manipulability[src]);
+          g.best_inverse_condition[dst] =
+              std::max(g.best_inverse_condition[dst], p.best_inverse_condition[src]);
         }
     }
   return g;
@@ -283,7 +293,9 @@ std::vector<std::vector<Eigen::Vector2d>> boundary_contours(const OccupancyGrid&
   // coordinates: the edge between centres (i, j) and (i+1, j) is (2i+1, 2j), between (i, j) and
   // (i, j+1) is (2i, 2j+1).
   const std::vector<double> fraction = reachable_fraction(g);
-  const auto value = [&](int i, int j) { return g.inside_grid(i, j) ? fraction[g.index(i, j)] : 0.0; };
+  const auto value = [&](int i, int j) {
+    return g.inside_grid(i, j) ? fraction[g.index(i, j)] : 0.0;
+  };
   const auto occ = [&](int i, int j) { return value(i, j) >= 0.5; };
   using Key = std::pair<int, int>;
   std::map<Key, std::vector<Key>> links;
@@ -299,12 +311,30 @@ std::vector<std::vector<Eigen::Vector2d>> boundary_contours(const OccupancyGrid&
       const Key bottom{2 * i + 1, 2 * j}, right{2 * i + 2, 2 * j + 1}, top{2 * i + 1, 2 * j + 2},
           left{2 * i, 2 * j + 1};
       switch (code) {
-        case 1: case 14: link(left, bottom); break;
-        case 2: case 13: link(bottom, right); break;
-        case 3: case 12: link(left, right); break;
-        case 4: case 11: link(right, top); break;
-        case 6: case 9: link(bottom, top); break;
-        case 7: case 8: link(left, top); break;
+        case 1:
+        case 14:
+          link(left, bottom);
+          break;
+        case 2:
+        case 13:
+          link(bottom, right);
+          break;
+        case 3:
+        case 12:
+          link(left, right);
+          break;
+        case 4:
+        case 11:
+          link(right, top);
+          break;
+        case 6:
+        case 9:
+          link(bottom, top);
+          break;
+        case 7:
+        case 8:
+          link(left, top);
+          break;
         case 5:  // diagonal occupied corners kept apart (8-connected empty space)
           link(left, bottom);
           link(right, top);
@@ -313,7 +343,8 @@ std::vector<std::vector<Eigen::Vector2d>> boundary_contours(const OccupancyGrid&
           link(bottom, right);
           link(left, top);
           break;
-        default: break;
+        default:
+          break;
       }
     }
   // The level-1/2 crossing on an edge, between its two centres
@@ -364,14 +395,16 @@ double distance_to_occupied(const OccupancyGrid& g, const Eigen::Vector2d& p) {
     return std::hypot(dx, dy);
   };
   double best = std::numeric_limits<double>::infinity();
-  const int max_ring = std::max({std::abs(ci), std::abs(ci - g.nx), std::abs(cj), std::abs(cj - g.ny)}) + 1;
+  const int max_ring =
+      std::max({std::abs(ci), std::abs(ci - g.nx), std::abs(cj), std::abs(cj - g.ny)}) + 1;
   for (int ring = 1; ring <= max_ring; ++ring) {
     // Cells of ring k lie at least (k - 1) h away
     if (best <= (ring - 1) * g.cell_mm) break;
     const int j0 = std::max(cj - ring, 0), j1 = std::min(cj + ring, g.ny - 1);
     for (int j = j0; j <= j1; ++j) {
       const auto visit = [&](int i) {
-        if (g.inside_grid(i, j) && g.count[g.index(i, j)] > 0) best = std::min(best, dist_to_cell(i, j));
+        if (g.inside_grid(i, j) && g.count[g.index(i, j)] > 0)
+          best = std::min(best, dist_to_cell(i, j));
       };
       if (j == cj - ring || j == cj + ring) {
         for (int i = std::max(ci - ring, 0); i <= std::min(ci + ring, g.nx - 1); ++i) visit(i);

@@ -23,10 +23,10 @@ struct OccupancyGrid {
   double x0 = 0.0, y0 = 0.0, cell_mm = 1.0;
   int nx = 0, ny = 0;
   bool axis_at_x0 = false;  // (r, z) profile: the line x = x0 is the axis (mirror, not a boundary)
-  std::vector<std::uint32_t> count;            // samples per cell
-  std::vector<std::uint64_t> x_offset_sum;     // sum of (x - cell's x) / h * 2^32 over its samples
-  std::vector<float> best_manipulability;      // the largest over the cell's samples (0: empty)
-  std::vector<float> best_inverse_condition;   // the largest over the cell's samples (0: empty)
+  std::vector<std::uint32_t> count;           // samples per cell
+  std::vector<std::uint64_t> x_offset_sum;    // sum of (x - cell's x) / h * 2^32 over its samples
+  std::vector<float> best_manipulability;     // the largest over the cell's samples (0: empty)
+  std::vector<float> best_inverse_condition;  // the largest over the cell's samples (0: empty)
 
   static OccupancyGrid make(double x0, double y0, double cell_mm, int nx, int ny, bool axis_at_x0);
   std::size_t index(int i, int j) const { return static_cast<std::size_t>(j) * nx + i; }
@@ -36,7 +36,9 @@ struct OccupancyGrid {
   // Cell of a point (may lie outside the grid).
   int cell_x(double x) const;
   int cell_y(double y) const;
-  Eigen::Vector2d center(int i, int j) const { return {x0 + (i + 0.5) * cell_mm, y0 + (j + 0.5) * cell_mm}; }
+  Eigen::Vector2d center(int i, int j) const {
+    return {x0 + (i + 0.5) * cell_mm, y0 + (j + 0.5) * cell_mm};
+  }
   // Records one sample (the caller keeps it inside the grid).
   void add(double x, double y, float manipulability, float inverse_condition);
   // Adds another grid of the same geometry (counts and sums add, the best values take the max).

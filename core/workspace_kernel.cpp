@@ -17,9 +17,9 @@ namespace {
 // One segment's arc in its base frame: shape functions and arc length with their derivatives
 // (MATH.md sections 2-4; the same expressions as core::arc_shape and core::segment_local).
 struct LocalArc {
-  double st, ct, v;         // sin theta, cos theta, 1 - cos theta
-  double g, h, dg, dh;      // core::ArcShape
-  double l, dl_ddL, dl_dth; // arc length (mm) and its derivatives
+  double st, ct, v;          // sin theta, cos theta, 1 - cos theta
+  double g, h, dg, dh;       // core::ArcShape
+  double l, dl_ddL, dl_dth;  // arc length (mm) and its derivatives
 };
 
 LocalArc local_arc(const RobotModel& m, int segment, double dL, double theta) {
@@ -59,8 +59,8 @@ double largest_eigenvalue(const Eigen::Matrix3d& a) {
   const double p = std::sqrt(p2 / 6.0);
   // r = det((A - qI) / p) / 2, clamped against rounding
   const double b01 = a(0, 1), b02 = a(0, 2), b12 = a(1, 2);
-  const double det_b = d0 * (d1 * d2 - b12 * b12) - b01 * (b01 * d2 - b12 * b02) +
-                       b02 * (b01 * b12 - d1 * b02);
+  const double det_b =
+      d0 * (d1 * d2 - b12 * b12) - b01 * (b01 * d2 - b12 * b02) + b02 * (b01 * b12 - d1 * b02);
   const double r = std::clamp(det_b / (2.0 * p * p * p), -1.0, 1.0);
   return q + 2.0 * p * std::cos(std::acos(r) / 3.0);
 }
@@ -92,7 +92,8 @@ SampleSpace sample_space(const RobotModel& model) {
 }
 
 LowDiscrepancySequence::LowDiscrepancySequence(int dimension) {
-  SOFTIK_CHECK(dimension >= 1 && dimension <= 3000, "expected a dimension in [1, 3000], got " << dimension);
+  SOFTIK_CHECK(dimension >= 1 && dimension <= 3000,
+               "expected a dimension in [1, 3000], got " << dimension);
   for (int candidate = 2; static_cast<int>(bases_.size()) < dimension; ++candidate) {
     bool prime = true;
     for (const Base& p : bases_) {
@@ -111,10 +112,12 @@ LowDiscrepancySequence::LowDiscrepancySequence(int dimension) {
     base.inverse_scale = 1.0 / static_cast<double>(scale);
     base.weight.resize(static_cast<std::size_t>(base.digits));
     std::uint64_t w = scale;
-    for (int k = 0; k < base.digits; ++k) base.weight[static_cast<std::size_t>(k)] = w /= static_cast<std::uint64_t>(candidate);
+    for (int k = 0; k < base.digits; ++k)
+      base.weight[static_cast<std::size_t>(k)] = w /= static_cast<std::uint64_t>(candidate);
     // Fisher-Yates over the digits 1..b-1 (0 stays 0: trailing zeros stay zeros)
     base.perm.resize(static_cast<std::size_t>(candidate));
-    for (int d = 0; d < candidate; ++d) base.perm[static_cast<std::size_t>(d)] = static_cast<std::uint16_t>(d);
+    for (int d = 0; d < candidate; ++d)
+      base.perm[static_cast<std::size_t>(d)] = static_cast<std::uint16_t>(d);
     std::mt19937_64 rng(static_cast<std::uint64_t>(candidate));
     for (int i = candidate - 1; i >= 2; --i) {
       const auto j = 1 + static_cast<int>(rng() % static_cast<std::uint64_t>(i));  // in [1, i]
@@ -123,7 +126,8 @@ LowDiscrepancySequence::LowDiscrepancySequence(int dimension) {
     base.step.resize(static_cast<std::size_t>(candidate - 1));
     for (int d = 0; d + 1 < candidate; ++d)
       base.step[static_cast<std::size_t>(d)] =
-          (static_cast<std::int64_t>(base.perm[static_cast<std::size_t>(d + 1)]) - base.perm[static_cast<std::size_t>(d)]) *
+          (static_cast<std::int64_t>(base.perm[static_cast<std::size_t>(d + 1)]) -
+           base.perm[static_cast<std::size_t>(d)]) *
           static_cast<std::int64_t>(base.weight[0]);
     bases_.push_back(std::move(base));
   }
@@ -142,7 +146,8 @@ void LowDiscrepancySequence::point(std::uint64_t n, double* u) const {
   }
 }
 
-LowDiscrepancySequence::Cursor::Cursor(const LowDiscrepancySequence& seq, std::uint64_t start) : seq_(&seq) {
+LowDiscrepancySequence::Cursor::Cursor(const LowDiscrepancySequence& seq, std::uint64_t start)
+    : seq_(&seq) {
   for (const Base& base : seq.bases_) {
     offset_.push_back(digits_.size());
     std::uint64_t m = start, num = 0;
@@ -165,7 +170,8 @@ void LowDiscrepancySequence::Cursor::next(double* u) {
     // n + 1 in base b: the least significant digit steps, or wraps and carries
     std::uint16_t& d0 = digits_[offset_[j]];
     if (d0 + 1 < base.b) {
-      numerator_[j] += static_cast<std::uint64_t>(base.step[d0]);  // modular: a negative step wraps back
+      numerator_[j] +=
+          static_cast<std::uint64_t>(base.step[d0]);  // modular: a negative step wraps back
       ++d0;
     } else {
       carry(j);
@@ -180,8 +186,9 @@ void LowDiscrepancySequence::Cursor::carry(std::size_t j) {
     const std::uint16_t old = d[k];
     const auto now = static_cast<std::uint16_t>(old + 1 == base.b ? 0 : old + 1);
     d[k] = now;
-    numerator_[j] += static_cast<std::uint64_t>((base.perm[now] - static_cast<std::int64_t>(base.perm[old])) *
-                                                static_cast<std::int64_t>(base.weight[static_cast<std::size_t>(k)]));
+    numerator_[j] += static_cast<std::uint64_t>(
+        (base.perm[now] - static_cast<std::int64_t>(base.perm[old])) *
+        static_cast<std::int64_t>(base.weight[static_cast<std::size_t>(k)]));
     if (now != 0) break;
   }
 }
@@ -210,7 +217,8 @@ Dexterity dexterity_from_gram(const Eigen::Matrix3d& a, bool planar, double det_
   return d;
 }
 
-WorkspaceKernel::WorkspaceKernel(const RobotModel& model) : model_(model), space_(sample_space(model)) {
+WorkspaceKernel::WorkspaceKernel(const RobotModel& model)
+    : model_(model), space_(sample_space(model)) {
   SOFTIK_CHECK(model.segment_count() >= 1, "expected >= 1 segment, got " << model.segment_count());
 }
 
@@ -342,7 +350,8 @@ TipSample WorkspaceKernel::chain_3d(const double* q, Scratch& s, bool jacobian) 
   if (jacobian) s.jacobian = j;
   TipSample out;
   out.tip_mm = s.chain.tip();
-  out.dexterity = dexterity_from_gram(j * j.transpose(), false, std::numeric_limits<double>::quiet_NaN());
+  out.dexterity =
+      dexterity_from_gram(j * j.transpose(), false, std::numeric_limits<double>::quiet_NaN());
   return out;
 }
 

@@ -33,8 +33,8 @@ SampleSpace sample_space(const RobotModel& model);
 // coordinate is kept as an exact integer numerator over b^K (K digits, b^K <= 2^53), so point n is
 // exact and the same whether computed directly or by stepping a cursor, and independent of how the
 // index range is split between threads. b^K >= 2^27 for every
-// base used, more than the 10^8 samples a scene may ask for. Projections on pairs of coordinates stay uniform in the
-// dimensions used here (tests/core/workspace_kernel_test.cpp, up to 12).
+// base used, more than the 10^8 samples a scene may ask for. Projections on pairs of coordinates
+// stay uniform in the dimensions used here (tests/core/workspace_kernel_test.cpp, up to 12).
 class LowDiscrepancySequence {
  public:
   explicit LowDiscrepancySequence(int dimension);
@@ -52,18 +52,18 @@ class LowDiscrepancySequence {
    private:
     void carry(std::size_t dimension);  // the least significant digit wraps: the rare path
     const LowDiscrepancySequence* seq_;
-    std::vector<std::uint16_t> digits_;    // K digits per dimension, least significant first
-    std::vector<std::uint64_t> numerator_; // per dimension
-    std::vector<std::size_t> offset_;      // where each dimension's digits start
+    std::vector<std::uint16_t> digits_;     // K digits per dimension, least significant first
+    std::vector<std::uint64_t> numerator_;  // per dimension
+    std::vector<std::size_t> offset_;       // where each dimension's digits start
   };
 
  private:
   struct Base {
-    int b = 2, digits = 0;                 // K
-    double inverse_scale = 0.0;            // 1 / b^K
-    std::vector<std::uint64_t> weight;     // b^(K-1-k) for digit k
-    std::vector<std::uint16_t> perm;       // digit permutation, perm[0] = 0
-    std::vector<std::int64_t> step;        // (perm[d+1] - perm[d]) b^(K-1): digit 0 going d -> d+1
+    int b = 2, digits = 0;              // K
+    double inverse_scale = 0.0;         // 1 / b^K
+    std::vector<std::uint64_t> weight;  // b^(K-1-k) for digit k
+    std::vector<std::uint16_t> perm;    // digit permutation, perm[0] = 0
+    std::vector<std::int64_t> step;     // (perm[d+1] - perm[d]) b^(K-1): digit 0 going d -> d+1
   };
   std::vector<Base> bases_;
 };
@@ -96,9 +96,9 @@ class WorkspaceKernel {
 
   // Per-thread buffers (allocated once by make_scratch()).
   struct Scratch {
-    Configuration q;             // the chain path's configuration
-    TipJacobian chain;           // the chain path (3D, >= 2 segments): core::TipJacobian itself
-    Eigen::Matrix3Xd jacobian;   // 3 x 3N in q's layout (planar: rows x, y, 0), when asked for
+    Configuration q;            // the chain path's configuration
+    TipJacobian chain;          // the chain path (3D, >= 2 segments): core::TipJacobian itself
+    Eigen::Matrix3Xd jacobian;  // 3 x 3N in q's layout (planar: rows x, y, 0), when asked for
     std::vector<double> col_x, col_y;  // the planar path's Jacobian columns (2 per segment)
     std::vector<double> end_x, end_y;  // the planar path's segment ends (mm)
   };

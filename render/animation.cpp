@@ -42,8 +42,10 @@ std::string format_mm(double v) {
 
 std::string time_text(const std::string& name, double t, double t1) {
   char buf[160];
-  if (name.empty()) std::snprintf(buf, sizeof buf, "t = %.2f s / %.2f s", t, t1);
-  else std::snprintf(buf, sizeof buf, "%s   t = %.2f s / %.2f s", name.c_str(), t, t1);
+  if (name.empty())
+    std::snprintf(buf, sizeof buf, "t = %.2f s / %.2f s", t, t1);
+  else
+    std::snprintf(buf, sizeof buf, "%s   t = %.2f s / %.2f s", name.c_str(), t, t1);
   return buf;
 }
 
@@ -54,14 +56,16 @@ struct ScreenPos {
 };
 ScreenPos on_screen(const View& v, const Camera& cam, const Eigen::Vector3d& p) {
   const Eigen::Vector3d s = cam.project(p);
-  return {Eigen::Vector2f(static_cast<float>(v.x + s.x()), static_cast<float>(v.y + s.y())), s.z() > -1 && s.z() < 1};
+  return {Eigen::Vector2f(static_cast<float>(v.x + s.x()), static_cast<float>(v.y + s.y())),
+          s.z() > -1 && s.z() < 1};
 }
 
 // Where a box sits around an anchor point offset along the screen direction d (unit): its side
 // facing the point at the point.
 Anchor outward_anchor(const Eigen::Vector2f& p, const Eigen::Vector2f& d, float offset) {
   const float m = std::max({std::abs(d.x()), std::abs(d.y()), 1e-6f});
-  return {p.x() + d.x() * offset, p.y() + d.y() * offset, 0.5f - 0.5f * d.x() / m, 0.5f - 0.5f * d.y() / m};
+  return {p.x() + d.x() * offset, p.y() + d.y() * offset, 0.5f - 0.5f * d.x() / m,
+          0.5f - 0.5f * d.y() / m};
 }
 
 }  // namespace
@@ -126,14 +130,17 @@ Animation::Animation(AnimationInput input, const RenderConfig& settings)
   if (t0_ > t1_) t0_ = t1_ = 0;
   // In doubles first: the app caps the count (app/scene_budget.hpp, kMaxFrames) well below 2^31.
   const double frames = 1.0 + std::floor((t1_ - t0_) * settings_.fps + 1e-9);
-  SOFTIK_CHECK(frames >= 1.0 && frames < 2147483647.0, "expected a frame count that fits an int, got " << frames);
+  SOFTIK_CHECK(frames >= 1.0 && frames < 2147483647.0,
+               "expected a frame count that fits an int, got " << frames);
   frames_ = static_cast<int>(frames);
 
   // Scale of the robot: total rest length.
   double total = 0;
-  for (const auto& seg : robot.segments) total += seg.length_mm + std::max(0.0, seg.extension_max_mm);
+  for (const auto& seg : robot.segments)
+    total += seg.length_mm + std::max(0.0, seg.extension_max_mm);
   if (total <= 0) total = 100;
-  link_radius_ = static_cast<float>(std::max(0.5, total * 0.028 / std::sqrt(std::max(1, robot.segment_count()))));
+  link_radius_ = static_cast<float>(
+      std::max(0.5, total * 0.028 / std::sqrt(std::max(1, robot.segment_count()))));
 
   // Workspace: paths, tips, every drawn posture (and the ghost), the base.
   Bounds b;
@@ -169,15 +176,19 @@ Animation::Animation(AnimationInput input, const RenderConfig& settings)
       case core::ObstacleKind::Box:
         for (int k = 0; k < 8; ++k)
           b.extend(o.center_mm + 0.5 * o.rotation *
-                                     Eigen::Vector3d(k & 1 ? o.size_mm.x() : -o.size_mm.x(), k & 2 ? o.size_mm.y() : -o.size_mm.y(),
+                                     Eigen::Vector3d(k & 1 ? o.size_mm.x() : -o.size_mm.x(),
+                                                     k & 2 ? o.size_mm.y() : -o.size_mm.y(),
                                                      k & 4 ? o.size_mm.z() : -o.size_mm.z()));
         break;
-      case core::ObstacleKind::Plane: break;
+      case core::ObstacleKind::Plane:
+        break;
     }
   }
-  floor_z_ = b.lo.z() > -1e-9 ? 0.0 : b.lo.z();  // the floor under the base, or under the lowest point
+  floor_z_ =
+      b.lo.z() > -1e-9 ? 0.0 : b.lo.z();  // the floor under the base, or under the lowest point
   // Room for the link radius around the nodes.
-  const double margin = std::max(1.3 * link_radius_, robot.radius_mm);  // a body radius may be larger
+  const double margin =
+      std::max(1.3 * link_radius_, robot.radius_mm);  // a body radius may be larger
   b.extend(b.lo - Eigen::Vector3d::Constant(margin));
   b.extend(b.hi + Eigen::Vector3d::Constant(margin));
   if (planar) {
@@ -202,8 +213,10 @@ Animation::Animation(AnimationInput input, const RenderConfig& settings)
       run.points.clear();
     };
     for (std::size_t i = 0; i < in_.path_mm.size(); ++i) {
-      if (in_.workspace.target_outside[i]) run.points.push_back(f3(in_.path_mm[i]));
-      else flush();
+      if (in_.workspace.target_outside[i])
+        run.points.push_back(f3(in_.path_mm[i]));
+      else
+        flush();
     }
     flush();
   }
@@ -219,15 +232,17 @@ Animation::Animation(AnimationInput input, const RenderConfig& settings)
     style.text_px = layout_.text_px;
     style.theme = theme_;
     style.transparent = true;  // over the frame's own background
-    Figure panel = layout_panel(panel_plots, t0_, std::max(t1_, t0_ + 1e-6), static_cast<float>(layout_.panel_w),
+    Figure panel = layout_panel(panel_plots, t0_, std::max(t1_, t0_ + 1e-6),
+                                static_cast<float>(layout_.panel_w),
                                 static_cast<float>(settings_.height - layout_.title_h), style);
     for (const auto& n : panel.notes) notes_.push_back(n);
     if (!panel.axes.empty()) {
       views_w = layout_.views_w;
       panel_ = std::make_shared<const Figure>(std::move(panel));
     } else {
-      notes_.push_back("frame " + std::to_string(settings_.width) + "x" + std::to_string(settings_.height) +
-                       ": no plot panel (the smallest frame that holds it is about 480x270); the 3D view takes the width");
+      notes_.push_back(
+          "frame " + std::to_string(settings_.width) + "x" + std::to_string(settings_.height) +
+          ": no plot panel (the smallest frame that holds it is about 480x270); the 3D view takes the width");
     }
   }
   for (auto& [stem, fig] : plot_figures(in_, settings_)) {
@@ -239,25 +254,38 @@ Animation::Animation(AnimationInput input, const RenderConfig& settings)
   const TextMetrics& tm = TextMetrics::embedded();
   const float m = std::round(0.6f * layout_.text_px);
   time_px_ = std::round(1.1f * layout_.text_px);
-  TextLayout strip(tm, {0, 0, static_cast<float>(settings_.width), static_cast<float>(layout_.title_h)});
+  TextLayout strip(
+      tm, {0, 0, static_cast<float>(settings_.width), static_cast<float>(layout_.title_h)});
   const std::string widest = time_text(in_.scene_name, t1_, t1_);
   const float title_min = std::round(0.75f * layout_.title_px);
-  const std::string title = settings_.title.empty() ? (in_.title.empty() ? in_.scene_name : in_.title) : settings_.title;
+  const std::string title =
+      settings_.title.empty() ? (in_.title.empty() ? in_.scene_name : in_.title) : settings_.title;
   const float title_need = std::min(tm.width(title, title_min), 0.5f * settings_.width);
   time_with_name_ = tm.width(widest, time_px_) + title_need + 3 * m <= settings_.width;
   const std::string time_widest = time_with_name_ ? widest : time_text("", t1_, t1_);
   const float mid = 0.5f * layout_.title_h;
-  if (const TextItem* t = strip.place({time_widest, time_px_, std::round(0.85f * time_px_),
-                                       {{settings_.width - m, mid, 1.0f, 0.5f}}, theme_->muted, TextKind::Time})) {
+  if (const TextItem* t = strip.place({time_widest,
+                                       time_px_,
+                                       std::round(0.85f * time_px_),
+                                       {{settings_.width - m, mid, 1.0f, 0.5f}},
+                                       theme_->muted,
+                                       TextKind::Time})) {
     time_box_ = t->box;
     time_px_ = t->px;
   }
-  if (const TextItem* t = strip.place({title, layout_.title_px, title_min, {{m, mid, 0.0f, 0.5f}}, theme_->ink,
-                                       TextKind::Title, false, std::max(0.0f, time_box_.x0 - 2 * m)}))
+  if (const TextItem* t = strip.place({title,
+                                       layout_.title_px,
+                                       title_min,
+                                       {{m, mid, 0.0f, 0.5f}},
+                                       theme_->ink,
+                                       TextKind::Title,
+                                       false,
+                                       std::max(0.0f, time_box_.x0 - 2 * m)}))
     title_ = *t;
 
   // Views: the main camera and an optional second one side by side.
-  std::vector<std::string> cams = {settings_.camera == "auto" ? (planar ? "plane" : "iso") : settings_.camera};
+  std::vector<std::string> cams = {settings_.camera == "auto" ? (planar ? "plane" : "iso")
+                                                              : settings_.camera};
   if (!settings_.second_camera.empty()) cams.push_back(settings_.second_camera);
   const int n = static_cast<int>(cams.size());
   const float t = layout_.text_px;
@@ -284,7 +312,8 @@ Animation::Animation(AnimationInput input, const RenderConfig& settings)
       vs->spec.distance_mm = cv.distance_mm;
       vs->spec.target_mm = cv.target_mm;
       vs->moving = cv.moving();
-      if (cv.azimuth_deg || cv.elevation_deg) vs->planar_view = planar && std::abs(vs->spec.elevation_deg) > 89.5;
+      if (cv.azimuth_deg || cv.elevation_deg)
+        vs->planar_view = planar && std::abs(vs->spec.elevation_deg) > 89.5;
     }
     // Room for tick labels and axis labels outside the grid.
     vs->margins = {4.6f * t, 3.0f * t, 1.2f * t, 3.4f * t};
@@ -321,7 +350,9 @@ Animation::Animation(AnimationInput input, const RenderConfig& settings)
   }
 }
 
-double Animation::frame_time(int frame) const { return t0_ + static_cast<double>(frame) / settings_.fps; }
+double Animation::frame_time(int frame) const {
+  return t0_ + static_cast<double>(frame) / settings_.fps;
+}
 
 core::Configuration Animation::posture(int frame) const {
   const double t = frame_time(frame);
@@ -365,8 +396,8 @@ Camera Animation::camera_at(const ViewState& vs, int frame) const {
       ViewSpec still = spec;
       still.target_mm.reset();
       const Camera c = frame_box(still, framed, vs.view.width, vs.view.height, vs.margins);
-      spec.distance_mm = spec.distance_mm.value_or(still.orthographic ? (c.eye - c.target).norm()
-                                                                      : (c.eye - c.target).norm() * spec.zoom);
+      spec.distance_mm = spec.distance_mm.value_or(
+          still.orthographic ? (c.eye - c.target).norm() : (c.eye - c.target).norm() * spec.zoom);
       spec.target_mm = follow_target_[static_cast<std::size_t>(std::clamp(frame, 0, frames_ - 1))];
       Camera out = frame_box(spec, framed, vs.view.width, vs.view.height, vs.margins);
       if (out.orthographic) out.ortho_half_h = c.ortho_half_h;
@@ -380,8 +411,8 @@ Camera Animation::camera_at(const ViewState& vs, int frame) const {
 // Link capsules (joint radius) and the base disc of every frame in [first, last] (the drawn posture
 // and, with a simulation, the IK's ghost), as screen boxes in the view's frame pixels.
 CoverageMask Animation::robot_mask(const View& v, const Camera& cam, int first, int last) const {
-  CoverageMask mask({static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.x + v.width),
-                     static_cast<float>(v.y + v.height)},
+  CoverageMask mask({static_cast<float>(v.x), static_cast<float>(v.y),
+                     static_cast<float>(v.x + v.width), static_cast<float>(v.y + v.height)},
                     3.0f);
   const Eigen::Vector3d right = (cam.target - cam.eye).cross(cam.up).normalized();
   // A link as the capsule of its ends' projections, the larger of their radii in pixels (+1).
@@ -397,7 +428,8 @@ CoverageMask Animation::robot_mask(const View& v, const Camera& cam, int first, 
     for (std::size_t i = 1; i < nodes.size(); ++i)
       add(nodes[i - 1], nodes[i], std::max(1.3 * link_radius_, in_.robot.radius_mm));
   };
-  const Eigen::Vector3d axis = in_.robot.planar() ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d axis =
+      in_.robot.planar() ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitZ();
   add(-axis * 0.8 * link_radius_, Eigen::Vector3d::Zero(), 2.6 * link_radius_);
   const bool ghost = in_.has_sim() && settings_.ghost && !in_.ik_q.empty();
   const int count = last - first + 1;
@@ -431,8 +463,9 @@ void Animation::decorate(ViewState& vs, const Camera& cam, const CoverageMask& r
   };
   auto screen = [&](const Eigen::Vector3d& p) { return on_screen(v, cam, p); };
 
-  TextLayout layout(TextMetrics::embedded(), {static_cast<float>(v.x), static_cast<float>(v.y),
-                                              static_cast<float>(v.x + v.width), static_cast<float>(v.y + v.height)},
+  TextLayout layout(TextMetrics::embedded(),
+                    {static_cast<float>(v.x), static_cast<float>(v.y),
+                     static_cast<float>(v.x + v.width), static_cast<float>(v.y + v.height)},
                     std::max(2.0f, 0.25f * t));
   layout.block(&robot);
 
@@ -449,7 +482,8 @@ void Animation::decorate(ViewState& vs, const Camera& cam, const CoverageMask& r
     const auto sa = screen(e.a), sb = screen(e.b);
     if (!sa.ok || !sb.ok) return 0;
     std::vector<LabelRequest> reqs;
-    std::vector<std::pair<Eigen::Vector2f, Eigen::Vector2f>> at;  // each label's tick point and direction
+    std::vector<std::pair<Eigen::Vector2f, Eigen::Vector2f>>
+        at;  // each label's tick point and direction
     for (double val : values) {
       Eigen::Vector3d p = e.a;
       p[e.axis] = val;
@@ -460,7 +494,11 @@ void Animation::decorate(ViewState& vs, const Camera& cam, const CoverageMask& r
       if (d.norm() < 1e-3f) d = Eigen::Vector2f(0, 1);
       d.normalize();
       const float mark_px = (screen(p + e.out * mark_mm).p - s0.p).norm();
-      reqs.push_back({format_mm(val), t, 0, {outward_anchor(s0.p, d, mark_px + 0.35f * t)}, th.muted,
+      reqs.push_back({format_mm(val),
+                      t,
+                      0,
+                      {outward_anchor(s0.p, d, mark_px + 0.35f * t)},
+                      th.muted,
                       TextKind::TickLabel});
       at.emplace_back(s0.p, d);
     }
@@ -469,7 +507,8 @@ void Animation::decorate(ViewState& vs, const Camera& cam, const CoverageMask& r
     for (std::size_t every = 1; every <= std::max<std::size_t>(1, reqs.size()); ++every) {
       TextLayout trial = layout;
       std::size_t placed = 0, tried = 0;
-      for (std::size_t i = 0; i < reqs.size(); i += every, ++tried) placed += trial.place(reqs[i]) != nullptr;
+      for (std::size_t i = 0; i < reqs.size(); i += every, ++tried)
+        placed += trial.place(reqs[i]) != nullptr;
       if (placed > best_placed) {
         best_placed = placed;
         best_every = every;
@@ -485,7 +524,8 @@ void Animation::decorate(ViewState& vs, const Camera& cam, const CoverageMask& r
       if (const TextItem* it = layout.place(reqs[i])) {
         const auto& [p0, d] = at[i];
         const Eigen::Vector2f c(0.5f * (it->box.x0 + it->box.x1), 0.5f * (it->box.y0 + it->box.y1));
-        reach = std::max(reach, (c - p0).dot(d) + 0.5f * (std::abs(d.x()) * it->box.width() + std::abs(d.y()) * it->box.height()));
+        reach = std::max(reach, (c - p0).dot(d) + 0.5f * (std::abs(d.x()) * it->box.width() +
+                                                          std::abs(d.y()) * it->box.height()));
       }
     return reach;
   };
@@ -508,26 +548,31 @@ void Animation::decorate(ViewState& vs, const Camera& cam, const CoverageMask& r
   };
   auto range = [](double lo, double hi, double step) {
     std::vector<double> out;
-    for (double x = lo; x <= hi + 1e-9 * step; x += step) out.push_back(std::abs(x) < 1e-9 * step ? 0.0 : x);
+    for (double x = lo; x <= hi + 1e-9 * step; x += step)
+      out.push_back(std::abs(x) < 1e-9 * step ? 0.0 : x);
     return out;
   };
   const std::vector<double> xs = range(g.x0, g.x1, g.step), ys = range(g.y0, g.y1, g.step);
   const std::vector<double> zs = range(g.z, g.z_top, g.z_step);
-  const double mark = 0.5 * t / std::max(cam.pixels_per_mm(), 1e-6);  // tick marks half a text height long
+  const double mark =
+      0.5 * t / std::max(cam.pixels_per_mm(), 1e-6);  // tick marks half a text height long
 
   // Floor grid, x ticks on its lower-on-screen y edge, y ticks on its lower (else left) x edge.
   if (floor) {
     for (double x : xs) line({x, g.y0, g.z}, {x, g.y1, g.z}, grid_col, 1.0f);
     for (double y : ys) line({g.x0, y, g.z}, {g.x1, y, g.z}, grid_col, 1.0f);
-    auto lower = [&](const Eigen::Vector3d& a0, const Eigen::Vector3d& a1, const Eigen::Vector3d& b0,
-                     const Eigen::Vector3d& b1) {
-      const Eigen::Vector2f ma = 0.5f * (screen(a0).p + screen(a1).p), mb = 0.5f * (screen(b0).p + screen(b1).p);
+    auto lower = [&](const Eigen::Vector3d& a0, const Eigen::Vector3d& a1,
+                     const Eigen::Vector3d& b0, const Eigen::Vector3d& b1) {
+      const Eigen::Vector2f ma = 0.5f * (screen(a0).p + screen(a1).p),
+                            mb = 0.5f * (screen(b0).p + screen(b1).p);
       if (std::abs(ma.y() - mb.y()) < 2.0f) return ma.x() <= mb.x();
       return ma.y() > mb.y();
     };
-    const bool y_low = lower({g.x0, g.y0, g.z}, {g.x1, g.y0, g.z}, {g.x0, g.y1, g.z}, {g.x1, g.y1, g.z});
+    const bool y_low =
+        lower({g.x0, g.y0, g.z}, {g.x1, g.y0, g.z}, {g.x0, g.y1, g.z}, {g.x1, g.y1, g.z});
     const double ye = y_low ? g.y0 : g.y1;
-    const bool x_low = lower({g.x0, g.y0, g.z}, {g.x0, g.y1, g.z}, {g.x1, g.y0, g.z}, {g.x1, g.y1, g.z});
+    const bool x_low =
+        lower({g.x0, g.y0, g.z}, {g.x0, g.y1, g.z}, {g.x1, g.y0, g.z}, {g.x1, g.y1, g.z});
     const double xe = x_low ? g.x0 : g.x1;
     const Edge ex{{g.x0, ye, g.z}, {g.x1, ye, g.z}, 0, Eigen::Vector3d(0, y_low ? -1 : 1, 0)};
     const Edge ey{{xe, g.y0, g.z}, {xe, g.y1, g.z}, 1, Eigen::Vector3d(x_low ? -1 : 1, 0, 0)};
@@ -538,12 +583,14 @@ void Animation::decorate(ViewState& vs, const Camera& cam, const CoverageMask& r
     }
     // The vertical axis at a side corner (not the front one) when there is no wall.
     if (!planar && !wall && std::abs(dir.z()) < 0.95) {
-      const Eigen::Vector3d corners[4] = {{g.x0, g.y0, g.z}, {g.x1, g.y0, g.z}, {g.x0, g.y1, g.z}, {g.x1, g.y1, g.z}};
+      const Eigen::Vector3d corners[4] = {
+          {g.x0, g.y0, g.z}, {g.x1, g.y0, g.z}, {g.x0, g.y1, g.z}, {g.x1, g.y1, g.z}};
       int front = 0, pick = -1;
       for (int c = 1; c < 4; ++c)
         if (screen(corners[c]).p.y() > screen(corners[front]).p.y()) front = c;
       for (int c = 0; c < 4; ++c)
-        if (c != front && (pick < 0 || screen(corners[c]).p.x() < screen(corners[pick]).p.x())) pick = c;
+        if (c != front && (pick < 0 || screen(corners[c]).p.x() < screen(corners[pick]).p.x()))
+          pick = c;
       const Eigen::Vector3d base = corners[pick];
       Eigen::Vector3d out(base.x() == g.x0 ? -1 : 1, base.y() == g.y0 ? -1 : 1, 0);
       out.normalize();
@@ -579,7 +626,8 @@ void Animation::decorate(ViewState& vs, const Camera& cam, const CoverageMask& r
     if (vs.floor && settings_.shadow) {
       Polyline sh{{}, th.shadow, 2.0f * lw, 0};
       for (const auto& p : in_.path_mm) sh.points.push_back(Eigen::Vector3f(p.x(), p.y(), g.z));
-      vs.lines.insert(vs.lines.begin() + static_cast<std::ptrdiff_t>(xs.size() + ys.size()), std::move(sh));
+      vs.lines.insert(vs.lines.begin() + static_cast<std::ptrdiff_t>(xs.size() + ys.size()),
+                      std::move(sh));
     }
     vs.lines.push_back(std::move(desired));
   }
@@ -587,8 +635,13 @@ void Animation::decorate(ViewState& vs, const Camera& cam, const CoverageMask& r
   // The caption in a free corner, the legend of the paths in another.
   const float m = std::round(0.5f * t);
   const float X0 = static_cast<float>(v.x) + m, Y0 = static_cast<float>(v.y) + m;
-  const float X1 = static_cast<float>(v.x + v.width) - m, Y1 = static_cast<float>(v.y + v.height) - m;
-  layout.place({vs.preset, t, 0, {{X0, Y0, 0, 0}, {X1, Y0, 1, 0}, {X0, Y1, 0, 1}, {X1, Y1, 1, 1}}, th.muted,
+  const float X1 = static_cast<float>(v.x + v.width) - m,
+              Y1 = static_cast<float>(v.y + v.height) - m;
+  layout.place({vs.preset,
+                t,
+                0,
+                {{X0, Y0, 0, 0}, {X1, Y0, 1, 0}, {X0, Y1, 0, 1}, {X1, Y1, 1, 1}},
+                th.muted,
                 TextKind::Caption});
   struct Entry {
     std::string label;
@@ -602,22 +655,24 @@ void Animation::decorate(ViewState& vs, const Camera& cam, const CoverageMask& r
   if (in_.has_sim()) entries.push_back({"tracked", th.role(Role::Tracked), 2.5f, false});
   if (!in_.path_mm.empty()) entries.push_back({"target", th.ink, 0, true});
   if (in_.has_secondary())
-    entries.push_back({in_.secondary == core::SecondaryTask::TipAngle ? "tip angle" : "tip direction",
-                       th.role(Role::Secondary), 2.0f, false});
+    entries.push_back(
+        {in_.secondary == core::SecondaryTask::TipAngle ? "tip angle" : "tip direction",
+         th.role(Role::Secondary), 2.0f, false});
   if (!entries.empty()) {
     const TextMetrics& tm = layout.metrics();
     const float sw = std::round(1.6f * t), row = std::round(1.3f * t);
     float w = 0;
     for (const Entry& e : entries) w = std::max(w, sw + 0.4f * t + std::ceil(tm.width(e.label, t)));
     const float h = row * static_cast<float>(entries.size());
-    for (const Anchor& a : {Anchor{X1, Y0, 1, 0}, Anchor{X1, Y1, 1, 1}, Anchor{X0, Y1, 0, 1}, Anchor{X0, Y0, 0, 0},
-                            Anchor{X0, Y0 + 1.6f * t, 0, 0}}) {
+    for (const Anchor& a : {Anchor{X1, Y0, 1, 0}, Anchor{X1, Y1, 1, 1}, Anchor{X0, Y1, 0, 1},
+                            Anchor{X0, Y0, 0, 0}, Anchor{X0, Y0 + 1.6f * t, 0, 0}}) {
       const Rect box = TextLayout::box_at(a, w, h);
       if (!layout.fits(box)) continue;
       for (std::size_t i = 0; i < entries.size(); ++i) {
         const Entry& e = entries[i];
         const float y = box.y0 + row * static_cast<float>(i);
-        layout.place({e.label, t, 0, {{box.x0 + sw + 0.4f * t, y, 0, 0}}, th.ink, TextKind::Legend});
+        layout.place(
+            {e.label, t, 0, {{box.x0 + sw + 0.4f * t, y, 0, 0}}, th.ink, TextKind::Legend});
         const float my = std::round(y + 0.55f * t) + 0.5f;
         if (e.ring) {
           // A small ring, as the marker (approximated by a polygon).
@@ -648,15 +703,17 @@ void Animation::add_robot(SceneDrawList& scene, const core::Configuration& q, fl
   const bool ghost = alpha < 1.0f;
   if (!ghost) {
     // The base: a flat grey disc under the first node.
-    const Eigen::Vector3f axis = robot.planar() ? Eigen::Vector3f::UnitX() : Eigen::Vector3f::UnitZ();
-    scene.cylinders.push_back({-axis * link_radius_ * 0.8f, Eigen::Vector3f::Zero(), link_radius_ * 2.6f,
-                               Color::rgb(110, 110, 115)});
+    const Eigen::Vector3f axis =
+        robot.planar() ? Eigen::Vector3f::UnitX() : Eigen::Vector3f::UnitZ();
+    scene.cylinders.push_back({-axis * link_radius_ * 0.8f, Eigen::Vector3f::Zero(),
+                               link_radius_ * 2.6f, Color::rgb(110, 110, 115)});
   }
   for (int k = 0; k < robot.segment_count(); ++k) {
     const Color c = ghost ? segment_color(k).with_alpha(alpha) : segment_color(k);
     // A body with a radius (for [[obstacles]]) is drawn as the IK sees it: capsules of that radius.
     const bool body = robot.radius_mm > 0.0;
-    const float r = body ? static_cast<float>(robot.radius_mm) : link_radius_ * (1.0f - 0.08f * std::min(k, 5));
+    const float r =
+        body ? static_cast<float>(robot.radius_mm) : link_radius_ * (1.0f - 0.08f * std::min(k, 5));
     for (int j = 0; j < n; ++j) {
       const std::size_t a = static_cast<std::size_t>(k * n + j);
       if (a + 1 >= nodes.size()) break;
@@ -666,7 +723,8 @@ void Animation::add_robot(SceneDrawList& scene, const core::Configuration& q, fl
   }
   if (!ghost && settings_.backbone) {
     const auto pts = in_.backbone ? in_.backbone(q) : core::backbone_points(robot, q, 24);
-    Polyline bb{{}, theme_->name == "dark" ? Color::rgb(235, 235, 235) : Color::rgb(30, 30, 30), 1.5f, 0};
+    Polyline bb{
+        {}, theme_->name == "dark" ? Color::rgb(235, 235, 235) : Color::rgb(30, 30, 30), 1.5f, 0};
     for (const auto& p : pts) bb.points.push_back(f3(p));
     if (bb.points.size() >= 2) scene.lines.push_back(std::move(bb));
   }
@@ -679,14 +737,17 @@ void Animation::add_obstacles(SceneDrawList& scene) const {
   for (const core::Obstacle& o : in_.obstacles) {
     const float r = static_cast<float>(o.radius_mm);
     switch (o.kind) {
-      case core::ObstacleKind::Sphere: scene.spheres.push_back({f3(o.center_mm), r, c}); break;
+      case core::ObstacleKind::Sphere:
+        scene.spheres.push_back({f3(o.center_mm), r, c});
+        break;
       case core::ObstacleKind::Capsule:
         scene.cylinders.push_back({f3(o.a_mm), f3(o.b_mm), r, c});
         scene.spheres.push_back({f3(o.a_mm), r, c});
         scene.spheres.push_back({f3(o.b_mm), r, c});
         break;
       case core::ObstacleKind::Box:
-        scene.boxes.push_back({f3(o.center_mm), o.rotation.cast<float>(), (0.5 * o.size_mm).cast<float>(), c});
+        scene.boxes.push_back(
+            {f3(o.center_mm), o.rotation.cast<float>(), (0.5 * o.size_mm).cast<float>(), c});
         break;
       case core::ObstacleKind::Plane: {
         // The point of the plane nearest the workspace's centre, a slab 6 % of the extent thick on
@@ -696,10 +757,11 @@ void Animation::add_obstacles(SceneDrawList& scene) const {
         const double extent = std::max(1.0, 0.5 * (bounds_.hi - bounds_.lo).norm());
         const double thick = 0.06 * extent;
         Eigen::Matrix3f axes = frame_from_axis(n.cast<float>());
-        scene.boxes.push_back({f3(center - 0.5 * thick * n), axes,
-                               Eigen::Vector3f(static_cast<float>(extent), static_cast<float>(extent),
-                                               static_cast<float>(0.5 * thick)),
-                               c});
+        scene.boxes.push_back(
+            {f3(center - 0.5 * thick * n), axes,
+             Eigen::Vector3f(static_cast<float>(extent), static_cast<float>(extent),
+                             static_cast<float>(0.5 * thick)),
+             c});
         break;
       }
     }
@@ -707,7 +769,8 @@ void Animation::add_obstacles(SceneDrawList& scene) const {
 }
 
 // The robot's shadow on the floor: each segment's nodes dropped to the floor, as wide as a link.
-void Animation::add_shadow(SceneDrawList& scene, const std::vector<Eigen::Vector3d>& nodes, const Camera& cam) const {
+void Animation::add_shadow(SceneDrawList& scene, const std::vector<Eigen::Vector3d>& nodes,
+                           const Camera& cam) const {
   const int n = in_.robot.links;
   const float w = static_cast<float>(2.0 * link_radius_ * cam.pixels_per_mm());
   for (int k = 0; k < in_.robot.segment_count(); ++k) {
@@ -747,7 +810,8 @@ FrameDrawList Animation::frame(int frame) const {
     return line;
   };
   const Polyline ik_trail = trail(in_.ik_t_s, in_.ik_tip_mm, th.role(Role::Ik));
-  const Polyline sim_trail = sim ? trail(in_.sim_t_s, in_.sim_tip_mm, th.role(Role::Tracked)) : Polyline{};
+  const Polyline sim_trail =
+      sim ? trail(in_.sim_t_s, in_.sim_tip_mm, th.role(Role::Tracked)) : Polyline{};
   const core::Configuration q = posture(frame);
   const std::vector<Eigen::Vector3d> nd = nodes_of(q);
 
@@ -769,21 +833,24 @@ FrameDrawList Animation::frame(int frame) const {
       for (const Polyline* tr : {&ik_trail, &sim_trail}) {
         if (tr->points.size() < 2) continue;
         Polyline sh{{}, th.shadow, 2.0f * lw, 0};
-        for (const auto& p : tr->points) sh.points.emplace_back(p.x(), p.y(), static_cast<float>(grid_.z));
+        for (const auto& p : tr->points)
+          sh.points.emplace_back(p.x(), p.y(), static_cast<float>(grid_.z));
         v.scene.lines.push_back(std::move(sh));
       }
       add_shadow(v.scene, nd, v.camera);
     }
     add_obstacles(v.scene);
     add_robot(v.scene, q, 1.0f);
-    if (sim && settings_.ghost && !in_.ik_q.empty()) add_robot(v.scene, in_.ik_q[nearest_index(in_.ik_t_s, t)], 0.3f);
+    if (sim && settings_.ghost && !in_.ik_q.empty())
+      add_robot(v.scene, in_.ik_q[nearest_index(in_.ik_t_s, t)], 0.3f);
     if (ik_trail.points.size() >= 2) v.scene.lines.push_back(ik_trail);
     if (sim_trail.points.size() >= 2) v.scene.lines.push_back(sim_trail);
     // The secondary task: an arrow along the desired tip direction / angle from the tip.
     if (in_.has_secondary() && !nd.empty()) {
       const Eigen::Vector3d tip = nd.back();
       const Eigen::Vector3d d = in_.secondary == core::SecondaryTask::TipAngle
-                                    ? Eigen::Vector3d(std::cos(in_.secondary_angle_rad), std::sin(in_.secondary_angle_rad), 0)
+                                    ? Eigen::Vector3d(std::cos(in_.secondary_angle_rad),
+                                                      std::sin(in_.secondary_angle_rad), 0)
                                     : in_.secondary_direction.normalized();
       double total = 0;
       for (const auto& seg : in_.robot.segments) total += seg.length_mm;
@@ -795,15 +862,18 @@ FrameDrawList Animation::frame(int frame) const {
       const double head = 0.28 * len;
       const Color c = th.role(Role::Secondary);
       v.scene.lines.push_back({{f3(tip + d * 1.3 * link_radius_), f3(end)}, c, 2.0f * lw, 0});
-      v.scene.lines.push_back({{f3(end - d * head + side * 0.45 * head), f3(end), f3(end - d * head - side * 0.45 * head)},
-                               c, 2.0f * lw, 0});
+      v.scene.lines.push_back({{f3(end - d * head + side * 0.45 * head), f3(end),
+                                f3(end - d * head - side * 0.45 * head)},
+                               c,
+                               2.0f * lw,
+                               0});
     }
     // The current target: a ring over everything.
     if (!in_.path_mm.empty()) {
       const float r = std::max(0.55f * layout_.text_px,
                                static_cast<float>(1.9 * link_radius_ * v.camera.pixels_per_mm()));
-      v.scene.markers.push_back({f3(in_.path_mm[nearest_index(in_.path_t_s, t)]), r, th.role(Role::Target),
-                                 th.background.with_alpha(0.9f)});
+      v.scene.markers.push_back({f3(in_.path_mm[nearest_index(in_.path_t_s, t)]), r,
+                                 th.role(Role::Target), th.background.with_alpha(0.9f)});
     }
     out.views.push_back(std::move(v));
     out.texts.insert(out.texts.end(), vs->texts.begin(), vs->texts.end());
@@ -811,12 +881,14 @@ FrameDrawList Animation::frame(int frame) const {
   }
 
   if (panel_) {
-    out.figures.push_back({panel_, static_cast<float>(layout_.panel_x), static_cast<float>(layout_.title_h), 1.0f});
+    out.figures.push_back(
+        {panel_, static_cast<float>(layout_.panel_x), static_cast<float>(layout_.title_h), 1.0f});
     out.cursor_s = t;
   }
   if (!title_.text.empty()) out.texts.push_back(title_);
   if (!time_box_.empty()) {
-    TextItem time{time_text(time_with_name_ ? in_.scene_name : "", t, t1_), time_box_, time_px_, th.muted, TextKind::Time};
+    TextItem time{time_text(time_with_name_ ? in_.scene_name : "", t, t1_), time_box_, time_px_,
+                  th.muted, TextKind::Time};
     const float w = std::ceil(TextMetrics::embedded().width(time.text, time_px_));
     time.box.x0 = time.box.x1 - w;
     out.texts.push_back(std::move(time));

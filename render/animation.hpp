@@ -32,7 +32,7 @@ class Animation {
   Animation(AnimationInput input, const RenderConfig& settings);
 
   int frame_count() const { return frames_; }
-  double frame_time(int frame) const;      // s
+  double frame_time(int frame) const;  // s
   double duration_s() const { return t1_ - t0_; }
   // The draw list of one frame (0 <= frame < frame_count()).
   FrameDrawList frame(int frame) const;
@@ -54,7 +54,8 @@ class Animation {
   const AnimationInput& input() const { return in_; }
   // Radius of the drawn links (mm); joints are 1.3x, the base disc 2.6x this.
   float link_radius_mm() const { return link_radius_; }
-  // What the frames leave out and why (e.g. a frame too small for the whole plot panel), one line each.
+  // What the frames leave out and why (e.g. a frame too small for the whole plot panel), one line
+  // each.
   const std::vector<std::string>& notes() const { return notes_; }
   const Theme& theme() const { return *theme_; }
   ~Animation();
@@ -64,13 +65,15 @@ class Animation {
   void add_robot(SceneDrawList& scene, const core::Configuration& q, float alpha) const;
   // The obstacles, shaded and translucent (the same in every view and frame).
   void add_obstacles(SceneDrawList& scene) const;
-  void add_shadow(SceneDrawList& scene, const std::vector<Eigen::Vector3d>& nodes, const Camera& cam) const;
+  void add_shadow(SceneDrawList& scene, const std::vector<Eigen::Vector3d>& nodes,
+                  const Camera& cam) const;
   // The grid, axes, tick and axis labels, caption and legend of a view seen by `cam`, avoiding
   // `robot` (the robot's screen region, frame pixels).
   void decorate(ViewState& vs, const Camera& cam, const CoverageMask& robot) const;
   Camera camera_at(const ViewState& vs, int frame) const;
   CoverageMask robot_mask(const View& v, const Camera& cam, int first_frame, int last_frame) const;
-  // The ground grid (mm): lines every `step` over [x0, x1] x [y0, y1] at height z; walls up to z_top.
+  // The ground grid (mm): lines every `step` over [x0, x1] x [y0, y1] at height z; walls up to
+  // z_top.
   struct GridSpec {
     double step = 10, x0 = 0, x1 = 0, y0 = 0, y1 = 0, z = 0, z_top = 0, z_step = 10;
   };

@@ -63,7 +63,8 @@ const std::vector<std::string>& camera_preset_names() {
 }
 
 Eigen::Vector3d ViewSpec::eye_direction() const {
-  const double az = azimuth_deg * std::numbers::pi / 180.0, el = elevation_deg * std::numbers::pi / 180.0;
+  const double az = azimuth_deg * std::numbers::pi / 180.0,
+               el = elevation_deg * std::numbers::pi / 180.0;
   return {std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el)};
 }
 
@@ -85,7 +86,8 @@ Result<ViewSpec> preset_view(const std::string& preset) {
   return v;
 }
 
-Camera frame_box(const ViewSpec& spec, const Bounds& box_in, int width, int height, const Margins& m) {
+Camera frame_box(const ViewSpec& spec, const Bounds& box_in, int width, int height,
+                 const Margins& m) {
   Bounds box = box_in;
   if (box.empty()) box.extend(Eigen::Vector3d::Zero());
   Camera cam;
@@ -95,13 +97,16 @@ Camera frame_box(const ViewSpec& spec, const Bounds& box_in, int width, int heig
   cam.fov_y_deg = spec.fov_deg;
   const Eigen::Vector3d dir = spec.eye_direction();
   const double az = spec.azimuth_deg * std::numbers::pi / 180.0;
-  // Looking straight down the vertical: screen-up is the horizontal direction away from the eye's azimuth.
-  cam.up = std::abs(dir.z()) > 0.9999 ? Eigen::Vector3d(-std::cos(az), -std::sin(az), 0.0) : Eigen::Vector3d::UnitZ();
+  // Looking straight down the vertical: screen-up is the horizontal direction away from the eye's
+  // azimuth.
+  cam.up = std::abs(dir.z()) > 0.9999 ? Eigen::Vector3d(-std::cos(az), -std::sin(az), 0.0)
+                                      : Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d right = (-dir).cross(cam.up).normalized(), upv = right.cross(-dir);
   const double R = std::max(box.radius(), 10.0);
   const double W = width, H = std::max(1, height);
   const double aw = std::max(W - m.left - m.right, 8.0), ah = std::max(H - m.top - m.bottom, 8.0);
-  const double cx = 0.5 * (m.left - m.right), cy = 0.5 * (m.top - m.bottom);  // free region's centre - viewport's (px)
+  const double cx = 0.5 * (m.left - m.right),
+               cy = 0.5 * (m.top - m.bottom);  // free region's centre - viewport's (px)
   std::vector<Eigen::Vector3d> corners;
   for (int c = 0; c < 8; ++c)
     corners.emplace_back((c & 1) ? box.hi.x() : box.lo.x(), (c & 2) ? box.hi.y() : box.lo.y(),
@@ -134,7 +139,8 @@ Camera frame_box(const ViewSpec& spec, const Bounds& box_in, int width, int heig
   } else {
     const double f_px = 0.5 * H / std::tan(0.5 * spec.fov_deg * std::numbers::pi / 180.0);
     // The corners' pixel box seen from target + dir * d; false when a corner is behind the eye.
-    auto pixel_box = [&](const Eigen::Vector3d& tgt, double d, double& x0, double& y0, double& x1, double& y1) {
+    auto pixel_box = [&](const Eigen::Vector3d& tgt, double d, double& x0, double& y0, double& x1,
+                         double& y1) {
       const Eigen::Vector3d eye = tgt + dir * d;
       x0 = y0 = 1e300;
       x1 = y1 = -1e300;
@@ -152,7 +158,8 @@ Camera frame_box(const ViewSpec& spec, const Bounds& box_in, int width, int heig
     };
     auto fits = [&](const Eigen::Vector3d& tgt, double d) {
       double x0, y0, x1, y1;
-      return pixel_box(tgt, d, x0, y0, x1, y1) && x0 >= m.left && x1 <= W - m.right && y0 >= m.top && y1 <= H - m.bottom;
+      return pixel_box(tgt, d, x0, y0, x1, y1) && x0 >= m.left && x1 <= W - m.right &&
+             y0 >= m.top && y1 <= H - m.bottom;
     };
     for (int round = 0; round < (spec.target_mm ? 1 : 4); ++round) {
       double lo = 0.05 * R, hi = 1000 * R;

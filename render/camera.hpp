@@ -16,7 +16,10 @@ struct Bounds {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300);
   Eigen::Vector3d hi = Eigen::Vector3d::Constant(-1e300);
   bool empty() const { return lo.x() > hi.x(); }
-  void extend(const Eigen::Vector3d& p) { lo = lo.cwiseMin(p); hi = hi.cwiseMax(p); }
+  void extend(const Eigen::Vector3d& p) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
   Eigen::Vector3d center() const { return 0.5 * (lo + hi); }
   double radius() const { return 0.5 * (hi - lo).norm(); }
 };
@@ -26,8 +29,8 @@ struct Camera {
   Eigen::Vector3d target = Eigen::Vector3d::Zero();
   Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   bool orthographic = false;
-  double fov_y_deg = 35.0;     // perspective
-  double ortho_half_h = 100;   // orthographic: half the visible height (mm)
+  double fov_y_deg = 35.0;    // perspective
+  double ortho_half_h = 100;  // orthographic: half the visible height (mm)
   double near_mm = 1.0, far_mm = 10000.0;
   int width = 640, height = 480;  // viewport size in pixels
 
@@ -51,16 +54,16 @@ const std::vector<std::string>& camera_preset_names();  // iso, top, front, side
 struct ViewSpec {
   double azimuth_deg = -51.34, elevation_deg = 27.97;  // iso: the eye towards (1, -1.25, 0.85)
   bool orthographic = false;
-  double fov_deg = 35.0;                    // perspective: vertical field of view
-  double zoom = 1.0;                        // > 1 magnifies
-  std::optional<double> distance_mm;        // eye to target; unset: as close as the fit allows
-  std::optional<Eigen::Vector3d> target_mm; // unset: centred on the framed box
+  double fov_deg = 35.0;                     // perspective: vertical field of view
+  double zoom = 1.0;                         // > 1 magnifies
+  std::optional<double> distance_mm;         // eye to target; unset: as close as the fit allows
+  std::optional<Eigen::Vector3d> target_mm;  // unset: centred on the framed box
   // The unit vector from the target towards the eye.
   Eigen::Vector3d eye_direction() const;
 };
 
-// The preset's view: iso (perspective), front (from -y), side (from +x), top and plane (from +z, y up;
-// all three orthographic). InvalidInput for an unknown name (the message lists the presets).
+// The preset's view: iso (perspective), front (from -y), side (from +x), top and plane (from +z, y
+// up; all three orthographic). InvalidInput for an unknown name (the message lists the presets).
 Result<ViewSpec> preset_view(const std::string& preset);
 
 // Pixels kept free at a viewport's edges (room for tick labels).
@@ -71,7 +74,8 @@ struct Margins {
 // A camera from `spec` that shows every corner of `box` inside the viewport less the margins, as
 // large as that allows (then times zoom), the box's projection centred there unless the spec sets
 // the target (then the distance alone is fitted, or taken from distance_mm).
-Camera frame_box(const ViewSpec& spec, const Bounds& box, int width, int height, const Margins& margins = {});
+Camera frame_box(const ViewSpec& spec, const Bounds& box, int width, int height,
+                 const Margins& margins = {});
 
 // frame_box(preset_view(preset)) with a margin of 6 % of the viewport's height on every side.
 Result<Camera> make_camera(const std::string& preset, const Bounds& box, int width, int height);

@@ -79,13 +79,13 @@ struct PlacedFigure {
 struct FrameDrawList {
   int width = 0, height = 0;
   Color background = Color::rgb(250, 250, 248);
-  bool transparent = false;           // clear to transparent (PNG stills); the colour stays the video's
+  bool transparent = false;  // clear to transparent (PNG stills); the colour stays the video's
   std::vector<View> views;
   std::vector<PlacedFigure> figures;  // frames: the plot panel; still plots: the plot
   double cursor_s = NAN;              // a cursor at this time on every time axis of figures[0]
   Color cursor = Color::rgb(34, 34, 34, 0.7f);
-  std::vector<FigLine> overlay;       // 2D lines in frame pixels over the views (legend swatches)
-  std::vector<TextItem> texts;        // title, time, captions, axis and tick labels, view legends
+  std::vector<FigLine> overlay;  // 2D lines in frame pixels over the views (legend swatches)
+  std::vector<TextItem> texts;   // title, time, captions, axis and tick labels, view legends
 };
 
 }  // namespace softik::render

@@ -127,7 +127,8 @@ std::string log_tick_text(int e) {
 // smallest that leaves at most `target` + 1.
 std::vector<double> log_ticks(double lo, double hi, int target) {
   std::vector<double> out;
-  const int e0 = static_cast<int>(std::ceil(lo - 1e-9)), e1 = static_cast<int>(std::floor(hi + 1e-9));
+  const int e0 = static_cast<int>(std::ceil(lo - 1e-9)),
+            e1 = static_cast<int>(std::floor(hi + 1e-9));
   for (int step : {1, 2, 3, 5, 10, 20, 50}) {
     out.clear();
     for (int e = e0; e <= e1; ++e)
@@ -164,7 +165,8 @@ void decimate_columns(std::vector<Eigen::Vector2f>& pts) {
     }
     if (j == i) ++j;
     if (!monotone || j - i <= 2) {
-      out.insert(out.end(), pts.begin() + static_cast<std::ptrdiff_t>(i), pts.begin() + static_cast<std::ptrdiff_t>(j));
+      out.insert(out.end(), pts.begin() + static_cast<std::ptrdiff_t>(i),
+                 pts.begin() + static_cast<std::ptrdiff_t>(j));
     } else {
       out.push_back(pts[std::min(lo, hi)]);
       if (lo != hi) out.push_back(pts[std::max(lo, hi)]);
@@ -221,8 +223,11 @@ void add_series(Figure& fig, int axes_index, const Series& s, float line_scale, 
       simplify(run, 0.1f);
       fig.lines.push_back({run, s.color, s.width * line_scale, s.dash * line_scale, axes_index});
     } else if (run.size() == 1) {  // an isolated point: a short tick so it shows
-      fig.lines.push_back({{run[0] - Eigen::Vector2f(0.8f, 0), run[0] + Eigen::Vector2f(0.8f, 0)}, s.color,
-                           s.width * line_scale, 0, axes_index});
+      fig.lines.push_back({{run[0] - Eigen::Vector2f(0.8f, 0), run[0] + Eigen::Vector2f(0.8f, 0)},
+                           s.color,
+                           s.width * line_scale,
+                           0,
+                           axes_index});
     }
     run.clear();
   };
@@ -241,14 +246,15 @@ void add_series(Figure& fig, int axes_index, const Series& s, float line_scale, 
 
 // [SECTION] axes --------------------------------------------------------------------------------
 struct AxesText {
-  bool x_ticks = true;   // tick labels under the area
+  bool x_ticks = true;  // tick labels under the area
   bool y_ticks = true;
   std::string x_unit_suffix;  // appended to the last x tick ("s") when there is no x label
 };
 
 // Grid, frame and series of axes `index` (already in fig.axes), tick labels through `layout`.
 void draw_axes(Figure& fig, int index, const PlotSpec& spec, const std::vector<double>& xticks,
-               const std::vector<double>& yticks, const Theme& th, float t, TextLayout& layout, const AxesText& opt) {
+               const std::vector<double>& yticks, const Theme& th, float t, TextLayout& layout,
+               const AxesText& opt) {
   const Axes ax = fig.axes[index];
   const Rect& a = ax.area;
   for (double v : yticks) {
@@ -263,20 +269,32 @@ void draw_axes(Figure& fig, int index, const PlotSpec& spec, const std::vector<d
   }
   for (const Series& s : spec.series) add_series(fig, index, s, th.line_scale, spec.time_axis);
   fig.lines.push_back({{{a.x0, a.y0}, {a.x1, a.y0}, {a.x1, a.y1}, {a.x0, a.y1}, {a.x0, a.y0}},
-                       th.plot_frame, 1.0f, 0, -1});
+                       th.plot_frame,
+                       1.0f,
+                       0,
+                       -1});
   layout.block(a);
   // Tick labels: y right-aligned left of the area, x centred under it; a label that does not fit
   // is dropped (its grid line stays).
   if (opt.y_ticks)
     for (double v : yticks) {
-      layout.place({axis_tick_text(v, ax.log_y, yticks), t, 0, {{a.x0 - 0.35f * t, ax.py(v), 1.0f, 0.5f}}, th.muted,
+      layout.place({axis_tick_text(v, ax.log_y, yticks),
+                    t,
+                    0,
+                    {{a.x0 - 0.35f * t, ax.py(v), 1.0f, 0.5f}},
+                    th.muted,
                     TextKind::TickLabel});
     }
   if (opt.x_ticks)
     for (std::size_t i = 0; i < xticks.size(); ++i) {
       std::string s = tick_text(xticks[i], xticks.size() > 1 ? xticks[1] - xticks[0] : 1.0);
       if (i + 1 == xticks.size() && !opt.x_unit_suffix.empty()) s += " " + opt.x_unit_suffix;
-      layout.place({s, t, 0, {{ax.px(xticks[i]), a.y1 + 0.25f * t, 0.5f, 0.0f}}, th.muted, TextKind::TickLabel});
+      layout.place({s,
+                    t,
+                    0,
+                    {{ax.px(xticks[i]), a.y1 + 0.25f * t, 0.5f, 0.0f}},
+                    th.muted,
+                    TextKind::TickLabel});
     }
 }
 
@@ -311,7 +329,8 @@ float row_width(const TextMetrics& m, const std::vector<LegendEntry>& es, float 
 
 // One legend entry with its swatch at (x, y_top): the text through the layout (false when it does
 // not fit: nothing is added).
-bool place_entry(Figure& fig, TextLayout& layout, const LegendEntry& e, float x, float y, float t, const Theme& th) {
+bool place_entry(Figure& fig, TextLayout& layout, const LegendEntry& e, float x, float y, float t,
+                 const Theme& th) {
   const float sw = swatch_len(t);
   const Rect swatch{x, y + 0.2f * t, x + sw, y + 0.8f * t};
   if (!layout.fits(swatch)) return false;
@@ -319,15 +338,18 @@ bool place_entry(Figure& fig, TextLayout& layout, const LegendEntry& e, float x,
       layout.place({e.label, t, 0, {{x + sw + 0.35f * t, y, 0, 0}}, th.ink, TextKind::Legend});
   if (!item) return false;
   const float my = std::round(y + 0.55f * t) + 0.5f;
-  fig.lines.push_back({{{x, my}, {x + sw, my}}, e.color, std::max(2.0f, e.width * 1.25f) * th.line_scale,
-                       e.dash * th.line_scale, -1});
+  fig.lines.push_back({{{x, my}, {x + sw, my}},
+                       e.color,
+                       std::max(2.0f, e.width * 1.25f) * th.line_scale,
+                       e.dash * th.line_scale,
+                       -1});
   layout.block(swatch);
   return true;
 }
 
 // A row of entries from x0 (left-aligned) or ending at x1 (right-aligned when x0 < 0).
-int place_row(Figure& fig, TextLayout& layout, const std::vector<LegendEntry>& es, float x, float y, float t,
-              const Theme& th) {
+int place_row(Figure& fig, TextLayout& layout, const std::vector<LegendEntry>& es, float x, float y,
+              float t, const Theme& th) {
   int placed = 0;
   for (const LegendEntry& e : es) {
     if (place_entry(fig, layout, e, x, y, t, th)) ++placed;
@@ -385,13 +407,15 @@ std::string tick_text(double v, double step) {
     std::snprintf(buf, sizeof buf, "%.2g", v);
     return buf;
   }
-  const int decimals = step >= 1 ? 0 : std::min(6, static_cast<int>(std::ceil(-std::log10(step) - 1e-9)));
+  const int decimals =
+      step >= 1 ? 0 : std::min(6, static_cast<int>(std::ceil(-std::log10(step) - 1e-9)));
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
   return buf;
 }
 
 // [SECTION] layout_plot -------------------------------------------------------------------------
-Figure layout_plot(const PlotSpec& spec, float W, float H, const FigureStyle& style, const TextMetrics& metrics) {
+Figure layout_plot(const PlotSpec& spec, float W, float H, const FigureStyle& style,
+                   const TextMetrics& metrics) {
   const Theme& th = style.theme ? *style.theme : theme_or_light("light");
   const float t = std::round(style.text_px), tt = std::round(style.text_px * kTitleScale);
   Figure fig = start_figure(W, H, style, th);
@@ -410,21 +434,26 @@ Figure layout_plot(const PlotSpec& spec, float W, float H, const FigureStyle& st
   if (equal && xr.valid() && yr.valid() &&
       std::min(xr.span(), yr.span()) < std::max(xr.span(), yr.span()) / 6.0)
     equal = false;
-  const std::string title = spec.title + (spec.equal_aspect && !equal ? " (axes not to scale)" : "");
+  const std::string title =
+      spec.title + (spec.equal_aspect && !equal ? " (axes not to scale)" : "");
 
   // Title, then the legend as a row under it when the row fits the width, else as a column.
   float top = m;
-  if (!title.empty() && layout.place({title, tt, t, {{m, top, 0, 0}}, th.ink, TextKind::PlotTitle, false, W - 2 * m}))
+  if (!title.empty() &&
+      layout.place({title, tt, t, {{m, top, 0, 0}}, th.ink, TextKind::PlotTitle, false, W - 2 * m}))
     top += tt + 0.45f * t;
-  const std::vector<LegendEntry> legend = spec.series.size() > 1 ? legend_entries(spec, false) : std::vector<LegendEntry>{};
+  const std::vector<LegendEntry> legend =
+      spec.series.size() > 1 ? legend_entries(spec, false) : std::vector<LegendEntry>{};
   float legend_col_w = 0;
-  for (const LegendEntry& e : legend) legend_col_w = std::max(legend_col_w, entry_width(metrics, e, t));
+  for (const LegendEntry& e : legend)
+    legend_col_w = std::max(legend_col_w, entry_width(metrics, e, t));
   const bool legend_row = !legend.empty() && row_width(metrics, legend, t) <= W - 2 * m - 3 * t;
   const float legend_top = top;
   if (legend_row) top += 1.4f * t;
 
   const double t_mid = xr.valid() ? 0.5 * (xr.lo + xr.hi) : 0;
-  const bool zoom = spec.steady_zoom && spec.time_axis && !log && xr.valid() && transient_flattens(spec, t_mid);
+  const bool zoom =
+      spec.steady_zoom && spec.time_axis && !log && xr.valid() && transient_flattens(spec, t_mid);
   if (zoom) top += 1.3f * t;  // the panels' captions
 
   // Margins from the tick labels' widths (estimated with the final ticks of a first guess).
@@ -437,14 +466,16 @@ Figure layout_plot(const PlotSpec& spec, float W, float H, const FigureStyle& st
   std::vector<double> yticks = axis_ticks(yr, log, ytarget);
   auto tick_col_width = [&](const std::vector<double>& ticks, bool lg) {
     float w = 0;
-    for (double v : ticks) w = std::max(w, std::ceil(metrics.width(axis_tick_text(v, lg, ticks), t)));
+    for (double v : ticks)
+      w = std::max(w, std::ceil(metrics.width(axis_tick_text(v, lg, ticks), t)));
     return w;
   };
   const float left = m + t + 0.6f * t + tick_col_width(yticks, log) + 0.35f * t;
   const float right = legend_row || legend.empty() ? m + 1.2f * t : m + legend_col_w + 1.0f * t;
   Rect area{std::round(left), std::round(top), std::round(W - right), std::round(H - bottom)};
   if (area.width() < 4 * t || area.height() < 3 * t) {
-    fig.notes.push_back("plot \"" + spec.stem + "\" does not fit " + std::to_string(static_cast<int>(W)) + "x" +
+    fig.notes.push_back("plot \"" + spec.stem + "\" does not fit " +
+                        std::to_string(static_cast<int>(W)) + "x" +
                         std::to_string(static_cast<int>(H)));
     fig.texts = layout.take();
     return fig;
@@ -468,7 +499,8 @@ Figure layout_plot(const PlotSpec& spec, float W, float H, const FigureStyle& st
     Range zx{t_mid, xr.hi};
     char cap[64];
     std::snprintf(cap, sizeof cap, "steady state, t >= %.3g s", t_mid);
-    panels.push_back({{area.x0 + main_w + std::round(gap), area.y0, area.x1, area.y1}, zx, late, cap});
+    panels.push_back(
+        {{area.x0 + main_w + std::round(gap), area.y0, area.x1, area.y1}, zx, late, cap});
   } else {
     panels.push_back({area, xr, yr, ""});
   }
@@ -482,14 +514,32 @@ Figure layout_plot(const PlotSpec& spec, float W, float H, const FigureStyle& st
     }
   }
   // Texts outside the plot areas first (they have priority over tick labels).
-  const std::string y_text = with_unit(spec.y_label, spec.y_unit), x_text = with_unit(spec.x_label, spec.x_unit);
-  layout.place({y_text, t, std::round(0.8f * t), {{m, 0.5f * (area.y0 + area.y1), 0, 0.5f}}, th.ink,
-                TextKind::AxisLabel, true, area.height()});
-  layout.place({x_text, t, std::round(0.8f * t), {{0.5f * (area.x0 + area.x1), H - m, 0.5f, 1.0f}}, th.ink,
-                TextKind::AxisLabel, false, area.width()});
+  const std::string y_text = with_unit(spec.y_label, spec.y_unit),
+                    x_text = with_unit(spec.x_label, spec.x_unit);
+  layout.place({y_text,
+                t,
+                std::round(0.8f * t),
+                {{m, 0.5f * (area.y0 + area.y1), 0, 0.5f}},
+                th.ink,
+                TextKind::AxisLabel,
+                true,
+                area.height()});
+  layout.place({x_text,
+                t,
+                std::round(0.8f * t),
+                {{0.5f * (area.x0 + area.x1), H - m, 0.5f, 1.0f}},
+                th.ink,
+                TextKind::AxisLabel,
+                false,
+                area.width()});
   for (const Panel& p : panels)
     if (!p.caption.empty())
-      layout.place({p.caption, t, 0, {{p.area.x0, p.area.y0 - 0.25f * t, 0, 1.0f}}, th.muted, TextKind::Legend});
+      layout.place({p.caption,
+                    t,
+                    0,
+                    {{p.area.x0, p.area.y0 - 0.25f * t, 0, 1.0f}},
+                    th.muted,
+                    TextKind::Legend});
   // Legend: the row under the title (left-aligned with the plot area), or a column on the right.
   int legend_placed = 0;
   if (legend_row) {
@@ -502,7 +552,8 @@ Figure layout_plot(const PlotSpec& spec, float W, float H, const FigureStyle& st
     }
   }
   if (legend_placed < static_cast<int>(legend.size()))
-    fig.notes.push_back("plot \"" + spec.stem + "\": " + std::to_string(legend.size() - legend_placed) +
+    fig.notes.push_back("plot \"" + spec.stem +
+                        "\": " + std::to_string(legend.size() - legend_placed) +
                         " legend entries left out (no room)");
   for (const Panel& p : panels) {
     Axes ax;
@@ -524,8 +575,8 @@ Figure layout_plot(const PlotSpec& spec, float W, float H, const FigureStyle& st
 }
 
 // [SECTION] layout_panel ------------------------------------------------------------------------
-Figure layout_panel(const std::vector<const PlotSpec*>& plots, double t0, double t1, float W, float H,
-                    const FigureStyle& style, const TextMetrics& metrics) {
+Figure layout_panel(const std::vector<const PlotSpec*>& plots, double t0, double t1, float W,
+                    float H, const FigureStyle& style, const TextMetrics& metrics) {
   const Theme& th = style.theme ? *style.theme : theme_or_light("light");
   Figure fig = start_figure(W, H, style, th);
   fig.title = "plot panel";
@@ -535,7 +586,8 @@ Figure layout_panel(const std::vector<const PlotSpec*>& plots, double t0, double
   const float m_pad = 0.5f;
   for (float t : {std::round(style.text_px), std::max(10.0f, std::round(style.text_px * 0.88f))}) {
     const float m = std::round(m_pad * t);
-    const float header = std::round(1.3f * t), xrow = std::round(1.35f * t), gap = std::round(0.45f * t);
+    const float header = std::round(1.3f * t), xrow = std::round(1.35f * t),
+                gap = std::round(0.45f * t);
     const float min_area = std::max(18.0f, 1.6f * t);
     for (std::size_t n = plots.size(); n >= 1; --n) {
       bool segments = false;
@@ -560,11 +612,16 @@ Figure layout_panel(const std::vector<const PlotSpec*>& plots, double t0, double
         pad_for_labels(yrs[i], cell - header - gap, t);
         yticks[i] = axis_ticks(yrs[i], logs[i], ytarget);
         for (double v : yticks[i])
-          tick_w = std::max(tick_w, std::ceil(metrics.width(axis_tick_text(v, logs[i], yticks[i]), t)));
+          tick_w =
+              std::max(tick_w, std::ceil(metrics.width(axis_tick_text(v, logs[i], yticks[i]), t)));
       }
-      const std::vector<double> tt = nice_ticks(t0, t1, std::clamp(static_cast<int>(W / (5.0f * t)), 2, 8));
-      const float last_w = tt.empty() ? 0 : metrics.width(tick_text(tt.back(), tt.size() > 1 ? tt[1] - tt[0] : 1.0), t);
-      const float x0 = std::round(m + tick_w + 0.4f * t), x1 = std::round(W - m - std::max(0.6f * t, 0.5f * last_w));
+      const std::vector<double> tt =
+          nice_ticks(t0, t1, std::clamp(static_cast<int>(W / (5.0f * t)), 2, 8));
+      const float last_w =
+          tt.empty() ? 0
+                     : metrics.width(tick_text(tt.back(), tt.size() > 1 ? tt[1] - tt[0] : 1.0), t);
+      const float x0 = std::round(m + tick_w + 0.4f * t),
+                  x1 = std::round(W - m - std::max(0.6f * t, 0.5f * last_w));
       if (x1 - x0 < 6 * t) break;
 
       // One legend for the per-segment series, on top.
@@ -583,8 +640,10 @@ Figure layout_panel(const std::vector<const PlotSpec*>& plots, double t0, double
         if (seg.size() > 1 && row_width(metrics, seg, t) > W - m - x0)
           for (std::size_t k = 1; k < seg.size(); ++k) seg[k].label = std::to_string(k + 1);
         const float seg_x = row_width(metrics, seg, t) > W - m - x0 ? m : x0;
-        const float seg_t = std::max(0.75f * t, std::min(t, t * (W - m - seg_x) / row_width(metrics, seg, t)));
-        if (place_row(fig, layout, seg, seg_x, y + 0.5f * (t - seg_t), seg_t, th) < static_cast<int>(seg.size()))
+        const float seg_t =
+            std::max(0.75f * t, std::min(t, t * (W - m - seg_x) / row_width(metrics, seg, t)));
+        if (place_row(fig, layout, seg, seg_x, y + 0.5f * (t - seg_t), seg_t, th) <
+            static_cast<int>(seg.size()))
           fig.notes.push_back("plot panel: the segment legend does not fit");
         y += legend_h;
       }
@@ -600,8 +659,10 @@ Figure layout_panel(const std::vector<const PlotSpec*>& plots, double t0, double
         ax.log_y = logs[i];
         fig.axes.push_back(ax);
         // Header: the short title with its unit, the plot's own legend right-aligned after it.
-        const std::string head = with_unit(p.short_title.empty() ? p.title : p.short_title, p.y_unit);
-        const TextItem* h = layout.place({head, t, 0, {{x0, cy, 0, 0}}, th.ink, TextKind::PlotTitle, false, x1 - x0});
+        const std::string head =
+            with_unit(p.short_title.empty() ? p.title : p.short_title, p.y_unit);
+        const TextItem* h = layout.place(
+            {head, t, 0, {{x0, cy, 0, 0}}, th.ink, TextKind::PlotTitle, false, x1 - x0});
         const std::vector<LegendEntry> own = legend_entries(p, true);
         if (!own.empty()) {
           const float lw = row_width(metrics, own, t);
@@ -617,23 +678,30 @@ Figure layout_panel(const std::vector<const PlotSpec*>& plots, double t0, double
           // The time axis' label under the y tick column, else at the right end of the tick row
           // (where it takes the last tick label's place).
           const float ly = ax.area.y1 + 0.25f * t;
-          layout.place({"t [s]", t, 0, {{x0 - 0.4f * t, ly, 1.0f, 0.0f}, {x1 + 0.5f * last_w, ly, 1.0f, 0.0f}}, th.ink,
+          layout.place({"t [s]",
+                        t,
+                        0,
+                        {{x0 - 0.4f * t, ly, 1.0f, 0.0f}, {x1 + 0.5f * last_w, ly, 1.0f, 0.0f}},
+                        th.ink,
                         TextKind::AxisLabel});
         }
         draw_axes(fig, static_cast<int>(fig.axes.size()) - 1, p, tt, yticks[i], th, t, layout, opt);
       }
       if (n < plots.size()) {
         std::string left_out;
-        for (std::size_t i = n; i < plots.size(); ++i) left_out += (left_out.empty() ? "" : ", ") + plots[i]->stem;
+        for (std::size_t i = n; i < plots.size(); ++i)
+          left_out += (left_out.empty() ? "" : ", ") + plots[i]->stem;
         fig.notes.push_back("plot panel: " + std::to_string(static_cast<int>(W)) + "x" +
-                            std::to_string(static_cast<int>(H)) + " px holds " + std::to_string(n) + " of " +
-                            std::to_string(plots.size()) + " plots (left out: " + left_out + "; plots/ has them all)");
+                            std::to_string(static_cast<int>(H)) + " px holds " + std::to_string(n) +
+                            " of " + std::to_string(plots.size()) +
+                            " plots (left out: " + left_out + "; plots/ has them all)");
       }
       fig.texts = layout.take();
       return fig;
     }
   }
-  fig.notes.push_back("plot panel: " + std::to_string(static_cast<int>(W)) + "x" + std::to_string(static_cast<int>(H)) +
+  fig.notes.push_back("plot panel: " + std::to_string(static_cast<int>(W)) + "x" +
+                      std::to_string(static_cast<int>(H)) +
                       " px is too small for any plot (plots/ has them all)");
   return fig;
 }

@@ -11,13 +11,16 @@ namespace softik::render {
 namespace {
 
 ImU32 to_u32(const Color& c) {
-  auto b = [](float v) { return static_cast<int>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+  auto b = [](float v) {
+    return static_cast<int>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+  };
   return IM_COL32(b(c.r), b(c.g), b(c.b), b(c.a));
 }
 
 // Dashes of `dash` px and gaps of the same length along the polyline (the pattern runs on across
 // vertices). The phase is kept within one period, so long lines cannot stall on rounding.
-void dashed_polyline(ImDrawList* dl, const std::vector<ImVec2>& pts, ImU32 col, float thick, float dash) {
+void dashed_polyline(ImDrawList* dl, const std::vector<ImVec2>& pts, ImU32 col, float thick,
+                     float dash) {
   if (!(dash > 0.05f)) {
     dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), col, ImDrawFlags_None, thick);
     return;
@@ -33,14 +36,18 @@ void dashed_polyline(ImDrawList* dl, const std::vector<ImVec2>& pts, ImU32 col, 
       const double step = std::min((on ? dash : 2.0 * dash) - phase, len - s);
       if (on) {
         const double s1 = s + step;
-        dl->AddLine(ImVec2(static_cast<float>(ax + (bx - ax) * s / len), static_cast<float>(ay + (by - ay) * s / len)),
-                    ImVec2(static_cast<float>(ax + (bx - ax) * s1 / len), static_cast<float>(ay + (by - ay) * s1 / len)),
+        dl->AddLine(ImVec2(static_cast<float>(ax + (bx - ax) * s / len),
+                           static_cast<float>(ay + (by - ay) * s / len)),
+                    ImVec2(static_cast<float>(ax + (bx - ax) * s1 / len),
+                           static_cast<float>(ay + (by - ay) * s1 / len)),
                     col, thick);
       }
       s += step;
       phase += step;
-      if (phase >= 2.0 * dash - 1e-9) phase = 0;
-      else if (on && phase >= dash - 1e-9) phase = dash;
+      if (phase >= 2.0 * dash - 1e-9)
+        phase = 0;
+      else if (on && phase >= dash - 1e-9)
+        phase = dash;
     }
   }
 }
@@ -86,25 +93,27 @@ void collect_text_sizes(const Figure& fig, float scale, std::vector<int>& sizes)
   for (const TextItem& t : fig.texts) sizes.push_back(static_cast<int>(std::lround(t.px * scale)));
 }
 
-void draw_text(ImDrawList* dl, const TextItem& item, const FontTable& fonts, float x, float y, float scale,
-               std::vector<DrawnText>* record) {
+void draw_text(ImDrawList* dl, const TextItem& item, const FontTable& fonts, float x, float y,
+               float scale, std::vector<DrawnText>* record) {
   ImFont* font = fonts.at(item.px * scale);
   if (!font || item.text.empty()) return;
   const float px = std::round(item.px * scale);
   const int v0 = dl->VtxBuffer.Size;
   const float bx = x + item.box.x0 * scale, by = y + item.box.y0 * scale;
   if (!item.vertical) {
-    dl->AddText(font, px, ImVec2(std::round(bx), std::round(by)), to_u32(item.color), item.text.c_str());
+    dl->AddText(font, px, ImVec2(std::round(bx), std::round(by)), to_u32(item.color),
+                item.text.c_str());
   } else {
     // Drawn level with its centre on the box's centre, then turned a quarter counter-clockwise
     // (reading bottom to top): (dx, dy) from the centre goes to (dy, -dx).
     const float w = font->CalcTextSizeA(px, 1e30f, 0.0f, item.text.c_str()).x;
-    const float cx = std::round(bx + 0.5f * item.box.width() * scale), cy = std::round(by + 0.5f * item.box.height() * scale);
+    const float cx = std::round(bx + 0.5f * item.box.width() * scale),
+                cy = std::round(by + 0.5f * item.box.height() * scale);
     // Level, the text may reach past the clip rectangle (whose glyphs ImGui would skip): no clip
     // while drawing it; the turned text lies inside its box.
     dl->PushClipRect(ImVec2(-1e5f, -1e5f), ImVec2(1e5f, 1e5f), false);
-    dl->AddText(font, px, ImVec2(std::round(cx - 0.5f * w), std::round(cy - 0.5f * px)), to_u32(item.color),
-                item.text.c_str());
+    dl->AddText(font, px, ImVec2(std::round(cx - 0.5f * w), std::round(cy - 0.5f * px)),
+                to_u32(item.color), item.text.c_str());
     dl->PopClipRect();
     for (int i = v0; i < dl->VtxBuffer.Size; ++i) {
       ImVec2& p = dl->VtxBuffer[i].pos;
@@ -115,7 +124,8 @@ void draw_text(ImDrawList* dl, const TextItem& item, const FontTable& fonts, flo
   record_since(dl, v0, item, record);
 }
 
-void draw_figure(ImDrawList* dl, const Figure& fig, const FontTable& fonts, const FigureDrawOptions& o) {
+void draw_figure(ImDrawList* dl, const Figure& fig, const FontTable& fonts,
+                 const FigureDrawOptions& o) {
   const float s = o.scale;
   auto P = [&](const Eigen::Vector2f& p) { return ImVec2(o.x + p.x() * s, o.y + p.y() * s); };
   if (o.part != FigurePart::Cursor) {
@@ -132,8 +142,11 @@ void draw_figure(ImDrawList* dl, const Figure& fig, const FontTable& fonts, cons
         const Rect& a = fig.axes[l.clip].area;
         dl->PushClipRect(P({a.x0, a.y0}), P({a.x1, a.y1}), true);
       }
-      if (l.dash > 0) dashed_polyline(dl, pts, to_u32(l.color), l.width * s, l.dash * s);
-      else dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), to_u32(l.color), ImDrawFlags_None, l.width * s);
+      if (l.dash > 0)
+        dashed_polyline(dl, pts, to_u32(l.color), l.width * s, l.dash * s);
+      else
+        dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), to_u32(l.color), ImDrawFlags_None,
+                        l.width * s);
       if (clip) dl->PopClipRect();
     }
     for (const TextItem& t : fig.texts) draw_text(dl, t, fonts, o.x, o.y, s, o.record);

@@ -33,19 +33,20 @@ struct FontTable {
 enum class FigurePart { All, Static, Cursor };
 
 struct FigureDrawOptions {
-  float x = 0, y = 0;      // the figure's top-left corner in frame pixels
-  float scale = 1;         // figure pixels to frame pixels (plots at a --dpi style scale)
+  float x = 0, y = 0;  // the figure's top-left corner in frame pixels
+  float scale = 1;     // figure pixels to frame pixels (plots at a --dpi style scale)
   FigurePart part = FigurePart::All;
-  double cursor_s = 0;     // with a finite value and part != Static: a cursor on every time axis
+  double cursor_s = 0;  // with a finite value and part != Static: a cursor on every time axis
   Color cursor;
   std::vector<DrawnText>* record = nullptr;
 };
 
-void draw_figure(ImDrawList* dl, const Figure& fig, const FontTable& fonts, const FigureDrawOptions& opt);
+void draw_figure(ImDrawList* dl, const Figure& fig, const FontTable& fonts,
+                 const FigureDrawOptions& opt);
 
 // A placed text (frame pixels: box offset by (x, y), then scaled).
-void draw_text(ImDrawList* dl, const TextItem& item, const FontTable& fonts, float x, float y, float scale,
-               std::vector<DrawnText>* record);
+void draw_text(ImDrawList* dl, const TextItem& item, const FontTable& fonts, float x, float y,
+               float scale, std::vector<DrawnText>* record);
 
 // Every whole pixel size the figure's texts need at `scale` (to bake before the frame).
 void collect_text_sizes(const Figure& fig, float scale, std::vector<int>& sizes);

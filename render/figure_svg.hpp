@@ -9,8 +9,10 @@
 
 namespace softik::render {
 
-// The figure as one <svg> element with a <title>; `id` prefixes its clip-path ids (unique per page).
-std::string figure_svg(const Figure& fig, std::string_view id, const TextMetrics& metrics = TextMetrics::embedded());
+// The figure as one <svg> element with a <title>; `id` prefixes its clip-path ids (unique per
+// page).
+std::string figure_svg(const Figure& fig, std::string_view id,
+                       const TextMetrics& metrics = TextMetrics::embedded());
 
 // Escapes & < > " ' for XML/HTML text and attributes.
 std::string xml_escape(std::string_view text);

@@ -127,11 +127,13 @@ PixelRect touched_pixels(const ImDrawList* dl, int w, int h) {
     for (unsigned k = 0; k + 3 <= cmd.ElemCount; k += 3) {
       const PixelRect t = triangle_pixels(dl, cmd, k);
       if (t.empty()) continue;
-      out = out.empty() ? t : PixelRect{std::min(out.x0, t.x0), std::min(out.y0, t.y0), std::max(out.x1, t.x1),
-                                        std::max(out.y1, t.y1)};
+      out = out.empty() ? t
+                        : PixelRect{std::min(out.x0, t.x0), std::min(out.y0, t.y0),
+                                    std::max(out.x1, t.x1), std::max(out.y1, t.y1)};
     }
   if (out.empty()) return {};
-  return {std::clamp(out.x0, 0, w), std::clamp(out.y0, 0, h), std::clamp(out.x1, 0, w), std::clamp(out.y1, 0, h)};
+  return {std::clamp(out.x0, 0, w), std::clamp(out.y0, 0, h), std::clamp(out.x1, 0, w),
+          std::clamp(out.y1, 0, h)};
 }
 
 // Whether any triangle in the draw list can touch a pixel of r.
@@ -143,7 +145,9 @@ bool touches(const ImDrawList* dl, const PixelRect& r) {
 }
 
 ImU32 to_u32(const Color& c) {
-  auto b = [](float v) { return static_cast<int>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+  auto b = [](float v) {
+    return static_cast<int>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+  };
   return IM_COL32(b(c.r), b(c.g), b(c.b), b(c.a));
 }
 
@@ -156,7 +160,7 @@ struct FrameRenderer::Impl {
   int msaa = 4;
   ImGuiContext* imgui = nullptr;
   bool backend_ready = false;  // ImGui's GL backend initialised
-  std::string font_data;  // ImGui keeps pointers into it
+  std::string font_data;       // ImGui keeps pointers into it
   std::map<int, ImFont*> fonts_by_px;
   FontTable fonts;
   GlProgram mesh_prog, line_prog;
@@ -187,7 +191,8 @@ struct FrameRenderer::Impl {
   PixelRect panel_rect;
   std::vector<std::uint8_t> readback;
   bool record_text = false;
-  std::vector<DrawnText> drawn_text, cached_panel_text;  // the last frame's texts; the cached panel's
+  std::vector<DrawnText> drawn_text,
+      cached_panel_text;  // the last frame's texts; the cached panel's
 
   ~Impl() {
     if (!gl) return;
@@ -215,8 +220,8 @@ struct FrameRenderer::Impl {
     if (w == fb_w && h == fb_h && mw == ms_w && mh == ms_h) return Status::success();
     release_framebuffers();
     if (w > gl->max_size() || h > gl->max_size())
-      return invalid_input("frame " + std::to_string(w) + "x" + std::to_string(h) + " exceeds the GL maximum " +
-                           std::to_string(gl->max_size()));
+      return invalid_input("frame " + std::to_string(w) + "x" + std::to_string(h) +
+                           " exceeds the GL maximum " + std::to_string(gl->max_size()));
     mw = std::max(mw, 1);
     mh = std::max(mh, 1);
     rb_color_ms.reset(gen_renderbuffer());
@@ -224,13 +229,16 @@ struct FrameRenderer::Impl {
     glRenderbufferStorageMultisample(GL_RENDERBUFFER, msaa > 1 ? msaa : 0, GL_RGBA8, mw, mh);
     rb_depth.reset(gen_renderbuffer());
     glBindRenderbuffer(GL_RENDERBUFFER, rb_depth.get());
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, msaa > 1 ? msaa : 0, GL_DEPTH_COMPONENT24, mw, mh);
+    glRenderbufferStorageMultisample(GL_RENDERBUFFER, msaa > 1 ? msaa : 0, GL_DEPTH_COMPONENT24, mw,
+                                     mh);
     fbo_ms.reset(gen_framebuffer());
     glBindFramebuffer(GL_FRAMEBUFFER, fbo_ms.get());
-    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, rb_color_ms.get());
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                              rb_color_ms.get());
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, rb_depth.get());
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-      return runtime_error("multisample framebuffer incomplete (" + std::to_string(w) + "x" + std::to_string(h) + ")");
+      return runtime_error("multisample framebuffer incomplete (" + std::to_string(w) + "x" +
+                           std::to_string(h) + ")");
     // Single-sample RGBA8 targets: the resolve (what is read back) and the cached plot panel.
     auto color_target = [w, h](GlRenderbuffer& rb, GlFramebuffer& fbo) {
       rb.reset(gen_renderbuffer());
@@ -242,7 +250,8 @@ struct FrameRenderer::Impl {
       return glCheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
     };
     if (!color_target(rb_res, fbo_res)) return runtime_error("resolve framebuffer incomplete");
-    if (!color_target(rb_panel, fbo_panel)) return runtime_error("plot panel framebuffer incomplete");
+    if (!color_target(rb_panel, fbo_panel))
+      return runtime_error("plot panel framebuffer incomplete");
     fb_w = w;
     fb_h = h;
     ms_w = mw;
@@ -264,8 +273,9 @@ struct FrameRenderer::Impl {
       ImFontConfig cfg;
       cfg.FontDataOwnedByAtlas = false;
       cfg.OversampleH = 2;
-      ImFont* f = io.Fonts->AddFontFromMemoryTTF(font_data.data(), static_cast<int>(font_data.size()),
-                                                 static_cast<float>(px), &cfg, text_glyph_ranges());
+      ImFont* f =
+          io.Fonts->AddFontFromMemoryTTF(font_data.data(), static_cast<int>(font_data.size()),
+                                         static_cast<float>(px), &cfg, text_glyph_ranges());
       if (!f) continue;
       fonts_by_px[px] = f;
       added = true;
@@ -298,7 +308,8 @@ struct FrameRenderer::Impl {
       const Mesh& mesh = meshes[xs[i].level];
       glBindVertexArray(mesh.vao.get());
       glBindBuffer(GL_ARRAY_BUFFER, vbo_inst.get());
-      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(inst.size() * sizeof(Instance)), inst.data(), GL_STREAM_DRAW);
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(inst.size() * sizeof(Instance)),
+                   inst.data(), GL_STREAM_DRAW);
       glDrawArraysInstanced(GL_TRIANGLES, 0, mesh.count, static_cast<GLsizei>(inst.size()));
       i = j;
     }
@@ -311,14 +322,17 @@ struct FrameRenderer::Impl {
     std::vector<Placed> cyl, sph;
     const Eigen::Matrix4d vm = v.camera.view();
     const Camera& cam = v.camera;
-    const double focal_px = cam.orthographic ? 0.5 * cam.height / cam.ortho_half_h
-                                             : 0.5 * cam.height / std::tan(0.5 * cam.fov_y_deg * std::numbers::pi / 180.0);
+    const double focal_px =
+        cam.orthographic
+            ? 0.5 * cam.height / cam.ortho_half_h
+            : 0.5 * cam.height / std::tan(0.5 * cam.fov_y_deg * std::numbers::pi / 180.0);
     auto depth = [&](const Eigen::Vector3f& p) {
       return static_cast<float>((vm * p.cast<double>().homogeneous()).z());
     };
     // Pixels per mm at view depth z (negative in front of the camera).
     auto px_per_mm = [&](float z) {
-      return static_cast<float>(cam.orthographic ? focal_px : focal_px / std::max(-static_cast<double>(z), 1e-3));
+      return static_cast<float>(
+          cam.orthographic ? focal_px : focal_px / std::max(-static_cast<double>(z), 1e-3));
     };
     for (const auto& c : v.scene.cylinders) {
       if ((c.color.a < 1.0f) != translucent) continue;
@@ -328,13 +342,15 @@ struct FrameRenderer::Impl {
       const float za = depth(c.a), zb = depth(c.b);
       const int level = mesh_level(c.radius * std::max(px_per_mm(za), px_per_mm(zb)));
       cyl.push_back({depth(0.5f * (c.a + c.b)), level,
-                     make_instance(frame_from_axis(d / len), Eigen::Vector3f(c.radius, c.radius, len), c.a, c.color)});
+                     make_instance(frame_from_axis(d / len),
+                                   Eigen::Vector3f(c.radius, c.radius, len), c.a, c.color)});
     }
     for (const auto& s : v.scene.spheres) {
       if ((s.color.a < 1.0f) != translucent) continue;
       const float z = depth(s.center);
       sph.push_back({z, mesh_level(s.radius * px_per_mm(z)),
-                     make_instance(Eigen::Matrix3f::Identity(), Eigen::Vector3f::Constant(s.radius), s.center, s.color)});
+                     make_instance(Eigen::Matrix3f::Identity(), Eigen::Vector3f::Constant(s.radius),
+                                   s.center, s.color)});
     }
     std::vector<Placed> bxs;
     for (const auto& b : v.scene.boxes) {
@@ -342,12 +358,15 @@ struct FrameRenderer::Impl {
       bxs.push_back({depth(b.center), 0, make_instance(b.axes, b.half_size, b.center, b.color)});
     }
     if (translucent)
-      std::stable_sort(bxs.begin(), bxs.end(), [](const Placed& a, const Placed& b) { return a.depth < b.depth; });
+      std::stable_sort(bxs.begin(), bxs.end(),
+                       [](const Placed& a, const Placed& b) { return a.depth < b.depth; });
     for (auto* xs : {&cyl, &sph}) {
       if (translucent)
-        std::stable_sort(xs->begin(), xs->end(), [](const Placed& a, const Placed& b) { return a.depth < b.depth; });
+        std::stable_sort(xs->begin(), xs->end(),
+                         [](const Placed& a, const Placed& b) { return a.depth < b.depth; });
       else  // any order: group the levels
-        std::stable_sort(xs->begin(), xs->end(), [](const Placed& a, const Placed& b) { return a.level < b.level; });
+        std::stable_sort(xs->begin(), xs->end(),
+                         [](const Placed& a, const Placed& b) { return a.level < b.level; });
     }
     draw_meshes(cyl, cylinders);
     draw_meshes(sph, spheres);
@@ -361,7 +380,8 @@ struct FrameRenderer::Impl {
     glUseProgram(line_prog.get());
     glBindVertexArray(vao_line.get());
     glBindBuffer(GL_ARRAY_BUFFER, vbo_line.get());
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(verts.size() * sizeof(LineVertex)), verts.data(), GL_STREAM_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(verts.size() * sizeof(LineVertex)),
+                 verts.data(), GL_STREAM_DRAW);
     glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(verts.size()));
   }
 
@@ -391,12 +411,15 @@ struct FrameRenderer::Impl {
       return;
     glBindFramebuffer(GL_FRAMEBUFFER, fbo_panel.get());
     glViewport(0, 0, f.width, f.height);
-    if (f.transparent) glClearColor(0, 0, 0, 0);
-    else glClearColor(bg.r, bg.g, bg.b, 1.0f);
+    if (f.transparent)
+      glClearColor(0, 0, 0, 0);
+    else
+      glClearColor(bg.r, bg.g, bg.b, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT);
     ImDrawList* dl = begin_imgui_frame(f);
     cached_panel_text.clear();
-    draw_figure(dl, *p.figure, fonts, {p.x, p.y, p.scale, FigurePart::Static, NAN, f.cursor, &cached_panel_text});
+    draw_figure(dl, *p.figure, fonts,
+                {p.x, p.y, p.scale, FigurePart::Static, NAN, f.cursor, &cached_panel_text});
     panel_rect = touched_pixels(dl, f.width, f.height);
     ImGui::Render();
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
@@ -430,32 +453,37 @@ struct FrameRenderer::Impl {
     }
     for (std::size_t i = 1; i < f.views.size(); ++i) {
       const View& v = f.views[i];
-      dl->AddLine(ImVec2(v.x + 0.5f, v.y), ImVec2(v.x + 0.5f, v.y + v.height), to_u32(f.cursor.with_alpha(0.25f)), 1.0f);
+      dl->AddLine(ImVec2(v.x + 0.5f, v.y), ImVec2(v.x + 0.5f, v.y + v.height),
+                  to_u32(f.cursor.with_alpha(0.25f)), 1.0f);
     }
     std::vector<ImVec2> pts;
     for (const FigLine& l : f.overlay) {
       pts.clear();
       for (const auto& p : l.points) pts.emplace_back(p.x(), p.y());
-      if (pts.size() >= 2) dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), to_u32(l.color), ImDrawFlags_None, l.width);
+      if (pts.size() >= 2)
+        dl->AddPolyline(pts.data(), static_cast<int>(pts.size()), to_u32(l.color), ImDrawFlags_None,
+                        l.width);
     }
     for (const TextItem& t : f.texts) draw_text(dl, t, fonts, 0, 0, 1, rec);
     // The cached figure is drawn first, as a copy; that equals drawing it here when nothing drawn
     // so far (views, markers, texts) touches its pixels. Its cursor comes in the usual order.
     const bool copy_panel = cache && !intersect(panel_rect, views_box) && !touches(dl, panel_rect);
-    if (copy_panel && rec) rec->insert(rec->end(), cached_panel_text.begin(), cached_panel_text.end());
+    if (copy_panel && rec)
+      rec->insert(rec->end(), cached_panel_text.begin(), cached_panel_text.end());
     for (std::size_t i = 0; i < f.figures.size(); ++i) {
       const PlacedFigure& p = f.figures[i];
       if (!p.figure) continue;
       const FigurePart part = i == 0 && copy_panel ? FigurePart::Cursor : FigurePart::All;
-      draw_figure(dl, *p.figure, fonts, {p.x, p.y, p.scale, part, i == 0 ? f.cursor_s : NAN, f.cursor, rec});
+      draw_figure(dl, *p.figure, fonts,
+                  {p.x, p.y, p.scale, part, i == 0 ? f.cursor_s : NAN, f.cursor, rec});
     }
     ImGui::Render();
     if (copy_panel && !panel_rect.empty()) {
       const PixelRect& r = panel_rect;
       glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_panel.get());
       glBindFramebuffer(GL_DRAW_FRAMEBUFFER, fbo_res.get());
-      glBlitFramebuffer(r.x0, f.height - r.y1, r.x1, f.height - r.y0, r.x0, f.height - r.y1, r.x1, f.height - r.y0,
-                        GL_COLOR_BUFFER_BIT, GL_NEAREST);
+      glBlitFramebuffer(r.x0, f.height - r.y1, r.x1, f.height - r.y0, r.x0, f.height - r.y1, r.x1,
+                        f.height - r.y0, GL_COLOR_BUFFER_BIT, GL_NEAREST);
       glBindFramebuffer(GL_FRAMEBUFFER, fbo_res.get());
     }
     ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
@@ -502,11 +530,13 @@ Result<std::unique_ptr<FrameRenderer>> FrameRenderer::create(int msaa, int text_
     glBindVertexArray(mesh.vao.get());
     mesh.vbo.reset(gen_buffer());
     glBindBuffer(GL_ARRAY_BUFFER, mesh.vbo.get());
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(verts.size() * sizeof(MeshVertex)), verts.data(), GL_STATIC_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(verts.size() * sizeof(MeshVertex)),
+                 verts.data(), GL_STATIC_DRAW);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(MeshVertex), reinterpret_cast<void*>(0));
     glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(MeshVertex), reinterpret_cast<void*>(12));
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, sizeof(MeshVertex),
+                          reinterpret_cast<void*>(12));
     glBindBuffer(GL_ARRAY_BUFFER, m.vbo_inst.get());
     for (int a = 0; a < 6; ++a) {
       glEnableVertexAttribArray(2 + a);
@@ -546,9 +576,11 @@ Result<std::unique_ptr<FrameRenderer>> FrameRenderer::create(int msaa, int text_
   sized.height = std::max(16, text_height);
   const FrameLayout lay = frame_layout(sized);
   m.ensure_fonts({static_cast<int>(lay.text_px), static_cast<int>(std::round(1.1f * lay.text_px)),
-                  static_cast<int>(lay.title_px), static_cast<int>(std::round(1.15f * lay.text_px))});
+                  static_cast<int>(lay.title_px),
+                  static_cast<int>(std::round(1.15f * lay.text_px))});
   if (m.fonts.fonts.empty()) return runtime_error("cannot load the embedded font");
-  if (!ImGui_ImplOpenGL3_Init("#version 330 core")) return runtime_error("ImGui OpenGL3 backend failed to initialise");
+  if (!ImGui_ImplOpenGL3_Init("#version 330 core"))
+    return runtime_error("ImGui OpenGL3 backend failed to initialise");
   m.backend_ready = true;
   if (Status s = check_gl_errors("renderer setup"); !s.ok()) return s.error();
   return r;
@@ -586,8 +618,10 @@ Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
   // Transparent frames accumulate premultiplied colour over (0, 0, 0, 0): opaque meshes write
   // alpha 1, and straight-alpha sources blended with (SRC_ALPHA, 1 - SRC_ALPHA) for colour and
   // (1, 1 - SRC_ALPHA) for alpha give exactly premultiplied "over"; read back, it is divided out.
-  if (f.transparent) glClearColor(0, 0, 0, 0);
-  else glClearColor(f.background.r, f.background.g, f.background.b, 1.0f);
+  if (f.transparent)
+    glClearColor(0, 0, 0, 0);
+  else
+    glClearColor(f.background.r, f.background.g, f.background.b, 1.0f);
   glClearDepth(1.0);
   PixelRect drawn;  // in the box's coordinates: where the views' geometry may be
   if (any_view) {
@@ -604,10 +638,12 @@ Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
       const int vx = v.x - gx0, vy = f.height - v.y - v.height - gy0;
       // What the resolve has to cover (the rest of the box is background in every sample).
       if (PixelRect g = geometry_rect(v); !g.empty()) {
-        g = {std::max(vx + g.x0, 0), std::max(vy + g.y0, 0), std::min(vx + g.x1, bw), std::min(vy + g.y1, bh)};
+        g = {std::max(vx + g.x0, 0), std::max(vy + g.y0, 0), std::min(vx + g.x1, bw),
+             std::min(vy + g.y1, bh)};
         if (!g.empty()) {
           if (drawn.empty()) drawn = g;
-          drawn = {std::min(drawn.x0, g.x0), std::min(drawn.y0, g.y0), std::max(drawn.x1, g.x1), std::max(drawn.y1, g.y1)};
+          drawn = {std::min(drawn.x0, g.x0), std::min(drawn.y0, g.y0), std::max(drawn.x1, g.x1),
+                   std::max(drawn.y1, g.y1)};
         }
       }
       glViewport(vx, vy, v.width, v.height);
@@ -615,7 +651,8 @@ Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
       bool overlaps = false;
       for (std::size_t j = 0; j < i; ++j) {
         const View& u = f.views[j];
-        overlaps = overlaps || (v.x < u.x + u.width && u.x < v.x + v.width && v.y < u.y + u.height && u.y < v.y + v.height);
+        overlaps = overlaps || (v.x < u.x + u.width && u.x < v.x + v.width &&
+                                v.y < u.y + u.height && u.y < v.y + v.height);
       }
       if (overlaps) glClear(GL_DEPTH_BUFFER_BIT);
       glEnable(GL_DEPTH_TEST);
@@ -664,8 +701,8 @@ Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
     // elsewhere the box holds the background colour in every sample, as the clear just wrote.
     glBindFramebuffer(GL_READ_FRAMEBUFFER, m.fbo_ms.get());
     glBindFramebuffer(GL_DRAW_FRAMEBUFFER, m.fbo_res.get());
-    glBlitFramebuffer(drawn.x0, drawn.y0, drawn.x1, drawn.y1, gx0 + drawn.x0, gy0 + drawn.y0, gx0 + drawn.x1,
-                      gy0 + drawn.y1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBlitFramebuffer(drawn.x0, drawn.y0, drawn.x1, drawn.y1, gx0 + drawn.x0, gy0 + drawn.y0,
+                      gx0 + drawn.x1, gy0 + drawn.y1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
     glBindFramebuffer(GL_FRAMEBUFFER, m.fbo_res.get());
   }
   glDisable(GL_BLEND);
@@ -691,7 +728,10 @@ Status FrameRenderer::render(const FrameDrawList& f, Image& out) {
       for (std::size_t i = 0; i < words; ++i) {
         const unsigned a = src[4 * i + 3];
         for (int c = 0; c < 3; ++c)
-          dst[4 * i + c] = a == 0 ? 0 : static_cast<std::uint8_t>(std::min(255u, (src[4 * i + c] * 255u + a / 2) / a));
+          dst[4 * i + c] =
+              a == 0
+                  ? 0
+                  : static_cast<std::uint8_t>(std::min(255u, (src[4 * i + c] * 255u + a / 2) / a));
         dst[4 * i + 3] = static_cast<std::uint8_t>(a);
       }
     }

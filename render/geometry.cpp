@@ -18,7 +18,9 @@ ScreenPoint lerp(const ScreenPoint& a, const ScreenPoint& b, float t) {
 
 // [meshes] -------------------------------------------------------------------------------------
 
-float straddle_scale(int sides) { return 2.0f / (1.0f + std::cos(std::numbers::pi_v<float> / sides)); }
+float straddle_scale(int sides) {
+  return 2.0f / (1.0f + std::cos(std::numbers::pi_v<float> / sides));
+}
 
 // The level whose outline deviates by at most `tol_px` from a circle of radius r_px pixels.
 int mesh_level(float r_px, float tol_px) {
@@ -35,11 +37,14 @@ std::vector<MeshVertex> cylinder_mesh(int sides) {
   std::vector<MeshVertex> v;
   const float k = straddle_scale(sides);
   for (int i = 0; i < sides; ++i) {
-    const float a0 = 2 * std::numbers::pi_v<float> * i / sides, a1 = 2 * std::numbers::pi_v<float> * (i + 1) / sides;
+    const float a0 = 2 * std::numbers::pi_v<float> * i / sides,
+                a1 = 2 * std::numbers::pi_v<float> * (i + 1) / sides;
     const float n0x = std::cos(a0), n0y = std::sin(a0), n1x = std::cos(a1), n1y = std::sin(a1);
     const float c0 = k * n0x, s0 = k * n0y, c1 = k * n1x, s1 = k * n1y;
-    const MeshVertex q[4] = {{{c0, s0, 0}, {n0x, n0y, 0}}, {{c1, s1, 0}, {n1x, n1y, 0}},
-                             {{c1, s1, 1}, {n1x, n1y, 0}}, {{c0, s0, 1}, {n0x, n0y, 0}}};
+    const MeshVertex q[4] = {{{c0, s0, 0}, {n0x, n0y, 0}},
+                             {{c1, s1, 0}, {n1x, n1y, 0}},
+                             {{c1, s1, 1}, {n1x, n1y, 0}},
+                             {{c0, s0, 1}, {n0x, n0y, 0}}};
     for (int k : {0, 1, 2, 0, 2, 3}) v.push_back(q[k]);
     v.push_back({{0, 0, 1}, {0, 0, 1}});
     v.push_back({{c0, s0, 1}, {0, 0, 1}});
@@ -57,15 +62,24 @@ std::vector<MeshVertex> sphere_mesh(int slices) {
   const int stacks = slices / 2;
   const float k = straddle_scale(slices);
   auto at = [&](int i, int j) {
-    const float th = std::numbers::pi_v<float> * j / stacks, ph = 2 * std::numbers::pi_v<float> * i / slices;
+    const float th = std::numbers::pi_v<float> * j / stacks,
+                ph = 2 * std::numbers::pi_v<float> * i / slices;
     const float x = std::sin(th) * std::cos(ph), y = std::sin(th) * std::sin(ph), z = std::cos(th);
     return MeshVertex{{k * x, k * y, k * z}, {x, y, z}};
   };
   for (int j = 0; j < stacks; ++j)
     for (int i = 0; i < slices; ++i) {
       const MeshVertex a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
-      if (j > 0) { v.push_back(a); v.push_back(d); v.push_back(b); }
-      if (j < stacks - 1) { v.push_back(b); v.push_back(d); v.push_back(c); }
+      if (j > 0) {
+        v.push_back(a);
+        v.push_back(d);
+        v.push_back(b);
+      }
+      if (j < stacks - 1) {
+        v.push_back(b);
+        v.push_back(d);
+        v.push_back(c);
+      }
     }
   return v;
 }
@@ -90,7 +104,8 @@ std::vector<MeshVertex> box_mesh() {
   return v;
 }
 
-Instance make_instance(const Eigen::Matrix3f& r, const Eigen::Vector3f& s, const Eigen::Vector3f& o, const Color& c) {
+Instance make_instance(const Eigen::Matrix3f& r, const Eigen::Vector3f& s, const Eigen::Vector3f& o,
+                       const Color& c) {
   Instance in{};
   for (int i = 0; i < 3; ++i) {
     in.ax[i] = r(i, 0);
@@ -99,13 +114,17 @@ Instance make_instance(const Eigen::Matrix3f& r, const Eigen::Vector3f& s, const
     in.scale[i] = s[i];
     in.offset[i] = o[i];
   }
-  in.color[0] = c.r; in.color[1] = c.g; in.color[2] = c.b; in.color[3] = c.a;
+  in.color[0] = c.r;
+  in.color[1] = c.g;
+  in.color[2] = c.b;
+  in.color[3] = c.a;
   return in;
 }
 
 // A rotation whose z column is `axis` (unit).
 Eigen::Matrix3f frame_from_axis(const Eigen::Vector3f& axis) {
-  const Eigen::Vector3f helper = std::abs(axis.z()) < 0.9f ? Eigen::Vector3f::UnitZ() : Eigen::Vector3f::UnitX();
+  const Eigen::Vector3f helper =
+      std::abs(axis.z()) < 0.9f ? Eigen::Vector3f::UnitZ() : Eigen::Vector3f::UnitX();
   const Eigen::Vector3f x = helper.cross(axis).normalized();
   const Eigen::Vector3f y = axis.cross(x);
   Eigen::Matrix3f r;
@@ -158,7 +177,8 @@ PixelRect geometry_rect(const View& v) {
   for (const auto& line : v.scene.lines)
     for (std::size_t i = 1; i < line.points.size(); ++i) {
       // Segments with an end behind the eye are not drawn (draw_view_lines skips them).
-      const Eigen::Vector4f c0 = vp * line.points[i - 1].homogeneous(), c1 = vp * line.points[i].homogeneous();
+      const Eigen::Vector4f c0 = vp * line.points[i - 1].homogeneous(),
+                            c1 = vp * line.points[i].homogeneous();
       if (c0.w() <= 1e-6f || c1.w() <= 1e-6f) continue;
       add(line.points[i - 1], line.width_px * 0.5f + 2.0f);
       add(line.points[i], line.width_px * 0.5f + 2.0f);
@@ -175,8 +195,6 @@ PixelRect geometry_rect(const View& v) {
 }
 
 // [strokes] ------------------------------------------------------------------------------------
-
-
 
 // Drops points within `tol` px of the chord between the last kept point and a later one, whose
 // depth also stays within `ztol` (NDC) of the chord's (so two lines along the same path keep
@@ -203,17 +221,19 @@ void thin_polyline(std::vector<ScreenPoint>& pts, float tol, float ztol) {
     anchor = j - 1;
     if ((pts[anchor].s - out.back().s).squaredNorm() > 1e-8f) out.push_back(pts[anchor]);
   }
-  if ((pts.back().s - out.back().s).squaredNorm() > 1e-8f || out.size() == 1) out.push_back(pts.back());
+  if ((pts.back().s - out.back().s).squaredNorm() > 1e-8f || out.size() == 1)
+    out.push_back(pts.back());
   pts.swap(out);
 }
 
 // One stroke of half width hw (px) along pts as triangles: butt ends, miter joins (the quads of
 // neighbouring segments share their edge, so no gaps or overlaps), bevelled where the miter
 // would be longer than 2 hw (turns sharper than 120 degrees). `bias` is subtracted from depth.
-void emit_polyline(const std::vector<ScreenPoint>& pts, float hw, float W, float H, const float rgba[4], float bias,
-                   std::vector<LineVertex>& verts) {
+void emit_polyline(const std::vector<ScreenPoint>& pts, float hw, float W, float H,
+                   const float rgba[4], float bias, std::vector<LineVertex>& verts) {
   auto put = [&](const Eigen::Vector2f& p, float z) {
-    verts.push_back({{p.x() / (W * 0.5f), p.y() / (H * 0.5f), z - bias}, {rgba[0], rgba[1], rgba[2], rgba[3]}});
+    verts.push_back(
+        {{p.x() / (W * 0.5f), p.y() / (H * 0.5f), z - bias}, {rgba[0], rgba[1], rgba[2], rgba[3]}});
   };
   // Segment normals (left of the direction); degenerate segments were thinned away.
   std::vector<Eigen::Vector2f> normal;
@@ -250,7 +270,8 @@ void emit_polyline(const std::vector<ScreenPoint>& pts, float hw, float W, float
     put(b.s + end_off, b.z);
     if (bevel) {  // fill the outer wedge between the two segments' ends
       const Eigen::Vector2f d0 = b.s - a.s, d1 = pts[i + 2].s - b.s;
-      const float side = d0.x() * d1.y() - d0.y() * d1.x() > 0 ? -1.0f : 1.0f;  // left turn: outer is right
+      const float side =
+          d0.x() * d1.y() - d0.y() * d1.x() > 0 ? -1.0f : 1.0f;  // left turn: outer is right
       put(b.s, b.z);
       put(b.s + side * end_off, b.z);
       put(b.s + side * next_off, b.z);
@@ -260,65 +281,65 @@ void emit_polyline(const std::vector<ScreenPoint>& pts, float hw, float W, float
 }
 
 void stroke_view_lines(const View& v, std::vector<LineVertex>& verts) {
-    const Eigen::Matrix4f vp = v.camera.view_projection().cast<float>();
-    const float W = static_cast<float>(v.width), H = static_cast<float>(v.height);
-    std::vector<ScreenPoint> run, piece;
-    for (std::size_t li = 0; li < v.scene.lines.size(); ++li) {
-      const Polyline& line = v.scene.lines[li];
-      const float hw = line.width_px * 0.5f;
-      // Lines win the depth test against the surface they lie on (among themselves the GL pass
-      // draws them in order without writing depth: the later one is on top).
-      const float bias = 2e-5f;
-      const float rgba[4] = {line.color.r, line.color.g, line.color.b, line.color.a};
-      float phase = 0;
-      // Runs of points in front of the eye (a segment with an end behind it is not drawn).
-      for (std::size_t i = 0; i < line.points.size();) {
-        run.clear();
-        for (; i < line.points.size(); ++i) {
-          const Eigen::Vector4f c = vp * line.points[i].homogeneous();
-          if (c.w() <= 1e-6f) {
-            ++i;
-            break;
-          }
-          run.push_back({{c.x() / c.w() * W * 0.5f, c.y() / c.w() * H * 0.5f}, c.z() / c.w()});
+  const Eigen::Matrix4f vp = v.camera.view_projection().cast<float>();
+  const float W = static_cast<float>(v.width), H = static_cast<float>(v.height);
+  std::vector<ScreenPoint> run, piece;
+  for (std::size_t li = 0; li < v.scene.lines.size(); ++li) {
+    const Polyline& line = v.scene.lines[li];
+    const float hw = line.width_px * 0.5f;
+    // Lines win the depth test against the surface they lie on (among themselves the GL pass
+    // draws them in order without writing depth: the later one is on top).
+    const float bias = 2e-5f;
+    const float rgba[4] = {line.color.r, line.color.g, line.color.b, line.color.a};
+    float phase = 0;
+    // Runs of points in front of the eye (a segment with an end behind it is not drawn).
+    for (std::size_t i = 0; i < line.points.size();) {
+      run.clear();
+      for (; i < line.points.size(); ++i) {
+        const Eigen::Vector4f c = vp * line.points[i].homogeneous();
+        if (c.w() <= 1e-6f) {
+          ++i;
+          break;
         }
-        thin_polyline(run, 0.1f, 2.5e-7f);  // 0.1 px, 2 depth steps
-        if (run.size() < 2) continue;
-        if (line.dash_px <= 0) {
-          emit_polyline(run, hw, W, H, rgba, bias, verts);
-          continue;
-        }
-        // Dashes: pieces of the run that are "on", each drawn with its joins.
-        const float dash = line.dash_px;
-        piece.clear();
-        for (std::size_t k = 1; k < run.size(); ++k) {
-          const ScreenPoint& p0 = run[k - 1];
-          const ScreenPoint& p1 = run[k];
-          const float len = (p1.s - p0.s).norm();
-          float a = 0;
-          while (a < len) {
-            const float m = std::fmod(phase, 2 * dash);
-            const bool on = m < dash;
-            const float b = std::min(len, a + (on ? dash - m : 2 * dash - m));
-            if (on) {
-              if (piece.empty()) piece.push_back(lerp(p0, p1, a / len));
-              piece.push_back(lerp(p0, p1, b / len));
-              // A dash ends inside the segment; one reaching its end goes on into the next.
-              if (b < len || k + 1 == run.size()) {
-                emit_polyline(piece, hw, W, H, rgba, bias, verts);
-                piece.clear();
-              }
-            } else if (!piece.empty()) {
+        run.push_back({{c.x() / c.w() * W * 0.5f, c.y() / c.w() * H * 0.5f}, c.z() / c.w()});
+      }
+      thin_polyline(run, 0.1f, 2.5e-7f);  // 0.1 px, 2 depth steps
+      if (run.size() < 2) continue;
+      if (line.dash_px <= 0) {
+        emit_polyline(run, hw, W, H, rgba, bias, verts);
+        continue;
+      }
+      // Dashes: pieces of the run that are "on", each drawn with its joins.
+      const float dash = line.dash_px;
+      piece.clear();
+      for (std::size_t k = 1; k < run.size(); ++k) {
+        const ScreenPoint& p0 = run[k - 1];
+        const ScreenPoint& p1 = run[k];
+        const float len = (p1.s - p0.s).norm();
+        float a = 0;
+        while (a < len) {
+          const float m = std::fmod(phase, 2 * dash);
+          const bool on = m < dash;
+          const float b = std::min(len, a + (on ? dash - m : 2 * dash - m));
+          if (on) {
+            if (piece.empty()) piece.push_back(lerp(p0, p1, a / len));
+            piece.push_back(lerp(p0, p1, b / len));
+            // A dash ends inside the segment; one reaching its end goes on into the next.
+            if (b < len || k + 1 == run.size()) {
               emit_polyline(piece, hw, W, H, rgba, bias, verts);
               piece.clear();
             }
-            phase = std::fmod(phase + (b - a), 2 * dash);
-            a = b;
+          } else if (!piece.empty()) {
+            emit_polyline(piece, hw, W, H, rgba, bias, verts);
+            piece.clear();
           }
+          phase = std::fmod(phase + (b - a), 2 * dash);
+          a = b;
         }
-        if (piece.size() >= 2) emit_polyline(piece, hw, W, H, rgba, bias, verts);
       }
+      if (piece.size() >= 2) emit_polyline(piece, hw, W, H, rgba, bias, verts);
     }
+  }
 }
 
 }  // namespace softik::render

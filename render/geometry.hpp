@@ -1,7 +1,8 @@
 #pragma once
 // The renderer's CPU geometry, apart from GL so tests can check it without a context: meshes of the
-// unit cylinder and sphere in levels of detail, instance frames, the pixel box a view's geometry can
-// touch, and polylines as screen-space ribbons (thinned, mitred joins, dashes) in NDC triangles.
+// unit cylinder and sphere in levels of detail, instance frames, the pixel box a view's geometry
+// can touch, and polylines as screen-space ribbons (thinned, mitred joins, dashes) in NDC
+// triangles.
 #include <Eigen/Core>
 #include <vector>
 
@@ -17,7 +18,8 @@ struct MeshVertex {
 
 // The levels of detail: sides around (spheres: as many slices, half as many stacks).
 inline constexpr int kMeshLevels[] = {8, 10, 12, 16, 20, 24, 32, 48, 64};
-inline constexpr int kMeshLevelCount = static_cast<int>(sizeof(kMeshLevels) / sizeof(kMeshLevels[0]));
+inline constexpr int kMeshLevelCount =
+    static_cast<int>(sizeof(kMeshLevels) / sizeof(kMeshLevels[0]));
 
 // The polygon's vertices sit at 2 / (1 + cos(pi / sides)) of the radius, so that the outline
 // straddles the circle: its largest deviation from the round shape is then
@@ -39,7 +41,8 @@ std::vector<MeshVertex> box_mesh();
 struct Instance {
   float ax[3], ay[3], az[3], scale[3], offset[3], color[4];
 };
-Instance make_instance(const Eigen::Matrix3f& r, const Eigen::Vector3f& s, const Eigen::Vector3f& o, const Color& c);
+Instance make_instance(const Eigen::Matrix3f& r, const Eigen::Vector3f& s, const Eigen::Vector3f& o,
+                       const Color& c);
 // A rotation whose z column is `axis` (unit).
 Eigen::Matrix3f frame_from_axis(const Eigen::Vector3f& axis);
 
@@ -77,8 +80,8 @@ void thin_polyline(std::vector<ScreenPoint>& pts, float tol, float ztol);
 // mitred joins (neighbouring segments' quads share their edge: no gaps, no overlaps), bevelled
 // where the mitre would be longer than 2 hw (turns sharper than 120 degrees). `bias` is
 // subtracted from depth.
-void emit_polyline(const std::vector<ScreenPoint>& pts, float hw, float W, float H, const float rgba[4], float bias,
-                   std::vector<LineVertex>& verts);
+void emit_polyline(const std::vector<ScreenPoint>& pts, float hw, float W, float H,
+                   const float rgba[4], float bias, std::vector<LineVertex>& verts);
 
 // Every polyline of the view (projected, thinned, dashed, in order) as triangles, depth biased to
 // win against the surface a line lies on.

@@ -2,8 +2,8 @@
 #include "render/gl_context.hpp"
 
 #define GL_GLEXT_PROTOTYPES 1
-#include <GL/osmesa.h>
 #include <GL/glcorearb.h>
+#include <GL/osmesa.h>
 
 #include <malloc.h>
 
@@ -39,16 +39,24 @@ Result<std::unique_ptr<GlContext>> GlContext::create() {
   std::unique_ptr<GlContext> out(new GlContext());
   out->impl_ = std::make_unique<Impl>();
   for (int minor_major : {45, 33}) {
-    const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24,
-                           OSMESA_PROFILE, OSMESA_CORE_PROFILE,
-                           OSMESA_CONTEXT_MAJOR_VERSION, minor_major / 10,
-                           OSMESA_CONTEXT_MINOR_VERSION, minor_major % 10, 0};
+    const int attribs[] = {OSMESA_FORMAT,
+                           OSMESA_RGBA,
+                           OSMESA_DEPTH_BITS,
+                           24,
+                           OSMESA_PROFILE,
+                           OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION,
+                           minor_major / 10,
+                           OSMESA_CONTEXT_MINOR_VERSION,
+                           minor_major % 10,
+                           0};
     out->impl_->ctx = OSMesaCreateContextAttribs(attribs, nullptr);
     if (out->impl_->ctx) break;
   }
   if (!out->impl_->ctx)
-    return runtime_error("cannot create an OpenGL 3.3 core context with OSMesa (is libosmesa6 "
-                         "installed and is Mesa's llvmpipe available?)");
+    return runtime_error(
+        "cannot create an OpenGL 3.3 core context with OSMesa (is libosmesa6 "
+        "installed and is Mesa's llvmpipe available?)");
   if (Status s = out->make_current(); !s.ok()) return s.error();
 
   // What we got.
@@ -79,12 +87,23 @@ Status check_gl_errors(const char* where) {
   if (first == GL_NO_ERROR) return Status::success();
   const char* name = "GL error";
   switch (first) {
-    case GL_INVALID_ENUM: name = "GL_INVALID_ENUM"; break;
-    case GL_INVALID_VALUE: name = "GL_INVALID_VALUE"; break;
-    case GL_INVALID_OPERATION: name = "GL_INVALID_OPERATION"; break;
-    case GL_INVALID_FRAMEBUFFER_OPERATION: name = "GL_INVALID_FRAMEBUFFER_OPERATION"; break;
-    case GL_OUT_OF_MEMORY: name = "GL_OUT_OF_MEMORY"; break;
-    default: break;
+    case GL_INVALID_ENUM:
+      name = "GL_INVALID_ENUM";
+      break;
+    case GL_INVALID_VALUE:
+      name = "GL_INVALID_VALUE";
+      break;
+    case GL_INVALID_OPERATION:
+      name = "GL_INVALID_OPERATION";
+      break;
+    case GL_INVALID_FRAMEBUFFER_OPERATION:
+      name = "GL_INVALID_FRAMEBUFFER_OPERATION";
+      break;
+    case GL_OUT_OF_MEMORY:
+      name = "GL_OUT_OF_MEMORY";
+      break;
+    default:
+      break;
   }
   return runtime_error(std::string("OpenGL error ") + name + " during " + where);
 }

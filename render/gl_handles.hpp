@@ -6,7 +6,8 @@
 
 namespace softik::render {
 
-// One name of a kind deleted by Delete(1, &name) (buffers, vertex arrays, framebuffers, renderbuffers).
+// One name of a kind deleted by Delete(1, &name) (buffers, vertex arrays, framebuffers,
+// renderbuffers).
 template <void (*Delete)(GLsizei, const GLuint*)>
 class GlName {
  public:
@@ -55,10 +56,26 @@ class GlProgram {
   GLuint id_ = 0;
 };
 
-inline GLuint gen_buffer() { GLuint id = 0; glGenBuffers(1, &id); return id; }
-inline GLuint gen_vertex_array() { GLuint id = 0; glGenVertexArrays(1, &id); return id; }
-inline GLuint gen_framebuffer() { GLuint id = 0; glGenFramebuffers(1, &id); return id; }
-inline GLuint gen_renderbuffer() { GLuint id = 0; glGenRenderbuffers(1, &id); return id; }
+inline GLuint gen_buffer() {
+  GLuint id = 0;
+  glGenBuffers(1, &id);
+  return id;
+}
+inline GLuint gen_vertex_array() {
+  GLuint id = 0;
+  glGenVertexArrays(1, &id);
+  return id;
+}
+inline GLuint gen_framebuffer() {
+  GLuint id = 0;
+  glGenFramebuffers(1, &id);
+  return id;
+}
+inline GLuint gen_renderbuffer() {
+  GLuint id = 0;
+  glGenRenderbuffers(1, &id);
+  return id;
+}
 
 using GlBuffer = GlName<glDeleteBuffers>;
 using GlVertexArray = GlName<glDeleteVertexArrays>;

@@ -96,14 +96,17 @@ struct FrameJob {
   bool encode = true;
 };
 
-// Straight-alpha RGBA composited over an opaque colour (what the video shows of a transparent frame).
+// Straight-alpha RGBA composited over an opaque colour (what the video shows of a transparent
+// frame).
 void composite_over(const Image& img, const Color& bg, std::vector<std::uint8_t>& out) {
   out.resize(img.rgba.size());
-  const int b[3] = {static_cast<int>(std::lround(bg.r * 255)), static_cast<int>(std::lround(bg.g * 255)),
+  const int b[3] = {static_cast<int>(std::lround(bg.r * 255)),
+                    static_cast<int>(std::lround(bg.g * 255)),
                     static_cast<int>(std::lround(bg.b * 255))};
   for (std::size_t i = 0; i + 3 < img.rgba.size(); i += 4) {
     const int a = img.rgba[i + 3];
-    for (int c = 0; c < 3; ++c) out[i + c] = static_cast<std::uint8_t>((img.rgba[i + c] * a + b[c] * (255 - a) + 127) / 255);
+    for (int c = 0; c < 3; ++c)
+      out[i + c] = static_cast<std::uint8_t>((img.rgba[i + c] * a + b[c] * (255 - a) + 127) / 255);
     out[i + 3] = 255;
   }
 }
@@ -130,8 +133,8 @@ std::vector<int> key_frame_indices(int frames, int count) {
 int poster_frame_index(int frames) { return frames <= 1 ? 0 : (3 * (frames - 1)) / 4; }
 
 Result<media::RenderSummary> render_movie(const Animation& anim, const RenderConfig& s,
-                                          const std::filesystem::path& dir, const ProgressFn& progress,
-                                          media::Manifest* files) {
+                                          const std::filesystem::path& dir,
+                                          const ProgressFn& progress, media::Manifest* files) {
   if (Status v = validate(s); !v.ok()) return v.error();
   // GL first: without a context there is nothing to encode (never a black video).
   auto renderer = FrameRenderer::create(s.msaa, s.height);
@@ -139,9 +142,10 @@ Result<media::RenderSummary> render_movie(const Animation& anim, const RenderCon
   return render_movie(*renderer.value(), anim, s, dir, progress, true, files);
 }
 
-Result<media::RenderSummary> render_movie(FrameRenderer& gl, const Animation& anim, const RenderConfig& s,
-                                          const std::filesystem::path& dir, const ProgressFn& progress,
-                                          bool stills, media::Manifest* files) {
+Result<media::RenderSummary> render_movie(FrameRenderer& gl, const Animation& anim,
+                                          const RenderConfig& s, const std::filesystem::path& dir,
+                                          const ProgressFn& progress, bool stills,
+                                          media::Manifest* files) {
   if (Status v = validate(s); !v.ok()) return v.error();
 
   media::RenderSummary out;
@@ -231,8 +235,10 @@ Result<media::RenderSummary> render_movie(FrameRenderer& gl, const Animation& an
     if (error.get()) break;
     std::shared_ptr<Image> img;
     // Reuse a buffer the encoder has finished with, when there is one ready.
-    if (auto r = recycled.try_pop()) img = std::move(*r);
-    else img = std::make_shared<Image>();
+    if (auto r = recycled.try_pop())
+      img = std::move(*r);
+    else
+      img = std::make_shared<Image>();
     if (Status st = gl.render(anim.frame(i), *img); !st.ok()) {
       draw_error = st.error();
       break;
@@ -253,7 +259,8 @@ Result<media::RenderSummary> render_movie(FrameRenderer& gl, const Animation& an
   if (stills && !draw_error && !error.get()) {
     for (const Animation::Still& still : anim.stills()) {
       const std::string svg = "plots/" + still.stem + ".svg";
-      if (Status st = media::write_file_atomic(dir / svg, figure_svg(*still.figure, still.stem)); !st.ok()) {
+      if (Status st = media::write_file_atomic(dir / svg, figure_svg(*still.figure, still.stem));
+          !st.ok()) {
         draw_error = st.error();
         break;
       }

@@ -10,8 +10,9 @@ namespace softik::render {
 namespace {
 
 // Okabe & Ito (2008), the eight colours of "Color Universal Design".
-const Color kBlue = Color::rgb(0, 114, 178), kOrange = Color::rgb(230, 159, 0), kGreen = Color::rgb(0, 158, 115),
-            kSky = Color::rgb(86, 180, 233), kYellow = Color::rgb(240, 228, 66), kVermillion = Color::rgb(213, 94, 0),
+const Color kBlue = Color::rgb(0, 114, 178), kOrange = Color::rgb(230, 159, 0),
+            kGreen = Color::rgb(0, 158, 115), kSky = Color::rgb(86, 180, 233),
+            kYellow = Color::rgb(240, 228, 66), kVermillion = Color::rgb(213, 94, 0),
             kPurple = Color::rgb(204, 121, 167);
 
 Theme make_light() {
@@ -65,7 +66,9 @@ const std::vector<Theme>& themes() {
 }  // namespace
 
 std::string hex(const Color& c) {
-  auto b = [](float v) { return static_cast<int>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f)); };
+  auto b = [](float v) {
+    return static_cast<int>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+  };
   char buf[8];
   std::snprintf(buf, sizeof buf, "#%02x%02x%02x", b(c.r), b(c.g), b(c.b));
   return buf;
@@ -78,8 +81,10 @@ bool parse_hex(std::string_view text, Color& c) {
     int x = 0;
     for (int k = 0; k < 2; ++k) {
       const char ch = text[1 + 2 * i + k];
-      const int d = ch >= '0' && ch <= '9' ? ch - '0' : ch >= 'a' && ch <= 'f' ? ch - 'a' + 10
-                  : ch >= 'A' && ch <= 'F' ? ch - 'A' + 10 : -1;
+      const int d = ch >= '0' && ch <= '9'   ? ch - '0'
+                    : ch >= 'a' && ch <= 'f' ? ch - 'a' + 10
+                    : ch >= 'A' && ch <= 'F' ? ch - 'A' + 10
+                                             : -1;
       if (d < 0) return false;
       x = 16 * x + d;
     }
@@ -97,11 +102,16 @@ Color segment_color(int segment) {
 
 Color Theme::role(Role r) const {
   switch (r) {
-    case Role::Desired: return desired;
-    case Role::Ik: return kVermillion;
-    case Role::Tracked: return kPurple;
-    case Role::Target: return ink;
-    case Role::Secondary: return ink;
+    case Role::Desired:
+      return desired;
+    case Role::Ik:
+      return kVermillion;
+    case Role::Tracked:
+      return kPurple;
+    case Role::Target:
+      return ink;
+    case Role::Secondary:
+      return ink;
   }
   return ink;
 }

@@ -2,7 +2,8 @@
 // The one palette of softik's pictures, shared by the 3D view, the plot panel, plots/*.png,
 // plots/*.svg and the report's figures: one colour per segment and one per path role, all from
 // Okabe & Ito's colour-blind-safe set (https://jfly.uni-koeln.de/color/), and three themes
-// (`[render] theme`): light (the default, off-white), dark, paper (white, black ink, print weights).
+// (`[render] theme`): light (the default, off-white), dark, paper (white, black ink, print
+// weights).
 #include <string>
 #include <string_view>
 #include <vector>
@@ -15,9 +16,12 @@ struct Color {
   Color scaled(float k) const { return {r * k, g * k, b * k, a}; }
   // (1 - t) this + t other, alpha included.
   Color mixed(const Color& other, float t) const {
-    return {r + (other.r - r) * t, g + (other.g - g) * t, b + (other.b - b) * t, a + (other.a - a) * t};
+    return {r + (other.r - r) * t, g + (other.g - g) * t, b + (other.b - b) * t,
+            a + (other.a - a) * t};
   }
-  static Color rgb(int r, int g, int b, float a = 1.0f) { return {r / 255.0f, g / 255.0f, b / 255.0f, a}; }
+  static Color rgb(int r, int g, int b, float a = 1.0f) {
+    return {r / 255.0f, g / 255.0f, b / 255.0f, a};
+  }
   bool operator==(const Color&) const = default;
 };
 
@@ -39,16 +43,16 @@ enum class Role {
 };
 
 struct Theme {
-  std::string name;        // light | dark | paper
-  Color background;        // frame and plot background
-  Color ink;               // text, axes, target ring
-  Color muted;             // tick labels, captions
-  Color grid;              // the 3D view's floor grid
-  Color plot_grid;         // plot grid lines
-  Color plot_frame;        // plot axes box
-  Color shadow;            // ground shadow of the robot and paths (opaque, over the background)
-  Color desired;           // Role::Desired on this background
-  float line_scale = 1.0f; // stroke widths (paper: print weights)
+  std::string name;         // light | dark | paper
+  Color background;         // frame and plot background
+  Color ink;                // text, axes, target ring
+  Color muted;              // tick labels, captions
+  Color grid;               // the 3D view's floor grid
+  Color plot_grid;          // plot grid lines
+  Color plot_frame;         // plot axes box
+  Color shadow;             // ground shadow of the robot and paths (opaque, over the background)
+  Color desired;            // Role::Desired on this background
+  float line_scale = 1.0f;  // stroke widths (paper: print weights)
   // The colour of a role on this theme.
   Color role(Role r) const;
 };

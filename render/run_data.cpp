@@ -7,9 +7,10 @@
 
 namespace softik::render {
 
-AnimationInput animation_input(const std::string& scene_name, const std::string& title, const core::RobotModel& robot,
-                               const core::IkConfig& ik_options, const core::Trajectory& trajectory,
-                               const core::IkTrack& ik, const core::SimLog* sim, const core::SimSummary* sim_summary) {
+AnimationInput animation_input(const std::string& scene_name, const std::string& title,
+                               const core::RobotModel& robot, const core::IkConfig& ik_options,
+                               const core::Trajectory& trajectory, const core::IkTrack& ik,
+                               const core::SimLog* sim, const core::SimSummary* sim_summary) {
   AnimationInput in;
   in.scene_name = scene_name;
   in.title = title;
@@ -38,8 +39,10 @@ AnimationInput animation_input(const std::string& scene_name, const std::string&
       in.sim_t_s.push_back(sim->t_s[i]);
       if (postures) in.sim_q.push_back(core::from_dynamics_state(robot, sim->q[i]));
       in.sim_tip_mm.push_back(i < sim->tip_mm.size() ? sim->tip_mm[i] : Eigen::Vector3d::Zero());
-      in.sim_error_mm.push_back(sim_summary && i < sim_summary->error_mm.size() ? sim_summary->error_mm[i] : NAN);
-      in.sim_pressure_pa.push_back(i < sim->u_pa.size() ? Eigen::VectorXd(sim->u_pa[i]) : Eigen::VectorXd());
+      in.sim_error_mm.push_back(
+          sim_summary && i < sim_summary->error_mm.size() ? sim_summary->error_mm[i] : NAN);
+      in.sim_pressure_pa.push_back(i < sim->u_pa.size() ? Eigen::VectorXd(sim->u_pa[i])
+                                                        : Eigen::VectorXd());
     }
   }
   return in;
@@ -49,7 +52,8 @@ namespace {
 
 // Ramer-Douglas-Peucker: keeps[i] for the points of c[a..b] that stay farther than tol from the
 // chords (a and b kept).
-void simplify(const std::vector<Eigen::Vector2d>& c, std::size_t a, std::size_t b, double tol, std::vector<char>& keep) {
+void simplify(const std::vector<Eigen::Vector2d>& c, std::size_t a, std::size_t b, double tol,
+              std::vector<char>& keep) {
   if (b <= a + 1) return;
   const Eigen::Vector2d d = c[b] - c[a];
   const double len = d.norm();
@@ -85,7 +89,8 @@ std::vector<std::vector<Eigen::Vector3d>> workspace_outline(const core::Workspac
     }
   };
   if (ws.planar()) {
-    add(core::boundary_contours(ws.region), [](const Eigen::Vector2d& p) { return Eigen::Vector3d(p.x(), p.y(), 0); });
+    add(core::boundary_contours(ws.region),
+        [](const Eigen::Vector2d& p) { return Eigen::Vector3d(p.x(), p.y(), 0); });
     return out;
   }
   // Two meridians (the mirrored profile in the x-z and the y-z plane) and the horizontal slices.

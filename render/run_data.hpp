@@ -69,7 +69,8 @@ struct AnimationInput {
   double clearance_mm = 0.0;
   std::vector<double> ik_clearance_mm;
   bool has_obstacles() const { return !obstacles.empty(); }
-  // Static bellow pressures (Pa) per IK point (min_pressure: IkPoint::static_pressure_pa; else empty).
+  // Static bellow pressures (Pa) per IK point (min_pressure: IkPoint::static_pressure_pa; else
+  // empty).
   std::vector<Eigen::VectorXd> ik_static_pressure_pa;
   bool has_sim() const { return !sim_t_s.empty(); }
   bool has_secondary() const { return secondary != core::SecondaryTask::None; }
@@ -86,9 +87,10 @@ struct AnimationInput {
 // The run's records as an AnimationInput (sim and its summary may be null). The simulation's
 // dynamics state goes through core::from_dynamics_state, so nothing here depends on its layout;
 // the tracking error is the summary's (NaN per step without one).
-AnimationInput animation_input(const std::string& scene_name, const std::string& title, const core::RobotModel& robot,
-                               const core::IkConfig& ik_options, const core::Trajectory& trajectory,
-                               const core::IkTrack& ik, const core::SimLog* sim, const core::SimSummary* sim_summary);
+AnimationInput animation_input(const std::string& scene_name, const std::string& title,
+                               const core::RobotModel& robot, const core::IkConfig& ik_options,
+                               const core::Trajectory& trajectory, const core::IkTrack& ik,
+                               const core::SimLog* sim, const core::SimSummary* sim_summary);
 
 // The outline WorkspaceOverlay::outline describes, from a sampled workspace's region.
 std::vector<std::vector<Eigen::Vector3d>> workspace_outline(const core::Workspace& ws);

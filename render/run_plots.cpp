@@ -19,8 +19,8 @@ constexpr double kDeg = 180.0 / std::numbers::pi;
 // vermillion. Targets outside the workspace go in ink over the path plots (the IK is vermillion).
 const Color kWarn = Color::rgb(213, 94, 0);
 
-Series series(std::string label, Color color, std::vector<double> x, std::vector<double> y, float dash = 0,
-              float width = 1.6f) {
+Series series(std::string label, Color color, std::vector<double> x, std::vector<double> y,
+              float dash = 0, float width = 1.6f) {
   Series s;
   s.label = std::move(label);
   s.color = color;
@@ -53,7 +53,8 @@ double arc_length(const AnimationInput& in, const core::Configuration& q, int k)
 
 // Bellow pressures (Pa in, kPa out) per sample: three bellows per segment get the segment's colour,
 // solid / dashed / dotted; other counts one colour each.
-PlotSpec pressure_plot(std::string stem, std::string title, std::string short_title, const std::vector<double>& t_s,
+PlotSpec pressure_plot(std::string stem, std::string title, std::string short_title,
+                       const std::vector<double>& t_s,
                        const std::vector<Eigen::VectorXd>& pressures_pa, int segs) {
   PlotSpec pr;
   pr.stem = std::move(stem);
@@ -70,20 +71,24 @@ PlotSpec pressure_plot(std::string stem, std::string title, std::string short_ti
     for (const auto& u : pressures_pa) v.push_back(c < u.size() ? u[c] / 1000.0 : NAN);
     const Color col = per_seg ? segment_color(c / 3) : segment_color(c);
     std::string label = std::to_string(c + 1);
-    label.insert(label.begin(), 'p');  // (not "p" + ...: a GCC 12 -Wrestrict false positive once inlined)
-    pr.series.push_back(series(std::move(label), col, t_s, std::move(v), per_seg ? dashes[c % 3] : 0));
+    label.insert(label.begin(),
+                 'p');  // (not "p" + ...: a GCC 12 -Wrestrict false positive once inlined)
+    pr.series.push_back(
+        series(std::move(label), col, t_s, std::move(v), per_seg ? dashes[c % 3] : 0));
   }
   return pr;
 }
 
 }  // namespace
 
-std::vector<double> unwrapped_phi_deg(const std::vector<double>& phi, const std::vector<double>& theta) {
+std::vector<double> unwrapped_phi_deg(const std::vector<double>& phi,
+                                      const std::vector<double>& theta) {
   const std::size_t n = std::min(phi.size(), theta.size());
   double theta_max = 0;
   for (std::size_t i = 0; i < n; ++i)
     if (std::isfinite(theta[i])) theta_max = std::max(theta_max, std::abs(theta[i]));
-  const double eps = std::max(0.25 / kDeg, 2e-3 * theta_max), small = 5.0 / kDeg, jump = 60.0 / kDeg;
+  const double eps = std::max(0.25 / kDeg, 2e-3 * theta_max), small = 5.0 / kDeg,
+               jump = 60.0 / kDeg;
   const double two_pi = 2 * std::numbers::pi;
   std::vector<double> out(n, NAN);
   double last = NAN;   // last value shown (rad, unwrapped)
@@ -118,13 +123,14 @@ std::vector<double> unwrapped_phi_deg(const std::vector<double>& phi, const std:
   return out;
 }
 
-void align_turns_deg(std::vector<double>& y, const std::vector<double>& t, const std::vector<double>& ref_y,
-                     const std::vector<double>& ref_t) {
+void align_turns_deg(std::vector<double>& y, const std::vector<double>& t,
+                     const std::vector<double>& ref_y, const std::vector<double>& ref_t) {
   std::size_t i = 0;
   while (i < std::min(y.size(), t.size()) && !(std::isfinite(y[i]) && std::isfinite(t[i]))) ++i;
   if (i >= std::min(y.size(), t.size())) return;
   const std::size_t n = std::min(ref_y.size(), ref_t.size());
-  std::size_t j = 0;  // the first finite reference sample at or after t[i] (else the last finite one)
+  std::size_t j =
+      0;  // the first finite reference sample at or after t[i] (else the last finite one)
   std::size_t last = n;
   for (; j < n; ++j) {
     if (!std::isfinite(ref_y[j])) continue;
@@ -153,8 +159,8 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
         s.in_segment_legend = true;
         p.series.push_back(std::move(s));
       }
-      Series s = series(sim_q ? seg_name(k) + " IK" : seg_name(k), segment_color(k), in.ik_t_s, value(in.ik_q, k),
-                        sim_q ? 4.0f : 0.0f, sim_q ? 1.2f : 1.6f);
+      Series s = series(sim_q ? seg_name(k) + " IK" : seg_name(k), segment_color(k), in.ik_t_s,
+                        value(in.ik_q, k), sim_q ? 4.0f : 0.0f, sim_q ? 1.2f : 1.6f);
       s.in_segment_legend = !sim_q;
       if (sim_q) s.label.clear();  // told by the style legend below
       p.series.push_back(std::move(s));
@@ -193,13 +199,15 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
     // Unwrapped separately, the tracked and the IK phi could start whole turns apart.
     if (sim_q)
       for (int k = 0; k < segs; ++k)
-        align_turns_deg(phi.series[2 * k].y, phi.series[2 * k].x, phi.series[2 * k + 1].y, phi.series[2 * k + 1].x);
+        align_turns_deg(phi.series[2 * k].y, phi.series[2 * k].x, phi.series[2 * k + 1].y,
+                        phi.series[2 * k + 1].x);
     out.push_back(std::move(phi));
   }
 
   PlotSpec err;
   err.stem = "tip_error";
-  err.title = sim ? "Tip error: IK |p_d - FK(q)| and tracking |tip - target|" : "IK tip error |p_d - FK(q)|";
+  err.title = sim ? "Tip error: IK |p_d - FK(q)| and tracking |tip - target|"
+                  : "IK tip error |p_d - FK(q)|";
   err.short_title = "tip error";
   err.y_label = "error";
   err.y_unit = "mm";
@@ -212,7 +220,8 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
 
   // Dexterity along the IK track (the workspace stage, app/pipeline.cpp): the manipulability, and
   // the strain-scaled inverse condition; points below [checks] min_condition marked on both.
-  if (const WorkspaceOverlay& w = in.workspace; w.has_dexterity() && w.manipulability.size() == in.ik_t_s.size()) {
+  if (const WorkspaceOverlay& w = in.workspace;
+      w.has_dexterity() && w.manipulability.size() == in.ik_t_s.size()) {
     const bool marks = w.min_condition > 0 && w.inverse_condition.size() == w.manipulability.size();
     auto near_singular = [&](const std::vector<double>& v) {
       std::vector<double> out(v.size(), NAN);
@@ -231,9 +240,12 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
     man.in_panel = w.in_panel;
     man.steady_zoom = false;
     man.series.push_back(series("IK", ink, in.ik_t_s, w.manipulability));
-    const bool any_below = marks && std::any_of(w.inverse_condition.begin(), w.inverse_condition.end(),
-                                                [&](double c) { return c < w.min_condition; });
-    if (any_below) man.series.push_back(series(below, kWarn, in.ik_t_s, near_singular(w.manipulability), 0, 4.0f));
+    const bool any_below =
+        marks && std::any_of(w.inverse_condition.begin(), w.inverse_condition.end(),
+                             [&](double c) { return c < w.min_condition; });
+    if (any_below)
+      man.series.push_back(
+          series(below, kWarn, in.ik_t_s, near_singular(w.manipulability), 0, 4.0f));
     out.push_back(std::move(man));
     if (w.inverse_condition.size() == w.manipulability.size()) {
       PlotSpec cond;
@@ -244,7 +256,9 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
       cond.in_panel = false;
       cond.steady_zoom = false;
       cond.series.push_back(series("IK", ink, in.ik_t_s, w.inverse_condition));
-      if (any_below) cond.series.push_back(series(below, kWarn, in.ik_t_s, near_singular(w.inverse_condition), 0, 4.0f));
+      if (any_below)
+        cond.series.push_back(
+            series(below, kWarn, in.ik_t_s, near_singular(w.inverse_condition), 0, 4.0f));
       if (marks)
         cond.series.push_back(series("min_condition", ink, {in.ik_t_s.front(), in.ik_t_s.back()},
                                      {w.min_condition, w.min_condition}, 5.0f, 1.2f));
@@ -256,7 +270,8 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
     PlotSpec sec;
     sec.stem = "secondary_error";
     const bool angle = in.secondary == core::SecondaryTask::TipAngle;
-    sec.title = angle ? "Secondary task: tip angle error |α_d - Σθ|" : "Secondary task: tip direction error ∠(t, d)";
+    sec.title = angle ? "Secondary task: tip angle error |α_d - Σθ|"
+                      : "Secondary task: tip direction error ∠(t, d)";
     sec.short_title = "secondary error";
     sec.y_label = "error";
     sec.y_unit = "deg";
@@ -284,7 +299,8 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
     if (sim_q) {
       std::vector<double> g;
       g.reserve(in.sim_q.size());
-      for (const auto& q : in.sim_q) g.push_back(core::min_clearance_mm(in.robot, in.obstacles, in.clearance_mm, q));
+      for (const auto& q : in.sim_q)
+        g.push_back(core::min_clearance_mm(in.robot, in.obstacles, in.clearance_mm, q));
       cl.series.push_back(series("tracked", th.role(Role::Tracked), in.sim_t_s, std::move(g)));
     }
     cl.series.push_back(series("IK", th.role(Role::Ik), in.ik_t_s, in.ik_clearance_mm));
@@ -292,7 +308,8 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
     if (sim) ts.insert(ts.end(), in.sim_t_s.begin(), in.sim_t_s.end());
     if (!ts.empty()) {
       const auto [lo, hi] = std::minmax_element(ts.begin(), ts.end());
-      cl.series.push_back(series("required", th.muted, {*lo, *hi}, {in.clearance_mm, in.clearance_mm}, 5.0f));
+      cl.series.push_back(
+          series("required", th.muted, {*lo, *hi}, {in.clearance_mm, in.clearance_mm}, 5.0f));
     }
     out.push_back(std::move(cl));
   }
@@ -311,15 +328,18 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
   out.push_back(std::move(len));
 
   int channels = 0;
-  for (const auto& u : in.sim_pressure_pa) channels = std::max(channels, static_cast<int>(u.size()));
+  for (const auto& u : in.sim_pressure_pa)
+    channels = std::max(channels, static_cast<int>(u.size()));
   if (sim && channels > 0)
-    out.push_back(pressure_plot("pressure", "Bellow pressures", "pressure", in.sim_t_s, in.sim_pressure_pa, segs));
+    out.push_back(pressure_plot("pressure", "Bellow pressures", "pressure", in.sim_t_s,
+                                in.sim_pressure_pa, segs));
 
   // The static pressures that hold the IK's postures at rest (min_pressure), beside the simulated
   // ones of "pressure": the same colours and dashes per bellow.
   if (!in.ik_static_pressure_pa.empty()) {
-    PlotSpec sp = pressure_plot("static_pressure", "Static bellow pressures u = H⁺(K + G) at the IK postures",
-                                "static pressure", in.ik_t_s, in.ik_static_pressure_pa, segs);
+    PlotSpec sp =
+        pressure_plot("static_pressure", "Static bellow pressures u = H⁺(K + G) at the IK postures",
+                      "static pressure", in.ik_t_s, in.ik_static_pressure_pa, segs);
     sp.in_panel = false;
     if (!sp.series.empty()) out.push_back(std::move(sp));
   }
@@ -341,11 +361,13 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
       }
       return v;
     };
-    if (sim_q) ta.series.push_back(series("tracked", th.role(Role::Tracked), in.sim_t_s, sum(in.sim_q)));
+    if (sim_q)
+      ta.series.push_back(series("tracked", th.role(Role::Tracked), in.sim_t_s, sum(in.sim_q)));
     ta.series.push_back(series("IK", th.role(Role::Ik), in.ik_t_s, sum(in.ik_q)));
     if (in.secondary == core::SecondaryTask::TipAngle && !in.ik_t_s.empty())
-      ta.series.push_back(series("desired", th.role(Role::Secondary), {in.ik_t_s.front(), in.ik_t_s.back()},
-                                 {in.secondary_angle_rad * kDeg, in.secondary_angle_rad * kDeg}, 5.0f));
+      ta.series.push_back(
+          series("desired", th.role(Role::Secondary), {in.ik_t_s.front(), in.ik_t_s.back()},
+                 {in.secondary_angle_rad * kDeg, in.secondary_angle_rad * kDeg}, 5.0f));
     out.push_back(std::move(ta));
   }
 
@@ -358,7 +380,8 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
     for (const auto& q : *pts) {
       z_lo = std::min(z_lo, q.z());
       z_hi = std::max(z_hi, q.z());
-      xy_span = std::max({xy_span, std::abs(q.x() - pts->front().x()), std::abs(q.y() - pts->front().y())});
+      xy_span = std::max(
+          {xy_span, std::abs(q.x() - pts->front().x()), std::abs(q.y() - pts->front().y())});
     }
   const bool flat_z = !planar && z_lo <= z_hi && z_hi - z_lo <= 1e-6 * std::max(1.0, xy_span);
 
@@ -380,13 +403,15 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
     p.in_panel = false;
     p.equal_aspect = true;
     p.steady_zoom = false;
-    auto project = [&](const std::vector<Eigen::Vector3d>& pts, std::vector<double>& x, std::vector<double>& y) {
+    auto project = [&](const std::vector<Eigen::Vector3d>& pts, std::vector<double>& x,
+                       std::vector<double>& y) {
       for (const auto& q : pts) {
         x.push_back(q[ax]);
         y.push_back(q[ay]);
       }
     };
-    Series d = series("desired", th.role(Role::Desired), {}, {}, 0, 4.5f);  // a band the IK runs inside
+    Series d =
+        series("desired", th.role(Role::Desired), {}, {}, 0, 4.5f);  // a band the IK runs inside
     project(in.path_mm, d.x, d.y);
     Series ik = series("IK", th.role(Role::Ik), {}, {});
     project(in.ik_tip_mm, ik.x, ik.y);
@@ -399,7 +424,8 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& th) {
         o.x.push_back(out_mask[i] ? in.path_mm[i][ax] : NAN);
         o.y.push_back(out_mask[i] ? in.path_mm[i][ay] : NAN);
       }
-      if (std::find(out_mask.begin(), out_mask.end(), true) != out_mask.end()) p.series.push_back(std::move(o));
+      if (std::find(out_mask.begin(), out_mask.end(), true) != out_mask.end())
+        p.series.push_back(std::move(o));
     }
     if (sim) {
       Series tr = series("tracked", th.role(Role::Tracked), {}, {});
@@ -419,20 +445,22 @@ Color background_of(const RenderConfig& s, bool* transparent) {
   return c;
 }
 
-std::vector<std::pair<std::string, std::shared_ptr<const Figure>>> plot_figures(const AnimationInput& in,
-                                                                                  const RenderConfig& s) {
+std::vector<std::pair<std::string, std::shared_ptr<const Figure>>> plot_figures(
+    const AnimationInput& in, const RenderConfig& s) {
   const Theme& th = theme_or_light(s.theme);
   FigureStyle style;
   style.theme = &th;
-  style.text_px = std::clamp(std::round(std::min(s.plot_width / 70.0f, s.plot_height / 26.0f)), 10.0f, 40.0f);
+  style.text_px =
+      std::clamp(std::round(std::min(s.plot_width / 70.0f, s.plot_height / 26.0f)), 10.0f, 40.0f);
   bool transparent = false;
   const Color bg = background_of(s, &transparent);
   style.transparent = transparent;
   std::vector<std::pair<std::string, std::shared_ptr<const Figure>>> out;
   for (const PlotSpec& p : run_plots(in, th)) {
     // Paths at equal scales get a squarer figure (a wide one would leave them a small patch).
-    const float w = p.equal_aspect ? std::min(static_cast<float>(s.plot_width), 1.5f * s.plot_height)
-                                   : static_cast<float>(s.plot_width);
+    const float w = p.equal_aspect
+                        ? std::min(static_cast<float>(s.plot_width), 1.5f * s.plot_height)
+                        : static_cast<float>(s.plot_width);
     Figure f = layout_plot(p, w, static_cast<float>(s.plot_height), style);
     if (!transparent && !f.fills.empty()) f.fills.front().fill = bg;
     f.background = transparent ? Color{0, 0, 0, 0} : bg;

@@ -1,8 +1,8 @@
 #pragma once
-// The plots of a run, built once from its AnimationInput for all three uses: the frames' plot panel,
-// plots/*.svg and *.png, and the report's figures (one generator, one look). Angles as researchers
-// read them: phi unwrapped continuously with a gap where theta ~ 0 (phi undefined there); errors on
-// log axes; the simulation (when there is one) solid, the IK it tracks dashed.
+// The plots of a run, built once from its AnimationInput for all three uses: the frames' plot
+// panel, plots/*.svg and *.png, and the report's figures (one generator, one look). Angles as
+// researchers read them: phi unwrapped continuously with a gap where theta ~ 0 (phi undefined
+// there); errors on log axes; the simulation (when there is one) solid, the IK it tracks dashed.
 #include <vector>
 
 #include <memory>
@@ -23,8 +23,8 @@ std::vector<PlotSpec> run_plots(const AnimationInput& in, const Theme& theme);
 
 // Every plot of run_plots laid out standalone at settings.plot_width x plot_height (figure pixels)
 // in settings' theme: (stem, figure), what plots/*.svg hold and the report shows.
-std::vector<std::pair<std::string, std::shared_ptr<const Figure>>> plot_figures(const AnimationInput& in,
-                                                                                  const RenderConfig& settings);
+std::vector<std::pair<std::string, std::shared_ptr<const Figure>>> plot_figures(
+    const AnimationInput& in, const RenderConfig& settings);
 
 // The theme and background of settings: the theme's colour, or the #rrggbb given; `transparent`
 // for background = "transparent".
@@ -36,13 +36,14 @@ Color background_of(const RenderConfig& settings, bool* transparent = nullptr);
 // bending plane flips as the segment passes through straight). After a gap phi goes on from the
 // 360 deg multiple nearest to the last value shown; when a flip by ~180 deg makes two about as
 // near (within 20 deg), from the one nearer to the first value shown (the curve stays in range).
-std::vector<double> unwrapped_phi_deg(const std::vector<double>& phi_rad, const std::vector<double>& theta_rad);
+std::vector<double> unwrapped_phi_deg(const std::vector<double>& phi_rad,
+                                      const std::vector<double>& theta_rad);
 
 // Shifts y (deg, sampled at t) by the whole number of turns (360 deg) that brings its first finite
 // value nearest to the reference series (ref_y at ref_t, the first finite sample at or after that
 // time), so two angle curves unwrapped separately (the tracked and the IK phi) share one branch.
 // Unchanged when either has no finite value.
-void align_turns_deg(std::vector<double>& y, const std::vector<double>& t, const std::vector<double>& ref_y,
-                     const std::vector<double>& ref_t);
+void align_turns_deg(std::vector<double>& y, const std::vector<double>& t,
+                     const std::vector<double>& ref_y, const std::vector<double>& ref_t);
 
 }  // namespace softik::render

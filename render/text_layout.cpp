@@ -19,19 +19,27 @@ Rect Rect::united(const Rect& o) const {
 }
 
 const unsigned short* text_glyph_ranges() {
-  static const unsigned short ranges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x2026, 0x2026, 0x2190, 0x21FF, 0x2200, 0x22FF, 0};
+  static const unsigned short ranges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x2026, 0x2026,
+                                          0x2190, 0x21FF, 0x2200, 0x22FF, 0};
   return ranges;
 }
 
 const char* to_string(TextKind kind) {
   switch (kind) {
-    case TextKind::Title: return "title";
-    case TextKind::Time: return "time";
-    case TextKind::Caption: return "caption";
-    case TextKind::AxisLabel: return "axis label";
-    case TextKind::TickLabel: return "tick label";
-    case TextKind::PlotTitle: return "plot title";
-    case TextKind::Legend: return "legend";
+    case TextKind::Title:
+      return "title";
+    case TextKind::Time:
+      return "time";
+    case TextKind::Caption:
+      return "caption";
+    case TextKind::AxisLabel:
+      return "axis label";
+    case TextKind::TickLabel:
+      return "tick label";
+    case TextKind::PlotTitle:
+      return "plot title";
+    case TextKind::Legend:
+      return "legend";
   }
   return "text";
 }
@@ -50,9 +58,11 @@ TextMetrics::TextMetrics() : atlas_(std::make_unique<Atlas>()) {
   cfg.OversampleH = 1;
   cfg.OversampleV = 1;
   // ImGui reads but does not modify the data when it does not own it.
-  atlas_->font = atlas_->atlas.AddFontFromMemoryTTF(const_cast<char*>(ttf->data()), static_cast<int>(ttf->size()),
-                                                    32.0f, &cfg, text_glyph_ranges());
-  if (!atlas_->font || !atlas_->atlas.Build()) throw std::runtime_error("cannot build the font atlas");
+  atlas_->font = atlas_->atlas.AddFontFromMemoryTTF(const_cast<char*>(ttf->data()),
+                                                    static_cast<int>(ttf->size()), 32.0f, &cfg,
+                                                    text_glyph_ranges());
+  if (!atlas_->font || !atlas_->atlas.Build())
+    throw std::runtime_error("cannot build the font atlas");
   stbtt_fontinfo info;
   const auto* bytes = reinterpret_cast<const unsigned char*>(ttf->data());
   if (stbtt_InitFont(&info, bytes, stbtt_GetFontOffsetForIndex(bytes, 0))) {
@@ -93,7 +103,8 @@ std::string fit_text(const TextMetrics& m, const std::string& text, float px, fl
 }
 
 // [coverage] -----------------------------------------------------------------------------------
-CoverageMask::CoverageMask(const Rect& bounds, float cell) : bounds_(bounds), cell_(std::max(cell, 1.0f)) {
+CoverageMask::CoverageMask(const Rect& bounds, float cell)
+    : bounds_(bounds), cell_(std::max(cell, 1.0f)) {
   nx_ = std::max(1, static_cast<int>(std::ceil(bounds.width() / cell_)));
   ny_ = std::max(1, static_cast<int>(std::ceil(bounds.height() / cell_)));
   cells_.assign(static_cast<std::size_t>(nx_) * ny_, 0);
@@ -115,7 +126,8 @@ void CoverageMask::add(const Rect& r) {
 
 void CoverageMask::add_capsule(float ax, float ay, float bx, float by, float r) {
   if (cells_.empty()) return;
-  const Rect box{std::min(ax, bx) - r, std::min(ay, by) - r, std::max(ax, bx) + r, std::max(ay, by) + r};
+  const Rect box{std::min(ax, bx) - r, std::min(ay, by) - r, std::max(ax, bx) + r,
+                 std::max(ay, by) + r};
   const int i0 = std::max(0, static_cast<int>(std::floor((box.x0 - bounds_.x0) / cell_)));
   const int j0 = std::max(0, static_cast<int>(std::floor((box.y0 - bounds_.y0) / cell_)));
   const int i1 = std::min(nx_ - 1, static_cast<int>(std::floor((box.x1 - bounds_.x0) / cell_)));
@@ -126,7 +138,8 @@ void CoverageMask::add_capsule(float ax, float ay, float bx, float by, float r) 
   for (int j = j0; j <= j1; ++j)
     for (int i = i0; i <= i1; ++i) {
       const float cx = bounds_.x0 + (i + 0.5f) * cell_, cy = bounds_.y0 + (j + 0.5f) * cell_;
-      const float u = len2 > 0 ? std::clamp(((cx - ax) * dx + (cy - ay) * dy) / len2, 0.0f, 1.0f) : 0.0f;
+      const float u =
+          len2 > 0 ? std::clamp(((cx - ax) * dx + (cy - ay) * dy) / len2, 0.0f, 1.0f) : 0.0f;
       const float ex = cx - ax - u * dx, ey = cy - ay - u * dy;
       if (ex * ex + ey * ey > reach * reach) continue;
       unsigned char& c = cells_[static_cast<std::size_t>(j) * nx_ + i];
@@ -157,7 +170,8 @@ Rect TextLayout::box_at(const Anchor& a, float w, float h) {
 }
 
 bool TextLayout::fits(const Rect& box) const {
-  // 1.5 px inside the region: glyph quads may reach a pixel past the line box (descenders, padding).
+  // 1.5 px inside the region: glyph quads may reach a pixel past the line box (descenders,
+  // padding).
   if (!bounds_.grown(-1.5f).contains(box)) return false;
   const Rect padded = box.grown(gap_);
   for (const Rect& b : blocked_)
@@ -174,7 +188,8 @@ const TextItem* TextLayout::place(const LabelRequest& r) {
   const float smallest = r.min_px > 0 ? std::min(r.min_px, r.px) : r.px;
   for (float px = std::round(r.px);; px = std::round(px * 0.88f)) {
     if (px < std::round(smallest)) px = std::round(smallest);
-    const std::string text = std::isfinite(r.max_width) ? fit_text(metrics_, r.text, px, r.max_width) : r.text;
+    const std::string text =
+        std::isfinite(r.max_width) ? fit_text(metrics_, r.text, px, r.max_width) : r.text;
     if (!text.empty()) {
       const float w = metrics_.width(text, px);
       for (const Anchor& a : r.anchors) {

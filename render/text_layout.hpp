@@ -3,7 +3,8 @@
 // exactly as Dear ImGui draws them, and a small greedy layout pass that places every text box of a
 // region (a 3D view, a plot, the title strip) at the first of its candidate places where it stays
 // inside the region and clear of every box placed before it and of blocked pixels (the robot's
-// screen region), trying smaller sizes before dropping it. Pixels: x right, y down, origin top-left.
+// screen region), trying smaller sizes before dropping it. Pixels: x right, y down, origin
+// top-left.
 #include <limits>
 #include <memory>
 #include <optional>
@@ -22,7 +23,9 @@ struct Rect {
   bool empty() const { return !(x1 > x0 && y1 > y0); }
   Rect grown(float d) const { return {x0 - d, y0 - d, x1 + d, y1 + d}; }
   bool intersects(const Rect& o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
-  bool contains(const Rect& o) const { return o.x0 >= x0 && o.y0 >= y0 && o.x1 <= x1 && o.y1 <= y1; }
+  bool contains(const Rect& o) const {
+    return o.x0 >= x0 && o.y0 >= y0 && o.x1 <= x1 && o.y1 <= y1;
+  }
   Rect united(const Rect& o) const;
 };
 
@@ -32,7 +35,8 @@ class TextMetrics {
  public:
   // The embedded assets/DejaVuSans.ttf (built once, on first use).
   static const TextMetrics& embedded();
-  // Width of one line of UTF-8 text at `px` (the sum of the glyph advances, as ImGui::CalcTextSize).
+  // Width of one line of UTF-8 text at `px` (the sum of the glyph advances, as
+  // ImGui::CalcTextSize).
   float width(std::string_view text, float px) const;
   // Distance from the line box's top to the baseline at `px`.
   float ascent(float px) const { return ascent_ * px; }
@@ -92,9 +96,9 @@ struct Anchor {
 
 struct LabelRequest {
   std::string text;
-  float px = 13;               // preferred size
-  float min_px = 0;            // smallest size before dropping it (0: px, no shrinking)
-  std::vector<Anchor> anchors; // candidates, best first
+  float px = 13;                // preferred size
+  float min_px = 0;             // smallest size before dropping it (0: px, no shrinking)
+  std::vector<Anchor> anchors;  // candidates, best first
   Color color;
   TextKind kind = TextKind::TickLabel;
   bool vertical = false;
@@ -134,6 +138,7 @@ class TextLayout {
 };
 
 // `text` shortened with "..." to at most max_width at px ("" when not even "..." fits).
-std::string fit_text(const TextMetrics& metrics, const std::string& text, float px, float max_width);
+std::string fit_text(const TextMetrics& metrics, const std::string& text, float px,
+                     float max_width);
 
 }  // namespace softik::render

@@ -17,16 +17,24 @@ std::string av_error_text(int code) {
 }
 
 namespace {
-struct CodecCtxDel { void operator()(AVCodecContext* c) const { avcodec_free_context(&c); } };
-struct FrameDel { void operator()(AVFrame* f) const { av_frame_free(&f); } };
-struct PacketDel { void operator()(AVPacket* p) const { av_packet_free(&p); } };
+struct CodecCtxDel {
+  void operator()(AVCodecContext* c) const { avcodec_free_context(&c); }
+};
+struct FrameDel {
+  void operator()(AVFrame* f) const { av_frame_free(&f); }
+};
+struct PacketDel {
+  void operator()(AVPacket* p) const { av_packet_free(&p); }
+};
 struct FormatDel {
   void operator()(AVFormatContext* f) const {
     if (f->pb && !(f->oformat->flags & AVFMT_NOFILE)) avio_closep(&f->pb);
     avformat_free_context(f);
   }
 };
-Error av_fail(const std::string& what, int code) { return runtime_error(what + ": " + av_error_text(code)); }
+Error av_fail(const std::string& what, int code) {
+  return runtime_error(what + ": " + av_error_text(code));
+}
 
 // RGBA8 (full range) -> YUV420P, BT.709 limited range (Y 16..235, Cb/Cr 16..240), chroma the mean
 // of each 2x2 block. Fixed point with 16 fractional bits; one pass over two rows at a time (what
@@ -37,13 +45,16 @@ struct Bt709 {
   static constexpr double ys = 219.0 / 255.0, cs = 224.0 / 255.0;
   static constexpr auto q = q16;
   static constexpr int yr = q(ys * kr), yg = q(ys * kg), yb = q(ys * kb);
-  static constexpr int ur = q(-cs * kr / (2 * (1 - kb))), ug = q(-cs * kg / (2 * (1 - kb))), ub = q(cs * 0.5);
-  static constexpr int vr = q(cs * 0.5), vg = q(-cs * kg / (2 * (1 - kr))), vb = q(-cs * kb / (2 * (1 - kr)));
+  static constexpr int ur = q(-cs * kr / (2 * (1 - kb))), ug = q(-cs * kg / (2 * (1 - kb))),
+                       ub = q(cs * 0.5);
+  static constexpr int vr = q(cs * 0.5), vg = q(-cs * kg / (2 * (1 - kr))),
+                       vb = q(-cs * kb / (2 * (1 - kr)));
 };
 
 inline std::uint8_t luma(const std::uint8_t* p) {
   using C = Bt709;
-  return static_cast<std::uint8_t>(((16 << 16) + C::yr * p[0] + C::yg * p[1] + C::yb * p[2] + (1 << 15)) >> 16);
+  return static_cast<std::uint8_t>(
+      ((16 << 16) + C::yr * p[0] + C::yg * p[1] + C::yb * p[2] + (1 << 15)) >> 16);
 }
 
 void rgba_to_yuv420p(const std::uint8_t* rgba, int stride, int w, int h, AVFrame* f) {
@@ -62,10 +73,13 @@ void rgba_to_yuv420p(const std::uint8_t* rgba, int stride, int w, int h, AVFrame
       y0[x + 1] = luma(a + 4);
       y1[x] = luma(b);
       y1[x + 1] = luma(b + 4);
-      const int R = a[0] + a[4] + b[0] + b[4], G = a[1] + a[5] + b[1] + b[5], B = a[2] + a[6] + b[2] + b[6];
+      const int R = a[0] + a[4] + b[0] + b[4], G = a[1] + a[5] + b[1] + b[5],
+                B = a[2] + a[6] + b[2] + b[6];
       // Sums of four: 2 more fractional bits.
-      u[x / 2] = static_cast<std::uint8_t>(((128 << 18) + C::ur * R + C::ug * G + C::ub * B + (1 << 17)) >> 18);
-      v[x / 2] = static_cast<std::uint8_t>(((128 << 18) + C::vr * R + C::vg * G + C::vb * B + (1 << 17)) >> 18);
+      u[x / 2] = static_cast<std::uint8_t>(
+          ((128 << 18) + C::ur * R + C::ug * G + C::ub * B + (1 << 17)) >> 18);
+      v[x / 2] = static_cast<std::uint8_t>(
+          ((128 << 18) + C::vr * R + C::vg * G + C::vb * B + (1 << 17)) >> 18);
     }
   }
 }
@@ -105,7 +119,8 @@ VideoEncoder::~VideoEncoder() {
 
 int VideoEncoder::frames() const { return impl_->count; }
 
-Result<std::unique_ptr<VideoEncoder>> VideoEncoder::open(const std::filesystem::path& path, const VideoOptions& o) {
+Result<std::unique_ptr<VideoEncoder>> VideoEncoder::open(const std::filesystem::path& path,
+                                                         const VideoOptions& o) {
   if (o.width <= 0 || o.height <= 0 || o.width % 2 || o.height % 2)
     return invalid_input("video size " + std::to_string(o.width) + "x" + std::to_string(o.height) +
                          " must be even and positive for yuv420p H.264");
@@ -121,7 +136,9 @@ Result<std::unique_ptr<VideoEncoder>> VideoEncoder::open(const std::filesystem::
   // The encoder: libx264 only (browsers need H.264; no silent fallback).
   const AVCodec* codec = avcodec_find_encoder_by_name(o.encoder.c_str());
   if (!codec)
-    return runtime_error(o.encoder + " encoder not available in this libavcodec build (install libavcodec with x264 support: Debian's libavcodec59 has it)");
+    return runtime_error(
+        o.encoder +
+        " encoder not available in this libavcodec build (install libavcodec with x264 support: Debian's libavcodec59 has it)");
 
   // Container.
   AVFormatContext* fmt_raw = nullptr;

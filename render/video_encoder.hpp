@@ -29,7 +29,8 @@ class VideoEncoder {
  public:
   // Opens `file` for writing. Runtime error (exit code 3) when libx264 is missing or the file
   // cannot be created; InvalidInput for odd or non-positive sizes.
-  static Result<std::unique_ptr<VideoEncoder>> open(const std::filesystem::path& file, const VideoOptions& options);
+  static Result<std::unique_ptr<VideoEncoder>> open(const std::filesystem::path& file,
+                                                    const VideoOptions& options);
   ~VideoEncoder();  // finishes the file if finish() was not called (best effort)
 
   // Appends one frame: RGBA8, rows top to bottom, `stride` bytes per row (4 * width when 0).

@@ -87,8 +87,8 @@ Status verify_movie_outputs(const std::filesystem::path& dir, const media::Rende
                             const media::Manifest& files) {
   const std::filesystem::path video = dir / files.first(media::FileKind::Video);
   const VideoProbe p = probe_video(video);
-  const std::string expected = std::to_string(out.frames) + " frames of " + std::to_string(out.width) +
-                               "x" + std::to_string(out.height);
+  const std::string expected = std::to_string(out.frames) + " frames of " +
+                               std::to_string(out.width) + "x" + std::to_string(out.height);
   if (!p.has_video)
     return runtime_error("render check: " + video.string() + " has no readable video stream (" +
                          p.error + "; expected " + expected + ")");

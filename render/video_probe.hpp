@@ -18,9 +18,9 @@ struct VideoProbe {
   bool opened = false;
   std::string error;
   bool has_video = false;
-  std::string codec;             // "h264"
+  std::string codec;  // "h264"
   int width = 0, height = 0;
-  std::int64_t packets = 0;      // video packets (one per frame for softik's H.264)
+  std::int64_t packets = 0;  // video packets (one per frame for softik's H.264)
   double duration_s = 0.0;
 };
 VideoProbe probe_video(const std::filesystem::path& file);

@@ -33,7 +33,9 @@ struct Canvas {
   std::vector<Rgb> px;
   std::vector<float> depth;  // view depth (mm) of opaque geometry, +inf where none
   Canvas(int width, int height, Rgb background)
-      : w(width), h(height), px(static_cast<std::size_t>(width) * height, background),
+      : w(width),
+        h(height),
+        px(static_cast<std::size_t>(width) * height, background),
         depth(px.size(), std::numeric_limits<float>::infinity()) {}
   std::size_t at(int x, int y) const { return static_cast<std::size_t>(y) * w + x; }
   void blend(int x, int y, const Rgb& c, float alpha) {
@@ -48,7 +50,8 @@ struct Canvas {
     out.rgba.resize(px.size() * 4);
     for (std::size_t k = 0; k < px.size(); ++k) {
       for (int c = 0; c < 3; ++c)
-        out.rgba[4 * k + c] = static_cast<std::uint8_t>(std::lround(std::clamp(px[k][c], 0.0f, 1.0f) * 255.0f));
+        out.rgba[4 * k + c] =
+            static_cast<std::uint8_t>(std::lround(std::clamp(px[k][c], 0.0f, 1.0f) * 255.0f));
       out.rgba[4 * k + 3] = 255;
     }
     return out;
@@ -59,7 +62,8 @@ Rgb rgb(int r, int g, int b) { return {r / 255.0f, g / 255.0f, b / 255.0f}; }
 Rgb rgb(const Color& c) { return {c.r, c.g, c.b}; }
 
 // Anti-aliased line of `width` px from a to b (pixel coordinates, centres at +0.5).
-void line(Canvas& cv, Eigen::Vector2f a, Eigen::Vector2f b, float width, const Rgb& c, float alpha = 1.0f) {
+void line(Canvas& cv, Eigen::Vector2f a, Eigen::Vector2f b, float width, const Rgb& c,
+          float alpha = 1.0f) {
   const float r = 0.5f * width + 1.0f;
   const int x0 = std::max(0, static_cast<int>(std::floor(std::min(a.x(), b.x()) - r)));
   const int x1 = std::min(cv.w - 1, static_cast<int>(std::ceil(std::max(a.x(), b.x()) + r)));
@@ -113,8 +117,9 @@ const BakedFont& font(int size) {
     f->atlas.assign(static_cast<std::size_t>(f->atlas_w) * f->atlas_h, 0);
     const auto ttf = assets::find("assets/DejaVuSans.ttf");
     if (ttf)
-      stbtt_BakeFontBitmap(reinterpret_cast<const unsigned char*>(ttf->data()), 0, static_cast<float>(size),
-                           f->atlas.data(), f->atlas_w, f->atlas_h, 32, 95, f->chars);
+      stbtt_BakeFontBitmap(reinterpret_cast<const unsigned char*>(ttf->data()), 0,
+                           static_cast<float>(size), f->atlas.data(), f->atlas_w, f->atlas_h, 32,
+                           95, f->chars);
   }
   return *f;
 }
@@ -128,16 +133,19 @@ float text_width(const std::string& s, int size) {
 }
 
 // Text with its baseline at y; align 0 left, 0.5 centred, 1 right of x.
-void text(Canvas& cv, float x, float y, const std::string& s, int size, const Rgb& c, float align = 0.0f) {
+void text(Canvas& cv, float x, float y, const std::string& s, int size, const Rgb& c,
+          float align = 0.0f) {
   const BakedFont& f = font(size);
   float pen = x - align * text_width(s, size);
   for (unsigned char ch : s) {
     if (ch < 32 || ch >= 127) continue;
     const stbtt_bakedchar& b = f.chars[ch - 32];
-    const int gx = static_cast<int>(std::lround(pen + b.xoff)), gy = static_cast<int>(std::lround(y + b.yoff));
+    const int gx = static_cast<int>(std::lround(pen + b.xoff)),
+              gy = static_cast<int>(std::lround(y + b.yoff));
     for (int v = b.y0; v < b.y1; ++v)
       for (int u = b.x0; u < b.x1; ++u)
-        cv.blend(gx + u - b.x0, gy + v - b.y0, c, f.atlas[static_cast<std::size_t>(v) * f.atlas_w + u] / 255.0f);
+        cv.blend(gx + u - b.x0, gy + v - b.y0, c,
+                 f.atlas[static_cast<std::size_t>(v) * f.atlas_w + u] / 255.0f);
     pen += b.xadvance;
   }
 }
@@ -185,13 +193,15 @@ void colour_bar(Canvas& cv, int x, int y, int w, int h, double vmax, const std::
 
 Eigen::Vector3f viridis(float t) {
   // 9 samples of matplotlib's viridis, linearly interpolated
-  static const float stops[9][3] = {{0.267f, 0.005f, 0.329f}, {0.279f, 0.175f, 0.483f}, {0.230f, 0.322f, 0.546f},
-                                    {0.173f, 0.449f, 0.558f}, {0.128f, 0.567f, 0.551f}, {0.157f, 0.684f, 0.502f},
-                                    {0.369f, 0.789f, 0.383f}, {0.678f, 0.864f, 0.190f}, {0.993f, 0.906f, 0.144f}};
+  static const float stops[9][3] = {
+      {0.267f, 0.005f, 0.329f}, {0.279f, 0.175f, 0.483f}, {0.230f, 0.322f, 0.546f},
+      {0.173f, 0.449f, 0.558f}, {0.128f, 0.567f, 0.551f}, {0.157f, 0.684f, 0.502f},
+      {0.369f, 0.789f, 0.383f}, {0.678f, 0.864f, 0.190f}, {0.993f, 0.906f, 0.144f}};
   const float s = std::clamp(std::isfinite(t) ? t : 0.0f, 0.0f, 1.0f) * 8.0f;
   const int k = std::min(static_cast<int>(s), 7);
   const float f = s - k;
-  return {stops[k][0] + f * (stops[k + 1][0] - stops[k][0]), stops[k][1] + f * (stops[k + 1][1] - stops[k][1]),
+  return {stops[k][0] + f * (stops[k + 1][0] - stops[k][0]),
+          stops[k][1] + f * (stops[k + 1][1] - stops[k][1]),
           stops[k][2] + f * (stops[k + 1][2] - stops[k][2])};
 }
 
@@ -211,7 +221,8 @@ media::Image render_cloud_image(const CloudImageInput& in, int width, int height
   cam.height = height - title_h;
   cam.orthographic = true;
   cam.target = box.center();
-  const Eigen::Vector3d dir = in.planar ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d(1.0, -1.25, 0.85).normalized();
+  const Eigen::Vector3d dir =
+      in.planar ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d(1.0, -1.25, 0.85).normalized();
   cam.up = in.planar ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitZ();
   const double radius = std::max(box.radius(), 10.0);
   cam.eye = cam.target + dir * (4 * radius);
@@ -221,7 +232,9 @@ media::Image render_cloud_image(const CloudImageInput& in, int width, int height
     // Fit the box's projection
     const Eigen::Vector3d right = (-dir).cross(cam.up).normalized(), up = right.cross(-dir);
     const Eigen::Vector3d e = 0.5 * (box.hi - box.lo);
-    const auto extent = [&](const Eigen::Vector3d& a) { return std::abs(a.x()) * e.x() + std::abs(a.y()) * e.y() + std::abs(a.z()) * e.z(); };
+    const auto extent = [&](const Eigen::Vector3d& a) {
+      return std::abs(a.x()) * e.x() + std::abs(a.y()) * e.y() + std::abs(a.z()) * e.z();
+    };
     const double aspect = static_cast<double>(cam.width) / cam.height;
     cam.ortho_half_h = std::max(extent(up), extent(right) / aspect) * 1.08;
   }
@@ -236,14 +249,18 @@ media::Image render_cloud_image(const CloudImageInput& in, int width, int height
   // Ground grid (3D: the plane z = 0 under the points; planar: the X-Y plane) and base axes
   {
     const double step = tick_step(std::max(box.hi.x() - box.lo.x(), box.hi.y() - box.lo.y()), 8);
-    const double gx0 = std::floor(box.lo.x() / step) * step, gx1 = std::ceil(box.hi.x() / step) * step;
-    const double gy0 = std::floor(box.lo.y() / step) * step, gy1 = std::ceil(box.hi.y() / step) * step;
+    const double gx0 = std::floor(box.lo.x() / step) * step,
+                 gx1 = std::ceil(box.hi.x() / step) * step;
+    const double gy0 = std::floor(box.lo.y() / step) * step,
+                 gy1 = std::ceil(box.hi.y() / step) * step;
     for (double x = gx0; x <= gx1 + 1e-9; x += step) {
-      const Eigen::Vector3f a = to_px(Eigen::Vector3d(x, gy0, 0)), b = to_px(Eigen::Vector3d(x, gy1, 0));
+      const Eigen::Vector3f a = to_px(Eigen::Vector3d(x, gy0, 0)),
+                            b = to_px(Eigen::Vector3d(x, gy1, 0));
       line(cv, a.head<2>(), b.head<2>(), 1.0f, kGrid);
     }
     for (double y = gy0; y <= gy1 + 1e-9; y += step) {
-      const Eigen::Vector3f a = to_px(Eigen::Vector3d(gx0, y, 0)), b = to_px(Eigen::Vector3d(gx1, y, 0));
+      const Eigen::Vector3f a = to_px(Eigen::Vector3d(gx0, y, 0)),
+                            b = to_px(Eigen::Vector3d(gx1, y, 0));
       line(cv, a.head<2>(), b.head<2>(), 1.0f, kGrid);
     }
     const double axis = step;
@@ -261,7 +278,8 @@ media::Image render_cloud_image(const CloudImageInput& in, int width, int height
   // The robot at rest: shaded tubes as dense depth-tested spheres (opaque, written to depth)
   float total = 0.0f;
   for (const auto& seg : in.robot)
-    for (std::size_t k = 1; k < seg.size(); ++k) total += static_cast<float>((seg[k] - seg[k - 1]).norm());
+    for (std::size_t k = 1; k < seg.size(); ++k)
+      total += static_cast<float>((seg[k] - seg[k - 1]).norm());
   const float tube_px = std::max(2.5f, 0.035f * total * px_per_mm);
   const Eigen::Vector3f light = Eigen::Vector3f(-0.4f, -0.6f, 0.7f).normalized();
   for (std::size_t s = 0; s < in.robot.size(); ++s) {
@@ -269,14 +287,16 @@ media::Image render_cloud_image(const CloudImageInput& in, int width, int height
     const auto& seg = in.robot[s];
     for (std::size_t k = 1; k < seg.size(); ++k) {
       const Eigen::Vector3f a = to_px(seg[k - 1]), b = to_px(seg[k]);
-      const int steps = std::max(1, static_cast<int>(std::ceil((b.head<2>() - a.head<2>()).norm() * 2)));
+      const int steps =
+          std::max(1, static_cast<int>(std::ceil((b.head<2>() - a.head<2>()).norm() * 2)));
       for (int t = 0; t <= steps; ++t) {
         const Eigen::Vector3f c = a + (b - a) * (static_cast<float>(t) / steps);
         const float r = tube_px;
         for (int y = static_cast<int>(c.y() - r); y <= static_cast<int>(c.y() + r) + 1; ++y)
           for (int x = static_cast<int>(c.x() - r); x <= static_cast<int>(c.x() + r) + 1; ++x) {
             if (x < 0 || y < 0 || x >= cv.w || y >= cv.h) continue;
-            const float dx = (x + 0.5f - c.x()) / r, dy = (y + 0.5f - c.y()) / r, d2 = dx * dx + dy * dy;
+            const float dx = (x + 0.5f - c.x()) / r, dy = (y + 0.5f - c.y()) / r,
+                        d2 = dx * dx + dy * dy;
             if (d2 > 1.0f) continue;
             const float dz = std::sqrt(1.0f - d2);
             const float depth = c.z() - dz * r / px_per_mm;
@@ -285,7 +305,8 @@ media::Image render_cloud_image(const CloudImageInput& in, int width, int height
             zb = depth;
             const Eigen::Vector3f n(dx, -dy, dz);
             const float diffuse = std::max(0.0f, n.dot(light));
-            const float spec = std::pow(std::max(0.0f, n.dot((light + Eigen::Vector3f::UnitZ()).normalized())), 24.0f);
+            const float spec = std::pow(
+                std::max(0.0f, n.dot((light + Eigen::Vector3f::UnitZ()).normalized())), 24.0f);
             cv.px[cv.at(x, y)] = base * (0.35f + 0.65f * diffuse) + Rgb::Constant(0.35f * spec);
           }
       }
@@ -297,14 +318,17 @@ media::Image render_cloud_image(const CloudImageInput& in, int width, int height
   for (std::size_t k = 0; k < in.points.size(); ++k) proj[k] = to_px(in.points[k]);
   std::vector<std::size_t> order(in.points.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return proj[a].z() > proj[b].z(); });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return proj[a].z() > proj[b].z(); });
   const float point_r = in.points.size() > 50000 ? 1.1f : 1.6f;
   const float alpha = in.points.size() > 50000 ? 0.30f : 0.45f;
   for (std::size_t k : order) {
     const Eigen::Vector3f& p = proj[k];
     const Rgb c = viridis(static_cast<float>(in.values[k] / in.value_max));
-    const int x0 = static_cast<int>(std::floor(p.x() - point_r - 1)), x1 = static_cast<int>(std::ceil(p.x() + point_r + 1));
-    const int y0 = static_cast<int>(std::floor(p.y() - point_r - 1)), y1 = static_cast<int>(std::ceil(p.y() + point_r + 1));
+    const int x0 = static_cast<int>(std::floor(p.x() - point_r - 1)),
+              x1 = static_cast<int>(std::ceil(p.x() + point_r + 1));
+    const int y0 = static_cast<int>(std::floor(p.y() - point_r - 1)),
+              y1 = static_cast<int>(std::ceil(p.y() + point_r + 1));
     for (int y = y0; y <= y1; ++y)
       for (int x = x0; x <= x1; ++x) {
         if (x < 0 || y < 0 || x >= cv.w || y >= cv.h || p.z() > cv.depth[cv.at(x, y)]) continue;
@@ -318,7 +342,8 @@ media::Image render_cloud_image(const CloudImageInput& in, int width, int height
   text(cv, 16, 30, in.title, 20, kInk);
   text(cv, 16, 54, in.subtitle, 14, rgb(90, 90, 96));
   fill_rect(cv, width - bar_w, title_h, width, height, kBackground);
-  colour_bar(cv, width - bar_w + 24, title_h + 40, 22, std::max(40, height - title_h - 120), in.value_max, in.value_label);
+  colour_bar(cv, width - bar_w + 24, title_h + 40, 22, std::max(40, height - title_h - 120),
+             in.value_max, in.value_label);
   return cv.image();
 }
 
@@ -347,9 +372,11 @@ media::Image render_slice_image(const SliceImageInput& in, int width, int height
   xl -= margin, xh += margin, yl -= margin, yh += margin;
   const double plot_w = width - left - right, plot_h = height - top - bottom;
   const double scale = std::min(plot_w / (xh - xl), plot_h / (yh - yl));  // px per mm, equal axes
-  const double ox = left + 0.5 * (plot_w - scale * (xh - xl)), oy = top + 0.5 * (plot_h + scale * (yh - yl));
+  const double ox = left + 0.5 * (plot_w - scale * (xh - xl)),
+               oy = top + 0.5 * (plot_h + scale * (yh - yl));
   const auto to_px = [&](double x, double y) {
-    return Eigen::Vector2f(static_cast<float>(ox + (x - xl) * scale), static_cast<float>(oy - (y - yl) * scale));
+    return Eigen::Vector2f(static_cast<float>(ox + (x - xl) * scale),
+                           static_cast<float>(oy - (y - yl) * scale));
   };
   // Frame and ticks
   const Eigen::Vector2f lo = to_px(xl, yl), hi = to_px(xh, yh);
@@ -373,18 +400,21 @@ media::Image render_slice_image(const SliceImageInput& in, int width, int height
       const float f = static_cast<float>(std::clamp(fraction[k], 0.0, 1.0));
       const Eigen::Vector2f a = to_px(g.x0 + i * g.cell_mm, g.y0 + (j + 1) * g.cell_mm);
       const Eigen::Vector2f b = to_px(g.x0 + (i + 1) * g.cell_mm, g.y0 + j * g.cell_mm);
-      fill_rect(cv, static_cast<int>(std::lround(a.x())), static_cast<int>(std::lround(a.y())),
-                std::max(static_cast<int>(std::lround(b.x())), static_cast<int>(std::lround(a.x())) + 1),
-                std::max(static_cast<int>(std::lround(b.y())), static_cast<int>(std::lround(a.y())) + 1),
-                kBackground * (1.0f - f) + viridis(static_cast<float>(g.best_manipulability[k] / in.value_max)) * f);
+      fill_rect(
+          cv, static_cast<int>(std::lround(a.x())), static_cast<int>(std::lround(a.y())),
+          std::max(static_cast<int>(std::lround(b.x())), static_cast<int>(std::lround(a.x())) + 1),
+          std::max(static_cast<int>(std::lround(b.y())), static_cast<int>(std::lround(a.y())) + 1),
+          kBackground * (1.0f - f) +
+              viridis(static_cast<float>(g.best_manipulability[k] / in.value_max)) * f);
     }
   for (const auto& c : in.contours)
     for (std::size_t k = 1; k < c.size(); ++k)
       line(cv, to_px(c[k - 1].x(), c[k - 1].y()), to_px(c[k].x(), c[k].y()), 1.6f, kInk);
   for (std::size_t s = 0; s < in.robot.size(); ++s)
     for (std::size_t k = 1; k < in.robot[s].size(); ++k)
-      line(cv, to_px(in.robot[s][k - 1].x(), in.robot[s][k - 1].y()), to_px(in.robot[s][k].x(), in.robot[s][k].y()),
-           4.0f, rgb(segment_color(static_cast<int>(s))));
+      line(cv, to_px(in.robot[s][k - 1].x(), in.robot[s][k - 1].y()),
+           to_px(in.robot[s][k].x(), in.robot[s][k].y()), 4.0f,
+           rgb(segment_color(static_cast<int>(s))));
   for (const auto& m : in.markers) disc(cv, to_px(m.x(), m.y()), 2.5f, rgb(220, 30, 30), 1.0f);
   line(cv, {lo.x(), lo.y()}, {hi.x(), lo.y()}, 1.0f, kInk);
   line(cv, {lo.x(), hi.y()}, {hi.x(), hi.y()}, 1.0f, kInk);
@@ -393,7 +423,8 @@ media::Image render_slice_image(const SliceImageInput& in, int width, int height
   text(cv, 0.5f * (lo.x() + hi.x()), lo.y() + 40, in.x_label, 14, kInk, 0.5f);
   text(cv, 12, hi.y() - 12, in.y_label, 14, kInk);
   text(cv, 16, 28, in.title, 18, kInk);
-  colour_bar(cv, width - right + 30, top + 40, 22, std::max(40, height - top - bottom - 80), in.value_max, in.value_label);
+  colour_bar(cv, width - right + 30, top + 40, 22, std::max(40, height - top - bottom - 80),
+             in.value_max, in.value_label);
   return cv.image();
 }
 

@@ -1,4 +1,5 @@
-// Sections: [helpers] [comparison] [approve] [json] [junit] [html page] [html fragment] [text] [writing]
+// Sections: [helpers] [comparison] [approve] [json] [junit] [html page] [html fragment] [text]
+// [writing]
 #include "report/diff_report.hpp"
 
 #include <unistd.h>
@@ -28,7 +29,8 @@ namespace {
 
 bool has_png_extension(const fs::path& p) {
   std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext == ".png";
 }
 
@@ -75,7 +77,9 @@ Status copy_into(const fs::path& from, const fs::path& to) {
   std::error_code ec;
   fs::create_directories(to.parent_path(), ec);
   fs::copy_file(from, to, fs::copy_options::overwrite_existing, ec);
-  if (ec) return runtime_error("cannot copy " + from.string() + " to " + to.string() + ": " + ec.message());
+  if (ec)
+    return runtime_error("cannot copy " + from.string() + " to " + to.string() + ": " +
+                         ec.message());
   return Status::success();
 }
 
@@ -95,11 +99,16 @@ Result<std::vector<std::string>> list_pngs(const fs::path& dir) {
 
 const char* verdict_name(Verdict v) {
   switch (v) {
-    case Verdict::Pass: return "pass";
-    case Verdict::Fail: return "fail";
-    case Verdict::SizeMismatch: return "size-mismatch";
-    case Verdict::Missing: return "missing";
-    case Verdict::Extra: return "extra";
+    case Verdict::Pass:
+      return "pass";
+    case Verdict::Fail:
+      return "fail";
+    case Verdict::SizeMismatch:
+      return "size-mismatch";
+    case Verdict::Missing:
+      return "missing";
+    case Verdict::Extra:
+      return "extra";
   }
   return "?";
 }
@@ -144,7 +153,8 @@ Result<ImageEntry> compare_pair(const std::string& name, const fs::path& expecte
     const std::int64_t pixels = static_cast<std::int64_t>(e.expected_width) * e.expected_height;
     std::int64_t limit = 0;
     if (limits.max_diff_pixels) limit = *limits.max_diff_pixels;
-    if (limits.max_diff_ratio) limit = static_cast<std::int64_t>(*limits.max_diff_ratio * static_cast<double>(pixels));
+    if (limits.max_diff_ratio)
+      limit = static_cast<std::int64_t>(*limits.max_diff_ratio * static_cast<double>(pixels));
     if (o.aa_stop_after < 0) o.aa_stop_after = aa_stop_for_limit(limit, pixels);
     e.stats = diff_images(a.value(), b.value(), o);
     e.verdict = within_limits(e.stats, limits) ? Verdict::Pass : Verdict::Fail;
@@ -254,7 +264,9 @@ namespace {
 
 // A word for a POSIX shell: single-quoted unless it is plain.
 std::string shell_quote(const std::string& s) {
-  if (!s.empty() && s.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-./,=:+") == std::string::npos)
+  if (!s.empty() && s.find_first_not_of(
+                        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-./,=:+") ==
+                        std::string::npos)
     return s;
   std::string out = "'";
   for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
@@ -267,19 +279,24 @@ std::string absolute_text(const std::string& p) {
   return ec ? p : a.lexically_normal().string();
 }
 
-bool is_failing(Verdict v) { return v == Verdict::Fail || v == Verdict::SizeMismatch || v == Verdict::Extra; }
+bool is_failing(Verdict v) {
+  return v == Verdict::Fail || v == Verdict::SizeMismatch || v == Verdict::Extra;
+}
 
 }  // namespace
 
 std::string approve_command(const DiffReport& r) {
   std::string c = "softik diff " + shell_quote(absolute_text(r.expected_path)) + " " +
                   shell_quote(absolute_text(r.actual_path)) + " --approve";
-  if (r.options.threshold != DiffOptions{}.threshold) c += " --threshold " + fmt("%g", r.options.threshold);
-  if (r.limits.max_diff_pixels) c += " --max-diff-pixels " + std::to_string(*r.limits.max_diff_pixels);
+  if (r.options.threshold != DiffOptions{}.threshold)
+    c += " --threshold " + fmt("%g", r.options.threshold);
+  if (r.limits.max_diff_pixels)
+    c += " --max-diff-pixels " + std::to_string(*r.limits.max_diff_pixels);
   if (r.limits.max_diff_ratio) c += " --max-diff-ratio " + fmt("%g", *r.limits.max_diff_ratio);
   if (r.options.include_aa) c += " --include-aa";
   for (const auto& m : r.options.masks)
-    c += " --mask " + std::to_string(m.x) + "," + std::to_string(m.y) + "," + std::to_string(m.w) + "," + std::to_string(m.h);
+    c += " --mask " + std::to_string(m.x) + "," + std::to_string(m.y) + "," + std::to_string(m.w) +
+         "," + std::to_string(m.h);
   return c;
 }
 
@@ -295,7 +312,8 @@ Result<std::vector<std::string>> approve_failing(const DiffReport& r) {
     if (!ec) fs::rename(tmp, to, ec);
     if (ec) {
       fs::remove(tmp, ec);
-      return runtime_error("--approve: cannot copy " + from.string() + " over " + to.string() + ": " + ec.message());
+      return runtime_error("--approve: cannot copy " + from.string() + " over " + to.string() +
+                           ": " + ec.message());
     }
     copied.push_back(e.name);
   }
@@ -359,10 +377,12 @@ std::string diff_report_json(const DiffReport& r) {
       im["max_channel_delta"] = s.max_channel_delta;
       im["rmse"] = s.rmse;
       im["psnr_db"] = std::isinf(s.psnr_db) ? J(nullptr) : J(s.psnr_db);
-      im["diff_bbox"] = s.diff_pixels ? J({s.bbox_x0, s.bbox_y0, s.bbox_x1, s.bbox_y1}) : J(nullptr);
+      im["diff_bbox"] =
+          s.diff_pixels ? J({s.bbox_x0, s.bbox_y0, s.bbox_x1, s.bbox_y1}) : J(nullptr);
     }
     J regions = J::array();
-    for (const auto& g : e.regions) regions.push_back({{"box", {g.x0, g.y0, g.x1, g.y1}}, {"pixels", g.pixels}});
+    for (const auto& g : e.regions)
+      regions.push_back({{"box", {g.x0, g.y0, g.x1, g.y1}}, {"pixels", g.pixels}});
     im["regions"] = regions;
     im["files"] = {{"expected", e.expected_copy}, {"actual", e.actual_copy}, {"diff", e.diff_png}};
     images.push_back(std::move(im));
@@ -389,9 +409,10 @@ std::string diff_report_junit(const DiffReport& r) {
       c.details = e.diff_png.empty() ? "" : "diff picture: " + e.diff_png + "\n";
     }
     if (e.verdict == Verdict::Pass || e.verdict == Verdict::Fail)
-      c.system_out = "differing pixels: " + std::to_string(e.stats.diff_pixels) + "\nanti-aliased: " +
-                     std::to_string(e.stats.aa_pixels) + "\nmax channel delta: " +
-                     std::to_string(e.stats.max_channel_delta) + "\nPSNR dB: " + psnr_text(e.stats.psnr_db) + "\n";
+      c.system_out = "differing pixels: " + std::to_string(e.stats.diff_pixels) +
+                     "\nanti-aliased: " + std::to_string(e.stats.aa_pixels) +
+                     "\nmax channel delta: " + std::to_string(e.stats.max_channel_delta) +
+                     "\nPSNR dB: " + psnr_text(e.stats.psnr_db) + "\n";
     suite.cases.push_back(std::move(c));
   }
   return junit_xml(suite);
@@ -409,7 +430,8 @@ std::string render_template(const char* path, const data& d) {
   if (!text) return std::string("<!-- ") + path + " is not embedded -->";
   mustache tmpl{std::string(*text)};
   std::string html = tmpl.render(d);
-  if (!tmpl.is_valid()) return std::string("<!-- ") + path + ": " + xml_escape(tmpl.error_message()) + " -->";
+  if (!tmpl.is_valid())
+    return std::string("<!-- ") + path + ": " + xml_escape(tmpl.error_message()) + " -->";
   return html;
 }
 
@@ -439,9 +461,11 @@ data crop(const std::string& src, const std::string& label, const DiffRegion& g,
   data c;
   c.set("src", url_path(src));
   c.set("label", label);
-  c.set("box_style", "width:" + std::to_string(cw * zoom) + "px;height:" + std::to_string(ch * zoom) + "px");
+  c.set("box_style",
+        "width:" + std::to_string(cw * zoom) + "px;height:" + std::to_string(ch * zoom) + "px");
   c.set("img_style", "width:" + std::to_string(w * zoom) + "px;height:" + std::to_string(h * zoom) +
-                         "px;left:-" + std::to_string(x0 * zoom) + "px;top:-" + std::to_string(y0 * zoom) + "px");
+                         "px;left:-" + std::to_string(x0 * zoom) + "px;top:-" +
+                         std::to_string(y0 * zoom) + "px");
   return c;
 }
 
@@ -454,8 +478,10 @@ data image_data(const ImageEntry& e, std::size_t index) {
   d.set("failing", e.verdict != Verdict::Pass);
   d.set("message", e.message);
   d.set("size", e.verdict == Verdict::SizeMismatch
-                    ? size_text(e.expected_width, e.expected_height) + " vs " + size_text(e.actual_width, e.actual_height)
-                    : stats ? size_text(e.stats.width, e.stats.height) : std::string());
+                    ? size_text(e.expected_width, e.expected_height) + " vs " +
+                          size_text(e.actual_width, e.actual_height)
+                : stats ? size_text(e.stats.width, e.stats.height)
+                        : std::string());
   d.set("has_stats", stats);
   d.set("diff_pixels", std::to_string(e.stats.diff_pixels));
   d.set("ratio", fmt("%.4f", 100.0 * e.stats.diff_ratio));
@@ -464,9 +490,11 @@ data image_data(const ImageEntry& e, std::size_t index) {
   d.set("max_channel_delta", std::to_string(e.stats.max_channel_delta));
   d.set("rmse", fmt("%.3f", e.stats.rmse));
   d.set("psnr", psnr_text(e.stats.psnr_db));
-  d.set("bbox", e.stats.diff_pixels ? "x " + std::to_string(e.stats.bbox_x0) + ".." + std::to_string(e.stats.bbox_x1) +
-                                          ", y " + std::to_string(e.stats.bbox_y0) + ".." + std::to_string(e.stats.bbox_y1)
-                                    : std::string("none"));
+  d.set("bbox", e.stats.diff_pixels
+                    ? "x " + std::to_string(e.stats.bbox_x0) + ".." +
+                          std::to_string(e.stats.bbox_x1) + ", y " +
+                          std::to_string(e.stats.bbox_y0) + ".." + std::to_string(e.stats.bbox_y1)
+                    : std::string("none"));
   const int w = e.expected_width, h = e.expected_height;
   d.set("width", std::to_string(w > 0 ? w : e.actual_width));
   d.set("height", std::to_string(h > 0 ? h : e.actual_height));
@@ -478,14 +506,15 @@ data image_data(const ImageEntry& e, std::size_t index) {
   d.set("actual", url_path(e.actual_copy));
   d.set("has_diff", !e.diff_png.empty());
   d.set("diff", url_path(e.diff_png));
-  d.set("can_compare", e.verdict == Verdict::Fail && !e.expected_copy.empty() && !e.actual_copy.empty());
+  d.set("can_compare",
+        e.verdict == Verdict::Fail && !e.expected_copy.empty() && !e.actual_copy.empty());
   data regions = list();
   for (std::size_t i = 0; i < e.regions.size(); ++i) {
     const DiffRegion& g = e.regions[i];
     data rg;
     rg.set("n", std::to_string(i + 1));
-    rg.set("box", "x " + std::to_string(g.x0) + ".." + std::to_string(g.x1) + ", y " + std::to_string(g.y0) + ".." +
-                      std::to_string(g.y1));
+    rg.set("box", "x " + std::to_string(g.x0) + ".." + std::to_string(g.x1) + ", y " +
+                      std::to_string(g.y0) + ".." + std::to_string(g.y1));
     rg.set("pixels", std::to_string(g.pixels));
     data crops = list();
     if (!e.expected_copy.empty()) crops.push_back(crop(e.expected_copy, "expected", g, w, h));
@@ -511,19 +540,23 @@ data report_data(const DiffReport& r) {
   d.set("size_count", std::to_string(r.count(Verdict::SizeMismatch)));
   d.set("missing_count", std::to_string(r.count(Verdict::Missing)));
   d.set("extra_count", std::to_string(r.count(Verdict::Extra)));
-  d.set("failing_count", std::to_string(static_cast<int>(r.images.size()) - r.count(Verdict::Pass)));
+  d.set("failing_count",
+        std::to_string(static_cast<int>(r.images.size()) - r.count(Verdict::Pass)));
   d.set("threshold", fmt("%g", r.options.threshold));
-  d.set("aa_rule", r.options.include_aa ? "anti-aliased pixels counted" : "anti-aliased pixels not counted");
+  d.set("aa_rule",
+        r.options.include_aa ? "anti-aliased pixels counted" : "anti-aliased pixels not counted");
   d.set("limit", limits_text(r.limits));
   data masks = list();
   for (const auto& m : r.options.masks) {
     data x;
-    x.set("text", std::to_string(m.x) + "," + std::to_string(m.y) + "," + std::to_string(m.w) + "," + std::to_string(m.h));
+    x.set("text", std::to_string(m.x) + "," + std::to_string(m.y) + "," + std::to_string(m.w) +
+                      "," + std::to_string(m.h));
     masks.push_back(x);
   }
   d.set("masks", masks);
   d.set("has_masks", !r.options.masks.empty());
-  d.set("approvable_count", std::to_string(r.count(Verdict::Fail) + r.count(Verdict::SizeMismatch) + r.count(Verdict::Extra)));
+  d.set("approvable_count", std::to_string(r.count(Verdict::Fail) + r.count(Verdict::SizeMismatch) +
+                                           r.count(Verdict::Extra)));
   d.set("approve_command", r.approve_command);
   d.set("has_approve", !r.passed() && !r.approve_command.empty());
   d.set("seconds", fmt("%.3f", r.seconds));
@@ -546,7 +579,8 @@ std::string diff_report_html(const DiffReport& r) {
 }
 
 // [html fragment] -------------------------------------------------------------------------------
-std::string visual_regression_html(const DiffReport& r, const std::string& link_prefix, const std::string& frames_prefix) {
+std::string visual_regression_html(const DiffReport& r, const std::string& link_prefix,
+                                   const std::string& frames_prefix) {
   data d = report_data(r);
   d.set("page", url_path(link_prefix + "index.html"));
   data strip = list();
@@ -558,10 +592,14 @@ std::string visual_regression_html(const DiffReport& r, const std::string& link_
     f.set("failing", e.verdict != Verdict::Pass);
     // A failing frame as its diff picture (or its actual copy), a passing one as the frame
     std::string src;
-    if (!e.diff_png.empty()) src = link_prefix + e.diff_png;
-    else if (!e.actual_copy.empty()) src = link_prefix + e.actual_copy;
-    else if (!e.expected_copy.empty()) src = link_prefix + e.expected_copy;
-    else if (!frames_prefix.empty()) src = frames_prefix + e.name;
+    if (!e.diff_png.empty())
+      src = link_prefix + e.diff_png;
+    else if (!e.actual_copy.empty())
+      src = link_prefix + e.actual_copy;
+    else if (!e.expected_copy.empty())
+      src = link_prefix + e.expected_copy;
+    else if (!frames_prefix.empty())
+      src = frames_prefix + e.name;
     f.set("has_src", !src.empty());
     f.set("src", url_path(src));
     f.set("href", url_path(link_prefix + "index.html") + "#img" + std::to_string(i));
@@ -579,7 +617,8 @@ std::string diff_report_text(const DiffReport& r) {
   for (const ImageEntry& e : r.images) {
     if (e.verdict == Verdict::Pass) continue;
     std::string tag = verdict_name(e.verdict);
-    std::transform(tag.begin(), tag.end(), tag.begin(), [](unsigned char c) { return std::toupper(c); });
+    std::transform(tag.begin(), tag.end(), tag.begin(),
+                   [](unsigned char c) { return std::toupper(c); });
     t << tag << " " << e.name << ": " << e.message;
     if (e.verdict == Verdict::Fail)
       t << "; max channel delta " << e.stats.max_channel_delta << ", PSNR "
@@ -603,7 +642,8 @@ Status write_diff_report(const DiffReport& r, const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) return runtime_error(dir.string() + ": cannot create: " + ec.message());
-  if (Status s = media::write_file_atomic(dir / "diff.json", diff_report_json(r)); !s.ok()) return s;
+  if (Status s = media::write_file_atomic(dir / "diff.json", diff_report_json(r)); !s.ok())
+    return s;
   return media::write_file_atomic(dir / "index.html", diff_report_html(r));
 }
 

@@ -29,12 +29,12 @@ enum class Verdict { Pass, Fail, SizeMismatch, Missing, Extra };
 const char* verdict_name(Verdict v);
 
 struct ImageEntry {
-  std::string name;          // file name matched, e.g. "frame_00010.png"
+  std::string name;  // file name matched, e.g. "frame_00010.png"
   Verdict verdict = Verdict::Pass;
-  ImageDiffStats stats;      // valid for Pass and Fail
+  ImageDiffStats stats;  // valid for Pass and Fail
   int expected_width = 0, expected_height = 0;
   int actual_width = 0, actual_height = 0;
-  std::string message;       // why it failed, one line ("" when it passed)
+  std::string message;  // why it failed, one line ("" when it passed)
   // Files in the output folder, relative to it ("" when not written).
   std::string expected_copy, actual_copy, diff_png;
   std::vector<DiffRegion> regions;  // differing regions (failing images), largest first
@@ -44,13 +44,13 @@ struct DiffReport {
   // The compared paths as they are after the run (callers replace a staging folder's path with
   // the folder it became: the page and diff.json name only paths that exist).
   std::string expected_path, actual_path;
-  bool folders = false;                    // two folders (else two files)
+  bool folders = false;  // two folders (else two files)
   DiffOptions options;
   DiffLimits limits;
-  std::vector<ImageEntry> images;          // sorted by name; missing and extra ones included
+  std::vector<ImageEntry> images;  // sorted by name; missing and extra ones included
   // provenance.json of the expected / actual folder (or of the folders holding the files).
   std::optional<Provenance> expected_provenance, actual_provenance;
-  double seconds = 0.0;                    // wall time of the comparison
+  double seconds = 0.0;  // wall time of the comparison
   // The exact command that accepts the failing actual images as the new expected ones (shown on
   // the page when something failed; approve_command() makes it).
   std::string approve_command;

@@ -82,8 +82,7 @@ std::string provenance_json(const Provenance& p) {
 
 Result<Provenance> parse_provenance(std::string_view json_text, const std::string& file_name) {
   const nlohmann::json j = nlohmann::json::parse(json_text, nullptr, false);
-  if (j.is_discarded() || !j.is_object())
-    return invalid_input(file_name + ": not a JSON object");
+  if (j.is_discarded() || !j.is_object()) return invalid_input(file_name + ": not a JSON object");
   Provenance p;
   // Every key is optional (older or hand-made files); a present key must have the right type.
   auto text = [&](const char* key, std::string& out) -> Status {
@@ -100,9 +99,8 @@ Result<Provenance> parse_provenance(std::string_view json_text, const std::strin
     return Status::success();
   };
   for (Status s : {text("renderer", p.renderer), text("mesa_version", p.mesa_version),
-                   text("cpu_model", p.cpu_model), number("msaa", p.msaa),
-                   number("width", p.width), number("height", p.height),
-                   text("softik_version", p.softik_version)})
+                   text("cpu_model", p.cpu_model), number("msaa", p.msaa), number("width", p.width),
+                   number("height", p.height), text("softik_version", p.softik_version)})
     if (!s.ok()) return s.error();
   return p;
 }

@@ -66,7 +66,8 @@ Status append_history(const std::filesystem::path& file, const std::vector<Histo
   std::string text;
   for (const auto& e : entries) text += history_line(e) + "\n";
   const int fd = ::open(file.c_str(), O_RDWR | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
-  if (fd < 0) return runtime_error(file.string() + ": cannot open for appending: " + std::strerror(errno));
+  if (fd < 0)
+    return runtime_error(file.string() + ": cannot open for appending: " + std::strerror(errno));
   // A partial line left by an earlier kill would glue onto ours: start on a fresh line
   const off_t size = ::lseek(fd, 0, SEEK_END);
   if (size > 0) {

@@ -37,7 +37,6 @@ data row(std::initializer_list<std::pair<const char*, std::string>> cells) {
 
 std::string fmt(double v) { return format_number(v); }
 
-
 // [plots] -----------------------------------------------------------------------------------
 
 struct PageFigure {
@@ -55,14 +54,16 @@ std::vector<PageFigure> run_figures(const RunReportInput& in) {
   } else {  // only what the report knows: the segments' rest lengths and the dimension
     robot.dimension = in.dimension;
     robot.segments.resize(in.segment_lengths_mm.size());
-    for (std::size_t k = 0; k < in.segment_lengths_mm.size(); ++k) robot.segments[k].length_mm = in.segment_lengths_mm[k];
+    for (std::size_t k = 0; k < in.segment_lengths_mm.size(); ++k)
+      robot.segments[k].length_mm = in.segment_lengths_mm[k];
   }
   const core::IkConfig options = in.ik_options ? *in.ik_options : core::IkConfig{};
   render::AnimationInput data = render::animation_input(
-      in.name, in.title, robot, options, in.trajectory ? *in.trajectory : core::Trajectory{}, *in.ik, in.sim,
-      in.metrics.sim ? &*in.metrics.sim : nullptr);
+      in.name, in.title, robot, options, in.trajectory ? *in.trajectory : core::Trajectory{},
+      *in.ik, in.sim, in.metrics.sim ? &*in.metrics.sim : nullptr);
   if (in.workspace) data.workspace = *in.workspace;
-  const render::RenderConfig settings = in.render_settings ? *in.render_settings : render::RenderConfig{};
+  const render::RenderConfig settings =
+      in.render_settings ? *in.render_settings : render::RenderConfig{};
   for (const auto& [stem, fig] : render::plot_figures(data, settings)) {
     std::string id = "plot-" + stem;
     std::replace(id.begin(), id.end(), '_', '-');
@@ -77,7 +78,8 @@ std::vector<PageFigure> run_figures(const RunReportInput& in) {
 void add_measured_figures(const RunReportInput& in, std::vector<PageFigure>& out) {
   if (!in.measured || in.measured->t_s.empty()) return;
   const core::MeasuredComparison& c = *in.measured;
-  const render::RenderConfig settings = in.render_settings ? *in.render_settings : render::RenderConfig{};
+  const render::RenderConfig settings =
+      in.render_settings ? *in.render_settings : render::RenderConfig{};
   const render::Theme& theme = render::theme_or_light(settings.theme);
   render::FigureStyle style;
   style.theme = &theme;
@@ -85,7 +87,8 @@ void add_measured_figures(const RunReportInput& in, std::vector<PageFigure>& out
   for (int k = 0; k < c.components; ++k) {
     render::PlotSpec spec;
     spec.stem = "measured_" + std::to_string(k + 1);
-    spec.title = curvature ? std::string("Curvature ") + (k == 0 ? "x" : "y") + " in the sensor frame, measured vs simulated"
+    spec.title = curvature ? std::string("Curvature ") + (k == 0 ? "x" : "y") +
+                                 " in the sensor frame, measured vs simulated"
                            : std::string("Bending angle, measured vs simulated");
     spec.y_label = curvature ? std::string(k == 0 ? "kx" : "ky") : std::string("angle");
     spec.y_unit = c.unit;
@@ -112,17 +115,22 @@ data ik_rows(const core::IkSummary& ik_summary) {
   const core::IkSummary& m = ik_summary;
   data ik = list();
   ik.push_back(row({{"k", "points"}, {"v", std::to_string(m.points)}}));
-  ik.push_back(row({{"k", "converged"}, {"v", std::to_string(m.converged) + " (" + fmt(m.converged_pct) + " %)"}}));
+  ik.push_back(row({{"k", "converged"},
+                    {"v", std::to_string(m.converged) + " (" + fmt(m.converged_pct) + " %)"}}));
   ik.push_back(row({{"k", "mean error"}, {"v", fmt(m.mean_error_mm) + " mm"}}));
   ik.push_back(row({{"k", "max error"}, {"v", fmt(m.max_error_mm) + " mm"}}));
   ik.push_back(row({{"k", "RMS error"}, {"v", fmt(m.rms_error_mm) + " mm"}}));
-  ik.push_back(row({{"k", "time per point (mean / max)"}, {"v", fmt(m.mean_solve_ms) + " / " + fmt(m.max_solve_ms) + " ms"}}));
+  ik.push_back(row({{"k", "time per point (mean / max)"},
+                    {"v", fmt(m.mean_solve_ms) + " / " + fmt(m.max_solve_ms) + " ms"}}));
   ik.push_back(row({{"k", "total solve time"}, {"v", fmt(m.total_solve_s) + " s"}}));
   ik.push_back(row({{"k", "mean iterations"}, {"v", fmt(m.mean_iterations)}}));
   ik.push_back(row({{"k", "solver"}, {"v", core::name_of(m.solver)}}));
   if (m.has_secondary) {
-    ik.push_back(row({{"k", "secondary task met"}, {"v", std::to_string(m.secondary_met) + " (" + fmt(m.secondary_met_pct) + " %)"}}));
-    ik.push_back(row({{"k", "max secondary error"}, {"v", fmt(m.max_secondary_error_deg) + " deg"}}));
+    ik.push_back(
+        row({{"k", "secondary task met"},
+             {"v", std::to_string(m.secondary_met) + " (" + fmt(m.secondary_met_pct) + " %)"}}));
+    ik.push_back(
+        row({{"k", "max secondary error"}, {"v", fmt(m.max_secondary_error_deg) + " deg"}}));
   } else {
     ik.push_back(row({{"k", "secondary task"}, {"v", "none"}}));
   }
@@ -132,9 +140,10 @@ data ik_rows(const core::IkSummary& ik_summary) {
 // The global fallback and the obstacles (issue 11): rows appended to the IK table.
 void add_ik_search_rows(data& ik, const core::IkSummary& m, const core::IkConfig* options,
                         const core::RobotModel* robot) {
-  ik.push_back(row({{"k", "global fallback"},
-                    {"v", std::string(core::name_of(m.global)) + ": " + std::to_string(m.fallback_points) +
-                              " points searched, " + std::to_string(m.restarts_total) + " extra starts"}}));
+  ik.push_back(
+      row({{"k", "global fallback"},
+           {"v", std::string(core::name_of(m.global)) + ": " + std::to_string(m.fallback_points) +
+                     " points searched, " + std::to_string(m.restarts_total) + " extra starts"}}));
   if (m.converged < m.points)
     ik.push_back(row({{"k", "not converged, by reason"},
                       {"v", std::to_string(m.outside_workspace) + " outside the workspace, " +
@@ -147,23 +156,30 @@ void add_ik_search_rows(data& ik, const core::IkSummary& m, const core::IkConfig
     for (const auto& kind : core::kObstacleKindNames) {
       const int n = count[static_cast<int>(kind.value)];
       const std::string plural = kind.value == core::ObstacleKind::Box ? "es" : "s";
-      if (n) text += (text.empty() ? "" : ", ") + std::to_string(n) + " " + kind.name + (n > 1 ? plural : "");
+      if (n)
+        text += (text.empty() ? "" : ", ") + std::to_string(n) + " " + kind.name +
+                (n > 1 ? plural : "");
     }
     if (robot) text += "; body radius " + fmt(robot->radius_mm) + " mm";
     ik.push_back(row({{"k", "obstacles"}, {"v", text}}));
   }
   if (m.has_obstacles)
-    ik.push_back(row({{"k", "min clearance to the obstacles"},
-                      {"v", fmt(m.min_clearance_mm) + " mm (required " + fmt(m.clearance_mm) + " mm)"}}));
+    ik.push_back(
+        row({{"k", "min clearance to the obstacles"},
+             {"v", fmt(m.min_clearance_mm) + " mm (required " + fmt(m.clearance_mm) + " mm)"}}));
 }
 
 // What a reason means, for the list of unconverged points.
 const char* reason_text(core::IkReason r) {
   switch (r) {
-    case core::IkReason::OutsideWorkspace: return "outside the workspace";
-    case core::IkReason::Blocked: return "blocked by an obstacle";
-    case core::IkReason::IterationLimit: return "iteration limit";
-    case core::IkReason::Converged: break;
+    case core::IkReason::OutsideWorkspace:
+      return "outside the workspace";
+    case core::IkReason::Blocked:
+      return "blocked by an obstacle";
+    case core::IkReason::IterationLimit:
+      return "iteration limit";
+    case core::IkReason::Converged:
+      break;
   }
   return "converged";
 }
@@ -193,13 +209,18 @@ data tracking_rows(const core::SimSummary& tr, const MeasuredMetrics& measured) 
   data t = list();
   t.push_back(row({{"k", "control steps"}, {"v", std::to_string(tr.steps)}}));
   t.push_back(row({{"k", "simulated time"}, {"v", fmt(tr.simulated_s) + " s"}}));
-  t.push_back(row({{"k", "RMS error"}, {"v", fmt(tr.rms_error_mm) + " mm (" + fmt(tr.rms_error_pct) + " %)"}}));
-  t.push_back(row({{"k", "max error"}, {"v", fmt(tr.max_error_mm) + " mm (" + fmt(tr.max_error_pct) + " %)"}}));
-  t.push_back(row({{"k", "max error, second half"}, {"v", fmt(tr.steady_max_error_mm) + " mm (" + fmt(tr.steady_max_error_pct) + " %)"}}));
+  t.push_back(row(
+      {{"k", "RMS error"}, {"v", fmt(tr.rms_error_mm) + " mm (" + fmt(tr.rms_error_pct) + " %)"}}));
+  t.push_back(row(
+      {{"k", "max error"}, {"v", fmt(tr.max_error_mm) + " mm (" + fmt(tr.max_error_pct) + " %)"}}));
+  t.push_back(
+      row({{"k", "max error, second half"},
+           {"v", fmt(tr.steady_max_error_mm) + " mm (" + fmt(tr.steady_max_error_pct) + " %)"}}));
   t.push_back(row({{"k", "RMS error, second half"}, {"v", fmt(tr.steady_rms_error_mm) + " mm"}}));
-  t.push_back(row({{"k", "max path error, second half"},
-                   {"v", fmt(tr.steady_max_path_error_mm) + " mm (RMS " + fmt(tr.steady_rms_path_error_mm) +
-                             " mm; distance to the desired path, lag along it not counted)"}}));
+  t.push_back(
+      row({{"k", "max path error, second half"},
+           {"v", fmt(tr.steady_max_path_error_mm) + " mm (RMS " + fmt(tr.steady_rms_path_error_mm) +
+                     " mm; distance to the desired path, lag along it not counted)"}}));
   t.push_back(row({{"k", "final error"}, {"v", fmt(tr.final_error_mm) + " mm"}}));
   t.push_back(row({{"k", "% refer to"}, {"v", "maximum length " + fmt(tr.reference_mm) + " mm"}}));
   t.push_back(row({{"k", "numerical warnings"}, {"v", std::to_string(tr.warnings)}}));
@@ -207,8 +228,8 @@ data tracking_rows(const core::SimSummary& tr, const MeasuredMetrics& measured) 
   if (measured.present) {
     const MeasuredMetrics& me = measured;
     t.push_back(row({{"k", "RMS error vs measured " + me.quantity},
-                     {"v", fmt(me.rms_error) + " " + me.unit + " (max " + fmt(me.max_error) + " " + me.unit + ", " +
-                               std::to_string(me.samples) + " samples)"}}));
+                     {"v", fmt(me.rms_error) + " " + me.unit + " (max " + fmt(me.max_error) + " " +
+                               me.unit + ", " + std::to_string(me.samples) + " samples)"}}));
   }
   return t;
 }
@@ -241,7 +262,8 @@ double total_length_mm(const std::vector<double>& lengths) {
 bool is_safe_relative_path(const std::string& path) {
   if (path.empty() || path.front() == '/' || path.back() == '/') return false;
   for (char c : path)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-' || c == '/'))
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-' ||
+          c == '/'))
       return false;
   std::stringstream parts(path);
   std::string part;
@@ -276,9 +298,10 @@ RunSummary make_run_summary(const RunReportInput& in) {
 void add_workspace_rows(const WorkspaceMetrics& w, data& rows) {
   if (w.present) {
     std::string v = std::to_string(w.outside) + " of " + std::to_string(w.targets);
-    if (w.outside > 0) v += " (the farthest at most " + fmt(w.max_outside_mm) + " mm from a reachable tip)";
-    v += "; outside = farther than " + fmt(w.cell_mm) + " mm from every one of " + std::to_string(w.samples) +
-         " sampled tips, and not reached by the IK";
+    if (w.outside > 0)
+      v += " (the farthest at most " + fmt(w.max_outside_mm) + " mm from a reachable tip)";
+    v += "; outside = farther than " + fmt(w.cell_mm) + " mm from every one of " +
+         std::to_string(w.samples) + " sampled tips, and not reached by the IK";
     if (w.sampled_outside > w.outside)
       v += " (" + std::to_string(w.sampled_outside - w.outside) +
            " more lie outside the sampled set but the IK reached them: the sampling misses there)";
@@ -288,7 +311,8 @@ void add_workspace_rows(const WorkspaceMetrics& w, data& rows) {
   if (w.dexterity) {
     rows.push_back(row({{"k", "min manipulability √det(J Jᵀ)"}, {"v", fmt(w.min_manipulability)}}));
     std::string v = fmt(w.min_inverse_condition) + " (strain-scaled J; 0: singular)";
-    if (w.near_singular > 0) v += "; " + std::to_string(w.near_singular) + " points below min_condition";
+    if (w.near_singular > 0)
+      v += "; " + std::to_string(w.near_singular) + " points below min_condition";
     rows.push_back(row({{"k", "min inverse condition"}, {"v", v}}));
   }
 }
@@ -297,7 +321,8 @@ void add_workspace_rows(const WorkspaceMetrics& w, data& rows) {
 
 Result<std::string> render_run_report(const RunReportInput& in) {
   const auto tmpl_text = assets::find("assets/templates/run.mustache");
-  if (!tmpl_text) return runtime_error("report template assets/templates/run.mustache is not embedded");
+  if (!tmpl_text)
+    return runtime_error("report template assets/templates/run.mustache is not embedded");
   mustache tmpl{std::string(*tmpl_text)};
   if (!tmpl.is_valid()) return runtime_error("run.mustache: " + tmpl.error_message());
 
@@ -317,7 +342,8 @@ Result<std::string> render_run_report(const RunReportInput& in) {
   // Checks
   data checks = list();
   for (const auto& o : in.verdict.outcomes)
-    checks.push_back(row({{"label", o.label}, {"key", o.key},
+    checks.push_back(row({{"label", o.label},
+                          {"key", o.key},
                           {"rule", o.comparison + " " + fmt(o.threshold) + " " + o.unit},
                           {"value", o.value ? fmt(*o.value) + " " + o.unit : "not measured"},
                           {"result", o.passed ? "pass" : "fail"}}));
@@ -348,12 +374,14 @@ Result<std::string> render_run_report(const RunReportInput& in) {
                           " frames, " + std::to_string(r.msaa) + "× MSAA");
   data keys = list();
   for (const auto& k : files.paths(media::FileKind::KeyFrame))
-    if (is_safe_relative_path(k)) keys.push_back(row({{"src", k}, {"alt", "key frame " + fs::path(k).stem().string()}}));
+    if (is_safe_relative_path(k))
+      keys.push_back(row({{"src", k}, {"alt", "key frame " + fs::path(k).stem().string()}}));
   d.set("key_frames", keys);
   d.set("has_key_frames", !keys.list_value().empty());
   data rplots = list();
   for (const auto& p : files.paths(media::FileKind::Plot))
-    if (is_safe_relative_path(p)) rplots.push_back(row({{"src", p}, {"alt", fs::path(p).stem().string()}}));
+    if (is_safe_relative_path(p))
+      rplots.push_back(row({{"src", p}, {"alt", fs::path(p).stem().string()}}));
   d.set("render_plots", rplots);
   data rnotes = list();
   if (in.render)
@@ -364,7 +392,8 @@ Result<std::string> render_run_report(const RunReportInput& in) {
   std::vector<PageFigure> figures = run_figures(in);
   add_measured_figures(in, figures);
   data figs = list();
-  for (const auto& f : figures) figs.push_back(row({{"id", f.id}, {"caption", f.caption}, {"svg", f.svg}}));
+  for (const auto& f : figures)
+    figs.push_back(row({{"id", f.id}, {"caption", f.caption}, {"svg", f.svg}}));
   d.set("figures", figs);
   // Metrics tables
   const core::SimSummary no_sim;
@@ -411,7 +440,9 @@ Result<std::string> render_run_report(const RunReportInput& in) {
 // [write] -----------------------------------------------------------------------------------
 
 Status write_run_report(const RunReportInput& in, const fs::path& dir) {
-  if (auto s = media::write_file_atomic(dir / "summary.json", run_summary_json(make_run_summary(in))); !s.ok())
+  if (auto s =
+          media::write_file_atomic(dir / "summary.json", run_summary_json(make_run_summary(in)));
+      !s.ok())
     return s;
   if (auto s = media::write_file_atomic(dir / "report.css", report_stylesheet()); !s.ok()) return s;
   auto html = render_run_report(in);

@@ -23,9 +23,9 @@ namespace softik::report {
 struct RunReportInput {
   // Scene
   std::string name, title, description, source;
-  std::string resolved_toml;                 // the resolved scene, shown verbatim (escaped)
-  int dimension = 3;                         // 2: planar (X-Y), no phi plot
-  std::vector<double> segment_lengths_mm;    // rest length per segment
+  std::string resolved_toml;               // the resolved scene, shown verbatim (escaped)
+  int dimension = 3;                       // 2: planar (X-Y), no phi plot
+  std::vector<double> segment_lengths_mm;  // rest length per segment
   ChecksConfig checks;
   // Stage records (null when a stage did not run)
   const core::Trajectory* trajectory = nullptr;
@@ -43,11 +43,11 @@ struct RunReportInput {
   // The files the run wrote before the report (the page links its data files and media from it;
   // null: none).
   const media::Manifest* files = nullptr;
-  std::string visual_regression_html;        // a golden-frame comparison's section ("" = none);
-                                             // made by report::visual_regression_html, inserted raw
-  RunMetrics metrics;                        // the stage summaries (computed once, by the pipeline)
+  std::string visual_regression_html;  // a golden-frame comparison's section ("" = none);
+                                       // made by report::visual_regression_html, inserted raw
+  RunMetrics metrics;                  // the stage summaries (computed once, by the pipeline)
   CheckReport verdict;
-  std::string date_utc;                      // ISO 8601, shown in the header
+  std::string date_utc;  // ISO 8601, shown in the header
   std::string version, revision;
 };
 

@@ -4,9 +4,9 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string_view>
-#include <nlohmann/json.hpp>
 
 #include "core/enum_names.hpp"
 #include "core/kinematics.hpp"
@@ -16,9 +16,9 @@
 namespace softik::report {
 
 std::vector<std::string> ik_csv_columns(int segments, int static_pressures) {
-  std::vector<std::string> c = {"index", "t",        "x_d",       "y_d",        "z_d", "x",
-                                "y",     "z",        "error_mm",  "converged",  "iterations",
-                                "solve_us", "restarts", "clearance_mm", "reason"};
+  std::vector<std::string> c = {"index",      "t",        "x_d",      "y_d",          "z_d",
+                                "x",          "y",        "z",        "error_mm",     "converged",
+                                "iterations", "solve_us", "restarts", "clearance_mm", "reason"};
   for (int k = 1; k <= segments; ++k) {
     for (std::string_view name : {"dL", "theta", "phi", "length", "chord_length"}) {
       std::ostringstream col;  // (not "s" + std::to_string(k): a GCC 12 -Wrestrict false positive)
@@ -41,7 +41,8 @@ std::string ik_csv(const core::RobotModel& model, const core::IkTrack& track) {
   const int segments = model.segment_count();
   // Header
   // Static pressures (min_pressure): as many columns as the first point has.
-  const int pressures = track.points.empty() ? 0 : static_cast<int>(track.points.front().static_pressure_pa.size());
+  const int pressures =
+      track.points.empty() ? 0 : static_cast<int>(track.points.front().static_pressure_pa.size());
   const auto columns = ik_csv_columns(segments, pressures);
   for (std::size_t i = 0; i < columns.size(); ++i) {
     if (i) out += ',';
@@ -119,8 +120,9 @@ std::string ik_json(const core::RobotModel& model, const core::IkSummary& s,
   j["reasons"] = {{"outside_workspace", s.outside_workspace},
                   {"blocked", s.blocked},
                   {"iteration_limit", s.iteration_limit}};
-  j["min_clearance_mm"] = std::isfinite(s.min_clearance_mm) ? nlohmann::ordered_json(s.min_clearance_mm)
-                                                           : nlohmann::ordered_json(nullptr);
+  j["min_clearance_mm"] = std::isfinite(s.min_clearance_mm)
+                              ? nlohmann::ordered_json(s.min_clearance_mm)
+                              : nlohmann::ordered_json(nullptr);
   j["clearance_mm"] = s.clearance_mm;
   j["versions"] = {
       {"softik", softik::kVersion},

@@ -170,12 +170,15 @@ namespace {
 // (Y, I and Q are linear in R, G, B), and whether both pixels are opaque (the estimate holds only
 // then). Vectorised by the compiler: about 1 ns per pixel. Its relative error is ~1e-6; pixels
 // whose estimate is within kScreenMargin of the threshold are computed exactly by color_delta().
-__attribute__((always_inline)) inline void row_screen_impl(const std::uint8_t* a, const std::uint8_t* b, int n,
+__attribute__((always_inline)) inline void row_screen_impl(const std::uint8_t* a,
+                                                           const std::uint8_t* b, int n,
                                                            float* delta, std::uint8_t* opaque) {
   for (int x = 0; x < n; ++x) {
     const float dr = static_cast<float>(static_cast<int>(a[4 * x]) - static_cast<int>(b[4 * x]));
-    const float dg = static_cast<float>(static_cast<int>(a[4 * x + 1]) - static_cast<int>(b[4 * x + 1]));
-    const float db = static_cast<float>(static_cast<int>(a[4 * x + 2]) - static_cast<int>(b[4 * x + 2]));
+    const float dg =
+        static_cast<float>(static_cast<int>(a[4 * x + 1]) - static_cast<int>(b[4 * x + 1]));
+    const float db =
+        static_cast<float>(static_cast<int>(a[4 * x + 2]) - static_cast<int>(b[4 * x + 2]));
     const float y = dr * 0.29889531f + dg * 0.58662247f + db * 0.11448223f;
     const float i = dr * 0.59597799f - dg * 0.27417610f - db * 0.32180189f;
     const float q = dr * 0.21147017f - dg * 0.52261711f + db * 0.31114694f;
@@ -186,7 +189,8 @@ __attribute__((always_inline)) inline void row_screen_impl(const std::uint8_t* a
 constexpr double kScreenMargin = 1e-4;  // relative, plus 1e-2 absolute
 
 // Largest |a - b| and the sum of squares over n bytes.
-__attribute__((always_inline)) inline void row_bytes_impl(const std::uint8_t* a, const std::uint8_t* b, int n,
+__attribute__((always_inline)) inline void row_bytes_impl(const std::uint8_t* a,
+                                                          const std::uint8_t* b, int n,
                                                           int* max_delta, std::uint64_t* sum_sq) {
   std::uint32_t mx = 0;
   std::uint64_t ss = 0;
@@ -200,22 +204,24 @@ __attribute__((always_inline)) inline void row_bytes_impl(const std::uint8_t* a,
   *sum_sq += ss;
 }
 
-void row_screen_baseline(const std::uint8_t* a, const std::uint8_t* b, int n, float* d, std::uint8_t* o) {
+void row_screen_baseline(const std::uint8_t* a, const std::uint8_t* b, int n, float* d,
+                         std::uint8_t* o) {
   row_screen_impl(a, b, n, d, o);
 }
-void row_bytes_baseline(const std::uint8_t* a, const std::uint8_t* b, int n, int* mx, std::uint64_t* ss) {
+void row_bytes_baseline(const std::uint8_t* a, const std::uint8_t* b, int n, int* mx,
+                        std::uint64_t* ss) {
   row_bytes_impl(a, b, n, mx, ss);
 }
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__AVX2__)
 #define SOFTIK_DIFF_AVX2 1
 // AVX2: eight floats at a time.
-__attribute__((target("avx2"))) void row_screen_avx2(const std::uint8_t* a, const std::uint8_t* b, int n, float* d,
-                                                     std::uint8_t* o) {
+__attribute__((target("avx2"))) void row_screen_avx2(const std::uint8_t* a, const std::uint8_t* b,
+                                                     int n, float* d, std::uint8_t* o) {
   row_screen_impl(a, b, n, d, o);
 }
-__attribute__((target("avx2"))) void row_bytes_avx2(const std::uint8_t* a, const std::uint8_t* b, int n, int* mx,
-                                                    std::uint64_t* ss) {
+__attribute__((target("avx2"))) void row_bytes_avx2(const std::uint8_t* a, const std::uint8_t* b,
+                                                    int n, int* mx, std::uint64_t* ss) {
   row_bytes_impl(a, b, n, mx, ss);
 }
 #else
@@ -223,8 +229,10 @@ __attribute__((target("avx2"))) void row_bytes_avx2(const std::uint8_t* a, const
 #endif
 
 struct RowKernels {
-  void (*screen)(const std::uint8_t*, const std::uint8_t*, int, float*, std::uint8_t*) = row_screen_baseline;
-  void (*bytes)(const std::uint8_t*, const std::uint8_t*, int, int*, std::uint64_t*) = row_bytes_baseline;
+  void (*screen)(const std::uint8_t*, const std::uint8_t*, int, float*,
+                 std::uint8_t*) = row_screen_baseline;
+  void (*bytes)(const std::uint8_t*, const std::uint8_t*, int, int*,
+                std::uint64_t*) = row_bytes_baseline;
 };
 
 const RowKernels& row_kernels() {
@@ -239,7 +247,8 @@ const RowKernels& row_kernels() {
 }
 
 // The ignore masks as one byte per pixel (1 = ignored); empty when there are none in the image.
-std::vector<std::uint8_t> mask_plane(const std::vector<DiffOptions::Rect>& masks, int w, int h, std::int64_t* count) {
+std::vector<std::uint8_t> mask_plane(const std::vector<DiffOptions::Rect>& masks, int w, int h,
+                                     std::int64_t* count) {
   std::vector<std::uint8_t> plane;
   *count = 0;
   for (const auto& m : masks) {
@@ -247,7 +256,8 @@ std::vector<std::uint8_t> mask_plane(const std::vector<DiffOptions::Rect>& masks
     const int x1 = std::min(w, m.x + std::max(0, m.w)), y1 = std::min(h, m.y + std::max(0, m.h));
     if (x0 >= x1 || y0 >= y1) continue;
     if (plane.empty()) plane.assign(static_cast<std::size_t>(w) * h, 0);
-    for (int y = y0; y < y1; ++y) std::memset(&plane[static_cast<std::size_t>(y) * w + x0], 1, x1 - x0);
+    for (int y = y0; y < y1; ++y)
+      std::memset(&plane[static_cast<std::size_t>(y) * w + x0], 1, x1 - x0);
   }
   for (std::uint8_t v : plane) *count += v;
   return plane;
@@ -305,7 +315,8 @@ ImageDiffStats diff_images(const media::Image& expected, const media::Image& act
   std::vector<float> screen(static_cast<std::size_t>(w));
   std::vector<std::uint8_t> opaque(static_cast<std::size_t>(w));
   std::vector<int> unequal(static_cast<std::size_t>(w));
-  const double screen_hi = max_delta * (1 + kScreenMargin) + 1e-2, screen_lo = max_delta * (1 - kScreenMargin) - 1e-2;
+  const double screen_hi = max_delta * (1 + kScreenMargin) + 1e-2,
+               screen_lo = max_delta * (1 - kScreenMargin) - 1e-2;
 
   // Anti-aliasing tests look at 8 neighbours' luma each; once they are frequent (more than 1 in
   // 64 pixels so far), precompute both luma planes once instead of recomputing the neighbours.
@@ -320,12 +331,13 @@ ImageDiffStats diff_images(const media::Image& expected, const media::Image& act
         luma_b[i] = pixel_luma(b + 4 * i);
       }
     }
-    if (luma_a.empty())
-      return is_antialiased(a, x, y, w, h, b) || is_antialiased(b, x, y, w, h, a);
+    if (luma_a.empty()) return is_antialiased(a, x, y, w, h, b) || is_antialiased(b, x, y, w, h, a);
     const double* la = luma_a.data();
     const double* lb = luma_b.data();
-    return antialiased_impl(a, x, y, w, h, b, [la](std::size_t k, std::size_t m) { return la[k] - la[m]; }) ||
-           antialiased_impl(b, x, y, w, h, a, [lb](std::size_t k, std::size_t m) { return lb[k] - lb[m]; });
+    return antialiased_impl(a, x, y, w, h, b,
+                            [la](std::size_t k, std::size_t m) { return la[k] - la[m]; }) ||
+           antialiased_impl(b, x, y, w, h, a,
+                            [lb](std::size_t k, std::size_t m) { return lb[k] - lb[m]; });
   };
   const std::size_t row_bytes = static_cast<std::size_t>(w) * 4;
   for (int y = 0; y < h; ++y) {
@@ -354,7 +366,8 @@ ImageDiffStats diff_images(const media::Image& expected, const media::Image& act
       kernels.bytes(ra, rb, static_cast<int>(row_bytes), &max_channel, &sum_sq);
       kernels.screen(ra, rb, w, screen.data(), opaque.data());
       // No anti-aliasing tests left to do and nothing to draw: count the row in one pass.
-      const bool aa_done = options.include_aa || (options.aa_stop_after >= 0 && s.diff_pixels > options.aa_stop_after);
+      const bool aa_done = options.include_aa ||
+                           (options.aa_stop_after >= 0 && s.diff_pixels > options.aa_stop_after);
       if (aa_done && !out && !rm) {
         std::int64_t count = 0;
         int first = -1, last = -1;
@@ -407,9 +420,12 @@ ImageDiffStats diff_images(const media::Image& expected, const media::Image& act
       }
       // Perceptual distance over the threshold: anti-aliasing (yellow) or a difference (red).
       bool over;
-      if (dense && opaque[x] && screen[x] > screen_hi) over = true;
-      else if (dense && opaque[x] && screen[x] < screen_lo) over = false;
-      else over = std::abs(color_delta(pa, pb, false)) > max_delta;
+      if (dense && opaque[x] && screen[x] > screen_hi)
+        over = true;
+      else if (dense && opaque[x] && screen[x] < screen_lo)
+        over = false;
+      else
+        over = std::abs(color_delta(pa, pb, false)) > max_delta;
       if (over) {
         const bool stopped = options.aa_stop_after >= 0 && s.diff_pixels > options.aa_stop_after;
         if (!options.include_aa && !stopped && antialiased_either(x, y)) {
@@ -442,8 +458,8 @@ ImageDiffStats diff_images(const media::Image& expected, const media::Image& act
   s.diff_ratio = static_cast<double>(s.diff_pixels) / static_cast<double>(s.pixels);
   s.max_channel_delta = max_channel;
   s.rmse = std::sqrt(static_cast<double>(sum_sq) / static_cast<double>(bytes));
-  s.psnr_db = s.rmse > 0.0 ? 20.0 * std::log10(255.0 / s.rmse)
-                           : std::numeric_limits<double>::infinity();
+  s.psnr_db =
+      s.rmse > 0.0 ? 20.0 * std::log10(255.0 / s.rmse) : std::numeric_limits<double>::infinity();
   return s;
 }
 
@@ -464,7 +480,8 @@ std::vector<DiffRegion> diff_regions(const media::Image& d, int gap, int max_reg
       const std::size_t c = static_cast<std::size_t>(y / gap) * cw + x / gap;
       DiffRegion& r = cells_box[c];
       if (cell_pixels[c]++ == 0) r = {x, y, x, y, 0};
-      r.x0 = std::min(r.x0, x), r.x1 = std::max(r.x1, x), r.y0 = std::min(r.y0, y), r.y1 = std::max(r.y1, y);
+      r.x0 = std::min(r.x0, x), r.x1 = std::max(r.x1, x), r.y0 = std::min(r.y0, y),
+      r.y1 = std::max(r.y1, y);
     }
   std::vector<DiffRegion> regions;
   std::vector<std::size_t> stack;
@@ -478,7 +495,8 @@ std::vector<DiffRegion> diff_regions(const media::Image& d, int gap, int max_reg
       const std::size_t c = stack.back();
       stack.pop_back();
       const DiffRegion& b = cells_box[c];
-      r.x0 = std::min(r.x0, b.x0), r.x1 = std::max(r.x1, b.x1), r.y0 = std::min(r.y0, b.y0), r.y1 = std::max(r.y1, b.y1);
+      r.x0 = std::min(r.x0, b.x0), r.x1 = std::max(r.x1, b.x1), r.y0 = std::min(r.y0, b.y0),
+      r.y1 = std::max(r.y1, b.y1);
       r.pixels += cell_pixels[c];
       const int cx = static_cast<int>(c % cw), cy = static_cast<int>(c / cw);
       for (int dy = -1; dy <= 1; ++dy)
@@ -493,7 +511,8 @@ std::vector<DiffRegion> diff_regions(const media::Image& d, int gap, int max_reg
     }
     regions.push_back(r);
   }
-  std::sort(regions.begin(), regions.end(), [](const DiffRegion& x, const DiffRegion& y) { return x.pixels > y.pixels; });
+  std::sort(regions.begin(), regions.end(),
+            [](const DiffRegion& x, const DiffRegion& y) { return x.pixels > y.pixels; });
   if (max_regions > 0 && static_cast<int>(regions.size()) > max_regions) {
     DiffRegion& last = regions[max_regions - 1];
     for (std::size_t i = max_regions; i < regions.size(); ++i) {

@@ -1,9 +1,9 @@
 #pragma once
 // Per-pixel image comparison, following mapbox/pixelmatch (index.js, v6/v7): a perceptual colour
 // distance in YIQ space (Kotsarenko & Ramos) over pixels blended on white, a threshold on its
-// square, and anti-aliasing detection (Vysniauskas 2009) from each pixel's 3x3 neighbourhood so that
-// edges re-rasterised with a sub-pixel offset are not counted. Identical buffers take a memcmp fast
-// path. Images are 8-bit RGBA, rows top to bottom (media::Image).
+// square, and anti-aliasing detection (Vysniauskas 2009) from each pixel's 3x3 neighbourhood so
+// that edges re-rasterised with a sub-pixel offset are not counted. Identical buffers take a memcmp
+// fast path. Images are 8-bit RGBA, rows top to bottom (media::Image).
 //
 // Speed: the colour delta of a whole row is computed first by a loop the compiler vectorises
 // (compiled for SSE2 and, picked at run time, AVX2: the same IEEE operations in the same order,
@@ -55,10 +55,10 @@ struct ImageDiffStats {
   // bound and aa_pixels a lower one.
   bool aa_stopped = false;
   std::int64_t untested_pixels = 0;
-  double diff_ratio = 0.0;         // diff_pixels / pixels
-  int max_channel_delta = 0;       // largest |expected - actual| of any R, G, B or A byte, 0..255
-  double rmse = 0.0;               // root mean square of the R, G, B, A byte differences, 0..255
-  double psnr_db = 0.0;            // 20 log10(255 / rmse) in dB; +infinity when rmse == 0
+  double diff_ratio = 0.0;    // diff_pixels / pixels
+  int max_channel_delta = 0;  // largest |expected - actual| of any R, G, B or A byte, 0..255
+  double rmse = 0.0;          // root mean square of the R, G, B, A byte differences, 0..255
+  double psnr_db = 0.0;       // 20 log10(255 / rmse) in dB; +infinity when rmse == 0
   // Bounding box of the differing (red) pixels, in pixels, inclusive; empty when diff_pixels == 0.
   int bbox_x0 = 0, bbox_y0 = 0, bbox_x1 = -1, bbox_y1 = -1;
 };
@@ -91,6 +91,7 @@ struct DiffRegion {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
   std::int64_t pixels = 0;  // red pixels inside
 };
-std::vector<DiffRegion> diff_regions(const media::Image& diff_image, int gap = 8, int max_regions = 6);
+std::vector<DiffRegion> diff_regions(const media::Image& diff_image, int gap = 8,
+                                     int max_regions = 6);
 
 }  // namespace softik::report

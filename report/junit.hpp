@@ -11,9 +11,9 @@ struct JunitCase {
   std::string name, classname;
   double seconds = 0.0;
   enum class Outcome { Pass, Failure, Error, Skipped } outcome = Outcome::Pass;
-  std::string type;      // failure/error type, e.g. "checks", "visual regression", "timeout"
-  std::string message;   // one line
-  std::string details;   // element text (may be several lines)
+  std::string type;        // failure/error type, e.g. "checks", "visual regression", "timeout"
+  std::string message;     // one line
+  std::string details;     // element text (may be several lines)
   std::string system_out;  // metrics and links, shown by CI reporters beside the case
 };
 

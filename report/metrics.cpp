@@ -23,11 +23,13 @@ std::optional<double> opt_from(const json& j, const char* key) {
 
 }  // namespace
 
-std::vector<PublishedComparison> compare_with_published(const PublishedConfig& p, const RunMetrics& m) {
+std::vector<PublishedComparison> compare_with_published(const PublishedConfig& p,
+                                                        const RunMetrics& m) {
   std::vector<PublishedComparison> out;
   auto add = [&](const char* what, const std::optional<double>& paper, bool measured, double ours,
                  const char* unit) {
-    if (paper) out.push_back({what, *paper, measured ? std::optional<double>(ours) : std::nullopt, unit});
+    if (paper)
+      out.push_back({what, *paper, measured ? std::optional<double>(ours) : std::nullopt, unit});
   };
   const bool ik = m.ik.points > 0, tr = m.sim.has_value();
   const core::SimSummary& t = m.sim ? *m.sim : core::SimSummary{};
@@ -58,21 +60,25 @@ CheckReport evaluate_checks(const ChecksConfig& c, const RunMetrics& m) {
     o.threshold = *threshold;
     o.value = value;
     o.unit = unit;
-    o.passed = value && std::isfinite(*value) &&
-               (at_most ? *value <= *threshold : *value >= *threshold);
+    o.passed =
+        value && std::isfinite(*value) && (at_most ? *value <= *threshold : *value >= *threshold);
     r.passed = r.passed && o.passed;
     r.outcomes.push_back(std::move(o));
   };
-  auto when = [](bool measured, double v) { return measured ? std::optional<double>(v) : std::nullopt; };
+  auto when = [](bool measured, double v) {
+    return measured ? std::optional<double>(v) : std::nullopt;
+  };
   const bool ik = m.ik.points > 0;
-  add("max_ik_error_mm", "max IK error", c.max_ik_error_mm, true, when(ik, m.ik.max_error_mm), "mm");
+  add("max_ik_error_mm", "max IK error", c.max_ik_error_mm, true, when(ik, m.ik.max_error_mm),
+      "mm");
   add("min_converged_pct", "converged points", c.min_converged_pct, false,
       when(ik, m.ik.converged_pct), "%");
   add("max_tracking_error_pct", "max tracking error", c.max_tracking_error_pct, true,
       when(sim, t.max_error_pct), "%");
-  add("max_steady_tracking_error_pct", "max tracking error, second half", c.max_steady_tracking_error_pct,
-      true, when(sim, t.steady_max_error_pct), "%");
-  add("mean_ik_error_mm", "mean IK error", c.mean_ik_error_mm, true, when(ik, m.ik.mean_error_mm), "mm");
+  add("max_steady_tracking_error_pct", "max tracking error, second half",
+      c.max_steady_tracking_error_pct, true, when(sim, t.steady_max_error_pct), "%");
+  add("mean_ik_error_mm", "mean IK error", c.mean_ik_error_mm, true, when(ik, m.ik.mean_error_mm),
+      "mm");
   add("max_tracking_error_mm", "max tracking error", c.max_tracking_error_mm, true,
       when(sim, t.max_error_mm), "mm");
   add("max_steady_path_error_mm", "max path error, second half", c.max_steady_path_error_mm, true,
@@ -81,9 +87,11 @@ CheckReport evaluate_checks(const ChecksConfig& c, const RunMetrics& m) {
       when(ik && m.ik.has_secondary, m.ik.secondary_met_pct), "%");
   add("max_saturation_pct", "pressure saturation", c.max_saturation_pct, true,
       when(pressures, t.pressure.saturated_pct), "%");
-  add("max_ms_per_point", "IK time per point", c.max_ms_per_point, true, when(ik, m.ik.mean_solve_ms), "ms");
+  add("max_ms_per_point", "IK time per point", c.max_ms_per_point, true,
+      when(ik, m.ik.mean_solve_ms), "ms");
   add("max_rms_error_vs_measured", "RMS error vs measured", c.max_rms_error_vs_measured, true,
-      when(m.measured.present, m.measured.rms_error), m.measured.present ? m.measured.unit.c_str() : "");
+      when(m.measured.present, m.measured.rms_error),
+      m.measured.present ? m.measured.unit.c_str() : "");
   add("min_condition", "inverse condition along the path (min)", c.min_condition, false,
       when(m.workspace.dexterity, m.workspace.min_inverse_condition), "");
   add("min_clearance_mm", "min clearance to the obstacles", c.min_clearance_mm, false,
@@ -155,18 +163,12 @@ std::string run_summary_json(const RunSummary& s) {
                    {"failed", t.failed},
                    {"failure", t.failure}};
   const core::PressureSummary& p = t.pressure;
-  j["pressure"] = {{"present", p.present},
-                   {"bellows", p.bellows},
-                   {"min_kpa", p.min_kpa},
-                   {"max_kpa", p.max_kpa},
-                   {"limit_kpa", p.limit_kpa},
-                   {"saturated_pct", p.saturated_pct}};
-  j["measured"] = {{"present", m.measured.present},
-                   {"quantity", m.measured.quantity},
-                   {"unit", m.measured.unit},
-                   {"samples", m.measured.samples},
-                   {"rms_error", m.measured.rms_error},
-                   {"max_error", m.measured.max_error}};
+  j["pressure"] = {{"present", p.present},     {"bellows", p.bellows},
+                   {"min_kpa", p.min_kpa},     {"max_kpa", p.max_kpa},
+                   {"limit_kpa", p.limit_kpa}, {"saturated_pct", p.saturated_pct}};
+  j["measured"] = {{"present", m.measured.present},     {"quantity", m.measured.quantity},
+                   {"unit", m.measured.unit},           {"samples", m.measured.samples},
+                   {"rms_error", m.measured.rms_error}, {"max_error", m.measured.max_error}};
   const WorkspaceMetrics& w = m.workspace;
   j["workspace"] = {{"present", w.present},
                     {"samples", w.samples},
@@ -181,14 +183,19 @@ std::string run_summary_json(const RunSummary& s) {
                     {"min_inverse_condition", w.min_inverse_condition},
                     {"near_singular", w.near_singular}};
   json stages = json::array();
-  for (const auto& [name, sec] : m.stage_seconds) stages.push_back({{"stage", name}, {"seconds", sec}});
+  for (const auto& [name, sec] : m.stage_seconds)
+    stages.push_back({{"stage", name}, {"seconds", sec}});
   j["stages"] = stages;
   j["total_seconds"] = m.total_seconds;
   j["robot_length_mm"] = m.robot_length_mm;
   json checks = json::array();
   for (const auto& o : s.checks.outcomes)
-    checks.push_back({{"key", o.key}, {"label", o.label}, {"comparison", o.comparison},
-                      {"threshold", o.threshold}, {"value", opt(o.value)}, {"unit", o.unit},
+    checks.push_back({{"key", o.key},
+                      {"label", o.label},
+                      {"comparison", o.comparison},
+                      {"threshold", o.threshold},
+                      {"value", opt(o.value)},
+                      {"unit", o.unit},
                       {"passed", o.passed}});
   j["checks"] = {{"passed", s.checks.passed}, {"outcomes", checks}, {"notes", s.checks.notes}};
   j["published"] = {{"source", s.published.source},
@@ -230,12 +237,14 @@ Result<RunSummary> parse_run_summary(std::string_view text) {
     m.ik.max_solve_ms = num(ik, "max_solve_ms");
     m.ik.total_solve_s = num(ik, "total_solve_s");
     m.ik.mean_iterations = num(ik, "mean_iterations");
-    m.ik.solver = core::value_of<core::IkSolverKind>(ik.value("solver", "")).value_or(core::IkSolverKind::Sqp);
+    m.ik.solver = core::value_of<core::IkSolverKind>(ik.value("solver", ""))
+                      .value_or(core::IkSolverKind::Sqp);
     m.ik.has_secondary = ik.value("has_secondary", false);
     m.ik.secondary_met = ik.value("secondary_met", 0);
     m.ik.secondary_met_pct = num(ik, "secondary_met_pct");
     m.ik.max_secondary_error_deg = num(ik, "max_secondary_error_deg");
-    m.ik.global = core::value_of<core::GlobalSearch>(ik.value("global", "")).value_or(core::GlobalSearch::Auto);
+    m.ik.global = core::value_of<core::GlobalSearch>(ik.value("global", ""))
+                      .value_or(core::GlobalSearch::Auto);
     m.ik.fallback_points = ik.value("fallback_points", 0);
     m.ik.restarts_total = ik.value("restarts_total", 0LL);
     m.ik.outside_workspace = ik.value("outside_workspace", 0);
@@ -322,7 +331,8 @@ Result<RunSummary> parse_run_summary(std::string_view text) {
       s.published.mean_ik_error_pct = opt_from(p, "mean_ik_error_pct");
       s.published.ms_per_point = opt_from(p, "ms_per_point");
       s.published.max_tracking_error_pct = opt_from(p, "max_tracking_error_pct");
-      if (p.contains("max_tracking_error_mm")) s.published.max_tracking_error_mm = opt_from(p, "max_tracking_error_mm");
+      if (p.contains("max_tracking_error_mm"))
+        s.published.max_tracking_error_mm = opt_from(p, "max_tracking_error_mm");
       s.published.max_path_error_mm = opt_from(p, "max_path_error_mm");
       s.published.rms_error_vs_measured = opt_from(p, "rms_error_vs_measured");
     }

@@ -19,7 +19,8 @@ using nlohmann::json;
 // [metrics] ---------------------------------------------------------------------------------
 
 int NightlyResult::failed() const {
-  return static_cast<int>(std::count_if(runs.begin(), runs.end(), [](const NightlyRun& r) { return r.status != "pass"; }));
+  return static_cast<int>(std::count_if(runs.begin(), runs.end(),
+                                        [](const NightlyRun& r) { return r.status != "pass"; }));
 }
 
 int NightlyResult::regressions() const {
@@ -38,7 +39,8 @@ const std::vector<KeyMetric>& key_metric_names() {
       {"ik_max_error_mm", "IK max error (mm)", false, false, 1.25, 1e-9},
       {"converged_pct", "converged (%)", true, false, 1.0, 0.5},
       {"ms_per_point", "IK time per point (ms)", false, true, 1.5, 0.05},
-      {"tracking_steady_max_error_pct", "max tracking error, 2nd half (%)", false, false, 1.25, 0.01},
+      {"tracking_steady_max_error_pct", "max tracking error, 2nd half (%)", false, false, 1.25,
+       0.01},
       {"total_seconds", "run time (s)", false, true, 1.5, 0.5},
   };
   return k;
@@ -112,9 +114,10 @@ Regression make_regression(const KeyMetric& m, double from, double to, const Nig
   r.ratio = from != 0.0 ? to / from : std::numeric_limits<double>::infinity();
   r.from_night = before.night, r.from_revision = before.revision;
   r.to_night = after.night, r.to_revision = after.revision;
-  const std::string change = m.higher_is_better ? format_number(to - from) : format_number(r.ratio) + "x";
-  r.text = std::string(m.label) + " " + format_number(from) + " -> " + format_number(to) + " (" + change +
-           ") between " + revision_and_night(before) + " and " + revision_and_night(after);
+  const std::string change =
+      m.higher_is_better ? format_number(to - from) : format_number(r.ratio) + "x";
+  r.text = std::string(m.label) + " " + format_number(from) + " -> " + format_number(to) + " (" +
+           change + ") between " + revision_and_night(before) + " and " + revision_and_night(after);
   return r;
 }
 
@@ -165,8 +168,8 @@ void judge_timing(const KeyMetric& m, Trend& t, const RegressionPolicy& policy) 
   for (std::size_t j = baseline_n; j < finite.size(); ++j) rec.push_back(t.points[finite[j]].value);
   const double med = median(base);
   if (baseline_n < policy.min_baseline) {
-    t.note = "needs " + std::to_string(policy.min_baseline + policy.recent) + " nights to judge, has " +
-             std::to_string(finite.size());
+    t.note = "needs " + std::to_string(policy.min_baseline + policy.recent) +
+             " nights to judge, has " + std::to_string(finite.size());
     return;
   }
   const double sigma = 1.4826 * median_absolute_deviation(base);
@@ -194,19 +197,24 @@ void judge_timing(const KeyMetric& m, Trend& t, const RegressionPolicy& policy) 
 
 }  // namespace
 
-Trend judge_trend(const KeyMetric& m, std::vector<NightPoint> points, const RegressionPolicy& policy) {
+Trend judge_trend(const KeyMetric& m, std::vector<NightPoint> points,
+                  const RegressionPolicy& policy) {
   Trend t;
   t.metric = m.key;
   t.points = std::move(points);
   if (t.points.empty()) return t;
-  if (m.timing) judge_timing(m, t, policy);
-  else judge_accuracy(m, t);
+  if (m.timing)
+    judge_timing(m, t, policy);
+  else
+    judge_accuracy(m, t);
   return t;
 }
 
-std::vector<Trend> scene_trends(const std::string& scene, const std::map<std::string, double>& tonight_metrics,
-                                const std::vector<HistoryEntry>& history, const std::string& tonight,
-                                const std::string& tonight_revision, const RegressionPolicy& policy) {
+std::vector<Trend> scene_trends(const std::string& scene,
+                                const std::map<std::string, double>& tonight_metrics,
+                                const std::vector<HistoryEntry>& history,
+                                const std::string& tonight, const std::string& tonight_revision,
+                                const RegressionPolicy& policy) {
   // Earlier nights of this scene, oldest first (the last entry per night counts)
   std::vector<const HistoryEntry*> earlier;
   std::map<std::string, std::size_t> index_of_night;
@@ -220,7 +228,8 @@ std::vector<Trend> scene_trends(const std::string& scene, const std::map<std::st
     index_of_night[e.night] = earlier.size();
     earlier.push_back(&e);
   }
-  if (earlier.size() > policy.window) earlier.erase(earlier.begin(), earlier.end() - static_cast<long>(policy.window));
+  if (earlier.size() > policy.window)
+    earlier.erase(earlier.begin(), earlier.end() - static_cast<long>(policy.window));
   std::vector<Trend> out;
   for (const auto& km : key_metric_names()) {
     std::vector<NightPoint> points;
@@ -235,18 +244,21 @@ std::vector<Trend> scene_trends(const std::string& scene, const std::map<std::st
   return out;
 }
 
-void detect_regressions(NightlyResult& r, const std::vector<HistoryEntry>& history, const RegressionPolicy& policy) {
+void detect_regressions(NightlyResult& r, const std::vector<HistoryEntry>& history,
+                        const RegressionPolicy& policy) {
   for (auto& run : r.runs) {
     run.regressions.clear();
     if (run.status == "error") continue;  // nothing measured
-    for (const Trend& t : scene_trends(run.scene, run.metrics, history, r.night, r.revision, policy))
+    for (const Trend& t :
+         scene_trends(run.scene, run.metrics, history, r.night, r.revision, policy))
       if (t.regression) run.regressions.push_back(*t.regression);
   }
 }
 
 std::vector<HistoryEntry> history_entries(const NightlyResult& r) {
   std::vector<HistoryEntry> out;
-  for (const auto& run : r.runs) out.push_back({r.night, run.scene, run.status, r.revision, run.metrics});
+  for (const auto& run : r.runs)
+    out.push_back({r.night, run.scene, run.status, r.revision, run.metrics});
   return out;
 }
 
@@ -263,9 +275,12 @@ std::string night_folder(const std::string& label) {
 }
 
 bool is_valid_night_label(const std::string& label) {
-  if (label.empty() || label.size() > 64 || !std::isalnum(static_cast<unsigned char>(label.front()))) return false;
+  if (label.empty() || label.size() > 64 ||
+      !std::isalnum(static_cast<unsigned char>(label.front())))
+    return false;
   return std::all_of(label.begin(), label.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == ':' || c == '+' || c == '-';
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == ':' ||
+           c == '+' || c == '-';
   });
 }
 
@@ -302,17 +317,35 @@ std::string nightly_json(const NightlyResult& r) {
     for (const auto& [k, v] : x.metrics) m[k] = v;
     json regs = json::array();
     for (const auto& g : x.regressions)
-      regs.push_back({{"metric", g.metric}, {"from", g.from}, {"to", g.to}, {"ratio", number_or_null(g.ratio)},
-                      {"from_night", g.from_night}, {"from_revision", g.from_revision},
-                      {"to_night", g.to_night}, {"to_revision", g.to_revision}, {"text", g.text}});
+      regs.push_back({{"metric", g.metric},
+                      {"from", g.from},
+                      {"to", g.to},
+                      {"ratio", number_or_null(g.ratio)},
+                      {"from_night", g.from_night},
+                      {"from_revision", g.from_revision},
+                      {"to_night", g.to_night},
+                      {"to_revision", g.to_revision},
+                      {"text", g.text}});
     json golden = nullptr;
     if (x.golden.compared)
-      golden = {{"images", x.golden.images}, {"failing", x.golden.failing}, {"diff_page", x.golden.diff_page},
+      golden = {{"images", x.golden.images},
+                {"failing", x.golden.failing},
+                {"diff_page", x.golden.diff_page},
                 {"golden_dir", x.golden.golden_dir}};
-    runs.push_back({{"scene", x.scene}, {"source", x.source}, {"title", x.title}, {"status", x.status},
-                    {"exit_code", x.exit_code}, {"message", x.message}, {"report", x.report},
-                    {"poster", x.poster}, {"log", x.log}, {"seconds", x.seconds}, {"metrics", m},
-                    {"paper", x.paper}, {"golden", golden}, {"regressions", regs}});
+    runs.push_back({{"scene", x.scene},
+                    {"source", x.source},
+                    {"title", x.title},
+                    {"status", x.status},
+                    {"exit_code", x.exit_code},
+                    {"message", x.message},
+                    {"report", x.report},
+                    {"poster", x.poster},
+                    {"log", x.log},
+                    {"seconds", x.seconds},
+                    {"metrics", m},
+                    {"paper", x.paper},
+                    {"golden", golden},
+                    {"regressions", regs}});
   }
   j["runs"] = runs;
   return j.dump(2) + "\n";
@@ -330,8 +363,10 @@ Result<NightlyResult> parse_nightly_json(std::string_view text) {
     r.seconds = j.value("seconds", 0.0);
     r.fail_on_regression = j.value("fail_on_regression", false);
     if (j.contains("scenes"))
-      for (const auto& s : j.at("scenes")) r.scenes.push_back({s.at("source").get<std::string>(), s.at("name").get<std::string>()});
-    if (j.contains("missing_shards")) r.missing_shards = j.at("missing_shards").get<std::vector<std::string>>();
+      for (const auto& s : j.at("scenes"))
+        r.scenes.push_back({s.at("source").get<std::string>(), s.at("name").get<std::string>()});
+    if (j.contains("missing_shards"))
+      r.missing_shards = j.at("missing_shards").get<std::vector<std::string>>();
     if (j.contains("notes")) r.notes = j.at("notes").get<std::vector<std::string>>();
     for (const auto& x : j.at("runs")) {
       NightlyRun run;
@@ -351,13 +386,15 @@ Result<NightlyResult> parse_nightly_json(std::string_view text) {
         if (v.is_number()) run.metrics[k] = v.get<double>();
       if (x.contains("golden") && x.at("golden").is_object()) {
         const json& g = x.at("golden");
-        run.golden = {true, g.value("images", 0), g.value("failing", 0), g.value("diff_page", ""), g.value("golden_dir", "")};
+        run.golden = {true, g.value("images", 0), g.value("failing", 0), g.value("diff_page", ""),
+                      g.value("golden_dir", "")};
       }
       if (x.contains("regressions"))
         for (const auto& g : x.at("regressions"))
-          run.regressions.push_back({g.at("metric").get<std::string>(), number_from(g, "from"), number_from(g, "to"),
-                                     number_from(g, "ratio"), g.value("from_night", ""), g.value("from_revision", ""),
-                                     g.value("to_night", ""), g.value("to_revision", ""), g.value("text", "")});
+          run.regressions.push_back(
+              {g.at("metric").get<std::string>(), number_from(g, "from"), number_from(g, "to"),
+               number_from(g, "ratio"), g.value("from_night", ""), g.value("from_revision", ""),
+               g.value("to_night", ""), g.value("to_revision", ""), g.value("text", "")});
       r.runs.push_back(std::move(run));
     }
     return r;
@@ -380,7 +417,9 @@ std::string nightly_junit(const NightlyResult& r) {
     using O = JunitCase::Outcome;
     if (run.status == "error") {
       c.outcome = O::Error;
-      c.type = run.exit_code < 0 ? "killed" : run.message.rfind("timed out", 0) == 0 ? "timeout" : "error";
+      c.type = run.exit_code < 0                        ? "killed"
+               : run.message.rfind("timed out", 0) == 0 ? "timeout"
+                                                        : "error";
       c.message = run.message;
     } else if (run.status == "fail") {
       c.outcome = O::Failure;
@@ -396,12 +435,14 @@ std::string nightly_junit(const NightlyResult& r) {
       c.message = run.regressions.front().text;
     }
     for (const auto& g : run.regressions) c.details += g.text + "\n";
-    std::string out = "source: " + run.source + "\nreport: " + run.report + "\nlog: " + run.log + "\n";
+    std::string out =
+        "source: " + run.source + "\nreport: " + run.report + "\nlog: " + run.log + "\n";
     for (const auto& [k, v] : run.metrics) out += k + " = " + format_number(v) + "\n";
     for (const auto& g : run.regressions) out += "regression: " + g.text + "\n";
     if (run.golden.compared)
-      out += "golden frames: " + std::to_string(run.golden.failing) + " of " + std::to_string(run.golden.images) +
-             " failing; diff page " + run.golden.diff_page + "\n";
+      out += "golden frames: " + std::to_string(run.golden.failing) + " of " +
+             std::to_string(run.golden.images) + " failing; diff page " + run.golden.diff_page +
+             "\n";
     c.system_out = out;
     suite.cases.push_back(std::move(c));
   }

@@ -30,34 +30,34 @@ std::vector<std::string> published_comparison(const RunSummary& s);
 struct NightlyGolden {
   bool compared = false;
   int images = 0, failing = 0;
-  std::string diff_page;     // "nights/<folder>/runs/<run>/golden-diff/index.html", or ""
-  std::string golden_dir;    // the folder compared against, as given
+  std::string diff_page;   // "nights/<folder>/runs/<run>/golden-diff/index.html", or ""
+  std::string golden_dir;  // the folder compared against, as given
 };
 
 // One metric that moved tonight.
 struct Regression {
-  std::string metric;         // key_metric_names() key
-  double from = 0.0, to = 0.0;  // baseline (median or best) and tonight's (recent median)
-  double ratio = 0.0;         // to / from (inf when from == 0)
+  std::string metric;                     // key_metric_names() key
+  double from = 0.0, to = 0.0;            // baseline (median or best) and tonight's (recent median)
+  double ratio = 0.0;                     // to / from (inf when from == 0)
   std::string from_night, from_revision;  // the last night inside the band
   std::string to_night, to_revision;      // the first night outside it
-  std::string text;           // "run time (s) 1.02 -> 2.05 (2.01x) between abc (n9) and def (n10)"
+  std::string text;  // "run time (s) 1.02 -> 2.05 (2.01x) between abc (n9) and def (n10)"
 };
 
 // One scene's run in a nightly.
 struct NightlyRun {
-  std::string scene;        // run name: runs/<scene> and the history key (from the scene's `name`)
-  std::string source;       // scene file as given
+  std::string scene;   // run name: runs/<scene> and the history key (from the scene's `name`)
+  std::string source;  // scene file as given
   std::string title;
-  std::string status;       // "pass" | "fail" | "visual" (golden frames differ) | "error"
-  int exit_code = 0;        // the child's exit code; -N when killed by signal N
-  std::string message;      // why it failed ("checks failed", "exit 2: ...", "killed by signal 9")
-  std::string report;       // "nights/<folder>/runs/<scene>/index.html", empty when none was written
-  std::string poster;       // ".../poster.png", or empty
-  std::string log;          // "nights/<folder>/logs/<scene>.log"
-  double seconds = 0.0;     // wall time of the child
+  std::string status;    // "pass" | "fail" | "visual" (golden frames differ) | "error"
+  int exit_code = 0;     // the child's exit code; -N when killed by signal N
+  std::string message;   // why it failed ("checks failed", "exit 2: ...", "killed by signal 9")
+  std::string report;    // "nights/<folder>/runs/<scene>/index.html", empty when none was written
+  std::string poster;    // ".../poster.png", or empty
+  std::string log;       // "nights/<folder>/logs/<scene>.log"
+  double seconds = 0.0;  // wall time of the child
   std::map<std::string, double> metrics;  // key metrics (key_metric_names())
-  std::vector<std::string> paper;   // "mean IK error: paper 8.41e-06 mm, ours 2.74e-13 mm", ...
+  std::vector<std::string> paper;  // "mean IK error: paper 8.41e-06 mm, ours 2.74e-13 mm", ...
   NightlyGolden golden;
   std::vector<Regression> regressions;  // filled by detect_regressions()
 };
@@ -69,30 +69,30 @@ struct SceneListEntry {
 };
 
 struct NightlyResult {
-  std::string night;        // night label
-  std::string folder;       // nights/<folder>/ (the label made a safe folder name)
+  std::string night;   // night label
+  std::string folder;  // nights/<folder>/ (the label made a safe folder name)
   std::string revision, version;
-  std::string shard;        // "K/N", or empty for an unsharded / merged nightly
-  std::vector<SceneListEntry> scenes;  // every scene of the night, before sharding, sorted
+  std::string shard;                        // "K/N", or empty for an unsharded / merged nightly
+  std::vector<SceneListEntry> scenes;       // every scene of the night, before sharding, sorted
   std::vector<std::string> missing_shards;  // --merge: "K/N" of shards not given
   std::vector<std::string> notes;           // e.g. "shards built from different revisions"
   bool fail_on_regression = false;
-  double seconds = 0.0;     // wall time of the whole nightly
+  double seconds = 0.0;          // wall time of the whole nightly
   std::vector<NightlyRun> runs;  // sorted by scene
-  int failed() const;       // runs whose status is not "pass"
-  int regressions() const;  // metric regressions over all runs
-  int exit_code() const;    // 0 all pass (and no regression with fail_on_regression), else 1
+  int failed() const;            // runs whose status is not "pass"
+  int regressions() const;       // metric regressions over all runs
+  int exit_code() const;         // 0 all pass (and no regression with fail_on_regression), else 1
 };
 
 // The metrics a nightly tracks, in table order, and how to judge them.
 struct KeyMetric {
-  const char* key;          // "ik_mean_error_mm"
-  const char* label;        // "IK mean error (mm)"
+  const char* key;    // "ik_mean_error_mm"
+  const char* label;  // "IK mean error (mm)"
   bool higher_is_better;
-  bool timing;              // noisy wall-clock figure: judged by median and MAD over nights
-  double factor;            // accuracy: worse than the best by this factor; timing: band at least
-                            // (factor - 1) * median
-  double floor;             // ... and by at least this much (absolute)
+  bool timing;    // noisy wall-clock figure: judged by median and MAD over nights
+  double factor;  // accuracy: worse than the best by this factor; timing: band at least
+                  // (factor - 1) * median
+  double floor;   // ... and by at least this much (absolute)
 };
 const std::vector<KeyMetric>& key_metric_names();
 const KeyMetric* find_key_metric(std::string_view key);
@@ -101,8 +101,8 @@ const KeyMetric* find_key_metric(std::string_view key);
 std::map<std::string, double> key_metrics(const RunSummary& summary);
 
 struct RegressionPolicy {
-  std::size_t window = 14;       // earlier nights looked at
-  std::size_t recent = 3;        // timing: nights that must all be outside the band (tonight included)
+  std::size_t window = 14;  // earlier nights looked at
+  std::size_t recent = 3;   // timing: nights that must all be outside the band (tonight included)
   std::size_t min_baseline = 5;  // timing: baseline nights needed before judging
   double mad_k = 4.0;            // timing: band half-width in robust sigmas (1.4826 MAD)
 };
@@ -123,7 +123,7 @@ struct Trend {
   double band_lo = NAN, band_hi = NAN;  // values inside are not a regression (NaN: no band)
   double center = NAN;                  // the baseline median (timing) or best (accuracy)
   std::optional<Regression> regression;
-  std::string note;                     // why not judged ("needs 3 baseline nights, has 1")
+  std::string note;  // why not judged ("needs 3 baseline nights, has 1")
 };
 
 // Median and median absolute deviation (MAD) of finite values; NaN for none.
@@ -131,13 +131,16 @@ double median(std::vector<double> values);
 double median_absolute_deviation(const std::vector<double>& values);
 
 // The verdict on one metric's series (earlier nights then tonight last).
-Trend judge_trend(const KeyMetric& m, std::vector<NightPoint> points, const RegressionPolicy& policy = {});
+Trend judge_trend(const KeyMetric& m, std::vector<NightPoint> points,
+                  const RegressionPolicy& policy = {});
 
 // The trend of every key metric of `scene`: earlier nights (history entries whose night differs
 // from `tonight`, the last entry per night, the last `policy.window` nights) then tonight.
-std::vector<Trend> scene_trends(const std::string& scene, const std::map<std::string, double>& tonight_metrics,
-                                const std::vector<HistoryEntry>& history, const std::string& tonight,
-                                const std::string& tonight_revision, const RegressionPolicy& policy = {});
+std::vector<Trend> scene_trends(const std::string& scene,
+                                const std::map<std::string, double>& tonight_metrics,
+                                const std::vector<HistoryEntry>& history,
+                                const std::string& tonight, const std::string& tonight_revision,
+                                const RegressionPolicy& policy = {});
 
 // Fills every run's regressions from the history (earlier nights) and the policy.
 void detect_regressions(NightlyResult& result, const std::vector<HistoryEntry>& history,

@@ -61,7 +61,8 @@ const char* status_label(const std::string& status) {
 
 std::string svg_trend(const KeyMetric& m, const Trend& t, int width, int height, bool large,
                       const std::vector<std::string>& point_links) {
-  const double left = large ? 70 : 48, right = large ? 12 : 6, top = large ? 10 : 6, bottom = large ? 30 : 14;
+  const double left = large ? 70 : 48, right = large ? 12 : 6, top = large ? 10 : 6,
+               bottom = large ? 30 : 14;
   const double pw = width - left - right, ph = height - top - bottom;
   // Value range: the points and the finite parts of the band
   double lo = HUGE_VAL, hi = -HUGE_VAL;
@@ -77,51 +78,67 @@ std::string svg_trend(const KeyMetric& m, const Trend& t, int width, int height,
   const double span = hi - lo;
   lo -= 0.08 * span, hi += 0.08 * span;
   const std::size_t n = t.points.size();
-  auto x_of = [&](std::size_t i) { return n <= 1 ? left + pw / 2 : left + pw * static_cast<double>(i) / static_cast<double>(n - 1); };
+  auto x_of = [&](std::size_t i) {
+    return n <= 1 ? left + pw / 2 : left + pw * static_cast<double>(i) / static_cast<double>(n - 1);
+  };
   auto y_of = [&](double v) { return top + ph - (v - lo) / (hi - lo) * ph; };
 
   std::ostringstream o;
   const std::string label = std::string(m.label) + (t.regressed ? ": regression" : "");
   o << "<svg class=\"trend" << (large ? " large" : "") << (t.regressed ? " regressed" : "")
-    << "\" xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " << width << ' ' << height << "\" width=\"" << width
-    << "\" height=\"" << height << "\" role=\"img\" aria-label=\"" << xml_escape(label) << "\">";
+    << "\" xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 " << width << ' ' << height
+    << "\" width=\"" << width << "\" height=\"" << height << "\" role=\"img\" aria-label=\""
+    << xml_escape(label) << "\">";
   o << "<title>" << xml_escape(label + " over " + std::to_string(n) + " nights") << "</title>";
   // Noise band (timing) or the accepted range (accuracy)
   if (t.judged) {
     const double b0 = y_of(std::min(hi, std::isfinite(t.band_hi) ? t.band_hi : hi));
     const double b1 = y_of(std::max(lo, std::isfinite(t.band_lo) ? t.band_lo : lo));
-    o << "<rect class=\"band\" x=\"" << px(left) << "\" y=\"" << px(b0) << "\" width=\"" << px(pw) << "\" height=\""
-      << px(std::max(0.0, b1 - b0)) << "\"><title>"
-      << xml_escape(std::string(m.timing ? "noise band (median ± max(4 robust sigma, 50 %, floor))" : "not a regression")
-                    + ": " + (std::isfinite(t.band_lo) ? format_number(t.band_lo) : std::string("-inf")) + " … " +
-                    (std::isfinite(t.band_hi) ? format_number(t.band_hi) : std::string("+inf")))
+    o << "<rect class=\"band\" x=\"" << px(left) << "\" y=\"" << px(b0) << "\" width=\"" << px(pw)
+      << "\" height=\"" << px(std::max(0.0, b1 - b0)) << "\"><title>"
+      << xml_escape(
+             std::string(m.timing ? "noise band (median ± max(4 robust sigma, 50 %, floor))"
+                                  : "not a regression") +
+             ": " + (std::isfinite(t.band_lo) ? format_number(t.band_lo) : std::string("-inf")) +
+             " … " + (std::isfinite(t.band_hi) ? format_number(t.band_hi) : std::string("+inf")))
       << "</title></rect>";
   }
   // Axes: y with values, x with nights
-  o << "<g class=\"axis\"><path d=\"M" << px(left) << ' ' << px(top) << " V" << px(top + ph) << " H" << px(left + pw)
-    << "\"/>";
+  o << "<g class=\"axis\"><path d=\"M" << px(left) << ' ' << px(top) << " V" << px(top + ph) << " H"
+    << px(left + pw) << "\"/>";
   // Compact: the lowest and highest value; large: five even ticks
   const int yticks = large ? 5 : 2;
   for (int k = 0; k < yticks; ++k) {
-    const double v = large ? lo + (hi - lo) * k / (yticks - 1) : (k == 0 ? lo + 0.08 * span : hi - 0.08 * span);
+    const double v =
+        large ? lo + (hi - lo) * k / (yticks - 1) : (k == 0 ? lo + 0.08 * span : hi - 0.08 * span);
     const double y = y_of(v);
-    o << "<text x=\"" << px(left - 3) << "\" y=\"" << px(y + 3) << "\" text-anchor=\"end\">" << xml_escape(format_number(v))
-      << "</text>";
-    if (large) o << "<path class=\"grid\" d=\"M" << px(left) << ' ' << px(y) << " H" << px(left + pw) << "\"/>";
+    o << "<text x=\"" << px(left - 3) << "\" y=\"" << px(y + 3) << "\" text-anchor=\"end\">"
+      << xml_escape(format_number(v)) << "</text>";
+    if (large)
+      o << "<path class=\"grid\" d=\"M" << px(left) << ' ' << px(y) << " H" << px(left + pw)
+        << "\"/>";
   }
   std::vector<std::size_t> labelled;
-  const std::size_t step = large ? std::max<std::size_t>(1, (n + 7) / 8) : std::max<std::size_t>(1, n - 1);
+  const std::size_t step =
+      large ? std::max<std::size_t>(1, (n + 7) / 8) : std::max<std::size_t>(1, n - 1);
   for (std::size_t i = 0; i < n; i += step) labelled.push_back(i);
   if (n > 1 && labelled.back() != n - 1) {
-    if (n - 1 - labelled.back() < step / 2 + 1 && labelled.size() > 1) labelled.back() = n - 1;
-    else labelled.push_back(n - 1);
+    if (n - 1 - labelled.back() < step / 2 + 1 && labelled.size() > 1)
+      labelled.back() = n - 1;
+    else
+      labelled.push_back(n - 1);
   }
   for (std::size_t j : labelled)
-    o << "<text x=\"" << px(x_of(j)) << "\" y=\"" << px(top + ph + (large ? 14 : 11)) << "\" text-anchor=\""
-      << (n <= 1 ? "middle" : j == 0 ? "start" : j == n - 1 ? "end" : "middle") << "\">"
-      << xml_escape(short_night(t.points[j].night)) << "</text>";
+    o << "<text x=\"" << px(x_of(j)) << "\" y=\"" << px(top + ph + (large ? 14 : 11))
+      << "\" text-anchor=\""
+      << (n <= 1       ? "middle"
+          : j == 0     ? "start"
+          : j == n - 1 ? "end"
+                       : "middle")
+      << "\">" << xml_escape(short_night(t.points[j].night)) << "</text>";
   if (large)
-    o << "<text x=\"" << px(left + pw / 2) << "\" y=\"" << px(height - 3) << "\" text-anchor=\"middle\">night</text>";
+    o << "<text x=\"" << px(left + pw / 2) << "\" y=\"" << px(height - 3)
+      << "\" text-anchor=\"middle\">night</text>";
   o << "</g>";
   // The series and one point per night
   o << "<path class=\"line\" d=\"";
@@ -139,14 +156,15 @@ std::string svg_trend(const KeyMetric& m, const Trend& t, int width, int height,
     const NightPoint& p = t.points[i];
     if (!std::isfinite(p.value)) continue;
     const bool tonight = i + 1 == n;
-    const std::string tip = "night " + p.night + "\nrevision " + (p.revision.empty() ? "unknown" : p.revision) + "\n" +
-                            m.label + ": " + format_number(p.value) +
-                            (tonight && t.regressed ? "\nregression" : "");
+    const std::string tip = "night " + p.night + "\nrevision " +
+                            (p.revision.empty() ? "unknown" : p.revision) + "\n" + m.label + ": " +
+                            format_number(p.value) + (tonight && t.regressed ? "\nregression" : "");
     const bool link = large && i < point_links.size() && !point_links[i].empty();
     if (link) o << "<a href=\"" << xml_escape(point_links[i]) << "\">";
-    o << "<circle class=\"pt" << (tonight ? " tonight" : "") << (tonight && t.regressed ? " regressed" : "")
-      << "\" cx=\"" << px(x_of(i)) << "\" cy=\"" << px(y_of(p.value)) << "\" r=\"" << (large ? 4 : (tonight ? 3 : 2.2))
-      << "\"><title>" << xml_escape(tip) << "</title></circle>";
+    o << "<circle class=\"pt" << (tonight ? " tonight" : "")
+      << (tonight && t.regressed ? " regressed" : "") << "\" cx=\"" << px(x_of(i)) << "\" cy=\""
+      << px(y_of(p.value)) << "\" r=\"" << (large ? 4 : (tonight ? 3 : 2.2)) << "\"><title>"
+      << xml_escape(tip) << "</title></circle>";
     if (link) o << "</a>";
   }
   o << "</svg>";
@@ -164,7 +182,8 @@ std::string nightly_stylesheet() {
 
 // [index] -----------------------------------------------------------------------------------
 
-Result<std::string> render_nightly_index(const NightlyResult& r, const std::vector<HistoryEntry>& history,
+Result<std::string> render_nightly_index(const NightlyResult& r,
+                                         const std::vector<HistoryEntry>& history,
                                          const RegressionPolicy& policy) {
   auto tmpl_r = load_template("assets/templates/nightly.mustache");
   if (!tmpl_r.ok()) return tmpl_r.error();
@@ -179,14 +198,17 @@ Result<std::string> render_nightly_index(const NightlyResult& r, const std::vect
   d.set("has_shard", !r.shard.empty());
   d.set("badge_class", failed > 0 ? "fail" : regressions > 0 ? "warn" : "pass");
   d.set("badge", failed > 0 ? "FAIL" : regressions > 0 ? "REGRESSION" : "PASS");
-  d.set("summary", std::to_string(r.runs.size() - failed) + " of " + std::to_string(r.runs.size()) + " runs passed");
+  d.set("summary", std::to_string(r.runs.size() - failed) + " of " + std::to_string(r.runs.size()) +
+                       " runs passed");
   d.set("seconds", format_number(r.seconds));
-  d.set("policy", "Timing metrics regress when each of the last " + std::to_string(policy.recent) +
-                      " nights lies outside the noise band: the median of up to " + std::to_string(policy.window) +
-                      " earlier nights ± max(" + format_number(policy.mad_k) +
-                      " × 1.4826 × MAD, 50 %, a floor); accuracy metrics against the best earlier night");
-  d.set("exit_rule", r.fail_on_regression ? "--fail-on-regression: a regression fails the nightly (exit 1)"
-                                          : "regressions are reported; add --fail-on-regression to fail on them");
+  d.set("policy",
+        "Timing metrics regress when each of the last " + std::to_string(policy.recent) +
+            " nights lies outside the noise band: the median of up to " +
+            std::to_string(policy.window) + " earlier nights ± max(" + format_number(policy.mad_k) +
+            " × 1.4826 × MAD, 50 %, a floor); accuracy metrics against the best earlier night");
+  d.set("exit_rule", r.fail_on_regression
+                         ? "--fail-on-regression: a regression fails the nightly (exit 1)"
+                         : "regressions are reported; add --fail-on-regression to fail on them");
   d.set("notes", text_list(r.notes));
   d.set("missing_shards", text_list(r.missing_shards));
   d.set("has_missing_shards", !r.missing_shards.empty());
@@ -252,7 +274,8 @@ Result<std::string> render_nightly_index(const NightlyResult& r, const std::vect
       c.set("value", std::isfinite(now) ? format_number(now) : std::string("—"));
       c.set("regressed", regressed);
       c.set("note", t.note);
-      const auto finite = std::count_if(t.points.begin(), t.points.end(), [](const NightPoint& p) { return std::isfinite(p.value); });
+      const auto finite = std::count_if(t.points.begin(), t.points.end(),
+                                        [](const NightPoint& p) { return std::isfinite(p.value); });
       c.set("has_trend", finite > 1);
       c.set("chart", finite > 1 ? svg_trend(km, t, 132, 62, false) : std::string());
       c.set("history", history_page_path(run.scene, km.key));
@@ -272,8 +295,10 @@ Result<std::string> render_nightly_index(const NightlyResult& r, const std::vect
 
 // [history pages] ---------------------------------------------------------------------------
 
-Result<std::vector<HistoryPage>> render_history_pages(const NightlyResult& r, const std::vector<HistoryEntry>& history,
-                                                      const std::set<std::string>& kept, const RegressionPolicy& policy) {
+Result<std::vector<HistoryPage>> render_history_pages(const NightlyResult& r,
+                                                      const std::vector<HistoryEntry>& history,
+                                                      const std::set<std::string>& kept,
+                                                      const RegressionPolicy& policy) {
   auto tmpl_r = load_template("assets/templates/nightly_history.mustache");
   if (!tmpl_r.ok()) return tmpl_r.error();
   mustache tmpl = std::move(tmpl_r).value();
@@ -283,9 +308,12 @@ Result<std::vector<HistoryPage>> render_history_pages(const NightlyResult& r, co
     std::vector<const HistoryEntry*> nights;
     for (const auto& e : history) {
       if (e.scene != run.scene || e.night == r.night) continue;
-      auto it = std::find_if(nights.begin(), nights.end(), [&](const HistoryEntry* x) { return x->night == e.night; });
-      if (it != nights.end()) *it = &e;
-      else nights.push_back(&e);
+      auto it = std::find_if(nights.begin(), nights.end(),
+                             [&](const HistoryEntry* x) { return x->night == e.night; });
+      if (it != nights.end())
+        *it = &e;
+      else
+        nights.push_back(&e);
     }
     const HistoryEntry tonight{r.night, run.scene, run.status, r.revision, run.metrics};
     nights.push_back(&tonight);
@@ -314,7 +342,8 @@ Result<std::vector<HistoryPage>> render_history_pages(const NightlyResult& r, co
         row.set("status_label", status_label(e->status));
         row.set("value", std::isfinite(v) ? format_number(v) : std::string("—"));
         row.set("change", std::isfinite(v) && std::isfinite(previous) && previous != 0.0
-                              ? (v >= previous ? "+" : "") + format_number(100.0 * (v - previous) / previous) + " %"
+                              ? (v >= previous ? "+" : "") +
+                                    format_number(100.0 * (v - previous) / previous) + " %"
                               : std::string());
         row.set("kept", is_kept);
         row.set("report", report);
@@ -327,20 +356,26 @@ Result<std::vector<HistoryPage>> render_history_pages(const NightlyResult& r, co
       d.set("title", run.title);
       d.set("metric", km.label);
       d.set("key", km.key);
-      d.set("kind", km.timing ? "timing (median and MAD over nights)" : "accuracy (against the best earlier night)");
+      d.set("kind", km.timing ? "timing (median and MAD over nights)"
+                              : "accuracy (against the best earlier night)");
       d.set("night", r.night);
       d.set("chart", svg_trend(km, t, 960, 300, true, links));
-      d.set("verdict", t.regression ? t.regression->text : t.judged ? std::string("no regression tonight")
-                                                                   : "not judged: " + t.note);
+      d.set("verdict", t.regression ? t.regression->text
+                       : t.judged   ? std::string("no regression tonight")
+                                    : "not judged: " + t.note);
       d.set("regressed", t.regressed);
-      d.set("band", t.judged ? (std::isfinite(t.band_lo) ? format_number(t.band_lo) : std::string("-inf")) + " … " +
-                                   (std::isfinite(t.band_hi) ? format_number(t.band_hi) : std::string("+inf"))
-                             : std::string("none"));
+      d.set("band",
+            t.judged
+                ? (std::isfinite(t.band_lo) ? format_number(t.band_lo) : std::string("-inf")) +
+                      " … " +
+                      (std::isfinite(t.band_hi) ? format_number(t.band_hi) : std::string("+inf"))
+                : std::string("none"));
       d.set("rows", rows);
       d.set("version", r.version);
       d.set("revision", r.revision);
       std::string html = tmpl.render(d);
-      if (!tmpl.is_valid()) return runtime_error("nightly_history.mustache: " + tmpl.error_message());
+      if (!tmpl.is_valid())
+        return runtime_error("nightly_history.mustache: " + tmpl.error_message());
       pages.push_back({history_page_path(run.scene, km.key), std::move(html)});
     }
   }

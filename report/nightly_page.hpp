@@ -19,14 +19,15 @@ namespace softik::report {
 // the series and one point per night whose <title> says night, revision and value (the hover
 // text). In `large` charts point i links to point_links[i] when that is not empty.
 // Sizes in CSS px.
-std::string svg_trend(const KeyMetric& metric, const Trend& trend, int width, int height, bool large,
-                      const std::vector<std::string>& point_links = {});
+std::string svg_trend(const KeyMetric& metric, const Trend& trend, int width, int height,
+                      bool large, const std::vector<std::string>& point_links = {});
 
 // Link from the index to a scene's metric history page: "history/<scene>/<metric>.html".
 std::string history_page_path(const std::string& scene, const std::string& metric);
 
 // The index page (trends over `history`, judged with `policy`).
-Result<std::string> render_nightly_index(const NightlyResult& result, const std::vector<HistoryEntry>& history,
+Result<std::string> render_nightly_index(const NightlyResult& result,
+                                         const std::vector<HistoryEntry>& history,
                                          const RegressionPolicy& policy = {});
 
 struct HistoryPage {

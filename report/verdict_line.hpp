@@ -12,7 +12,8 @@ namespace softik::report {
 // "" when the report passed. `scene` is the scene's name.
 std::string failed_checks_line(std::string_view scene, const CheckReport& report);
 
-// The failing checks alone, "secondary task met (min_secondary_met_pct) 15 %, expected >= 100 %; ..."
+// The failing checks alone, "secondary task met (min_secondary_met_pct) 15 %, expected >= 100 %;
+// ..."
 std::string failed_checks(const CheckReport& report);
 
 }  // namespace softik::report

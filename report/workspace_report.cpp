@@ -34,12 +34,16 @@ Status write_text(const fs::path& file, const std::string& text) {
 }
 
 nlohmann::ordered_json distribution_json(const core::Distribution& d) {
-  return {{"min", d.min}, {"p05", d.p05}, {"median", d.median}, {"p95", d.p95}, {"max", d.max}, {"mean", d.mean}};
+  return {{"min", d.min}, {"p05", d.p05}, {"median", d.median},
+          {"p95", d.p95}, {"max", d.max}, {"mean", d.mean}};
 }
 
 nlohmann::ordered_json measure_json(const core::CellMeasure& m, const char* unit) {
-  return {{std::string("corrected_") + unit, m.corrected}, {std::string("uncorrected_") + unit, m.raw},
-          {"occupied_cells", m.occupied}, {"boundary_cells", m.boundary}, {"interior_cells", m.interior},
+  return {{std::string("corrected_") + unit, m.corrected},
+          {std::string("uncorrected_") + unit, m.raw},
+          {"occupied_cells", m.occupied},
+          {"boundary_cells", m.boundary},
+          {"interior_cells", m.interior},
           {"samples_per_interior_cell", m.mean_interior_count}};
 }
 
@@ -47,20 +51,23 @@ std::string robot_text(const core::RobotModel& m) {
   std::ostringstream os;
   os << m.segment_count() << (m.segment_count() == 1 ? " segment, " : " segments, ")
      << (m.planar() ? "planar" : "3D") << ", " << m.links << " links per segment, "
-     << (m.convention == core::Convention::Paper ? "paper" : "PCC") << " chaining, drift compensation "
-     << (m.compensate_drift ? "on" : "off");
+     << (m.convention == core::Convention::Paper ? "paper" : "PCC")
+     << " chaining, drift compensation " << (m.compensate_drift ? "on" : "off");
   return os.str();
 }
 
 std::string method_text(const core::Workspace& ws) {
   std::ostringstream os;
-  os << ws.samples << " configurations of a scrambled Halton sequence inside the bounds (phi over a full "
+  os << ws.samples
+     << " configurations of a scrambled Halton sequence inside the bounds (phi over a full "
      << "turn), each through the IK's forward kinematics and its position Jacobian. ";
   if (ws.planar())
-    os << "Area: the occupied " << ws.options.voxel_mm << " mm cells of the X-Y plane, boundary cells weighed by "
+    os << "Area: the occupied " << ws.options.voxel_mm
+       << " mm cells of the X-Y plane, boundary cells weighed by "
        << "their sample count over the local density.";
   else
-    os << "Volume: the (r, z) profile (the workspace is symmetric about the base axis) in " << ws.options.voxel_mm
+    os << "Volume: the (r, z) profile (the workspace is symmetric about the base axis) in "
+       << ws.options.voxel_mm
        << " mm cells, boundary cells weighed by their sample count over the local density, revolved about z; "
        << "the 3D voxel occupancy at the same size is the cross-check.";
   return os.str();
@@ -137,14 +144,17 @@ std::string workspace_json(const WorkspaceReportInput& in) {
     j["volume_method"] = "revolved (r, z) profile, boundary-corrected";
     j["volume"] = measure_json(ws.region_measure, "mm3");
     j["profile_area_mm2"] = ws.area_mm2;
-    j["voxel_check"] = ws.voxel_measure ? measure_json(*ws.voxel_measure, "mm3") : nlohmann::ordered_json(nullptr);
+    j["voxel_check"] =
+        ws.voxel_measure ? measure_json(*ws.voxel_measure, "mm3") : nlohmann::ordered_json(nullptr);
     // The voxels see about 1/(cells across the profile) of the profile's density: many-segment
     // robots leave them too sparse to mean anything (their volume then only bounds from below)
-    if (ws.voxel_measure) j["voxel_check"]["reliable"] = ws.voxel_measure->mean_interior_count >= 4.0;
+    if (ws.voxel_measure)
+      j["voxel_check"]["reliable"] = ws.voxel_measure->mean_interior_count >= 4.0;
     j["slices_mm"] = ws.slice_heights_mm;
   }
   j["manipulability"] = distribution_json(ws.manipulability);
-  j["manipulability"]["definition"] = "sqrt(det(J J^T)), J the position Jacobian in mm per (mm, rad, rad)";
+  j["manipulability"]["definition"] =
+      "sqrt(det(J J^T)), J the position Jacobian in mm per (mm, rad, rad)";
   j["inverse_condition"] = distribution_json(ws.inverse_condition);
   j["inverse_condition"]["definition"] = "sigma_min / sigma_max of the position Jacobian";
   j["csv_rows"] = ws.rows.size();
@@ -162,7 +172,8 @@ std::string workspace_json(const WorkspaceReportInput& in) {
 
 Result<std::string> render_workspace_report(const WorkspaceReportInput& in) {
   const auto tmpl_text = assets::find("assets/templates/workspace.mustache");
-  if (!tmpl_text) return runtime_error("report template assets/templates/workspace.mustache is not embedded");
+  if (!tmpl_text)
+    return runtime_error("report template assets/templates/workspace.mustache is not embedded");
   mustache tmpl{std::string(*tmpl_text)};
   if (!tmpl.is_valid()) return runtime_error("workspace.mustache: " + tmpl.error_message());
   const core::Workspace& ws = *in.workspace;
@@ -198,7 +209,8 @@ Result<std::string> render_workspace_report(const WorkspaceReportInput& in) {
           fmt(ws.voxel_measure->corrected) +
               (ws.voxel_measure->mean_interior_count >= 4.0
                    ? std::string()
-                   : " (undersampled: " + fmt(ws.voxel_measure->mean_interior_count) + " samples per voxel)"));
+                   : " (undersampled: " + fmt(ws.voxel_measure->mean_interior_count) +
+                         " samples per voxel)"));
   }
   add("cell", "cell size (mm)", fmt(ws.options.voxel_mm));
   add("density", "samples per interior cell", fmt(ws.region_measure.mean_interior_count));
@@ -206,16 +218,23 @@ Result<std::string> render_workspace_report(const WorkspaceReportInput& in) {
   add("box-x", "x range (mm)", box(0));
   add("box-y", "y range (mm)", box(1));
   if (!ws.planar()) add("box-z", "z range (mm)", box(2));
-  add("rate", "samples per second", fmt(ws.samples_per_second) + " (" + std::to_string(ws.threads) + " threads)");
+  add("rate", "samples per second",
+      fmt(ws.samples_per_second) + " (" + std::to_string(ws.threads) + " threads)");
   d.set("reach_rows", reach);
   data dex(data::type::list);
-  for (const auto& [k, dist] : {std::pair<std::string, const core::Distribution*>{"manipulability", &ws.manipulability},
-                                {"inverse condition", &ws.inverse_condition}})
-    dex.push_back(row({{"k", k}, {"min", fmt(dist->min)}, {"p05", fmt(dist->p05)}, {"median", fmt(dist->median)},
-                       {"p95", fmt(dist->p95)}, {"max", fmt(dist->max)}}));
+  for (const auto& [k, dist] :
+       {std::pair<std::string, const core::Distribution*>{"manipulability", &ws.manipulability},
+        {"inverse condition", &ws.inverse_condition}})
+    dex.push_back(row({{"k", k},
+                       {"min", fmt(dist->min)},
+                       {"p05", fmt(dist->p05)},
+                       {"median", fmt(dist->median)},
+                       {"p95", fmt(dist->p95)},
+                       {"max", fmt(dist->max)}}));
   d.set("dexterity_rows", dex);
   data stages(data::type::list);
-  for (const auto& [name, s] : in.stage_seconds) stages.push_back(row({{"stage", name}, {"seconds", fmt(s)}}));
+  for (const auto& [name, s] : in.stage_seconds)
+    stages.push_back(row({{"stage", name}, {"seconds", fmt(s)}}));
   d.set("stages", stages);
   d.set("total_seconds", fmt(in.total_seconds));
   d.set("method", method_text(ws));
@@ -240,7 +259,9 @@ Result<std::string> render_workspace_report(const WorkspaceReportInput& in) {
 Status write_workspace_report(const WorkspaceReportInput& in_arg, const fs::path& dir) {
   WorkspaceReportInput in = in_arg;
   std::error_code ec;
-  const auto exists = [&](const std::string& rel) { return is_safe_relative_path(rel) && fs::is_regular_file(dir / rel, ec); };
+  const auto exists = [&](const std::string& rel) {
+    return is_safe_relative_path(rel) && fs::is_regular_file(dir / rel, ec);
+  };
   if (!exists(in.cloud.file)) in.cloud.file.clear();
   std::erase_if(in.slices, [&](const WorkspaceFigure& f) { return !exists(f.file); });
   if (auto s = write_text(dir / "workspace.json", workspace_json(in)); !s.ok()) return s;

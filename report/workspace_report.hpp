@@ -13,7 +13,7 @@
 namespace softik::report {
 
 struct WorkspaceFigure {
-  std::string file;     // relative to the output folder, e.g. "slices/xz.png"
+  std::string file;  // relative to the output folder, e.g. "slices/xz.png"
   std::string caption;
 };
 
@@ -22,8 +22,8 @@ struct WorkspaceReportInput {
   std::string resolved_toml;
   const core::Workspace* workspace = nullptr;
   std::vector<std::pair<std::string, double>> stage_seconds;  // ("sampling", 0.2), ...
-  double total_seconds = 0.0;   // end to end so far (time_s)
-  WorkspaceFigure cloud;        // workspace.png
+  double total_seconds = 0.0;                                 // end to end so far (time_s)
+  WorkspaceFigure cloud;                                      // workspace.png
   std::vector<WorkspaceFigure> slices;
   std::string date_utc, version, revision;
 };

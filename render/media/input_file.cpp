@@ -22,7 +22,8 @@ const char* file_type_name(mode_t mode) {
 }
 
 Error refuse(const std::filesystem::path& file, const std::string& what, const InputKind& kind) {
-  return invalid_input(file.string() + ": " + what + " (expected " + std::string(kind.expected) + ")");
+  return invalid_input(file.string() + ": " + what + " (expected " + std::string(kind.expected) +
+                       ")");
 }
 
 // Closes the descriptor on every path out of read_input_file.
@@ -53,17 +54,22 @@ Result<std::string> read_input_file(const std::filesystem::path& file, std::uint
     return refuse(file, "cannot read the " + name + ": " + std::strerror(errno), kind);
   }
   if (!S_ISREG(st.st_mode))
-    return refuse(file, std::string("is ") + file_type_name(st.st_mode) + ", not a regular file", kind);
+    return refuse(file, std::string("is ") + file_type_name(st.st_mode) + ", not a regular file",
+                  kind);
   // O_NONBLOCK: should the path have been swapped for a FIFO since stat(), open() does not wait.
   FileDescriptor f{::open(file.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY)};
   if (f.fd < 0) return refuse(file, "cannot read the " + name + ": " + std::strerror(errno), kind);
   if (::fstat(f.fd, &st) != 0 || !S_ISREG(st.st_mode))
-    return refuse(file, std::string("is ") + file_type_name(st.st_mode) + ", not a regular file", kind);
+    return refuse(file, std::string("is ") + file_type_name(st.st_mode) + ", not a regular file",
+                  kind);
   const auto too_big = [&](std::uint64_t size) {
-    return refuse(file, "is " + std::to_string(size) + " bytes, over the " + describe_bytes(max_bytes) +
-                            " limit of a " + name, kind);
+    return refuse(file,
+                  "is " + std::to_string(size) + " bytes, over the " + describe_bytes(max_bytes) +
+                      " limit of a " + name,
+                  kind);
   };
-  if (static_cast<std::uint64_t>(st.st_size) > max_bytes) return too_big(static_cast<std::uint64_t>(st.st_size));
+  if (static_cast<std::uint64_t>(st.st_size) > max_bytes)
+    return too_big(static_cast<std::uint64_t>(st.st_size));
   // Read at most max_bytes + 1 bytes: a file that grows while being read is still bounded.
   std::string text;
   text.resize(static_cast<std::size_t>(st.st_size) + 1);

@@ -12,7 +12,8 @@
 
 // stb_image_write with zlib as its deflate (STBIW_ZLIB_COMPRESS) ---------------------------------
 namespace {
-unsigned char* softik_zlib_compress(unsigned char* data, int data_len, int* out_len, int /*quality*/) {
+unsigned char* softik_zlib_compress(unsigned char* data, int data_len, int* out_len,
+                                    int /*quality*/) {
   uLongf bound = compressBound(static_cast<uLong>(data_len));
   auto* out = static_cast<unsigned char*>(std::malloc(bound));
   if (!out) return nullptr;
@@ -76,7 +77,8 @@ Result<Image> read_png(const std::filesystem::path& file) {
   Result<std::string> read = read_input_file(file, kMaxPngFileBytes, {"PNG file", "a PNG image"});
   if (!read.ok()) return read.error();
   const std::string& bytes = read.value();
-  return decode_png(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(), file.string());
+  return decode_png(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size(),
+                    file.string());
 }
 
 Result<Image> decode_png(const std::uint8_t* data, std::size_t size, const std::string& name) {
@@ -96,9 +98,9 @@ Result<Image> decode_png(const std::uint8_t* data, std::size_t size, const std::
                          std::to_string(pixels_in_file) + " pixels, over the limit of " +
                          std::to_string(kMaxImagePixels) + " pixels (7680x4320, 8K UHD)");
   int channels = 0;
-  unsigned char* pixels = stbi_load_from_memory(bytes, static_cast<int>(size), &w, &h, &channels, 4);
-  if (!pixels)
-    return invalid_input(name + ": corrupt PNG (" + stbi_failure_reason() + ")");
+  unsigned char* pixels =
+      stbi_load_from_memory(bytes, static_cast<int>(size), &w, &h, &channels, 4);
+  if (!pixels) return invalid_input(name + ": corrupt PNG (" + stbi_failure_reason() + ")");
   Image image;
   image.width = w;
   image.height = h;

@@ -16,7 +16,8 @@ std::vector<std::uint8_t> encode_png(const std::uint8_t* rgba, int width, int he
 
 // Writes a PNG file atomically (media::write_file_atomic). Runtime error when the file cannot be
 // written. Thread-safe.
-Status write_png(const std::filesystem::path& file, const std::uint8_t* rgba, int width, int height);
+Status write_png(const std::filesystem::path& file, const std::uint8_t* rgba, int width,
+                 int height);
 inline Status write_png(const std::filesystem::path& file, const Image& image) {
   return write_png(file, image.rgba.data(), image.width, image.height);
 }

@@ -8,12 +8,14 @@
 namespace softik::media {
 
 struct RenderSummary {
-  std::string renderer;  // GL_RENDERER and GL_VERSION, e.g. "llvmpipe (LLVM 15.0.6, 256 bits), 4.5 ..."
-  int frames = 0;        // frames in the video
+  std::string
+      renderer;    // GL_RENDERER and GL_VERSION, e.g. "llvmpipe (LLVM 15.0.6, 256 bits), 4.5 ..."
+  int frames = 0;  // frames in the video
   int width = 0, height = 0;  // frame size, pixels
-  int fps = 0;           // frames per second
-  int msaa = 0;          // samples per pixel the renderer used
-  std::vector<std::string> notes;  // what the frames leave out (render::Animation::notes), one line each
+  int fps = 0;                // frames per second
+  int msaa = 0;               // samples per pixel the renderer used
+  std::vector<std::string>
+      notes;  // what the frames leave out (render::Animation::notes), one line each
 };
 
 }  // namespace softik::media

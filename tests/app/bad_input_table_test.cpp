@@ -67,7 +67,8 @@ std::string big_grey_png(std::uint32_t w, std::uint32_t h) {
   std::string png("\x89PNG\r\n\x1a\n", 8), ihdr;
   put_be32(ihdr, w);
   put_be32(ihdr, h);
-  ihdr += std::string("\x08\x00\x00\x00\x00", 5);  // 8-bit, greyscale, deflate, no filter, no interlace
+  ihdr +=
+      std::string("\x08\x00\x00\x00\x00", 5);  // 8-bit, greyscale, deflate, no filter, no interlace
   put_chunk(png, "IHDR", ihdr);
   z_stream z{};
   deflateInit(&z, 9);
@@ -94,12 +95,15 @@ std::string big_grey_png(std::uint32_t w, std::uint32_t h) {
 std::map<std::string, std::string> snapshot(const fs::path& dir) {
   std::map<std::string, std::string> out;
   std::error_code ec;
-  for (auto it = fs::recursive_directory_iterator(dir, fs::directory_options::skip_permission_denied, ec);
+  for (auto it =
+           fs::recursive_directory_iterator(dir, fs::directory_options::skip_permission_denied, ec);
        it != fs::recursive_directory_iterator(); it.increment(ec)) {
     const fs::file_status st = it->symlink_status(ec);
     const std::string rel = fs::relative(it->path(), dir, ec).string();
-    if (fs::is_regular_file(st)) out[rel] = std::to_string(fs::file_size(it->path(), ec));
-    else out[rel] = fs::is_directory(st) ? "/" : "special";
+    if (fs::is_regular_file(st))
+      out[rel] = std::to_string(fs::file_size(it->path(), ec));
+    else
+      out[rel] = fs::is_directory(st) ? "/" : "special";
     if (fs::is_symlink(st)) it.disable_recursion_pending();
   }
   return out;
@@ -109,23 +113,26 @@ std::map<std::string, std::string> snapshot(const fs::path& dir) {
 
 // The issue's `B`: a one-segment flower of 50 points over 2 s. Line numbers are used below.
 const std::string kB =
-    "name = \"b\"\n"              // 1
-    "[robot]\n"                   // 2
-    "[[robot.segments]]\n"        // 3
-    "length_mm = 64.4\n"          // 4
-    "[trajectory]\n"              // 5
-    "kind = \"flower\"\n"         // 6
-    "points = 50\n"               // 7
-    "duration_s = 2.0\n";         // 8
+    "name = \"b\"\n"        // 1
+    "[robot]\n"             // 2
+    "[[robot.segments]]\n"  // 3
+    "length_mm = 64.4\n"    // 4
+    "[trajectory]\n"        // 5
+    "kind = \"flower\"\n"   // 6
+    "points = 50\n"         // 7
+    "duration_s = 2.0\n";   // 8
 
 std::string with(std::string text, const std::string& from, const std::string& to) {
   const std::size_t at = text.find(from);
-  if (at == std::string::npos) ADD_FAILURE() << "scene has no \"" << from << "\"";
-  else text.replace(at, from.size(), to);
+  if (at == std::string::npos)
+    ADD_FAILURE() << "scene has no \"" << from << "\"";
+  else
+    text.replace(at, from.size(), to);
   return text;
 }
 
-const std::string kRobot = "name = \"b\"\n[robot]\n[[robot.segments]]\nlength_mm = 64.4\n";  // 4 lines
+const std::string kRobot =
+    "name = \"b\"\n[robot]\n[[robot.segments]]\nlength_mm = 64.4\n";  // 4 lines
 
 // Line 5.. of an expression scene: x on line 9 (value at column 5).
 std::string expression_scene(const std::string& x) {
@@ -160,6 +167,8 @@ std::vector<Row> rows() {
   const std::string B = kB;
   const std::string png = small_png(8, 8, 128);
   std::vector<Row> r;
+  // One row per line, a table to read across (clang-format would put every field on its own line).
+  // clang-format off
   // -- Scene file: what the path is -----------------------------------------------------------
   r.push_back({"scene-missing", {}, "", "check nope.toml", 2, {"nope.toml: scene file not found"}, "holds"});
   r.push_back({"scene-folder", {}, "mkdir d.toml", "check d.toml", 2, {"d.toml: is a folder"}, "holds"});
@@ -388,6 +397,7 @@ std::vector<Row> rows() {
                {"--timeout: expected a number of seconds > 0, got \"0\""}, "a 309-digit range (item 11)"});
   r.push_back({"nightly-jobs-zero", {{"B.toml", B}}, "", "nightly B.toml -o n --jobs 0", 2, {"--jobs"}, "holds"});
   r.push_back({"nightly-bad-shard", {{"B.toml", B}}, "", "nightly B.toml -o n --shard 3/2", 2, {"shard"}, "holds"});
+  // clang-format on
   return r;
 }
 
@@ -429,7 +439,8 @@ TEST_P(BadInputTable, ExitCodeMessageAndNothingWritten) {
   const CliRun r = shell(limit + "timeout 60 '" + binary() + "' " + row.command, dir);
   SCOPED_TRACE("before (bfece07): " + row.before + "\nstderr: " + r.err.substr(0, 2000));
   EXPECT_EQ(r.code, row.code);
-  for (const std::string& f : row.fragments) EXPECT_NE(r.err.find(f), std::string::npos) << "missing: " << f;
+  for (const std::string& f : row.fragments)
+    EXPECT_NE(r.err.find(f), std::string::npos) << "missing: " << f;
   // Never raw control bytes (other than newlines) or a 300-digit number.
   for (char c : r.err)
     EXPECT_FALSE((static_cast<unsigned char>(c) < 0x20 && c != '\n') || c == 0x7f)
@@ -439,13 +450,15 @@ TEST_P(BadInputTable, ExitCodeMessageAndNothingWritten) {
     EXPECT_EQ(snapshot(dir), before) << "bad input changed the folder";
   }
   for (const std::string& p : row.must_exist) EXPECT_TRUE(fs::exists(dir / p)) << p << " was lost";
-  for (const std::string& p : row.must_vanish) EXPECT_FALSE(fs::exists(dir / p)) << p << " is still there";
+  for (const std::string& p : row.must_vanish)
+    EXPECT_FALSE(fs::exists(dir / p)) << p << " is still there";
 }
 
 INSTANTIATE_TEST_SUITE_P(Issue15, BadInputTable, ::testing::ValuesIn(rows()),
                          [](const ::testing::TestParamInfo<Row>& info) {
                            std::string name;
-                           for (char c : info.param.id) name += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
+                           for (char c : info.param.id)
+                             name += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
                            return name;
                          });
 

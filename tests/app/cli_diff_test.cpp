@@ -21,7 +21,8 @@ namespace {
 namespace fs = std::filesystem;
 using media::Image;
 
-// [helpers] ----------------------------------------------------------------------------------------
+// [helpers]
+// ----------------------------------------------------------------------------------------
 
 Image filled(int w, int h, std::uint8_t v) {
   Image im;
@@ -66,7 +67,8 @@ CliRun softik(const std::string& args) {
 
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 
-// [exit codes and evidence] ------------------------------------------------------------------------
+// [exit codes and evidence]
+// ------------------------------------------------------------------------
 
 TEST(CliDiff, IdenticalFilesExitZero) {
   const fs::path d = fresh_dir("cli_same");
@@ -118,7 +120,8 @@ TEST(CliDiff, CorruptedPngExitsTwoAndCreatesNoFolder) {
     EXPECT_NE(r.out.find(bad), std::string::npos) << r.out;
     EXPECT_FALSE(fs::exists(d / "out"));
   }
-  const CliRun missing = softik("diff " + q(d / "a.png") + " " + q(d / "nope.png") + " -o " + q(d / "out"));
+  const CliRun missing =
+      softik("diff " + q(d / "a.png") + " " + q(d / "nope.png") + " -o " + q(d / "out"));
   EXPECT_EQ(missing.rc, 2);
   EXPECT_NE(missing.out.find("nope.png: no such file or folder"), std::string::npos) << missing.out;
   EXPECT_FALSE(fs::exists(d / "out"));
@@ -136,8 +139,10 @@ TEST(CliDiff, SizeMismatchIsAClearFailure) {
 TEST(CliDiff, FoldersListMissingAndExtraFramesAndPrintProvenance) {
   const fs::path d = fresh_dir("cli_folders");
   fs::create_directories(d / "e"), fs::create_directories(d / "a");
-  for (const char* n : {"f1.png", "f2.png"}) ASSERT_TRUE(media::write_png(d / "e" / n, filled(8, 8, 9)).ok());
-  for (const char* n : {"f1.png", "f3.png"}) ASSERT_TRUE(media::write_png(d / "a" / n, filled(8, 8, 9)).ok());
+  for (const char* n : {"f1.png", "f2.png"})
+    ASSERT_TRUE(media::write_png(d / "e" / n, filled(8, 8, 9)).ok());
+  for (const char* n : {"f1.png", "f3.png"})
+    ASSERT_TRUE(media::write_png(d / "a" / n, filled(8, 8, 9)).ok());
   report::Provenance p{"llvmpipe", "22.3.6", "AMD EPYC", 4, 8, 8, "0.1.0"};
   ASSERT_TRUE(report::write_provenance(d / "e", p).ok());
   p.cpu_model = "Other CPU";
@@ -159,7 +164,8 @@ TEST(CliDiff, ExistingForeignFolderIsNotReplaced) {
   EXPECT_TRUE(fs::exists(d / "mine/keep.txt"));
 }
 
-// [masks, approve, junit, provenance] --------------------------------------------------------------
+// [masks, approve, junit, provenance]
+// --------------------------------------------------------------
 
 std::string read_text(const fs::path& f) {
   std::ifstream in(f, std::ios::binary);
@@ -193,7 +199,8 @@ TEST(CliDiff, MaskTurnsAPlantedChangeInsideIntoAPassAndOutsideStillFails) {
   // Two masks, neither covering the whole square: the uncovered part counts
   CliRun part = softik("diff " + files + " --mask 0,0,4,4 --mask 18,18,5,10");
   EXPECT_EQ(part.rc, 1) << part.out;
-  EXPECT_NE(part.out.find("18 differing pixels"), std::string::npos) << part.out;  // columns x = 23..25
+  EXPECT_NE(part.out.find("18 differing pixels"), std::string::npos)
+      << part.out;  // columns x = 23..25
   EXPECT_EQ(softik("diff " + files + " --mask 1,2,3").rc, 2);
   EXPECT_EQ(softik("diff " + files + " --mask 1,2,0,4").rc, 2);
 }
@@ -208,14 +215,17 @@ TEST(CliDiff, ApproveCopiesOnlyTheFailingActualImagesWithThePagesCommand) {
   ASSERT_TRUE(media::write_png(d / "e/gone.png", with_dots(20, 10, 1)).ok());
   ASSERT_TRUE(media::write_png(d / "a/new.png", with_dots(20, 10, 3)).ok());
   const auto same_time = fs::last_write_time(d / "e/same.png");
-  const std::string same_bytes = read_text(d / "e/same.png"), gone_bytes = read_text(d / "e/gone.png");
+  const std::string same_bytes = read_text(d / "e/same.png"),
+                    gone_bytes = read_text(d / "e/gone.png");
   // Never implicitly: a failing diff changes nothing and names the command
-  CliRun r = softik("diff " + q(d / "e") + " " + q(d / "a") + " -o " + q(d / "out") + " --max-diff-pixels 1");
+  CliRun r = softik("diff " + q(d / "e") + " " + q(d / "a") + " -o " + q(d / "out") +
+                    " --max-diff-pixels 1");
   EXPECT_EQ(r.rc, 1) << r.out;
   EXPECT_NE(read_text(d / "e/changed.png"), read_text(d / "a/changed.png"));
   const nlohmann::json j = nlohmann::json::parse(read_text(d / "out/diff.json"));
   const std::string command = j["approve_command"];
-  EXPECT_EQ(command, "softik diff " + (d / "e").string() + " " + (d / "a").string() + " --approve --max-diff-pixels 1");
+  EXPECT_EQ(command, "softik diff " + (d / "e").string() + " " + (d / "a").string() +
+                         " --approve --max-diff-pixels 1");
   EXPECT_NE(r.out.find(command), std::string::npos) << r.out;
   EXPECT_NE(read_text(d / "out/index.html").find(command), std::string::npos);  // the page shows it
   // The page's command, run as it is shown (with this build's binary)
@@ -233,7 +243,8 @@ TEST(CliDiff, ApproveCopiesOnlyTheFailingActualImagesWithThePagesCommand) {
   for (const auto& e : fs::directory_iterator(d / "e"))
     EXPECT_EQ(e.path().string().find(".approve-"), std::string::npos) << e.path();
   // What is left failing is the missing image only
-  CliRun again = softik("diff " + q(d / "e") + " " + q(d / "a") + " -o " + q(d / "out3") + " --max-diff-pixels 1");
+  CliRun again = softik("diff " + q(d / "e") + " " + q(d / "a") + " -o " + q(d / "out3") +
+                        " --max-diff-pixels 1");
   EXPECT_EQ(again.rc, 1);
   EXPECT_NE(again.out.find("1 missing"), std::string::npos) << again.out;
   EXPECT_NE(again.out.find("0 fail"), std::string::npos) << again.out;
@@ -247,16 +258,22 @@ TEST(CliDiff, JunitFileIsValidAndJunitparserReadsOneCasePerImage) {
   ASSERT_TRUE(media::write_png(d / "e/f2.png", with_dots(20, 10, 0)).ok());
   ASSERT_TRUE(media::write_png(d / "a/f2.png", with_dots(20, 10, 4)).ok());
   ASSERT_TRUE(media::write_png(d / "e/f3.png", with_dots(20, 10, 0)).ok());
-  CliRun r = softik("diff " + q(d / "e") + " " + q(d / "a") + " -o " + q(d / "out") + " --junit " + q(d / "junit.xml"));
+  CliRun r = softik("diff " + q(d / "e") + " " + q(d / "a") + " -o " + q(d / "out") + " --junit " +
+                    q(d / "junit.xml"));
   EXPECT_EQ(r.rc, 1) << r.out;
-  FILE* p = ::popen(("xmllint -noout -schema '" + std::string(SOFTIK_SOURCE_DIR) + "/tests/report/junit.xsd' " +
-                     q(d / "junit.xml") + " 2>&1").c_str(), "r");
+  FILE* p = ::popen(("xmllint -noout -schema '" + std::string(SOFTIK_SOURCE_DIR) +
+                     "/tests/report/junit.xsd' " + q(d / "junit.xml") + " 2>&1")
+                        .c_str(),
+                    "r");
   ASSERT_NE(p, nullptr);
   char buf[512];
   std::string xl;
   while (std::fgets(buf, sizeof buf, p)) xl += buf;
   EXPECT_EQ(WEXITSTATUS(::pclose(p)), 0) << xl;
-  p = ::popen(("/usr/bin/python3 '" + std::string(SOFTIK_SOURCE_DIR) + "/tests/report/junit_check.py' " + q(d / "junit.xml")).c_str(), "r");
+  p = ::popen(("/usr/bin/python3 '" + std::string(SOFTIK_SOURCE_DIR) +
+               "/tests/report/junit_check.py' " + q(d / "junit.xml"))
+                  .c_str(),
+              "r");
   ASSERT_NE(p, nullptr);
   std::string out;
   while (std::fgets(buf, sizeof buf, p)) out += buf;
@@ -270,7 +287,8 @@ TEST(CliDiff, JunitFileIsValidAndJunitparserReadsOneCasePerImage) {
   EXPECT_EQ(j["cases"][0]["outcome"], "pass");
   EXPECT_EQ(j["cases"][1]["outcome"], "failure");
   EXPECT_EQ(j["cases"][1]["type"], "fail");
-  EXPECT_NE(j["cases"][1]["message"].get<std::string>().find("4 differing pixels"), std::string::npos);
+  EXPECT_NE(j["cases"][1]["message"].get<std::string>().find("4 differing pixels"),
+            std::string::npos);
   EXPECT_EQ(j["cases"][2]["type"], "missing");
 }
 
@@ -279,8 +297,11 @@ TEST(CliDiff, NoProvenanceLinesUnlessBothSidesHaveOne) {
   fs::create_directories(d / "e"), fs::create_directories(d / "a");
   ASSERT_TRUE(media::write_png(d / "e/f.png", with_dots(20, 10, 0)).ok());
   ASSERT_TRUE(media::write_png(d / "a/f.png", with_dots(20, 10, 3)).ok());
-  ASSERT_TRUE(report::write_provenance(d / "a", {"llvmpipe", "22.3.6", "AMD EPYC", 4, 20, 10, "0.1.0"}).ok());
-  const CliRun r = softik("diff " + q(d / "e/f.png") + " " + q(d / "a/f.png") + " -o " + q(d / "out"));
+  ASSERT_TRUE(
+      report::write_provenance(d / "a", {"llvmpipe", "22.3.6", "AMD EPYC", 4, 20, 10, "0.1.0"})
+          .ok());
+  const CliRun r =
+      softik("diff " + q(d / "e/f.png") + " " + q(d / "a/f.png") + " -o " + q(d / "out"));
   EXPECT_EQ(r.rc, 1);
   EXPECT_EQ(r.out.find("provenance"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("unknown"), std::string::npos) << r.out;
@@ -289,7 +310,8 @@ TEST(CliDiff, NoProvenanceLinesUnlessBothSidesHaveOne) {
 
 // apply_golden ----------------------------------------------------------------------------------
 
-// [golden update/compare] --------------------------------------------------------------------------
+// [golden update/compare]
+// --------------------------------------------------------------------------
 
 TEST(Golden, UpdateThenCompareDetectsAPlantedRegression) {
   const fs::path d = fresh_dir("golden_apply");
@@ -326,15 +348,19 @@ TEST(Golden, UpdateThenCompareDetectsAPlantedRegression) {
   ASSERT_TRUE(bad.ok()) << bad.error().message;
   EXPECT_EQ(bad.value().exit_code, ExitCode::NotConverged);
   EXPECT_EQ(bad.value().report.images[1].stats.diff_pixels, 4);
-  EXPECT_NE(bad.value().console.find("golden diff page: " + (d / "run2/golden-diff/index.html").string()),
-            std::string::npos) << bad.value().console;
+  EXPECT_NE(
+      bad.value().console.find("golden diff page: " + (d / "run2/golden-diff/index.html").string()),
+      std::string::npos)
+      << bad.value().console;
   // Same machine on both sides: no provenance lines (only differing fields are printed)
   EXPECT_EQ(bad.value().console.find("provenance (expected vs actual)"), std::string::npos);
   EXPECT_TRUE(fs::exists(d / "run2/golden-diff/frame_00001.diff.png"));
-  EXPECT_NE(bad.value().html_fragment.find("src=\"golden-diff/frame_00001.diff.png\""), std::string::npos);
+  EXPECT_NE(bad.value().html_fragment.find("src=\"golden-diff/frame_00001.diff.png\""),
+            std::string::npos);
 
   // Without --golden nothing happens; a missing golden folder is invalid input.
-  EXPECT_EQ(apply_golden({}, d / "frames", summary, d / "x").value().mode, GoldenOutcome::Mode::Off);
+  EXPECT_EQ(apply_golden({}, d / "frames", summary, d / "x").value().mode,
+            GoldenOutcome::Mode::Off);
   o.dir = (d / "no_such_golden").string();
   Result<GoldenOutcome> none = apply_golden(o, d / "frames", summary, d / "run3/golden-diff");
   ASSERT_FALSE(none.ok());
@@ -365,8 +391,9 @@ namespace {
 // A failing softik diff page (regions, a size mismatch, a missing image) and a run report with a
 // visual-regression strip in headless Chromium at 1280 and 420 px, through every view; the Nu
 // checker on both. Also: the run's page and diff.json name the run's real folder, never the
-// staging folder it was written in, and a [render] golden_mask turns the planted change into a pass.
-// [browser] ----------------------------------------------------------------------------------------
+// staging folder it was written in, and a [render] golden_mask turns the planted change into a
+// pass. [browser]
+// ----------------------------------------------------------------------------------------
 
 TEST(CliDiffBrowser, DiffPageAndRunStripFitValidateAndNameRealPaths) {
   std::string why;
@@ -391,28 +418,39 @@ TEST(CliDiffBrowser, DiffPageAndRunStripFitValidateAndNameRealPaths) {
       "extension_mm = [-6.44, 6.44]\nbending_deg = [0.0, 140.0]\n[trajectory]\nkind = \"flower\"\npoints = 8\n"
       "duration_s = 0.5\n[render]\nwidth = 96\nheight = 64\nfps = 8\nmsaa = 1\n";
   std::ofstream(scene) << toml;
-  ASSERT_EQ(softik("run " + q(scene) + " -o " + q(d / "r0") + " --golden " + q(d / "golden") + " --update-golden").rc, 0);
+  ASSERT_EQ(softik("run " + q(scene) + " -o " + q(d / "r0") + " --golden " + q(d / "golden") +
+                   " --update-golden")
+                .rc,
+            0);
   fs::path first;
   for (const auto& e : fs::directory_iterator(d / "golden"))
     if (e.path().extension() == ".png" && (first.empty() || e.path() < first)) first = e.path();
-  ASSERT_EQ(std::system(("convert " + q(first) + " -fill black -draw 'rectangle 20,20 25,25' " + q(first)).c_str()), 0);
-  const CliRun run = softik("run " + q(scene) + " -o " + q(d / "r1") + " --golden " + q(d / "golden"));
+  ASSERT_EQ(
+      std::system(("convert " + q(first) + " -fill black -draw 'rectangle 20,20 25,25' " + q(first))
+                      .c_str()),
+      0);
+  const CliRun run =
+      softik("run " + q(scene) + " -o " + q(d / "r1") + " --golden " + q(d / "golden"));
   EXPECT_EQ(run.rc, 1) << run.out;
-  const std::string report = read_text(d / "r1/index.html"), diff_page = read_text(d / "r1/golden-diff/index.html");
+  const std::string report = read_text(d / "r1/index.html"),
+                    diff_page = read_text(d / "r1/golden-diff/index.html");
   const nlohmann::json dj = nlohmann::json::parse(read_text(d / "r1/golden-diff/diff.json"));
   EXPECT_EQ(dj["actual"], (d / "r1/keyframes").string());
   EXPECT_TRUE(fs::is_directory(dj["actual"].get<std::string>()));
-  for (const std::string* text : {&report, &diff_page}) EXPECT_EQ(text->find(".partial-"), std::string::npos);
+  for (const std::string* text : {&report, &diff_page})
+    EXPECT_EQ(text->find(".partial-"), std::string::npos);
   EXPECT_EQ(dj.dump().find(".partial-"), std::string::npos);
   EXPECT_NE(report.find("class=\"vr-strip\""), std::string::npos);
   EXPECT_NE(report.find("href=\"golden-diff/index.html\""), std::string::npos);
   EXPECT_NE(diff_page.find("--approve"), std::string::npos);
   // The same change inside a [render] golden_mask passes
   std::ofstream(scene) << toml << "golden_mask = [[18, 18, 10, 10]]\n";
-  const CliRun masked = softik("run " + q(scene) + " -o " + q(d / "r2") + " --golden " + q(d / "golden"));
+  const CliRun masked =
+      softik("run " + q(scene) + " -o " + q(d / "r2") + " --golden " + q(d / "golden"));
   EXPECT_EQ(masked.rc, 0) << masked.out;
 
-  const std::vector<fs::path> pages = {d / "out/index.html", d / "r1/index.html", d / "r1/golden-diff/index.html"};
+  const std::vector<fs::path> pages = {d / "out/index.html", d / "r1/index.html",
+                                       d / "r1/golden-diff/index.html"};
   const auto page = softik::test::check_pages(deps, d / "shots", pages);
   EXPECT_EQ(page.code, 0) << page.out;
   const auto j = nlohmann::json::parse(page.out.substr(page.out.find('{')), nullptr, false);

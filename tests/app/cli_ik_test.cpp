@@ -30,7 +30,8 @@ fs::path test_dir(const std::string& name) { return test::scratch_dir("app-ik/cl
 std::string read(const fs::path& file) { return test::read_file(file); }
 void write(const fs::path& file, const std::string& text) { test::write_file(file, text); }
 
-// [helpers] ----------------------------------------------------------------------------------------
+// [helpers]
+// ----------------------------------------------------------------------------------------
 
 std::vector<std::string> split(const std::string& line, char sep) {
   std::vector<std::string> cells;
@@ -117,12 +118,14 @@ core::RobotModel two_segment_robot() {
 }
 
 const std::vector<std::string> kExpectedHeader = {
-    "index", "t", "x_d", "y_d", "z_d", "x", "y", "z", "error_mm", "converged", "iterations",
-    "solve_us", "restarts", "clearance_mm", "reason",
-    "s1_dL", "s1_theta", "s1_phi", "s1_length", "s1_chord_length",
-    "s2_dL", "s2_theta", "s2_phi", "s2_length", "s2_chord_length"};
+    "index",      "t",        "x_d",      "y_d",          "z_d",
+    "x",          "y",        "z",        "error_mm",     "converged",
+    "iterations", "solve_us", "restarts", "clearance_mm", "reason",
+    "s1_dL",      "s1_theta", "s1_phi",   "s1_length",    "s1_chord_length",
+    "s2_dL",      "s2_theta", "s2_phi",   "s2_length",    "s2_chord_length"};
 
-// [ik outputs] -------------------------------------------------------------------------------------
+// [ik outputs]
+// -------------------------------------------------------------------------------------
 
 TEST(CliIk, CsvRowsAgreeWithForwardKinematicsAndTheSummary) {
   const fs::path dir = test_dir("fk");
@@ -134,8 +137,9 @@ TEST(CliIk, CsvRowsAgreeWithForwardKinematicsAndTheSummary) {
   const Csv csv = read_csv(dir / "result" / "ik.csv");
   // Exactly the documented leading columns, in order.
   ASSERT_GE(csv.header.size(), kExpectedHeader.size());
-  EXPECT_EQ(std::vector<std::string>(csv.header.begin(), csv.header.begin() + kExpectedHeader.size()),
-            kExpectedHeader);
+  EXPECT_EQ(
+      std::vector<std::string>(csv.header.begin(), csv.header.begin() + kExpectedHeader.size()),
+      kExpectedHeader);
   ASSERT_EQ(csv.rows.size(), 24u);
 
   const core::RobotModel model = two_segment_robot();
@@ -241,7 +245,8 @@ y = "40 + 10*sin(t)"
     EXPECT_EQ(csv.at(i, "s1_phi"), 0.0);
     EXPECT_EQ(csv.at(i, "s2_phi"), 0.0);
     core::Configuration q(6);
-    q << csv.at(i, "s1_dL"), csv.at(i, "s1_theta"), 0.0, csv.at(i, "s2_dL"), csv.at(i, "s2_theta"), 0.0;
+    q << csv.at(i, "s1_dL"), csv.at(i, "s1_theta"), 0.0, csv.at(i, "s2_dL"), csv.at(i, "s2_theta"),
+        0.0;
     const Eigen::Vector3d p(csv.at(i, "x"), csv.at(i, "y"), 0.0);
     EXPECT_LT((core::tip_position(model, q) - p).norm(), 1e-9) << "row " << i;
     EXPECT_EQ(csv.at(i, "converged"), 1.0);
@@ -267,26 +272,30 @@ TEST(CliIk, UnreachableTargetGivesExitCodeOneAndIsFlagged) {
   EXPECT_EQ(json["converged"], 0);
 }
 
-// [bad input] --------------------------------------------------------------------------------------
+// [bad input]
+// --------------------------------------------------------------------------------------
 
 // ---- bad input: exit 2, a message naming the place, and no output folder ----
 
 struct BadCase {
   std::string label;
-  std::string scene;          // scene text ("" = the file is not written: missing file)
-  std::string message;        // expected part of stderr
+  std::string scene;    // scene text ("" = the file is not written: missing file)
+  std::string message;  // expected part of stderr
   std::map<std::string, std::string> files = {};  // extra files beside the scene
 };
 
 TEST(CliIk, BadInputExitsTwoWithThePlaceAndCreatesNoOutputFolder) {
   const std::string robot = "[robot]\ndimension = 3\n[[robot.segments]]\nlength_mm = 64.4\n";
-  const std::string traj = "[trajectory]\nkind = \"expression\"\npoints = 5\n"
-                           "t = [0.0, 1.0]\nx = \"10\"\ny = \"0\"\nz = \"60\"\n";
+  const std::string traj =
+      "[trajectory]\nkind = \"expression\"\npoints = 5\n"
+      "t = [0.0, 1.0]\nx = \"10\"\ny = \"0\"\nz = \"60\"\n";
   const std::vector<BadCase> cases = {
-      {"unknown-key", "name = \"x\"\nspeed = 3\n" + robot + traj, "scene.toml:2:9: speed: unknown key"},
+      {"unknown-key", "name = \"x\"\nspeed = 3\n" + robot + traj,
+       "scene.toml:2:9: speed: unknown key"},
       {"wrong-type", "name = \"x\"\n" + robot + "bending_deg = \"wide\"\n" + traj,
        "scene.toml:6:15: robot.segments[0].bending_deg: is a string"},
-      {"out-of-range", "name = \"x\"\n[robot]\nlinks = 0\n[[robot.segments]]\nlength_mm = 64.4\n" + traj,
+      {"out-of-range",
+       "name = \"x\"\n[robot]\nlinks = 0\n[[robot.segments]]\nlength_mm = 64.4\n" + traj,
        "scene.toml:3:9: robot.links: is 0, out of range"},
       {"nan", "name = \"x\"\n[robot]\n[[robot.segments]]\nlength_mm = nan\n" + traj,
        "scene.toml:4:13: robot.segments[0].length_mm: is not finite"},
@@ -295,7 +304,8 @@ TEST(CliIk, BadInputExitsTwoWithThePlaceAndCreatesNoOutputFolder) {
       {"zero-length", "name = \"x\"\n[robot]\n[[robot.segments]]\nlength_mm = 0.0\n" + traj,
        "scene.toml:4:13: robot.segments[0].length_mm: is 0, out of range"},
       {"analytic-two-segments",
-       "name = \"x\"\n" + robot + "[[robot.segments]]\nlength_mm = 10.0\n[ik]\nsolver = \"analytic\"\n" + traj,
+       "name = \"x\"\n" + robot +
+           "[[robot.segments]]\nlength_mm = 10.0\n[ik]\nsolver = \"analytic\"\n" + traj,
        "scene.toml:9:10: ik.solver: is \"analytic\" for a robot with 2 segments"},
       {"tip-angle-3d", "name = \"x\"\n" + robot + "[ik.secondary]\nkind = \"tip_angle\"\n" + traj,
        "scene.toml:7:8: ik.secondary.kind: is \"tip_angle\" on a 3D robot"},
@@ -307,7 +317,8 @@ TEST(CliIk, BadInputExitsTwoWithThePlaceAndCreatesNoOutputFolder) {
        "nope.csv"},
       {"unreadable-csv-row",
        "name = \"x\"\n" + robot + "[trajectory]\nkind = \"waypoints\"\nfile = \"path.csv\"\n",
-       "path.csv:3", {{"path.csv", "x,y,z\n10,0,60\n10,zero,60\n"}}},
+       "path.csv:3",
+       {{"path.csv", "x,y,z\n10,0,60\n10,zero,60\n"}}},
   };
   for (const BadCase& c : cases) {
     SCOPED_TRACE(c.label);
@@ -349,7 +360,8 @@ TEST(CliIk, RefusesToOverwriteAFolderSoftikDidNotWrite) {
   EXPECT_EQ(read(dir / "mine" / "notes.txt"), "keep");
 }
 
-// [softik check] -----------------------------------------------------------------------------------
+// [softik check]
+// -----------------------------------------------------------------------------------
 
 // ---- softik check ----
 
@@ -383,7 +395,8 @@ void expect_same_scene(const Scene& a, const Scene& b) {
 
 TEST(CliCheck, ResolvedSceneLoadsAgainToTheSameValues) {
   const fs::path dir = test_dir("check");
-  std::string text = kTwoSegmentScene + "[ik.secondary]\nkind = \"tip_direction\"\ndirection = [1, 2, 2]\n";
+  std::string text =
+      kTwoSegmentScene + "[ik.secondary]\nkind = \"tip_direction\"\ndirection = [1, 2, 2]\n";
   write(dir / "scene.toml", text);
   const CliRun r = softik("check scene.toml", dir);
   ASSERT_EQ(r.code, 0) << r.err;
@@ -439,7 +452,8 @@ TEST(CliCheck, ResolvedNumbersAreTheShortestThatReadBackExactly) {
   Result<Scene> resolved = load_scene_file(dir / "resolved.toml");
   ASSERT_TRUE(original.ok() && resolved.ok());
   expect_same_scene(original.value(), resolved.value());
-  EXPECT_EQ(original.value().robot.segments[0].length_mm, resolved.value().robot.segments[0].length_mm);
+  EXPECT_EQ(original.value().robot.segments[0].length_mm,
+            resolved.value().robot.segments[0].length_mm);
 }
 
 TEST(CliCheck, AStringWithQuotesTabsAndNewlinesReadsBackTheSame) {
@@ -447,7 +461,8 @@ TEST(CliCheck, AStringWithQuotesTabsAndNewlinesReadsBackTheSame) {
   // multi-line literal string that those quotes ended early, so the resolved scene did not load.
   const fs::path dir = test_dir("check-strings");
   const std::string title = R"(a '''b''' \"c\" \t\\ d\ne)";  // as written in TOML: escapes
-  write(dir / "scene.toml", "name = \"strings\"\ntitle = \"" + title + "\"\n" + kTwoSegmentScene.substr(kTwoSegmentScene.find("[robot]")));
+  write(dir / "scene.toml", "name = \"strings\"\ntitle = \"" + title + "\"\n" +
+                                kTwoSegmentScene.substr(kTwoSegmentScene.find("[robot]")));
   const CliRun r = softik("check scene.toml", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   write(dir / "resolved.toml", r.out);
@@ -466,14 +481,18 @@ TEST(CliCheck, AMisspelledKeyOrOptionSuggestsTheNearestOne) {
   write(dir / "scene.toml", text);
   const CliRun r = softik("check scene.toml", dir);
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(r.err.find("robot.linkz: unknown key (did you mean \"links\"?)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("robot.linkz: unknown key (did you mean \"links\"?)"), std::string::npos)
+      << r.err;
   const CliRun o = softik("run --gloden g", dir);
   EXPECT_EQ(o.code, 2);
-  EXPECT_NE(o.err.find("unknown option --gloden (did you mean --golden?)"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("unknown option --gloden (did you mean --golden?)"), std::string::npos)
+      << o.err;
   const CliRun bare = softik("", dir);
   EXPECT_EQ(bare.code, 2);
-  for (const char* sub : {"ik", "check", "simulate", "render", "run", "nightly", "diff", "workspace"})
-    EXPECT_NE(bare.out.find(std::string("\n  ") + sub + " "), std::string::npos) << sub << "\n" << bare.out;
+  for (const char* sub :
+       {"ik", "check", "simulate", "render", "run", "nightly", "diff", "workspace"})
+    EXPECT_NE(bare.out.find(std::string("\n  ") + sub + " "), std::string::npos) << sub << "\n"
+                                                                                 << bare.out;
   EXPECT_NE(bare.out.find("Usage: softik "), std::string::npos) << bare.out;
   const CliRun help = softik("run --help", dir);
   EXPECT_NE(help.out.find("Usage: softik run "), std::string::npos) << help.out;

@@ -25,7 +25,8 @@ extern char** environ;
 namespace {
 namespace fs = std::filesystem;
 
-// [helpers] ----------------------------------------------------------------------------------------
+// [helpers]
+// ----------------------------------------------------------------------------------------
 
 fs::path scratch(const std::string& name) {
   const fs::path d = fs::path(SOFTIK_TEST_TMP) / "h-report" / name;
@@ -54,8 +55,10 @@ std::string tiny_scene(const std::string& name, int points, double duration_s = 
   s << "name = \"" << name << "\"\ntitle = \"Tiny " << name << "\"\n"
     << "[robot]\ndimension = 3\nlinks = 6\n"
     << "[[robot.segments]]\nlength_mm = 64.4\nextension_mm = [-6.44, 6.44]\nbending_deg = [0.0, 140.0]\n"
-    << "[trajectory]\nkind = \"flower\"\npoints = " << points << "\nduration_s = " << duration_s << "\n"
-    << "[render]\nwidth = " << width << "\nheight = " << height << "\nfps = " << fps << "\nmsaa = 1\n"
+    << "[trajectory]\nkind = \"flower\"\npoints = " << points << "\nduration_s = " << duration_s
+    << "\n"
+    << "[render]\nwidth = " << width << "\nheight = " << height << "\nfps = " << fps
+    << "\nmsaa = 1\n"
     << "[checks]\nmax_ik_error_mm = 1e-3\n";
   return s.str();
 }
@@ -64,16 +67,18 @@ std::string tiny_scene(const std::string& name, int points, double duration_s = 
 fs::path scene_folder(const fs::path& dir, bool broken) {
   const fs::path scenes = dir / "scenes";
   fs::create_directories(scenes);
-  for (const char* n : {"a", "b", "c"}) std::ofstream(scenes / (std::string(n) + ".toml")) << tiny_scene(n, 8 + n[0] - 'a');
-  if (broken) std::ofstream(scenes / "broken.toml") << tiny_scene("broken", 8) << "unknown_key = 1\n";
+  for (const char* n : {"a", "b", "c"})
+    std::ofstream(scenes / (std::string(n) + ".toml")) << tiny_scene(n, 8 + n[0] - 'a');
+  if (broken)
+    std::ofstream(scenes / "broken.toml") << tiny_scene("broken", 8) << "unknown_key = 1\n";
   return scenes;
 }
 
 const std::string kSoftik = SOFTIK_BINARY;
 
 std::string nightly(const fs::path& scenes, const fs::path& out, const std::string& extra = "") {
-  return kSoftik + " nightly " + q(scenes) + " -o " + q(out) + " --jobs 2 " + extra + " >/dev/null 2>" +
-         q(out.string() + ".err");
+  return kSoftik + " nightly " + q(scenes) + " -o " + q(out) + " --jobs 2 " + extra +
+         " >/dev/null 2>" + q(out.string() + ".err");
 }
 
 // stderr into `err` (default OUT.err)
@@ -84,7 +89,9 @@ std::string merge(const fs::path& out, const std::vector<fs::path>& shards, fs::
   return cmd + " >/dev/null 2>" + q(err);
 }
 
-nlohmann::json nightly_json(const fs::path& out) { return nlohmann::json::parse(read(out / "nightly.json")); }
+nlohmann::json nightly_json(const fs::path& out) {
+  return nlohmann::json::parse(read(out / "nightly.json"));
+}
 nlohmann::json runs_of(const fs::path& out) { return nightly_json(out)["runs"]; }
 
 // Every file under dir with its size (a cheap fingerprint of a folder tree).
@@ -100,12 +107,14 @@ std::vector<std::string> staging_folders(const fs::path& dir) {
   std::vector<std::string> found;
   std::error_code ec;
   for (const auto& e : fs::recursive_directory_iterator(dir, ec))
-    if (e.path().filename().string().find(".partial-") != std::string::npos) found.push_back(e.path().string());
+    if (e.path().filename().string().find(".partial-") != std::string::npos)
+      found.push_back(e.path().string());
   return found;
 }
 
 // A scene failing its checks: the row's message names the check (issue 13).
-// [runs and history] -------------------------------------------------------------------------------
+// [runs and history]
+// -------------------------------------------------------------------------------
 
 TEST(CliNightly, AFailingRowNamesItsFailingCheck) {
   const fs::path dir = scratch("nightly-failing-check");
@@ -135,7 +144,8 @@ TEST(CliNightly, BrokenSceneFailsAloneAndTheOthersComplete) {
     if (scene == "broken") {
       EXPECT_EQ(r["status"], "error");
       EXPECT_EQ(r["exit_code"], 2);
-      EXPECT_NE(r["message"].get<std::string>().find("unknown_key"), std::string::npos) << r["message"];
+      EXPECT_NE(r["message"].get<std::string>().find("unknown_key"), std::string::npos)
+          << r["message"];
       ++failed;
     } else {
       EXPECT_EQ(r["status"], "pass") << scene << ": " << r["message"];
@@ -165,7 +175,8 @@ TEST(CliNightly, HistoryAccumulatesKeepsTheLastNightsAndLinksThem) {
   const fs::path scenes = scene_folder(dir, false);
   const fs::path out = dir / "out";
   for (const char* night : {"n1", "n2", "n3"})
-    ASSERT_EQ(sh(nightly(scenes, out, std::string("--keep 2 --night ") + night)), 0) << read(out.string() + ".err");
+    ASSERT_EQ(sh(nightly(scenes, out, std::string("--keep 2 --night ") + night)), 0)
+        << read(out.string() + ".err");
   std::istringstream lines(read(out / "history.jsonl"));
   std::vector<nlohmann::json> h;
   for (std::string l; std::getline(lines, l);) h.push_back(nlohmann::json::parse(l));
@@ -185,14 +196,16 @@ TEST(CliNightly, HistoryAccumulatesKeepsTheLastNightsAndLinksThem) {
   const std::string page = read(out / "history/a/ik_mean_error_mm.html");
   EXPECT_NE(page.find("href=\"../../nights/n2/runs/a/index.html\""), std::string::npos);
   EXPECT_EQ(page.find("href=\"../../nights/n1/runs/a/index.html\""), std::string::npos);
-  EXPECT_NE(page.find("<td>n1</td>"), std::string::npos);  // the pruned night is still in the history
+  EXPECT_NE(page.find("<td>n1</td>"),
+            std::string::npos);  // the pruned night is still in the history
 }
 
 TEST(CliNightly, ShardsMergedEqualOneRun) {
   const fs::path dir = scratch("nightly-shards");
   const fs::path scenes = scene_folder(dir, true);
   EXPECT_EQ(sh(nightly(scenes, dir / "single", "--night n")), 1);
-  EXPECT_EQ(sh(nightly(scenes, dir / "s1", "--night n --shard 1/2")), 1);  // a, c (sorted: a b broken c)
+  EXPECT_EQ(sh(nightly(scenes, dir / "s1", "--night n --shard 1/2")),
+            1);  // a, c (sorted: a b broken c)
   sh(nightly(scenes, dir / "s2", "--night n --shard 2/2"));
   EXPECT_EQ(runs_of(dir / "s1").size() + runs_of(dir / "s2").size(), 4u);
   EXPECT_EQ(sh(merge(dir / "merged", {dir / "s1", dir / "s2"})), 1) << read(dir / "merged.err");
@@ -216,7 +229,8 @@ TEST(CliNightly, ShardsMergedEqualOneRun) {
 }
 
 // Issue 15 item 3: a merge never deletes or overwrites its inputs.
-// [merge] ------------------------------------------------------------------------------------------
+// [merge]
+// ------------------------------------------------------------------------------------------
 
 TEST(CliNightlyMerge, OutEqualToOrInsideAnInputIsRefusedAndTheShardsStayIntact) {
   const fs::path dir = scratch("nightly-merge-self");
@@ -233,9 +247,10 @@ TEST(CliNightlyMerge, OutEqualToOrInsideAnInputIsRefusedAndTheShardsStayIntact) 
   EXPECT_NE(read(err).find("is the shard folder"), std::string::npos) << read(err);
   EXPECT_EQ(sh(merge(m / "s1/merged", {m / "s1", m / "s2"}, err)), 2);  // inside an input
   EXPECT_NE(read(err).find("inside the shard folder"), std::string::npos) << read(err);
-  EXPECT_EQ(sh(merge(m / "s1/../s1", {m / "s1", m / "s2"}, err)), 2);   // the same folder spelled differently
+  EXPECT_EQ(sh(merge(m / "s1/../s1", {m / "s1", m / "s2"}, err)),
+            2);  // the same folder spelled differently
   EXPECT_EQ(sh(merge(m / "out", {m / "s1", m / "s1", m / "s2"}, err)), 2);  // an input twice
-  EXPECT_EQ(sh(merge(dir, {m / "s1", m / "s2"}, err)), 2);  // OUT holds the inputs
+  EXPECT_EQ(sh(merge(dir, {m / "s1", m / "s2"}, err)), 2);                  // OUT holds the inputs
   EXPECT_EQ(tree(m / "s1"), s1);
   EXPECT_EQ(tree(m / "s2"), s2);
   EXPECT_FALSE(fs::exists(m / "s1/merged"));
@@ -256,10 +271,12 @@ TEST(CliNightlyMerge, ChecksNightsShardSetAndSceneListAndReportsAMissingShard) {
   ASSERT_EQ(sh("cp -r " + q(dir / "s1") + " " + q(dir / "s1copy")), 0);
   // Different nights
   EXPECT_EQ(sh(merge(dir / "o1", {dir / "s1", dir / "s2b"})), 2);
-  EXPECT_NE(read(dir / "o1.err").find("different nights"), std::string::npos) << read(dir / "o1.err");
+  EXPECT_NE(read(dir / "o1.err").find("different nights"), std::string::npos)
+      << read(dir / "o1.err");
   // The same shard twice, shards of different N
   EXPECT_EQ(sh(merge(dir / "o2", {dir / "s1", dir / "s1copy"})), 2);
-  EXPECT_NE(read(dir / "o2.err").find("are both shard 1/2"), std::string::npos) << read(dir / "o2.err");
+  EXPECT_NE(read(dir / "o2.err").find("are both shard 1/2"), std::string::npos)
+      << read(dir / "o2.err");
   EXPECT_EQ(sh(merge(dir / "o3", {dir / "s1", dir / "t1"})), 2);
   // A different scene list
   fs::create_directories(dir / "other");
@@ -267,7 +284,8 @@ TEST(CliNightlyMerge, ChecksNightsShardSetAndSceneListAndReportsAMissingShard) {
   std::ofstream(dir / "other/scenes/d.toml") << tiny_scene("d", 8);
   ASSERT_EQ(sh(nightly(dir / "other/scenes", dir / "u2", "--night A --shard 2/2")), 0);
   EXPECT_EQ(sh(merge(dir / "o4", {dir / "s1", dir / "u2"})), 2);
-  EXPECT_NE(read(dir / "o4.err").find("different scene list"), std::string::npos) << read(dir / "o4.err");
+  EXPECT_NE(read(dir / "o4.err").find("different scene list"), std::string::npos)
+      << read(dir / "o4.err");
   for (const char* o : {"o1", "o2", "o3", "o4"}) EXPECT_FALSE(fs::exists(dir / o)) << o;
   // One of two shards: the missing shard's scene is an error, the merge fails
   EXPECT_EQ(sh(merge(dir / "o5", {dir / "s1"})), 1) << read(dir / "o5.err");
@@ -275,14 +293,16 @@ TEST(CliNightlyMerge, ChecksNightsShardSetAndSceneListAndReportsAMissingShard) {
   ASSERT_EQ(j["runs"].size(), 3u);
   EXPECT_EQ(j["runs"][1]["scene"], "b");
   EXPECT_EQ(j["runs"][1]["status"], "error");
-  EXPECT_NE(j["runs"][1]["message"].get<std::string>().find("shard 2/2 missing"), std::string::npos);
+  EXPECT_NE(j["runs"][1]["message"].get<std::string>().find("shard 2/2 missing"),
+            std::string::npos);
   EXPECT_EQ(j["missing_shards"][0], "2/2");
   EXPECT_NE(read(dir / "o5/index.html").find("2 of 3 runs passed"), std::string::npos);
 }
 
 // A history planted before tonight: five fast nights and two slow ones (run time), so that a
 // slow tonight is the third slow night in a row.
-// [regressions and golden frames] ------------------------------------------------------------------
+// [regressions and golden frames]
+// ------------------------------------------------------------------
 
 void plant_slow_history(const fs::path& out, const std::vector<std::string>& scenes) {
   fs::create_directories(out);
@@ -290,7 +310,9 @@ void plant_slow_history(const fs::path& out, const std::vector<std::string>& sce
   std::ofstream h(out / "history.jsonl");
   for (int night = 1; night <= 7; ++night)
     for (const auto& s : scenes)
-      h << nlohmann::json({{"night", "p" + std::to_string(night)}, {"scene", s}, {"status", "pass"},
+      h << nlohmann::json({{"night", "p" + std::to_string(night)},
+                           {"scene", s},
+                           {"status", "pass"},
                            {"revision", "rev" + std::to_string(night)},
                            {"metrics", {{"total_seconds", night <= 5 ? 0.001 : 30.0}}}})
                .dump()
@@ -306,20 +328,24 @@ TEST(CliNightly, FailOnRegressionTurnsAPersistentSlowdownIntoExitOne) {
   plant_slow_history(dir / "out1", {"slow"});
   plant_slow_history(dir / "out2", {"slow"});
   // Reported, exit 0 ...
-  EXPECT_EQ(sh(nightly(dir / "scenes", dir / "out1", "--night tonight")), 0) << read(dir / "out1.err");
+  EXPECT_EQ(sh(nightly(dir / "scenes", dir / "out1", "--night tonight")), 0)
+      << read(dir / "out1.err");
   const auto j = nightly_json(dir / "out1");
   ASSERT_EQ(j["runs"][0]["regressions"].size(), 1u) << j.dump(2);
   EXPECT_EQ(j["runs"][0]["regressions"][0]["metric"], "total_seconds");
   EXPECT_EQ(j["runs"][0]["regressions"][0]["from_revision"], "rev5");
-  EXPECT_NE(read(dir / "out1.err").find("regression: run time (s)"), std::string::npos) << read(dir / "out1.err");
+  EXPECT_NE(read(dir / "out1.err").find("regression: run time (s)"), std::string::npos)
+      << read(dir / "out1.err");
   const std::string index = read(dir / "out1/index.html");
   EXPECT_NE(index.find("id=\"badge\">REGRESSION"), std::string::npos);
   EXPECT_NE(index.find("id=\"regressions\""), std::string::npos);
   // ... and with --fail-on-regression exit 1, a failing testcase in junit.xml
-  EXPECT_EQ(sh(nightly(dir / "scenes", dir / "out2", "--night tonight --fail-on-regression")), 1) << read(dir / "out2.err");
+  EXPECT_EQ(sh(nightly(dir / "scenes", dir / "out2", "--night tonight --fail-on-regression")), 1)
+      << read(dir / "out2.err");
   EXPECT_NE(read(dir / "out2/junit.xml").find("type=\"metric regression\""), std::string::npos);
   // The same scene with no planted history: no regression, exit 0 either way
-  EXPECT_EQ(sh(nightly(dir / "scenes", dir / "out3", "--night tonight --fail-on-regression")), 0) << read(dir / "out3.err");
+  EXPECT_EQ(sh(nightly(dir / "scenes", dir / "out3", "--night tonight --fail-on-regression")), 0)
+      << read(dir / "out3.err");
 }
 
 TEST(CliNightly, GoldenFramesGiveAVisualRegressionRowWithTheDiffPage) {
@@ -327,16 +353,19 @@ TEST(CliNightly, GoldenFramesGiveAVisualRegressionRowWithTheDiffPage) {
   const fs::path scenes = scene_folder(dir, false);
   const fs::path golden = dir / "golden";
   for (const char* n : {"a", "b"})
-    ASSERT_EQ(sh(kSoftik + " run " + q(scenes / (std::string(n) + ".toml")) + " -o " + q(dir / "g" / n) + " --golden " +
-                 q(golden / n) + " --update-golden >/dev/null 2>&1"),
-              0);
+    ASSERT_EQ(
+        sh(kSoftik + " run " + q(scenes / (std::string(n) + ".toml")) + " -o " + q(dir / "g" / n) +
+           " --golden " + q(golden / n) + " --update-golden >/dev/null 2>&1"),
+        0);
   // c has no golden folder; b's first frame gets a planted square
   fs::path first;
   for (const auto& e : fs::directory_iterator(golden / "b"))
     if (e.path().extension() == ".png" && (first.empty() || e.path() < first)) first = e.path();
-  ASSERT_EQ(sh("convert " + q(first) + " -fill black -draw 'rectangle 20,20 25,25' " + q(first)), 0);
+  ASSERT_EQ(sh("convert " + q(first) + " -fill black -draw 'rectangle 20,20 25,25' " + q(first)),
+            0);
   const fs::path out = dir / "out";
-  EXPECT_EQ(sh(nightly(scenes, out, "--night n1 --golden " + q(golden))), 1) << read(out.string() + ".err");
+  EXPECT_EQ(sh(nightly(scenes, out, "--night n1 --golden " + q(golden))), 1)
+      << read(out.string() + ".err");
   std::map<std::string, nlohmann::json> by;
   for (const auto& r : runs_of(out)) by[r["scene"]] = r;
   EXPECT_EQ(by["a"]["status"], "pass") << by["a"].dump(2);
@@ -353,21 +382,31 @@ TEST(CliNightly, GoldenFramesGiveAVisualRegressionRowWithTheDiffPage) {
   EXPECT_NE(read(out / "junit.xml").find("type=\"visual regression\""), std::string::npos);
 }
 
-// [arguments] --------------------------------------------------------------------------------------
+// [arguments]
+// --------------------------------------------------------------------------------------
 
 TEST(CliNightly, InvalidArgumentsExit2) {
   const fs::path dir = scratch("nightly-invalid");
-  EXPECT_EQ(sh(kSoftik + " nightly " + q(dir / "missing") + " -o " + q(dir / "o") + " 2>/dev/null"), 2);
+  EXPECT_EQ(sh(kSoftik + " nightly " + q(dir / "missing") + " -o " + q(dir / "o") + " 2>/dev/null"),
+            2);
   const fs::path scenes = scene_folder(dir, false);
-  EXPECT_EQ(sh(kSoftik + " nightly " + q(scenes) + " -o " + q(dir / "o") + " --shard 3/2 2>/dev/null"), 2);
-  EXPECT_EQ(sh(kSoftik + " nightly " + q(scenes) + " -o " + q(dir / "o") + " --night ../x 2>/dev/null"), 2);
-  EXPECT_EQ(sh(kSoftik + " nightly " + q(scenes) + " -o " + q(dir / "o") + " --keep 0 2>/dev/null"), 2);
-  EXPECT_EQ(sh(kSoftik + " nightly " + q(scenes) + " -o " + q(dir / "o") + " --golden " + q(dir / "nope") + " 2>/dev/null"), 2);
+  EXPECT_EQ(
+      sh(kSoftik + " nightly " + q(scenes) + " -o " + q(dir / "o") + " --shard 3/2 2>/dev/null"),
+      2);
+  EXPECT_EQ(
+      sh(kSoftik + " nightly " + q(scenes) + " -o " + q(dir / "o") + " --night ../x 2>/dev/null"),
+      2);
+  EXPECT_EQ(sh(kSoftik + " nightly " + q(scenes) + " -o " + q(dir / "o") + " --keep 0 2>/dev/null"),
+            2);
+  EXPECT_EQ(sh(kSoftik + " nightly " + q(scenes) + " -o " + q(dir / "o") + " --golden " +
+               q(dir / "nope") + " 2>/dev/null"),
+            2);
   EXPECT_FALSE(fs::exists(dir / "o"));
 }
 
 // Children of `parent` (from /proc/<pid>/stat), not yet reaped zombies included.
-// [signals and timeouts] ---------------------------------------------------------------------------
+// [signals and timeouts]
+// ---------------------------------------------------------------------------
 
 std::vector<pid_t> children_of(pid_t parent) {
   std::vector<pid_t> kids;
@@ -396,9 +435,11 @@ bool alive(pid_t pid) {
 TEST(CliNightlySignals, SigtermStopsEveryChildAndLeavesNoStagingFolder) {
   const fs::path dir = scratch("nightly-sigterm");
   fs::create_directories(dir / "scenes");
-  for (const char* n : {"long1", "long2"}) std::ofstream(dir / "scenes" / (std::string(n) + ".toml")) << tiny_scene(n, 200, 120.0, 30);
+  for (const char* n : {"long1", "long2"})
+    std::ofstream(dir / "scenes" / (std::string(n) + ".toml")) << tiny_scene(n, 200, 120.0, 30);
   const fs::path out = dir / "out";
-  std::vector<std::string> args = {kSoftik, "nightly", (dir / "scenes").string(), "-o", out.string(), "--jobs", "2"};
+  std::vector<std::string> args = {
+      kSoftik, "nightly", (dir / "scenes").string(), "-o", out.string(), "--jobs", "2"};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -441,13 +482,14 @@ TEST(CliNightlySignals, SigtermStopsEveryChildAndLeavesNoStagingFolder) {
 TEST(CliNightlySignals, ATimedOutRunIsKilledAndItsStagingFolderRemoved) {
   const fs::path dir = scratch("nightly-timeout");
   fs::create_directories(dir / "scenes");
-  // The long run needs minutes (18,000 frames and 600 s simulated); the short one about a second in a
-  // release build, several under the sanitizers on a loaded machine: the timeout sits between.
+  // The long run needs minutes (18,000 frames and 600 s simulated); the short one about a second in
+  // a release build, several under the sanitizers on a loaded machine: the timeout sits between.
   std::ofstream(dir / "scenes/long.toml") << tiny_scene("long", 200, 600.0, 30);
   std::ofstream(dir / "scenes/short.toml") << tiny_scene("short", 8);
   const fs::path out = dir / "out";
   const std::string timeout = std::getenv("SOFTIK_SANITIZED") ? "15" : "5";
-  EXPECT_EQ(sh(nightly(dir / "scenes", out, "--night n1 --timeout " + timeout)), 1) << read(out.string() + ".err");
+  EXPECT_EQ(sh(nightly(dir / "scenes", out, "--night n1 --timeout " + timeout)), 1)
+      << read(out.string() + ".err");
   std::map<std::string, nlohmann::json> by;
   for (const auto& r : runs_of(out)) by[r["scene"]] = r;
   EXPECT_EQ(by["long"]["status"], "error");
@@ -465,7 +507,8 @@ namespace {
 
 // The nightly page, a history page and a golden diff page in headless Chromium at 1280 and 420 px:
 // no sideways scrolling, every image loaded, no console errors; and valid HTML for the Nu checker.
-// [browser] ----------------------------------------------------------------------------------------
+// [browser]
+// ----------------------------------------------------------------------------------------
 
 TEST(CliNightlyBrowser, PagesFitBothWidthsLoadEveryImageAndValidate) {
   std::string why;
@@ -474,13 +517,14 @@ TEST(CliNightlyBrowser, PagesFitBothWidthsLoadEveryImageAndValidate) {
   const fs::path dir = scratch("nightly-browser");
   const fs::path scenes = scene_folder(dir, true);
   const fs::path golden = dir / "golden";
-  ASSERT_EQ(sh(kSoftik + " run " + q(scenes / "a.toml") + " -o " + q(dir / "g") + " --golden " + q(golden / "a") +
-               " --update-golden >/dev/null 2>&1"),
+  ASSERT_EQ(sh(kSoftik + " run " + q(scenes / "a.toml") + " -o " + q(dir / "g") + " --golden " +
+               q(golden / "a") + " --update-golden >/dev/null 2>&1"),
             0);
   fs::path first;
   for (const auto& e : fs::directory_iterator(golden / "a"))
     if (e.path().extension() == ".png" && (first.empty() || e.path() < first)) first = e.path();
-  ASSERT_EQ(sh("convert " + q(first) + " -fill black -draw 'rectangle 20,20 25,25' " + q(first)), 0);
+  ASSERT_EQ(sh("convert " + q(first) + " -fill black -draw 'rectangle 20,20 25,25' " + q(first)),
+            0);
   const fs::path out = dir / "out";
   sh(nightly(scenes, out, "--night 2026-12-12"));
   sh(nightly(scenes, out, "--night 2026-12-13 --golden " + q(golden)));

@@ -25,8 +25,9 @@ std::string read(const fs::path& file) { return test::read_file(file); }
 
 TEST(CliRender, BadSizesAndCamerasExitWith2AndCreateNoFolder) {
   const fs::path dir = test_dir("bad");
-  for (const std::string args : {"--size 321x180", "--size 320x181", "--size 0x0", "--size 100000x100000",
-                                 "--size big", "--camera fisheye", "--fps 0", "--dpi 20", "--dpi 1000"}) {
+  for (const std::string args :
+       {"--size 321x180", "--size 320x181", "--size 0x0", "--size 100000x100000", "--size big",
+        "--camera fisheye", "--fps 0", "--dpi 20", "--dpi 1000"}) {
     const CliRun r = softik("render " + args + " -o out", dir);
     EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
     EXPECT_NE(r.err.find("softik: error:"), std::string::npos) << args << "\n" << r.err;
@@ -37,7 +38,8 @@ TEST(CliRender, BadSizesAndCamerasExitWith2AndCreateNoFolder) {
   EXPECT_NE(odd.err.find("even"), std::string::npos) << odd.err;
 }
 
-// --dpi D: plots/*.png at D / 96 times the plot's size in pixels (the PNG header's width and height)
+// --dpi D: plots/*.png at D / 96 times the plot's size in pixels (the PNG header's width and
+// height)
 TEST(CliRender, DpiScalesThePlotPngs) {
   const fs::path dir = test_dir("dpi");
   const CliRun r = softik("render --size 320x180 --fps 1 --dpi 192 -o out", dir);
@@ -57,18 +59,21 @@ TEST(CliRender, DefaultSceneGivesPlayableMp4PosterPlotsAndOnePngPerFrame) {
   const CliRun r = softik("render --size 320x180 --fps 2 --png -o out", dir);
   ASSERT_TRUE(r.code == 0 || r.code == 1) << r.err;
   EXPECT_EQ(r.out, "out\n");  // the folder, for scripts
-  for (const char* f : {"video.mp4", "poster.png", "ik.csv", "ik.json", "plots/theta.png", "plots/tip_error.png",
-                        "frames/frame_00000.png", "frames/frame_00020.png"})
+  for (const char* f : {"video.mp4", "poster.png", "ik.csv", "ik.json", "plots/theta.png",
+                        "plots/tip_error.png", "frames/frame_00000.png", "frames/frame_00020.png"})
     EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
   EXPECT_FALSE(fs::exists(dir / "out/frames/frame_00021.png"));
   EXPECT_NE(r.err.find("21 frames 320x180 @ 2 fps, 4x MSAA"), std::string::npos) << r.err;
-  if (std::system("ffprobe -version > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffprobe not installed";
-  const CliRun p = shell("ffprobe -v error -select_streams v:0 -count_frames -show_entries "
-                         "stream=codec_name,pix_fmt,width,height,nb_read_frames,color_space -of "
-                         "default=noprint_wrappers=1 out/video.mp4", dir);
+  if (std::system("ffprobe -version > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "ffprobe not installed";
+  const CliRun p = shell(
+      "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+      "stream=codec_name,pix_fmt,width,height,nb_read_frames,color_space -of "
+      "default=noprint_wrappers=1 out/video.mp4",
+      dir);
   ASSERT_EQ(p.code, 0) << p.err;
-  for (const char* want : {"codec_name=h264", "pix_fmt=yuv420p", "width=320", "height=180", "nb_read_frames=21",
-                           "color_space=bt709"})
+  for (const char* want : {"codec_name=h264", "pix_fmt=yuv420p", "width=320", "height=180",
+                           "nb_read_frames=21", "color_space=bt709"})
     EXPECT_NE(p.out.find(want), std::string::npos) << want << "\n" << p.out;
 }
 

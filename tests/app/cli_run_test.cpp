@@ -47,7 +47,8 @@ Cmd sh(const std::string& command) {
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 
 // A tiny 1-segment scene: `points` flower points, a 160x120 video at 10 fps.
-std::string tiny_scene(const std::string& name, const std::string& title, int points, const std::string& extra = "") {
+std::string tiny_scene(const std::string& name, const std::string& title, int points,
+                       const std::string& extra = "") {
   std::ostringstream s;
   s << "name = \"" << name << "\"\n"
     << "title = '" << title << "'\n"
@@ -70,7 +71,8 @@ fs::path write_scene(const fs::path& dir, const std::string& file, const std::st
 std::set<std::string> references(const std::string& html) {
   std::set<std::string> out;
   const std::regex attr(R"re((?:href|src|poster)="([^"]*)")re");
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), attr); it != std::sregex_iterator(); ++it)
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), attr); it != std::sregex_iterator();
+       ++it)
     out.insert((*it)[1]);
   return out;
 }
@@ -97,7 +99,8 @@ std::map<std::string, std::vector<double>> read_csv(const fs::path& file) {
   while (std::getline(in, line)) {
     std::stringstream r(line);
     std::size_t i = 0;
-    for (std::string c; std::getline(r, c, ',') && i < names.size(); ++i) cols[names[i]].push_back(std::strtod(c.c_str(), nullptr));
+    for (std::string c; std::getline(r, c, ',') && i < names.size(); ++i)
+      cols[names[i]].push_back(std::strtod(c.c_str(), nullptr));
   }
   return cols;
 }
@@ -105,15 +108,19 @@ std::map<std::string, std::vector<double>> read_csv(const fs::path& file) {
 // A paper scene made small: fewer points, tiny video.
 std::string shrunk_paper_scene(const std::string& file, int points) {
   std::string text = read(fs::path(SOFTIK_SOURCE_DIR) / "scenes/paper" / file);
-  text = std::regex_replace(text, std::regex(R"(\npoints = \d+)"), "\npoints = " + std::to_string(points));
-  if (text.find("[render]") == std::string::npos) text += "\n[render]\nwidth = 160\nheight = 120\nfps = 10\nmsaa = 1\n";
+  text = std::regex_replace(text, std::regex(R"(\npoints = \d+)"),
+                            "\npoints = " + std::to_string(points));
+  if (text.find("[render]") == std::string::npos)
+    text += "\n[render]\nwidth = 160\nheight = 120\nfps = 10\nmsaa = 1\n";
   return text;
 }
 
 TEST(CliRun, PaperSceneReportShowsTheMetricsItsCsvHolds) {
   const fs::path dir = scratch("run-fig4");
-  const fs::path scene = write_scene(dir, "fig4.toml", shrunk_paper_scene("fig4-flower-1seg.toml", 40));
-  const Cmd r = sh(std::string(SOFTIK_BINARY) + " run " + q(scene) + " -o " + q(dir / "out") + " 2>" + q(dir / "err.txt"));
+  const fs::path scene =
+      write_scene(dir, "fig4.toml", shrunk_paper_scene("fig4-flower-1seg.toml", 40));
+  const Cmd r = sh(std::string(SOFTIK_BINARY) + " run " + q(scene) + " -o " + q(dir / "out") +
+                   " 2>" + q(dir / "err.txt"));
   ASSERT_TRUE(r.code == 0 || r.code == 1) << read(dir / "err.txt");
   EXPECT_EQ(r.out, (dir / "out" / "index.html").string() + "\n");
   const std::string html = read(dir / "out/index.html");
@@ -139,13 +146,15 @@ TEST(CliRun, PaperSceneReportShowsTheMetricsItsCsvHolds) {
   // The published number is shown beside ours
   EXPECT_NE(html.find("8.41e-06 mm"), std::string::npos);
   // Every stage is timed
-  for (const char* stage : {">ik<", ">write ik<", ">render<"}) EXPECT_NE(html.find(stage), std::string::npos) << stage;
+  for (const char* stage : {">ik<", ">write ik<", ">render<"})
+    EXPECT_NE(html.find(stage), std::string::npos) << stage;
 }
 
 TEST(CliRun, EveryLinkAndMediaFileOfTheReportExists) {
   const fs::path dir = scratch("run-links");
   const fs::path scene = write_scene(dir, "s.toml", tiny_scene("links", "Links", 15));
-  const Cmd r = sh(std::string(SOFTIK_BINARY) + " run " + q(scene) + " -o " + q(dir / "out") + " 2>" + q(dir / "err.txt"));
+  const Cmd r = sh(std::string(SOFTIK_BINARY) + " run " + q(scene) + " -o " + q(dir / "out") +
+                   " 2>" + q(dir / "err.txt"));
   ASSERT_EQ(r.code, 0) << read(dir / "err.txt");
   const std::string html = read(dir / "out/index.html");
   const auto refs = references(html);
@@ -167,18 +176,22 @@ TEST(CliRun, ScriptInTitleAndDescriptionRendersAsText) {
   text = std::regex_replace(text, std::regex("description = \"tiny & quick\""),
                             "description = \"<img src=x onerror=alert(2)>\"");
   const fs::path scene = write_scene(dir, "s.toml", text);
-  const Cmd r = sh(std::string(SOFTIK_BINARY) + " run " + q(scene) + " --no-render -o " + q(dir / "out") + " 2>" + q(dir / "err.txt"));
+  const Cmd r = sh(std::string(SOFTIK_BINARY) + " run " + q(scene) + " --no-render -o " +
+                   q(dir / "out") + " 2>" + q(dir / "err.txt"));
   ASSERT_EQ(r.code, 0) << read(dir / "err.txt");
   const std::string html = read(dir / "out/index.html");
   EXPECT_EQ(html.find("<script>alert"), std::string::npos);
   EXPECT_EQ(html.find("<img src=x"), std::string::npos);
-  EXPECT_NE(html.find("<h1 id=\"scene-title\">&lt;script&gt;alert(1)&lt;/script&gt;</h1>"), std::string::npos);
+  EXPECT_NE(html.find("<h1 id=\"scene-title\">&lt;script&gt;alert(1)&lt;/script&gt;</h1>"),
+            std::string::npos);
 }
 
 TEST(CliRun, FailingCheckExits1AndStillWritesAFailReport) {
   const fs::path dir = scratch("run-fail");
-  const fs::path scene = write_scene(dir, "s.toml", tiny_scene("fail", "Fail", 10) + "max_ms_per_point = 1e-9\n");
-  const Cmd r = sh(std::string(SOFTIK_BINARY) + " run " + q(scene) + " --no-render -o " + q(dir / "out") + " 2>" + q(dir / "err.txt"));
+  const fs::path scene =
+      write_scene(dir, "s.toml", tiny_scene("fail", "Fail", 10) + "max_ms_per_point = 1e-9\n");
+  const Cmd r = sh(std::string(SOFTIK_BINARY) + " run " + q(scene) + " --no-render -o " +
+                   q(dir / "out") + " 2>" + q(dir / "err.txt"));
   EXPECT_EQ(r.code, 1) << read(dir / "err.txt");
   const std::string html = read(dir / "out/index.html");
   EXPECT_NE(html.find("class=\"badge fail\" id=\"badge\">FAIL"), std::string::npos);
@@ -191,8 +204,10 @@ TEST(CliRun, FailingCheckExits1AndStillWritesAFailReport) {
 
 TEST(CliRun, BadSceneExits2AndCreatesNothing) {
   const fs::path dir = scratch("run-bad");
-  const fs::path scene = write_scene(dir, "s.toml", tiny_scene("bad", "Bad", 10) + "no_such_key = 1\n");
-  const Cmd r = sh(std::string(SOFTIK_BINARY) + " run " + q(scene) + " -o " + q(dir / "out") + " 2>" + q(dir / "err.txt"));
+  const fs::path scene =
+      write_scene(dir, "s.toml", tiny_scene("bad", "Bad", 10) + "no_such_key = 1\n");
+  const Cmd r = sh(std::string(SOFTIK_BINARY) + " run " + q(scene) + " -o " + q(dir / "out") +
+                   " 2>" + q(dir / "err.txt"));
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(read(dir / "err.txt").find("no_such_key"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir / "out"));
@@ -202,7 +217,10 @@ TEST(CliRun, KilledRunLeavesThePreviousReportIntact) {
   const fs::path dir = scratch("run-kill");
   const fs::path out = dir / "out";
   const fs::path quick = write_scene(dir, "quick.toml", tiny_scene("quick", "Quick", 10));
-  ASSERT_EQ(sh(std::string(SOFTIK_BINARY) + " run " + q(quick) + " --no-render -o " + q(out) + " 2>/dev/null").code, 0);
+  ASSERT_EQ(sh(std::string(SOFTIK_BINARY) + " run " + q(quick) + " --no-render -o " + q(out) +
+               " 2>/dev/null")
+                .code,
+            0);
   const std::string before = read(out / "index.html");
   ASSERT_FALSE(before.empty());
   // A longer run into the same folder, killed once its staging folder exists
@@ -212,11 +230,13 @@ TEST(CliRun, KilledRunLeavesThePreviousReportIntact) {
   if (pid == 0) {
     std::freopen("/dev/null", "w", stdout);
     std::freopen("/dev/null", "w", stderr);
-    ::execl(SOFTIK_BINARY, "softik", "run", slow.c_str(), "-o", out.c_str(), static_cast<char*>(nullptr));
+    ::execl(SOFTIK_BINARY, "softik", "run", slow.c_str(), "-o", out.c_str(),
+            static_cast<char*>(nullptr));
     ::_exit(127);
   }
   const fs::path staging = dir / ("out.partial-" + std::to_string(pid));
-  for (int i = 0; i < 2000 && !fs::exists(staging); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  for (int i = 0; i < 2000 && !fs::exists(staging); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   ::kill(pid, SIGKILL);
   int status = 0;
   ::waitpid(pid, &status, 0);
@@ -224,17 +244,24 @@ TEST(CliRun, KilledRunLeavesThePreviousReportIntact) {
   EXPECT_EQ(read(out / "index.html"), before);
   EXPECT_NE(read(out / "summary.json").find("\"scene\": \"quick\""), std::string::npos);
   // The next run cleans the dead run's staging folder
-  ASSERT_EQ(sh(std::string(SOFTIK_BINARY) + " run " + q(quick) + " --no-render -o " + q(out) + " 2>/dev/null").code, 0);
+  ASSERT_EQ(sh(std::string(SOFTIK_BINARY) + " run " + q(quick) + " --no-render -o " + q(out) +
+               " 2>/dev/null")
+                .code,
+            0);
   EXPECT_FALSE(fs::exists(staging));
 }
 
 // [browser] Real headless Chromium and the Nu HTML checker. Skips only when chromium, java, node
 // or npm are missing, or npm cannot install the pinned packages.
-bool have(const std::string& tool) { return sh("command -v " + tool + " >/dev/null 2>&1").code == 0; }
+bool have(const std::string& tool) {
+  return sh("command -v " + tool + " >/dev/null 2>&1").code == 0;
+}
 
 TEST(CliRunBrowser, ReportPlaysVideoWithoutConsoleErrorsAndValidates) {
   for (const char* tool : {"chromium", "java", "node", "npm"})
-    if (!have(tool)) GTEST_SKIP() << tool << " is not installed (.ci/packages.txt lists chromium and default-jre-headless)";
+    if (!have(tool))
+      GTEST_SKIP()
+          << tool << " is not installed (.ci/packages.txt lists chromium and default-jre-headless)";
   // npm packages (puppeteer-core, vnu-jar) into a cached scratch folder
   const fs::path deps = fs::path(SOFTIK_TEST_TMP) / "h-report-browser-deps";
   const fs::path src = fs::path(SOFTIK_SOURCE_DIR) / "tests/browser";
@@ -243,23 +270,29 @@ TEST(CliRunBrowser, ReportPlaysVideoWithoutConsoleErrorsAndValidates) {
     fs::copy_file(src / f, deps / f, fs::copy_options::overwrite_existing);
   const fs::path vnu = deps / "node_modules/vnu-jar/build/dist/vnu.jar";
   if (!fs::exists(vnu) || !fs::exists(deps / "node_modules/puppeteer-core")) {
-    const Cmd npm = sh("cd " + q(deps) + " && PUPPETEER_SKIP_DOWNLOAD=1 npm ci --no-audit --no-fund >npm.log 2>&1");
+    const Cmd npm = sh("cd " + q(deps) +
+                       " && PUPPETEER_SKIP_DOWNLOAD=1 npm ci --no-audit --no-fund >npm.log 2>&1");
     if (npm.code != 0) GTEST_SKIP() << "npm ci failed (no registry?): see " << (deps / "npm.log");
   }
   // A tiny report with a real video
   const fs::path dir = scratch("run-browser");
   const fs::path scene = write_scene(dir, "s.toml", tiny_scene("browser", "Browser <check>", 20));
-  ASSERT_EQ(sh(std::string(SOFTIK_BINARY) + " run " + q(scene) + " -o " + q(dir / "out") + " 2>" + q(dir / "err.txt")).code, 0)
+  ASSERT_EQ(sh(std::string(SOFTIK_BINARY) + " run " + q(scene) + " -o " + q(dir / "out") + " 2>" +
+               q(dir / "err.txt"))
+                .code,
+            0)
       << read(dir / "err.txt");
   // Chromium: duration, console errors, failed requests, screenshot
   const fs::path shot = dir / "screenshot.png";
-  const Cmd page = sh("node " + q(deps / "check_report.mjs") + " " + q(dir / "out/index.html") + " " + q(shot) + " 2>&1");
+  const Cmd page = sh("node " + q(deps / "check_report.mjs") + " " + q(dir / "out/index.html") +
+                      " " + q(shot) + " 2>&1");
   EXPECT_EQ(page.code, 0) << page.out;
   const auto result = nlohmann::json::parse(page.out.substr(page.out.find('{')), nullptr, false);
   ASSERT_FALSE(result.is_discarded()) << page.out;
   ASSERT_TRUE(result["duration"].is_number()) << page.out;
   // The browser's duration agrees with ffprobe's view of the file
-  const Cmd probe = sh("ffprobe -v error -show_entries format=duration -of csv=p=0 " + q(dir / "out/video.mp4"));
+  const Cmd probe =
+      sh("ffprobe -v error -show_entries format=duration -of csv=p=0 " + q(dir / "out/video.mp4"));
   ASSERT_EQ(probe.code, 0);
   EXPECT_GT(result["duration"].get<double>(), 0.0);
   EXPECT_NEAR(result["duration"].get<double>(), std::strtod(probe.out.c_str(), nullptr), 0.05);
@@ -280,7 +313,8 @@ TEST(CliRunGolden, UpdateThenCompareThenCatchAPlantedChange) {
   const fs::path dir = scratch("run-golden");
   const fs::path scene = write_scene(dir, "s.toml", tiny_scene("golden", "Golden", 12));
   const fs::path golden = dir / "golden";
-  const std::string base = std::string(SOFTIK_BINARY) + " run " + q(scene) + " --golden " + q(golden);
+  const std::string base =
+      std::string(SOFTIK_BINARY) + " run " + q(scene) + " --golden " + q(golden);
 
   Cmd r = sh(base + " --update-golden -o " + q(dir / "a") + " 2>" + q(dir / "err-a.txt"));
   ASSERT_EQ(r.code, 0) << read(dir / "err-a.txt");
@@ -299,13 +333,17 @@ TEST(CliRunGolden, UpdateThenCompareThenCatchAPlantedChange) {
   fs::path first;
   for (const auto& e : fs::directory_iterator(golden))
     if (e.path().extension() == ".png" && (first.empty() || e.path() < first)) first = e.path();
-  ASSERT_EQ(std::system(("convert " + q(first) + " -fill black -draw 'rectangle 20,20 25,25' " + q(first)).c_str()), 0);
+  ASSERT_EQ(
+      std::system(("convert " + q(first) + " -fill black -draw 'rectangle 20,20 25,25' " + q(first))
+                      .c_str()),
+      0);
   r = sh(base + " -o " + q(dir / "c") + " 2>" + q(dir / "err-c.txt"));
   EXPECT_EQ(r.code, 1) << read(dir / "err-c.txt");
   html = read(dir / "c/index.html");
   EXPECT_NE(html.find("id=\"badge\">FAIL"), std::string::npos);
   EXPECT_TRUE(fs::exists(dir / "c/golden-diff/index.html"));
-  EXPECT_NE(read(dir / "err-c.txt").find("golden diff page: " + (dir / "c/golden-diff/index.html").string()),
+  EXPECT_NE(read(dir / "err-c.txt")
+                .find("golden diff page: " + (dir / "c/golden-diff/index.html").string()),
             std::string::npos);
 
   // No such golden folder: exit 2, nothing written

@@ -44,13 +44,13 @@ TEST(CliSimulate, WritesIkAndSimOutputsWithOneRowPerControlStep) {
   const fs::path d = tmp_dir("ok");
   std::ofstream(d / "s.toml") << scene("[dynamics]\nrate_hz = 200.0\nstart = \"reference\"\n");
   ASSERT_EQ(run("simulate " + (d / "s.toml").string() + " -o " + (d / "out").string()), 0);
-  for (const char* f : {"ik.csv", "ik.json", "sim.csv", "sim.json"}) EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
+  for (const char* f : {"ik.csv", "ik.json", "sim.csv", "sim.json"})
+    EXPECT_TRUE(fs::exists(d / "out" / f)) << f;
   const std::string csv = read(d / "out" / "sim.csv");
   std::istringstream lines(csv);
   std::string header;
   std::getline(lines, header);
-  EXPECT_EQ(header,
-            "t,x,y,z,x_d,y_d,z_d,error_mm,q1,q2,q3,qd1,qd2,qd3,q_d1,q_d2,q_d3,u1,u2,u3");
+  EXPECT_EQ(header, "t,x,y,z,x_d,y_d,z_d,error_mm,q1,q2,q3,qd1,qd2,qd3,q_d1,q_d2,q_d3,u1,u2,u3");
   int rows = 0;
   for (std::string l; std::getline(lines, l);) ++rows;
   EXPECT_EQ(rows, 101);  // 0.5 s at 200 Hz, both ends

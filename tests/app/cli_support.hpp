@@ -28,7 +28,9 @@ inline std::string read_file(const fs::path& file) {
   return os.str();
 }
 
-inline void write_file(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
+inline void write_file(const fs::path& file, const std::string& text) {
+  std::ofstream(file) << text;
+}
 
 struct CliRun {
   int code = -1;  // exit code; -1 when killed by a signal
@@ -38,8 +40,8 @@ struct CliRun {
 // Runs a shell command in `cwd`, capturing stdout, stderr and the exit code.
 inline CliRun shell(const std::string& command, const fs::path& cwd) {
   const fs::path out = cwd / ".stdout", err = cwd / ".stderr";
-  const std::string cmd =
-      "cd '" + cwd.string() + "' && " + command + " >'" + out.string() + "' 2>'" + err.string() + "'";
+  const std::string cmd = "cd '" + cwd.string() + "' && " + command + " >'" + out.string() +
+                          "' 2>'" + err.string() + "'";
   const int status = std::system(cmd.c_str());
   CliRun r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

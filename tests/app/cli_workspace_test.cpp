@@ -72,7 +72,8 @@ TEST(CliWorkspace, DefaultSceneRowsAreTheForwardKinematicsOfTheirConfigurations)
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out, "out\n");
   const fs::path out = d / "out";
-  for (const char* f : {"workspace.json", "workspace.csv", "workspace.png", "slices/xz.png", "index.html", "report.css"})
+  for (const char* f : {"workspace.json", "workspace.csv", "workspace.png", "slices/xz.png",
+                        "index.html", "report.css"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   // The model the rows came from: the built-in scene, loaded independently of the command
   auto scene = softik::app::load_scene_argument("default");
@@ -114,7 +115,8 @@ TEST(CliWorkspace, DefaultSceneRowsAreTheForwardKinematicsOfTheirConfigurations)
   EXPECT_GT(j["volume_mm3"].get<double>(), 1.5e5);
   EXPECT_LT(j["volume_mm3"].get<double>(), 1.6e5);
   EXPECT_LT(j["volume_mm3"].get<double>(), j["volume"]["uncorrected_mm3"].get<double>());
-  EXPECT_EQ(j["manipulability"]["min"].get<double>() <= j["manipulability"]["median"].get<double>(), true);
+  EXPECT_EQ(j["manipulability"]["min"].get<double>() <= j["manipulability"]["median"].get<double>(),
+            true);
   EXPECT_LE(j["manipulability"]["median"].get<double>(), j["manipulability"]["max"].get<double>());
   EXPECT_GT(j["samples_per_second"].get<double>(), 0.0);
   EXPECT_GT(j["time_s"].get<double>(), 0.0);
@@ -176,21 +178,21 @@ TEST(CliWorkspace, OutputsDoNotDependOnTheThreadCount) {
   const auto b = nlohmann::json::parse(read_file(d / "two" / "workspace.json"));
   EXPECT_EQ(a["area_mm2"], b["area_mm2"]);
   EXPECT_EQ(a["manipulability"], b["manipulability"]);
-  EXPECT_EQ(read_file(d / "one" / "slices" / "plane.png"), read_file(d / "two" / "slices" / "plane.png"));
+  EXPECT_EQ(read_file(d / "one" / "slices" / "plane.png"),
+            read_file(d / "two" / "slices" / "plane.png"));
 }
 
 TEST(CliWorkspace, BadInputNamesTheKeyAndWritesNothing) {
   const fs::path d = tmp_dir("bad");
-  const std::string base = "name = \"ws-bad\"\n[robot]\n[[robot.segments]]\nlength_mm = 64.4\n[workspace]\n";
+  const std::string base =
+      "name = \"ws-bad\"\n[robot]\n[[robot.segments]]\nlength_mm = 64.4\n[workspace]\n";
   struct Case {
     std::string table, message;
   };
   const Case cases[] = {
-      {"samples = 10\n", "workspace.samples"},
-      {"voxel_mm = 0.0\n", "workspace.voxel_mm"},
+      {"samples = 10\n", "workspace.samples"}, {"voxel_mm = 0.0\n", "workspace.voxel_mm"},
       {"voxel_mm = 0.02\n", "voxel_mm >= "},  // a grid too large for the reach
-      {"rows = -1\n", "workspace.rows"},
-      {"slices = 3\n", "workspace.slices"},  // unknown key
+      {"rows = -1\n", "workspace.rows"},       {"slices = 3\n", "workspace.slices"},  // unknown key
   };
   for (const Case& c : cases) {
     softik::test::write_file(d / "s.toml", base + c.table);

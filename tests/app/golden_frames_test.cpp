@@ -39,7 +39,8 @@ std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 // What `softik render` says on stderr: "... N frames WxH @ F fps, Mx MSAA in S s (RENDERER)".
 softik::media::RenderSummary parse_render_line(const std::string& out) {
   softik::media::RenderSummary s;
-  static const std::regex re(R"((\d+) frames (\d+)x(\d+) @ (\d+) fps, (\d+)x MSAA in \S+ s \((.*)\))");
+  static const std::regex re(
+      R"((\d+) frames (\d+)x(\d+) @ (\d+) fps, (\d+)x MSAA in \S+ s \((.*)\))");
   std::smatch m;
   if (std::regex_search(out, m, re)) {
     s.frames = std::stoi(m[1]), s.width = std::stoi(m[2]), s.height = std::stoi(m[3]);
@@ -95,17 +96,19 @@ TEST_P(GoldenFrames, FreshRenderMatchesGoldenFrames) {
   }
   // This run's provenance beside its frames, so a failing diff prints expected vs actual.
   ASSERT_TRUE(softik::report::write_provenance(tmp / "render/keyframes",
-                                               softik::app::render_provenance(summary)).ok());
+                                               softik::app::render_provenance(summary))
+                  .ok());
 
   // Diff against the golden frames: llvmpipe may differ by a few levels across CPUs (below the
   // 0.1 YIQ threshold) and re-rasterised edges are anti-aliasing; a regression moves whole
   // links (hundreds of pixels).
   const fs::path page = tmp / "diff" / "index.html";
-  const CliRun d = run(std::string(SOFTIK_BINARY) + " diff " + q(golden) + " " +
-                       q(tmp / "render/keyframes") + " -o " + q(tmp / "diff") +
-                       " --max-diff-pixels 16");
+  const CliRun d =
+      run(std::string(SOFTIK_BINARY) + " diff " + q(golden) + " " + q(tmp / "render/keyframes") +
+          " -o " + q(tmp / "diff") + " --max-diff-pixels 16");
   EXPECT_EQ(d.rc, 0) << "golden frames of " << c.name << " differ; see the diff page " << page
-                     << "\n" << d.out;
+                     << "\n"
+                     << d.out;
   EXPECT_TRUE(fs::exists(page));
 }
 

@@ -18,10 +18,10 @@
 
 #include "app/scene_loader.hpp"
 #include "cli_support.hpp"
-#include "scene_text.hpp"
 #include "core/kinematics.hpp"
 #include "core/static_pressure.hpp"
 #include "report/metrics.hpp"
+#include "scene_text.hpp"
 
 namespace softik::app {
 namespace {
@@ -30,11 +30,11 @@ namespace fs = std::filesystem;
 constexpr double kPi = std::numbers::pi;
 
 const std::string kBase3d =
-    "name = \"obstacles\"\n"   // line 1
-    "[robot]\n"                // line 2
-    "dimension = 3\n"          // line 3
-    "[[robot.segments]]\n"     // line 4
-    "length_mm = 64.4\n";      // line 5
+    "name = \"obstacles\"\n"  // line 1
+    "[robot]\n"               // line 2
+    "dimension = 3\n"         // line 3
+    "[[robot.segments]]\n"    // line 4
+    "length_mm = 64.4\n";     // line 5
 
 using test::load_error;
 using test::load_ok;
@@ -58,13 +58,14 @@ TEST(ObstacleKeys, DefaultsAreTheCoreOnes) {
 TEST(ObstacleKeys, EveryKindReachesTheIkConfig) {
   std::string text = kBase3d;
   text.insert(text.find("[[robot.segments]]"), "radius_mm = 4.5\n");
-  const Scene s = load_ok(text +
-                          "[ik]\nglobal = \"always\"\nrestarts = 7\nrestart_solutions = 2\nclearance_mm = 1.5\n"
-                          "[[obstacles]]\nkind = \"sphere\"\ncenter_mm = [40, 0, 50]\nradius_mm = 10\n"
-                          "[[obstacles]]\nkind = \"capsule\"\na_mm = [70, -40, 20]\nb_mm = [70, 40, 20]\nradius_mm = 4\n"
-                          "[[obstacles]]\nkind = \"box\"\ncenter_mm = [-30, 0, 60]\nsize_mm = [10, 40, 60]\n"
-                          "rotation_deg = [10, 20, 30]\n"
-                          "[[obstacles]]\nkind = \"plane\"\npoint_mm = [0, 0, -5]\nnormal = [0, 0, 2]\n");
+  const Scene s = load_ok(
+      text +
+      "[ik]\nglobal = \"always\"\nrestarts = 7\nrestart_solutions = 2\nclearance_mm = 1.5\n"
+      "[[obstacles]]\nkind = \"sphere\"\ncenter_mm = [40, 0, 50]\nradius_mm = 10\n"
+      "[[obstacles]]\nkind = \"capsule\"\na_mm = [70, -40, 20]\nb_mm = [70, 40, 20]\nradius_mm = 4\n"
+      "[[obstacles]]\nkind = \"box\"\ncenter_mm = [-30, 0, 60]\nsize_mm = [10, 40, 60]\n"
+      "rotation_deg = [10, 20, 30]\n"
+      "[[obstacles]]\nkind = \"plane\"\npoint_mm = [0, 0, -5]\nnormal = [0, 0, 2]\n");
   EXPECT_EQ(s.robot.radius_mm, 4.5);
   EXPECT_EQ(s.ik.global, core::GlobalSearch::Always);
   EXPECT_EQ(s.ik.restarts, 7);
@@ -82,9 +83,21 @@ TEST(ObstacleKeys, EveryKindReachesTheIkConfig) {
   EXPECT_EQ(o[2].kind, core::ObstacleKind::Box);
   EXPECT_EQ(o[2].size_mm, Eigen::Vector3d(10, 40, 60));
   // R = Rz(30) Ry(20) Rx(10), built here from the elementary matrices.
-  auto rx = [](double a) { Eigen::Matrix3d m; m << 1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a); return m; };
-  auto ry = [](double a) { Eigen::Matrix3d m; m << std::cos(a), 0, std::sin(a), 0, 1, 0, -std::sin(a), 0, std::cos(a); return m; };
-  auto rz = [](double a) { Eigen::Matrix3d m; m << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1; return m; };
+  auto rx = [](double a) {
+    Eigen::Matrix3d m;
+    m << 1, 0, 0, 0, std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a);
+    return m;
+  };
+  auto ry = [](double a) {
+    Eigen::Matrix3d m;
+    m << std::cos(a), 0, std::sin(a), 0, 1, 0, -std::sin(a), 0, std::cos(a);
+    return m;
+  };
+  auto rz = [](double a) {
+    Eigen::Matrix3d m;
+    m << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1;
+    return m;
+  };
   const Eigen::Matrix3d want = rz(30 * kPi / 180) * ry(20 * kPi / 180) * rx(10 * kPi / 180);
   EXPECT_LT((o[2].rotation - want).norm(), 1e-14);
   EXPECT_EQ(o[3].kind, core::ObstacleKind::Plane);
@@ -106,10 +119,11 @@ TEST(ObstacleKeys, EveryKindReachesTheIkConfig) {
 TEST(ObstacleKeys, PlanarRobotsWriteTwoVectors) {
   std::string text = kBase3d;
   text.replace(text.find("dimension = 3"), 13, "dimension = 2");
-  const Scene s = load_ok(text +
-                          "[[obstacles]]\nkind = \"sphere\"\ncenter_mm = [40, 20]\nradius_mm = 5\n"
-                          "[[obstacles]]\nkind = \"box\"\ncenter_mm = [-30, 10]\nsize_mm = [10, 4]\n"
-                          "[[obstacles]]\nkind = \"plane\"\npoint_mm = [0, -3]\nnormal = [0, 1]\n");
+  const Scene s =
+      load_ok(text +
+              "[[obstacles]]\nkind = \"sphere\"\ncenter_mm = [40, 20]\nradius_mm = 5\n"
+              "[[obstacles]]\nkind = \"box\"\ncenter_mm = [-30, 10]\nsize_mm = [10, 4]\n"
+              "[[obstacles]]\nkind = \"plane\"\npoint_mm = [0, -3]\nnormal = [0, 1]\n");
   ASSERT_EQ(s.ik.obstacles.size(), 3u);
   EXPECT_EQ(s.ik.obstacles[0].center_mm, Eigen::Vector3d(40, 20, 0));
   EXPECT_EQ(s.ik.obstacles[1].size_mm, Eigen::Vector3d(10, 4, 10));  // depth: the larger edge
@@ -117,7 +131,8 @@ TEST(ObstacleKeys, PlanarRobotsWriteTwoVectors) {
 }
 
 TEST(ObstacleKeys, MinPressureGetsTheStaticModelOfTheScene) {
-  const Scene s = load_ok(kBase3d + "[ik.secondary]\nkind = \"min_pressure\"\n[actuator]\nbellows = 4\n");
+  const Scene s =
+      load_ok(kBase3d + "[ik.secondary]\nkind = \"min_pressure\"\n[actuator]\nbellows = 4\n");
   EXPECT_EQ(s.ik.secondary, core::SecondaryTask::MinPressure);
   ASSERT_TRUE(s.ik.static_pressure.has_value());
   EXPECT_EQ(s.ik.static_pressure->actuator.bellows, 4);
@@ -131,19 +146,24 @@ TEST(ObstacleKeyErrors, BadValuesNameTheirPlace) {
     std::string text, prefix;
   };
   const std::vector<Case> cases = {
-      {kBase3d + "[ik]\nglobal = \"sometimes\"\n", "t.toml:7:10: ik.global: unknown value \"sometimes\""},
+      {kBase3d + "[ik]\nglobal = \"sometimes\"\n",
+       "t.toml:7:10: ik.global: unknown value \"sometimes\""},
       {kBase3d + "[ik]\nrestarts = -1\n", "t.toml:7:12: ik.restarts:"},
       {kBase3d + "[ik]\nrestart_solutions = 0\n", "t.toml:7:21: ik.restart_solutions:"},
-      {kBase3d + "[ik]\nclearance_mm = -0.5\n", "t.toml:7:16: ik.clearance_mm: is -0.5, out of range"},
+      {kBase3d + "[ik]\nclearance_mm = -0.5\n",
+       "t.toml:7:16: ik.clearance_mm: is -0.5, out of range"},
       {"name = \"r\"\n[robot]\nradius_mm = -1\n[[robot.segments]]\nlength_mm = 64.4\n",
        "t.toml:3:13: robot.radius_mm: is -1, out of range"},
       // The second [[obstacles]] table (index 1), its missing radius.
       {kBase3d + "[[obstacles]]\nkind = \"sphere\"\ncenter_mm = [40, 0, 50]\nradius_mm = 10\n"
                  "[[obstacles]]\nkind = \"sphere\"\ncenter_mm = [0, 40, 50]\n",
        "t.toml:10:1: obstacles[1].radius_mm: is missing"},
-      {kBase3d + "[[obstacles]]\ncenter_mm = [40, 0, 50]\nradius_mm = 10\n", "t.toml:6:1: obstacles[0].kind: is missing"},
-      {kBase3d + "[[obstacles]]\nkind = \"cone\"\n", "t.toml:7:8: obstacles[0].kind: unknown value \"cone\""},
-      {kBase3d + "[[obstacles]]\nkind = \"box\"\ncenter_mm = [40, 0, 50]\nsize_mm = [1, 1, 1]\nradius_mm = 3\n",
+      {kBase3d + "[[obstacles]]\ncenter_mm = [40, 0, 50]\nradius_mm = 10\n",
+       "t.toml:6:1: obstacles[0].kind: is missing"},
+      {kBase3d + "[[obstacles]]\nkind = \"cone\"\n",
+       "t.toml:7:8: obstacles[0].kind: unknown value \"cone\""},
+      {kBase3d +
+           "[[obstacles]]\nkind = \"box\"\ncenter_mm = [40, 0, 50]\nsize_mm = [1, 1, 1]\nradius_mm = 3\n",
        "t.toml:10:13: obstacles[0].radius_mm: unknown key"},
       {kBase3d + "[[obstacles]]\nkind = \"box\"\ncenter_mm = [40, 0, 50]\nsize_mm = [1, 0, 1]\n",
        "t.toml:9:11: obstacles[0].size_mm: has an edge <= 0"},
@@ -157,19 +177,23 @@ TEST(ObstacleKeyErrors, BadValuesNameTheirPlace) {
       {kBase3d + "[[obstacles]]\nkind = \"plane\"\npoint_mm = [0, 0, 10]\nnormal = [0, 0, 1]\n",
        "t.toml:8:12: obstacles[0].point_mm: the robot's base (the origin) is inside it"},
       // Obstacles are SLSQP constraints.
-      {kBase3d + "[[obstacles]]\nkind = \"sphere\"\ncenter_mm = [40, 0, 50]\nradius_mm = 10\n[ik]\nsolver = \"dls\"\n",
+      {kBase3d +
+           "[[obstacles]]\nkind = \"sphere\"\ncenter_mm = [40, 0, 50]\nradius_mm = 10\n[ik]\nsolver = \"dls\"\n",
        "t.toml:11:10: ik.solver: is \"dls\" with 1 [[obstacles]]"},
       {kBase3d + "[ik.secondary]\nkind = \"min_pressure\"\n[actuator]\nkind = \"direct\"\n",
        "t.toml:9:8: actuator.kind: is \"direct\" with [ik.secondary] kind = \"min_pressure\""},
   };
   for (const Case& c : cases) {
     const std::string m = load_error(c.text);
-    EXPECT_TRUE(starts_with(m, c.prefix)) << "got:      " << m << "\nexpected: " << c.prefix << "...";
+    EXPECT_TRUE(starts_with(m, c.prefix))
+        << "got:      " << m << "\nexpected: " << c.prefix << "...";
   }
   std::string planar = kBase3d;
   planar.replace(planar.find("dimension = 3"), 13, "dimension = 2");
   const std::string m = load_error(planar + "[ik.secondary]\nkind = \"min_pressure\"\n");
-  EXPECT_TRUE(starts_with(m, "t.toml:7:8: ik.secondary.kind: is \"min_pressure\" on a planar robot")) << m;
+  EXPECT_TRUE(
+      starts_with(m, "t.toml:7:8: ik.secondary.kind: is \"min_pressure\" on a planar robot"))
+      << m;
 }
 
 // [cli] -----------------------------------------------------------------------------------------
@@ -215,7 +239,8 @@ Csv read_csv(const fs::path& file) {
 }
 
 // Distance from p to the segment [a, b], written here (not core's collision code).
-double point_segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+double point_segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                              const Eigen::Vector3d& b) {
   const Eigen::Vector3d ab = b - a;
   const double len2 = ab.squaredNorm();
   const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
@@ -245,18 +270,23 @@ TEST(CliObstacles, ClearanceColumnIsTheIndependentSphereCapsuleGap) {
     core::Configuration q(6);
     for (int k = 0; k < 2; ++k)
       for (int j = 0; j < 3; ++j)
-        q[3 * k + j] = csv.at(i, "s" + std::to_string(k + 1) + "_" + (j == 0 ? "dL" : j == 1 ? "theta" : "phi"));
+        q[3 * k + j] = csv.at(i, "s" + std::to_string(k + 1) + "_" +
+                                     (j == 0   ? "dL"
+                                      : j == 1 ? "theta"
+                                               : "phi"));
     const std::vector<Eigen::Vector3d> nodes = core::link_nodes(model, q);
     double gap = std::numeric_limits<double>::infinity();
     for (std::size_t a = 0; a + 1 < nodes.size(); ++a)
-      gap = std::min(gap, point_segment_distance(kSphereCenter, nodes[a], nodes[a + 1]) - kSphereRadius - kBodyRadius);
+      gap = std::min(gap, point_segment_distance(kSphereCenter, nodes[a], nodes[a + 1]) -
+                              kSphereRadius - kBodyRadius);
     EXPECT_NEAR(csv.at(i, "clearance_mm"), gap, 1e-9) << "row " << i;
     EXPECT_GE(gap, kClearance - 1e-6) << "row " << i;  // a hard constraint
     EXPECT_EQ(csv.cell(i, "reason"), "converged") << "row " << i;
     EXPECT_LE(csv.at(i, "error_mm"), 1e-6) << "row " << i;
     const Eigen::Vector3d target(csv.at(i, "x_d"), csv.at(i, "y_d"), csv.at(i, "z_d"));
     sphere_in_the_way = sphere_in_the_way ||
-                        point_segment_distance(kSphereCenter, Eigen::Vector3d::Zero(), target) < kSphereRadius + kBodyRadius;
+                        point_segment_distance(kSphereCenter, Eigen::Vector3d::Zero(), target) <
+                            kSphereRadius + kBodyRadius;
     min_gap = std::min(min_gap, gap);
     const double n = csv.at(i, "restarts");
     EXPECT_EQ(n, std::floor(n));
@@ -339,25 +369,29 @@ TEST(CliObstacles, ReportListsTheUnconvergedPointWithItsReason) {
   const auto table = html.find("id=\"ik-unconverged\"");
   ASSERT_NE(table, std::string::npos) << "no list of unconverged points";
   const std::string rows = html.substr(table, html.find("</table>", table) - table);
-  EXPECT_NE(rows.find("<td class=\"num\">" + std::to_string(far) + "</td>"), std::string::npos) << rows;
-  const std::string target = "(" + report::format_number(500.0) + ", " + report::format_number(0.0) + ", " +
-                             report::format_number(60.0) + ")";
+  EXPECT_NE(rows.find("<td class=\"num\">" + std::to_string(far) + "</td>"), std::string::npos)
+      << rows;
+  const std::string target = "(" + report::format_number(500.0) + ", " +
+                             report::format_number(0.0) + ", " + report::format_number(60.0) + ")";
   EXPECT_NE(rows.find(target), std::string::npos) << target << " in " << rows;
   EXPECT_NE(rows.find("outside the workspace"), std::string::npos) << rows;
 }
 
 TEST(CliObstacles, MinClearanceCheckPassesOrFailsOnTheMeasuredGap) {
   const fs::path dir = test_dir("check");
-  std::string text = test::read_file(fs::path(SOFTIK_SOURCE_DIR) / "scenes/obstacle-sphere-2seg.toml");
+  std::string text =
+      test::read_file(fs::path(SOFTIK_SOURCE_DIR) / "scenes/obstacle-sphere-2seg.toml");
   text = text.replace(text.find("points = 400"), 12, "points = 40");
   // A threshold above the required clearance: the run's gap stays near 2 mm, so it fails.
-  const std::string failing = text.replace(text.find("min_clearance_mm = 1.999"), 24, "min_clearance_mm = 4.0");
+  const std::string failing =
+      text.replace(text.find("min_clearance_mm = 1.999"), 24, "min_clearance_mm = 4.0");
   test::write_file(dir / "scene.toml", failing);
   const CliRun r = softik("run scene.toml -o out --no-render", dir);
   EXPECT_EQ(r.code, 1) << r.out << r.err;
   const Csv csv = read_csv(dir / "out" / "ik.csv");
   double min_gap = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < csv.rows.size(); ++i) min_gap = std::min(min_gap, csv.at(i, "clearance_mm"));
+  for (std::size_t i = 0; i < csv.rows.size(); ++i)
+    min_gap = std::min(min_gap, csv.at(i, "clearance_mm"));
   const auto summary = nlohmann::json::parse(test::read_file(dir / "out" / "summary.json"));
   bool found = false;
   for (const auto& o : summary["checks"]["outcomes"]) {
@@ -374,10 +408,13 @@ TEST(CliObstacles, MinClearanceCheckPassesOrFailsOnTheMeasuredGap) {
   ASSERT_NE(ik_table, std::string::npos);
   const std::string ik_rows = html.substr(ik_table, html.find("</table>", ik_table) - ik_table);
   EXPECT_NE(ik_rows.find("1 sphere; body radius 6.5 mm"), std::string::npos) << ik_rows;
-  EXPECT_NE(ik_rows.find(report::format_number(min_gap) + " mm (required 2 mm)"), std::string::npos) << ik_rows;
+  EXPECT_NE(ik_rows.find(report::format_number(min_gap) + " mm (required 2 mm)"), std::string::npos)
+      << ik_rows;
   // Without obstacles the check is not measured, and fails.
-  test::write_file(dir / "free.toml", "name = \"free\"\n[robot]\n[[robot.segments]]\nlength_mm = 64.4\n"
-                                      "[trajectory]\nkind = \"circle\"\npoints = 10\n[checks]\nmin_clearance_mm = 1\n");
+  test::write_file(
+      dir / "free.toml",
+      "name = \"free\"\n[robot]\n[[robot.segments]]\nlength_mm = 64.4\n"
+      "[trajectory]\nkind = \"circle\"\npoints = 10\n[checks]\nmin_clearance_mm = 1\n");
   const CliRun f = softik("run free.toml -o free --no-render", dir);
   EXPECT_EQ(f.code, 1) << f.out << f.err;
   const auto free_summary = nlohmann::json::parse(test::read_file(dir / "free" / "summary.json"));
@@ -387,14 +424,18 @@ TEST(CliObstacles, MinClearanceCheckPassesOrFailsOnTheMeasuredGap) {
 
 TEST(CliObstacles, BadObstacleIsExitTwoNamingTheTableAndNothingIsWritten) {
   const fs::path dir = test_dir("bad");
-  test::write_file(dir / "bad.toml", kBase3d +
-                                         "[[obstacles]]\nkind = \"sphere\"\ncenter_mm = [40, 0, 50]\nradius_mm = 10\n"
-                                         "[[obstacles]]\nkind = \"box\"\ncenter_mm = [0, 0, 5]\nsize_mm = [20, 20, 20]\n"
-                                         "[trajectory]\nkind = \"circle\"\npoints = 10\n");
+  test::write_file(
+      dir / "bad.toml",
+      kBase3d +
+          "[[obstacles]]\nkind = \"sphere\"\ncenter_mm = [40, 0, 50]\nradius_mm = 10\n"
+          "[[obstacles]]\nkind = \"box\"\ncenter_mm = [0, 0, 5]\nsize_mm = [20, 20, 20]\n"
+          "[trajectory]\nkind = \"circle\"\npoints = 10\n");
   const CliRun r = softik("ik bad.toml -o out", dir);
   EXPECT_EQ(r.code, 2) << r.out << r.err;
-  EXPECT_NE(r.err.find("bad.toml:12:13: obstacles[1].center_mm: the robot's base (the origin) is inside it"),
-            std::string::npos)
+  EXPECT_NE(
+      r.err.find(
+          "bad.toml:12:13: obstacles[1].center_mm: the robot's base (the origin) is inside it"),
+      std::string::npos)
       << r.err;
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
@@ -445,16 +486,22 @@ radius_mm = 15
     core::Configuration q(6);
     for (int k = 0; k < 2; ++k)
       for (int j = 0; j < 3; ++j)
-        q[3 * k + j] = c.at(i, "s" + std::to_string(k + 1) + "_" + (j == 0 ? "dL" : j == 1 ? "theta" : "phi"));
+        q[3 * k + j] = c.at(i, "s" + std::to_string(k + 1) + "_" +
+                                   (j == 0   ? "dL"
+                                    : j == 1 ? "theta"
+                                             : "phi"));
     return q;
   };
   for (std::size_t i = 0; i < csv.rows.size(); ++i) {
     const Eigen::VectorXd u = model.evaluate(posture(csv, i));
     ASSERT_EQ(u.size(), 6);
     for (int j = 0; j < 6; ++j)
-      EXPECT_NEAR(csv.at(i, "u" + std::to_string(j + 1) + "_static_kpa"), u[j] * 1e-3, 1e-9 * (1 + std::abs(u[j]))) << i;
+      EXPECT_NEAR(csv.at(i, "u" + std::to_string(j + 1) + "_static_kpa"), u[j] * 1e-3,
+                  1e-9 * (1 + std::abs(u[j])))
+          << i;
   }
-  EXPECT_EQ(std::find(plain.header.begin(), plain.header.end(), "u1_static_kpa"), plain.header.end());
+  EXPECT_EQ(std::find(plain.header.begin(), plain.header.end(), "u1_static_kpa"),
+            plain.header.end());
 }
 
 }  // namespace

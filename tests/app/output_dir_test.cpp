@@ -108,7 +108,6 @@ TEST(WriteFileAtomic, WritesExactBytesAndLeavesNoTemporary) {
   EXPECT_EQ(entries(root), 1);
 }
 
-
 // ---- Staging folders left by killed runs (issue 15, item 4) ----
 
 // The pid of a process that has just exited (reaped): no process has it now.
@@ -163,7 +162,8 @@ TEST(StagedDir, NeverRemovesAFolderSoftikDidNotStage) {
   make_staging(root / ("a.partial-" + std::to_string(pid)), other);
   fs::create_directories(root / ("b.partial-" + std::to_string(pid)) / kStagingMarker);
   fs::create_directories(root / ("c.partial-" + std::to_string(pid)));
-  std::ofstream(root / ("c.partial-" + std::to_string(pid)) / kOutputMarker) << "written by softik\n";
+  std::ofstream(root / ("c.partial-" + std::to_string(pid)) / kOutputMarker)
+      << "written by softik\n";
   // A link named like a staging folder, pointing at a real staging folder elsewhere.
   make_staging(root / "elsewhere", pid);
   fs::create_directory_symlink("elsewhere", root / ("d.partial-" + std::to_string(pid)));
@@ -175,7 +175,9 @@ TEST(StagedDir, NeverRemovesAFolderSoftikDidNotStage) {
   }
   EXPECT_EQ(read(root / name / "sub" / "important.txt"), "x");
   for (const char* kept : {"a", "b", "c", "d"})
-    EXPECT_TRUE(fs::exists(fs::symlink_status(root / (std::string(kept) + ".partial-" + std::to_string(pid))))) << kept;
+    EXPECT_TRUE(fs::exists(
+        fs::symlink_status(root / (std::string(kept) + ".partial-" + std::to_string(pid)))))
+        << kept;
   EXPECT_TRUE(fs::exists(root / "elsewhere" / "ik.csv"));
   EXPECT_TRUE(fs::exists(root / ("e.partial-" + std::to_string(::getpid())) / "ik.csv"));
 }
@@ -209,16 +211,21 @@ TEST(CheckOutputTarget, RefusesInputsInsideTheFolderItWouldReplace) {
   EXPECT_NE(target_error(root / "out", {root / "scene.toml", root / "out" / "scene.toml"})
                 .find("scene.toml lies inside the output folder"),
             std::string::npos);
-  EXPECT_NE(target_error(root / "out", {root / "out" / "golden"}).find("golden lies inside"), std::string::npos);
+  EXPECT_NE(target_error(root / "out", {root / "out" / "golden"}).find("golden lies inside"),
+            std::string::npos);
   EXPECT_NE(target_error(root / "out", {root / "out"}).find("lies inside"), std::string::npos);
   // Through a relative path with "..", and through a link to the folder.
   fs::create_directory_symlink("out", root / "link");
-  EXPECT_NE(target_error(root / "out", {root / "link" / "scene.toml"}).find("lies inside"), std::string::npos);
-  EXPECT_NE(target_error(root / "out", {root / "out" / ".." / "out" / "scene.toml"}).find("lies inside"), std::string::npos);
+  EXPECT_NE(target_error(root / "out", {root / "link" / "scene.toml"}).find("lies inside"),
+            std::string::npos);
+  EXPECT_NE(
+      target_error(root / "out", {root / "out" / ".." / "out" / "scene.toml"}).find("lies inside"),
+      std::string::npos);
   // Beside it (a name with the same prefix) is fine.
   fs::create_directories(root / "out2");
   std::ofstream(root / "out2" / "scene.toml") << "x";
-  EXPECT_TRUE(check_output_target(root / "out", {root / "scene.toml", root / "out2" / "scene.toml"}).ok());
+  EXPECT_TRUE(
+      check_output_target(root / "out", {root / "scene.toml", root / "out2" / "scene.toml"}).ok());
   // A new folder cannot hold inputs yet.
   EXPECT_TRUE(check_output_target(root / "new", {root / "scene.toml"}).ok());
 }
@@ -226,13 +233,16 @@ TEST(CheckOutputTarget, RefusesInputsInsideTheFolderItWouldReplace) {
 TEST(CheckOutputTarget, RefusesLinksAndPathsUnderFiles) {
   const fs::path root = fresh_dir("paths");
   fs::create_symlink("nowhere", root / "dangling");
-  EXPECT_NE(target_error(root / "dangling").find("is a dangling symbolic link (to nowhere)"), std::string::npos);
+  EXPECT_NE(target_error(root / "dangling").find("is a dangling symbolic link (to nowhere)"),
+            std::string::npos);
   fs::create_directories(root / "real");
   fs::create_directory_symlink("real", root / "link");
   EXPECT_NE(target_error(root / "link").find("is a symbolic link (to real)"), std::string::npos);
   std::ofstream(root / "notes.txt") << "x";
-  EXPECT_NE(target_error(root / "notes.txt" / "out").find("notes.txt is a file, not a folder"), std::string::npos);
-  EXPECT_NE(target_error(root / "notes.txt" / "a" / "b").find("is a file, not a folder"), std::string::npos);
+  EXPECT_NE(target_error(root / "notes.txt" / "out").find("notes.txt is a file, not a folder"),
+            std::string::npos);
+  EXPECT_NE(target_error(root / "notes.txt" / "a" / "b").find("is a file, not a folder"),
+            std::string::npos);
   fs::create_symlink("gone", root / "dlink");
   EXPECT_NE(target_error(root / "dlink" / "out").find("dangling symbolic link"), std::string::npos);
   EXPECT_TRUE(check_output_target(root / "new" / "deeper" / "out").ok());

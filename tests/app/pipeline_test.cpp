@@ -74,7 +74,8 @@ TEST(Pipeline, VerdictInMemoryAgreesWithSummaryJsonAndTheManifestWithTheFolder) 
             (std::vector<std::string>{"ik.csv", "ik.json", "sim.csv", "sim.json"}));
   std::vector<std::string> stages;
   for (const StageTime& t : r.stage_times) stages.push_back(t.stage);
-  EXPECT_EQ(stages, (std::vector<std::string>{"ik", "write ik", "workspace", "simulate", "write sim"}));
+  EXPECT_EQ(stages,
+            (std::vector<std::string>{"ik", "write ik", "workspace", "simulate", "write sim"}));
 }
 
 // sim.csv's error column is the summary's per-step error, and that is |tip - target| of the

@@ -153,7 +153,8 @@ TEST(RunWorkspace, MinConditionPassesAtTheMinimumAndFailsAboveIt) {
   ASSERT_TRUE(first.value().verdict.has_value());
   EXPECT_TRUE(first.value().verdict->passed);
   EXPECT_EQ(first.value().workspace_metrics.near_singular, 0);
-  // A threshold between the smallest and the largest value: fails, and marks exactly the points below
+  // A threshold between the smallest and the largest value: fails, and marks exactly the points
+  // below
   const auto& c = first.value().workspace_overlay.inverse_condition;
   const double max_c = *std::max_element(c.begin(), c.end());
   scene.checks.min_condition = 0.5 * (min_c + max_c);
@@ -162,13 +163,15 @@ TEST(RunWorkspace, MinConditionPassesAtTheMinimumAndFailsAboveIt) {
   const RunResult& r = second.value();
   ASSERT_TRUE(r.verdict.has_value());
   EXPECT_FALSE(r.verdict->passed);
-  const auto it = std::find_if(r.verdict->outcomes.begin(), r.verdict->outcomes.end(),
-                               [](const report::CheckOutcome& o) { return o.key == "min_condition"; });
+  const auto it =
+      std::find_if(r.verdict->outcomes.begin(), r.verdict->outcomes.end(),
+                   [](const report::CheckOutcome& o) { return o.key == "min_condition"; });
   ASSERT_NE(it, r.verdict->outcomes.end());
   ASSERT_TRUE(it->value.has_value());
   EXPECT_DOUBLE_EQ(*it->value, min_c);
   EXPECT_FALSE(it->passed);
-  const int below = static_cast<int>(std::count_if(c.begin(), c.end(), [&](double v) { return v < *scene.checks.min_condition; }));
+  const int below = static_cast<int>(
+      std::count_if(c.begin(), c.end(), [&](double v) { return v < *scene.checks.min_condition; }));
   EXPECT_GT(below, 0);
   EXPECT_EQ(r.workspace_metrics.near_singular, below);
   EXPECT_TRUE(r.workspace_overlay.in_panel);  // the check puts the manipulability in the panel
@@ -185,7 +188,8 @@ TEST(RunWorkspace, MinConditionPassesAtTheMinimumAndFailsAboveIt) {
     if (p.stem == "condition")
       for (const render::Series& s : p.series)
         if (s.label.rfind("condition <", 0) == 0)
-          marked = static_cast<int>(std::count_if(s.y.begin(), s.y.end(), [](double v) { return std::isfinite(v); }));
+          marked = static_cast<int>(
+              std::count_if(s.y.begin(), s.y.end(), [](double v) { return std::isfinite(v); }));
   EXPECT_EQ(marked, below);
 }
 
@@ -202,7 +206,8 @@ double distance_to_one_segment_boundary(const Eigen::Vector2d& p) {
   const int n = 4000;
   for (int k = 0; k <= n; ++k) {
     const double t = tmax * k / n, l = lmin + (lmax - lmin) * k / n;
-    for (const Eigen::Vector2d& q : {point(lmin, t), point(lmax, t), point(l, tmax)}) best = std::min(best, (q - p).norm());
+    for (const Eigen::Vector2d& q : {point(lmin, t), point(lmax, t), point(l, tmax)})
+      best = std::min(best, (q - p).norm());
   }
   return best;
 }
@@ -232,8 +237,8 @@ TEST(RunWorkspace, TheOutlineLiesOnTheClosedFormBoundaryAndIsDrawnInEveryCamera)
       ++checked;
     }
   }
-  std::cout << "outline vs closed form: meridians " << worst_meridian << " mm, all " << worst << " mm (cell " << h
-            << " mm, " << checked << " points)\n";
+  std::cout << "outline vs closed form: meridians " << worst_meridian << " mm, all " << worst
+            << " mm (cell " << h << " mm, " << checked << " points)\n";
   // The meridians are the profile's own contour; the circles come from the profile resampled
   // bilinearly onto an x-y grid of the same cell and contoured again (two discretisations of h).
   EXPECT_LE(worst_meridian, h);

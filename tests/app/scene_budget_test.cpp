@@ -61,17 +61,25 @@ TEST(RunCost, TheFrameCapHoldsAtItsExactBoundary) {
   // 1 + floor(d * 30) = 216000 at d = 215999 / 30; one more frame is refused.
   load(scene_text("7199.9667"));
   const std::string m = load_error(scene_text("7200.0"));
-  EXPECT_EQ(m.rfind("s.toml:7:14: trajectory.duration_s: is 7200 s: 216001 video frames at 30 fps", 0), 0u) << m;
+  EXPECT_EQ(
+      m.rfind("s.toml:7:14: trajectory.duration_s: is 7200 s: 216001 video frames at 30 fps", 0),
+      0u)
+      << m;
   EXPECT_NE(m.find("at most 216000 frames, 7200 s at 30 fps"), std::string::npos) << m;
   // With dynamics, hold_s counts and is named.
-  const std::string h = load_error(scene_text("7000.0", "[dynamics]\nrate_hz = 1.0\nhold_s = 300.0\n"));
-  EXPECT_NE(h.find("is 7000 s + dynamics.hold_s = 300 s: 219001 video frames"), std::string::npos) << h;
+  const std::string h =
+      load_error(scene_text("7000.0", "[dynamics]\nrate_hz = 1.0\nhold_s = 300.0\n"));
+  EXPECT_NE(h.find("is 7000 s + dynamics.hold_s = 300 s: 219001 video frames"), std::string::npos)
+      << h;
 }
 
 TEST(RunCost, TheMemoryBudgetNamesTheKeyAndItsPlace) {
   const std::string m = load_error(scene_text("10.0", "[dynamics]\nrate_hz = 1e6\n"));
   EXPECT_EQ(m.rfind("s.toml:9:11: dynamics.rate_hz: is 1e+06 Hz over trajectory.duration_s = 10 s: "
-                    "10000001 simulation steps, about ", 0), 0u) << m;
+                    "10000001 simulation steps, about ",
+                    0),
+            0u)
+      << m;
   EXPECT_NE(m.find("within the 4 GiB memory budget"), std::string::npos) << m;
   std::string many = "name = \"b\"\n[robot]\n";
   for (int i = 0; i < 20; ++i) many += "[[robot.segments]]\nlength_mm = 5.0\n";
@@ -102,7 +110,8 @@ TEST(RunCost, CommandLineChangesAreCheckedWithTheOption) {
   s.render.fps = 240;
   const Status st = check_run_cost(s, false, true, fps_option(240));
   ASSERT_FALSE(st.ok());
-  EXPECT_NE(st.error().message.find("240001 video frames at 240 fps (with --fps 240)"), std::string::npos)
+  EXPECT_NE(st.error().message.find("240001 video frames at 240 fps (with --fps 240)"),
+            std::string::npos)
       << st.error().message;
   EXPECT_TRUE(check_run_cost(s, false, false).ok());  // --no-render
 }

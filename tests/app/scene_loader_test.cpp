@@ -22,11 +22,11 @@ constexpr double kPi = std::numbers::pi;
 
 // A minimal valid 3D scene; tests append or replace lines.
 const std::string kBase3d =
-    "name = \"base-3d\"\n"          // line 1
-    "[robot]\n"                     // line 2
-    "dimension = 3\n"               // line 3
-    "[[robot.segments]]\n"          // line 4
-    "length_mm = 64.4\n";           // line 5
+    "name = \"base-3d\"\n"  // line 1
+    "[robot]\n"             // line 2
+    "dimension = 3\n"       // line 3
+    "[[robot.segments]]\n"  // line 4
+    "length_mm = 64.4\n";   // line 5
 
 using test::load_error;
 using test::load_ok;
@@ -126,14 +126,16 @@ TEST(SceneLoaderErrors, UnknownKeyIsNamedWithItsPlace) {
 }
 
 TEST(SceneLoader, FullFeedforwardReachesTheControllerAndNeedsTheReferenceRates) {
-  const Scene s = load_ok(kBase3d + "[controller]\nreference_rates = true\nfeedforward = \"full\"\n");
+  const Scene s =
+      load_ok(kBase3d + "[controller]\nreference_rates = true\nfeedforward = \"full\"\n");
   EXPECT_EQ(s.simulation.controller.feedforward, core::Feedforward::Full);
   // core's default: the full feedforward with the reference's rates; static without them.
   EXPECT_EQ(load_ok(kBase3d).simulation.controller.feedforward, core::Feedforward::Full);
-  EXPECT_EQ(load_ok(kBase3d + "[controller]\nreference_rates = false\n").simulation.controller.feedforward,
+  EXPECT_EQ(load_ok(kBase3d + "[controller]\nreference_rates = false\n")
+                .simulation.controller.feedforward,
             core::Feedforward::Static);
-  const std::string m =
-      load_error(kBase3d + "[controller]\nreference_rates = false\nfeedforward = \"full\"\n");  // line 8
+  const std::string m = load_error(
+      kBase3d + "[controller]\nreference_rates = false\nfeedforward = \"full\"\n");  // line 8
   EXPECT_TRUE(starts_with(m, "t.toml:8:15: controller.feedforward: ")) << m;
   EXPECT_NE(m.find("reference_rates"), std::string::npos) << m;
 }
@@ -147,7 +149,8 @@ TEST(SceneLoaderErrors, WrongTypeNamesTheTypeAndTheExpectation) {
   std::string text = kBase3d;
   text.replace(text.find("dimension = 3\n"), 14, "dimension = 3\nlinks = \"six\"\n");
   const std::string m = load_error(text);
-  EXPECT_TRUE(starts_with(m, "t.toml:4:9: robot.links: is a string (expected an integer in [1, 1000])"))
+  EXPECT_TRUE(
+      starts_with(m, "t.toml:4:9: robot.links: is a string (expected an integer in [1, 1000])"))
       << m;
 }
 
@@ -182,8 +185,9 @@ TEST(SceneLoaderErrors, ZeroLengthSegmentCannotExist) {
   std::string text = kBase3d;
   text.replace(text.find("length_mm = 64.4"), 16, "length_mm = 0");
   const std::string m = load_error(text);
-  EXPECT_TRUE(starts_with(m, "t.toml:5:13: robot.segments[0].length_mm: is 0, out of range "
-                             "(expected a number > 0)"))
+  EXPECT_TRUE(starts_with(m,
+                          "t.toml:5:13: robot.segments[0].length_mm: is 0, out of range "
+                          "(expected a number > 0)"))
       << m;
 }
 
@@ -212,7 +216,8 @@ TEST(SceneLoaderErrors, RobotWithoutSegments) {
 }
 
 TEST(SceneLoaderErrors, AnalyticSolverNeedsOneSegment) {
-  const std::string m = load_error(kBase3d + "[[robot.segments]]\nlength_mm = 10\n"
+  const std::string m = load_error(kBase3d +
+                                   "[[robot.segments]]\nlength_mm = 10\n"
                                    "[ik]\nsolver = \"analytic\"\n");  // line 9
   EXPECT_TRUE(starts_with(m, "t.toml:9:10: ik.solver: is \"analytic\" for a robot with 2 segments"))
       << m;
@@ -220,8 +225,9 @@ TEST(SceneLoaderErrors, AnalyticSolverNeedsOneSegment) {
 
 TEST(SceneLoaderErrors, UnknownSolverListsTheChoices) {
   const std::string m = load_error(kBase3d + "[ik]\nsolver = \"newton\"\n");
-  EXPECT_TRUE(starts_with(m, "t.toml:7:10: ik.solver: unknown value \"newton\" "
-                             "(expected sqp|dls|analytic)"))
+  EXPECT_TRUE(starts_with(m,
+                          "t.toml:7:10: ik.solver: unknown value \"newton\" "
+                          "(expected sqp|dls|analytic)"))
       << m;
 }
 
@@ -239,12 +245,14 @@ TEST(SceneLoaderErrors, TipDirectionOnAPlanarRobot) {
   std::string text = kBase3d;
   text.replace(text.find("dimension = 3"), 13, "dimension = 2");
   const std::string m = load_error(text + "[ik.secondary]\nkind = \"tip_direction\"\n");
-  EXPECT_TRUE(starts_with(m, "t.toml:7:8: ik.secondary.kind: is \"tip_direction\" on a planar robot"))
+  EXPECT_TRUE(
+      starts_with(m, "t.toml:7:8: ik.secondary.kind: is \"tip_direction\" on a planar robot"))
       << m;
 }
 
 TEST(SceneLoaderErrors, ZeroTipDirection) {
-  const std::string m = load_error(kBase3d + "[ik.secondary]\nkind = \"tip_direction\"\n"
+  const std::string m = load_error(kBase3d +
+                                   "[ik.secondary]\nkind = \"tip_direction\"\n"
                                    "direction = [0, 0, 0]\n");
   EXPECT_TRUE(starts_with(m, "t.toml:8:13: ik.secondary.direction: is the zero vector")) << m;
 }
@@ -259,8 +267,9 @@ TEST(SceneLoaderErrors, BadNameCharacters) {
   std::string text = kBase3d;
   text.replace(0, text.find('\n'), "name = \"Flower_1\"");
   const std::string m = load_error(text);
-  EXPECT_TRUE(starts_with(m, "t.toml:1:8: name: is \"Flower_1\" (expected 1 to 64 characters from "
-                             "[a-z0-9-]"))
+  EXPECT_TRUE(starts_with(m,
+                          "t.toml:1:8: name: is \"Flower_1\" (expected 1 to 64 characters from "
+                          "[a-z0-9-]"))
       << m;
 }
 
@@ -305,9 +314,11 @@ namespace {
 struct PressureScene : ::testing::Test {
   std::filesystem::path dir;
   void SetUp() override {
-    dir = std::filesystem::temp_directory_path() / ("softik-pressures-" + std::to_string(::getpid()));
+    dir =
+        std::filesystem::temp_directory_path() / ("softik-pressures-" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
-    std::ofstream(dir / "p.csv") << "t_s,u1_pa,u2_pa,u3_pa,kx_per_m,ky_per_m\n0,1000,0,0,0.5,0.1\n1,2000,0,0,0.7,0.2\n";
+    std::ofstream(dir / "p.csv")
+        << "t_s,u1_pa,u2_pa,u3_pa,kx_per_m,ky_per_m\n0,1000,0,0,0.5,0.1\n1,2000,0,0,0.7,0.2\n";
     std::ofstream(dir / "bad.csv") << "t_s,u1_pa,u2_pa,u3_pa\n0,1,2,3\n1,1,x,3\n";
   }
   void TearDown() override { std::filesystem::remove_all(dir); }
@@ -364,14 +375,20 @@ TEST_F(PressureScene, BadInputNamesTheKeyOrTheCsvLine) {
     EXPECT_FALSE(r.ok()) << extra;
     return r.ok() ? std::string() : r.error().message;
   };
-  EXPECT_NE(error("initial_state = [0.0, 1.0]\n").find("dynamics.initial_state"), std::string::npos);
-  EXPECT_NE(error("[controller]\nmode = \"pressures\"\n").find("controller.file"), std::string::npos);
-  EXPECT_NE(error("[controller]\nmode = \"pressures\"\nfile = \"bad.csv\"\n").find("bad.csv:3"), std::string::npos);
-  EXPECT_NE(error("[controller]\nmode = \"pressures\"\nfile = \"none.csv\"\n").find("does not exist"), std::string::npos);
+  EXPECT_NE(error("initial_state = [0.0, 1.0]\n").find("dynamics.initial_state"),
+            std::string::npos);
+  EXPECT_NE(error("[controller]\nmode = \"pressures\"\n").find("controller.file"),
+            std::string::npos);
+  EXPECT_NE(error("[controller]\nmode = \"pressures\"\nfile = \"bad.csv\"\n").find("bad.csv:3"),
+            std::string::npos);
+  EXPECT_NE(
+      error("[controller]\nmode = \"pressures\"\nfile = \"none.csv\"\n").find("does not exist"),
+      std::string::npos);
   const std::string col = error("[compare]\nfile = \"p.csv\"\nkx_column = \"kappa\"\n");
   EXPECT_NE(col.find("compare.kx_column"), std::string::npos) << col;
   EXPECT_NE(col.find("no column \"kappa\""), std::string::npos) << col;
-  EXPECT_NE(error("[compare]\nfile = \"p.csv\"\nbending_direction_deg = 90\n").find("unknown"), std::string::npos);
+  EXPECT_NE(error("[compare]\nfile = \"p.csv\"\nbending_direction_deg = 90\n").find("unknown"),
+            std::string::npos);
   // A closed-loop mode still needs its trajectory: the default one is used, IK runs.
   Result<Scene> closed = load("");
   ASSERT_TRUE(closed.ok());

@@ -49,20 +49,22 @@ TEST(SceneReadme, EveryTableHasOneBlock) {
 // TrajectoryConfig's in-class default) and a planar robot's gravity (set by a step).
 TEST(SceneReadme, DefaultsAreWhatTheLoaderResolves) {
   Result<Scene> helix = load_scene_text(
-      "name = \"h\"\n[robot]\n[[robot.segments]]\nlength_mm = 64.4\n[trajectory]\nkind = \"helix\"\n", "h.toml");
+      "name = \"h\"\n[robot]\n[[robot.segments]]\nlength_mm = 64.4\n[trajectory]\nkind = \"helix\"\n",
+      "h.toml");
   ASSERT_TRUE(helix.ok()) << helix.error().message;
   EXPECT_EQ(helix.value().trajectory.pitch_mm, core::TrajectoryConfig{}.pitch_mm);
   const std::string circle = scene_doc_table("trajectory.circle").value();
-  EXPECT_NE(circle.find("| `pitch_mm` | number | mm per turn | `" + show_number(core::TrajectoryConfig{}.pitch_mm) +
-                        "` (helix only) |"),
+  EXPECT_NE(circle.find("| `pitch_mm` | number | mm per turn | `" +
+                        show_number(core::TrajectoryConfig{}.pitch_mm) + "` (helix only) |"),
             std::string::npos)
       << circle;
   Result<Scene> planar = load_scene_text(
       "name = \"p\"\n[robot]\ndimension = 2\n[[robot.segments]]\nlength_mm = 64.4\n", "p.toml");
   ASSERT_TRUE(planar.ok()) << planar.error().message;
   EXPECT_EQ(planar.value().simulation.dynamics.gravity_mps2, Eigen::Vector3d(0.0, -9.81, 0.0));
-  EXPECT_NE(scene_doc_table("dynamics").value().find("3D: `[0, 0, -9.81]`; planar: `[0, -9.81, 0]`"),
-            std::string::npos);
+  EXPECT_NE(
+      scene_doc_table("dynamics").value().find("3D: `[0, 0, -9.81]`; planar: `[0, -9.81, 0]`"),
+      std::string::npos);
 }
 
 // Every enum value has a name, and names map back to their values.

@@ -7,8 +7,8 @@
 #include "app/scene_loader.hpp"
 
 namespace softik::test {
-using app::Scene;
 using app::load_scene_text;
+using app::Scene;
 
 // Loads text that must fail as InvalidInput; returns the message ("" when it loaded).
 inline std::string load_error(const std::string& text) {
@@ -25,6 +25,8 @@ inline Scene load_ok(const std::string& text) {
   return r.ok() ? r.value() : Scene{};
 }
 
-inline bool starts_with(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
+inline bool starts_with(const std::string& s, const std::string& prefix) {
+  return s.rfind(prefix, 0) == 0;
+}
 
 }  // namespace softik::test

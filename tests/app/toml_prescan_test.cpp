@@ -51,7 +51,7 @@ TEST(TomlPrescan, EveryShippedSceneAndTheSyntaxOfRealFilesPass) {
   expect_passes("x = '''\n" + repeat("{{{\n", 60) + "'''\n");
   expect_passes("x = \"\"\"a\"\"\"\"\"\n[t]\ny = 2\n");  // a closing run of 5 quotes
   expect_passes("x = \"esc \\\" [[[[ \"\n");
-  expect_passes("[\"" + repeat("a.", 100) + "\"]\nk = 1\n");   // dots inside a quoted header part
+  expect_passes("[\"" + repeat("a.", 100) + "\"]\nk = 1\n");  // dots inside a quoted header part
   expect_passes("a = [\n  1,\n  [2, 3],\n]\nb.c = {d = 1, e.f = [4]}\n");
   expect_passes("x = 1.5e3\ny = 3.14\n");  // dots in values are not key parts
   expect_passes(std::string("\xEF\xBB\xBF") + "name = \"bom\"\n");
@@ -65,14 +65,16 @@ TEST(TomlPrescan, DeepHeadersAndDottedKeysAreRefusedWithThePlace) {
   EXPECT_NE(m.find("more than 32 dotted parts"), std::string::npos) << m;
   EXPECT_NE(scan_error("[[" + repeat("a.", 40) + "a]]\n").find("dotted parts"), std::string::npos);
   EXPECT_NE(scan_error(repeat("a.", 50000) + "a = 1\n").find("t.toml:1:"), std::string::npos);
-  EXPECT_NE(scan_error("t = {" + repeat("a.", 40) + "b = 1}\n").find("dotted parts"), std::string::npos);
+  EXPECT_NE(scan_error("t = {" + repeat("a.", 40) + "b = 1}\n").find("dotted parts"),
+            std::string::npos);
   // 32 parts is the limit, not less.
   expect_passes(std::string("[") + repeat("a.", 31) + "a]\n");
 }
 
 TEST(TomlPrescan, DeepNestingLongKeysAndHugeTextAreRefused) {
-  EXPECT_NE(scan_error("x = " + repeat("[", 33) + repeat("]", 33) + "\n").find("nested more than 32"),
-            std::string::npos);
+  EXPECT_NE(
+      scan_error("x = " + repeat("[", 33) + repeat("]", 33) + "\n").find("nested more than 32"),
+      std::string::npos);
   EXPECT_NE(scan_error("x = " + repeat("{a = ", 40) + "1" + repeat("}", 40) + "\n").find("nested"),
             std::string::npos);
   expect_passes("x = " + repeat("[", 32) + repeat("]", 32) + "\n");
@@ -83,7 +85,8 @@ TEST(TomlPrescan, DeepNestingLongKeysAndHugeTextAreRefused) {
 
 // Through the loader: the deep header is exit 2 with a message, not a segfault (exit 139).
 TEST(TomlPrescan, TheLoaderRefusesADeepHeaderInsteadOfCrashing) {
-  const Result<Scene> r = load_scene_text("name = \"x\"\n[" + repeat("a.", 50000) + "a]\n", "deep.toml");
+  const Result<Scene> r =
+      load_scene_text("name = \"x\"\n[" + repeat("a.", 50000) + "a]\n", "deep.toml");
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().kind, ErrorKind::InvalidInput);
   EXPECT_EQ(r.error().message.rfind("deep.toml:2:", 0), 0u) << r.error().message;

@@ -29,8 +29,10 @@ Image frame(int w, int h, double dx) {
       for (int k = 0; k < 6; ++k) {
         const double left = w * (0.1 + 0.13 * k) + dx, right = left + w * 0.04;
         const double top = h * (0.1 + 0.05 * k), bottom = h * (0.9 - 0.04 * k);
-        const double cx = std::clamp(std::min(x + 1.0, right) - std::max<double>(x, left), 0.0, 1.0);
-        const double cy = std::clamp(std::min(y + 1.0, bottom) - std::max<double>(y, top), 0.0, 1.0);
+        const double cx =
+            std::clamp(std::min(x + 1.0, right) - std::max<double>(x, left), 0.0, 1.0);
+        const double cy =
+            std::clamp(std::min(y + 1.0, bottom) - std::max<double>(y, top), 0.0, 1.0);
         v = v + (40.0 + 20 * k - v) * cx * cy;
       }
       p[0] = p[1] = static_cast<std::uint8_t>(std::lround(v));
@@ -63,7 +65,8 @@ BENCHMARK(BM_Diff1080pSubPixelShift)->Unit(benchmark::kMillisecond);
 void BM_Diff1080pWithDiffImage(benchmark::State& state) {
   const Image a = frame(1920, 1080, 0.0), b = frame(1920, 1080, 0.4);
   Image diff;
-  for (auto _ : state) benchmark::DoNotOptimize(softik::report::diff_images(a, b, {}, &diff).diff_pixels);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(softik::report::diff_images(a, b, {}, &diff).diff_pixels);
 }
 BENCHMARK(BM_Diff1080pWithDiffImage)->Unit(benchmark::kMillisecond);
 
@@ -122,7 +125,8 @@ void BM_DiffFolder300Frames320x180(benchmark::State& state) {
       std::snprintf(name, sizeof name, "frame_%05d.png", i);
       const Image f = frame(320, 180, 0.01 * i);
       const Image g = i % 10 == 0 ? frame(320, 180, 0.01 * i + 3.0) : f;
-      if (!softik::media::write_png(e / name, f).ok() || !softik::media::write_png(a / name, g).ok()) {
+      if (!softik::media::write_png(e / name, f).ok() ||
+          !softik::media::write_png(a / name, g).ok()) {
         state.SkipWithError("cannot write the frames");
         return;
       }

@@ -4,7 +4,8 @@
 // (two segments around three obstacles). Run:
 //   build/release/tests/bench/ik_bench --benchmark_min_time=0.5
 // The counter us_per_point is the mean over the whole track; the figure to compare with the
-// goals is its median over repetitions (--benchmark_repetitions=5 --benchmark_report_aggregates_only=true).
+// goals is its median over repetitions (--benchmark_repetitions=5
+// --benchmark_report_aggregates_only=true).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -105,14 +106,16 @@ Case two_segment_obstacles() {
   Case c;
   c.robot.radius_mm = 6.5;
   c.robot.segments = {segment(64.4, 6.44, 0, 140), segment(64.4, 6.44, 0, 140)};
-  c.ik.obstacles = {Obstacle::sphere({40, 0, 50}, 10.0), Obstacle::capsule({70, -40, 20}, {70, 40, 20}, 4.0),
+  c.ik.obstacles = {Obstacle::sphere({40, 0, 50}, 10.0),
+                    Obstacle::capsule({70, -40, 20}, {70, 40, 20}, 4.0),
                     Obstacle::box({-30, 0, 60}, {10, 40, 60})};
   c.ik.clearance_mm = 2.0;
   Trajectory t;
   for (int k = 0; k < 1000; ++k) {
     const double s = 2 * std::numbers::pi * k / 1000;
     t.t_s.push_back(0.01 * k);
-    t.p_mm.push_back(Eigen::Vector3d(62.0 + 6.0 * std::cos(s), 25.0 * std::sin(s), 52.0 + 12.0 * std::cos(2 * s)));
+    t.p_mm.push_back(Eigen::Vector3d(62.0 + 6.0 * std::cos(s), 25.0 * std::sin(s),
+                                     52.0 + 12.0 * std::cos(2 * s)));
   }
   c.points = t;
   return c;
@@ -120,7 +123,8 @@ Case two_segment_obstacles() {
 
 void run(benchmark::State& state, Case c, IkSolverKind solver) {
   c.ik.solver = solver;
-  const Result<Trajectory> path = c.points ? Result<Trajectory>(*c.points) : sample_trajectory(c.path);
+  const Result<Trajectory> path =
+      c.points ? Result<Trajectory>(*c.points) : sample_trajectory(c.path);
   if (!path.ok()) {
     state.SkipWithError(path.error().message.c_str());
     return;
@@ -143,8 +147,8 @@ void run(benchmark::State& state, Case c, IkSolverKind solver) {
     }
   }
   const double points = static_cast<double>(p.size());
-  state.counters["us_per_point"] = benchmark::Counter(points * 1e-6, benchmark::Counter::kIsIterationInvariantRate |
-                                                                         benchmark::Counter::kInvert);
+  state.counters["us_per_point"] = benchmark::Counter(
+      points * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.counters["converged"] = static_cast<double>(converged) / points;
   state.counters["secondary_met"] = static_cast<double>(secondary) / points;
   state.counters["max_error_mm"] = max_error;
@@ -157,29 +161,35 @@ void register_all() {
       {"sqp", IkSolverKind::Sqp}, {"dls", IkSolverKind::Dls}, {"analytic", IkSolverKind::Analytic}};
   for (const auto& [name, solver] : solvers) {
     for (int links : {1, 6, 100})
-      benchmark::RegisterBenchmark(("ik/1seg_n" + std::to_string(links) + "/" + name).c_str(),
-                                   [links, solver = solver](benchmark::State& s) { run(s, one_segment(links), solver); })
+      benchmark::RegisterBenchmark(
+          ("ik/1seg_n" + std::to_string(links) + "/" + name).c_str(),
+          [links, solver = solver](benchmark::State& s) { run(s, one_segment(links), solver); })
           ->Unit(benchmark::kMillisecond);
     if (solver == IkSolverKind::Analytic) continue;  // closed form: one segment only
-    benchmark::RegisterBenchmark((std::string("ik/2seg_3d/") + name).c_str(),
-                                 [solver = solver](benchmark::State& s) { run(s, two_segments(), solver); })
+    benchmark::RegisterBenchmark(
+        (std::string("ik/2seg_3d/") + name).c_str(),
+        [solver = solver](benchmark::State& s) { run(s, two_segments(), solver); })
         ->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark((std::string("ik/authors_3seg_flower/") + name).c_str(),
-                                 [solver = solver](benchmark::State& s) { run(s, authors_flower(), solver); })
+    benchmark::RegisterBenchmark(
+        (std::string("ik/authors_3seg_flower/") + name).c_str(),
+        [solver = solver](benchmark::State& s) { run(s, authors_flower(), solver); })
         ->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark((std::string("ik/4seg_planar/") + name).c_str(),
-                                 [solver = solver](benchmark::State& s) { run(s, four_planar(false), solver); })
+    benchmark::RegisterBenchmark(
+        (std::string("ik/4seg_planar/") + name).c_str(),
+        [solver = solver](benchmark::State& s) { run(s, four_planar(false), solver); })
         ->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark((std::string("ik/4seg_planar_tip30/") + name).c_str(),
-                                 [solver = solver](benchmark::State& s) { run(s, four_planar(true), solver); })
+    benchmark::RegisterBenchmark(
+        (std::string("ik/4seg_planar_tip30/") + name).c_str(),
+        [solver = solver](benchmark::State& s) { run(s, four_planar(true), solver); })
         ->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark((std::string("ik/4seg_planar_wide_fallback/") + name).c_str(),
-                                 [solver = solver](benchmark::State& s) { run(s, four_planar_wide_fallback(), solver); })
+    benchmark::RegisterBenchmark(
+        (std::string("ik/4seg_planar_wide_fallback/") + name).c_str(),
+        [solver = solver](benchmark::State& s) { run(s, four_planar_wide_fallback(), solver); })
         ->Unit(benchmark::kMillisecond);
   }
-  benchmark::RegisterBenchmark("ik/2seg_3_obstacles/sqp",
-                               [](benchmark::State& s) { run(s, two_segment_obstacles(), IkSolverKind::Sqp); })
-      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("ik/2seg_3_obstacles/sqp", [](benchmark::State& s) {
+    run(s, two_segment_obstacles(), IkSolverKind::Sqp);
+  })->Unit(benchmark::kMillisecond);
 }
 
 const int registered = (register_all(), 0);

@@ -30,13 +30,18 @@ void BM_PathErrorScan(benchmark::State& state) {
     const softik::core::PolylineDistance d(path);
     double worst = 0;
     for (int i = 0; i < n; ++i)
-      worst = std::max(worst, d(path[static_cast<std::size_t>(i)] + Eigen::Vector3d(0.3, 0.4, 0), static_cast<std::size_t>(i)));
+      worst = std::max(worst, d(path[static_cast<std::size_t>(i)] + Eigen::Vector3d(0.3, 0.4, 0),
+                                static_cast<std::size_t>(i)));
     benchmark::DoNotOptimize(worst);
   }
   state.SetComplexityN(n);
   state.SetItemsProcessed(state.iterations() * n);
 }
-BENCHMARK(BM_PathErrorScan)->RangeMultiplier(4)->Range(1 << 12, 1 << 22)->Complexity(benchmark::oNLogN)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PathErrorScan)
+    ->RangeMultiplier(4)
+    ->Range(1 << 12, 1 << 22)
+    ->Complexity(benchmark::oNLogN)
+    ->Unit(benchmark::kMillisecond);
 
 // The same scan without the index (every segment for every query): the quadratic reference.
 void BM_PathErrorScanBruteForce(benchmark::State& state) {
@@ -45,12 +50,18 @@ void BM_PathErrorScanBruteForce(benchmark::State& state) {
   for (auto _ : state) {
     double worst = 0;
     for (int i = 0; i < n; ++i)
-      worst = std::max(worst, softik::core::polyline_distance_brute_force(path, path[static_cast<std::size_t>(i)] + Eigen::Vector3d(0.3, 0.4, 0)));
+      worst = std::max(worst,
+                       softik::core::polyline_distance_brute_force(
+                           path, path[static_cast<std::size_t>(i)] + Eigen::Vector3d(0.3, 0.4, 0)));
     benchmark::DoNotOptimize(worst);
   }
   state.SetComplexityN(n);
 }
-BENCHMARK(BM_PathErrorScanBruteForce)->RangeMultiplier(4)->Range(1 << 10, 1 << 14)->Complexity(benchmark::oNSquared)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PathErrorScanBruteForce)
+    ->RangeMultiplier(4)
+    ->Range(1 << 10, 1 << 14)
+    ->Complexity(benchmark::oNSquared)
+    ->Unit(benchmark::kMillisecond);
 
 // A simulation's targets: 200 trajectory samples interpolated at n control steps (what
 // tracking_metrics indexes), queried at every step.
@@ -69,11 +80,16 @@ void BM_SimulationTargets(benchmark::State& state) {
     const softik::core::PolylineDistance d(targets);
     double worst = 0;
     for (int k = 0; k < n; ++k)
-      worst = std::max(worst, d(targets[static_cast<std::size_t>(k)] + Eigen::Vector3d(0.3, 0.4, 0), static_cast<std::size_t>(k)));
+      worst = std::max(worst, d(targets[static_cast<std::size_t>(k)] + Eigen::Vector3d(0.3, 0.4, 0),
+                                static_cast<std::size_t>(k)));
     benchmark::DoNotOptimize(worst);
   }
   state.SetComplexityN(n);
 }
-BENCHMARK(BM_SimulationTargets)->RangeMultiplier(4)->Range(1 << 14, 1 << 22)->Complexity(benchmark::oN)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SimulationTargets)
+    ->RangeMultiplier(4)
+    ->Range(1 << 14, 1 << 22)
+    ->Complexity(benchmark::oN)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace

@@ -27,7 +27,8 @@ namespace {
 using softik::core::Configuration;
 
 // Torsion-free chained rigid links (MATH.md 2, 5), a stand-in when core's FK is a placeholder.
-std::vector<Eigen::Vector3d> bench_nodes(const softik::core::RobotModel& m, const Configuration& q) {
+std::vector<Eigen::Vector3d> bench_nodes(const softik::core::RobotModel& m,
+                                         const Configuration& q) {
   std::vector<Eigen::Vector3d> nodes{Eigen::Vector3d::Zero()};
   Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
@@ -41,7 +42,8 @@ std::vector<Eigen::Vector3d> bench_nodes(const softik::core::RobotModel& m, cons
       nodes.push_back(p);
     }
     const Eigen::Matrix3d Rz = Eigen::AngleAxisd(ph, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    R = R * Rz * Eigen::AngleAxisd(th, Eigen::Vector3d::UnitY()).toRotationMatrix() * Rz.transpose();
+    R = R * Rz * Eigen::AngleAxisd(th, Eigen::Vector3d::UnitY()).toRotationMatrix() *
+        Rz.transpose();
   }
   return nodes;
 }
@@ -83,7 +85,8 @@ softik::render::AnimationInput bench_input() {
     in.sim_q.push_back(q);
     in.sim_tip_mm.push_back(fk(q).back());
     in.sim_error_mm.push_back((fk(q).back() - fk(q_at(t)).back()).norm());
-    in.sim_pressure_pa.push_back(Eigen::Vector3d(2e4 + 1e4 * std::sin(t), 2e4, 2e4 - 1e4 * std::sin(t)));
+    in.sim_pressure_pa.push_back(
+        Eigen::Vector3d(2e4 + 1e4 * std::sin(t), 2e4, 2e4 - 1e4 * std::sin(t)));
   }
   in.link_nodes = fk;
   in.backbone = fk;

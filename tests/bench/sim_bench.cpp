@@ -31,7 +31,8 @@ const bool kKeepHeap = [] {
 // A posture path for `segments` segments over T seconds (no IK solve: the benchmark times only
 // the simulation), targets from the FK: per segment dL = extension_mm sin(2 pi s),
 // theta = bend_rad sin(2 pi s + k), phi = 2 pi s (3D).
-IkTrack make_track(const RobotModel& m, double T, int points, double bend_rad, double extension_mm) {
+IkTrack make_track(const RobotModel& m, double T, int points, double bend_rad,
+                   double extension_mm) {
   IkTrack tr;
   for (int i = 0; i < points; ++i) {
     IkPoint p;
@@ -85,7 +86,8 @@ void run(benchmark::State& state, int segments, bool planar, double rate_hz) {
     newton += r.value().newton_iterations;
     benchmark::DoNotOptimize(r.value().q.back());
     rms = summarize(r.value(), cfg).rms_error_mm;
-    saturated = static_cast<double>(r.value().saturated_steps) / static_cast<double>(r.value().size());
+    saturated =
+        static_cast<double>(r.value().saturated_steps) / static_cast<double>(r.value().size());
   }
   state.counters["real_time_factor"] = simulated / wall;
   state.counters["us_per_step"] = 1e6 * wall / static_cast<double>(steps);

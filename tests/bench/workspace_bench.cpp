@@ -53,7 +53,8 @@ void kernel_loop(benchmark::State& state, const RobotModel& m) {
   const WorkspaceKernel kernel(m);
   const LowDiscrepancySequence seq(kernel.space().dimension());
   WorkspaceKernel::Scratch scratch = kernel.make_scratch();
-  std::vector<double> u(static_cast<std::size_t>(seq.dimension())), q(static_cast<std::size_t>(3 * m.segment_count()));
+  std::vector<double> u(static_cast<std::size_t>(seq.dimension())),
+      q(static_cast<std::size_t>(3 * m.segment_count()));
   std::uint64_t n = 0;
   double sink = 0.0;
   for (auto _ : state) {
@@ -83,7 +84,8 @@ void sampler(benchmark::State& state, const RobotModel& m) {
   }
   state.SetItemsProcessed(state.iterations() * o.samples);
   // The sampling pass alone (without the measures), samples per second
-  state.counters["sampling_per_s"] = static_cast<double>(state.iterations() * o.samples) / sampling_s;
+  state.counters["sampling_per_s"] =
+      static_cast<double>(state.iterations() * o.samples) / sampling_s;
 }
 
 void BM_Sampler_OneSegment3d(benchmark::State& state) { sampler(state, one_segment_3d()); }
@@ -130,8 +132,10 @@ void BM_Command_Default(benchmark::State& state) {
   }
   self[n] = '\0';
   const std::filesystem::path bin = std::filesystem::path(self).parent_path() / "../../app/softik";
-  const std::filesystem::path out = std::filesystem::temp_directory_path() / "softik-workspace-bench";
-  const std::string cmd = "'" + bin.string() + "' workspace -o '" + out.string() + "' >/dev/null 2>&1";
+  const std::filesystem::path out =
+      std::filesystem::temp_directory_path() / "softik-workspace-bench";
+  const std::string cmd =
+      "'" + bin.string() + "' workspace -o '" + out.string() + "' >/dev/null 2>&1";
   for (auto _ : state)
     if (std::system(cmd.c_str()) != 0) {
       state.SkipWithError(("failed: " + cmd).c_str());
@@ -143,8 +147,18 @@ void BM_Command_Default(benchmark::State& state) {
 BENCHMARK(BM_Kernel_OneSegment3d);
 BENCHMARK(BM_Kernel_FourPlanar);
 BENCHMARK(BM_Kernel_TwoSegments3d);
-BENCHMARK(BM_Sampler_OneSegment3d)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Sampler_FourPlanar)->ArgName("threads")->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Sampler_OneSegment3d)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_Sampler_FourPlanar)
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK(BM_RunStage_OneSegment3d)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RunStage_TwoSegments3d)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RunStage_FourPlanar)->Unit(benchmark::kMillisecond)->UseRealTime();

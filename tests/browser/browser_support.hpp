@@ -38,7 +38,8 @@ inline std::filesystem::path browser_deps(std::string* why) {
   namespace fs = std::filesystem;
   for (const char* tool : {"chromium", "java", "node", "npm"})
     if (browser_sh(std::string("command -v ") + tool).code != 0) {
-      *why = std::string(tool) + " is not installed (.ci/packages.txt lists chromium and default-jre-headless)";
+      *why = std::string(tool) +
+             " is not installed (.ci/packages.txt lists chromium and default-jre-headless)";
       return {};
     }
   // Its own folder: the run report's browser test (another test executable) installs into
@@ -48,10 +49,12 @@ inline std::filesystem::path browser_deps(std::string* why) {
   fs::create_directories(deps);
   for (const char* f : {"package.json", "package-lock.json", "check_report.mjs", "check_pages.mjs"})
     fs::copy_file(src / f, deps / f, fs::copy_options::overwrite_existing);
-  if (!fs::exists(deps / "node_modules/vnu-jar/build/dist/vnu.jar") || !fs::exists(deps / "node_modules/puppeteer-core")) {
+  if (!fs::exists(deps / "node_modules/vnu-jar/build/dist/vnu.jar") ||
+      !fs::exists(deps / "node_modules/puppeteer-core")) {
     // Under a lock: ctest runs tests of one executable in parallel too
     const BrowserRun npm = browser_sh(
-        "cd " + browser_q(deps) + " && flock .npm.lock sh -c 'if [ ! -e node_modules/vnu-jar/build/dist/vnu.jar ] || "
+        "cd " + browser_q(deps) +
+        " && flock .npm.lock sh -c 'if [ ! -e node_modules/vnu-jar/build/dist/vnu.jar ] || "
         "[ ! -e node_modules/puppeteer-core ]; then PUPPETEER_SKIP_DOWNLOAD=1 npm ci --no-audit --no-fund >npm.log 2>&1; fi'");
     if (npm.code != 0) {
       *why = "npm ci failed (no registry?): see " + (deps / "npm.log").string();
@@ -65,27 +68,34 @@ inline std::filesystem::path browser_deps(std::string* why) {
 inline BrowserRun check_pages(const std::filesystem::path& deps, const std::filesystem::path& shots,
                               const std::vector<std::filesystem::path>& pages) {
   std::filesystem::create_directories(shots);
-  std::string cmd = "node " + browser_q(deps / "check_pages.mjs") + " " + browser_q(shots) + " 1280,420";
+  std::string cmd =
+      "node " + browser_q(deps / "check_pages.mjs") + " " + browser_q(shots) + " 1280,420";
   for (const auto& p : pages) cmd += " " + browser_q(p);
   return browser_sh(cmd);
 }
 
 // The Nu checker on the pages: exit 0 and no output when they are valid HTML.
-inline BrowserRun nu_check(const std::filesystem::path& deps, const std::vector<std::filesystem::path>& pages) {
-  std::string cmd = "java -jar " + browser_q(deps / "node_modules/vnu-jar/build/dist/vnu.jar") + " --errors-only";
+inline BrowserRun nu_check(const std::filesystem::path& deps,
+                           const std::vector<std::filesystem::path>& pages) {
+  std::string cmd =
+      "java -jar " + browser_q(deps / "node_modules/vnu-jar/build/dist/vnu.jar") + " --errors-only";
   for (const auto& p : pages) cmd += " " + browser_q(p);
   return browser_sh(cmd);
 }
 
 // What check_pages.mjs found wrong on any page, one line per problem ("" when nothing).
 inline std::string page_problems(const std::string& check_pages_json) {
-  const auto j = nlohmann::json::parse(check_pages_json.substr(std::min(check_pages_json.find('{'), check_pages_json.size())),
-                                       nullptr, false);
-  if (j.is_discarded() || !j.contains("pages")) return "no JSON from check_pages.mjs: " + check_pages_json;
+  const auto j = nlohmann::json::parse(
+      check_pages_json.substr(std::min(check_pages_json.find('{'), check_pages_json.size())),
+      nullptr, false);
+  if (j.is_discarded() || !j.contains("pages"))
+    return "no JSON from check_pages.mjs: " + check_pages_json;
   std::string problems;
   for (const auto& r : j["pages"]) {
-    const std::string where = r["page"].get<std::string>() + " at " + std::to_string(r["width"].get<int>()) + " px: ";
-    if (r["scrolls"].get<bool>()) problems += where + "scrolls sideways (" + r["scroll_width"].dump() + " px)\n";
+    const std::string where =
+        r["page"].get<std::string>() + " at " + std::to_string(r["width"].get<int>()) + " px: ";
+    if (r["scrolls"].get<bool>())
+      problems += where + "scrolls sideways (" + r["scroll_width"].dump() + " px)\n";
     for (const char* k : {"broken_images", "console_errors", "page_errors", "failed"})
       if (!r[k].empty()) problems += where + k + " " + r[k].dump() + "\n";
   }

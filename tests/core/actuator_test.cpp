@@ -1,4 +1,5 @@
-// The bellows' input map (the authors' rows), the pressure schedule's interpolation, the delay line.
+// The bellows' input map (the authors' rows), the pressure schedule's interpolation, the delay
+// line.
 #include "core/actuator.hpp"
 
 #include <gtest/gtest.h>

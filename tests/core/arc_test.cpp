@@ -11,7 +11,6 @@
 namespace softik::core {
 namespace {
 
-
 TEST(Arc, DriftFactorSineFormMatchesCosineFormAndIsAccurateNearZero) {
   for (int n : {1, 2, 6, 100}) {
     for (double th : {0.3, 1.0, 2.4, -1.7}) {
@@ -35,18 +34,25 @@ TEST(Arc, ShapeSeriesJoinsClosedFormSmoothly) {
   // Both sides of the series threshold agree with the closed form to rounding
   for (double t : {0.0099999, 0.0100001, -0.0099999}) {
     const ArcShape a = arc_shape(t);
-    EXPECT_NEAR(a.g, static_cast<double>((1.0L - std::cos(static_cast<long double>(t))) / t), 1e-16);
+    EXPECT_NEAR(a.g, static_cast<double>((1.0L - std::cos(static_cast<long double>(t))) / t),
+                1e-16);
     EXPECT_NEAR(a.h, std::sin(t) / t, 1e-15);
     EXPECT_NEAR(a.dg, (t * std::sin(t) - (1 - std::cos(t))) / (t * t), 1e-9);
     EXPECT_NEAR(a.dh, (t * std::cos(t) - std::sin(t)) / (t * t), 1e-9);
   }
-  EXPECT_NEAR(drift_factor_derivative(0.5, 6), (drift_factor(0.5 + 1e-6, 6) - drift_factor(0.5 - 1e-6, 6)) / 2e-6, 1e-9);
-  EXPECT_NEAR(drift_factor_derivative(1e-4, 6), (drift_factor(1e-4 + 1e-6, 6) - drift_factor(1e-4 - 1e-6, 6)) / 2e-6, 1e-9);
+  EXPECT_NEAR(drift_factor_derivative(0.5, 6),
+              (drift_factor(0.5 + 1e-6, 6) - drift_factor(0.5 - 1e-6, 6)) / 2e-6, 1e-9);
+  EXPECT_NEAR(drift_factor_derivative(1e-4, 6),
+              (drift_factor(1e-4 + 1e-6, 6) - drift_factor(1e-4 - 1e-6, 6)) / 2e-6, 1e-9);
 }
 
 TEST(Arc, SegmentLocalRotationIsTheConventionsProductAndDerivativesMatchFiniteDifferences) {
-  const auto rz = [](double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); };
-  const auto ry = [](double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix(); };
+  const auto rz = [](double a) {
+    return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  };
+  const auto ry = [](double a) {
+    return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  };
   for (Convention conv : {Convention::Pcc, Convention::Paper}) {
     for (bool compensate : {true, false}) {
       RobotModel m;
@@ -56,8 +62,9 @@ TEST(Arc, SegmentLocalRotationIsTheConventionsProductAndDerivativesMatchFiniteDi
       const double dL = 2.5, theta = 1.1, phi = -0.7, h = 1e-6;
       SegmentLocal s, a, b;
       segment_local(m, 0, dL, theta, phi, true, &s);
-      const Eigen::Matrix3d expected =
-          conv == Convention::Pcc ? Eigen::Matrix3d(rz(phi) * ry(theta) * rz(-phi)) : Eigen::Matrix3d(rz(phi) * ry(theta));
+      const Eigen::Matrix3d expected = conv == Convention::Pcc
+                                           ? Eigen::Matrix3d(rz(phi) * ry(theta) * rz(-phi))
+                                           : Eigen::Matrix3d(rz(phi) * ry(theta));
       EXPECT_LE((s.R - expected).norm(), 1e-14);
       segment_local(m, 0, dL, theta + h, phi, false, &a);
       segment_local(m, 0, dL, theta - h, phi, false, &b);

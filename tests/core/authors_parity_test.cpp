@@ -147,25 +147,33 @@ TEST(AuthorsParity, LagrangianTermsCreepAndInputMapMatchTheCode) {
     for (int i = 0; i < 6; ++i) {
       const double ours = d.M(lower[i][0], lower[i][1]);
       const double scale = std::sqrt(diag[lower[i][0]] * diag[lower[i][1]]);
-      worst[0] = std::max(worst[0], worst_relative(&ours, &c.M[i], 1, 1e-12 * scale, 1e-6, at + " M"));
+      worst[0] =
+          std::max(worst[0], worst_relative(&ours, &c.M[i], 1, 1e-12 * scale, 1e-6, at + " M"));
       EXPECT_EQ(d.M(lower[i][0], lower[i][1]), d.M(lower[i][1], lower[i][0]));
     }
     auto floor_of = [](const double* v) {
       return 1e-12 * std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) + 1e-300;
     };
-    worst[1] = std::max(worst[1], worst_relative(d.Cqd.data(), c.Cqd, 3, floor_of(c.Cqd), 1e-6, at + " C qd"));
-    worst[2] = std::max(worst[2], worst_relative(d.G.data(), c.G, 3, floor_of(c.G), 1e-6, at + " G"));
-    worst[3] = std::max(worst[3], worst_relative(d.Kq.data(), c.Kq, 3, floor_of(c.Kq), 1e-6, at + " K q"));
+    worst[1] = std::max(
+        worst[1], worst_relative(d.Cqd.data(), c.Cqd, 3, floor_of(c.Cqd), 1e-6, at + " C qd"));
+    worst[2] =
+        std::max(worst[2], worst_relative(d.G.data(), c.G, 3, floor_of(c.G), 1e-6, at + " G"));
+    worst[3] =
+        std::max(worst[3], worst_relative(d.Kq.data(), c.Kq, 3, floor_of(c.Kq), 1e-6, at + " K q"));
     Eigen::Vector3d force, rate;
     for (int j = 0; j < 3; ++j) {
       force[j] = dyn.creep_gain()[j] * lam[j];
       rate[j] = -dyn.creep_decay()[j] * lam[j] - dyn.creep_coupling()[j] * qd[j];
     }
-    worst[4] = std::max(worst[4], worst_relative(force.data(), c.creep_force, 3, 1e-300, 1e-12, at + " creep force"));
-    worst[5] = std::max(worst[5], worst_relative(rate.data(), c.creep_rate, 3, 1e-300, 1e-12, at + " creep rate"));
+    worst[4] = std::max(worst[4], worst_relative(force.data(), c.creep_force, 3, 1e-300, 1e-12,
+                                                 at + " creep force"));
+    worst[5] = std::max(
+        worst[5], worst_relative(rate.data(), c.creep_rate, 3, 1e-300, 1e-12, at + " creep rate"));
     const Eigen::Vector3d tip = dyn.tip_position_m(q);
-    worst[6] = std::max(worst[6], worst_relative(tip.data(), c.tip, 3, floor_of(c.tip), 1e-6, at + " tip"));
-    worst[7] = std::max(worst[7], worst_relative(&d.gravity_energy, &c.Vg, 1, 1e-300, 1e-6, at + " V_g"));
+    worst[6] = std::max(worst[6],
+                        worst_relative(tip.data(), c.tip, 3, floor_of(c.tip), 1e-6, at + " tip"));
+    worst[7] =
+        std::max(worst[7], worst_relative(&d.gravity_energy, &c.Vg, 1, 1e-300, 1e-6, at + " V_g"));
   }
   const char* names[8] = {"M", "C qd", "G", "K q", "creep force", "creep rate", "tip", "V_g"};
   for (int i = 0; i < 8; ++i) {
@@ -173,9 +181,15 @@ TEST(AuthorsParity, LagrangianTermsCreepAndInputMapMatchTheCode) {
     RecordProperty(std::string("max_rel_diff_") + names[i], std::to_string(worst[i]));
   }
   // The input map: val_1_link_openloop.m's H, row by row.
-  const double code_H[9] = {2.34e-07, 2.34e-07, 2.34e-07, 0, 1.3856406460551019e-08,
-                            -1.3856406460551014e-08, -1.6000000000000001e-08,
-                            7.9999999999999972e-09, 8.0000000000000071e-09};
+  const double code_H[9] = {2.34e-07,
+                            2.34e-07,
+                            2.34e-07,
+                            0,
+                            1.3856406460551019e-08,
+                            -1.3856406460551014e-08,
+                            -1.6000000000000001e-08,
+                            7.9999999999999972e-09,
+                            8.0000000000000071e-09};
   const Eigen::MatrixXd H = input_map(ActuatorConfig{}, 1, false);
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c)
@@ -191,11 +205,13 @@ TEST(AuthorsParity, DefaultQuadratureIsCloseToTheExactIntegrals) {
   DynamicsData d(dyn);
   double worst_m = 0.0, worst_g = 0.0, worst_c = 0.0;
   for (const CodeCase& c : kCases) {
-    dyn.evaluate(Eigen::Vector3d(c.q[0], c.q[1], c.q[2]), Eigen::Vector3d(c.qd[0], c.qd[1], c.qd[2]),
+    dyn.evaluate(Eigen::Vector3d(c.q[0], c.q[1], c.q[2]),
+                 Eigen::Vector3d(c.qd[0], c.qd[1], c.qd[2]),
                  PccDynamics::kMass | PccDynamics::kCoriolis, d);
     const double m_diag[3] = {d.M(0, 0), d.M(1, 1), d.M(2, 2)};
     const double code_diag[3] = {c.M[0], c.M[3], c.M[5]};
-    for (int i = 0; i < 3; ++i) worst_m = std::max(worst_m, std::abs(m_diag[i] / code_diag[i] - 1.0));
+    for (int i = 0; i < 3; ++i)
+      worst_m = std::max(worst_m, std::abs(m_diag[i] / code_diag[i] - 1.0));
     const double gn = std::hypot(c.G[0], std::hypot(c.G[1], c.G[2]));
     const double cn = std::hypot(c.Cqd[0], std::hypot(c.Cqd[1], c.Cqd[2]));
     for (int i = 0; i < 3; ++i) {
@@ -203,18 +219,19 @@ TEST(AuthorsParity, DefaultQuadratureIsCloseToTheExactIntegrals) {
       worst_c = std::max(worst_c, std::abs(d.Cqd[i] - c.Cqd[i]) / cn);
     }
   }
-  std::printf("4 points: M diagonal %.1e, G %.1e, C qd %.1e (relative)\n", worst_m, worst_g, worst_c);
+  std::printf("4 points: M diagonal %.1e, G %.1e, C qd %.1e (relative)\n", worst_m, worst_g,
+              worst_c);
   EXPECT_LT(worst_m, 1e-4);
   EXPECT_LT(worst_g, 1e-5);
   EXPECT_LT(worst_c, 1e-4);
 }
 
-// Static equilibria of the code under constant pressures: K(q) q + G(q) = H u solved with the code's
-// computeLagrangian (Newton, finite-difference Jacobian, to |r| < 1e-18) at Sstep = 100, 200, 400,
-// the tip p from the same integration, Richardson-extrapolated from 200 and 400 (the 200 -> 400
-// change is 1.5e-5 mm). The code's equilibrium for [20, 0, 0] kPa bends l0 |kappa| = 18.25 deg
-// toward phi = -90 deg; [10, 10, 10] stays straight (eps = 3.41e-5); [30, 10, 20] bends 17.73 deg
-// toward -120 deg.
+// Static equilibria of the code under constant pressures: K(q) q + G(q) = H u solved with the
+// code's computeLagrangian (Newton, finite-difference Jacobian, to |r| < 1e-18) at Sstep = 100,
+// 200, 400, the tip p from the same integration, Richardson-extrapolated from 200 and 400 (the 200
+// -> 400 change is 1.5e-5 mm). The code's equilibrium for [20, 0, 0] kPa bends l0 |kappa| = 18.25
+// deg toward phi = -90 deg; [10, 10, 10] stays straight (eps = 3.41e-5); [30, 10, 20] bends 17.73
+// deg toward -120 deg.
 struct CodeEquilibrium {
   double u_kpa[3];
   double tip_mm[3];
@@ -258,7 +275,8 @@ TEST(AuthorsParity, StaticEquilibriaUnderConstantPressuresAreTheCodes) {
     ASSERT_LT(residual(q).norm(), 1e-15);
     const Eigen::Vector3d code(e.tip_mm[0], e.tip_mm[1], e.tip_mm[2]);
     const Eigen::Vector3d ours = 1e3 * dyn.tip_position_m(q);
-    EXPECT_LT((ours - code).norm(), 0.01) << "u = " << u.transpose() << " ours " << ours.transpose();
+    EXPECT_LT((ours - code).norm(), 0.01)
+        << "u = " << u.transpose() << " ours " << ours.transpose();
     // The simulated rest state.
     cfg.pressures.t_s = {0.0, 4.0};
     cfg.pressures.u_pa = StateRows{u, u};
@@ -267,8 +285,9 @@ TEST(AuthorsParity, StaticEquilibriaUnderConstantPressuresAreTheCodes) {
     ASSERT_FALSE(r.value().failed) << r.value().failure;
     const Eigen::Vector3d sim = r.value().tip_mm.back();
     EXPECT_LT((sim - code).norm(), 0.01) << "simulated " << sim.transpose();
-    std::printf("u = [%g, %g, %g] kPa: |ours - code| = %.2e mm (static), %.2e mm (simulated, 4 s)\n",
-                e.u_kpa[0], e.u_kpa[1], e.u_kpa[2], (ours - code).norm(), (sim - code).norm());
+    std::printf(
+        "u = [%g, %g, %g] kPa: |ours - code| = %.2e mm (static), %.2e mm (simulated, 4 s)\n",
+        e.u_kpa[0], e.u_kpa[1], e.u_kpa[2], (ours - code).norm(), (sim - code).norm());
   }
 }
 

@@ -32,12 +32,14 @@ Configuration random_posture(const RobotModel& m, std::mt19937& rng) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   Configuration q(3 * m.segment_count());
   for (int i = 0; i < m.segment_count(); ++i)
-    q.segment(3 * i, 3) << -5 + 10 * u(rng), (m.planar() ? -2 + 4 * u(rng) : 2 * u(rng)), m.planar() ? 0.0 : 6 * u(rng);
+    q.segment(3 * i, 3) << -5 + 10 * u(rng), (m.planar() ? -2 + 4 * u(rng) : 2 * u(rng)),
+        m.planar() ? 0.0 : 6 * u(rng);
   return q;
 }
 
 std::vector<Obstacle> obstacles() {
-  return {Obstacle::sphere({30, 10, 90}, 12.0), Obstacle::capsule({-40, -40, 60}, {40, -20, 70}, 5.0),
+  return {Obstacle::sphere({30, 10, 90}, 12.0),
+          Obstacle::capsule({-40, -40, 60}, {40, -20, 70}, 5.0),
           Obstacle::box({-30, 20, 100}, {20, 30, 15}), Obstacle::plane({0, 0, -20}, {0, 0, 1})};
 }
 
@@ -56,9 +58,9 @@ TEST(Clearance, NearestGapsEqualAnIndependentCapsuleDistanceOverEveryLink) {
         for (int o = 0; o < 4; ++o) {
           std::vector<double> all;
           for (int k = 0; k < body.links(); ++k)
-            all.push_back(collision_reference::reference_gap(obstacles()[static_cast<std::size_t>(o)],
-                                                             nodes[static_cast<std::size_t>(k)],
-                                                             nodes[static_cast<std::size_t>(k + 1)], 4.0));
+            all.push_back(collision_reference::reference_gap(
+                obstacles()[static_cast<std::size_t>(o)], nodes[static_cast<std::size_t>(k)],
+                nodes[static_cast<std::size_t>(k + 1)], 4.0));
           std::sort(all.begin(), all.end());
           smallest = std::min(smallest, all[0]);
           for (int r = 0; r < nearest; ++r) {

@@ -13,7 +13,8 @@ namespace softik::core::collision_reference {
 // Independent signed distances of a point (no shared code with collision.cpp).
 inline double reference_distance(const Obstacle& o, const Eigen::Vector3d& p) {
   switch (o.kind) {
-    case ObstacleKind::Sphere: return (p - o.center_mm).norm() - o.radius_mm;
+    case ObstacleKind::Sphere:
+      return (p - o.center_mm).norm() - o.radius_mm;
     case ObstacleKind::Capsule: {
       // Projection on the axis, clamped to its ends
       const Eigen::Vector3d axis = o.b_mm - o.a_mm;
@@ -34,12 +35,14 @@ inline double reference_distance(const Obstacle& o, const Eigen::Vector3d& p) {
       for (int k = 0; k < 3; ++k) depth = std::min(depth, half[k] - std::abs(local[k]));
       return -depth;
     }
-    case ObstacleKind::Plane: return o.normal.normalized().dot(p - o.point_mm);
+    case ObstacleKind::Plane:
+      return o.normal.normalized().dot(p - o.point_mm);
   }
   return 0.0;
 }
 
-inline double reference_gap(const Obstacle& o, const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r) {
+inline double reference_gap(const Obstacle& o, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                            double r) {
   const auto f = [&](double t) { return reference_distance(o, a + t * (b - a)); };
   // Convex in t: the best of a grid brackets the minimiser within one grid step either side
   const int samples = 400;

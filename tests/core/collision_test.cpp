@@ -8,8 +8,8 @@
 #include <cmath>
 #include <random>
 
-#include "core/collision.hpp"
 #include "collision_reference.hpp"
+#include "core/collision.hpp"
 
 namespace softik::core {
 namespace {
@@ -18,15 +18,16 @@ using collision_reference::reference_distance;
 using collision_reference::reference_gap;
 
 Eigen::Matrix3d rotation(double a, double b, double c) {
-  return (Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(b, Eigen::Vector3d::UnitY()) *
+  return (Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(b, Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(c, Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
 }
 
 std::vector<Obstacle> zoo() {
   return {Obstacle::sphere({10, -5, 20}, 8.0), Obstacle::capsule({-10, 0, 30}, {15, 10, 25}, 4.0),
-          Obstacle::box({5, 5, 15}, {12, 8, 20}, rotation(0.4, -0.3, 0.2)), Obstacle::box({0, 0, 10}, {6, 6, 6}),
-          Obstacle::plane({0, 0, -3}, {0.2, 0.1, 1.0})};
+          Obstacle::box({5, 5, 15}, {12, 8, 20}, rotation(0.4, -0.3, 0.2)),
+          Obstacle::box({0, 0, 10}, {6, 6, 6}), Obstacle::plane({0, 0, -3}, {0.2, 0.1, 1.0})};
 }
 
 TEST(Collision, CapsuleGapsEqualAnIndependentDenseComputation) {
@@ -72,8 +73,9 @@ TEST(Collision, CapsuleGapGradientMatchesCentralDifferences) {
       // Away from kinks (a closest point switching face or end) the two agree closely; a
       // plane's tie between equal ends is the only kink random segments hit with some chance
       if ((fa - g.d_a).norm() + (fb - g.d_b).norm() > 1e-5) {
-        ADD_FAILURE() << to_string(o.kind) << " trial " << trial << " analytic " << g.d_a.transpose() << " | "
-                      << g.d_b.transpose() << " fd " << fa.transpose() << " | " << fb.transpose();
+        ADD_FAILURE() << to_string(o.kind) << " trial " << trial << " analytic "
+                      << g.d_a.transpose() << " | " << g.d_b.transpose() << " fd " << fa.transpose()
+                      << " | " << fb.transpose();
       }
       ++checked;
     }
@@ -97,7 +99,8 @@ TEST(Collision, SignedDistanceIsNegativeInsideAndItsGradientIsTheOutwardNormal) 
 }
 
 TEST(Collision, ValidationNamesTheObstacleHoldingTheBaseAndBadParameters) {
-  std::vector<Obstacle> obstacles = {Obstacle::sphere({40, 0, 50}, 10), Obstacle::plane({0, 0, 0}, {0, 0, 1})};
+  std::vector<Obstacle> obstacles = {Obstacle::sphere({40, 0, 50}, 10),
+                                     Obstacle::plane({0, 0, 0}, {0, 0, 1})};
   EXPECT_TRUE(validate_obstacles(obstacles).ok());  // a floor through the base is allowed
   obstacles.push_back(Obstacle::box({0, 0, 0}, {4, 4, 4}));
   const Status s = validate_obstacles(obstacles);
@@ -106,7 +109,9 @@ TEST(Collision, ValidationNamesTheObstacleHoldingTheBaseAndBadParameters) {
   EXPECT_EQ(s.error().message, "obstacles[2] (box): the robot's base (the origin) is inside it");
   EXPECT_FALSE(validate_obstacles({Obstacle::sphere({0, 0, 50}, 0.0)}).ok());
   EXPECT_FALSE(validate_obstacles({Obstacle::plane({0, 0, -1}, {0, 0, 0})}).ok());
-  EXPECT_FALSE(validate_obstacles({Obstacle::box({0, 0, 50}, {1, 1, 1}, 2.0 * Eigen::Matrix3d::Identity())}).ok());
+  EXPECT_FALSE(
+      validate_obstacles({Obstacle::box({0, 0, 50}, {1, 1, 1}, 2.0 * Eigen::Matrix3d::Identity())})
+          .ok());
   EXPECT_FALSE(validate_obstacles({Obstacle::capsule({-5, 0, 0}, {5, 0, 0}, 1.0)}).ok());
 }
 

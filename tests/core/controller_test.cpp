@@ -17,7 +17,8 @@ namespace {
 
 TEST(Reference, InterpolatesLinearlyAndClampsOutsideItsSpan) {
   std::vector<double> t = {0.0, 1.0, 3.0};
-  std::vector<Eigen::VectorXd> q = {Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 2), Eigen::Vector2d(3, 2)};
+  std::vector<Eigen::VectorXd> q = {Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 2),
+                                    Eigen::Vector2d(3, 2)};
   Reference ref(t, q);
   Eigen::VectorXd a, b, c;
   ref.at(0.5, a, b, c);
@@ -99,7 +100,8 @@ TEST(Feedforward, IsTheReferencesInverseDynamics) {
   m.segments.assign(1, SegmentSpec{});
   PccDynamics dyn(m, DynamicsConfig{});
   DynamicsData d(dyn), ref(dyn);
-  const Eigen::VectorXd qr = Eigen::Vector3d(0.01, 8.0, -3.0), qdr = Eigen::Vector3d(0.2, -20.0, 15.0);
+  const Eigen::VectorXd qr = Eigen::Vector3d(0.01, 8.0, -3.0),
+                        qdr = Eigen::Vector3d(0.2, -20.0, 15.0);
   const Eigen::VectorXd lam = Eigen::Vector3d(1e-3, -2e-3, 4e-3);
   dyn.evaluate(qr, qdr, PccDynamics::kCoriolis, ref);
   ControllerConfig c;
@@ -166,7 +168,8 @@ IkTrack circle_track(const RobotModel& m, double T, int points) {
     const double theta = 2.0 * std::atan2(r, z), R = (r * r + z * z) / (2 * r);
     p.q = Configuration(3);
     p.q << R * theta - m.segments[0].length_mm, theta, 2.0 * M_PI * p.t_s;
-    p.target_mm = Eigen::Vector3d(r * std::cos(2 * M_PI * p.t_s), r * std::sin(2 * M_PI * p.t_s), z);
+    p.target_mm =
+        Eigen::Vector3d(r * std::cos(2 * M_PI * p.t_s), r * std::sin(2 * M_PI * p.t_s), z);
     p.tip_mm = tip_position(m, p.q);
     p.converged = true;
     track.points.push_back(p);
@@ -198,10 +201,11 @@ TEST(ClosedLoop, DefaultsTrackA1HzCircleWithinOnePercentOfTheLength) {
     if (i >= log.size() / 2) steady = std::max(steady, e);
     peak_pa = std::max(peak_pa, log.u_pa[i].cwiseAbs().maxCoeff());
   }
-  std::printf("1 Hz circle, defaults: max error %.4f mm (start transient: at rest on a reference "
-              "moving at 126 mm/s), %.4f mm over the second half (%.3f %% of %.2f mm), peak |u| "
-              "%.1f kPa\n",
-              worst, steady, 100 * steady / log.max_length_mm, log.max_length_mm, peak_pa * 1e-3);
+  std::printf(
+      "1 Hz circle, defaults: max error %.4f mm (start transient: at rest on a reference "
+      "moving at 126 mm/s), %.4f mm over the second half (%.3f %% of %.2f mm), peak |u| "
+      "%.1f kPa\n",
+      worst, steady, 100 * steady / log.max_length_mm, log.max_length_mm, peak_pa * 1e-3);
   EXPECT_LT(steady, 0.01 * log.max_length_mm);
 }
 
@@ -231,9 +235,10 @@ TEST(ClosedLoop, FullFeedforwardRemovesTheLagOfAFastCircle) {
   };
   const double e_static = steady_max(Feedforward::Static);
   const double e_full = steady_max(Feedforward::Full);
-  std::printf("1 Hz circle at 250 Hz, second half: static %.3f mm, full %.4f mm\n", e_static, e_full);
+  std::printf("1 Hz circle at 250 Hz, second half: static %.3f mm, full %.4f mm\n", e_static,
+              e_full);
   EXPECT_GT(e_static, 1.0);  // mm: the lag the paper's law shows
-  EXPECT_LT(e_full, 0.3);  // measured 0.22 mm: the zero-order hold of 4 ms
+  EXPECT_LT(e_full, 0.3);    // measured 0.22 mm: the zero-order hold of 4 ms
   EXPECT_LT(e_full, 0.1 * e_static);
   // Without the reference's rates there is nothing to feed forward: refused, not ignored.
   cfg.controller.reference_rates = false;

@@ -1,5 +1,6 @@
-// The arc of core/dynamics_arc.hpp: its functions E1..E3, Gauss-Legendre nodes, and the arc point (position,
-// tangent, rotation, Jacobian columns) against the circle's closed form and finite differences.
+// The arc of core/dynamics_arc.hpp: its functions E1..E3, Gauss-Legendre nodes, and the arc point
+// (position, tangent, rotation, Jacobian columns) against the circle's closed form and finite
+// differences.
 #include "core/dynamics_arc.hpp"
 
 #include <gtest/gtest.h>
@@ -52,8 +53,9 @@ TEST(ArcPoint, IsTheCircularArcOfTheRestLengthCurvature) {
   // s |kappa| and has length (1 + eps) s: p = (1 + eps) (s / a) [cos phi (1 - cos a),
   // sin phi (1 - cos a), sin a], a = s |kappa|, t = [cos phi sin a, sin phi sin a, cos a].
   for (double s : {0.01, 0.064}) {
-    for (const auto& k : {std::array<double, 3>{0.05, 12.0, -7.0}, std::array<double, 3>{-0.1, -30.0, 25.0},
-                          std::array<double, 3>{0.02, 1e-9, 0.0}}) {
+    for (const auto& k :
+         {std::array<double, 3>{0.05, 12.0, -7.0}, std::array<double, 3>{-0.1, -30.0, 25.0},
+          std::array<double, 3>{0.02, 1e-9, 0.0}}) {
       ArcPoint<double> ap;
       arc_point(s, k[0], k[1], k[2], ap, true, true);
       const double r = std::hypot(k[1], k[2]), a = s * r, phi = std::atan2(k[2], k[1]);

@@ -66,7 +66,8 @@ TEST(PccDynamics, StraightSegmentMassMatrixMatchesClosedFormInBothConventions) {
       const double mc_ = code ? m0 / (1 + eps) : m0;
       const double rho = code ? 1.0 / (l0 * (1 + eps)) : 1.0;
       EXPECT_NEAR(d.M(0, 0), mc_ * l0 * l0 / 3, 1e-15 * d.M(0, 0));
-      const double mk = mc_ * ((1 + eps) * (1 + eps) * std::pow(l0, 4) / 20 + rho * r * r / 4 * l0 * l0 / 3);
+      const double mk =
+          mc_ * ((1 + eps) * (1 + eps) * std::pow(l0, 4) / 20 + rho * r * r / 4 * l0 * l0 / 3);
       EXPECT_NEAR(d.M(1, 1), mk, 1e-14 * mk);
       EXPECT_NEAR(d.M(2, 2), mk, 1e-14 * mk);
       EXPECT_NEAR(d.M(0, 1), 0.0, 1e-20);
@@ -85,10 +86,12 @@ TEST(PccDynamics, MassMatrixIsSymmetricPositiveDefinite) {
         p.mass_convention = mc;
         PccDynamics dyn(robot(segs, planar), p);
         for (unsigned seed = 1; seed <= 5; ++seed) {
-          const Eigen::MatrixXd M = mass_matrix(dyn, random_state(dyn.dof(), dyn.vars_per_segment(), seed));
+          const Eigen::MatrixXd M =
+              mass_matrix(dyn, random_state(dyn.dof(), dyn.vars_per_segment(), seed));
           EXPECT_LT((M - M.transpose()).norm(), 1e-15 * M.norm());
           Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(M);
-          EXPECT_GT(es.eigenvalues().minCoeff(), 0.0) << "segments " << segs << " planar " << planar;
+          EXPECT_GT(es.eigenvalues().minCoeff(), 0.0)
+              << "segments " << segs << " planar " << planar;
         }
       }
     }
@@ -98,7 +101,8 @@ TEST(PccDynamics, MassMatrixIsSymmetricPositiveDefinite) {
 // C qd of a kinetic energy 1/2 qd^T Mf(q) qd: Mf-dot qd - 1/2 d/dq (qd^T Mf qd), by central
 // differences of Mf.
 template <class MassOf>
-Eigen::VectorXd lagrangian_coriolis(MassOf&& Mf, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+Eigen::VectorXd lagrangian_coriolis(MassOf&& Mf, const Eigen::VectorXd& q,
+                                    const Eigen::VectorXd& qd) {
   const int n = static_cast<int>(q.size());
   const double d = 1e-6;
   Eigen::VectorXd c = (Mf(q + d * qd) - Mf(q - d * qd)) / (2 * d) * qd;
@@ -129,7 +133,8 @@ TEST(PccDynamics, CoriolisForceIsTheLagrangianOneWithTheDensityFrozen) {
       DynamicsData d(cons);
       cons.evaluate(q, qd, PccDynamics::kCoriolis, d);
       const Eigen::VectorXd c_cons = d.Cqd;
-      const Eigen::VectorXd expect_cons = lagrangian_coriolis([&](const Eigen::VectorXd& x) { return mass_matrix(cons, x); }, q, qd);
+      const Eigen::VectorXd expect_cons = lagrangian_coriolis(
+          [&](const Eigen::VectorXd& x) { return mass_matrix(cons, x); }, q, qd);
       EXPECT_LT((c_cons - expect_cons).norm(), 1e-6 * expect_cons.norm()) << planar << segs;
       // The code's frozen factors: with one segment they scale M's translational and rotational
       // parts as a whole.
@@ -231,10 +236,13 @@ TEST(PccDynamics, OneSegmentKernelMatchesTheGenericSweep) {
   // part, at small and large bending (the lanes' series of 9 and 13 terms, and the closed forms
   // for u = (s |kappa|)^2 >= 1), at zero curvature, under compression, with a payload, in both
   // mass conventions.
-  const unsigned kinds[] = {PccDynamics::kMass | PccDynamics::kCoriolis,
-                            PccDynamics::kCoriolis | PccDynamics::kForcesOnly,
-                            PccDynamics::kMassTimes | PccDynamics::kCoriolis | PccDynamics::kForcesOnly,
-                            PccDynamics::kMass, 0u, PccDynamics::kForcesOnly};
+  const unsigned kinds[] = {
+      PccDynamics::kMass | PccDynamics::kCoriolis,
+      PccDynamics::kCoriolis | PccDynamics::kForcesOnly,
+      PccDynamics::kMassTimes | PccDynamics::kCoriolis | PccDynamics::kForcesOnly,
+      PccDynamics::kMass,
+      0u,
+      PccDynamics::kForcesOnly};
   int lanes_closed_form = 0;
   for (MassConvention mc : {MassConvention::Code, MassConvention::Conserving}) {
     for (double payload : {0.0, 0.02}) {
@@ -259,9 +267,10 @@ TEST(PccDynamics, OneSegmentKernelMatchesTheGenericSweep) {
           for (unsigned parts : kinds) {
             dyn.evaluate_generic(q, qd, parts, ref, &w);
             dyn.evaluate(q, qd, parts, t, &w);
-            const auto where = ::testing::Message() << "state " << i << " parts " << parts
-                                                    << " payload " << payload << " points "
-                                                    << quadrature << " code " << (mc == MassConvention::Code);
+            const auto where = ::testing::Message()
+                               << "state " << i << " parts " << parts << " payload " << payload
+                               << " points " << quadrature << " code "
+                               << (mc == MassConvention::Code);
             const double tol = 1e-14;
             EXPECT_LE((t.G - ref.G).norm(), tol * ref.G.norm()) << where;
             EXPECT_EQ(t.Kq, ref.Kq) << where;
@@ -276,7 +285,8 @@ TEST(PccDynamics, OneSegmentKernelMatchesTheGenericSweep) {
               EXPECT_LE((t.Cqd - ref.Cqd).norm(), 1e-13 * ref.Cqd.norm() + 1e-300) << where;
             }
             if (!(parts & PccDynamics::kForcesOnly)) {
-              EXPECT_NEAR(t.gravity_energy, ref.gravity_energy, tol * std::abs(ref.gravity_energy)) << where;
+              EXPECT_NEAR(t.gravity_energy, ref.gravity_energy, tol * std::abs(ref.gravity_energy))
+                  << where;
               EXPECT_EQ(t.elastic_energy, ref.elastic_energy) << where;
             }
           }

@@ -23,7 +23,8 @@ Eigen::Vector3d code_force(const DynamicsConfig& p, double eps, double kx, doubl
   const double kee = a[0] + a[1] * (std::pow(std::tanh(a[2] * e), 2) - 1);
   // faxi(x, a) = -(0.5 cos(w pi x + pi/2) + 0.5) a + (1 + a), w = 1 / (2 pi / 6), a = kp beta.
   const double w = 1.0 / (2 * std::numbers::pi / 6), aa = 2 * p.asymmetry * beta;
-  const double fax = -(0.5 * std::cos(w * std::numbers::pi * phi + std::numbers::pi / 2) + 0.5) * aa + (1 + aa);
+  const double fax =
+      -(0.5 * std::cos(w * std::numbers::pi * phi + std::numbers::pi / 2) + 0.5) * aa + (1 + aa);
   const double kbb = fax * (b[0] + b[1] * (std::pow(std::tanh(b[2] * beta), 2) - 1));
   return {kee * eps, kbb * kL0 * kx, kbb * kL0 * ky};
 }
@@ -39,7 +40,8 @@ TEST(SecantElastic, IsTheCodesFormAcrossTheLobes) {
         secant_elastic_force(p, kL0, eps, kx, ky, 3, F, nullptr, nullptr);
         const Eigen::Vector3d c = code_force(p, eps, kx, ky);
         for (int i = 0; i < 3; ++i)
-          EXPECT_NEAR(F[i], c[i], 1e-13 * (std::abs(c[i]) + 1e-9)) << phi_deg << " " << beta << " " << eps;
+          EXPECT_NEAR(F[i], c[i], 1e-13 * (std::abs(c[i]) + 1e-9))
+              << phi_deg << " " << beta << " " << eps;
       }
     }
   }
@@ -68,7 +70,8 @@ TEST(SecantElastic, IsLinearNearRestWithThePublishedSmallStrainStiffness) {
 
 TEST(SecantElastic, JacobianMatchesFiniteDifferences) {
   const DynamicsConfig p;  // with the asymmetry
-  const double states[][3] = {{0.02, 12.0, -9.0}, {-0.06, -30.0, 4.0}, {0.01, 1e-3, 2e-3}, {0.0, 0.0, 25.0}};
+  const double states[][3] = {
+      {0.02, 12.0, -9.0}, {-0.06, -30.0, 4.0}, {0.01, 1e-3, 2e-3}, {0.0, 0.0, 25.0}};
   for (const auto& q : states) {
     double J[9], F[3];
     secant_elastic_force(p, kL0, q[0], q[1], q[2], 3, F, nullptr, J);
@@ -81,7 +84,8 @@ TEST(SecantElastic, JacobianMatchesFiniteDifferences) {
       secant_elastic_force(p, kL0, qm[0], qm[1], qm[2], 3, Fm, nullptr, nullptr);
       for (int i = 0; i < 3; ++i) {
         const double fd = (Fp[i] - Fm[i]) / (2 * h);
-        EXPECT_NEAR(J[3 * i + j], fd, 1e-6 * (std::abs(fd) + 1e-6 * std::abs(J[3 * i + i]))) << i << j;
+        EXPECT_NEAR(J[3 * i + j], fd, 1e-6 * (std::abs(fd) + 1e-6 * std::abs(J[3 * i + i])))
+            << i << j;
       }
     }
   }
@@ -125,8 +129,10 @@ TEST(SecantElastic, WithoutTheAsymmetryItIsTheGradientOfItsEnergy) {
     const double t0 = 2 * std::numbers::pi * i / steps, t1 = 2 * std::numbers::pi * (i + 1) / steps;
     const double tm = 0.5 * (t0 + t1);
     double F[3];
-    secant_elastic_force(a, kL0, 0.0, r + loop * std::cos(tm), loop * std::sin(tm), 3, F, nullptr, nullptr);
-    work += F[1] * loop * (std::cos(t1) - std::cos(t0)) + F[2] * loop * (std::sin(t1) - std::sin(t0));
+    secant_elastic_force(a, kL0, 0.0, r + loop * std::cos(tm), loop * std::sin(tm), 3, F, nullptr,
+                         nullptr);
+    work +=
+        F[1] * loop * (std::cos(t1) - std::cos(t0)) + F[2] * loop * (std::sin(t1) - std::sin(t0));
   }
   EXPECT_GT(std::abs(work), 1e-8);
 }
@@ -166,7 +172,8 @@ TEST(SecantElastic, EnergyIntegralsMatchQuadratureOfTheirStiffnessesDownToTinySt
   sym.asymmetry = 0.0;
   double F[3], u;
   secant_elastic_force(sym, kL0, 0.05, 0.0, 0.6 / kL0, 3, F, &u, nullptr);
-  EXPECT_NEAR(u, quad(sym.elongation, kL0 * 0.05) / (kL0 * kL0) + quad(sym.bending, 0.6) / kL0, 1e-12 * u);
+  EXPECT_NEAR(u, quad(sym.elongation, kL0 * 0.05) / (kL0 * kL0) + quad(sym.bending, 0.6) / kL0,
+              1e-12 * u);
 }
 
 }  // namespace

@@ -41,7 +41,9 @@ void expect_all_reached(const RobotModel& m, const IkTrack& track, const std::st
     ASSERT_TRUE(p.q.allFinite()) << what;
     const double error = (tip_position(m, p.q) - p.target_mm).norm();
     if (!(p.converged && error <= 1e-9 && p.reason == IkReason::Converged)) {
-      if (failed < 5) ADD_FAILURE() << what << ": t = " << p.t_s << " error " << error << " reason " << to_string(p.reason);
+      if (failed < 5)
+        ADD_FAILURE() << what << ": t = " << p.t_s << " error " << error << " reason "
+                      << to_string(p.reason);
       ++failed;
     }
     for (int i = 0; i < m.segment_count(); ++i) {
@@ -52,7 +54,8 @@ void expect_all_reached(const RobotModel& m, const IkTrack& track, const std::st
       EXPECT_LE(p.q[3 * i + 1], s.bending_max_rad + 1e-12) << what;
     }
   }
-  EXPECT_EQ(failed, 0) << what << ": " << failed << " of " << track.points.size() << " points missed";
+  EXPECT_EQ(failed, 0) << what << ": " << failed << " of " << track.points.size()
+                       << " points missed";
 }
 
 int unconverged(const IkTrack& track) {
@@ -83,13 +86,15 @@ TEST(IkGlobal, LowDiscrepancyPointsSpreadEvenlyAndApart) {
     std::vector<double> x(static_cast<std::size_t>(dim));
     for (long k = 0; k < n; ++k) {
       low_discrepancy_point(k, dim, x.data());
-      for (int j = 0; j < dim; ++j) coord[static_cast<std::size_t>(j)].push_back(x[static_cast<std::size_t>(j)]);
+      for (int j = 0; j < dim; ++j)
+        coord[static_cast<std::size_t>(j)].push_back(x[static_cast<std::size_t>(j)]);
     }
     for (auto& c : coord) {
       std::sort(c.begin(), c.end());
       double d = 0.0;
       for (int i = 0; i < n; ++i)
-        d = std::max({d, std::abs((i + 1.0) / n - c[static_cast<std::size_t>(i)]), std::abs(static_cast<double>(i) / n - c[static_cast<std::size_t>(i)])});
+        d = std::max({d, std::abs((i + 1.0) / n - c[static_cast<std::size_t>(i)]),
+                      std::abs(static_cast<double>(i) / n - c[static_cast<std::size_t>(i)])});
       EXPECT_LT(d, 0.006) << dim;
     }
   }
@@ -127,7 +132,8 @@ TEST(IkGlobal, FourPlanarSegmentsWideBendingReachEveryPointOfASmoothReachablePat
   for (IkSolverKind solver : {IkSolverKind::Sqp, IkSolverKind::Dls}) {
     const IkTrack local = solve_track(m, options(solver, GlobalSearch::Off), gen.path);
     if (!sanitized()) {
-      EXPECT_GT(unconverged(local), 20) << to_string(solver) << ": the local method alone should miss this path";
+      EXPECT_GT(unconverged(local), 20)
+          << to_string(solver) << ": the local method alone should miss this path";
     }
     const IkTrack track = solve_track(m, options(solver, GlobalSearch::Auto), gen.path);
     expect_all_reached(m, track, std::string("4 planar ") + to_string(solver));
@@ -136,7 +142,8 @@ TEST(IkGlobal, FourPlanarSegmentsWideBendingReachEveryPointOfASmoothReachablePat
     if (!sanitized()) {
       EXPECT_GT(fallback, 0);  // (the sanitizers' shorter path may not need it)
     }
-    EXPECT_LT(fallback, static_cast<int>(track.points.size()) / 4) << "the fallback should be the exception";
+    EXPECT_LT(fallback, static_cast<int>(track.points.size()) / 4)
+        << "the fallback should be the exception";
   }
 }
 
@@ -153,7 +160,8 @@ TEST(IkGlobal, SBendFromTheStraightStartReachesAnAxialWaypoint) {
   }
   for (IkSolverKind solver : {IkSolverKind::Sqp, IkSolverKind::Dls}) {
     const IkTrack local = solve_track(m, options(solver, GlobalSearch::Off), path);
-    EXPECT_FALSE(local.points[0].converged) << to_string(solver) << ": the straight start should stall";
+    EXPECT_FALSE(local.points[0].converged)
+        << to_string(solver) << ": the straight start should stall";
     const IkTrack track = solve_track(m, options(solver, GlobalSearch::Auto), path);
     expect_all_reached(m, track, std::string("S-bend ") + to_string(solver));
     EXPECT_GT(track.points[0].restarts, 0);
@@ -191,8 +199,10 @@ TEST(IkGlobal, RandomSmoothReachablePathsReachEveryPointIn2dAnd3dWithTwoToSixSeg
       const std::uint64_t seed = 1000 * dimension + segments;
       const RobotModel m = wide_robot({segments, dimension}, seed);
       const PosturePath gen = smooth_posture_path(m, scaled(200), seed, 1.5);
-      const IkTrack track = solve_track(m, options(IkSolverKind::Sqp, GlobalSearch::Auto), gen.path);
-      expect_all_reached(m, track, std::to_string(dimension) + "D, " + std::to_string(segments) + " segments");
+      const IkTrack track =
+          solve_track(m, options(IkSolverKind::Sqp, GlobalSearch::Auto), gen.path);
+      expect_all_reached(
+          m, track, std::to_string(dimension) + "D, " + std::to_string(segments) + " segments");
       for (const IkPoint& p : track.points) fallback_points += p.restarts > 0;
     }
   EXPECT_GT(fallback_points, 0) << "the paths should need the fallback somewhere";
@@ -236,25 +246,31 @@ TEST(IkGlobal, OutsideTheWorkspaceTheClosestPostureIsTheGlobalClosest) {
     const RobotModel* robot;
     Eigen::Vector3d p;
   };
-  const Target targets[] = {{&spatial, {0, 0, -80}},   {&spatial, {0, 0, 500}},  {&spatial, {300, -100, 20}},
-                            {&spatial, {-250, 60, 0}}, {&planar, {-150, 0, 0}},  {&planar, {-200, 10, 0}},
-                            {&planar, {400, 300, 0}},   {&planar, {-60, -180, 0}}};
+  const Target targets[] = {{&spatial, {0, 0, -80}},     {&spatial, {0, 0, 500}},
+                            {&spatial, {300, -100, 20}}, {&spatial, {-250, 60, 0}},
+                            {&planar, {-150, 0, 0}},     {&planar, {-200, 10, 0}},
+                            {&planar, {400, 300, 0}},    {&planar, {-60, -180, 0}}};
   const int samples = sanitized() ? 10000 : 100000;
   int local_worse = 0;  // targets where the local method alone misses the global closest
   for (const Target& t : targets) {
     const double reference = sampled_closest_mm(*t.robot, t.p, samples);
-    ASSERT_GT(reference, 1e-3) << "target " << t.p.transpose() << " should be outside the workspace";
+    ASSERT_GT(reference, 1e-3) << "target " << t.p.transpose()
+                               << " should be outside the workspace";
     Trajectory one;
     one.t_s = {0.0};
     one.p_mm = {t.p};
     for (IkSolverKind solver : {IkSolverKind::Sqp, IkSolverKind::Dls}) {
       const IkPoint p = solve_track(*t.robot, options(solver, GlobalSearch::Auto), one).points[0];
       EXPECT_FALSE(p.converged);
-      EXPECT_EQ(p.reason, IkReason::OutsideWorkspace) << to_string(p.reason) << " " << to_string(solver) << " target " << t.p.transpose() << " q " << p.q.transpose();
+      EXPECT_EQ(p.reason, IkReason::OutsideWorkspace)
+          << to_string(p.reason) << " " << to_string(solver) << " target " << t.p.transpose()
+          << " q " << p.q.transpose();
       EXPECT_LE(p.error_mm, reference + 1e-6) << to_string(solver) << " target " << t.p.transpose();
       EXPECT_NEAR(p.error_mm, (tip_position(*t.robot, p.q) - t.p).norm(), 1e-12);
     }
-    local_worse += solve_track(*t.robot, options(IkSolverKind::Sqp, GlobalSearch::Off), one).points[0].error_mm > reference + 1e-3;
+    local_worse += solve_track(*t.robot, options(IkSolverKind::Sqp, GlobalSearch::Off), one)
+                       .points[0]
+                       .error_mm > reference + 1e-3;
   }
   EXPECT_GT(local_worse, 0);
 }
@@ -277,7 +293,8 @@ TEST(IkGlobal, WithoutTheFallbackTriggeredAutoReturnsTheLocalSolvesPosturesBitwi
   for (int segments : {2, 3}) {
     RobotModel m = wide_robot({segments, 3}, 50 + segments);
     for (auto& s : m.segments) s.bending_max_rad = 90 * kDeg;
-    cases.push_back({m, smooth_posture_path(m, scaled(300), 60 + segments, 1.0).path, SecondaryTask::None});
+    cases.push_back(
+        {m, smooth_posture_path(m, scaled(300), 60 + segments, 1.0).path, SecondaryTask::None});
   }
   {
     RobotModel m = test_paths::four_planar_wide();
@@ -285,12 +302,14 @@ TEST(IkGlobal, WithoutTheFallbackTriggeredAutoReturnsTheLocalSolvesPosturesBitwi
       s.bending_min_rad = -60 * kDeg;
       s.bending_max_rad = 60 * kDeg;
     }
-    cases.push_back({m, smooth_posture_path(m, scaled(300), 77, 1.0).path, SecondaryTask::TipAngle});
+    cases.push_back(
+        {m, smooth_posture_path(m, scaled(300), 77, 1.0).path, SecondaryTask::TipAngle});
   }
   int compared = 0;
   for (const Case& c : cases)
     for (IkSolverKind solver : {IkSolverKind::Sqp, IkSolverKind::Dls}) {
-      IkConfig off = options(solver, GlobalSearch::Off), autom = options(solver, GlobalSearch::Auto);
+      IkConfig off = options(solver, GlobalSearch::Off),
+               autom = options(solver, GlobalSearch::Auto);
       off.secondary = autom.secondary = c.secondary;
       const IkTrack a = solve_track(c.robot, off, c.path);
       const IkTrack b = solve_track(c.robot, autom, c.path);
@@ -298,7 +317,8 @@ TEST(IkGlobal, WithoutTheFallbackTriggeredAutoReturnsTheLocalSolvesPosturesBitwi
       for (std::size_t k = 0; k < a.points.size(); ++k) {
         if (b.points[k].restarts > 0) break;  // from here on the two may differ
         ++compared;
-        for (int j = 0; j < a.points[k].q.size(); ++j) ASSERT_EQ(a.points[k].q[j], b.points[k].q[j]) << "point " << k;
+        for (int j = 0; j < a.points[k].q.size(); ++j)
+          ASSERT_EQ(a.points[k].q[j], b.points[k].q[j]) << "point " << k;
         ASSERT_EQ(a.points[k].error_mm, b.points[k].error_mm);
         ASSERT_EQ(a.points[k].iterations, b.points[k].iterations);
       }
@@ -320,7 +340,8 @@ TEST(IkGlobal, AlwaysReachesEveryPointAndNeverMovesFartherThanTheLocalSolve) {
   layout.to_x(always.points[0].q, &xa);
   layout.to_x(local.points[0].q, &xl);
   if (local.points[0].converged) {
-    EXPECT_LE(ik_detail::posture_distance(layout, xa, rest), ik_detail::posture_distance(layout, xl, rest) + 1e-9);
+    EXPECT_LE(ik_detail::posture_distance(layout, xa, rest),
+              ik_detail::posture_distance(layout, xl, rest) + 1e-9);
   }
 }
 

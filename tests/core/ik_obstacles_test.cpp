@@ -31,12 +31,14 @@ RobotModel two_segments(double radius_mm) {
 
 // Smallest gap of the body at q, from link_nodes and the independent distance (obstacles that
 // do not touch the base; the mounting rule is tested in clearance_test.cpp).
-double independent_clearance(const RobotModel& m, const std::vector<Obstacle>& obstacles, const Configuration& q) {
+double independent_clearance(const RobotModel& m, const std::vector<Obstacle>& obstacles,
+                             const Configuration& q) {
   const std::vector<Eigen::Vector3d> nodes = link_nodes(m, q);
   double gap = 1e300;
   for (const Obstacle& o : obstacles)
     for (std::size_t k = 0; k + 1 < nodes.size(); ++k)
-      gap = std::min(gap, collision_reference::reference_gap(o, nodes[k], nodes[k + 1], m.radius_mm));
+      gap =
+          std::min(gap, collision_reference::reference_gap(o, nodes[k], nodes[k + 1], m.radius_mm));
   return gap;
 }
 
@@ -46,7 +48,8 @@ Trajectory loop_behind(int points) {
   for (int k = 0; k < points; ++k) {
     const double s = 2 * kPi * k / points;
     path.t_s.push_back(0.05 * k);
-    path.p_mm.push_back(Eigen::Vector3d(62.0 + 6.0 * std::cos(s), 25.0 * std::sin(s), 52.0 + 12.0 * std::cos(2 * s)));
+    path.p_mm.push_back(Eigen::Vector3d(62.0 + 6.0 * std::cos(s), 25.0 * std::sin(s),
+                                        52.0 + 12.0 * std::cos(2 * s)));
   }
   return path;
 }
@@ -80,7 +83,8 @@ TEST(IkObstacles, ReturnedPosturesNeverViolateTheClearanceAndReachableTargetsAre
       EXPECT_EQ(p.reason, IkReason::Blocked) << to_string(p.reason) << " t " << p.t_s;
     }
   }
-  EXPECT_EQ(converged, static_cast<int>(track.points.size())) << "every point of the loop is reachable around the sphere";
+  EXPECT_EQ(converged, static_cast<int>(track.points.size()))
+      << "every point of the loop is reachable around the sphere";
 }
 
 TEST(IkObstacles, TargetInsideAnObstacleIsBlockedAtTheClosestCollisionFreePosture) {
@@ -123,13 +127,16 @@ TEST(IkObstacles, EveryKindConstrainsAPlanarAndASpatialRobot) {
     for (int k = 0; k < scaled(80); ++k) {
       const double s = 2 * kPi * k / scaled(80);
       path.t_s.push_back(0.1 * k);
-      path.p_mm.push_back(Eigen::Vector3d(45 + 20 * std::cos(s), 20 * std::sin(s), 95 + 5 * std::sin(2 * s)));
+      path.p_mm.push_back(
+          Eigen::Vector3d(45 + 20 * std::cos(s), 20 * std::sin(s), 95 + 5 * std::sin(2 * s)));
     }
-    const Eigen::Matrix3d tilt = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
-    cases.push_back({m,
-                     {Obstacle::capsule({20, -40, 60}, {20, 40, 60}, 3.0), Obstacle::box({-25, 0, 70}, {10, 60, 40}, tilt),
-                      Obstacle::plane({0, 0, 0}, {0, 0, 1})},
-                     path});
+    const Eigen::Matrix3d tilt =
+        Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+    cases.push_back(
+        {m,
+         {Obstacle::capsule({20, -40, 60}, {20, 40, 60}, 3.0),
+          Obstacle::box({-25, 0, 70}, {10, 60, 40}, tilt), Obstacle::plane({0, 0, 0}, {0, 0, 1})},
+         path});
   }
   {
     // Planar: a disc (a sphere cut by z = 0) and a wall (a half-space) in the x-y plane
@@ -144,7 +151,8 @@ TEST(IkObstacles, EveryKindConstrainsAPlanarAndASpatialRobot) {
       path.t_s.push_back(0.1 * k);
       path.p_mm.push_back(Eigen::Vector3d(120 + 25 * std::cos(s), 60 + 25 * std::sin(s), 0));
     }
-    cases.push_back({m, {Obstacle::sphere({90, 20, 0}, 8.0), Obstacle::plane({0, -25, 0}, {0, 1, 0})}, path});
+    cases.push_back(
+        {m, {Obstacle::sphere({90, 20, 0}, 8.0), Obstacle::plane({0, -25, 0}, {0, 1, 0})}, path});
   }
   for (const Case& c : cases) {
     IkConfig o;

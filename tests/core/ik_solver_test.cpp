@@ -91,7 +91,8 @@ Trajectory random_walk_path(const RobotModel& m, int points, std::mt19937& rng, 
         if (v > hi) v = 2 * hi - v;
         return std::clamp(v, lo, hi);
       };
-      q[3 * i] = reflect(q[3 * i] + n(rng) * s.length_mm * 0.05, s.extension_min_mm, s.extension_max_mm);
+      q[3 * i] =
+          reflect(q[3 * i] + n(rng) * s.length_mm * 0.05, s.extension_min_mm, s.extension_max_mm);
       q[3 * i + 1] = reflect(q[3 * i + 1] + n(rng), s.bending_min_rad, s.bending_max_rad);
       if (!m.planar()) q[3 * i + 2] += n(rng);
     }
@@ -128,7 +129,8 @@ TEST(IkSolver, SingleSegmentIkEqualsClosedFormForEverySolver) {
       EXPECT_NEAR(p.q[0], l - 64.4, 1e-7) << to_string(solver);
       EXPECT_NEAR(p.q[1], theta, 1e-7) << to_string(solver);
       if (theta > 1e-6) {
-        const double dphi = std::remainder(p.q[2] - std::atan2(p.target_mm.y(), p.target_mm.x()), 2 * kPi);
+        const double dphi =
+            std::remainder(p.q[2] - std::atan2(p.target_mm.y(), p.target_mm.x()), 2 * kPi);
         EXPECT_NEAR(dphi, 0.0, 1e-7) << to_string(solver);
       }
     }
@@ -322,7 +324,8 @@ TEST(IkSolver, PathCirclingTheBaseAxisDoesNotStall) {
       }
     }
     // phi unwrapped: three turns
-    EXPECT_NEAR(track.points.back().q[2] - track.points.front().q[2], 6 * kPi, 1e-6) << to_string(solver);
+    EXPECT_NEAR(track.points.back().q[2] - track.points.front().q[2], 6 * kPi, 1e-6)
+        << to_string(solver);
   }
 }
 
@@ -334,11 +337,13 @@ TEST(IkSolver, ThetaZeroStartDoesNotTrapAndAxisCrossingsSolve) {
   path.p_mm.push_back({0, 20, 60});
   for (int k = 0; k <= 20; ++k) path.p_mm.push_back({-10.0 + k, 0, 62});
   path.p_mm.push_back({0, -15, 61});
-  for (std::size_t k = 0; k < path.p_mm.size(); ++k) path.t_s.push_back(0.1 * static_cast<double>(k));
+  for (std::size_t k = 0; k < path.p_mm.size(); ++k)
+    path.t_s.push_back(0.1 * static_cast<double>(k));
   for (IkSolverKind solver : {IkSolverKind::Sqp, IkSolverKind::Dls, IkSolverKind::Analytic}) {
     const IkTrack track = solve_track(m, options_for(solver), path);
     expect_in_bounds(m, track);
-    for (const IkPoint& p : track.points) EXPECT_TRUE(p.converged) << to_string(solver) << " " << p.target_mm.transpose();
+    for (const IkPoint& p : track.points)
+      EXPECT_TRUE(p.converged) << to_string(solver) << " " << p.target_mm.transpose();
   }
   // Multi-segment robot starting straight toward a lateral target
   const RobotModel m3 = multi_segment(3, 3, Convention::Paper, 140);

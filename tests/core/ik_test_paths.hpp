@@ -36,8 +36,8 @@ struct PosturePath {
 // Every variable a sum of two sines over the path (whole cycles between 0.5 and `cycles`, random
 // phases) mapped into 98 % of its bounds; 3D phi drifts by up to one turn plus a sine. Smooth in
 // the path parameter, so consecutive targets are close and the generating path is continuous.
-inline PosturePath smooth_posture_path(const RobotModel& m, int points, std::uint64_t seed, double cycles = 2.0,
-                                       double duration_s = 10.0) {
+inline PosturePath smooth_posture_path(const RobotModel& m, int points, std::uint64_t seed,
+                                       double cycles = 2.0, double duration_s = 10.0) {
   constexpr double kTwoPi = 2.0 * std::numbers::pi;
   SplitMix64 rng{seed};
   const int n = 3 * m.segment_count();
@@ -58,7 +58,8 @@ inline PosturePath smooth_posture_path(const RobotModel& m, int points, std::uin
       const SegmentSpec& seg = m.segments[static_cast<std::size_t>(i)];
       for (int v = 0; v < 3; ++v) {
         const int j = 3 * i + v;
-        const double wave = w[j] * std::sin(kTwoPi * f1[j] * s + p1[j]) + (1.0 - w[j]) * std::sin(kTwoPi * f2[j] * s + p2[j]);
+        const double wave = w[j] * std::sin(kTwoPi * f1[j] * s + p1[j]) +
+                            (1.0 - w[j]) * std::sin(kTwoPi * f2[j] * s + p2[j]);
         if (v == 0) {
           const double mid = 0.5 * (seg.extension_min_mm + seg.extension_max_mm);
           q[j] = mid + 0.49 * (seg.extension_max_mm - seg.extension_min_mm) * wave;
@@ -83,7 +84,8 @@ inline constexpr std::uint64_t kFourPlanarSeed = 22;
 
 // A planar robot of `count` equal segments: length, extension [-ext, ext] mm, bending
 // [-bend, bend] deg, `links` links per segment.
-inline RobotModel planar_robot(int count, double length_mm, double ext_mm, double bend_deg, int links = 6) {
+inline RobotModel planar_robot(int count, double length_mm, double ext_mm, double bend_deg,
+                               int links = 6) {
   RobotModel m;
   m.dimension = 2;
   m.links = links;

@@ -24,7 +24,8 @@ RobotModel robot(int segments, bool planar) {
 
 // Strains and curvatures (or their rates) of the size the actuator meets: its elongation
 // stiffness allows ~1.4e-3 strain at 100 kPa (k_e(0) = 49.4), its bending ~70 deg.
-Eigen::VectorXd random_state(int n, int vps, unsigned seed, double kscale = 15.0, double escale = 3e-3) {
+Eigen::VectorXd random_state(int n, int vps, unsigned seed, double kscale = 15.0,
+                             double escale = 3e-3) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> d(-1.0, 1.0);
   Eigen::VectorXd q(n);
@@ -69,11 +70,13 @@ TEST(Integrator, ConservesEnergyOfTheConservativeModel) {
       ASSERT_TRUE(integ.step(h, tau, q, qd, lam).ok) << k;
       if (k % 20 == 0) {
         const double err = std::abs(storage(dyn, q, qd, lam) - e0) / std::abs(e0);
-        (k < steps / 2 ? worst_first : worst_last) = std::max(k < steps / 2 ? worst_first : worst_last, err);
+        (k < steps / 2 ? worst_first : worst_last) =
+            std::max(k < steps / 2 ? worst_first : worst_last, err);
       }
     }
-    std::printf("planar %d: relative energy error over 10 s at 1 kHz: first half %.2e, second %.2e\n",
-                planar, worst_first, worst_last);
+    std::printf(
+        "planar %d: relative energy error over 10 s at 1 kHz: first half %.2e, second %.2e\n",
+        planar, worst_first, worst_last);
     // The elongation mode is barely resolved at 1 kHz (h w = 1.5 with k_e = 49.4, M_ee =
     // 2.3e-5): its share of the energy is off by ~(h w)^2 / 12; no trend between the halves.
     EXPECT_LT(std::max(worst_first, worst_last), 5e-3);
@@ -139,8 +142,10 @@ TEST(Integrator, StorageBalanceWithDampingAndCreep) {
     };
     double d1, d2, hi1, hi2;
     const double w1 = run(1e-3, d1, hi1), w2 = run(5e-4, d2, hi2);
-    std::printf("planar %d: dissipated %.3e J in 2 s, balance residual %.2e J (1 kHz), %.2e J "
-                "(2 kHz)\n", planar, d1, w1, w2);
+    std::printf(
+        "planar %d: dissipated %.3e J in 2 s, balance residual %.2e J (1 kHz), %.2e J "
+        "(2 kHz)\n",
+        planar, d1, w1, w2);
     EXPECT_GT(d1, 0.0);
     EXPECT_LT(w1, 1e-3 * d1);  // the integrator's error, of second order:
     EXPECT_GT(w1 / w2, 3.0);
@@ -255,7 +260,8 @@ TEST(Integrator, StepsOfTheSameStateGiveTheSameBits) {
   // continued run (reusing the last step's end) equals the restarted one to rounding of the
   // Newton tolerance.
   PccDynamics dyn(robot(1, false), DynamicsConfig{});
-  const Eigen::VectorXd tau = input_map(ActuatorConfig{}, 1, false) * Eigen::Vector3d(30e3, 5e3, 12e3);
+  const Eigen::VectorXd tau =
+      input_map(ActuatorConfig{}, 1, false) * Eigen::Vector3d(30e3, 5e3, 12e3);
   auto run = [&]() {
     Trapezoidal integ(dyn);
     Eigen::VectorXd q = Eigen::Vector3d(0.01, 3.0, -2.0), qd = Eigen::VectorXd::Zero(3), lam = qd;

@@ -30,7 +30,8 @@ RobotModel robot(int segments, int links, bool compensate, Convention conv, int 
 }
 
 // Central differences of tip position and tip direction, step h per variable.
-void finite_difference(const RobotModel& m, const Configuration& q, Eigen::Matrix3Xd* jp, Eigen::Matrix3Xd* jd) {
+void finite_difference(const RobotModel& m, const Configuration& q, Eigen::Matrix3Xd* jp,
+                       Eigen::Matrix3Xd* jd) {
   const double h = 1e-6;
   jp->resize(3, q.size());
   jd->resize(3, q.size());
@@ -56,7 +57,8 @@ struct Case {
 
 TEST(Jacobian, MatchesCentralFiniteDifferenceAtRandomConfigurations) {
   std::mt19937 rng(424242);
-  std::uniform_real_distribution<double> dl(-5, 5), th(0.0, 2.4), ths(-2.4, 2.4), ph(-2 * kPi, 2 * kPi);
+  std::uniform_real_distribution<double> dl(-5, 5), th(0.0, 2.4), ths(-2.4, 2.4),
+      ph(-2 * kPi, 2 * kPi);
   const Case cases[] = {{1, 6, 3, true, Convention::Pcc},    {1, 1, 3, false, Convention::Pcc},
                         {2, 6, 3, true, Convention::Pcc},    {3, 6, 3, false, Convention::Paper},
                         {3, 10, 3, true, Convention::Paper}, {4, 6, 2, true, Convention::Pcc},
@@ -77,7 +79,8 @@ TEST(Jacobian, MatchesCentralFiniteDifferenceAtRandomConfigurations) {
       EXPECT_LE((jac.tip() - tip_position(m, q)).norm(), 1e-12);
       EXPECT_LE((jac.direction() - tip_direction(m, q)).norm(), 1e-12);
       EXPECT_LE((jac.position() - jp).cwiseAbs().maxCoeff(), 1e-6) << "segments " << c.segments;
-      EXPECT_LE((jac.direction_jacobian() - jd).cwiseAbs().maxCoeff(), 1e-7) << "segments " << c.segments;
+      EXPECT_LE((jac.direction_jacobian() - jd).cwiseAbs().maxCoeff(), 1e-7)
+          << "segments " << c.segments;
     }
   }
 }
@@ -108,14 +111,18 @@ TEST(Jacobian, StraightSingleSegmentBendsTipAlongItsPlaneAtHalfTheLength) {
   q << 0.0, 0.0, 0.3;
   TipJacobian jac;
   jac.evaluate(m, q);
-  EXPECT_LE((jac.position().col(1) - 30.0 * Eigen::Vector3d(std::cos(0.3), std::sin(0.3), 0)).norm(), 1e-12);
+  EXPECT_LE(
+      (jac.position().col(1) - 30.0 * Eigen::Vector3d(std::cos(0.3), std::sin(0.3), 0)).norm(),
+      1e-12);
   EXPECT_LE(jac.position().col(2).norm(), 1e-12);  // phi is a coordinate singularity here
   EXPECT_LE((jac.position().col(0) - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
 }
 
 TEST(Jacobian, NodeJacobiansMatchLinkNodesAndCentralFiniteDifferences) {
-  const Case cases[] = {{3, 4, 3, true, Convention::Pcc}, {2, 6, 3, false, Convention::Paper},
-                        {3, 3, 2, true, Convention::Pcc}, {1, 1, 3, true, Convention::Pcc}};
+  const Case cases[] = {{3, 4, 3, true, Convention::Pcc},
+                        {2, 6, 3, false, Convention::Paper},
+                        {3, 3, 2, true, Convention::Pcc},
+                        {1, 1, 3, true, Convention::Pcc}};
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (const Case& c : cases) {
@@ -124,7 +131,8 @@ TEST(Jacobian, NodeJacobiansMatchLinkNodesAndCentralFiniteDifferences) {
     for (int trial = 0; trial < 5; ++trial) {
       Configuration q(3 * c.segments);
       for (int i = 0; i < c.segments; ++i)
-        q.segment(3 * i, 3) << 5 * u(rng), (c.dimension == 2 ? 2.0 : 1.0) * (1.0 + u(rng)), kPi * u(rng);
+        q.segment(3 * i, 3) << 5 * u(rng), (c.dimension == 2 ? 2.0 : 1.0) * (1.0 + u(rng)),
+            kPi * u(rng);
       if (c.dimension == 2)
         for (int i = 0; i < c.segments; ++i) q[3 * i + 2] = 0.0;
       nj.evaluate(m, q);
@@ -132,17 +140,22 @@ TEST(Jacobian, NodeJacobiansMatchLinkNodesAndCentralFiniteDifferences) {
       ASSERT_EQ(nj.size(), static_cast<int>(nodes.size()));
       const double h = 1e-6;
       for (int k = 0; k < nj.size(); ++k) {
-        EXPECT_LE((nj.nodes()[static_cast<std::size_t>(k)] - nodes[static_cast<std::size_t>(k)]).norm(), 1e-12);
+        EXPECT_LE(
+            (nj.nodes()[static_cast<std::size_t>(k)] - nodes[static_cast<std::size_t>(k)]).norm(),
+            1e-12);
         Eigen::Matrix3Xd fd(3, q.size());
         for (int j = 0; j < q.size(); ++j) {
           Configuration a = q, b = q;
           a[j] += h;
           b[j] -= h;
-          fd.col(j) = (link_nodes(m, a)[static_cast<std::size_t>(k)] - link_nodes(m, b)[static_cast<std::size_t>(k)]) / (2 * h);
+          fd.col(j) = (link_nodes(m, a)[static_cast<std::size_t>(k)] -
+                       link_nodes(m, b)[static_cast<std::size_t>(k)]) /
+                      (2 * h);
         }
         if (m.planar())
           for (int i = 0; i < m.segment_count(); ++i) fd.col(3 * i + 2).setZero();
-        EXPECT_LE((nj.jacobian(k) - fd).cwiseAbs().maxCoeff(), 1e-6) << "node " << k << " segments " << c.segments;
+        EXPECT_LE((nj.jacobian(k) - fd).cwiseAbs().maxCoeff(), 1e-6)
+            << "node " << k << " segments " << c.segments;
       }
       EXPECT_EQ(nj.jacobian(0).norm(), 0.0);
     }

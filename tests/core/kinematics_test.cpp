@@ -1,5 +1,6 @@
 // Forward kinematics: the closed-form rigid-link chain against an explicit link-by-link sum, the
-// analytic PCC arc, and hand-derived values of the authors' MATLAB chaining (the drift factor: arc_test.cpp).
+// analytic PCC arc, and hand-derived values of the authors' MATLAB chaining (the drift factor:
+// arc_test.cpp).
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -18,8 +19,12 @@ constexpr double kDeg = kPi / 180.0;
 
 bool sanitized() { return std::getenv("SOFTIK_SANITIZED") != nullptr; }
 
-Eigen::Matrix3d rz(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
-Eigen::Matrix3d ry(double a) { return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
+Eigen::Matrix3d rz(double a) {
+  return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
+Eigen::Matrix3d ry(double a) {
+  return Eigen::AngleAxisd(a, Eigen::Vector3d::UnitY()).toRotationMatrix();
+}
 
 RobotModel make_robot(int segments, int links, bool compensate, Convention conv = Convention::Pcc,
                       int dimension = 3) {
@@ -117,7 +122,8 @@ TEST(Kinematics, CompensatedRigidLinkChainEqualsAnalyticArc) {
         EXPECT_LE((tip_position(m, q) - arc).norm(), 1e-9) << "n=" << links << " N=" << segments;
         const auto nodes = link_nodes(m, q);
         ASSERT_EQ(nodes.size(), chain.size());
-        for (std::size_t k = 0; k < nodes.size(); ++k) EXPECT_LE((nodes[k] - chain[k]).norm(), 1e-9);
+        for (std::size_t k = 0; k < nodes.size(); ++k)
+          EXPECT_LE((nodes[k] - chain[k]).norm(), 1e-9);
       }
     }
   }
@@ -134,7 +140,8 @@ TEST(Kinematics, UncompensatedClosedFormEqualsLinkByLinkSum) {
         EXPECT_LE((tip_position(m, q) - chain.back()).norm(), 1e-9);
         const auto nodes = link_nodes(m, q);
         ASSERT_EQ(nodes.size(), chain.size());
-        for (std::size_t k = 0; k < nodes.size(); ++k) EXPECT_LE((nodes[k] - chain[k]).norm(), 1e-9);
+        for (std::size_t k = 0; k < nodes.size(); ++k)
+          EXPECT_LE((nodes[k] - chain[k]).norm(), 1e-9);
         // Without compensation the chord sum is L + dL and the arc is longer by c(theta, n)
         for (int s = 0; s < 3; ++s) {
           const double L = m.segments[static_cast<std::size_t>(s)].length_mm;
@@ -181,7 +188,9 @@ TEST(Kinematics, BackbonePointsLieOnTheArcs) {
   // Segment ends coincide with the link nodes' segment ends
   const auto nodes = link_nodes(m, q);
   for (int s = 1; s <= 3; ++s)
-    EXPECT_LE((pts[static_cast<std::size_t>(20 * s)] - nodes[static_cast<std::size_t>(4 * s)]).norm(), 1e-9);
+    EXPECT_LE(
+        (pts[static_cast<std::size_t>(20 * s)] - nodes[static_cast<std::size_t>(4 * s)]).norm(),
+        1e-9);
 }
 
 TEST(Kinematics, PlanarRobotBendsPositiveThetaTowardPlusY) {
@@ -211,8 +220,10 @@ TEST(Kinematics, PlanarTwoSegmentsMatchHandComputation) {
 
 // forward_kinematics.m of MahboubehKeyvanara/Inverse-Kinematics-of-Soft-Robots, transcribed:
 // S per segment = [dL per link (mm), half link angle (deg), phi (deg)]; L = link length (mm);
-// alpha = prod_{k<j} rotz(phi_k) roty(2 n a_k); tip = sum_j (L + dL_j) alpha_j [cosd(phi) sum sind((2i-1)a), ...].
-Eigen::Vector3d matlab_forward_kinematics(const std::vector<double>& S, int num_link, int numseg, double L) {
+// alpha = prod_{k<j} rotz(phi_k) roty(2 n a_k); tip = sum_j (L + dL_j) alpha_j [cosd(phi) sum
+// sind((2i-1)a), ...].
+Eigen::Vector3d matlab_forward_kinematics(const std::vector<double>& S, int num_link, int numseg,
+                                          double L) {
   Eigen::Vector3d tip = Eigen::Vector3d::Zero();
   for (int j = 1; j <= numseg; ++j) {
     Eigen::Matrix3d alpha = Eigen::Matrix3d::Identity();
@@ -220,7 +231,8 @@ Eigen::Vector3d matlab_forward_kinematics(const std::vector<double>& S, int num_
       alpha = alpha * rz(S[static_cast<std::size_t>(3 * k - 1)] * kDeg) *
               ry(2 * num_link * S[static_cast<std::size_t>(3 * k - 2)] * kDeg);
     double ss = 0, sc = 0;
-    const double a = S[static_cast<std::size_t>(3 * j - 2)], ph = S[static_cast<std::size_t>(3 * j - 1)];
+    const double a = S[static_cast<std::size_t>(3 * j - 2)],
+                 ph = S[static_cast<std::size_t>(3 * j - 1)];
     for (int i = 1; i <= num_link; ++i) {
       ss += std::sin((2 * i - 1) * a * kDeg);
       sc += std::cos((2 * i - 1) * a * kDeg);
@@ -251,15 +263,20 @@ TEST(Kinematics, PaperConventionReproducesHandDerivedAuthorsFk) {
   // Rz(90)Ry(90) maps it to k (0, 1, -1); segment 3 runs straight along Rz(90)Ry(180) e_z = -z.
   q[4] = 90 * kDeg;
   q[5] = 0.0;
-  EXPECT_LE((tip_position(authors_robot(Convention::Paper), q) - Eigen::Vector3d(0, 2 * k, -65)).norm(), 1e-9);
+  EXPECT_LE(
+      (tip_position(authors_robot(Convention::Paper), q) - Eigen::Vector3d(0, 2 * k, -65)).norm(),
+      1e-9);
   // PCC: segment 2's tip k (1, 1, 0) after k (0, 1, 1); its tangent is then +x: segment 3 adds 65 x
-  EXPECT_LE((tip_position(authors_robot(Convention::Pcc), q) - Eigen::Vector3d(k + 65, 2 * k, k)).norm(), 1e-9);
+  EXPECT_LE(
+      (tip_position(authors_robot(Convention::Pcc), q) - Eigen::Vector3d(k + 65, 2 * k, k)).norm(),
+      1e-9);
 }
 
 TEST(Kinematics, PaperConventionEqualsTranscribedAuthorsCode) {
   std::mt19937 rng(3);
   const RobotModel m = authors_robot(Convention::Paper);
-  std::uniform_real_distribution<double> dl(-65.0 / 60, 65.0 / 60), a(-140.0 / 12, 140.0 / 12), ph(-180, 180);
+  std::uniform_real_distribution<double> dl(-65.0 / 60, 65.0 / 60), a(-140.0 / 12, 140.0 / 12),
+      ph(-180, 180);
   for (int trial = 0; trial < 50; ++trial) {
     std::vector<double> S(9);
     Configuration q(9);

@@ -18,10 +18,10 @@ constexpr double kPi = std::numbers::pi;
 
 TEST(PolylineDistance, MatchesClosedForms) {
   const PolylineDistance square({{0, 0, 0}, {10, 0, 0}, {10, 10, 0}, {0, 10, 0}});
-  EXPECT_DOUBLE_EQ(square({5, -3, 4}), 5.0);    // above the first edge's interior: (3, 4)
-  EXPECT_DOUBLE_EQ(square({13, 14, 0}), 5.0);   // past the corner (10, 10): (3, 4)
-  EXPECT_DOUBLE_EQ(square({5, 5, 0}, 2), 5.0);  // the centre, hint on the far edge
-  EXPECT_DOUBLE_EQ(square({5, 5, 0}, 99), 5.0); // a hint past the end is ignored
+  EXPECT_DOUBLE_EQ(square({5, -3, 4}), 5.0);     // above the first edge's interior: (3, 4)
+  EXPECT_DOUBLE_EQ(square({13, 14, 0}), 5.0);    // past the corner (10, 10): (3, 4)
+  EXPECT_DOUBLE_EQ(square({5, 5, 0}, 2), 5.0);   // the centre, hint on the far edge
+  EXPECT_DOUBLE_EQ(square({5, 5, 0}, 99), 5.0);  // a hint past the end is ignored
   EXPECT_DOUBLE_EQ(PolylineDistance({{1, 2, 3}})({4, 6, 3}), 5.0);  // one point
   EXPECT_EQ(PolylineDistance({})({0, 0, 0}), std::numeric_limits<double>::infinity());
   // A point on the path is at distance 0.
@@ -56,7 +56,8 @@ void expect_matches_brute_force(const std::vector<Eigen::Vector3d>& path, std::m
     const std::size_t hint = static_cast<std::size_t>(u(rng) * path.size());
     const double brute = polyline_distance_brute_force(path, q);
     // Merged collinear runs move the path by at most 2 kMergeTolerance of its size.
-    const double tolerance = 2 * PolylineDistance::kMergeTolerance * (hi - lo).norm() + 1e-12 * (1.0 + brute);
+    const double tolerance =
+        2 * PolylineDistance::kMergeTolerance * (hi - lo).norm() + 1e-12 * (1.0 + brute);
     EXPECT_NEAR(tree(q, hint), brute, tolerance) << "query " << k;
   }
 }
@@ -66,7 +67,8 @@ TEST(PolylineDistance, MatchesBruteForceOnAwkwardPaths) {
   std::normal_distribution<double> step(0.0, 1.0);
   {  // random walk
     std::vector<Eigen::Vector3d> walk{{0, 0, 0}};
-    for (int i = 0; i < 3000; ++i) walk.push_back(walk.back() + Eigen::Vector3d(step(rng), step(rng), step(rng)));
+    for (int i = 0; i < 3000; ++i)
+      walk.push_back(walk.back() + Eigen::Vector3d(step(rng), step(rng), step(rng)));
     expect_matches_brute_force(walk, rng, 2.0, 400);
   }
   {  // helix of 40 turns with a tiny pitch: every turn passes the same place
@@ -123,7 +125,9 @@ TEST(PolylineDistance, SimulationTargetsCollapseToTheTrajectorysSegments) {
   std::uniform_real_distribution<double> u(-8, 8);
   for (int k = 0; k < 200; ++k) {
     const Eigen::Vector3d q(u(rng), u(rng), 30 + u(rng));
-    EXPECT_NEAR(d(q, static_cast<std::size_t>(k) * 1000), polyline_distance_brute_force(samples, q), 1e-7) << k;
+    EXPECT_NEAR(d(q, static_cast<std::size_t>(k) * 1000), polyline_distance_brute_force(samples, q),
+                1e-7)
+        << k;
   }
 }
 

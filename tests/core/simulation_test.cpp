@@ -140,7 +140,7 @@ TEST(Simulation, PressureScheduleRunsOpenLoopWithoutATrack) {
   EXPECT_EQ(log.size(), 301u);
   EXPECT_NEAR(log.u_pa[100][0], 10e3, 1e-9);  // t = 0.5 s: halfway
   EXPECT_NEAR(log.u_pa[100][2], 5e3, 1e-9);
-  EXPECT_EQ(log.u_pa[300][0], 20e3);           // held after the last row
+  EXPECT_EQ(log.u_pa[300][0], 20e3);  // held after the last row
   EXPECT_EQ(log.q_d[150], log.q[150]);
   EXPECT_EQ(log.tip_mm[150], log.target_mm[150]);
   // Bellow 1 bends the segment toward phi = -90 deg, bellow 3 toward 150 deg: ky < 0 dominates.

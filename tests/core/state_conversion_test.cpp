@@ -61,8 +61,8 @@ TEST(StateConversion, KinematicTipEqualsTheDynamicBackboneTip) {
       s[j] = (j % dyn.vars_per_segment() == 0) ? 0.01 * (j + 1) : 3.0 * std::sin(1.7 * j + 0.3);
     const Eigen::Vector3d fk = tip_position(m, from_dynamics_state(m, s));
     const Eigen::Vector3d dk = 1e3 * dyn.tip_position_m(s);
-    EXPECT_LT((fk - dk).norm(), 1e-9) << "planar " << planar << " fk " << fk.transpose()
-                                      << " dyn " << dk.transpose();
+    EXPECT_LT((fk - dk).norm(), 1e-9)
+        << "planar " << planar << " fk " << fk.transpose() << " dyn " << dk.transpose();
   }
 }
 
@@ -84,12 +84,14 @@ TEST(StateConversion, TipOfADynamicsStateIsTheKinematicTip) {
               const double u = r - std::floor(r);  // in [0, 1)
               s[j] = (j % vps == 0) ? 0.2 * (u - 0.5) : 40.0 * (u - 0.5);
             }
-            if (trial == 0) s.setZero();                            // straight
-            if (trial == 1) for (int j = 1; j < s.size(); j += vps) s[j] = 1e-9;  // nearly straight
+            if (trial == 0) s.setZero();  // straight
+            if (trial == 1)
+              for (int j = 1; j < s.size(); j += vps) s[j] = 1e-9;  // nearly straight
             const Eigen::Vector3d a = tip_position(m, from_dynamics_state(m, s));
             const Eigen::Vector3d b = tip_position_of_dynamics_state(m, s);
-            EXPECT_LE((a - b).norm(), 1e-12 * (1.0 + a.norm())) << "planar " << planar << " comp " << comp << " segments " << segments
-                            << " trial " << trial;
+            EXPECT_LE((a - b).norm(), 1e-12 * (1.0 + a.norm()))
+                << "planar " << planar << " comp " << comp << " segments " << segments << " trial "
+                << trial;
           }
         }
       }

@@ -40,8 +40,8 @@ TEST(StaticPressure, PressuresHoldThePostureAtRestInTheDynamicModel) {
   test_paths::SplitMix64 rng{5};
   for (int trial = 0; trial < 10; ++trial) {
     Configuration q(6);
-    q << rng.uniform(-6, 6), rng.uniform(0.05, 2.0), rng.uniform(-3, 3), rng.uniform(-6, 6), rng.uniform(0.05, 2.0),
-        rng.uniform(-3, 3);
+    q << rng.uniform(-6, 6), rng.uniform(0.05, 2.0), rng.uniform(-3, 3), rng.uniform(-6, 6),
+        rng.uniform(0.05, 2.0), rng.uniform(-3, 3);
     const Eigen::VectorXd u = model.evaluate(q);
     ASSERT_EQ(u.size(), 6);
     // At rest (qd = qdd = 0, no creep) the equation of motion is K q + G = H u
@@ -76,13 +76,14 @@ TEST(StaticPressure, MinPressureLowersThePressureNormAgainstNoneAndKeepsThePosit
     EXPECT_LE((tip_position(m, pb.q) - pb.target_mm).norm(), minp.tolerance_mm) << k;
     // The reported pressures are the model's at the reported posture
     ASSERT_EQ(pb.static_pressure_pa.size(), 6);
-    EXPECT_LE((pb.static_pressure_pa - model.evaluate(pb.q)).norm(), 1e-6 * (1.0 + pb.static_pressure_pa.norm()));
+    EXPECT_LE((pb.static_pressure_pa - model.evaluate(pb.q)).norm(),
+              1e-6 * (1.0 + pb.static_pressure_pa.norm()));
     sum_none += pa.static_pressure_pa.norm();
     sum_min += pb.static_pressure_pa.norm();
     lower += pb.static_pressure_pa.norm() < pa.static_pressure_pa.norm();
   }
-  EXPECT_LT(sum_min, 0.9 * sum_none) << "mean |u|: min_pressure " << sum_min / a.points.size() << " Pa, none "
-                                     << sum_none / a.points.size() << " Pa";
+  EXPECT_LT(sum_min, 0.9 * sum_none) << "mean |u|: min_pressure " << sum_min / a.points.size()
+                                     << " Pa, none " << sum_none / a.points.size() << " Pa";
   // Measured (authors' model, 60 points): mean |u| 184 kPa against 259 kPa, lower at 34 of 60.
   // Stage P is poorly scaled for this actuator (0.1 mm of extension costs ~300 kPa, a radian of
   // bending ~100 kPa; x is in fractions of L and rad) and at some points stays at the extension

@@ -88,7 +88,10 @@ TEST(Trajectory, RoseHasFourPetalsOfTheRadius) {
   for (int k = 0; k < 4; ++k) {
     const double u = k * kPi / 2;
     const double r = 25 * std::cos(2 * u);
-    EXPECT_LE((p[static_cast<std::size_t>(400 * k)] - Eigen::Vector3d(r * std::cos(u), r * std::sin(u), 60)).norm(), 1e-9);
+    EXPECT_LE((p[static_cast<std::size_t>(400 * k)] -
+               Eigen::Vector3d(r * std::cos(u), r * std::sin(u), 60))
+                  .norm(),
+              1e-9);
     EXPECT_NEAR(std::abs(r), 25.0, 1e-12);
   }
   EXPECT_LE((p[200] - Eigen::Vector3d(0, 0, 60)).norm(), 1e-9);
@@ -120,13 +123,25 @@ TEST(Trajectory, AuthorsFlowerHasFourPetalsThroughTheCentre) {
   // the exact parameter: t = -pi/2 + pi * i / 249.
   const auto t_of = [](int i) { return -kPi / 2 + kPi * i / 249.0; };
   const double t = t_of(124);
-  EXPECT_LE((p[124] - Eigen::Vector3d(100 + 30 * std::cos(t), 100 - 15 * std::abs(std::cos(t)), 100 + 30 * std::sin(t) * std::cos(t))).norm(), 1e-12);
+  EXPECT_LE((p[124] - Eigen::Vector3d(100 + 30 * std::cos(t), 100 - 15 * std::abs(std::cos(t)),
+                                      100 + 30 * std::sin(t) * std::cos(t)))
+                .norm(),
+            1e-12);
   const double t2 = t + kPi;
-  EXPECT_LE((p[374] - Eigen::Vector3d(100 + 30 * std::cos(t2) * std::sin(t2), 100 + 30 * std::cos(t2), 100 + 15 * std::abs(std::cos(t2)))).norm(), 1e-12);
+  EXPECT_LE((p[374] - Eigen::Vector3d(100 + 30 * std::cos(t2) * std::sin(t2),
+                                      100 + 30 * std::cos(t2), 100 + 15 * std::abs(std::cos(t2))))
+                .norm(),
+            1e-12);
   const double t3 = t + 2 * kPi;
-  EXPECT_LE((p[624] - Eigen::Vector3d(100 + 30 * std::cos(t3) * std::sin(t3), 100 + 30 * std::cos(t3), 100 - 15 * std::abs(std::cos(t3)))).norm(), 1e-12);
+  EXPECT_LE((p[624] - Eigen::Vector3d(100 + 30 * std::cos(t3) * std::sin(t3),
+                                      100 + 30 * std::cos(t3), 100 - 15 * std::abs(std::cos(t3))))
+                .norm(),
+            1e-12);
   const double t4 = t + 3 * kPi;
-  EXPECT_LE((p[874] - Eigen::Vector3d(100 + 30 * std::cos(t4), 100 + 15 * std::abs(std::cos(t4)), 100 + 30 * std::sin(t4) * std::cos(t4))).norm(), 1e-12);
+  EXPECT_LE((p[874] - Eigen::Vector3d(100 + 30 * std::cos(t4), 100 + 15 * std::abs(std::cos(t4)),
+                                      100 + 30 * std::sin(t4) * std::cos(t4)))
+                .norm(),
+            1e-12);
   // Extremes near the petal middles
   EXPECT_NEAR(p[124].x(), 130.0, 0.01);
   EXPECT_NEAR(p[374].y(), 70.0, 0.01);
@@ -157,7 +172,10 @@ TEST(Trajectory, ExpressionEvaluatesTheFormula) {
   ASSERT_TRUE(r.ok()) << r.error().message;
   for (int i = 0; i < 50; ++i) {
     const double t = 2 * kPi * i / 49.0;
-    EXPECT_LE((r.value().p_mm[static_cast<std::size_t>(i)] - Eigen::Vector3d(175 + 50 * std::cos(t), 100 + 50 * std::sin(t), 0)).norm(), 1e-12);
+    EXPECT_LE((r.value().p_mm[static_cast<std::size_t>(i)] -
+               Eigen::Vector3d(175 + 50 * std::cos(t), 100 + 50 * std::sin(t), 0))
+                  .norm(),
+              1e-12);
   }
 }
 

@@ -199,9 +199,10 @@ TEST(Validation, FreeOscillationBendingAngleWithinFourTenthsOfADegree) {
   const double no_creep = oscillation(300.0, false, MassConvention::Code);
   const double conserving = oscillation(300.0, true, MassConvention::Conserving);
   const double fine = oscillation(3000.0, true, MassConvention::Code);
-  std::printf("free oscillation, RMS (deg): ours %.4f with creep (theirs 0.3300), %.4f without "
-              "(theirs 3.0903)\n  mass-conserving variant %.4f; at 3 kHz %.4f\n",
-              ours, no_creep, conserving, fine);
+  std::printf(
+      "free oscillation, RMS (deg): ours %.4f with creep (theirs 0.3300), %.4f without "
+      "(theirs 3.0903)\n  mass-conserving variant %.4f; at 3 kHz %.4f\n",
+      ours, no_creep, conserving, fine);
   RecordProperty("oscillation_rms_deg", std::to_string(ours));
   EXPECT_LE(ours, 0.4);
   EXPECT_GT(no_creep, 2.0 * ours);  // the creep states are what makes it fit

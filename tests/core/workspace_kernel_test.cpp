@@ -17,7 +17,8 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-RobotModel robot(int dimension, int segments, bool compensate, Convention convention, int links = 6) {
+RobotModel robot(int dimension, int segments, bool compensate, Convention convention,
+                 int links = 6) {
   RobotModel m;
   m.dimension = dimension;
   m.links = links;
@@ -101,7 +102,8 @@ TEST(WorkspaceKernel, TipAndJacobianEqualTheIkKinematics) {
       EXPECT_LT((t.tip_mm - tip).norm(), 1e-12 * (1.0 + tip.norm()))
           << m.segment_count() << " segments, dim " << m.dimension << ", q = " << q.transpose();
       reference.evaluate(m, q, false);
-      EXPECT_LT((s.jacobian - reference.position()).norm(), 1e-11 * (1.0 + reference.position().norm()))
+      EXPECT_LT((s.jacobian - reference.position()).norm(),
+                1e-11 * (1.0 + reference.position().norm()))
           << m.segment_count() << " segments, dim " << m.dimension;
     }
   }
@@ -116,8 +118,10 @@ TEST(WorkspaceKernel, DexterityEqualsTheSvdOfFiniteDifferences) {
       const Eigen::VectorXd sv = singular_values(m, fd_jacobian(m, q));
       const double w = sv.prod();
       const double inv_cond = sv.minCoeff() / sv.maxCoeff();
-      EXPECT_NEAR(d.manipulability, w, 1e-6 * (1.0 + w)) << m.segment_count() << " segments, q = " << q.transpose();
-      EXPECT_NEAR(d.inverse_condition, inv_cond, 1e-6) << m.segment_count() << " segments, q = " << q.transpose();
+      EXPECT_NEAR(d.manipulability, w, 1e-6 * (1.0 + w))
+          << m.segment_count() << " segments, q = " << q.transpose();
+      EXPECT_NEAR(d.inverse_condition, inv_cond, 1e-6)
+          << m.segment_count() << " segments, q = " << q.transpose();
     }
   }
 }
@@ -158,7 +162,8 @@ TEST(WorkspaceKernel, OneSegmentManipulabilityMatchesTheClosedForm) {
       const double dh = (t * std::cos(t) - std::sin(t)) / (t * t);
       const double expected = l * l * g * std::abs(dg * h - g * dh);
       const Configuration q = Eigen::Vector3d(dL, t, 0.7);
-      EXPECT_NEAR(kernel.evaluate(q.data(), s).dexterity.manipulability, expected, 1e-10 * expected) << "theta " << t;
+      EXPECT_NEAR(kernel.evaluate(q.data(), s).dexterity.manipulability, expected, 1e-10 * expected)
+          << "theta " << t;
     }
 }
 
@@ -212,7 +217,8 @@ TEST(LowDiscrepancySequence, IsEquidistributedInEveryPairOfCoordinates) {
     for (int p = 0; p < pairs; ++p)
       for (int k = 0; k < (d == 1 ? 20 : 400); ++k) {
         const int expected = d == 1 ? 2000 : 100;
-        EXPECT_NEAR(boxes[static_cast<std::size_t>(p)][static_cast<std::size_t>(k)], expected, 0.15 * expected)
+        EXPECT_NEAR(boxes[static_cast<std::size_t>(p)][static_cast<std::size_t>(k)], expected,
+                    0.15 * expected)
             << "dimension " << d << ", pair " << p << ", box " << k;
       }
   }

@@ -53,8 +53,8 @@ double one_segment_volume(const SegmentSpec& s) {
 
 double one_segment_area(const SegmentSpec& s) {
   const double lmin = s.length_mm + s.extension_min_mm, lmax = s.length_mm + s.extension_max_mm;
-  const double integral = simpson([](double a) { return std::pow(sinc(a), 2); }, s.bending_min_rad / 2,
-                                  s.bending_max_rad / 2);
+  const double integral = simpson([](double a) { return std::pow(sinc(a), 2); },
+                                  s.bending_min_rad / 2, s.bending_max_rad / 2);
   return 0.5 * (lmax * lmax - lmin * lmin) * integral;
 }
 
@@ -79,7 +79,8 @@ std::vector<std::vector<Eigen::Vector2d>> one_segment_boundary(const SegmentSpec
   return out;
 }
 
-double distance_to_polylines(const Eigen::Vector2d& p, const std::vector<std::vector<Eigen::Vector2d>>& lines) {
+double distance_to_polylines(const Eigen::Vector2d& p,
+                             const std::vector<std::vector<Eigen::Vector2d>>& lines) {
   double best = 1e300;
   for (const auto& line : lines)
     for (std::size_t k = 1; k < line.size(); ++k) {
@@ -104,7 +105,8 @@ TEST(Workspace, RegionCellsCountTheGridAndSaturateForAHugeReach) {
   // The fuzzer's scene: an extension bound of 8.9e63 mm (the old cast was undefined behaviour).
   m.segments[0].extension_max_mm = 8.9e63;
   EXPECT_EQ(workspace_region_cells(m, 1.0), std::numeric_limits<std::int64_t>::max());
-  EXPECT_EQ(workspace_region_cells(one_segment(2), std::nan("")), std::numeric_limits<std::int64_t>::max());
+  EXPECT_EQ(workspace_region_cells(one_segment(2), std::nan("")),
+            std::numeric_limits<std::int64_t>::max());
 }
 
 TEST(Workspace, OneSegmentVolumeAtTheDefaultsIsTheRevolvedRegionTo2Percent) {
@@ -113,10 +115,10 @@ TEST(Workspace, OneSegmentVolumeAtTheDefaultsIsTheRevolvedRegionTo2Percent) {
   EXPECT_NEAR(ws.volume_mm3, expected, 0.02 * expected);
   // Tighter in fact (the figure the notes quote)
   EXPECT_NEAR(ws.volume_mm3, expected, 0.002 * expected);
-  std::cout << "volume " << ws.volume_mm3 << " mm^3 vs " << expected << " (" << 100 * (ws.volume_mm3 / expected - 1)
-            << " %), uncorrected " << ws.region_measure.raw << ", voxels "
-            << (ws.voxel_measure ? ws.voxel_measure->corrected : 0.0) << " (uncorrected "
-            << (ws.voxel_measure ? ws.voxel_measure->raw : 0.0) << ")\n";
+  std::cout << "volume " << ws.volume_mm3 << " mm^3 vs " << expected << " ("
+            << 100 * (ws.volume_mm3 / expected - 1) << " %), uncorrected " << ws.region_measure.raw
+            << ", voxels " << (ws.voxel_measure ? ws.voxel_measure->corrected : 0.0)
+            << " (uncorrected " << (ws.voxel_measure ? ws.voxel_measure->raw : 0.0) << ")\n";
   // The uncorrected occupancy overestimates by the boundary cells
   EXPECT_GT(ws.region_measure.raw, ws.volume_mm3);
   EXPECT_TRUE(ws.warnings.empty()) << ws.warnings.front();
@@ -152,8 +154,8 @@ TEST(Workspace, OneSegmentBoundaryIsTheClosedFormToOneCell) {
       }
   EXPECT_LE(worst_back, h);
   EXPECT_GT(vertices, 150);
-  std::cout << "boundary vs closed form: exact -> contour " << worst << " mm, contour -> exact " << worst_back
-            << " mm (" << vertices << " vertices, cell " << h << " mm)\n";
+  std::cout << "boundary vs closed form: exact -> contour " << worst << " mm, contour -> exact "
+            << worst_back << " mm (" << vertices << " vertices, cell " << h << " mm)\n";
 }
 
 TEST(Workspace, PlanarOneSegmentAreaIsTheClosedFormTo2Percent) {
@@ -161,8 +163,9 @@ TEST(Workspace, PlanarOneSegmentAreaIsTheClosedFormTo2Percent) {
   const double expected = one_segment_area(one_segment(2).segments[0]);
   EXPECT_NEAR(ws.area_mm2, expected, 0.02 * expected);
   EXPECT_EQ(ws.volume_mm3, 0.0);
-  std::cout << "planar area " << ws.area_mm2 << " mm^2 vs " << expected << " (" << 100 * (ws.area_mm2 / expected - 1)
-            << " %), uncorrected " << ws.region_measure.raw << "\n";
+  std::cout << "planar area " << ws.area_mm2 << " mm^2 vs " << expected << " ("
+            << 100 * (ws.area_mm2 / expected - 1) << " %), uncorrected " << ws.region_measure.raw
+            << "\n";
 }
 
 TEST(Workspace, RowsAreTheirConfigurationsForwardKinematics) {
@@ -193,7 +196,8 @@ TEST(Workspace, ResultsDoNotDependOnTheThreadCount) {
   EXPECT_EQ(a.box_hi, b.box_hi);
   ASSERT_TRUE(a.voxel_measure && b.voxel_measure);
   EXPECT_EQ(a.voxel_measure->corrected, b.voxel_measure->corrected);
-  for (std::size_t k = 0; k < a.rows.size(); ++k) ASSERT_EQ(a.rows[k].sample.tip_mm, b.rows[k].sample.tip_mm);
+  for (std::size_t k = 0; k < a.rows.size(); ++k)
+    ASSERT_EQ(a.rows[k].sample.tip_mm, b.rows[k].sample.tip_mm);
 }
 
 TEST(Workspace, DistributionsAreThoseOfTheSamples) {
@@ -212,7 +216,8 @@ TEST(Workspace, DistributionsAreThoseOfTheSamples) {
   EXPECT_EQ(ws.manipulability.min, w.front());
   EXPECT_EQ(ws.manipulability.max, w.back());
   EXPECT_NEAR(ws.manipulability.median, w[w.size() / 2], 1e-4 * w.back());  // float storage
-  EXPECT_NEAR(ws.manipulability.p95, w[static_cast<std::size_t>(0.95 * (w.size() - 1) + 0.5)], 1e-4 * w.back());
+  EXPECT_NEAR(ws.manipulability.p95, w[static_cast<std::size_t>(0.95 * (w.size() - 1) + 0.5)],
+              1e-4 * w.back());
 }
 
 TEST(Workspace, TargetsOutsideAreMarkedOutside) {
@@ -221,7 +226,8 @@ TEST(Workspace, TargetsOutsideAreMarkedOutside) {
   const double lmax = s.length_mm + s.extension_max_mm, lmin = s.length_mm + s.extension_min_mm;
   const auto arc_tip = [](double l, double theta, double phi) {
     const double a = theta / 2, d = l * sinc(a);
-    return Eigen::Vector3d(d * std::sin(a) * std::cos(phi), d * std::sin(a) * std::sin(phi), d * std::cos(a));
+    return Eigen::Vector3d(d * std::sin(a) * std::cos(phi), d * std::sin(a) * std::sin(phi),
+                           d * std::cos(a));
   };
   // Beyond the longest straight segment, inside the shortest, bent past 140 deg: outside
   const Reach beyond = reach_of(ws, Eigen::Vector3d(0, 0, lmax + 3.0));
@@ -254,7 +260,9 @@ TEST(Workspace, PlanarTargetsOfThePaperCircleAreInsideAndFarPointsOutside) {
   o.voxel_mm = 2.0;
   const Workspace ws = compute_workspace(m, o);
   for (double t = 0; t < 2 * kPi; t += 0.1)
-    EXPECT_TRUE(reach_of(ws, Eigen::Vector3d(175 + 50 * std::cos(t), 100 + 50 * std::sin(t), 0)).inside) << t;
+    EXPECT_TRUE(
+        reach_of(ws, Eigen::Vector3d(175 + 50 * std::cos(t), 100 + 50 * std::sin(t), 0)).inside)
+        << t;
   EXPECT_FALSE(reach_of(ws, Eigen::Vector3d(4 * 70.84 + 5, 0, 0)).inside);  // past the full reach
   EXPECT_FALSE(reach_of(ws, Eigen::Vector3d(-250, 0, 0)).inside);
 }

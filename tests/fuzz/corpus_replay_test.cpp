@@ -36,8 +36,10 @@ int replay(const Harness& h, const char* kind) {
   for (const auto& e : fs::directory_iterator(dir)) {
     if (!e.is_regular_file()) continue;
     std::ifstream in(e.path(), std::ios::binary);
-    const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    const char* failure = h.target(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+    const std::vector<char> bytes((std::istreambuf_iterator<char>(in)),
+                                  std::istreambuf_iterator<char>());
+    const char* failure =
+        h.target(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
     EXPECT_EQ(failure, nullptr) << e.path() << ": " << (failure ? failure : "");
     ++files;
   }
@@ -53,7 +55,9 @@ TEST_P(FuzzReplay, CorpusAndRegressionsPass) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Targets, FuzzReplay, ::testing::ValuesIn(kHarnesses),
-                         [](const ::testing::TestParamInfo<Harness>& info) { return std::string(info.param.name); });
+                         [](const ::testing::TestParamInfo<Harness>& info) {
+                           return std::string(info.param.name);
+                         });
 
 }  // namespace
 }  // namespace softik::fuzz

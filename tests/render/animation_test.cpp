@@ -80,7 +80,9 @@ TEST(Animation, TargetRingTrackedColourShadowsAndTheSecondaryArrow) {
     // The arrow's shaft: from just past the tip along +x.
     if (l.color == th.role(Role::Secondary) && l.points.size() == 2) {
       const Eigen::Vector3d d = (l.points[1] - l.points[0]).cast<double>().normalized();
-      if ((d - Eigen::Vector3d(1, 0, 0)).norm() < 1e-5 && (l.points[0].cast<double>() - tip).norm() < 10) arrow = true;
+      if ((d - Eigen::Vector3d(1, 0, 0)).norm() < 1e-5 &&
+          (l.points[0].cast<double>() - tip).norm() < 10)
+        arrow = true;
     }
   }
   EXPECT_TRUE(tracked);

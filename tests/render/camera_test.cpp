@@ -44,7 +44,8 @@ TEST(Camera, TopViewHasXRightAndYUp) {
   b.extend({-10, -10, 0});
   b.extend({10, 10, 10});
   const Camera cam = make_camera("top", b, 200, 200).value();
-  const Eigen::Vector3d o = cam.project({0, 0, 0}), x = cam.project({5, 0, 0}), y = cam.project({0, 5, 0});
+  const Eigen::Vector3d o = cam.project({0, 0, 0}), x = cam.project({5, 0, 0}),
+                        y = cam.project({0, 5, 0});
   EXPECT_GT(x.x(), o.x() + 1);
   EXPECT_NEAR(x.y(), o.y(), 1e-9);
   EXPECT_LT(y.y(), o.y() - 1);  // pixel rows grow downwards
@@ -55,7 +56,8 @@ TEST(Camera, FrontViewLooksAlongPlusYWithZUp) {
   b.extend({-10, -10, 0});
   b.extend({10, 10, 10});
   const Camera cam = make_camera("front", b, 200, 200).value();
-  const Eigen::Vector3d o = cam.project({0, 0, 0}), z = cam.project({0, 0, 5}), x = cam.project({5, 0, 0});
+  const Eigen::Vector3d o = cam.project({0, 0, 0}), z = cam.project({0, 0, 5}),
+                        x = cam.project({5, 0, 0});
   EXPECT_LT(z.y(), o.y() - 1);
   EXPECT_GT(x.x(), o.x() + 1);
 }
@@ -64,9 +66,12 @@ TEST(Camera, PresetsAreAzimuthAndElevationOfTheEye) {
   // iso looks from (1, -1.25, 0.85), front from -y, side from +x, top from +z.
   const Eigen::Vector3d iso = preset_view("iso").value().eye_direction();
   EXPECT_NEAR((iso - Eigen::Vector3d(1, -1.25, 0.85).normalized()).norm(), 0, 1e-12);
-  EXPECT_NEAR((preset_view("front").value().eye_direction() - Eigen::Vector3d(0, -1, 0)).norm(), 0, 1e-12);
-  EXPECT_NEAR((preset_view("side").value().eye_direction() - Eigen::Vector3d(1, 0, 0)).norm(), 0, 1e-12);
-  EXPECT_NEAR((preset_view("top").value().eye_direction() - Eigen::Vector3d(0, 0, 1)).norm(), 0, 1e-12);
+  EXPECT_NEAR((preset_view("front").value().eye_direction() - Eigen::Vector3d(0, -1, 0)).norm(), 0,
+              1e-12);
+  EXPECT_NEAR((preset_view("side").value().eye_direction() - Eigen::Vector3d(1, 0, 0)).norm(), 0,
+              1e-12);
+  EXPECT_NEAR((preset_view("top").value().eye_direction() - Eigen::Vector3d(0, 0, 1)).norm(), 0,
+              1e-12);
   EXPECT_FALSE(preset_view("iso").value().orthographic);
   EXPECT_TRUE(preset_view("front").value().orthographic);
 }
@@ -80,8 +85,9 @@ TEST(Camera, FramingFillsTheViewInsideTheMarginsAndCentresTheBox) {
     const Camera cam = frame_box(preset_view(name).value(), b, 640, 480, m);
     double x0 = 1e9, y0 = 1e9, x1 = -1e9, y1 = -1e9;
     for (int c = 0; c < 8; ++c) {
-      const Eigen::Vector3d p = cam.project({(c & 1) ? b.hi.x() : b.lo.x(), (c & 2) ? b.hi.y() : b.lo.y(),
-                                             (c & 4) ? b.hi.z() : b.lo.z()});
+      const Eigen::Vector3d p =
+          cam.project({(c & 1) ? b.hi.x() : b.lo.x(), (c & 2) ? b.hi.y() : b.lo.y(),
+                       (c & 4) ? b.hi.z() : b.lo.z()});
       x0 = std::min(x0, p.x());
       x1 = std::max(x1, p.x());
       y0 = std::min(y0, p.y());
@@ -92,7 +98,8 @@ TEST(Camera, FramingFillsTheViewInsideTheMarginsAndCentresTheBox) {
     EXPECT_LE(x1, 640 - m.right + 0.5) << name;
     EXPECT_GE(y0, m.top - 0.5) << name;
     EXPECT_LE(y1, 480 - m.bottom + 0.5) << name;
-    const double fill = std::max((x1 - x0) / (640 - m.left - m.right), (y1 - y0) / (480 - m.top - m.bottom));
+    const double fill =
+        std::max((x1 - x0) / (640 - m.left - m.right), (y1 - y0) / (480 - m.top - m.bottom));
     EXPECT_GT(fill, 0.98) << name;
     EXPECT_NEAR(0.5 * (x0 + x1), m.left + 0.5 * (640 - m.left - m.right), 1.5) << name;
     EXPECT_NEAR(0.5 * (y0 + y1), m.top + 0.5 * (480 - m.top - m.bottom), 1.5) << name;

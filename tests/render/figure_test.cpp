@@ -31,7 +31,8 @@ PlotSpec theta_spec() {
   p.short_title = "bending θ";
   p.y_label = "θ";
   p.y_unit = "deg";
-  for (int k = 0; k < 4; ++k) p.series.push_back(sine("seg " + std::to_string(k + 1), segment_color(k), 30 + 10 * k));
+  for (int k = 0; k < 4; ++k)
+    p.series.push_back(sine("seg " + std::to_string(k + 1), segment_color(k), 30 + 10 * k));
   return p;
 }
 
@@ -39,7 +40,8 @@ void expect_no_overlap(const Figure& f) {
   for (std::size_t i = 0; i < f.texts.size(); ++i) {
     EXPECT_TRUE((Rect{0, 0, f.width, f.height}.contains(f.texts[i].box))) << f.texts[i].text;
     for (std::size_t j = i + 1; j < f.texts.size(); ++j)
-      EXPECT_FALSE(f.texts[i].box.intersects(f.texts[j].box)) << f.texts[i].text << " / " << f.texts[j].text;
+      EXPECT_FALSE(f.texts[i].box.intersects(f.texts[j].box))
+          << f.texts[i].text << " / " << f.texts[j].text;
   }
 }
 
@@ -91,7 +93,8 @@ TEST(Figure, ErrorsSpanningDecadesGetALogAxisAndEveryPointInside) {
   EXPECT_TRUE(a.log_y);
   EXPECT_LE(a.y0, -12);  // decades: 1e-12 is inside
   EXPECT_GE(a.y1, std::log10(0.5));
-  EXPECT_GT(a.py(std::log10(1e-12)), a.py(std::log10(0.5)) + 0.5 * a.area.height());  // far apart on screen
+  EXPECT_GT(a.py(std::log10(1e-12)),
+            a.py(std::log10(0.5)) + 0.5 * a.area.height());  // far apart on screen
   EXPECT_TRUE(find(f, "1e-12") || find(f, "1e-11") || find(f, "1e-10"));
   // A linear axis for data within two decades.
   p.series = {sine("a", Color{}, 1.0)};
@@ -123,8 +126,8 @@ TEST(Figure, RoundOffResiduesDoNotStretchALogAxis) {
   p.series = {ik};
   const Axes a = layout_plot(p, 960, 360, {}).axes.at(0);
   EXPECT_TRUE(a.log_y);
-  EXPECT_LE(a.y0, -14);        // the bulk is inside
-  EXPECT_GE(a.y0, -18);        // 10th percentile 1e-14 less three decades, on a whole decade
+  EXPECT_LE(a.y0, -14);  // the bulk is inside
+  EXPECT_GE(a.y0, -18);  // 10th percentile 1e-14 less three decades, on a whole decade
   EXPECT_GE(a.y1, std::log10(7e-14));
   // The floor is per series: the tracking error's many samples do not push the IK out.
   p.series = {ik, tr};
@@ -140,7 +143,8 @@ TEST(Figure, AStartTransientGetsASteadyStateZoomPanel) {
   p.y_label = "p";
   p.y_unit = "kPa";
   Series s = sine("p1", Color{}, 1.0);
-  for (std::size_t i = 0; i < s.x.size(); ++i) s.y[i] += 100 * std::exp(-s.x[i] / 0.3);  // a kick at the start
+  for (std::size_t i = 0; i < s.x.size(); ++i)
+    s.y[i] += 100 * std::exp(-s.x[i] / 0.3);  // a kick at the start
   p.series = {s};
   const Figure f = layout_plot(p, 960, 360, {});
   ASSERT_EQ(f.axes.size(), 2u);
@@ -237,7 +241,9 @@ TEST(FigureSvg, OnePathPerLineEscapedTextsAndTurnedYLabel) {
   const std::string svg = figure_svg(f, "theta");
   EXPECT_EQ(svg.rfind("<svg xmlns=\"http://www.w3.org/2000/svg\"", 0), 0u);
   std::size_t paths = 0;
-  for (std::size_t at = svg.find("<path "); at != std::string::npos; at = svg.find("<path ", at + 1)) ++paths;
+  for (std::size_t at = svg.find("<path "); at != std::string::npos;
+       at = svg.find("<path ", at + 1))
+    ++paths;
   EXPECT_EQ(paths, f.lines.size());
   EXPECT_NE(svg.find("a &lt; b &amp; c"), std::string::npos);
   EXPECT_EQ(svg.find("a < b"), std::string::npos);
@@ -245,7 +251,9 @@ TEST(FigureSvg, OnePathPerLineEscapedTextsAndTurnedYLabel) {
   EXPECT_NE(svg.find("id=\"theta-clip0\""), std::string::npos);
   // Every text of the figure is in it.
   std::size_t texts = 0;
-  for (std::size_t at = svg.find("<text "); at != std::string::npos; at = svg.find("<text ", at + 1)) ++texts;
+  for (std::size_t at = svg.find("<text "); at != std::string::npos;
+       at = svg.find("<text ", at + 1))
+    ++texts;
   EXPECT_EQ(texts, f.texts.size());
 }
 

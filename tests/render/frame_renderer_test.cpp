@@ -34,7 +34,8 @@ bool has_hue_of(const std::array<int, 3>& p, const Color& c) {
 bool hue_near(const Image& img, double x, double y, const Color& c, int r = 2) {
   for (int dy = -r; dy <= r; ++dy)
     for (int dx = -r; dx <= r; ++dx) {
-      const int px = static_cast<int>(std::floor(x)) + dx, py = static_cast<int>(std::floor(y)) + dy;
+      const int px = static_cast<int>(std::floor(x)) + dx,
+                py = static_cast<int>(std::floor(y)) + dy;
       if (px < 0 || py < 0 || px >= img.width || py >= img.height) continue;
       if (has_hue_of(pixel(img, px, py), c)) return true;
     }
@@ -63,7 +64,8 @@ TEST_F(FrameRendererTest, EmptyFrameIsTheBackgroundColourEverywhere) {
   ASSERT_EQ(img.width, 64);
   ASSERT_EQ(img.height, 32);
   for (int y = 0; y < 32; ++y)
-    for (int x = 0; x < 64; ++x) ASSERT_EQ(pixel(img, x, y), (std::array<int, 3>{10, 200, 30})) << x << "," << y;
+    for (int x = 0; x < 64; ++x)
+      ASSERT_EQ(pixel(img, x, y), (std::array<int, 3>{10, 200, 30})) << x << "," << y;
 }
 
 TEST_F(FrameRendererTest, SphereCoversItsProjectedCentreAndNotTheCorners) {
@@ -86,7 +88,8 @@ TEST_F(FrameRendererTest, SphereCoversItsProjectedCentreAndNotTheCorners) {
   const Eigen::Vector3d c = v.camera.project(Eigen::Vector3d::Zero());
   EXPECT_TRUE(hue_near(img, c.x(), c.y(), Color::rgb(230, 20, 20), 0));
   const double r_px = 10.0 * v.camera.pixels_per_mm();
-  EXPECT_EQ(pixel(img, static_cast<int>(c.x() + 2 * r_px), static_cast<int>(c.y())), (std::array<int, 3>{250, 250, 248}));
+  EXPECT_EQ(pixel(img, static_cast<int>(c.x() + 2 * r_px), static_cast<int>(c.y())),
+            (std::array<int, 3>{250, 250, 248}));
   EXPECT_EQ(pixel(img, 1, 99), (std::array<int, 3>{250, 250, 248}));
 }
 
@@ -101,8 +104,8 @@ TEST_F(FrameRendererTest, ATranslucentBoxShowsWhatIsInsideIt) {
   v.camera = make_camera("front", b, 200, 120).value();
   // An opaque red ball inside a translucent blue box 3x its size.
   v.scene.spheres.push_back({Eigen::Vector3f::Zero(), 5.0f, Color::rgb(230, 20, 20)});
-  v.scene.boxes.push_back({Eigen::Vector3f::Zero(), Eigen::Matrix3f::Identity(), Eigen::Vector3f::Constant(15.0f),
-                           Color::rgb(20, 40, 230, 0.4f)});
+  v.scene.boxes.push_back({Eigen::Vector3f::Zero(), Eigen::Matrix3f::Identity(),
+                           Eigen::Vector3f::Constant(15.0f), Color::rgb(20, 40, 230, 0.4f)});
   FrameDrawList f;
   f.width = 200;
   f.height = 120;
@@ -157,7 +160,8 @@ TEST_F(FrameRendererTest, SameFrameTwiceGivesByteIdenticalPng) {
   ASSERT_TRUE(renderer_->render(anim.frame(4), a).ok());
   ASSERT_TRUE(renderer_->render(anim.frame(7), b).ok());  // something else in between
   ASSERT_TRUE(renderer_->render(anim.frame(4), b).ok());
-  EXPECT_EQ(media::encode_png(a.rgba.data(), a.width, a.height), media::encode_png(b.rgba.data(), b.width, b.height));
+  EXPECT_EQ(media::encode_png(a.rgba.data(), a.width, a.height),
+            media::encode_png(b.rgba.data(), b.width, b.height));
 }
 
 TEST_F(FrameRendererTest, CopiedPlotPanelGivesTheSamePixelsAsDrawingIt) {
@@ -193,7 +197,9 @@ TEST_F(FrameRendererTest, TransparentBackgroundLeavesAlphaZeroWhereNothingIsDraw
   ASSERT_TRUE(f.transparent);
   ASSERT_TRUE(renderer_->render(f, img).ok());
   const View& v = anim.views().front();
-  auto alpha = [&](int x, int y) { return img.rgba[4 * (static_cast<std::size_t>(y) * img.width + x) + 3]; };
+  auto alpha = [&](int x, int y) {
+    return img.rgba[4 * (static_cast<std::size_t>(y) * img.width + x) + 3];
+  };
   EXPECT_EQ(alpha(v.x + v.width - 3, v.y + 3), 0);  // an empty corner
   // The links are opaque and keep their colour (straight alpha, not premultiplied).
   const auto nodes = test_nodes(anim.posture(5));
@@ -221,7 +227,8 @@ TEST_F(FrameRendererTest, ThemesChangeTheBackgroundAndTheInk) {
     Image img;
     ASSERT_TRUE(renderer_->render(Animation(test_input(), s).frame(2), img).ok());
     const Color bg = find_theme(name)->background;
-    const std::array<int, 3> want{static_cast<int>(std::lround(bg.r * 255)), static_cast<int>(std::lround(bg.g * 255)),
+    const std::array<int, 3> want{static_cast<int>(std::lround(bg.r * 255)),
+                                  static_cast<int>(std::lround(bg.g * 255)),
                                   static_cast<int>(std::lround(bg.b * 255))};
     EXPECT_EQ(pixel(img, 2, img.height - 2), want) << name;
   }

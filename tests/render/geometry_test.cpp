@@ -32,7 +32,8 @@ TEST(Geometry, LevelOfDetailIsTheCoarsestWithinTolerance) {
 double volume(const std::vector<MeshVertex>& v) {
   double sum = 0;
   for (std::size_t i = 0; i + 2 < v.size(); i += 3) {
-    const Eigen::Vector3d a(v[i].p[0], v[i].p[1], v[i].p[2]), b(v[i + 1].p[0], v[i + 1].p[1], v[i + 1].p[2]),
+    const Eigen::Vector3d a(v[i].p[0], v[i].p[1], v[i].p[2]),
+        b(v[i + 1].p[0], v[i + 1].p[1], v[i + 1].p[2]),
         c(v[i + 2].p[0], v[i + 2].p[1], v[i + 2].p[2]);
     sum += a.dot(b.cross(c)) / 6.0;
   }
@@ -58,11 +59,13 @@ TEST(Geometry, TheBoxMeshIsTheClosedOutwardCube) {
   ASSERT_EQ(v.size(), 36u);
   EXPECT_NEAR(volume(v), 8.0, 1e-12);  // [-1, 1]^3
   for (std::size_t i = 0; i < v.size(); i += 3) {
-    const Eigen::Vector3d a(v[i].p[0], v[i].p[1], v[i].p[2]), b(v[i + 1].p[0], v[i + 1].p[1], v[i + 1].p[2]),
+    const Eigen::Vector3d a(v[i].p[0], v[i].p[1], v[i].p[2]),
+        b(v[i + 1].p[0], v[i + 1].p[1], v[i + 1].p[2]),
         c(v[i + 2].p[0], v[i + 2].p[1], v[i + 2].p[2]);
     const Eigen::Vector3d face = (b - a).cross(c - a).normalized();
     const Eigen::Vector3d n(v[i].n[0], v[i].n[1], v[i].n[2]);
-    EXPECT_NEAR(face.dot(n), 1.0, 1e-12) << "triangle " << i / 3;  // wound counter-clockwise outside
+    EXPECT_NEAR(face.dot(n), 1.0, 1e-12)
+        << "triangle " << i / 3;  // wound counter-clockwise outside
     EXPECT_NEAR(a.dot(n), 1.0, 1e-12) << "on its face";
   }
 }
@@ -71,8 +74,8 @@ TEST(Geometry, TheBoxMeshIsTheClosedOutwardCube) {
 double area(const std::vector<LineVertex>& v, float W, float H) {
   double sum = 0;
   for (std::size_t i = 0; i + 2 < v.size(); i += 3) {
-    const double ax = v[i].p[0] * W / 2, ay = v[i].p[1] * H / 2, bx = v[i + 1].p[0] * W / 2, by = v[i + 1].p[1] * H / 2,
-                 cx = v[i + 2].p[0] * W / 2, cy = v[i + 2].p[1] * H / 2;
+    const double ax = v[i].p[0] * W / 2, ay = v[i].p[1] * H / 2, bx = v[i + 1].p[0] * W / 2,
+                 by = v[i + 1].p[1] * H / 2, cx = v[i + 2].p[0] * W / 2, cy = v[i + 2].p[1] * H / 2;
     sum += 0.5 * std::abs((bx - ax) * (cy - ay) - (cx - ax) * (by - ay));
   }
   return sum;

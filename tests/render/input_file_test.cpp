@@ -36,7 +36,8 @@ TEST(ReadInputFile, ReadsARegularFileExactlyUpToTheLimit) {
   const Result<std::string> r = read_input_file(dir / "a", 100, kKind);
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_EQ(r.value(), std::string(100, 'x'));
-  EXPECT_NE(refusal(dir / "a", 99).find("is 100 bytes, over the 99 bytes limit of a test file"), std::string::npos);
+  EXPECT_NE(refusal(dir / "a", 99).find("is 100 bytes, over the 99 bytes limit of a test file"),
+            std::string::npos);
   // A link to a regular file is followed.
   fs::create_symlink("a", dir / "link");
   EXPECT_TRUE(read_input_file(dir / "link", 100, kKind).ok());
@@ -47,7 +48,8 @@ TEST(ReadInputFile, ReadsARegularFileExactlyUpToTheLimit) {
 
 TEST(ReadInputFile, RefusesEverythingThatIsNotARegularFile) {
   const fs::path dir = fresh("kinds");
-  EXPECT_NE(refusal(dir / "none").find("test file not found (expected a test file)"), std::string::npos);
+  EXPECT_NE(refusal(dir / "none").find("test file not found (expected a test file)"),
+            std::string::npos);
   EXPECT_NE(refusal(dir).find("is a folder, not a regular file"), std::string::npos);
   EXPECT_NE(refusal("/dev/zero").find("is a character device"), std::string::npos);
   ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0600), 0);

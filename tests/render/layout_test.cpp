@@ -24,7 +24,8 @@ struct Box {
 
 // Overlap of more than half a pixel in both directions (touching glyph extents do not count).
 bool overlap(const Box& a, const Box& b) {
-  return std::min(a.x1, b.x1) - std::max(a.x0, b.x0) > 0.5f && std::min(a.y1, b.y1) - std::max(a.y0, b.y0) > 0.5f;
+  return std::min(a.x1, b.x1) - std::max(a.x0, b.x0) > 0.5f &&
+         std::min(a.y1, b.y1) - std::max(a.y0, b.y0) > 0.5f;
 }
 
 Box box_of(const DrawnText& t) { return {t.x0, t.y0, t.x1, t.y1}; }
@@ -37,7 +38,8 @@ struct Capsule {
 
 double point_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const Eigen::Vector2d d = b - a;
-  const double u = d.squaredNorm() > 0 ? std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
+  const double u =
+      d.squaredNorm() > 0 ? std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0) : 0.0;
   return (p - a - u * d).norm();
 }
 
@@ -46,7 +48,9 @@ double point_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const E
 bool capsule_hits(const Capsule& c, const Box& box) {
   const double x0 = box.x0 + 0.5, y0 = box.y0 + 0.5, x1 = box.x1 - 0.5, y1 = box.y1 - 0.5;
   if (x1 <= x0 || y1 <= y0) return false;
-  auto inside = [&](const Eigen::Vector2d& p) { return p.x() >= x0 && p.x() <= x1 && p.y() >= y0 && p.y() <= y1; };
+  auto inside = [&](const Eigen::Vector2d& p) {
+    return p.x() >= x0 && p.x() <= x1 && p.y() >= y0 && p.y() <= y1;
+  };
   if (inside(c.a) || inside(c.b)) return true;
   const Eigen::Vector2d corners[4] = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
   double d = 1e300;
@@ -56,9 +60,11 @@ bool capsule_hits(const Capsule& c, const Box& box) {
     d = std::min(d, point_segment(c.b, corners[k], corners[(k + 1) % 4]));
     // The segment crossing an edge.
     const Eigen::Vector2d p = corners[k], q = corners[(k + 1) % 4];
-    auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() * v.y() - u.y() * v.x(); };
-    const double d1 = cross(q - p, c.a - p), d2 = cross(q - p, c.b - p), d3 = cross(c.b - c.a, p - c.a),
-                 d4 = cross(c.b - c.a, q - c.a);
+    auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
+      return u.x() * v.y() - u.y() * v.x();
+    };
+    const double d1 = cross(q - p, c.a - p), d2 = cross(q - p, c.b - p),
+                 d3 = cross(c.b - c.a, p - c.a), d4 = cross(c.b - c.a, q - c.a);
     if (d1 * d2 < 0 && d3 * d4 < 0) return true;
   }
   return d < c.r;
@@ -66,8 +72,8 @@ bool capsule_hits(const Capsule& c, const Box& box) {
 
 // The robot drawn in `view` with link nodes `nodes`, in frame pixels: each link a capsule of the
 // joint radius (1.3 r) in pixels at its ends, and the base disc (2.6 r).
-std::vector<Capsule> robot_capsules(const View& view, const std::vector<Eigen::Vector3d>& nodes, double link_radius_mm,
-                                    bool planar) {
+std::vector<Capsule> robot_capsules(const View& view, const std::vector<Eigen::Vector3d>& nodes,
+                                    double link_radius_mm, bool planar) {
   const Camera& cam = view.camera;
   const Eigen::Vector3d right = (cam.target - cam.eye).cross(cam.up).normalized();
   const Eigen::Vector2d offset(view.x, view.y);
@@ -119,7 +125,8 @@ std::vector<Case> cases() {
   };
 }
 
-const std::pair<int, int> kSizes[] = {{480, 270}, {640, 360}, {1280, 720}, {1920, 1080}, {3840, 2160}};
+const std::pair<int, int> kSizes[] = {
+    {480, 270}, {640, 360}, {1280, 720}, {1920, 1080}, {3840, 2160}};
 
 TEST(FrameLayout, NoTextOverlapsAnotherOrTheRobotAtAnySizeAndCamera) {
   std::ostringstream failures, per_size;
@@ -139,7 +146,8 @@ TEST(FrameLayout, NoTextOverlapsAnotherOrTheRobotAtAnySizeAndCamera) {
         s.msaa = 1;
         s.camera = camera;
         const Animation anim(c.input, s);
-        const std::string where = std::string(c.name) + " " + camera + " " + std::to_string(w) + "x" + std::to_string(h);
+        const std::string where =
+            std::string(c.name) + " " + camera + " " + std::to_string(w) + "x" + std::to_string(h);
         for (int frame : {0, anim.frame_count() / 2, anim.frame_count() - 1}) {
           Image img;
           ASSERT_TRUE(gl.render(anim.frame(frame), img).ok());
@@ -155,22 +163,27 @@ TEST(FrameLayout, NoTextOverlapsAnotherOrTheRobotAtAnySizeAndCamera) {
           for (std::size_t i = 0; i < texts.size(); ++i)
             for (std::size_t j = i + 1; j < texts.size(); ++j)
               if (overlap(box_of(texts[i]), box_of(texts[j])))
-                fail("\"" + texts[i].text + "\" (" + texts[i].kind + ") overlaps \"" + texts[j].text + "\" (" +
-                     texts[j].kind + ")");
-          // No axis or tick label on the robot (the drawn posture, and the IK ghost with a simulation).
+                fail("\"" + texts[i].text + "\" (" + texts[i].kind + ") overlaps \"" +
+                     texts[j].text + "\" (" + texts[j].kind + ")");
+          // No axis or tick label on the robot (the drawn posture, and the IK ghost with a
+          // simulation).
           std::vector<std::vector<Eigen::Vector3d>> postures{anim.nodes(frame)};
           if (c.input.has_sim() && !c.input.ik_q.empty())
-            postures.push_back(anim.nodes_of(c.input.ik_q[nearest_index(c.input.ik_t_s, anim.frame_time(frame))]));
+            postures.push_back(
+                anim.nodes_of(c.input.ik_q[nearest_index(c.input.ik_t_s, anim.frame_time(frame))]));
           for (const View& v : anim.frame(frame).views)
             for (const auto& nodes : postures)
-              for (const Capsule& cap : robot_capsules(v, nodes, anim.link_radius_mm(), c.input.robot.planar()))
+              for (const Capsule& cap :
+                   robot_capsules(v, nodes, anim.link_radius_mm(), c.input.robot.planar()))
                 for (const DrawnText& t : texts)
-                  if (t.kind != "title" && t.kind != "time" && t.kind != "plot title" && capsule_hits(cap, box_of(t)))
+                  if (t.kind != "title" && t.kind != "time" && t.kind != "plot title" &&
+                      capsule_hits(cap, box_of(t)))
                     fail(t.kind + " \"" + t.text + "\" lies on the robot");
           // The panel is there, or a note says why not.
           bool panel = false;
           for (const DrawnText& t : texts) panel = panel || t.kind == "plot title";
-          if (s.plots && !panel && anim.notes().empty()) fail("the plot panel is missing and no note says why");
+          if (s.plots && !panel && anim.notes().empty())
+            fail("the plot panel is missing and no note says why");
           // What matters is kept: from 640x360 on the panel, and in every view an axis label and
           // tick labels.
           if (w >= 640 && !panel) fail("no plot panel");
@@ -187,7 +200,8 @@ TEST(FrameLayout, NoTextOverlapsAnotherOrTheRobotAtAnySizeAndCamera) {
     per_size << " " << w << "x" << h << ": " << problems - problems_before;
   }
   EXPECT_GT(checked, 100);
-  EXPECT_EQ(problems, 0) << problems << " problems (per size:" << per_size.str() << "), the first 40:\n"
+  EXPECT_EQ(problems, 0) << problems << " problems (per size:" << per_size.str()
+                         << "), the first 40:\n"
                          << failures.str();
 }
 

@@ -51,13 +51,15 @@ TEST(Movie, WritesVideoPosterKeyFramesPlotsAndEveryFrame) {
   EXPECT_EQ(poster.value().width, 320);
   EXPECT_EQ(poster.value().height, 180);
   const auto keys = files.paths(media::FileKind::KeyFrame);
-  ASSERT_EQ(keys, (std::vector<std::string>{"keyframes/frame_00000.png", "keyframes/frame_00010.png"}));
+  ASSERT_EQ(keys,
+            (std::vector<std::string>{"keyframes/frame_00000.png", "keyframes/frame_00010.png"}));
   ASSERT_EQ(files.paths(media::FileKind::Frame).size(), 11u);
   // Every file the manifest lists exists, and every file in the folder is listed.
   std::set<std::string> listed, found;
   for (const media::OutputFile& f : files.files()) listed.insert(f.path);
   for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
-    if (e.is_regular_file()) found.insert(std::filesystem::relative(e.path(), dir).generic_string());
+    if (e.is_regular_file())
+      found.insert(std::filesystem::relative(e.path(), dir).generic_string());
   EXPECT_EQ(listed, found);
   EXPECT_TRUE(std::filesystem::exists(dir / "frames/frame_00000.png"));
   EXPECT_TRUE(std::filesystem::exists(dir / "frames/frame_00010.png"));
@@ -70,7 +72,8 @@ TEST(Movie, WritesVideoPosterKeyFramesPlotsAndEveryFrame) {
   for (const char* stem : {"theta", "phi", "tip_error", "length", "path_xy", "path_xz"})
     for (const char* ext : {".svg", ".png"}) want.push_back(std::string("plots/") + stem + ext);
   EXPECT_EQ(files.paths(media::FileKind::Plot), want);
-  for (const auto& p : files.paths(media::FileKind::Plot)) EXPECT_TRUE(std::filesystem::file_size(dir / p) > 0) << p;
+  for (const auto& p : files.paths(media::FileKind::Plot))
+    EXPECT_TRUE(std::filesystem::file_size(dir / p) > 0) << p;
   auto plot = media::read_png(dir / "plots/theta.png");
   ASSERT_TRUE(plot.ok());
   EXPECT_EQ(plot.value().width, s.plot_width);

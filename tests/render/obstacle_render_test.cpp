@@ -18,10 +18,13 @@ using testing::test_input;
 
 AnimationInput with_obstacles() {
   AnimationInput in = test_input(1.0);
-  in.obstacles = {core::Obstacle::sphere({25, 0, 30}, 6.0), core::Obstacle::capsule({-20, -10, 10}, {-20, 10, 10}, 3.0),
-                  core::Obstacle::box({0, 25, 20}, {8, 6, 10}), core::Obstacle::plane({0, 0, -2}, {0, 0, 1})};
+  in.obstacles = {core::Obstacle::sphere({25, 0, 30}, 6.0),
+                  core::Obstacle::capsule({-20, -10, 10}, {-20, 10, 10}, 3.0),
+                  core::Obstacle::box({0, 25, 20}, {8, 6, 10}),
+                  core::Obstacle::plane({0, 0, -2}, {0, 0, 1})};
   in.clearance_mm = 1.5;
-  for (std::size_t i = 0; i < in.ik_t_s.size(); ++i) in.ik_clearance_mm.push_back(3.0 + std::sin(in.ik_t_s[i]));
+  for (std::size_t i = 0; i < in.ik_t_s.size(); ++i)
+    in.ik_clearance_mm.push_back(3.0 + std::sin(in.ik_t_s[i]));
   return in;
 }
 
@@ -37,12 +40,14 @@ TEST(ObstacleFrames, EveryViewDrawsTheObstaclesTranslucent) {
     for (const View& v : f.views) {
       int spheres = 0, capsule_bodies = 0;
       for (const Sphere& sp : v.scene.spheres)
-        if (sp.color.a < 1.0f && (sp.center.cast<double>() - in.obstacles[0].center_mm).norm() < 1e-5 &&
+        if (sp.color.a < 1.0f &&
+            (sp.center.cast<double>() - in.obstacles[0].center_mm).norm() < 1e-5 &&
             std::abs(sp.radius - 6.0f) < 1e-6f)
           ++spheres;
       for (const Cylinder& c : v.scene.cylinders)
         if (c.color.a < 1.0f && (c.a.cast<double>() - in.obstacles[1].a_mm).norm() < 1e-5 &&
-            (c.b.cast<double>() - in.obstacles[1].b_mm).norm() < 1e-5 && std::abs(c.radius - 3.0f) < 1e-6f)
+            (c.b.cast<double>() - in.obstacles[1].b_mm).norm() < 1e-5 &&
+            std::abs(c.radius - 3.0f) < 1e-6f)
           ++capsule_bodies;
       EXPECT_EQ(spheres, 1) << "frame " << frame;
       EXPECT_EQ(capsule_bodies, 1) << "frame " << frame;

@@ -1,6 +1,6 @@
-// The run's plots: phi unwrapped (a helix's bending plane turns 900 deg, not a sawtooth), gaps where
-// theta ~ 0 (a flower's segment passes through straight and its plane flips), the plot set for
-// each kind of run, the secondary error when a task is set.
+// The run's plots: phi unwrapped (a helix's bending plane turns 900 deg, not a sawtooth), gaps
+// where theta ~ 0 (a flower's segment passes through straight and its plane flips), the plot set
+// for each kind of run, the secondary error when a task is set.
 #include "render/run_plots.hpp"
 
 #include <gtest/gtest.h>
@@ -63,8 +63,8 @@ TEST(UnwrappedPhi, GapsWhereThetaPassesThroughZeroAndNoLineAcrossTheFlip) {
 }
 
 TEST(AlignTurns, TheTrackedPhiJoinsTheIkBranchByWholeTurns) {
-  // IK phi unwrapped from 350 deg upward; the tracked one (same motion, wrapped differently) starts at
-  // -8 deg, a turn below: shifted by +360 it lies on the IK curve within the tracking lag.
+  // IK phi unwrapped from 350 deg upward; the tracked one (same motion, wrapped differently) starts
+  // at -8 deg, a turn below: shifted by +360 it lies on the IK curve within the tracking lag.
   std::vector<double> ref_t, ref_y, t, y;
   for (int i = 0; i < 50; ++i) {
     ref_t.push_back(0.1 * i);
@@ -96,17 +96,19 @@ TEST(RunPlots, TheTrackingErrorIsTheSummarysPerStepError) {
   log.max_length_mm = 70;
   const core::SimSummary summary = core::summarize(log, core::SimulationConfig{});
   ASSERT_EQ(summary.error_mm.size(), 3u);
-  const AnimationInput in = animation_input("s", "t", testing::test_input().robot, core::IkConfig{}, core::Trajectory{},
-                                            core::IkTrack{}, &log, &summary);
+  const AnimationInput in = animation_input("s", "t", testing::test_input().robot, core::IkConfig{},
+                                            core::Trajectory{}, core::IkTrack{}, &log, &summary);
   const auto plots = run_plots(in, theme_or_light("light"));
-  const auto it = std::find_if(plots.begin(), plots.end(), [](const PlotSpec& p) { return p.stem == "tip_error"; });
+  const auto it = std::find_if(plots.begin(), plots.end(),
+                               [](const PlotSpec& p) { return p.stem == "tip_error"; });
   ASSERT_NE(it, plots.end());
   ASSERT_EQ(it->series.size(), 2u);
   EXPECT_EQ(it->series[1].label, "tracking");
   EXPECT_EQ(it->series[1].y, (std::vector<double>{5.0, 0.0, 1.0}));
   // Without a summary the error is unknown (NaN), not recomputed.
-  const AnimationInput bare = animation_input("s", "t", testing::test_input().robot, core::IkConfig{}, core::Trajectory{},
-                                              core::IkTrack{}, &log, nullptr);
+  const AnimationInput bare =
+      animation_input("s", "t", testing::test_input().robot, core::IkConfig{}, core::Trajectory{},
+                      core::IkTrack{}, &log, nullptr);
   EXPECT_TRUE(std::isnan(bare.sim_error_mm[0]));
 }
 
@@ -118,24 +120,29 @@ std::vector<std::string> stems(const std::vector<PlotSpec>& ps) {
 
 TEST(RunPlots, ThePlotSetOfEachKindOfRun) {
   const Theme& th = theme_or_light("light");
-  EXPECT_EQ(stems(run_plots(testing::test_input(), th)),
-            (std::vector<std::string>{"theta", "phi", "tip_error", "length", "path_xy", "path_xz"}));
+  EXPECT_EQ(
+      stems(run_plots(testing::test_input(), th)),
+      (std::vector<std::string>{"theta", "phi", "tip_error", "length", "path_xy", "path_xz"}));
   EXPECT_EQ(stems(run_plots(testing::test_input_with_sim(), th)),
-            (std::vector<std::string>{"theta", "phi", "tip_error", "length", "pressure", "path_xy", "path_xz"}));
-  // A path in a horizontal plane without a simulation: no x-z plot (a line), the height in the x-y title.
+            (std::vector<std::string>{"theta", "phi", "tip_error", "length", "pressure", "path_xy",
+                                      "path_xz"}));
+  // A path in a horizontal plane without a simulation: no x-z plot (a line), the height in the x-y
+  // title.
   AnimationInput flat = testing::test_input();
   for (auto* pts : {&flat.path_mm, &flat.ik_tip_mm}) {
     for (std::size_t i = 0; i < pts->size(); ++i) (*pts)[i].z() = 60.0 + (i % 2 ? 1e-12 : 0.0);
   }
   const auto fs = run_plots(flat, th);
-  EXPECT_EQ(stems(fs), (std::vector<std::string>{"theta", "phi", "tip_error", "length", "path_xy"}));
+  EXPECT_EQ(stems(fs),
+            (std::vector<std::string>{"theta", "phi", "tip_error", "length", "path_xy"}));
   EXPECT_NE(fs.back().title.find("z = 60 mm throughout"), std::string::npos) << fs.back().title;
   AnimationInput planar = testing::planar_input();
   planar.secondary = core::SecondaryTask::TipAngle;
   planar.secondary_angle_rad = 0.5;
   planar.ik_secondary_error_rad.assign(planar.ik_t_s.size(), 1e-10);
   const auto ps = run_plots(planar, th);
-  EXPECT_EQ(stems(ps), (std::vector<std::string>{"theta", "tip_error", "secondary_error", "length", "tip_angle", "path_xy"}));
+  EXPECT_EQ(stems(ps), (std::vector<std::string>{"theta", "tip_error", "secondary_error", "length",
+                                                 "tip_angle", "path_xy"}));
   // Errors on log axes; the secondary error has the IK's and the tracked one.
   EXPECT_EQ(ps[1].y_scale, YScale::Log);
   ASSERT_EQ(ps[2].series.size(), 2u);

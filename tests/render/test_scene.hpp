@@ -17,7 +17,8 @@ inline std::vector<Eigen::Vector3d> test_nodes(const core::Configuration& q) {
   nodes.push_back(Eigen::Vector3d::Zero());
   for (int j = 1; j <= 4; ++j) nodes.push_back(Eigen::Vector3d(0, 0, 10.0 * j));
   const double a = q.size() > 4 ? q[4] : 0.0;
-  for (int j = 1; j <= 4; ++j) nodes.push_back(Eigen::Vector3d(10.0 * j * std::sin(a), 0, 40 + 10.0 * j * std::cos(a)));
+  for (int j = 1; j <= 4; ++j)
+    nodes.push_back(Eigen::Vector3d(10.0 * j * std::sin(a), 0, 40 + 10.0 * j * std::cos(a)));
   return nodes;
 }
 
@@ -61,7 +62,8 @@ inline AnimationInput test_input_with_sim(double seconds = 2.0) {
     in.sim_tip_mm.push_back(test_nodes(q).back());
     in.sim_error_mm.push_back((test_nodes(q).back() - test_nodes(qd).back()).norm());
     const double kick = 40e3 * std::exp(-t / 0.05);
-    in.sim_pressure_pa.push_back(Eigen::Vector3d(2e4 + 1e4 * std::sin(t) + kick, 2e4, 2e4 - 1e4 * std::sin(t)));
+    in.sim_pressure_pa.push_back(
+        Eigen::Vector3d(2e4 + 1e4 * std::sin(t) + kick, 2e4, 2e4 - 1e4 * std::sin(t)));
   }
   return in;
 }
@@ -112,7 +114,8 @@ inline AnimationInput planar_input(double seconds = 2.0) {
     in.sim_t_s.push_back(t);
     in.sim_q.push_back(q_at(t - 0.04));
     in.sim_tip_mm.push_back(planar_nodes(q_at(t - 0.04)).back());
-    in.sim_error_mm.push_back((planar_nodes(q_at(t - 0.04)).back() - planar_nodes(q_at(t)).back()).norm());
+    in.sim_error_mm.push_back(
+        (planar_nodes(q_at(t - 0.04)).back() - planar_nodes(q_at(t)).back()).norm());
   }
   in.link_nodes = planar_nodes;
   in.backbone = planar_nodes;

@@ -32,8 +32,10 @@ double stb_width(const std::string& text, double px) {
 
 TEST(TextMetrics, WidthsAreTheFontsAdvancesAtThatSize) {
   const TextMetrics& m = TextMetrics::embedded();
-  for (const std::string& s : {std::string("x [mm]"), std::string("bending theta [deg]"), std::string("-0.25")})
-    for (double px : {11.0, 14.0, 40.0}) EXPECT_NEAR(m.width(s, static_cast<float>(px)), stb_width(s, px), 0.02) << s;
+  for (const std::string& s :
+       {std::string("x [mm]"), std::string("bending theta [deg]"), std::string("-0.25")})
+    for (double px : {11.0, 14.0, 40.0})
+      EXPECT_NEAR(m.width(s, static_cast<float>(px)), stb_width(s, px), 0.02) << s;
   // Linear in the size, 0 for nothing.
   EXPECT_NEAR(m.width("abc", 26), 2 * m.width("abc", 13), 1e-3);
   EXPECT_EQ(m.width("", 13), 0.0f);
@@ -60,7 +62,8 @@ TEST(TextLayout, RandomRequestsNeverOverlapAndStayInside) {
       EXPECT_NEAR(items[i].box.width(), std::ceil(m.width(items[i].text, items[i].px)), 1e-4);
       EXPECT_GE(items[i].px, 9.0f);
       for (std::size_t j = i + 1; j < items.size(); ++j)
-        EXPECT_FALSE(items[i].box.grown(2).intersects(items[j].box)) << items[i].text << " / " << items[j].text;
+        EXPECT_FALSE(items[i].box.grown(2).intersects(items[j].box))
+            << items[i].text << " / " << items[j].text;
     }
   }
 }
@@ -71,19 +74,22 @@ TEST(TextLayout, MovesThenShrinksThenDrops) {
   TextLayout layout(m, {0, 0, 200, 100}, 2);
   layout.block(Rect{0, 0, 200, 50});  // the top half is taken
   // The first anchor is in the blocked half: the second one is used, at full size.
-  const TextItem* a = layout.place({"axis label", 13, 9, {{10, 10, 0, 0}, {10, 60, 0, 0}}, Color{}, TextKind::AxisLabel});
+  const TextItem* a = layout.place(
+      {"axis label", 13, 9, {{10, 10, 0, 0}, {10, 60, 0, 0}}, Color{}, TextKind::AxisLabel});
   ASSERT_TRUE(a);
   EXPECT_EQ(a->box.y0, 60);
   EXPECT_EQ(a->px, 13);
   // Room for only a smaller one: [100, 100 + w) fits below w13 wide when shrunk.
   TextLayout narrow(m, {0, 0, w13 - 4, 100}, 2);
-  const TextItem* b = narrow.place({"axis label", 13, 9, {{2, 2, 0, 0}}, Color{}, TextKind::AxisLabel});
+  const TextItem* b =
+      narrow.place({"axis label", 13, 9, {{2, 2, 0, 0}}, Color{}, TextKind::AxisLabel});
   ASSERT_TRUE(b);
   EXPECT_LT(b->px, 13);
   EXPECT_LE(b->box.x1, w13 - 4);
   // No room at all: dropped, counted.
   TextLayout none(m, {0, 0, 10, 10}, 2);
-  EXPECT_EQ(none.place({"axis label", 13, 9, {{0, 0, 0, 0}}, Color{}, TextKind::AxisLabel}), nullptr);
+  EXPECT_EQ(none.place({"axis label", 13, 9, {{0, 0, 0, 0}}, Color{}, TextKind::AxisLabel}),
+            nullptr);
   EXPECT_EQ(none.dropped(), 1);
 }
 
@@ -92,19 +98,29 @@ TEST(TextLayout, KeepsOffMaskedPixelsAndShortensTitles) {
   CoverageMask robot({0, 0, 300, 200}, 3);
   robot.add_capsule(100, 0, 100, 200, 10);  // a vertical link 20 px wide at x = 100
   EXPECT_TRUE(robot.hits({95, 50, 105, 60}));
-  EXPECT_TRUE(robot.hits({85, 50, 92, 60}));    // within the radius
-  EXPECT_FALSE(robot.hits({40, 50, 80, 60}));   // well clear
+  EXPECT_TRUE(robot.hits({85, 50, 92, 60}));   // within the radius
+  EXPECT_FALSE(robot.hits({40, 50, 80, 60}));  // well clear
   TextLayout layout(m, {0, 0, 300, 200}, 2);
   layout.block(&robot);
   // Centred on the link: moved to the next anchor, clear of it.
-  const TextItem* t = layout.place({"z [mm]", 13, 0, {{100, 100, 0.5f, 0.5f}, {200, 100, 0.5f, 0.5f}}, Color{},
+  const TextItem* t = layout.place({"z [mm]",
+                                    13,
+                                    0,
+                                    {{100, 100, 0.5f, 0.5f}, {200, 100, 0.5f, 0.5f}},
+                                    Color{},
                                     TextKind::AxisLabel});
   ASSERT_TRUE(t);
   EXPECT_GT(t->box.x0, 115);
   // A title too long for its width is cut with "..." to fit.
   TextLayout strip(m, {0, 0, 300, 30}, 2);
-  const TextItem* title = strip.place({"a very long title that cannot fit the strip", 13, 13, {{2, 2, 0, 0}}, Color{},
-                                        TextKind::Title, false, 120});
+  const TextItem* title = strip.place({"a very long title that cannot fit the strip",
+                                       13,
+                                       13,
+                                       {{2, 2, 0, 0}},
+                                       Color{},
+                                       TextKind::Title,
+                                       false,
+                                       120});
   ASSERT_TRUE(title);
   EXPECT_LE(title->box.width(), 120);
   EXPECT_EQ(title->text.substr(title->text.size() - 3), "...");

@@ -35,7 +35,8 @@ Probe probe(const std::filesystem::path& file) {
   Probe p;
   AVFormatContext* fmt = nullptr;
   if (avformat_open_input(&fmt, file.c_str(), nullptr, nullptr) < 0) return p;
-  std::unique_ptr<AVFormatContext, void (*)(AVFormatContext*)> guard(fmt, [](AVFormatContext* f) { avformat_close_input(&f); });
+  std::unique_ptr<AVFormatContext, void (*)(AVFormatContext*)> guard(
+      fmt, [](AVFormatContext* f) { avformat_close_input(&f); });
   if (avformat_find_stream_info(fmt, nullptr) < 0) return p;
   const int vs = av_find_best_stream(fmt, AVMEDIA_TYPE_VIDEO, -1, -1, nullptr, 0);
   if (vs < 0) return p;
@@ -86,7 +87,8 @@ TEST(VideoEncoder, ReopenedMp4IsH264Yuv420pWithTheRightSizeFramesAndDuration) {
   o.fps = 24;
   auto enc = VideoEncoder::open(file, o);
   ASSERT_TRUE(enc.ok()) << enc.error().message;
-  for (int i = 0; i < 12; ++i) ASSERT_TRUE(enc.value()->add_frame(test_frame(320, 180, i).data()).ok());
+  for (int i = 0; i < 12; ++i)
+    ASSERT_TRUE(enc.value()->add_frame(test_frame(320, 180, i).data()).ok());
   ASSERT_TRUE(enc.value()->finish().ok());
   const Probe p = probe(file);
   EXPECT_EQ(p.codec, "h264");
@@ -101,7 +103,8 @@ TEST(VideoEncoder, ReopenedMp4IsH264Yuv420pWithTheRightSizeFramesAndDuration) {
 }
 
 TEST(VideoEncoder, FfprobeSeesH264Yuv420pAndTheFrameCount) {
-  if (std::system("ffprobe -version > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffprobe not installed";
+  if (std::system("ffprobe -version > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "ffprobe not installed";
   const auto dir = testing::scratch("video_ffprobe");
   const auto file = dir / "clip.mp4";
   VideoOptions o;
@@ -110,11 +113,14 @@ TEST(VideoEncoder, FfprobeSeesH264Yuv420pAndTheFrameCount) {
   o.fps = 10;
   auto enc = VideoEncoder::open(file, o);
   ASSERT_TRUE(enc.ok()) << enc.error().message;
-  for (int i = 0; i < 7; ++i) ASSERT_TRUE(enc.value()->add_frame(test_frame(160, 90, i).data()).ok());
+  for (int i = 0; i < 7; ++i)
+    ASSERT_TRUE(enc.value()->add_frame(test_frame(160, 90, i).data()).ok());
   ASSERT_TRUE(enc.value()->finish().ok());
-  const std::string cmd = "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
-                          "stream=codec_name,pix_fmt,width,height,nb_read_frames,color_primaries "
-                          "-of default=noprint_wrappers=1 '" + file.string() + "'";
+  const std::string cmd =
+      "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+      "stream=codec_name,pix_fmt,width,height,nb_read_frames,color_primaries "
+      "-of default=noprint_wrappers=1 '" +
+      file.string() + "'";
   std::FILE* pipe = popen(cmd.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
   std::string out;
@@ -153,20 +159,24 @@ TEST(VideoEncoder, MissingEncoderIsARuntimeErrorAndWritesNothing) {
   ASSERT_FALSE(enc.ok());
   EXPECT_EQ(enc.error().kind, ErrorKind::Runtime);
   EXPECT_EQ(enc.error().kind, ErrorKind::Runtime);
-  EXPECT_NE(enc.error().message.find("softik-no-such-encoder encoder not available"), std::string::npos)
+  EXPECT_NE(enc.error().message.find("softik-no-such-encoder encoder not available"),
+            std::string::npos)
       << enc.error().message;
   EXPECT_FALSE(std::filesystem::exists(dir / "none.mp4"));
 }
 
 TEST(RenderConfig, OddZeroAndAbsurdSizesGetAClearError) {
-  for (auto [w, h] : std::vector<std::pair<int, int>>{{321, 180}, {320, 181}, {0, 0}, {100000, 100000}, {-2, 180}}) {
+  for (auto [w, h] : std::vector<std::pair<int, int>>{
+           {321, 180}, {320, 181}, {0, 0}, {100000, 100000}, {-2, 180}}) {
     RenderConfig s;
     s.width = w;
     s.height = h;
     const Status st = validate(s);
     ASSERT_FALSE(st.ok()) << w << "x" << h;
     EXPECT_EQ(st.error().kind, ErrorKind::InvalidInput);
-    EXPECT_NE(st.error().message.find(std::to_string(w) + "x" + std::to_string(h)), std::string::npos) << st.error().message;
+    EXPECT_NE(st.error().message.find(std::to_string(w) + "x" + std::to_string(h)),
+              std::string::npos)
+        << st.error().message;
     EXPECT_NE(st.error().message.find("even"), std::string::npos) << st.error().message;
   }
   RenderConfig ok;

@@ -28,7 +28,8 @@ struct MovieOutputs {
 
 Status verify(const fs::path& dir, const MovieOutputs& o) {
   media::RenderSummary summary;
-  summary.frames = o.frames, summary.width = o.width, summary.height = o.height, summary.fps = o.fps;
+  summary.frames = o.frames, summary.width = o.width, summary.height = o.height,
+  summary.fps = o.fps;
   media::Manifest files;
   files.add(o.video, media::FileKind::Video);
   if (!o.poster.empty()) files.add(o.poster, media::FileKind::Poster);
@@ -124,13 +125,15 @@ TEST(VerifyMovieOutputs, RefusesTheBrokenVariants) {
 }
 
 TEST(ProbeVideo, FrameCountAgreesWithFfprobe) {
-  if (std::system("ffprobe -version > /dev/null 2>&1") != 0) GTEST_SKIP() << "ffprobe not installed";
+  if (std::system("ffprobe -version > /dev/null 2>&1") != 0)
+    GTEST_SKIP() << "ffprobe not installed";
   const fs::path dir = testing::scratch("video_probe_ffprobe");
   write_video(dir / "v.mp4", 7);
   const VideoProbe p = probe_video(dir / "v.mp4");
-  const std::string cmd = "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
-                          "stream=nb_read_frames -of default=noprint_wrappers=1:nokey=1 '" +
-                          (dir / "v.mp4").string() + "'";
+  const std::string cmd =
+      "ffprobe -v error -select_streams v:0 -count_frames -show_entries "
+      "stream=nb_read_frames -of default=noprint_wrappers=1:nokey=1 '" +
+      (dir / "v.mp4").string() + "'";
   std::FILE* pipe = popen(cmd.c_str(), "r");
   ASSERT_NE(pipe, nullptr);
   char buf[64] = {};

@@ -32,22 +32,26 @@ fs::path fresh_dir(const std::string& name) {
 }
 
 TEST(Provenance, CpuModelIsTheModelNameLine) {
-  const char* x86 = "processor\t: 0\nvendor_id\t: AuthenticAMD\nmodel\t\t: 2\nmodel name\t: AMD EPYC 9B14\n";
+  const char* x86 =
+      "processor\t: 0\nvendor_id\t: AuthenticAMD\nmodel\t\t: 2\nmodel name\t: AMD EPYC 9B14\n";
   EXPECT_EQ(cpu_model_from_cpuinfo(x86), "AMD EPYC 9B14");
-  const char* arm = "processor\t: 0\nBogoMIPS\t: 48.00\n\nHardware\t: BCM2835\nModel\t\t: Raspberry Pi 4\n";
+  const char* arm =
+      "processor\t: 0\nBogoMIPS\t: 48.00\n\nHardware\t: BCM2835\nModel\t\t: Raspberry Pi 4\n";
   EXPECT_EQ(cpu_model_from_cpuinfo(arm), "Raspberry Pi 4");
   EXPECT_EQ(cpu_model_from_cpuinfo(""), "");
 }
 
 TEST(Provenance, MesaVersionIsParsedFromTheGlVersionString) {
   EXPECT_EQ(mesa_version_from("4.5 (Core Profile) Mesa 22.3.6"), "22.3.6");
-  EXPECT_EQ(mesa_version_from("llvmpipe (LLVM 15.0.6, 256 bits); 4.5 (Core Profile) Mesa 23.1.0-devel"),
-            "23.1.0-devel");
+  EXPECT_EQ(
+      mesa_version_from("llvmpipe (LLVM 15.0.6, 256 bits); 4.5 (Core Profile) Mesa 23.1.0-devel"),
+      "23.1.0-devel");
   EXPECT_EQ(mesa_version_from("NVIDIA 535.54"), "");
 }
 
 TEST(Provenance, JsonRoundTripKeepsEveryField) {
-  const Provenance p{"llvmpipe (LLVM 15.0.6, 256 bits)", "22.3.6", "AMD EPYC", 4, 320, 180, "0.1.0 (abc)"};
+  const Provenance p{
+      "llvmpipe (LLVM 15.0.6, 256 bits)", "22.3.6", "AMD EPYC", 4, 320, 180, "0.1.0 (abc)"};
   Result<Provenance> q = parse_provenance(provenance_json(p), "x.json");
   ASSERT_TRUE(q.ok()) << q.error().message;
   EXPECT_EQ(q.value().renderer, p.renderer);
@@ -148,7 +152,8 @@ TEST(FolderDiff, JsonHoldsEveryFigure) {
   for (int i = 0; i < 5; ++i) b.rgba[i * 4] = b.rgba[i * 4 + 1] = b.rgba[i * 4 + 2] = 255;
   ASSERT_TRUE(media::write_png(d / "a.png", a).ok());
   ASSERT_TRUE(media::write_png(d / "b.png", b).ok());
-  Result<DiffReport> r = compare_images(d / "a.png", d / "b.png", {}, {.max_diff_pixels = 4, .max_diff_ratio = std::nullopt}, d);
+  Result<DiffReport> r = compare_images(d / "a.png", d / "b.png", {},
+                                        {.max_diff_pixels = 4, .max_diff_ratio = std::nullopt}, d);
   ASSERT_TRUE(r.ok()) << r.error().message;
   const nlohmann::json j = nlohmann::json::parse(diff_report_json(r.value()));
   EXPECT_FALSE(j["passed"].get<bool>());
@@ -167,7 +172,8 @@ TEST(FolderDiff, JsonHoldsEveryFigure) {
   ASSERT_EQ(im["regions"].size(), 1u);
   EXPECT_EQ(im["regions"][0]["box"], nlohmann::json({0, 0, 4, 0}));
   EXPECT_EQ(im["regions"][0]["pixels"], 5);
-  EXPECT_NE(j["approve_command"].get<std::string>().find(" --approve --max-diff-pixels 4"), std::string::npos);
+  EXPECT_NE(j["approve_command"].get<std::string>().find(" --approve --max-diff-pixels 4"),
+            std::string::npos);
 }
 
 TEST(FolderDiff, ProvenanceLinesOnlyWhenBothSidesHaveOne) {
@@ -177,7 +183,7 @@ TEST(FolderDiff, ProvenanceLinesOnlyWhenBothSidesHaveOne) {
   e.verdict = Verdict::Fail;
   r.images.push_back(e);
   r.actual_provenance = Provenance{"llvmpipe", "22.3.6", "AMD EPYC", 4, 8, 8, "0.1.0"};
-  EXPECT_EQ(diff_report_text(r).find("provenance"), std::string::npos);   // expected side unknown
+  EXPECT_EQ(diff_report_text(r).find("provenance"), std::string::npos);  // expected side unknown
   EXPECT_EQ(diff_report_html(r).find("id=\"provenance\""), std::string::npos);
   r.expected_provenance = r.actual_provenance;
   r.expected_provenance->cpu_model = "Intel Xeon";

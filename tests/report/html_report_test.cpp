@@ -22,7 +22,8 @@ std::string read(const fs::path& f) { return test::read_file(f); }
 std::vector<std::string> references(const std::string& html) {
   std::vector<std::string> out;
   const std::regex attr(R"re((?:href|src|poster)="([^"]*)")re");
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), attr); it != std::sregex_iterator(); ++it)
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), attr); it != std::sregex_iterator();
+       ++it)
     out.push_back((*it)[1]);
   return out;
 }
@@ -124,8 +125,8 @@ TEST(HtmlReport, LinksTheManifestsFilesAndDropsUnsafePaths) {
   const std::string html = read(dir / "index.html");
   const auto refs = references(html);
   std::set<std::string> unique(refs.begin(), refs.end());
-  for (const char* expected : {"ik.csv", "ik.json", "sim.csv", "summary.json", "video.mp4", "poster.png",
-                               "report.css", "keyframes/frame_00001.png"})
+  for (const char* expected : {"ik.csv", "ik.json", "sim.csv", "summary.json", "video.mp4",
+                               "poster.png", "report.css", "keyframes/frame_00001.png"})
     EXPECT_TRUE(unique.count(expected)) << expected;
   for (const auto& r : unique) {
     EXPECT_TRUE(is_safe_relative_path(r)) << r;
@@ -147,8 +148,8 @@ TEST(HtmlReport, FailBadgeAndMetricsShown) {
   const std::string& h = html.value();
   EXPECT_NE(h.find("class=\"badge fail\" id=\"badge\">FAIL"), std::string::npos);
   EXPECT_NE(h.find(format_number(0.5 / 64.4 * 100.0) + " %"), std::string::npos);  // max tracking %
-  EXPECT_NE(h.find("8.41e-06 mm"), std::string::npos);                              // published
-  EXPECT_NE(h.find("1e-06 mm"), std::string::npos);                                 // ours
+  EXPECT_NE(h.find("8.41e-06 mm"), std::string::npos);                             // published
+  EXPECT_NE(h.find("1e-06 mm"), std::string::npos);                                // ours
   EXPECT_NE(h.find("id=\"plot-pressure\""), std::string::npos);
   EXPECT_NE(h.find("id=\"plot-theta\""), std::string::npos);
   EXPECT_NE(h.find("id=\"plot-path-xy\""), std::string::npos);

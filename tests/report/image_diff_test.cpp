@@ -49,7 +49,8 @@ void bar(Image& im, int x0, int y0, int x1, int y1, Rgba c) {
 // with exact per-pixel coverage: the anti-aliased rasterisation of a vertical-edged box.
 void coverage_box(Image& im, double left, double width, int y0, int y1, double grey) {
   for (int x = 0; x < im.width; ++x) {
-    const double cover = std::clamp(std::min(x + 1.0, left + width) - std::max<double>(x, left), 0.0, 1.0);
+    const double cover =
+        std::clamp(std::min(x + 1.0, left + width) - std::max<double>(x, left), 0.0, 1.0);
     const auto v = static_cast<std::uint8_t>(std::lround(255.0 + (grey - 255.0) * cover));
     for (int y = y0; y < y1; ++y) set(im, x, y, {v, v, v});
   }
@@ -168,7 +169,8 @@ TEST(ImageDiff, SubPixelShiftedEdgeIsAntiAliasingAndPasses) {
   coverage_box(b, 20.7, 40.0, 10, 50, 40.0);
   const ImageDiffStats s = diff_images(a, b, {});
   EXPECT_EQ(s.diff_pixels, 0);
-  // Columns 20 and 60, rows 10..49, differ by far more than the threshold and are all anti-aliasing.
+  // Columns 20 and 60, rows 10..49, differ by far more than the threshold and are all
+  // anti-aliasing.
   EXPECT_EQ(s.aa_pixels, 2 * 40);
   EXPECT_TRUE(within_limits(s, {}));
   // Without anti-aliasing detection the same pixels count.
@@ -228,21 +230,23 @@ TEST(ImageDiff, ScreenedRowsCountExactlyWhatColorDeltaCounts) {
     }
     const double max_delta = 35215.0 * threshold * threshold;
     std::int64_t expected = 0;
-    for (std::size_t k = 0; k < a.rgba.size(); k += 4) expected += std::abs(color_delta(&a.rgba[k], &b.rgba[k], false)) > max_delta;
+    for (std::size_t k = 0; k < a.rgba.size(); k += 4)
+      expected += std::abs(color_delta(&a.rgba[k], &b.rgba[k], false)) > max_delta;
     ASSERT_GT(expected, 0);
     DiffOptions o;
     o.threshold = threshold;
     o.include_aa = true;
     EXPECT_EQ(diff_images(a, b, o).diff_pixels, expected) << "threshold " << threshold;
     Image diff;
-    EXPECT_EQ(diff_images(a, b, o, &diff).diff_pixels, expected) << "threshold " << threshold << " (with the diff picture)";
+    EXPECT_EQ(diff_images(a, b, o, &diff).diff_pixels, expected)
+        << "threshold " << threshold << " (with the diff picture)";
   }
 }
 
 TEST(ImageDiff, MaskedChangeInsidePassesAndOutsideFails) {
   Image a = filled(80, 60, kWhite);
   Image inside = a, outside = a;
-  bar(inside, 10, 10, 20, 14, kDark);    // the "time text"
+  bar(inside, 10, 10, 20, 14, kDark);  // the "time text"
   bar(outside, 10, 30, 20, 34, kDark);
   DiffOptions o;
   o.masks = {{8, 8, 30, 10}};  // x 8..37, y 8..17
@@ -275,7 +279,7 @@ TEST(ImageDiff, AntiAliasingDetectionStopsAfterTheLimitAndSaysSo) {
   o.aa_stop_after = 100;
   const ImageDiffStats stopped = diff_images(a, b, o);
   EXPECT_TRUE(stopped.aa_stopped);
-  EXPECT_EQ(stopped.aa_pixels, 0);            // every edge pixel came after the stop
+  EXPECT_EQ(stopped.aa_pixels, 0);  // every edge pixel came after the stop
   EXPECT_EQ(stopped.untested_pixels, 300 - 101 + 2 * 70);
   EXPECT_EQ(stopped.diff_pixels + stopped.aa_pixels, full.diff_pixels + full.aa_pixels);
   EXPECT_FALSE(within_limits(stopped, {.max_diff_pixels = 100, .max_diff_ratio = std::nullopt}));
@@ -320,7 +324,8 @@ std::string run(const std::string& cmd, int* rc) {
 TEST(ImageDiff, CountMatchesImageMagickAbsoluteErrorWithFuzz) {
   int rc = 0;
   run("command -v compare", &rc);
-  if (rc != 0) GTEST_SKIP() << "ImageMagick's `compare` is not installed (.ci/packages.txt lists imagemagick)";
+  if (rc != 0)
+    GTEST_SKIP() << "ImageMagick's `compare` is not installed (.ci/packages.txt lists imagemagick)";
   const fs::path dir = fs::path(SOFTIK_TEST_TMP) / "h-diff" / "imagemagick";
   fs::create_directories(dir);
 
@@ -334,8 +339,9 @@ TEST(ImageDiff, CountMatchesImageMagickAbsoluteErrorWithFuzz) {
     std::uniform_int_distribution<int> chan(0, 100);
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x)
-        set(a, x, y, {static_cast<std::uint8_t>(chan(rng)), static_cast<std::uint8_t>(chan(rng)),
-                      static_cast<std::uint8_t>(chan(rng))});
+        set(a, x, y,
+            {static_cast<std::uint8_t>(chan(rng)), static_cast<std::uint8_t>(chan(rng)),
+             static_cast<std::uint8_t>(chan(rng))});
     Image b = a;
     std::uniform_int_distribution<int> px(0, w * h - 1), kind(0, 2), step(1, 2);
     std::set<int> big;

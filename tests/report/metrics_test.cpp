@@ -16,8 +16,8 @@ TEST(Checks, ThresholdsPassAndFailOnTheRightSide) {
   RunMetrics m;
   m.ik = core::summarize(three_point_track(), core::IkConfig{});
   ChecksConfig c;
-  c.max_ik_error_mm = 3.0;      // max 3: passes (<=)
-  c.min_converged_pct = 70.0;   // 66.7 %: fails
+  c.max_ik_error_mm = 3.0;     // max 3: passes (<=)
+  c.min_converged_pct = 70.0;  // 66.7 %: fails
   CheckReport r = evaluate_checks(c, m);
   ASSERT_EQ(r.outcomes.size(), 2u);
   EXPECT_TRUE(r.outcomes[0].passed);

@@ -46,13 +46,15 @@ const KeyMetric& metric(const std::string& key) {
 }
 
 HistoryEntry entry(const std::string& night, const std::string& scene, double mean_error) {
-  return {night, scene, "pass", "rev", {{"ik_mean_error_mm", mean_error}, {"converged_pct", 100.0}}};
+  return {
+      night, scene, "pass", "rev", {{"ik_mean_error_mm", mean_error}, {"converged_pct", 100.0}}};
 }
 
 // Nights "n0".."nK" of one metric, revision "r<i>", tonight last.
 std::vector<NightPoint> series(const std::vector<double>& values) {
   std::vector<NightPoint> p;
-  for (std::size_t i = 0; i < values.size(); ++i) p.push_back({"n" + std::to_string(i), "r" + std::to_string(i), values[i]});
+  for (std::size_t i = 0; i < values.size(); ++i)
+    p.push_back({"n" + std::to_string(i), "r" + std::to_string(i), values[i]});
   return p;
 }
 
@@ -99,10 +101,11 @@ TEST(Statistics, MedianAndMadOfSmallSetsByHand) {
 // Accuracy metrics -------------------------------------------------------------------------
 
 TEST(Regression, AccuracyNeedsFactorAndFloorAgainstTheBestNight) {
-  const KeyMetric& err = metric("ik_mean_error_mm");  // factor 1.25, floor 1e-9 mm
-  EXPECT_FALSE(judge_trend(err, series({1.0})).regressed);            // nothing to compare with
-  EXPECT_FALSE(judge_trend(err, series({1e-6, 2e-6, 1.2e-6})).regressed);  // within 25 % of the best
-  const Trend t = judge_trend(err, series({1e-6, 2e-6, 1.3e-6}));         // 30 % worse than the best
+  const KeyMetric& err = metric("ik_mean_error_mm");        // factor 1.25, floor 1e-9 mm
+  EXPECT_FALSE(judge_trend(err, series({1.0})).regressed);  // nothing to compare with
+  EXPECT_FALSE(
+      judge_trend(err, series({1e-6, 2e-6, 1.2e-6})).regressed);   // within 25 % of the best
+  const Trend t = judge_trend(err, series({1e-6, 2e-6, 1.3e-6}));  // 30 % worse than the best
   ASSERT_TRUE(t.regressed);
   ASSERT_TRUE(t.regression);
   EXPECT_DOUBLE_EQ(t.regression->from, 1e-6);
@@ -142,11 +145,13 @@ TEST(Regression, NoisyTimingHistoryGivesNoRegressionOnAnyNight) {
   for (const char* key : {"total_seconds", "ms_per_point"}) {
     const KeyMetric& m = metric(key);
     for (int history = 0; history < 40; ++history) {
-      const std::vector<double> v = noisy_nights(rng, 30, key == std::string("total_seconds") ? 7.5 : 0.8, history % 2 == 0);
+      const std::vector<double> v =
+          noisy_nights(rng, 30, key == std::string("total_seconds") ? 7.5 : 0.8, history % 2 == 0);
       for (std::size_t night = 1; night <= v.size(); ++night) {
         // Each night sees at most the 14 earlier nights (the window) and itself
         const std::size_t from = night > 15 ? night - 15 : 0;
-        const Trend t = judge_trend(m, series({v.begin() + static_cast<long>(from), v.begin() + static_cast<long>(night)}));
+        const Trend t = judge_trend(
+            m, series({v.begin() + static_cast<long>(from), v.begin() + static_cast<long>(night)}));
         judged += t.judged;
         EXPECT_FALSE(t.regressed) << key << " history " << history << " night " << night << ": "
                                   << (t.regression ? t.regression->text : "");
@@ -177,7 +182,8 @@ TEST(Regression, PlantedTwofoldSlowdownIsFlaggedOnItsThirdNightWithItsRevisions)
     if (slow == 3) {
       EXPECT_EQ(t.regression->from_revision, "r9");
       EXPECT_EQ(t.regression->to_revision, "r10");
-      EXPECT_NE(t.regression->text.find("between r9 (n9) and r10 (n10)"), std::string::npos) << t.regression->text;
+      EXPECT_NE(t.regression->text.find("between r9 (n9) and r10 (n10)"), std::string::npos)
+          << t.regression->text;
     }
     EXPECT_NE(t.regression->text.find("run time (s)"), std::string::npos) << t.regression->text;
     // The band is around the baseline median, and the slow nights are above it
@@ -194,8 +200,8 @@ TEST(Regression, TimingIsNotJudgedWithoutEnoughNights) {
 }
 
 TEST(Trends, EarlierNightsThenTonightWithRegressionFlag) {
-  const std::vector<HistoryEntry> h = {entry("n1", "a", 1e-6), entry("n1", "b", 5.0), entry("n2", "a", 1.1e-6),
-                                       entry("n3", "a", 9e-6)};
+  const std::vector<HistoryEntry> h = {entry("n1", "a", 1e-6), entry("n1", "b", 5.0),
+                                       entry("n2", "a", 1.1e-6), entry("n3", "a", 9e-6)};
   const auto trends = scene_trends("a", {{"ik_mean_error_mm", 9e-6}}, h, "n3", "tonight-rev");
   ASSERT_EQ(trends.size(), key_metric_names().size());
   const Trend& t = trends[0];
@@ -215,7 +221,10 @@ NightlyResult four_runs() {
   r.folder = night_folder(r.night);
   r.revision = "abc";
   r.version = "0.1.0";
-  r.scenes = {{"s/broken.toml", "broken"}, {"s/good.toml", "good"}, {"s/pic.toml", "pic"}, {"s/slow.toml", "slow"}};
+  r.scenes = {{"s/broken.toml", "broken"},
+              {"s/good.toml", "good"},
+              {"s/pic.toml", "pic"},
+              {"s/slow.toml", "slow"}};
   NightlyRun good;
   good.scene = "good";
   good.title = "<b>good</b>";
@@ -238,7 +247,8 @@ NightlyResult four_runs() {
   pic.golden = {true, 4, 1, "nights/x/runs/pic/golden-diff/index.html", "golden/pic"};
   NightlyRun slow = good;
   slow.scene = "slow";
-  slow.regressions.push_back({"total_seconds", 1.0, 2.0, 2.0, "n9", "r9", "n10", "r10", "run time (s) 1 -> 2 (2x)"});
+  slow.regressions.push_back(
+      {"total_seconds", 1.0, 2.0, 2.0, "n9", "r9", "n10", "r10", "run time (s) 1 -> 2 (2x)"});
   r.runs = {bad, good, pic, slow};
   return r;
 }
@@ -280,22 +290,25 @@ TEST(NightlyJunit, ValidatesAgainstTheSchemaAndJunitparserReadsEveryOutcome) {
   int rc = 0;
   run("command -v xmllint", &rc);
   if (rc == 0) {
-    const std::string out = run("xmllint -noout -schema '" + std::string(SOFTIK_SOURCE_DIR) + "/tests/report/junit.xsd' '" +
-                                    (dir / "junit.xml").string() + "'",
-                                &rc);
+    const std::string out =
+        run("xmllint -noout -schema '" + std::string(SOFTIK_SOURCE_DIR) +
+                "/tests/report/junit.xsd' '" + (dir / "junit.xml").string() + "'",
+            &rc);
     EXPECT_EQ(rc, 0) << out;
   } else {
     ADD_FAILURE() << "xmllint is missing (.ci/packages.txt lists libxml2-utils)";
   }
-  const std::string out = run("/usr/bin/python3 '" + std::string(SOFTIK_SOURCE_DIR) + "/tests/report/junit_check.py' '" +
-                                  (dir / "junit.xml").string() + "'",
-                              &rc);
+  const std::string out =
+      run("/usr/bin/python3 '" + std::string(SOFTIK_SOURCE_DIR) +
+              "/tests/report/junit_check.py' '" + (dir / "junit.xml").string() + "'",
+          &rc);
   if (rc == 2) GTEST_SKIP() << out;
   ASSERT_EQ(rc, 0) << out;
   const auto j = nlohmann::json::parse(out);
   EXPECT_EQ(j["suites"][0]["tests"], 4);
-  EXPECT_EQ(j["suites"][0]["failures"], 2);  // pic (visual), slow (regression, --fail-on-regression)
-  EXPECT_EQ(j["suites"][0]["errors"], 1);    // broken
+  EXPECT_EQ(j["suites"][0]["failures"],
+            2);                            // pic (visual), slow (regression, --fail-on-regression)
+  EXPECT_EQ(j["suites"][0]["errors"], 1);  // broken
   std::map<std::string, nlohmann::json> by_name;
   for (const auto& c : j["cases"]) by_name[c["name"]] = c;
   EXPECT_EQ(by_name["broken"]["outcome"], "error");
@@ -310,10 +323,12 @@ TEST(NightlyJunit, ValidatesAgainstTheSchemaAndJunitparserReadsEveryOutcome) {
   r.fail_on_regression = false;
   std::ofstream(dir / "junit2.xml") << nightly_junit(r);
   const auto j2 = nlohmann::json::parse(run("/usr/bin/python3 '" + std::string(SOFTIK_SOURCE_DIR) +
-                                                "/tests/report/junit_check.py' '" + (dir / "junit2.xml").string() + "'",
+                                                "/tests/report/junit_check.py' '" +
+                                                (dir / "junit2.xml").string() + "'",
                                             &rc));
   EXPECT_EQ(j2["suites"][0]["failures"], 1);
-  EXPECT_NE(j2["cases"][3]["system_out"].get<std::string>().find("regression: run time"), std::string::npos);
+  EXPECT_NE(j2["cases"][3]["system_out"].get<std::string>().find("regression: run time"),
+            std::string::npos);
 }
 
 TEST(NightlyIndex, ShowsStatesEscapedTitleRegressionsAndTrendCharts) {
@@ -333,14 +348,16 @@ TEST(NightlyIndex, ShowsStatesEscapedTitleRegressionsAndTrendCharts) {
   // The trend: an SVG with a band, axes and a point whose hover text names night, revision, value
   EXPECT_NE(h.find("<svg class=\"trend"), std::string::npos);
   EXPECT_NE(h.find("class=\"band\""), std::string::npos);
-  EXPECT_NE(h.find("<title>night n0\nrevision rev\nIK mean error (mm): " + format_number(1e-7) + "</title>"),
+  EXPECT_NE(h.find("<title>night n0\nrevision rev\nIK mean error (mm): " + format_number(1e-7) +
+                   "</title>"),
             std::string::npos);
   EXPECT_NE(h.find("src=\"nights/" + r.folder + "/runs/good/poster.png\""), std::string::npos);
 }
 
 TEST(NightlyHistory, OnePagePerMetricLinkingTheKeptNightsOnly) {
   const NightlyResult r = four_runs();
-  const std::vector<HistoryEntry> history = {entry("n0", "good", 1e-7), entry("n1", "good", 1.1e-7)};
+  const std::vector<HistoryEntry> history = {entry("n0", "good", 1e-7),
+                                             entry("n1", "good", 1.1e-7)};
   auto pages = render_history_pages(r, history, {"n1", r.folder});
   ASSERT_TRUE(pages.ok()) << pages.error().message;
   const HistoryPage* mean = nullptr;
@@ -348,7 +365,8 @@ TEST(NightlyHistory, OnePagePerMetricLinkingTheKeptNightsOnly) {
     if (p.path == "history/good/ik_mean_error_mm.html") mean = &p;
   ASSERT_NE(mean, nullptr);
   EXPECT_NE(mean->html.find("href=\"../../nights/n1/runs/good/index.html\""), std::string::npos);
-  EXPECT_EQ(mean->html.find("href=\"../../nights/n0/runs/good/index.html\""), std::string::npos);  // pruned
+  EXPECT_EQ(mean->html.find("href=\"../../nights/n0/runs/good/index.html\""),
+            std::string::npos);  // pruned
   EXPECT_NE(mean->html.find("pruned"), std::string::npos);
   EXPECT_NE(mean->html.find("class=\"trend large"), std::string::npos);
 }
@@ -368,8 +386,10 @@ TEST(Published, ComparisonLinesPairThePapersNumbersWithOurs) {
   s.metrics.ik.mean_error_mm = 3e-13;
   const auto lines = published_comparison(s);
   ASSERT_EQ(lines.size(), 2u);
-  EXPECT_EQ(lines[0], "mean IK error: paper " + format_number(8.41e-6) + " mm, ours " + format_number(3e-13) + " mm");
-  EXPECT_EQ(lines[1], "max tracking error (2nd half): paper " + format_number(2.5) + " %, ours not measured");
+  EXPECT_EQ(lines[0], "mean IK error: paper " + format_number(8.41e-6) + " mm, ours " +
+                          format_number(3e-13) + " mm");
+  EXPECT_EQ(lines[1],
+            "max tracking error (2nd half): paper " + format_number(2.5) + " %, ours not measured");
 }
 
 }  // namespace

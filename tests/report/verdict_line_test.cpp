@@ -15,7 +15,7 @@ TEST(VerdictLine, NamesEveryFailingCheckWithValueAndRuleAndNothingWhenPassed) {
   m.ik.max_error_mm = 1e-12;
   ChecksConfig c;
   c.min_secondary_met_pct = 100;
-  c.max_ik_error_mm = 1e-9;     // passes: not named
+  c.max_ik_error_mm = 1e-9;      // passes: not named
   c.max_tracking_error_pct = 2;  // no simulation: not measured
   const CheckReport r = evaluate_checks(c, m);
   ASSERT_FALSE(r.passed);

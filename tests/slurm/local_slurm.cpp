@@ -4,8 +4,8 @@
 
 #include <arpa/inet.h>
 #include <fcntl.h>
-#include <poll.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <pwd.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -48,7 +48,8 @@ std::string last_lines(const fs::path& file, int n) {
   std::vector<std::string> lines;
   for (std::string l; std::getline(in, l);) lines.push_back(l);
   std::string out;
-  for (std::size_t i = lines.size() > static_cast<std::size_t>(n) ? lines.size() - n : 0; i < lines.size(); ++i)
+  for (std::size_t i = lines.size() > static_cast<std::size_t>(n) ? lines.size() - n : 0;
+       i < lines.size(); ++i)
     out += "    " + lines[i] + "\n";
   return out;
 }
@@ -104,7 +105,8 @@ std::string node_hardware(const std::string& slurmd, int* cpus) {
   *cpus = 1;
   while (in >> token) {
     if (token.rfind("UpTime=", 0) == 0) break;
-    for (const char* key : {"CPUs=", "Boards=", "SocketsPerBoard=", "CoresPerSocket=", "ThreadsPerCore="})
+    for (const char* key :
+         {"CPUs=", "Boards=", "SocketsPerBoard=", "CoresPerSocket=", "ThreadsPerCore="})
       if (token.rfind(key, 0) == 0) hw += " " + token;
     if (token.rfind("CPUs=", 0) == 0) *cpus = std::max(1, std::atoi(token.c_str() + 5));
   }
@@ -124,7 +126,8 @@ std::string slurm_conf(const fs::path& dir, const std::string& user, int ctld_po
     << "AuthType=auth/munge\nCredType=cred/munge\nAuthInfo=socket=" << d << "/munge.socket\n"
     << "StateSaveLocation=" << d << "/state\nSlurmdSpoolDir=" << d << "/spool\n"
     << "SlurmctldPidFile=" << d << "/slurmctld.pid\nSlurmdPidFile=" << d << "/slurmd.pid\n"
-    << "SlurmctldLogFile=" << d << "/slurmctld.log\nSlurmdLogFile=" << d << "/slurmd.log\n"
+    << "SlurmctldLogFile=" << d << "/slurmctld.log\nSlurmdLogFile=" << d
+    << "/slurmd.log\n"
     // Containers: no systemd, cgroups read-only or absent
     << "ProctrackType=proctrack/linuxproc\nTaskPlugin=task/none\nJobAcctGatherType=jobacct_gather/none\n"
     << "AccountingStorageType=accounting_storage/none\nJobCompType=jobcomp/none\n"
@@ -133,7 +136,8 @@ std::string slurm_conf(const fs::path& dir, const std::string& user, int ctld_po
     // A cancelled task's processes get SIGKILL 2 s after SIGTERM (default 30 s); finished jobs stay
     // visible to scontrol for 10 minutes (the test's lifetime)
     << "KillWait=2\nMinJobAge=600\nReturnToService=2\nInactiveLimit=0\nSlurmdTimeout=300\n"
-    << "NodeName=localnode NodeHostname=localhost NodeAddr=127.0.0.1" << hardware << " State=UNKNOWN\n"
+    << "NodeName=localnode NodeHostname=localhost NodeAddr=127.0.0.1" << hardware
+    << " State=UNKNOWN\n"
     << "PartitionName=local Nodes=localnode Default=YES MaxTime=INFINITE State=UP\n";
   return c.str();
 }
@@ -162,10 +166,10 @@ class Keeper {
   };
   bool start_daemons(double timeout_s, std::string* why_not);
   bool spawn(const std::string& name, const std::vector<std::string>& argv, std::string* why_not);
-  void reap();                       // exited children (noting daemons that exited)
+  void reap();                        // exited children (noting daemons that exited)
   std::string exited_daemon() const;  // a daemon's name, or ""
   void stop_daemon(Daemon& d);
-  void kill_adopted();               // what the daemons left behind: our other children
+  void kill_adopted();  // what the daemons left behind: our other children
   void stop();
   std::string env() const { return "SLURM_CONF=" + shell_quote((dir_ / "slurm.conf").string()); }
 
@@ -205,10 +209,13 @@ void Keeper::run(int control, int status, double timeout_s) {
 bool Keeper::start_daemons(double timeout_s, std::string* why_not) {
   const std::string d = dir_.string();
   const fs::path conf = dir_ / "slurm.conf";
-  auto seconds_since = [](Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-  if (!spawn("munged", {prog_["munged"], "--foreground", "--socket=" + d + "/munge.socket",
-                        "--key-file=" + d + "/munge.key", "--pid-file=" + d + "/munged.pid",
-                        "--seed-file=" + d + "/munged.seed", "--log-file=" + d + "/munged.log"},
+  auto seconds_since = [](Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+  };
+  if (!spawn("munged",
+             {prog_["munged"], "--foreground", "--socket=" + d + "/munge.socket",
+              "--key-file=" + d + "/munge.key", "--pid-file=" + d + "/munged.pid",
+              "--seed-file=" + d + "/munged.seed", "--log-file=" + d + "/munged.log"},
              why_not))
     return false;
   // munged takes requests once its socket exists
@@ -216,7 +223,8 @@ bool Keeper::start_daemons(double timeout_s, std::string* why_not) {
   for (const auto t0 = Clock::now(); !fs::exists(dir_ / "munge.socket", ec); sleep_s(0.05)) {
     reap();
     if (!exited_daemon().empty() || seconds_since(t0) > timeout_s) {
-      *why_not = "munged did not start:\n" + last_lines(dir_ / "munged.out", 10) + last_lines(dir_ / "munged.log", 10);
+      *why_not = "munged did not start:\n" + last_lines(dir_ / "munged.out", 10) +
+                 last_lines(dir_ / "munged.log", 10);
       return false;
     }
   }
@@ -230,19 +238,23 @@ bool Keeper::start_daemons(double timeout_s, std::string* why_not) {
                  last_lines(dir_ / (dead + ".log"), 10);
       return false;
     }
-    std::string state = run_shell(env() + " " + shell_quote(prog_["sinfo"]) + " -h -o %T 2>/dev/null").out;
-    while (!state.empty() && std::isspace(static_cast<unsigned char>(state.back()))) state.pop_back();
+    std::string state =
+        run_shell(env() + " " + shell_quote(prog_["sinfo"]) + " -h -o %T 2>/dev/null").out;
+    while (!state.empty() && std::isspace(static_cast<unsigned char>(state.back())))
+      state.pop_back();
     if (state == "idle") return true;
     if (seconds_since(t0) > timeout_s) {
-      *why_not = "the node is not idle after " + std::to_string(static_cast<int>(timeout_s)) + " s (sinfo: '" + state +
-                 "'):\n" + last_lines(dir_ / "slurmctld.log", 10) + last_lines(dir_ / "slurmd.log", 10);
+      *why_not = "the node is not idle after " + std::to_string(static_cast<int>(timeout_s)) +
+                 " s (sinfo: '" + state + "'):\n" + last_lines(dir_ / "slurmctld.log", 10) +
+                 last_lines(dir_ / "slurmd.log", 10);
       return false;
     }
   }
 }
 
 // fork + exec with stdout/stderr into <dir>/<name>.out; the child dies with the keeper.
-bool Keeper::spawn(const std::string& name, const std::vector<std::string>& argv, std::string* why_not) {
+bool Keeper::spawn(const std::string& name, const std::vector<std::string>& argv,
+                   std::string* why_not) {
   const std::string out = (dir_ / (name + ".out")).string();
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
@@ -285,7 +297,8 @@ std::string Keeper::exited_daemon() const {
 void Keeper::stop_daemon(Daemon& d) {
   if (d.exited) return;
   ::kill(d.pid, SIGTERM);
-  for (const auto t0 = Clock::now(); std::chrono::duration<double>(Clock::now() - t0).count() < 10.0; sleep_s(0.05)) {
+  for (const auto t0 = Clock::now();
+       std::chrono::duration<double>(Clock::now() - t0).count() < 10.0; sleep_s(0.05)) {
     if (::waitpid(d.pid, nullptr, WNOHANG) == d.pid) {
       d.exited = true;
       return;
@@ -327,19 +340,21 @@ void Keeper::stop() {
   // Jobs first, so slurmstepd ends them and exits on its own
   if (exited_daemon().empty()) {
     run_shell(env() + " scancel --user=" + shell_quote(user_name()) + " >/dev/null 2>&1");
-    for (const auto t0 = Clock::now(); std::chrono::duration<double>(Clock::now() - t0).count() < 20.0; sleep_s(0.2)) {
+    for (const auto t0 = Clock::now();
+         std::chrono::duration<double>(Clock::now() - t0).count() < 20.0; sleep_s(0.2)) {
       const ShellResult q = run_shell(env() + " squeue -h -o %i 2>/dev/null");
       if (q.code != 0 || q.out.find_first_not_of(" \n") == std::string::npos) break;
       reap();
     }
   }
-  for (auto it = daemons_.rbegin(); it != daemons_.rend(); ++it) stop_daemon(*it);  // slurmd, slurmctld, munged
+  for (auto it = daemons_.rbegin(); it != daemons_.rend(); ++it)
+    stop_daemon(*it);  // slurmd, slurmctld, munged
   kill_adopted();
   std::error_code ec;
   if (!keep_logs_.empty()) {
     fs::create_directories(keep_logs_, ec);
-    for (const char* f : {"slurmctld.log", "slurmd.log", "munged.log", "slurmctld.out", "slurmd.out", "munged.out",
-                          "slurm.conf"})
+    for (const char* f : {"slurmctld.log", "slurmd.log", "munged.log", "slurmctld.out",
+                          "slurmd.out", "munged.out", "slurm.conf"})
       fs::copy_file(dir_ / f, keep_logs_ / f, fs::copy_options::overwrite_existing, ec);
   }
   fs::remove_all(dir_, ec);
@@ -362,20 +377,23 @@ ShellResult run_shell(const std::string& command) {
 }
 
 bool SlurmJob::ended() const {
-  static const std::set<std::string> final_states = {"COMPLETED", "FAILED",    "CANCELLED", "TIMEOUT",
-                                                     "NODE_FAIL", "PREEMPTED", "BOOT_FAIL", "DEADLINE",
-                                                     "OUT_OF_MEMORY"};
+  static const std::set<std::string> final_states = {"COMPLETED", "FAILED",    "CANCELLED",
+                                                     "TIMEOUT",   "NODE_FAIL", "PREEMPTED",
+                                                     "BOOT_FAIL", "DEADLINE",  "OUT_OF_MEMORY"};
   return final_states.count(state) > 0;
 }
 
 // [cluster] ---------------------------------------------------------------------------------
 
-std::unique_ptr<LocalSlurm> LocalSlurm::start(const fs::path& keep_logs, std::string* why_not, double timeout_s) {
+std::unique_ptr<LocalSlurm> LocalSlurm::start(const fs::path& keep_logs, std::string* why_not,
+                                              double timeout_s) {
   std::map<std::string, std::string> prog;
-  for (const char* name : {"munged", "slurmctld", "slurmd", "sinfo", "sbatch", "scontrol", "squeue", "scancel"}) {
+  for (const char* name :
+       {"munged", "slurmctld", "slurmd", "sinfo", "sbatch", "scontrol", "squeue", "scancel"}) {
     prog[name] = find_program(name);
     if (prog[name].empty()) {
-      *why_not = std::string(name) + " is not installed (Debian: apt-get install slurm-wlm munge; .ci/packages.txt)";
+      *why_not = std::string(name) +
+                 " is not installed (Debian: apt-get install slurm-wlm munge; .ci/packages.txt)";
       return nullptr;
     }
   }
@@ -409,7 +427,8 @@ std::unique_ptr<LocalSlurm> LocalSlurm::start(const fs::path& keep_logs, std::st
     return nullptr;
   }
   const std::string hardware = node_hardware(prog["slurmd"], &s->cpus_);
-  std::ofstream(s->dir_ / "slurm.conf") << slurm_conf(s->dir_, user_name(), ctld_port, slurmd_port, hardware);
+  std::ofstream(s->dir_ / "slurm.conf")
+      << slurm_conf(s->dir_, user_name(), ctld_port, slurmd_port, hardware);
 
   int control[2], status[2];
   if (::pipe2(control, O_CLOEXEC) != 0 || ::pipe2(status, O_CLOEXEC) != 0) {
@@ -444,25 +463,30 @@ std::unique_ptr<LocalSlurm> LocalSlurm::start(const fs::path& keep_logs, std::st
   }
   ::close(status[0]);
   if (reply != "ready\n") {
-    *why_not = reply.rfind("error ", 0) == 0 ? reply.substr(6) : "the keeper process ended: " + reply;
+    *why_not =
+        reply.rfind("error ", 0) == 0 ? reply.substr(6) : "the keeper process ended: " + reply;
     return nullptr;  // ~LocalSlurm waits for the keeper, which has cleaned up
   }
   return s;
 }
 
-std::string LocalSlurm::env() const { return "SLURM_CONF=" + shell_quote((dir_ / "slurm.conf").string()); }
+std::string LocalSlurm::env() const {
+  return "SLURM_CONF=" + shell_quote((dir_ / "slurm.conf").string());
+}
 
 // [jobs] ------------------------------------------------------------------------------------
 
 std::vector<SlurmJob> LocalSlurm::jobs(const std::string& job_id) const {
-  const ShellResult r = run_shell(env() + " scontrol -o show job " + shell_quote(job_id) + " 2>/dev/null");
+  const ShellResult r =
+      run_shell(env() + " scontrol -o show job " + shell_quote(job_id) + " 2>/dev/null");
   std::vector<SlurmJob> jobs;
   std::istringstream lines(r.out);
   for (std::string line; std::getline(lines, line);) {
     std::map<std::string, std::string> f;
     std::istringstream tokens(line);
     for (std::string t; tokens >> t;)
-      if (const auto eq = t.find('='); eq != std::string::npos) f.emplace(t.substr(0, eq), t.substr(eq + 1));
+      if (const auto eq = t.find('='); eq != std::string::npos)
+        f.emplace(t.substr(0, eq), t.substr(eq + 1));
     if (!f.count("JobId")) continue;
     SlurmJob j;
     j.id = f.count("ArrayTaskId") ? f["ArrayJobId"] + "_" + f["ArrayTaskId"] : f["JobId"];

@@ -31,11 +31,11 @@ namespace fs = std::filesystem;
 
 // One job or array task as scontrol shows it.
 struct SlurmJob {
-  std::string id;         // "12" or, for an array task, "12_3"
-  std::string state;      // JobState: PENDING, RUNNING, COMPLETED, FAILED, CANCELLED, ...
-  int exit_code = -1;     // ExitCode=A:S -> A (the batch script's exit status)
-  int signal = 0;         //                -> S (the signal that ended it, 0 if none)
-  bool ended() const;     // a final state (COMPLETED, FAILED, CANCELLED, TIMEOUT, ...)
+  std::string id;      // "12" or, for an array task, "12_3"
+  std::string state;   // JobState: PENDING, RUNNING, COMPLETED, FAILED, CANCELLED, ...
+  int exit_code = -1;  // ExitCode=A:S -> A (the batch script's exit status)
+  int signal = 0;      //                -> S (the signal that ended it, 0 if none)
+  bool ended() const;  // a final state (COMPLETED, FAILED, CANCELLED, TIMEOUT, ...)
 };
 
 class LocalSlurm {
@@ -43,7 +43,8 @@ class LocalSlurm {
   // Starts the cluster and waits (<= timeout_s) until sinfo shows the node idle; the daemons' logs
   // go to `keep_logs` when it stops. nullptr when that fails; *why_not then says why (a missing
   // program, a daemon's last log lines).
-  static std::unique_ptr<LocalSlurm> start(const fs::path& keep_logs, std::string* why_not, double timeout_s = 30.0);
+  static std::unique_ptr<LocalSlurm> start(const fs::path& keep_logs, std::string* why_not,
+                                           double timeout_s = 30.0);
   ~LocalSlurm();  // stop()
   LocalSlurm(const LocalSlurm&) = delete;
   LocalSlurm& operator=(const LocalSlurm&) = delete;

@@ -1,5 +1,6 @@
 // docs/nightly.md shows the Slurm scripts that tests/slurm runs: each code block that follows a
-// "<!-- docs/slurm/FILE -->" marker must equal that file, so the docs cannot drift from what is tested.
+// "<!-- docs/slurm/FILE -->" marker must equal that file, so the docs cannot drift from what is
+// tested.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -19,7 +20,8 @@ std::string block_after(const std::string& doc, const std::string& marker) {
   const auto open = doc.find("```", at);
   const auto body = doc.find('\n', open);
   const auto close = doc.find("\n```", body);
-  if (open == std::string::npos || body == std::string::npos || close == std::string::npos) return "";
+  if (open == std::string::npos || body == std::string::npos || close == std::string::npos)
+    return "";
   return doc.substr(body + 1, close - body);
 }
 
@@ -30,8 +32,10 @@ TEST(SlurmDocs, TheDocsShowTheScriptsTheTestRuns) {
     const std::string text = read_file(src / file);
     ASSERT_FALSE(text.empty()) << file;
     EXPECT_EQ(block_after(doc, std::string("<!-- ") + file + " -->"), text)
-        << "docs/nightly.md's block after <!-- " << file << " --> differs from the file; copy the file into it";
-    EXPECT_EQ(std::system(("bash -n '" + (src / file).string() + "'").c_str()), 0) << file << " is not valid bash";
+        << "docs/nightly.md's block after <!-- " << file
+        << " --> differs from the file; copy the file into it";
+    EXPECT_EQ(std::system(("bash -n '" + (src / file).string() + "'").c_str()), 0)
+        << file << " is not valid bash";
   }
 }
 
