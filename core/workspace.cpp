@@ -72,6 +72,7 @@ OccupancyGrid make_region(const RobotModel& m, double reach, double h) {
 
 struct Partial {
   OccupancyGrid region;
+  std::optional<VoxelGrid> voxels;  // 3D only, within max_voxels
   Extremes manip, cond;
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
@@ -128,11 +129,11 @@ Workspace compute_workspace(const RobotModel& model, const WorkspaceOptions& opt
   const WorkspaceKernel kernel(model);
   const LowDiscrepancySequence sequence(kernel.space().dimension());
   const OccupancyGrid empty_region = make_region(model, reach, h);
-  std::optional<VoxelGrid> voxels;
+  // The voxel cross-check's grid side (0: none; max_voxels bounds each thread's grid).
+  int voxel_n = 0;
   if (!model.planar()) {
     const int n = static_cast<int>(std::ceil(2.0 * reach / h));
-    if (static_cast<double>(n) * n * n <= static_cast<double>(options.max_voxels))
-      voxels = VoxelGrid::make(Eigen::Vector3d::Constant(-0.5 * n * h), h, n, n, n);
+    if (static_cast<double>(n) * n * n <= static_cast<double>(options.max_voxels)) voxel_n = n;
   }
   const auto total = static_cast<std::size_t>(options.samples);
   const auto kept = static_cast<std::size_t>(std::min(options.samples, kStatSamples));
@@ -148,8 +149,15 @@ Workspace compute_workspace(const RobotModel& model, const WorkspaceOptions& opt
   // Sums per block, added in block order afterwards: the mean does not depend on the threads
   std::vector<std::array<double, 2>> block_sum(static_cast<std::size_t>(blocks), {0.0, 0.0});
   const auto t0 = std::chrono::steady_clock::now();
-  const auto worker = [&](Partial& part) {
+  const auto worker = [&](Partial& out) {
+    // The thread's running figures live on its own stack and are moved out at the end: as
+    // neighbours in `partials`, one thread's per-sample writes (its box corner) shared a cache line
+    // with the other's grid header, read every sample (false sharing).
+    Partial part;
     part.region = empty_region;
+    if (voxel_n > 0)
+      part.voxels = VoxelGrid::make(Eigen::Vector3d::Constant(-0.5 * voxel_n * h), h, voxel_n,
+                                    voxel_n, voxel_n);
     WorkspaceKernel::Scratch scratch = kernel.make_scratch();
     std::vector<double> u(static_cast<std::size_t>(sequence.dimension())),
         q(static_cast<std::size_t>(vars));
@@ -174,7 +182,7 @@ Workspace compute_workspace(const RobotModel& model, const WorkspaceOptions& opt
           part.region.add(p.x(), p.y(), w, c);
         } else {
           part.region.add(std::sqrt(p.x() * p.x() + p.y() * p.y()), p.z(), w, c);
-          if (voxels) voxels->add_atomic(p);
+          if (part.voxels) part.voxels->add(p);
         }
         const auto k = static_cast<std::size_t>(n);
         part.manip.add(s.dexterity.manipulability);
@@ -189,6 +197,7 @@ Workspace compute_workspace(const RobotModel& model, const WorkspaceOptions& opt
       }
       block_sum[static_cast<std::size_t>(b)] = {sum_manip, sum_cond};
     }
+    out = std::move(part);
   };
   {
     std::vector<std::thread> pool;
@@ -217,7 +226,11 @@ Workspace compute_workspace(const RobotModel& model, const WorkspaceOptions& opt
     ws.region_measure = measure_revolved_volume(ws.region);
     ws.volume_mm3 = ws.region_measure.corrected;
     ws.area_mm2 = measure_area(ws.region).corrected;
-    if (voxels) ws.voxel_measure = measure_volume(*voxels);
+    if (partials[0].voxels) {
+      for (std::size_t t = 1; t < partials.size(); ++t)
+        if (partials[t].voxels) partials[0].voxels->merge(*partials[t].voxels);
+      ws.voxel_measure = measure_volume(*partials[0].voxels);
+    }
     ws.slice_heights_mm = slice_heights(ws.box_lo.z(), ws.box_hi.z(), options.slices_mm);
     if (options.slices_mm > 0.0 &&
         ws.slice_heights_mm.size() == static_cast<std::size_t>(kMaxSlices))

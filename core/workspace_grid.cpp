@@ -3,7 +3,6 @@
 #include "core/workspace_grid.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -161,16 +160,21 @@ VoxelGrid VoxelGrid::make(const Eigen::Vector3d& lo, double cell_mm, int nx, int
   return v;
 }
 
-void VoxelGrid::add_atomic(const Eigen::Vector3d& p) {
+void VoxelGrid::add(const Eigen::Vector3d& p) {
   const Eigen::Vector3d c = (p - lo) / cell_mm;
   const int i = std::clamp(static_cast<int>(std::floor(c.x())), 0, nx - 1);
   const int j = std::clamp(static_cast<int>(std::floor(c.y())), 0, ny - 1);
   const int k = std::clamp(static_cast<int>(std::floor(c.z())), 0, nz - 1);
-  std::atomic_ref<std::uint8_t> cell(count[index(i, j, k)]);
-  std::uint8_t old = cell.load(std::memory_order_relaxed);
-  while (old < 255 && !cell.compare_exchange_weak(old, static_cast<std::uint8_t>(old + 1),
-                                                  std::memory_order_relaxed)) {
-  }
+  std::uint8_t& cell = count[index(i, j, k)];
+  cell = static_cast<std::uint8_t>(cell + (cell < 255));
+}
+
+void VoxelGrid::merge(const VoxelGrid& other) {
+  SOFTIK_CHECK(other.nx == nx && other.ny == ny && other.nz == nz && other.cell_mm == cell_mm &&
+                   other.lo == lo,
+               "expected voxel grids of the same geometry");
+  for (std::size_t n = 0; n < count.size(); ++n)
+    count[n] = static_cast<std::uint8_t>(std::min(255, count[n] + other.count[n]));
 }
 
 CellMeasure measure_volume(const VoxelGrid& v) {

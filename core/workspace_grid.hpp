@@ -71,8 +71,12 @@ struct VoxelGrid {
   std::size_t index(int i, int j, int k) const {
     return (static_cast<std::size_t>(k) * ny + j) * nx + i;
   }
-  // Thread-safe (relaxed atomic compare-exchange; the counts do not depend on the order).
-  void add_atomic(const Eigen::Vector3d& p);
+  // Records one sample (counts saturate at 255). One grid per thread: two threads incrementing one
+  // shared grid (atomically) moved its cache lines between the cores on every sample, and the
+  // second thread made the sampler slower, not faster.
+  void add(const Eigen::Vector3d& p);
+  // Adds another grid of the same geometry (saturating).
+  void merge(const VoxelGrid& other);
 };
 CellMeasure measure_volume(const VoxelGrid& voxels);
 

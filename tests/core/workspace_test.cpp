@@ -177,6 +177,25 @@ TEST(Workspace, RowsAreTheirConfigurationsForwardKinematics) {
   }
 }
 
+TEST(VoxelGrid, CountsSaturateAndMergedGridsAddCellByCell) {
+  // Each thread keeps its own grid; merging two must give what one grid of all samples gives.
+  VoxelGrid a = VoxelGrid::make(Eigen::Vector3d::Zero(), 1.0, 4, 4, 4);
+  VoxelGrid b = VoxelGrid::make(Eigen::Vector3d::Zero(), 1.0, 4, 4, 4);
+  for (int n = 0; n < 200; ++n) a.add({0.5, 0.5, 0.5}), b.add({0.5, 0.5, 0.5});
+  a.add({3.5, 2.5, 1.5});
+  b.add({1.5, 1.5, 1.5});
+  b.add({9.0, -9.0, 2.5});  // outside: clamped into the border cell (3, 0, 2)
+  EXPECT_EQ(a.count[a.index(0, 0, 0)], 200);
+  a.merge(b);
+  EXPECT_EQ(a.count[a.index(0, 0, 0)], 255);  // 400 saturates
+  EXPECT_EQ(a.count[a.index(3, 2, 1)], 1);
+  EXPECT_EQ(a.count[a.index(1, 1, 1)], 1);
+  EXPECT_EQ(a.count[a.index(3, 0, 2)], 1);
+  int occupied = 0;
+  for (std::uint8_t c : a.count) occupied += c > 0;
+  EXPECT_EQ(occupied, 4);
+}
+
 TEST(Workspace, ResultsDoNotDependOnTheThreadCount) {
   RobotModel m = one_segment(3);
   m.segments.push_back(m.segments[0]);
