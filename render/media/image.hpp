@@ -12,4 +12,9 @@ struct Image {
   bool empty() const { return width == 0 || height == 0; }
 };
 
+// The image made `factor` times smaller in each direction: every output pixel is the mean of a
+// factor x factor block (a box filter; rows and columns past the last whole block are dropped).
+// factor >= 1; an image smaller than one block gives an empty image.
+Image shrink(const Image& image, int factor);
+
 }  // namespace softik::media
