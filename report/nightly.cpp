@@ -311,6 +311,7 @@ std::string nightly_json(const NightlyResult& r) {
   j["scenes"] = scenes;
   j["missing_shards"] = r.missing_shards;
   j["notes"] = r.notes;
+  auto text_or_null = [](const std::string& t) { return t.empty() ? json(nullptr) : json(t); };
   json runs = json::array();
   for (const auto& x : r.runs) {
     json m = json::object();
@@ -345,6 +346,10 @@ std::string nightly_json(const NightlyResult& r) {
                     {"metrics", m},
                     {"paper", x.paper},
                     {"golden", golden},
+                    {"workspace", text_or_null(x.workspace.report)},
+                    {"workspace_log", text_or_null(x.workspace.log)},
+                    {"workspace_error", text_or_null(x.workspace.error)},
+                    {"workspace_image", text_or_null(x.workspace.image)},
                     {"regressions", regs}});
   }
   j["runs"] = runs;
@@ -389,6 +394,12 @@ Result<NightlyResult> parse_nightly_json(std::string_view text) {
         run.golden = {true, g.value("images", 0), g.value("failing", 0), g.value("diff_page", ""),
                       g.value("golden_dir", "")};
       }
+      auto text_of = [&](const char* key) {
+        return x.contains(key) && x.at(key).is_string() ? x.at(key).get<std::string>()
+                                                        : std::string();
+      };
+      run.workspace = {text_of("workspace"), text_of("workspace_log"), text_of("workspace_error"),
+                       text_of("workspace_image")};
       if (x.contains("regressions"))
         for (const auto& g : x.at("regressions"))
           run.regressions.push_back(
@@ -439,6 +450,10 @@ std::string nightly_junit(const NightlyResult& r) {
         "source: " + run.source + "\nreport: " + run.report + "\nlog: " + run.log + "\n";
     for (const auto& [k, v] : run.metrics) out += k + " = " + format_number(v) + "\n";
     for (const auto& g : run.regressions) out += "regression: " + g.text + "\n";
+    if (!run.workspace.report.empty())
+      out += "workspace: " + run.workspace.report + "\n";
+    else if (!run.workspace.error.empty())
+      out += "workspace: failed (" + run.workspace.error + "), see " + run.workspace.log + "\n";
     if (run.golden.compared)
       out += "golden frames: " + std::to_string(run.golden.failing) + " of " +
              std::to_string(run.golden.images) + " failing; diff page " + run.golden.diff_page +

@@ -34,6 +34,17 @@ struct NightlyGolden {
   std::string golden_dir;  // the folder compared against, as given
 };
 
+// A scene's workspace report made by a nightly (`softik workspace SCENE -o
+// nights/<folder>/workspace/<scene>/`, --workspace-samples). Never part of the run's verdict.
+struct NightlyWorkspace {
+  std::string report;  // "nights/<folder>/workspace/<scene>/index.html", empty when none
+  std::string log;     // "nights/<folder>/logs/<scene>.workspace.log", empty when not started
+  std::string error;   // why the child failed ("exit 3: ...", "timed out ..."), empty when fine
+  std::string image;   // the page's thumbnail: "<report folder>/nightly-thumb.png" (made by the
+                       // nightly from workspace.png), workspace.png itself, or ""
+  bool requested() const { return !log.empty(); }
+};
+
 // One metric that moved tonight.
 struct Regression {
   std::string metric;                     // key_metric_names() key
@@ -59,6 +70,7 @@ struct NightlyRun {
   std::map<std::string, double> metrics;  // key metrics (key_metric_names())
   std::vector<std::string> paper;  // "mean IK error: paper 8.41e-06 mm, ours 2.74e-13 mm", ...
   NightlyGolden golden;
+  NightlyWorkspace workspace;
   std::vector<Regression> regressions;  // filled by detect_regressions()
 };
 

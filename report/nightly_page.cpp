@@ -258,6 +258,17 @@ Result<std::string> render_nightly_index(const NightlyResult& r,
                                                 std::to_string(run.golden.images) + " frames differ"
                                           : std::string());
     row.set("has_golden", run.golden.compared);
+    // The workspace report: a link and its picture, or why it is missing (never the verdict)
+    const NightlyWorkspace& ws = run.workspace;
+    const bool has_workspace = is_safe_relative_path(ws.report);
+    row.set("has_workspace", has_workspace);
+    row.set("workspace", ws.report);
+    row.set("has_workspace_image", has_workspace && is_safe_relative_path(ws.image));
+    row.set("workspace_image", ws.image);
+    row.set("workspace_failed", !has_workspace && ws.requested());
+    row.set("workspace_error", ws.error.empty() ? std::string("no report") : ws.error);
+    row.set("has_workspace_log", is_safe_relative_path(ws.log));
+    row.set("workspace_log", ws.log);
     row.set("paper", text_list(run.paper));
     row.set("has_paper", !run.paper.empty());
     const auto trends = scene_trends(run.scene, run.metrics, history, r.night, r.revision, policy);

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "render/media/image.hpp"
 #include "report/history.hpp"
 #include "report/nightly.hpp"
 #include "report/nightly_page.hpp"
@@ -269,6 +270,88 @@ TEST(NightlyJson, RoundTripKeepsRunsGoldenRegressionsAndTheSceneList) {
   ASSERT_EQ(b.scenes.size(), 4u);
   EXPECT_EQ(b.scenes[3].source, "s/slow.toml");
   EXPECT_EQ(b.folder, "2026-12-13T00-00-00.000Z");
+}
+
+// Two runs with a workspace report, one whose workspace child failed (its run still passes) and
+// one without any (--workspace-samples 0, or a scene that does not load).
+NightlyResult workspace_runs() {
+  NightlyResult r = four_runs();
+  const std::string night = "nights/" + r.folder;
+  r.runs[1].workspace = {night + "/workspace/good/index.html", night + "/logs/good.workspace.log",
+                         "", night + "/workspace/good/nightly-thumb.png"};
+  r.runs[2].workspace = {"", night + "/logs/pic.workspace.log", "exit 3: out of memory", ""};
+  return r;
+}
+
+TEST(NightlyJson, WorkspaceIsThePathOrNullWithTheLogAndTheError) {
+  const NightlyResult r = workspace_runs();
+  const auto j = nlohmann::json::parse(nightly_json(r));
+  EXPECT_TRUE(j["runs"][0]["workspace"].is_null());
+  EXPECT_TRUE(j["runs"][0]["workspace_log"].is_null());
+  EXPECT_EQ(j["runs"][1]["workspace"], "nights/" + r.folder + "/workspace/good/index.html");
+  EXPECT_TRUE(j["runs"][1]["workspace_error"].is_null());
+  EXPECT_TRUE(j["runs"][2]["workspace"].is_null());
+  EXPECT_EQ(j["runs"][2]["workspace_error"], "exit 3: out of memory");
+  auto back = parse_nightly_json(nightly_json(r));
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  for (std::size_t i = 0; i < r.runs.size(); ++i) {
+    EXPECT_EQ(back.value().runs[i].workspace.report, r.runs[i].workspace.report) << i;
+    EXPECT_EQ(back.value().runs[i].workspace.log, r.runs[i].workspace.log) << i;
+    EXPECT_EQ(back.value().runs[i].workspace.error, r.runs[i].workspace.error) << i;
+    EXPECT_EQ(back.value().runs[i].workspace.image, r.runs[i].workspace.image) << i;
+  }
+  // A workspace failure is not a failed run
+  EXPECT_EQ(back.value().failed(), r.failed());
+  EXPECT_EQ(back.value().runs[2].status, "visual");
+}
+
+TEST(NightlyIndex, RowsLinkTheWorkspaceReportWithItsPictureOrSayItFailed) {
+  const NightlyResult r = workspace_runs();
+  auto html = render_nightly_index(r, {});
+  ASSERT_TRUE(html.ok()) << html.error().message;
+  const std::string& h = html.value();
+  const std::string night = "nights/" + r.folder;
+  EXPECT_NE(h.find("workspace: <a href=\"" + night + "/workspace/good/index.html\">report</a>"),
+            std::string::npos);
+  EXPECT_NE(h.find("src=\"" + night + "/workspace/good/nightly-thumb.png\""), std::string::npos);
+  EXPECT_NE(
+      h.find("workspace: failed, see <a href=\"" + night + "/logs/pic.workspace.log\">log</a>"),
+      std::string::npos);
+  EXPECT_NE(h.find("title=\"exit 3: out of memory\""), std::string::npos);
+  // One link and one picture: the rows without a workspace report show neither
+  auto count = [&](const std::string& needle) {
+    std::size_t n = 0;
+    for (auto at = h.find(needle); at != std::string::npos; at = h.find(needle, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(count("/workspace/"), 3u);  // good's two links (picture, result) and its picture
+  EXPECT_EQ(count("workspace: failed"), 1u);
+  EXPECT_NE(h.find("2 of 4 runs passed"), std::string::npos);  // the verdicts are unchanged
+}
+
+// The workspace thumbnail's box filter: each output pixel is the rounded mean of its block.
+TEST(NightlyThumbnail, ShrinkAveragesEveryBlockAndDropsPartialOnes) {
+  media::Image in;
+  in.width = 5, in.height = 4;  // factor 2: 2 x 2 out, the fifth column dropped
+  for (int y = 0; y < in.height; ++y)
+    for (int x = 0; x < in.width; ++x)
+      for (int c = 0; c < 4; ++c)
+        in.rgba.push_back(static_cast<std::uint8_t>(c == 3 ? 255 : 10 * x + 50 * y + c));
+  const media::Image out = media::shrink(in, 2);
+  ASSERT_EQ(out.width, 2);
+  ASSERT_EQ(out.height, 2);
+  ASSERT_EQ(out.rgba.size(), 16u);
+  // Block (0,0): x 0..1, y 0..1 -> mean of 0, 10, 50, 60 = 30 (+ channel)
+  EXPECT_EQ(out.rgba[0], 30);
+  EXPECT_EQ(out.rgba[1], 31);
+  EXPECT_EQ(out.rgba[3], 255);
+  // Block (1,1): x 2..3, y 2..3 -> mean of 120, 130, 170, 180 = 150
+  EXPECT_EQ(out.rgba[4 * 3 + 0], 150);
+  // Rounded: 0, 0, 0, 1 -> 0.25 -> 0; 0, 1, 1, 1 -> 0.75 -> 1
+  media::Image tiny{2, 2, {0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 1, 1, 0, 1, 1}};
+  EXPECT_EQ(media::shrink(tiny, 2).rgba, (std::vector<std::uint8_t>{0, 0, 0, 1}));
+  EXPECT_TRUE(media::shrink(tiny, 3).empty());  // smaller than one block
+  EXPECT_EQ(media::shrink(in, 1).rgba, in.rgba);
 }
 
 TEST(NightLabels, FoldersAreSafeAndLabelsAreChecked) {
