@@ -1,11 +1,14 @@
 // softik nightly SCENES... -o OUT [--jobs N] [--shard K/N] [--night LABEL] [--timeout S]
-//                 [--keep N] [--golden DIR] [--fail-on-regression]
+//                 [--keep N] [--golden DIR] [--workspace-samples N] [--fail-on-regression]
 // softik nightly --merge OUT SHARD_DIRS... [--keep N] [--fail-on-regression]
 // Runs every scene as its own `softik run` child process (each in its own process group, so one
 // crashing scene never stops the others and a signal to the nightly reaches every child), up to
-// --jobs at a time, into OUT/nights/<night>/runs/<name>; then writes OUT/nightly.json,
-// OUT/junit.xml, appends OUT/history.jsonl, writes OUT/index.html and the per-metric history
-// pages, and prunes nights beyond --keep. docs/nightly.md is the user's view.
+// --jobs at a time, into OUT/nights/<night>/runs/<name>, and (unless --workspace-samples 0) a
+// `softik workspace` child per scene into OUT/nights/<night>/workspace/<name>, a sibling of the
+// run folder (the run swaps its folder atomically), whose outcome never changes the run's
+// verdict; then writes OUT/nightly.json, OUT/junit.xml, appends OUT/history.jsonl, writes
+// OUT/index.html and the per-metric history pages, and prunes nights beyond --keep.
+// docs/nightly.md is the user's view.
 // Sections: [options] [scenes] [children] [results] [merge] [command]
 #include <fcntl.h>
 #include <signal.h>
@@ -28,6 +31,7 @@
 #include "app/commands.hpp"
 #include "app/output_dir.hpp"
 #include "app/scene_loader.hpp"
+#include "render/media/png.hpp"
 #include "report/history.hpp"
 #include "report/html_report.hpp"
 #include "report/metrics.hpp"
@@ -57,14 +61,19 @@ struct NightlyOptions {
   int keep = 14;
   std::string golden;
   std::optional<std::int64_t> golden_max_diff_pixels;
+  std::int64_t workspace_samples = 200'000;  // --samples of the workspace children; 0: none
   bool fail_on_regression = false;
   bool merge = false;
 };
+
+// softik workspace's --samples range (app/cmd_workspace.cpp), 0 aside
+constexpr std::int64_t kMinWorkspaceSamples = 1000, kMaxWorkspaceSamples = 100'000'000;
 
 struct SceneJob {
   fs::path file;
   std::string name;        // run name (runs/<name>, the history key)
   std::string scene_name;  // the scene's `name` ("" when it does not load)
+  bool has_robot = false;  // loads with at least one segment: gets a workspace report
 };
 
 std::string utc_now_iso_ms() {
@@ -134,7 +143,8 @@ Result<std::vector<SceneJob>> collect_scenes(const std::vector<std::string>& pat
     std::string name = base;
     for (int k = 2; used.count(name); ++k) name = base + "-" + std::to_string(k);
     used.insert(name);
-    jobs.push_back({f, name, scene_name});
+    const bool has_robot = scene.ok() && !scene.value().robot.segments.empty();
+    jobs.push_back({f, name, scene_name, has_robot});
   }
   return jobs;
 }
@@ -209,16 +219,21 @@ class SignalForwarding {
   }, old_term_{};
 };
 
+// What a child makes of its scene: the run (the verdict) or the workspace report.
+enum class ChildKind { Run, Workspace };
+
 struct Child {
   pid_t pid = -1;  // also its process group id
   std::size_t index = 0;
+  ChildKind kind = ChildKind::Run;
+  fs::path dir;  // its -o folder (staging folder: <dir>.partial-<pid>)
   std::chrono::steady_clock::time_point start;
   bool timed_out = false;
 };
 
-// Starts `softik run SCENE -o DIR [--golden G]` in a new process group, with stdout and stderr
-// into `log` and SIGINT / SIGTERM at their defaults (even when the nightly was started with
-// them ignored).
+// Starts `softik run SCENE -o DIR [--golden G]` or `softik workspace SCENE -o DIR --samples N`
+// in a new process group, with stdout and stderr into `log` and SIGINT / SIGTERM at their
+// defaults (even when the nightly was started with them ignored).
 Result<pid_t> spawn_run(const std::vector<std::string>& args, const fs::path& log,
                         const std::string& what) {
   posix_spawn_file_actions_t actions;
@@ -247,11 +262,12 @@ Result<pid_t> spawn_run(const std::vector<std::string>& args, const fs::path& lo
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attr);
   if (rc != 0)
-    return runtime_error("cannot start softik run for " + what + ": " + std::strerror(rc));
+    return runtime_error("cannot start softik " + args.at(1) + " for " + what + ": " +
+                         std::strerror(rc));
   return pid;
 }
 
-// The staging folder a killed `softik run -o DIR` (pid) leaves: DIR.partial-<pid>
+// The staging folder a killed `softik run|workspace -o DIR` (pid) leaves: DIR.partial-<pid>
 // (app/output_dir.hpp's StagedDir naming).
 void remove_staging_of(const fs::path& dir, pid_t pid) {
   std::error_code ec;
@@ -273,7 +289,62 @@ struct NightLayout {
   std::string folder;  // nights/<folder>
   std::string rel(const std::string& tail) const { return "nights/" + folder + "/" + tail; }
   fs::path path(const std::string& tail) const { return out / rel(tail); }
+  // A child's -o folder and log, relative to the night
+  static std::string dir_of(ChildKind kind, const SceneJob& job) {
+    return (kind == ChildKind::Run ? "runs/" : "workspace/") + job.name;
+  }
+  static std::string log_of(ChildKind kind, const SceneJob& job) {
+    return "logs/" + job.name + (kind == ChildKind::Run ? ".log" : ".workspace.log");
+  }
 };
+
+// Why a child failed: a timeout, a signal, or its exit code and the last line of its log.
+std::string failure_message(int exit_code, bool timed_out, double seconds, const fs::path& log) {
+  if (timed_out) return "timed out after " + report::format_number(seconds) + " s (killed)";
+  if (exit_code < 0)
+    return std::string("killed by signal ") + std::to_string(-exit_code) + " (" +
+           strsignal(-exit_code) + ")";
+  return "exit " + std::to_string(exit_code) + ": " + last_line(log);
+}
+
+int exit_code_of(int wait_status) {
+  if (WIFEXITED(wait_status)) return WEXITSTATUS(wait_status);
+  if (WIFSIGNALED(wait_status)) return -WTERMSIG(wait_status);
+  return 0;
+}
+
+// The page's picture of a workspace report: its workspace.png shrunk to about 160 px wide, as
+// nightly-thumb.png beside it (tens of KB instead of ~700 KB per row); workspace.png itself
+// when that cannot be made, "" when there is none.
+std::string workspace_thumbnail(const NightLayout& night, const std::string& dir) {
+  constexpr int kThumbWidth = 160;
+  const std::string full = night.rel(dir + "/workspace.png");
+  auto image = media::read_png(night.out / full);
+  if (!image.ok()) return std::string();
+  const int factor = std::max(1, (image.value().width + kThumbWidth - 1) / kThumbWidth);
+  const media::Image small = media::shrink(image.value(), factor);
+  const std::string thumb = night.rel(dir + "/nightly-thumb.png");
+  if (small.empty() || !media::write_png(night.out / thumb, small).ok()) return full;
+  return thumb;
+}
+
+// What a finished workspace child produced: the report and its thumbnail, or why there is none.
+report::NightlyWorkspace collect_workspace(const SceneJob& job, const NightLayout& night,
+                                           int wait_status, bool timed_out, double seconds) {
+  report::NightlyWorkspace w;
+  const std::string dir = NightLayout::dir_of(ChildKind::Workspace, job);
+  w.log = night.rel(NightLayout::log_of(ChildKind::Workspace, job));
+  const int code = exit_code_of(wait_status);
+  if (!timed_out && code == 0 && fs::is_regular_file(night.path(dir + "/index.html"))) {
+    w.report = night.rel(dir + "/index.html");
+    w.image = workspace_thumbnail(night, dir);
+  } else if (!timed_out && code == 0) {
+    w.error = "no index.html in " + night.rel(dir);
+  } else {
+    w.error = failure_message(code, timed_out, seconds, night.out / w.log);
+  }
+  return w;
+}
 
 // What a finished child produced.
 report::NightlyRun collect_run(const SceneJob& job, const NightLayout& night, int wait_status,
@@ -282,11 +353,8 @@ report::NightlyRun collect_run(const SceneJob& job, const NightLayout& night, in
   r.scene = job.name;
   r.source = job.file.string();
   r.seconds = seconds;
-  r.log = night.rel("logs/" + job.name + ".log");
-  if (WIFEXITED(wait_status))
-    r.exit_code = WEXITSTATUS(wait_status);
-  else if (WIFSIGNALED(wait_status))
-    r.exit_code = -WTERMSIG(wait_status);
+  r.log = night.rel(NightLayout::log_of(ChildKind::Run, job));
+  r.exit_code = exit_code_of(wait_status);
   const std::string run_dir = "runs/" + job.name;
   // Only a run that exited 0 or 1 wrote this night's report
   if (!timed_out && (r.exit_code == 0 || r.exit_code == 1)) {
@@ -339,21 +407,13 @@ report::NightlyRun collect_run(const SceneJob& job, const NightLayout& night, in
     return r;
   }
   r.status = "error";
-  if (timed_out)
-    r.message = "timed out after " + report::format_number(seconds) + " s (killed)";
-  else if (r.exit_code < 0)
-    r.message = std::string("killed by signal ") + std::to_string(-r.exit_code) + " (" +
-                strsignal(-r.exit_code) + ")";
-  else
-    r.message = "exit " + std::to_string(r.exit_code) + ": " +
-                last_line(night.path("logs/" + job.name + ".log"));
+  r.message = failure_message(r.exit_code, timed_out, seconds, night.out / r.log);
   return r;
 }
 
 // Sends `sig` to every child's process group, waits up to `grace` for them, then SIGKILLs the
 // rest; reaps all of them and removes their staging folders.
-void stop_children(std::vector<Child>& running, const std::vector<SceneJob>& scenes,
-                   const NightLayout& night, int sig, std::chrono::milliseconds grace) {
+void stop_children(std::vector<Child>& running, int sig, std::chrono::milliseconds grace) {
   for (const auto& c : running) ::kill(-c.pid, sig);
   const auto deadline = std::chrono::steady_clock::now() + grace;
   while (!running.empty()) {
@@ -362,7 +422,7 @@ void stop_children(std::vector<Child>& running, const std::vector<SceneJob>& sce
       const pid_t done = ::waitpid(it->pid, &status, WNOHANG);
       if (done == it->pid || (done < 0 && errno == ECHILD)) {
         ::kill(-it->pid, SIGKILL);  // anything the child left in its group
-        remove_staging_of(night.path("runs/" + scenes[it->index].name), it->pid);
+        remove_staging_of(it->dir, it->pid);
         it = running.erase(it);
       } else {
         ++it;
@@ -375,41 +435,55 @@ void stop_children(std::vector<Child>& running, const std::vector<SceneJob>& sce
   }
 }
 
-// Runs every job, at most `jobs` at a time; results in job order. On SIGINT / SIGTERM every
-// child gets the signal, is reaped and its staging folder removed; then returns the signal
-// number in *interrupted (results are then incomplete).
+// Runs every job, at most `jobs` children at a time: every scene's run, then (with
+// --workspace-samples > 0) the workspace report of every scene with a robot; results in job
+// order. On SIGINT / SIGTERM every child gets the signal, is reaped and its staging folder
+// removed; then returns the signal number in *interrupted (results are then incomplete).
 Result<std::vector<report::NightlyRun>> run_all(const std::vector<SceneJob>& scenes,
                                                 const NightLayout& night, const NightlyOptions& opt,
                                                 int jobs, int* interrupted) {
   std::vector<report::NightlyRun> results(scenes.size());
+  std::vector<report::NightlyWorkspace> workspaces(scenes.size());
+  // The children to start, in order: the runs first (they carry the verdicts and take longest)
+  std::vector<std::pair<std::size_t, ChildKind>> queue;
+  for (std::size_t i = 0; i < scenes.size(); ++i) queue.emplace_back(i, ChildKind::Run);
+  if (opt.workspace_samples > 0)
+    for (std::size_t i = 0; i < scenes.size(); ++i)
+      if (scenes[i].has_robot) queue.emplace_back(i, ChildKind::Workspace);
   std::vector<Child> running;
   std::size_t next = 0;
   *interrupted = 0;
   SignalForwarding forwarding;
-  while (next < scenes.size() || !running.empty()) {
+  while (next < queue.size() || !running.empty()) {
     if (g_signal != 0) {
       *interrupted = g_signal;
-      stop_children(running, scenes, night, g_signal, std::chrono::milliseconds(5000));
+      stop_children(running, g_signal, std::chrono::milliseconds(5000));
       return results;
     }
     // Start children up to the limit
-    while (next < scenes.size() && static_cast<int>(running.size()) < jobs) {
-      const auto& job = scenes[next];
-      std::vector<std::string> args = {"softik", "run", job.file.string(), "-o",
-                                       night.path("runs/" + job.name).string()};
-      if (!opt.golden.empty() && !job.scene_name.empty() &&
-          fs::is_directory(fs::path(opt.golden) / job.scene_name)) {
+    while (next < queue.size() && static_cast<int>(running.size()) < jobs) {
+      const auto [index, kind] = queue[next];
+      const auto& job = scenes[index];
+      const fs::path dir = night.path(NightLayout::dir_of(kind, job));
+      std::vector<std::string> args = {"softik", kind == ChildKind::Run ? "run" : "workspace",
+                                       job.file.string(), "-o", dir.string()};
+      if (kind == ChildKind::Workspace) {
+        // One thread: the child is one of --jobs (its results do not depend on the count)
+        args.insert(args.end(),
+                    {"--samples", std::to_string(opt.workspace_samples), "--threads", "1"});
+      } else if (!opt.golden.empty() && !job.scene_name.empty() &&
+                 fs::is_directory(fs::path(opt.golden) / job.scene_name)) {
         args.insert(args.end(), {"--golden", (fs::path(opt.golden) / job.scene_name).string()});
         if (opt.golden_max_diff_pixels)
           args.insert(args.end(),
                       {"--golden-max-diff-pixels", std::to_string(*opt.golden_max_diff_pixels)});
       }
-      auto pid = spawn_run(args, night.path("logs/" + job.name + ".log"), job.file.string());
+      auto pid = spawn_run(args, night.path(NightLayout::log_of(kind, job)), job.file.string());
       if (!pid.ok()) {
-        stop_children(running, scenes, night, SIGTERM, std::chrono::milliseconds(5000));
+        stop_children(running, SIGTERM, std::chrono::milliseconds(5000));
         return pid.error();
       }
-      running.push_back({pid.value(), next, std::chrono::steady_clock::now(), false});
+      running.push_back({pid.value(), index, kind, dir, std::chrono::steady_clock::now(), false});
       ++next;
     }
     // Reap finished children; kill the ones over time (their whole group)
@@ -422,8 +496,13 @@ Result<std::vector<report::NightlyRun>> run_all(const std::vector<SceneJob>& sce
       if (done == it->pid) {
         const SceneJob& job = scenes[it->index];
         ::kill(-it->pid, SIGKILL);  // grandchildren, if any
-        if (it->timed_out || !WIFEXITED(status))
-          remove_staging_of(night.path("runs/" + job.name), it->pid);
+        if (it->timed_out || !WIFEXITED(status)) remove_staging_of(it->dir, it->pid);
+        if (it->kind == ChildKind::Workspace) {
+          workspaces[it->index] = collect_workspace(job, night, status, it->timed_out, sec);
+          it = running.erase(it);
+          reaped = true;
+          continue;
+        }
         std::string golden;
         if (!opt.golden.empty() && !job.scene_name.empty())
           golden = (fs::path(opt.golden) / job.scene_name).string();
@@ -448,6 +527,7 @@ Result<std::vector<report::NightlyRun>> run_all(const std::vector<SceneJob>& sce
     }
     if (!reaped) std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  for (std::size_t i = 0; i < scenes.size(); ++i) results[i].workspace = workspaces[i];
   return results;
 }
 
@@ -543,6 +623,12 @@ int run_nightly(const NightlyOptions& opt) {
     return report_error(invalid_input("--night " + opt.night +
                                       ": expected 1..64 characters of [A-Za-z0-9._:+-], "
                                       "starting with a letter or digit"));
+  if (opt.workspace_samples != 0 && (opt.workspace_samples < kMinWorkspaceSamples ||
+                                     opt.workspace_samples > kMaxWorkspaceSamples))
+    return report_error(invalid_input(
+        "--workspace-samples " + std::to_string(opt.workspace_samples) + ": expected 0 (no " +
+        "workspace reports) or " + std::to_string(kMinWorkspaceSamples) + ".." +
+        std::to_string(kMaxWorkspaceSamples) + " (softik workspace --samples)"));
   std::error_code ec;
   if (!opt.golden.empty() && !fs::is_directory(opt.golden, ec))
     return report_error(invalid_input("--golden " + opt.golden +
@@ -720,9 +806,17 @@ int merge_nightly(const NightlyOptions& opt) {
       if (!run.report.empty() && fs::is_directory(dir / run_dir, ec))
         if (auto s = replace_tree(dir / run_dir, out / run_dir); !s.ok())
           return report_error(s.error());
-      if (!run.log.empty() && fs::is_regular_file(dir / run.log, ec)) {
-        fs::create_directories((out / run.log).parent_path(), ec);
-        fs::copy_file(dir / run.log, out / run.log, fs::copy_options::overwrite_existing, ec);
+      // The workspace report, a sibling of the run folder
+      const std::string workspace_dir = "nights/" + shards[i].folder + "/workspace/" + run.scene;
+      if (!run.workspace.report.empty() && fs::is_directory(dir / workspace_dir, ec))
+        if (auto s = replace_tree(dir / workspace_dir, out / workspace_dir); !s.ok())
+          return report_error(s.error());
+      for (const std::string& log : {run.log, run.workspace.log}) {
+        if (log.empty() || !report::is_safe_relative_path(log) ||
+            !fs::is_regular_file(dir / log, ec))
+          continue;
+        fs::create_directories((out / log).parent_path(), ec);
+        fs::copy_file(dir / log, out / log, fs::copy_options::overwrite_existing, ec);
       }
       merged.runs.push_back(run);
     }
@@ -756,19 +850,22 @@ void add_nightly_command(CLI::App& app, int& exit_code) {
   auto opt = std::make_shared<NightlyOptions>();
   auto* cmd = app.add_subcommand(
       "nightly",
-      "run many scenes in parallel and write a nightly index with trends, regressions and junit.xml "
+      "run many scenes in parallel, each with its workspace report, and write a nightly index with "
+      "trends, regressions and junit.xml "
       "(exit 0 all pass, 1 any failed or, with --fail-on-regression, regressed, 2 invalid input)");
   cmd->add_option("paths", opt->paths,
                   "scene files and folders (searched for *.toml); with --merge: OUT SHARD_DIRS...");
   cmd->add_option("-o,--out,--output", opt->out,
                   "nightly folder (index.html, nightly.json, junit.xml, history.jsonl, nights/)");
-  cmd->add_option("-j,--jobs", opt->jobs, "scenes run at once (default: number of cores)")
+  cmd->add_option("-j,--jobs", opt->jobs,
+                  "children at once, runs and workspace reports (default: number of cores)")
       ->check(CLI::Range(1, 256));
   cmd->add_option("--shard", opt->shard,
                   "run only slice K of N of the sorted scene list (index % N == K-1)");
   cmd->add_option("--night", opt->night,
                   "night label in the history (default: the UTC start time)");
-  cmd->add_option("--timeout", opt->timeout_s, "seconds before a scene's run is killed")
+  cmd->add_option("--timeout", opt->timeout_s,
+                  "seconds before a scene's run or workspace child is killed")
       ->check(positive_number("a number of seconds"));
   cmd->add_option("--keep", opt->keep,
                   "nights whose run folders are kept in nights/ (older ones are pruned)")
@@ -778,6 +875,11 @@ void add_nightly_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--golden-max-diff-pixels", opt->golden_max_diff_pixels,
                   "a golden frame passes with at most N differing pixels (default 0)")
       ->check(non_negative_count("a pixel count"));
+  cmd->add_option("--workspace-samples", opt->workspace_samples,
+                  "configurations each scene's workspace report samples, 1000..100000000 (softik "
+                  "workspace --samples, into nights/<night>/workspace/<name>/); 0: no workspace "
+                  "reports")
+      ->capture_default_str();
   cmd->add_flag("--fail-on-regression", opt->fail_on_regression, "exit 1 when a metric regressed");
   cmd->add_flag("--merge", opt->merge,
                 "combine shard folders: softik nightly --merge OUT SHARD_DIRS...");

@@ -1,9 +1,11 @@
 // softik nightly end to end: a broken scene fails alone, history accumulates and is pruned, shards
 // merge into the same result as one run (and bad merges are refused or reported), a regression
 // fails with --fail-on-regression, golden frames give a visual-regression state, and SIGTERM or
-// a timeout leaves no child running and no staging folder behind.
+// a timeout leaves no child running and no staging folder behind; every scene gets a workspace
+// report beside its run (--workspace-samples), linked from the page and carried by a merge.
 // Sections: [helpers] (scratch folders, scene folders, nightly/merge runners) [runs and history]
-// [merge] [regressions and golden frames] [arguments] [signals and timeouts] [browser]
+// [merge] [workspace reports] [regressions and golden frames] [arguments] [signals and timeouts]
+// [browser]
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -189,6 +191,9 @@ TEST(CliNightly, HistoryAccumulatesKeepsTheLastNightsAndLinksThem) {
   EXPECT_FALSE(fs::exists(out / "nights/n1"));
   EXPECT_TRUE(fs::is_regular_file(out / "nights/n2/runs/a/index.html"));
   EXPECT_TRUE(fs::is_regular_file(out / "nights/n3/runs/a/index.html"));
+  // ... and so are their workspace reports (made by default), which go with the night
+  EXPECT_TRUE(fs::is_regular_file(out / "nights/n2/workspace/a/index.html"));
+  EXPECT_TRUE(fs::is_regular_file(out / "nights/n3/workspace/c/workspace.json"));
   // Tonight's page draws trend charts linking to the history pages, which link the kept nights
   const std::string index = read(out / "index.html");
   EXPECT_NE(index.find("<svg class=\"trend"), std::string::npos);
@@ -299,6 +304,143 @@ TEST(CliNightlyMerge, ChecksNightsShardSetAndSceneListAndReportsAMissingShard) {
   EXPECT_NE(read(dir / "o5/index.html").find("2 of 3 runs passed"), std::string::npos);
 }
 
+// [workspace reports]
+// ------------------------------------------------------------------------------------------
+
+// A PNG's width and height from its IHDR chunk ({0, 0} when the file is not a PNG).
+std::pair<int, int> png_size(const fs::path& file) {
+  const std::string b = read(file);
+  if (b.size() < 24 || b.compare(1, 3, "PNG") != 0 || b.compare(12, 4, "IHDR") != 0) return {0, 0};
+  auto be32 = [&](std::size_t at) {
+    int v = 0;
+    for (std::size_t i = 0; i < 4; ++i) v = v << 8 | static_cast<unsigned char>(b[at + i]);
+    return v;
+  };
+  return {be32(16), be32(20)};
+}
+
+// workspace.json of a scene's workspace report in a nightly folder (null when there is none).
+nlohmann::json workspace_json(const fs::path& out, const std::string& night,
+                              const std::string& scene) {
+  const fs::path f = out / "nights" / night / "workspace" / scene / "workspace.json";
+  return fs::is_regular_file(f) ? nlohmann::json::parse(read(f)) : nlohmann::json();
+}
+
+TEST(CliNightlyWorkspace, EverySceneGetsAWorkspaceReportWithTheRequestedSamplesLinkedFromItsRow) {
+  const fs::path dir = scratch("nightly-workspace");
+  fs::create_directories(dir / "scenes");
+  for (const char* n : {"a", "b"})
+    std::ofstream(dir / "scenes" / (std::string(n) + ".toml")) << tiny_scene(n, 8);
+  const fs::path out = dir / "out";
+  ASSERT_EQ(sh(nightly(dir / "scenes", out, "--night n1 --workspace-samples 3000")), 0)
+      << read(out.string() + ".err");
+  const auto runs = runs_of(out);
+  ASSERT_EQ(runs.size(), 2u);
+  const std::string index = read(out / "index.html");
+  for (const auto& r : runs) {
+    const std::string scene = r["scene"];
+    EXPECT_EQ(r["status"], "pass") << scene << ": " << r["message"];
+    // The child sampled what was asked, on one thread (it is one of --jobs)
+    const auto ws = workspace_json(out, "n1", scene);
+    ASSERT_TRUE(ws.is_object()) << scene;
+    EXPECT_EQ(ws["samples"], 3000) << scene;
+    EXPECT_EQ(ws["threads"], 1) << scene;
+    EXPECT_EQ(ws["scene"]["name"], scene);
+    // A sibling of the run folder, named in nightly.json and linked with its picture
+    const std::string report = "nights/n1/workspace/" + scene + "/index.html";
+    EXPECT_EQ(r["workspace"], report) << scene;
+    EXPECT_TRUE(r["workspace_error"].is_null()) << r["workspace_error"];
+    EXPECT_EQ(r["workspace_log"], "nights/n1/logs/" + scene + ".workspace.log");
+    EXPECT_TRUE(fs::is_regular_file(out / r["workspace_log"].get<std::string>())) << scene;
+    EXPECT_TRUE(fs::is_regular_file(out / report)) << scene;
+    EXPECT_FALSE(fs::exists(out / "nights/n1/runs" / scene / "workspace.json")) << scene;
+    EXPECT_NE(index.find("href=\"" + report + "\""), std::string::npos) << scene;
+    // The row's picture: workspace.png (1280 x 960) shrunk 8 times, beside it
+    const std::string thumb = "nights/n1/workspace/" + scene + "/nightly-thumb.png";
+    EXPECT_EQ(r["workspace_image"], thumb) << scene;
+    EXPECT_NE(index.find("src=\"" + thumb + "\""), std::string::npos) << scene;
+    EXPECT_EQ(png_size(out / thumb), std::make_pair(160, 120)) << scene;
+    EXPECT_EQ(png_size(out / "nights/n1/workspace" / scene / "workspace.png"),
+              std::make_pair(1280, 960));
+    EXPECT_LT(fs::file_size(out / thumb),
+              fs::file_size(out / "nights/n1/workspace" / scene / "workspace.png") / 10);
+  }
+  EXPECT_NE(read(out / "junit.xml").find("workspace: nights/n1/workspace/a/index.html"),
+            std::string::npos);
+  EXPECT_TRUE(staging_folders(out).empty()) << staging_folders(out).front();
+}
+
+TEST(CliNightlyWorkspace, ZeroSamplesMakeNoWorkspaceReports) {
+  const fs::path dir = scratch("nightly-workspace-off");
+  const fs::path scenes = scene_folder(dir, false);
+  const fs::path out = dir / "out";
+  ASSERT_EQ(sh(nightly(scenes, out, "--night n1 --workspace-samples 0")), 0)
+      << read(out.string() + ".err");
+  EXPECT_FALSE(fs::exists(out / "nights/n1/workspace"));
+  const auto runs = runs_of(out);
+  ASSERT_EQ(runs.size(), 3u);
+  for (const auto& r : runs) {
+    EXPECT_TRUE(r["workspace"].is_null()) << r["workspace"];
+    EXPECT_TRUE(r["workspace_log"].is_null()) << r["workspace_log"];
+    EXPECT_FALSE(
+        fs::exists(out / "nights/n1/logs" / (r["scene"].get<std::string>() + ".workspace.log")));
+  }
+  const std::string index = read(out / "index.html");
+  EXPECT_EQ(index.find("workspace/"), std::string::npos);
+  EXPECT_EQ(index.find("workspace: "), std::string::npos);
+}
+
+// The workspace child fails (its folder is someone else's), the run passes: the verdict is the
+// run's, the row says the workspace failed and links the log.
+TEST(CliNightlyWorkspace, AFailedWorkspaceShowsOnTheRowAndLeavesTheVerdictAlone) {
+  const fs::path dir = scratch("nightly-workspace-failed");
+  fs::create_directories(dir / "scenes");
+  std::ofstream(dir / "scenes/a.toml") << tiny_scene("a", 8);
+  const fs::path out = dir / "out";
+  fs::create_directories(out / "nights/n1/workspace/a");
+  std::ofstream(out / ".softik-nightly") << "planted\n";
+  std::ofstream(out / "nights/n1/workspace/a/notes.txt") << "not softik's\n";
+  EXPECT_EQ(sh(nightly(dir / "scenes", out, "--night n1 --workspace-samples 2000")), 0)
+      << read(out.string() + ".err");
+  const auto r = runs_of(out).at(0);
+  EXPECT_EQ(r["status"], "pass") << r["message"];
+  EXPECT_TRUE(r["workspace"].is_null()) << r["workspace"];
+  const std::string error = r["workspace_error"];
+  EXPECT_EQ(error.rfind("exit 2: ", 0), 0u) << error;
+  EXPECT_EQ(r["workspace_log"], "nights/n1/logs/a.workspace.log");
+  const std::string index = read(out / "index.html");
+  EXPECT_NE(index.find("1 of 1 runs passed"), std::string::npos);
+  EXPECT_NE(index.find("workspace: failed, see <a href=\"nights/n1/logs/a.workspace.log\">log</a>"),
+            std::string::npos);
+  EXPECT_EQ(read(out / "nights/n1/workspace/a/notes.txt"), "not softik's\n");  // left alone
+}
+
+TEST(CliNightlyWorkspace, AMergeCarriesTheShardsWorkspaceReports) {
+  const fs::path dir = scratch("nightly-workspace-merge");
+  const fs::path scenes = scene_folder(dir, false);  // a b c: shard 1/2 = a, c; 2/2 = b
+  for (const char* k : {"1", "2"})
+    ASSERT_EQ(sh(nightly(scenes, dir / ("s" + std::string(k)),
+                         std::string("--night A --workspace-samples 2000 --shard ") + k + "/2")),
+              0)
+        << read(dir / ("s" + std::string(k) + ".err"));
+  EXPECT_EQ(sh(merge(dir / "merged", {dir / "s1", dir / "s2"})), 0) << read(dir / "merged.err");
+  const auto runs = runs_of(dir / "merged");
+  ASSERT_EQ(runs.size(), 3u);
+  const std::string index = read(dir / "merged/index.html");
+  for (const auto& r : runs) {
+    const std::string scene = r["scene"];
+    const std::string report = "nights/A/workspace/" + scene + "/index.html";
+    EXPECT_EQ(r["workspace"], report) << scene;
+    EXPECT_TRUE(fs::is_regular_file(dir / "merged" / report)) << scene;
+    EXPECT_EQ(workspace_json(dir / "merged", "A", scene).value("samples", 0), 2000) << scene;
+    EXPECT_TRUE(fs::is_regular_file(dir / "merged/nights/A/logs" / (scene + ".workspace.log")))
+        << scene;
+    EXPECT_NE(index.find("href=\"" + report + "\""), std::string::npos) << scene;
+  }
+  // The same files as the shard that made it
+  EXPECT_EQ(tree(dir / "merged/nights/A/workspace/b"), tree(dir / "s2/nights/A/workspace/b"));
+}
+
 // A history planted before tonight: five fast nights and two slow ones (run time), so that a
 // slow tonight is the third slow night in a row.
 // [regressions and golden frames]
@@ -401,6 +543,11 @@ TEST(CliNightly, InvalidArgumentsExit2) {
   EXPECT_EQ(sh(kSoftik + " nightly " + q(scenes) + " -o " + q(dir / "o") + " --golden " +
                q(dir / "nope") + " 2>/dev/null"),
             2);
+  for (const char* samples : {"5", "-1", "100000001"})  // softik workspace takes 1000..1e8
+    EXPECT_EQ(sh(kSoftik + " nightly " + q(scenes) + " -o " + q(dir / "o") +
+                 " --workspace-samples " + samples + " 2>/dev/null"),
+              2)
+        << samples;
   EXPECT_FALSE(fs::exists(dir / "o"));
 }
 
