@@ -1,6 +1,8 @@
 // Nightly history, regression detection (noise versus a planted slowdown), nightly.json,
 // junit.xml (validated with xmllint against tests/report/junit.xsd and read by junitparser) and
 // the index and history pages.
+// Sections: [History] [Statistics] [Accuracy metrics] [Timing metrics] [Files] (nightly.json with
+// the workspace reports, the thumbnail's shrink, night labels, junit.xml, the pages)
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
