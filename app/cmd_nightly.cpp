@@ -68,6 +68,8 @@ struct NightlyOptions {
 
 // softik workspace's --samples range (app/cmd_workspace.cpp), 0 aside
 constexpr std::int64_t kMinWorkspaceSamples = 1000, kMaxWorkspaceSamples = 100'000'000;
+// Rows of each workspace report's workspace.csv (and points of its cloud): 20000 rows are 1.5 MB.
+constexpr std::int64_t kNightlyWorkspaceRows = 20'000;
 
 struct SceneJob {
   fs::path file;
@@ -468,9 +470,10 @@ Result<std::vector<report::NightlyRun>> run_all(const std::vector<SceneJob>& sce
       std::vector<std::string> args = {"softik", kind == ChildKind::Run ? "run" : "workspace",
                                        job.file.string(), "-o", dir.string()};
       if (kind == ChildKind::Workspace) {
-        // One thread: the child is one of --jobs (its results do not depend on the count)
-        args.insert(args.end(),
-                    {"--samples", std::to_string(opt.workspace_samples), "--threads", "1"});
+        // One thread: the child is one of --jobs (its results do not depend on the count).
+        // kNightlyWorkspaceRows rows: the CSV is the report's bulk on disk, kept for --keep nights.
+        args.insert(args.end(), {"--samples", std::to_string(opt.workspace_samples), "--threads",
+                                 "1", "--rows", std::to_string(kNightlyWorkspaceRows)});
       } else if (!opt.golden.empty() && !job.scene_name.empty() &&
                  fs::is_directory(fs::path(opt.golden) / job.scene_name)) {
         args.insert(args.end(), {"--golden", (fs::path(opt.golden) / job.scene_name).string()});

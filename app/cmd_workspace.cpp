@@ -1,6 +1,7 @@
-// softik workspace [SCENE] [-o DIR] [--samples N] [--threads N]: samples the robot's reachable
-// workspace and dexterity -> DIR/workspace.json, workspace.csv, workspace.png, slices/*.png,
-// index.html (core/workspace.hpp says how; scenes/README.md "## [workspace]" lists the keys).
+// softik workspace [SCENE] [-o DIR] [--samples N] [--threads N] [--rows N]: samples the robot's
+// reachable workspace and dexterity -> DIR/workspace.json, workspace.csv, workspace.png,
+// slices/*.png, index.html (core/workspace.hpp says how; scenes/README.md "## [workspace]" lists
+// the keys).
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -31,6 +32,7 @@ struct WorkspaceArgs {
   std::string output;
   std::int64_t samples = 0;  // 0: the scene's [workspace] samples
   int threads = 0;           // 0: every core
+  std::int64_t rows = -1;    // -1: the scene's [workspace] rows
 };
 
 double seconds_since(Clock::time_point t) {
@@ -159,6 +161,7 @@ int run_workspace(const WorkspaceArgs& args) {
   core::WorkspaceOptions options = scene.workspace;
   if (args.samples > 0) options.samples = args.samples;
   options.threads = args.threads;
+  if (args.rows >= 0) options.rows = args.rows;
   const fs::path target =
       args.output.empty() ? fs::path("out") / (scene.name + "-workspace") : fs::path(args.output);
   Result<StagedDir> dir = StagedDir::create(target, scene_input_paths(scene));
@@ -226,6 +229,10 @@ void add_workspace_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--threads", args->threads,
                   "Worker threads (default: every core; results do not depend on it)")
       ->check(CLI::Range(1, 256));
+  cmd->add_option("--rows", args->rows,
+                  "Rows of workspace.csv and points of the cloud (default: [workspace] rows; 0: no "
+                  "workspace.csv)")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{10'000'000}));
   cmd->callback([args, &exit_code] { exit_code = run_workspace(*args); });
 }
 

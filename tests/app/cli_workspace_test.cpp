@@ -182,6 +182,24 @@ TEST(CliWorkspace, OutputsDoNotDependOnTheThreadCount) {
             read_file(d / "two" / "slices" / "plane.png"));
 }
 
+TEST(CliWorkspace, RowsOptionSetsTheCsvRowsAndZeroWritesNone) {
+  const fs::path d = tmp_dir("rows");
+  softik::test::write_file(d / "p.toml", kPlanarScene);  // [workspace] rows = 5000
+  ASSERT_EQ(softik("workspace p.toml --samples 20000 --rows 123 -o some", d).code, 0);
+  std::string header;
+  EXPECT_EQ(csv_rows(read_file(d / "some" / "workspace.csv"), header).size(), 123u);
+  ASSERT_EQ(softik("workspace p.toml --samples 20000 --rows 0 -o none", d).code, 0);
+  EXPECT_FALSE(fs::exists(d / "none" / "workspace.csv"));
+  EXPECT_TRUE(fs::exists(d / "none" / "workspace.json"));
+  EXPECT_EQ(read_file(d / "none" / "index.html").find("workspace.csv"), std::string::npos);
+  // The measures use every sample, not the rows: the area is the same with 0 and 123 rows
+  const auto a = nlohmann::json::parse(read_file(d / "some" / "workspace.json"));
+  const auto b = nlohmann::json::parse(read_file(d / "none" / "workspace.json"));
+  EXPECT_EQ(a["area_mm2"], b["area_mm2"]);
+  EXPECT_EQ(softik("workspace p.toml --rows -1 -o bad", d).code, 2);
+  EXPECT_FALSE(fs::exists(d / "bad"));
+}
+
 TEST(CliWorkspace, BadInputNamesTheKeyAndWritesNothing) {
   const fs::path d = tmp_dir("bad");
   const std::string base =
