@@ -212,10 +212,12 @@ struct SceneTable {
 
 struct TableOptions {
   bool required = false;  // the table must be present
-  std::string missing;    // then: what the message expects, e.g. "a [robot] table with ..."
-  std::function<bool(const Scene&)> written;             // null: always written
-  bool omit_if_empty = false;                            // not written when no key is
-  std::function<void(Scene&, bool present)> on_present;  // told whether the table was there
+  // (Members initialised with {} so that GCC 12's -Wmissing-field-initializers stays quiet about
+  // designated initialisers that leave them out.)
+  std::string missing{};  // then: what the message expects, e.g. "a [robot] table with ..."
+  std::function<bool(const Scene&)> written{};             // null: always written
+  bool omit_if_empty = false;                              // not written when no key is
+  std::function<void(Scene&, bool present)> on_present{};  // told whether the table was there
   // The parent's key may instead hold a plain value (the shorthand its own key reads, see
   // TableSchema::or_table): then the table reads as absent.
   bool shorthand = false;
