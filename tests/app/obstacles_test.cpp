@@ -29,13 +29,7 @@ namespace fs = std::filesystem;
 
 constexpr double kPi = std::numbers::pi;
 
-const std::string kBase3d =
-    "name = \"obstacles\"\n"  // line 1
-    "[robot]\n"               // line 2
-    "dimension = 3\n"         // line 3
-    "[[robot.segments]]\n"    // line 4
-    "length_mm = 64.4\n";     // line 5
-
+using test::kBase3d;
 using test::load_error;
 using test::load_ok;
 using test::starts_with;

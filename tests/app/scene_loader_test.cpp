@@ -20,14 +20,7 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-// A minimal valid 3D scene; tests append or replace lines.
-const std::string kBase3d =
-    "name = \"base-3d\"\n"  // line 1
-    "[robot]\n"             // line 2
-    "dimension = 3\n"       // line 3
-    "[[robot.segments]]\n"  // line 4
-    "length_mm = 64.4\n";   // line 5
-
+using test::kBase3d;
 using test::load_error;
 using test::load_ok;
 using test::starts_with;

@@ -10,6 +10,15 @@ namespace softik::test {
 using app::load_scene_text;
 using app::Scene;
 
+// A minimal valid 3D scene; tests append lines (its five lines come first, so an appended key's
+// error is at line 6 and later).
+inline const std::string kBase3d =
+    "name = \"base-3d\"\n"  // line 1
+    "[robot]\n"             // line 2
+    "dimension = 3\n"       // line 3
+    "[[robot.segments]]\n"  // line 4
+    "length_mm = 64.4\n";   // line 5
+
 // Loads text that must fail as InvalidInput; returns the message ("" when it loaded).
 inline std::string load_error(const std::string& text) {
   Result<Scene> r = load_scene_text(text, "t.toml");
