@@ -66,8 +66,6 @@ struct NightlyOptions {
   bool merge = false;
 };
 
-// softik workspace's --samples range (app/cmd_workspace.cpp), 0 aside
-constexpr std::int64_t kMinWorkspaceSamples = 1000, kMaxWorkspaceSamples = 100'000'000;
 // Rows of each workspace report's workspace.csv (and points of its cloud): 20000 rows are 1.5 MB.
 constexpr std::int64_t kNightlyWorkspaceRows = 20'000;
 
@@ -805,15 +803,14 @@ int merge_nightly(const NightlyOptions& opt) {
                              shards[i].revision + ", not " + merged.revision);
     for (const auto& run : shards[i].runs) {
       std::error_code ec;
-      const std::string run_dir = "nights/" + shards[i].folder + "/runs/" + run.scene;
-      if (!run.report.empty() && fs::is_directory(dir / run_dir, ec))
-        if (auto s = replace_tree(dir / run_dir, out / run_dir); !s.ok())
-          return report_error(s.error());
-      // The workspace report, a sibling of the run folder
-      const std::string workspace_dir = "nights/" + shards[i].folder + "/workspace/" + run.scene;
-      if (!run.workspace.report.empty() && fs::is_directory(dir / workspace_dir, ec))
-        if (auto s = replace_tree(dir / workspace_dir, out / workspace_dir); !s.ok())
-          return report_error(s.error());
+      // The run folder and its sibling, the workspace report, where the shard made them
+      const std::pair<const char*, bool> folders[] = {
+          {"/runs/", !run.report.empty()}, {"/workspace/", !run.workspace.report.empty()}};
+      for (const auto& [kind, made] : folders) {
+        const std::string sub = "nights/" + shards[i].folder + kind + run.scene;
+        if (made && fs::is_directory(dir / sub, ec))
+          if (auto s = replace_tree(dir / sub, out / sub); !s.ok()) return report_error(s.error());
+      }
       for (const std::string& log : {run.log, run.workspace.log}) {
         if (log.empty() || !report::is_safe_relative_path(log) ||
             !fs::is_regular_file(dir / log, ec))

@@ -225,7 +225,7 @@ void add_workspace_command(CLI::App& app, int& exit_code) {
                   "Output folder (default: out/<scene name>-workspace)");
   cmd->add_option("--samples", args->samples,
                   "Configurations to sample (default: [workspace] samples)")
-      ->check(CLI::Range(std::int64_t{1000}, std::int64_t{100'000'000}));
+      ->check(CLI::Range(kMinWorkspaceSamples, kMaxWorkspaceSamples));
   cmd->add_option("--threads", args->threads,
                   "Worker threads (default: every core; results do not depend on it)")
       ->check(CLI::Range(1, 256));

@@ -2,6 +2,7 @@
 // One file per subcommand (app/cmd_<name>.cpp). Each adds its subcommand to the CLI; its callback
 // stores the process exit code in `exit_code` (see app/exit_code.hpp).
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <iostream>
 
 #include "app/exit_code.hpp"
@@ -18,6 +19,9 @@ void add_run_command(CLI::App& app, int& exit_code);        // cmd_run.cpp
 void add_nightly_command(CLI::App& app, int& exit_code);    // cmd_nightly.cpp
 void add_diff_command(CLI::App& app, int& exit_code);       // cmd_diff.cpp
 void add_workspace_command(CLI::App& app, int& exit_code);  // cmd_workspace.cpp
+
+// softik workspace --samples' range (the nightly's --workspace-samples takes it, or 0).
+constexpr std::int64_t kMinWorkspaceSamples = 1000, kMaxWorkspaceSamples = 100'000'000;
 
 // Prints "softik: error: <message>" to stderr (control characters escaped) and returns the
 // error's exit code.
