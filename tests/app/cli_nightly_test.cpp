@@ -22,6 +22,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "render/media/png.hpp"
+
 extern char** environ;
 
 namespace {
@@ -307,16 +309,11 @@ TEST(CliNightlyMerge, ChecksNightsShardSetAndSceneListAndReportsAMissingShard) {
 // [workspace reports]
 // ------------------------------------------------------------------------------------------
 
-// A PNG's width and height from its IHDR chunk ({0, 0} when the file is not a PNG).
+// A PNG's width and height ({0, 0} when the file is not a PNG softik can read).
 std::pair<int, int> png_size(const fs::path& file) {
-  const std::string b = read(file);
-  if (b.size() < 24 || b.compare(1, 3, "PNG") != 0 || b.compare(12, 4, "IHDR") != 0) return {0, 0};
-  auto be32 = [&](std::size_t at) {
-    int v = 0;
-    for (std::size_t i = 0; i < 4; ++i) v = v << 8 | static_cast<unsigned char>(b[at + i]);
-    return v;
-  };
-  return {be32(16), be32(20)};
+  const auto image = softik::media::read_png(file);
+  if (!image.ok()) return {0, 0};
+  return {image.value().width, image.value().height};
 }
 
 // workspace.json of a scene's workspace report in a nightly folder (null when there is none).
